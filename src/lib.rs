@@ -1,0 +1,13 @@
+//! mikado: 2D crosslinked stiff-filament (Mikado) networks under simple shear, after
+//! Conti & MacKintosh, PRL 2009.
+//!
+//! Stages, bottom to top (dependencies point one way):
+//! `geom` -> `network` (generate, prune, refine, CSV) -> `energy` (paper Eqs. 1-2) ->
+//! `minimize` (CG, FIRE, L-BFGS, Newton) -> `shear` (strain schedule) -> `observe`
+//! (stresses, moduli, B) -> `plot` (SVG). `hash` holds content hashes and atomic writes.
+//! See ARCHITECTURE.md for the map and its invariants.
+
+pub mod geom;
+pub mod hash;
+pub mod network;
+pub mod plot;

@@ -1,0 +1,676 @@
+//! Seeded construction of a 2D Mikado network (paper: "We construct model networks as
+//! follows").
+//!
+//! # Exact recipe (for independent reimplementation)
+//! 1. RNG: `rand_chacha::ChaCha20Rng::from_seed(key)` with `key[0..8] = seed.to_le_bytes()`,
+//!    the other 24 bytes zero. A uniform number is `u = (next_u64() >> 11) * 2^-53`, in [0, 1).
+//! 2. Filament k (k = 0, 1, ...) draws, in this order, `cx = W u`, `cy = W u`, `theta = pi u`.
+//!    Its points are `c + s (cos theta, sin theta)`, `s` in [-L/2, L/2]. x is periodic.
+//! 3. The part with `0 <= y <= W` is kept; an end cut at y = 0 (y = W) is a bottom (top) plate
+//!    node. Every crossing with an earlier filament (any periodic image) is a crosslink.
+//! 4. After each filament, `L/l_c = 2 L n_crossings / total_length_inside`. Deposition stops
+//!    after the first filament with `L/l_c >= target`.
+//! 5. Merging: along each filament, consecutive anchors (crosslinks, plate nodes) closer than
+//!    `merge_tolerance` (an absolute length) become one node, transitively. Its position is
+//!    the mean of its plate points if it has any, else the mean of its crossing points. Bends
+//!    touching a merged node get the reference angle as `rest_angle`; all others get 0.
+//! 6. Pruning, repeated until nothing changes: a node is an anchor of a filament when it is a
+//!    plate node or is shared with another surviving filament; a filament keeps only its
+//!    anchors, and one with fewer than two is removed. Then only the connected components
+//!    holding both a bottom and a top node are kept.
+//! 7. Refinement: `midpoints` equally spaced nodes (in arc length, on the filament's line)
+//!    between consecutive anchors. Node ids are given in order of first appearance, filaments
+//!    in deposition order, each from its start (lowest y) to its end.
+//!
+//! Crossings are found with a uniform cell list of cells at least L wide (expected O(N)).
+
+use super::{Bend, Network, Node, Role, Segment};
+use crate::geom::{wrap, Vec2};
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use rand_chacha::ChaCha20Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// Parameters of `generate`. All lengths in the same unit as L.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GenerateParams {
+    /// W: box width and plate separation.
+    pub width: f64,
+    /// L: filament length.
+    pub length: f64,
+    /// Target L/l_c.
+    pub density: f64,
+    pub seed: u64,
+    /// Midpoints between consecutive anchors (the paper uses 1).
+    pub midpoints: u32,
+    /// Anchors closer than this along a filament are merged (absolute length).
+    pub merge_tolerance: f64,
+}
+
+impl GenerateParams {
+    /// The default merge tolerance, 5e-5 L (merges ~0.3% of crosslinks at L/l_c = 60).
+    pub fn default_merge_tolerance(length: f64) -> f64 {
+        5e-5 * length
+    }
+}
+
+/// Reasons a parameter set is refused before any work.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum GenerateError {
+    #[error("invalid parameter `{key}`: {expected}, got {got}")]
+    Invalid {
+        key: &'static str,
+        expected: &'static str,
+        got: String,
+    },
+    #[error(
+        "refusing to build a network of about {estimated_gib:.1} GiB (about {nodes:.2e} nodes); \
+         the limit is {limit_gib:.0} GiB: lower the density or the width"
+    )]
+    TooLarge {
+        estimated_gib: f64,
+        nodes: f64,
+        limit_gib: f64,
+    },
+}
+
+/// Memory the generator may plan for.
+pub const MEMORY_LIMIT_BYTES: f64 = 12.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// What generation measured and removed, written to `network.toml`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GenerateReport {
+    pub filaments_deposited: u64,
+    pub filaments_kept: u64,
+    /// Filaments removed for having fewer than two anchors (the dangling-end cascade).
+    pub filaments_removed_dangling: u64,
+    /// Filaments removed because their piece did not touch both plates.
+    pub filaments_removed_disconnected: u64,
+    /// Crossings found during deposition.
+    pub crossings: u64,
+    /// L/l_c measured when deposition stopped.
+    pub measured_density: f64,
+    /// l_c = total length inside the box / (2 crossings), at deposition stop.
+    pub l_c: f64,
+    /// Anchor pairs merged (each merge removes one node).
+    pub merges: u64,
+    /// Crosslink nodes of the final network (nodes shared by two or more filaments).
+    pub crosslinks: u64,
+    pub shortest_segment: f64,
+}
+
+/// Straight filament clipped to the box, in its own unwrapped frame.
+#[derive(Clone, Copy, Debug)]
+struct Rod {
+    start: Vec2,
+    dir: Vec2,
+    len: f64,
+    start_plate: Option<Role>,
+    end_plate: Option<Role>,
+}
+
+impl Rod {
+    fn point(&self, s: f64) -> Vec2 {
+        self.start + s * self.dir
+    }
+}
+
+/// A crossing of rods `i < j` at arc lengths `si`, `sj`; `p` is the point, x wrapped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    pub i: u32,
+    pub j: u32,
+    pub si: f64,
+    pub sj: f64,
+    pub p: Vec2,
+}
+
+/// Intersection of rod `a` with rod `b` moved by `shift * W` in x: (s_a, s_b, point in a's
+/// frame). Parallel rods never cross (a measure-zero event).
+fn intersect(a: &Rod, b: &Rod, shift: f64, w: f64) -> Option<(f64, f64, Vec2)> {
+    let r = a.len * a.dir;
+    let s = b.len * b.dir;
+    let denom = r.cross(s);
+    if denom == 0.0 {
+        return None;
+    }
+    let q = Vec2::new(b.start.x + shift * w, b.start.y) - a.start;
+    let t = q.cross(s) / denom;
+    let u = q.cross(r) / denom;
+    if (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u) {
+        Some((t * a.len, u * b.len, a.point(t * a.len)))
+    } else {
+        None
+    }
+}
+
+/// Uniform cell list over the box; cells at least L wide, x periodic.
+struct Grid {
+    nx: i64,
+    ny: i64,
+    w: f64,
+    cells: Vec<Vec<u32>>,
+}
+
+impl Grid {
+    fn new(w: f64, l: f64) -> Self {
+        let nx = ((w / l).floor() as i64).max(1);
+        Grid {
+            nx,
+            ny: nx,
+            w,
+            cells: vec![Vec::new(); (nx * nx) as usize],
+        }
+    }
+    fn ix(&self, x: f64) -> i64 {
+        ((x * self.nx as f64 / self.w).floor() as i64).rem_euclid(self.nx)
+    }
+    fn iy(&self, y: f64) -> i64 {
+        ((y * self.ny as f64 / self.w).floor() as i64).clamp(0, self.ny - 1)
+    }
+    fn cell_of(&self, p: Vec2) -> usize {
+        (self.iy(p.y) * self.nx + self.ix(p.x)) as usize
+    }
+    /// Cells overlapped by the rod's bounding box (slightly enlarged), without repeats.
+    fn cells_of(&self, r: &Rod, out: &mut Vec<usize>) {
+        out.clear();
+        let e = r.start + r.len * r.dir;
+        let pad = 1e-9 * self.w;
+        let (x0, x1) = (r.start.x.min(e.x) - pad, r.start.x.max(e.x) + pad);
+        let (y0, y1) = (r.start.y.min(e.y) - pad, r.start.y.max(e.y) + pad);
+        let fx = |x: f64| (x * self.nx as f64 / self.w).floor() as i64;
+        let (cx0, cx1) = (fx(x0), fx(x1).min(fx(x0) + self.nx - 1));
+        let (cy0, cy1) = (self.iy(y0), self.iy(y1));
+        for cy in cy0..=cy1 {
+            for cx in cx0..=cx1 {
+                out.push((cy * self.nx + cx.rem_euclid(self.nx)) as usize);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
+/// Uniform number in [0, 1) from 53 random bits (see the module docs).
+fn uniform(rng: &mut ChaCha20Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+fn rng_from_seed(seed: u64) -> ChaCha20Rng {
+    let mut key = [0u8; 32];
+    key[..8].copy_from_slice(&seed.to_le_bytes());
+    ChaCha20Rng::from_seed(key)
+}
+
+/// Draw filament number k's rod (the caller draws them in order from one RNG).
+fn draw_rod(rng: &mut ChaCha20Rng, w: f64, l: f64) -> Rod {
+    let cx = w * uniform(rng);
+    let cy = w * uniform(rng);
+    let theta = PI * uniform(rng);
+    let dir = Vec2::new(theta.cos(), theta.sin());
+    let (mut s0, mut s1) = (-0.5 * l, 0.5 * l);
+    let (mut start_plate, mut end_plate) = (None, None);
+    if dir.y > 0.0 {
+        let s_bottom = (0.0 - cy) / dir.y;
+        let s_top = (w - cy) / dir.y;
+        if s_bottom > s0 {
+            s0 = s_bottom;
+            start_plate = Some(Role::Bottom);
+        }
+        if s_top < s1 {
+            s1 = s_top;
+            end_plate = Some(Role::Top);
+        }
+    }
+    let mut start = Vec2::new(cx, cy) + s0 * dir;
+    if start_plate == Some(Role::Bottom) {
+        start.y = 0.0;
+    }
+    Rod {
+        start,
+        dir,
+        len: s1 - s0,
+        start_plate,
+        end_plate,
+    }
+}
+
+/// Check parameters and estimate the memory the network needs.
+pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
+    let bad = |key, expected, got: f64| GenerateError::Invalid {
+        key,
+        expected,
+        got: got.to_string(),
+    };
+    if !(p.width.is_finite() && p.width > 0.0) {
+        return Err(bad("width", "a finite number > 0", p.width));
+    }
+    if !(p.length.is_finite() && p.length > 0.0) {
+        return Err(bad("length", "a finite number > 0", p.length));
+    }
+    if p.length >= p.width {
+        return Err(bad(
+            "length",
+            "a filament length below the width W",
+            p.length,
+        ));
+    }
+    if !(p.density.is_finite() && p.density > 0.0) {
+        return Err(bad("density", "a finite L/l_c > 0", p.density));
+    }
+    if !(p.merge_tolerance.is_finite() && p.merge_tolerance >= 0.0) {
+        return Err(bad(
+            "merge_tolerance",
+            "a finite length >= 0",
+            p.merge_tolerance,
+        ));
+    }
+    if p.merge_tolerance >= 0.01 * p.length {
+        return Err(bad(
+            "merge_tolerance",
+            "a length well below L (< 0.01 L)",
+            p.merge_tolerance,
+        ));
+    }
+    // Filaments: L/l_c ~ (2/pi) N L^2 / W^2 for uniform isotropic rods, so N ~ (pi/2) (L/l_c) W^2/L^2.
+    let n_fil = 0.5 * PI * p.density * (p.width / p.length).powi(2);
+    let crossings = 0.5 * n_fil * p.density;
+    let nodes = crossings * (1.0 + 2.0 * f64::from(p.midpoints)) + n_fil;
+    // ~ 300 bytes a node over the generator's tables, the network and its CSV text.
+    let bytes = 300.0 * nodes + 200.0 * n_fil;
+    if bytes > MEMORY_LIMIT_BYTES {
+        let gib = 1024.0f64.powi(3);
+        return Err(GenerateError::TooLarge {
+            estimated_gib: bytes / gib,
+            nodes,
+            limit_gib: MEMORY_LIMIT_BYTES / gib,
+        });
+    }
+    Ok(())
+}
+
+/// Deposit rods until the target density is reached; returns the rods, the crossings and the
+/// measured L/l_c.
+fn deposit(p: &GenerateParams) -> (Vec<Rod>, Vec<Crossing>, f64) {
+    let mut rng = rng_from_seed(p.seed);
+    let mut grid = Grid::new(p.width, p.length);
+    let mut rods: Vec<Rod> = Vec::new();
+    let mut crossings = Vec::new();
+    let mut total_len = 0.0;
+    let mut cells = Vec::new();
+    loop {
+        let rod = draw_rod(&mut rng, p.width, p.length);
+        let j = rods.len() as u32;
+        grid.cells_of(&rod, &mut cells);
+        for &c in &cells {
+            for &i in &grid.cells[c] {
+                find_crossings(&rods[i as usize], i, &rod, j, &grid, c, &mut crossings);
+            }
+        }
+        for &c in &cells {
+            grid.cells[c].push(j);
+        }
+        rods.push(rod);
+        total_len += rod.len;
+        let density = 2.0 * p.length * crossings.len() as f64 / total_len;
+        if density >= p.density {
+            return (rods, crossings, density);
+        }
+    }
+}
+
+/// Crossings of rods `i < j` (all images) whose point lies in `cell` (so that each crossing
+/// is found once, from the cell that owns it).
+fn find_crossings(
+    a: &Rod,
+    i: u32,
+    b: &Rod,
+    j: u32,
+    grid: &Grid,
+    cell: usize,
+    out: &mut Vec<Crossing>,
+) {
+    for shift in [-1.0, 0.0, 1.0] {
+        if let Some((si, sj, pt)) = intersect(a, b, shift, grid.w) {
+            if grid.cell_of(pt) == cell {
+                out.push(Crossing {
+                    i,
+                    j,
+                    si,
+                    sj,
+                    p: Vec2::new(wrap(pt.x, grid.w), pt.y),
+                });
+            }
+        }
+    }
+}
+
+/// All crossings by testing every pair of rods: the reference the cell list is checked
+/// against.
+#[cfg(test)]
+fn crossings_all_pairs(rods: &[Rod], w: f64) -> Vec<(u32, u32, f64, f64)> {
+    let mut out = Vec::new();
+    for j in 0..rods.len() {
+        for i in 0..j {
+            for shift in [-1.0, 0.0, 1.0] {
+                if let Some((si, sj, _)) = intersect(&rods[i], &rods[j], shift, w) {
+                    out.push((i as u32, j as u32, si, sj));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Union-find with path halving.
+struct Dsu(Vec<u32>);
+impl Dsu {
+    fn new(n: usize) -> Self {
+        Dsu((0..n as u32).collect())
+    }
+    fn find(&mut self, mut x: u32) -> u32 {
+        while self.0[x as usize] != x {
+            let p = self.0[self.0[x as usize] as usize];
+            self.0[x as usize] = p;
+            x = p;
+        }
+        x
+    }
+    fn union(&mut self, a: u32, b: u32) -> bool {
+        let (ra, rb) = (self.find(a), self.find(b));
+        if ra == rb {
+            return false;
+        }
+        let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+        self.0[hi as usize] = lo;
+        true
+    }
+}
+
+/// One anchor point along a rod: arc length and the point id (crossing ids first, then one
+/// id per plate end).
+#[derive(Clone, Copy)]
+struct Anchor {
+    s: f64,
+    point: u32,
+}
+
+/// Build the network from a seed. Deterministic: the same parameters give the same network.
+pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), GenerateError> {
+    check_params(p)?;
+    let w = p.width;
+    let (rods, crossings, measured_density) = deposit(p);
+
+    // Anchor points: crossings, then plate ends.
+    let nc = crossings.len();
+    let mut points: Vec<(Vec2, Role)> = crossings.iter().map(|c| (c.p, Role::Free)).collect();
+    let mut anchors: Vec<Vec<Anchor>> = vec![Vec::new(); rods.len()];
+    for (k, c) in crossings.iter().enumerate() {
+        anchors[c.i as usize].push(Anchor {
+            s: c.si,
+            point: k as u32,
+        });
+        anchors[c.j as usize].push(Anchor {
+            s: c.sj,
+            point: k as u32,
+        });
+    }
+    for (f, rod) in rods.iter().enumerate() {
+        for (plate, s) in [(rod.start_plate, 0.0), (rod.end_plate, rod.len)] {
+            if let Some(role) = plate {
+                let mut pt = rod.point(s);
+                pt.x = wrap(pt.x, w);
+                pt.y = if role == Role::Bottom { 0.0 } else { w };
+                anchors[f].push(Anchor {
+                    s,
+                    point: points.len() as u32,
+                });
+                points.push((pt, role));
+            }
+        }
+    }
+    for a in anchors.iter_mut() {
+        a.sort_by(|x, y| x.s.total_cmp(&y.s).then(x.point.cmp(&y.point)));
+    }
+
+    // Merge near-coincident anchors.
+    let mut dsu = Dsu::new(points.len());
+    let mut merges = 0u64;
+    for a in &anchors {
+        for pair in a.windows(2) {
+            if pair[1].s - pair[0].s < p.merge_tolerance && dsu.union(pair[0].point, pair[1].point)
+            {
+                merges += 1;
+            }
+        }
+    }
+    // Cluster root -> merged position and role.
+    let mut cluster_size = vec![0u32; points.len()];
+    for k in 0..points.len() as u32 {
+        cluster_size[dsu.find(k) as usize] += 1;
+    }
+    let mut merged_pos = vec![None::<(Vec2, Role)>; points.len()];
+    if merges > 0 {
+        // Sums relative to the root's point, in the minimum image.
+        let mut acc: Vec<(f64, f64, f64, Role)> = vec![(0.0, 0.0, 0.0, Role::Free); points.len()];
+        for k in 0..points.len() {
+            let r = dsu.find(k as u32) as usize;
+            if cluster_size[r] < 2 {
+                continue;
+            }
+            let (pt, role) = points[k];
+            let is_plate = role != Role::Free;
+            let e = &mut acc[r];
+            if is_plate && e.3 == Role::Free {
+                *e = (0.0, 0.0, 0.0, role); // plate points override crossing points
+            }
+            if is_plate || e.3 == Role::Free {
+                let mut dx = pt.x - points[r].0.x;
+                dx -= (dx / w).round() * w;
+                e.0 += dx;
+                e.1 += pt.y;
+                e.2 += 1.0;
+            }
+        }
+        for r in 0..points.len() {
+            if cluster_size[r] >= 2 && dsu.find(r as u32) as usize == r {
+                let e = acc[r];
+                let pos = Vec2::new(wrap(points[r].0.x + e.0 / e.2, w), e.1 / e.2);
+                merged_pos[r] = Some((pos, e.3));
+            }
+        }
+    }
+    let point_of = |root: usize| merged_pos[root].unwrap_or(points[root]);
+
+    // Chains of cluster roots along each rod, with the arc length of first appearance.
+    let mut chains: Vec<Vec<Anchor>> = anchors
+        .iter()
+        .map(|a| {
+            let mut c: Vec<Anchor> = Vec::with_capacity(a.len());
+            for x in a {
+                let root = dsu.find(x.point);
+                if c.last().map(|l| l.point) != Some(root) {
+                    c.push(Anchor {
+                        s: x.s,
+                        point: root,
+                    });
+                }
+            }
+            c
+        })
+        .collect();
+    let is_plate = |root: u32| point_of(root as usize).1 != Role::Free;
+
+    // Prune dangling ends, cascading.
+    let mut alive: Vec<bool> = chains.iter().map(|c| c.len() >= 2).collect();
+    let mut removed_dangling = alive.iter().filter(|a| !**a).count() as u64;
+    let mut count = vec![0u32; points.len()];
+    loop {
+        count.iter_mut().for_each(|c| *c = 0);
+        for (f, c) in chains.iter().enumerate() {
+            if alive[f] {
+                for a in c {
+                    count[a.point as usize] += 1;
+                }
+            }
+        }
+        let mut changed = false;
+        for f in 0..chains.len() {
+            if !alive[f] {
+                continue;
+            }
+            let before = chains[f].len();
+            chains[f].retain(|a| count[a.point as usize] >= 2 || is_plate(a.point));
+            if chains[f].len() != before {
+                changed = true;
+            }
+            if chains[f].len() < 2 {
+                alive[f] = false;
+                removed_dangling += 1;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+
+    // Keep components touching both plates.
+    let mut comp = Dsu::new(points.len());
+    for (f, c) in chains.iter().enumerate() {
+        if alive[f] {
+            for pair in c.windows(2) {
+                comp.union(pair[0].point, pair[1].point);
+            }
+        }
+    }
+    let mut touches = vec![(false, false); points.len()];
+    for (f, c) in chains.iter().enumerate() {
+        if alive[f] {
+            for a in c {
+                let role = point_of(a.point as usize).1;
+                let r = comp.find(a.point) as usize;
+                touches[r].0 |= role == Role::Bottom;
+                touches[r].1 |= role == Role::Top;
+            }
+        }
+    }
+    let mut removed_disconnected = 0u64;
+    for (f, c) in chains.iter().enumerate() {
+        if alive[f] {
+            let r = comp.find(c[0].point) as usize;
+            if touches[r] != (true, true) {
+                alive[f] = false;
+                removed_disconnected += 1;
+            }
+        }
+    }
+
+    // Refine and number the nodes.
+    let mut node_of = vec![u32::MAX; points.len()];
+    let mut nodes: Vec<Node> = Vec::new();
+    let mut segments: Vec<Segment> = Vec::new();
+    let mut bends: Vec<Bend> = Vec::new();
+    let mut merged_node = Vec::new();
+    let mut shares = vec![0u32; points.len()];
+    let mut kinked_bends = Vec::new();
+    let m = p.midpoints as usize;
+    for (f, chain) in chains.iter().enumerate() {
+        if !alive[f] {
+            continue;
+        }
+        let rod = &rods[f];
+        // (node id, unwrapped x along this rod) for the filament's nodes in order.
+        let mut path: Vec<(u32, f64)> = Vec::with_capacity(chain.len() * (m + 1));
+        for (k, a) in chain.iter().enumerate() {
+            let root = a.point as usize;
+            shares[root] += 1;
+            if node_of[root] == u32::MAX {
+                let (pos, role) = point_of(root);
+                node_of[root] = nodes.len() as u32;
+                nodes.push(Node { pos, role });
+                merged_node.push(cluster_size[root] >= 2);
+            }
+            path.push((node_of[root], rod.point(a.s).x));
+            if k + 1 < chain.len() {
+                let (s0, s1) = (a.s, chain[k + 1].s);
+                for q in 1..=m {
+                    let s = s0 + (s1 - s0) * q as f64 / (m + 1) as f64;
+                    let pt = rod.point(s);
+                    path.push((nodes.len() as u32, pt.x));
+                    nodes.push(Node {
+                        pos: Vec2::new(wrap(pt.x, w), pt.y),
+                        role: Role::Free,
+                    });
+                    merged_node.push(false);
+                }
+            }
+        }
+        // Image of each path node relative to the rod's frame.
+        let image = |(id, xu): (u32, f64)| ((xu - nodes[id as usize].pos.x) / w).round() as i64;
+        let seg_start = segments.len();
+        for pair in path.windows(2) {
+            let shift = (image(pair[1]) - image(pair[0])) as i8;
+            let (a, b) = (pair[0].0, pair[1].0);
+            let pa = nodes[a as usize].pos;
+            let pb = nodes[b as usize].pos;
+            let v = Vec2::new(pb.x + f64::from(shift) * w - pa.x, pb.y - pa.y);
+            segments.push(Segment {
+                filament: f as u32,
+                a,
+                b,
+                shift,
+                rest_length: v.norm(),
+            });
+        }
+        for k in seg_start + 1..segments.len() {
+            let (s1, s2) = (segments[k - 1], segments[k]);
+            let kinked = merged_node[s1.a as usize]
+                || merged_node[s1.b as usize]
+                || merged_node[s2.b as usize];
+            if kinked {
+                kinked_bends.push(bends.len());
+            }
+            bends.push(Bend {
+                filament: f as u32,
+                a: s1.a,
+                b: s1.b,
+                c: s2.b,
+                shift_ab: s1.shift,
+                shift_bc: s2.shift,
+                rest_length: 0.5 * (s1.rest_length + s2.rest_length),
+                rest_angle: 0.0,
+            });
+        }
+    }
+    let crosslinks = shares.iter().filter(|&&s| s >= 2).count() as u64;
+    let mut net = Network {
+        width: w,
+        nodes,
+        segments,
+        bends,
+    };
+    for k in kinked_bends {
+        net.bends[k].rest_angle = net.ref_angle(&net.bends[k]);
+    }
+    let kept = alive.iter().filter(|a| **a).count() as u64;
+    let report = GenerateReport {
+        filaments_deposited: rods.len() as u64,
+        filaments_kept: kept,
+        filaments_removed_dangling: removed_dangling,
+        filaments_removed_disconnected: removed_disconnected,
+        crossings: nc as u64,
+        measured_density,
+        l_c: p.length / measured_density,
+        merges,
+        crosslinks,
+        shortest_segment: net.shortest_segment(),
+    };
+    Ok((net, report))
+}
+
+#[cfg(test)]
+#[path = "generate_tests.rs"]
+mod tests;

@@ -1,0 +1,449 @@
+//! The network's open on-disk format: a directory with `nodes.csv`, `segments.csv`,
+//! `bends.csv` and `network.toml` (metadata, with the sha256 of each CSV).
+//!
+//! Floats are written with Rust's shortest round-trip representation, so reading and writing
+//! again gives identical bytes. Readers reject malformed input with the file, the line and
+//! what was expected.
+
+use super::generate::{GenerateParams, GenerateReport};
+use super::{Bend, Network, Node, Role, Segment};
+use crate::geom::Vec2;
+use crate::hash::{sha256_hex, write_atomic};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+pub const FORMAT_VERSION: u32 = 1;
+pub const NODES_HEADER: &str = "id,x,y,role";
+pub const SEGMENTS_HEADER: &str = "filament,a,b,shift,rest_length";
+pub const BENDS_HEADER: &str = "filament,a,b,c,shift_ab,shift_bc,rest_length,rest_angle";
+
+/// `network.toml`: how the network was made and what it holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NetworkMeta {
+    pub format_version: u32,
+    pub width: f64,
+    pub length: f64,
+    pub target_density: f64,
+    /// L/l_c measured at the end of deposition.
+    pub measured_density: f64,
+    pub l_c: f64,
+    pub seed: u64,
+    pub midpoints: u32,
+    pub merge_tolerance: f64,
+    pub shortest_segment: f64,
+    pub filaments_deposited: u64,
+    pub filaments_kept: u64,
+    pub filaments_removed_dangling: u64,
+    pub filaments_removed_disconnected: u64,
+    pub crossings: u64,
+    pub crosslinks: u64,
+    pub merges: u64,
+    pub nodes: u64,
+    pub segments: u64,
+    pub bends: u64,
+    /// sha256 of each CSV file, by file name.
+    pub sha256: BTreeMap<String, String>,
+}
+
+impl NetworkMeta {
+    pub fn new(p: &GenerateParams, r: &GenerateReport, net: &Network) -> Self {
+        NetworkMeta {
+            format_version: FORMAT_VERSION,
+            width: p.width,
+            length: p.length,
+            target_density: p.density,
+            measured_density: r.measured_density,
+            l_c: r.l_c,
+            seed: p.seed,
+            midpoints: p.midpoints,
+            merge_tolerance: p.merge_tolerance,
+            shortest_segment: r.shortest_segment,
+            filaments_deposited: r.filaments_deposited,
+            filaments_kept: r.filaments_kept,
+            filaments_removed_dangling: r.filaments_removed_dangling,
+            filaments_removed_disconnected: r.filaments_removed_disconnected,
+            crossings: r.crossings,
+            crosslinks: r.crosslinks,
+            merges: r.merges,
+            nodes: net.nodes.len() as u64,
+            segments: net.segments.len() as u64,
+            bends: net.bends.len() as u64,
+            sha256: BTreeMap::new(),
+        }
+    }
+}
+
+/// An error reading or writing a network directory.
+#[derive(Debug, thiserror::Error)]
+pub enum NetworkIoError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}:{line}: {msg}")]
+    Malformed {
+        path: PathBuf,
+        line: u64,
+        msg: String,
+    },
+    #[error("{path}: sha256 is {found}, but network.toml says {expected}: the file was changed or truncated")]
+    Hash {
+        path: PathBuf,
+        expected: String,
+        found: String,
+    },
+    #[error("{path}: {msg}")]
+    Meta { path: PathBuf, msg: String },
+}
+
+/// A network with its metadata, as stored in a directory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StoredNetwork {
+    pub net: Network,
+    pub meta: NetworkMeta,
+}
+
+impl StoredNetwork {
+    /// Content hash of the network: sha256 of its `network.toml` text (which holds the hash
+    /// of every CSV).
+    pub fn digest(&self) -> String {
+        let mut meta = self.meta.clone();
+        meta.sha256 = csv_texts(&self.net)
+            .iter()
+            .map(|(n, t)| (n.to_string(), sha256_hex(t.as_bytes())))
+            .collect();
+        sha256_hex(
+            toml::to_string(&meta)
+                .expect("metadata serializes")
+                .as_bytes(),
+        )
+    }
+}
+
+fn csv_texts(net: &Network) -> [(&'static str, String); 3] {
+    let mut nodes = String::with_capacity(48 * net.nodes.len() + 16);
+    nodes.push_str(NODES_HEADER);
+    nodes.push('\n');
+    for (i, n) in net.nodes.iter().enumerate() {
+        let _ = writeln!(nodes, "{i},{:?},{:?},{}", n.pos.x, n.pos.y, n.role.as_str());
+    }
+    let mut segs = String::with_capacity(40 * net.segments.len() + 40);
+    segs.push_str(SEGMENTS_HEADER);
+    segs.push('\n');
+    for s in &net.segments {
+        let _ = writeln!(
+            segs,
+            "{},{},{},{},{:?}",
+            s.filament, s.a, s.b, s.shift, s.rest_length
+        );
+    }
+    let mut bends = String::with_capacity(56 * net.bends.len() + 64);
+    bends.push_str(BENDS_HEADER);
+    bends.push('\n');
+    for b in &net.bends {
+        let _ = writeln!(
+            bends,
+            "{},{},{},{},{},{},{:?},{:?}",
+            b.filament, b.a, b.b, b.c, b.shift_ab, b.shift_bc, b.rest_length, b.rest_angle
+        );
+    }
+    [
+        ("nodes.csv", nodes),
+        ("segments.csv", segs),
+        ("bends.csv", bends),
+    ]
+}
+
+/// Write the network directory (created if missing); every file atomically.
+pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), NetworkIoError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| NetworkIoError::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let mut meta = meta.clone();
+    meta.nodes = net.nodes.len() as u64;
+    meta.segments = net.segments.len() as u64;
+    meta.bends = net.bends.len() as u64;
+    meta.sha256.clear();
+    for (name, text) in csv_texts(net) {
+        let path = dir.join(name);
+        write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+        meta.sha256
+            .insert(name.to_string(), sha256_hex(text.as_bytes()));
+    }
+    let path = dir.join("network.toml");
+    let text = toml::to_string(&meta).map_err(|e| NetworkIoError::Meta {
+        path: path.clone(),
+        msg: e.to_string(),
+    })?;
+    write_atomic(&path, text.as_bytes()).map_err(io(&path))
+}
+
+/// Read a network directory written by `write_dir`, checking every value and hash.
+pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
+    let meta_path = dir.join("network.toml");
+    let text = std::fs::read_to_string(&meta_path).map_err(|source| NetworkIoError::Io {
+        path: meta_path.clone(),
+        source,
+    })?;
+    let meta: NetworkMeta = toml::from_str(&text).map_err(|e| NetworkIoError::Meta {
+        path: meta_path.clone(),
+        msg: e.to_string(),
+    })?;
+    let meta_err = |msg: String| NetworkIoError::Meta {
+        path: meta_path.clone(),
+        msg,
+    };
+    if meta.format_version != FORMAT_VERSION {
+        return Err(meta_err(format!(
+            "format_version {} is not {FORMAT_VERSION}",
+            meta.format_version
+        )));
+    }
+    if !(meta.width.is_finite() && meta.width > 0.0) {
+        return Err(meta_err(format!(
+            "width must be finite and > 0, got {}",
+            meta.width
+        )));
+    }
+    let w = meta.width;
+    let load = |name: &str| -> Result<(PathBuf, String), NetworkIoError> {
+        let path = dir.join(name);
+        let text = std::fs::read_to_string(&path).map_err(|source| NetworkIoError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        Ok((path, text))
+    };
+    let check_hash = |path: &Path, name: &str, text: &str| -> Result<(), NetworkIoError> {
+        let found = sha256_hex(text.as_bytes());
+        let expected = meta
+            .sha256
+            .get(name)
+            .cloned()
+            .unwrap_or_else(|| "nothing".into());
+        if found != expected {
+            return Err(NetworkIoError::Hash {
+                path: path.to_path_buf(),
+                expected,
+                found,
+            });
+        }
+        Ok(())
+    };
+
+    let (path, text) = load("nodes.csv")?;
+    let mut nodes = Vec::new();
+    for_rows(&path, &text, NODES_HEADER, |row| {
+        let id: u32 = row.int(0, "node id")?;
+        if id as usize != nodes.len() {
+            return Err(format!(
+                "expected node id {}, found {id} (ids are 0, 1, 2, ... in order)",
+                nodes.len()
+            ));
+        }
+        let x = row.float(1, "x")?;
+        let y = row.float(2, "y")?;
+        if !(0.0..w).contains(&x) {
+            return Err(format!("x = {x} is outside [0, W = {w})"));
+        }
+        if !(0.0..=w).contains(&y) {
+            return Err(format!("y = {y} is outside [0, W = {w}]"));
+        }
+        let role = Role::parse(row.field(3))
+            .ok_or_else(|| format!("role `{}` is not one of free, bottom, top", row.field(3)))?;
+        nodes.push(Node {
+            pos: Vec2::new(x, y),
+            role,
+        });
+        Ok(())
+    })?;
+    check_hash(&path, "nodes.csv", &text)?;
+    let n = nodes.len() as u32;
+    let node = |row: &Row, i: usize, what: &str| -> Result<u32, String> {
+        let id: u32 = row.int(i, what)?;
+        if id >= n {
+            return Err(format!(
+                "{what} = {id} is not a node id (nodes.csv has {n} nodes)"
+            ));
+        }
+        Ok(id)
+    };
+
+    let (path, text) = load("segments.csv")?;
+    let mut segments = Vec::new();
+    for_rows(&path, &text, SEGMENTS_HEADER, |row| {
+        segments.push(Segment {
+            filament: row.int(0, "filament")?,
+            a: node(row, 1, "a")?,
+            b: node(row, 2, "b")?,
+            shift: row.shift(3, "shift")?,
+            rest_length: row.positive(4, "rest_length")?,
+        });
+        Ok(())
+    })?;
+    check_hash(&path, "segments.csv", &text)?;
+
+    let (path, text) = load("bends.csv")?;
+    let mut bends = Vec::new();
+    for_rows(&path, &text, BENDS_HEADER, |row| {
+        bends.push(Bend {
+            filament: row.int(0, "filament")?,
+            a: node(row, 1, "a")?,
+            b: node(row, 2, "b")?,
+            c: node(row, 3, "c")?,
+            shift_ab: row.shift(4, "shift_ab")?,
+            shift_bc: row.shift(5, "shift_bc")?,
+            rest_length: row.positive(6, "rest_length")?,
+            rest_angle: row.float(7, "rest_angle")?,
+        });
+        Ok(())
+    })?;
+    check_hash(&path, "bends.csv", &text)?;
+
+    let net = Network {
+        width: w,
+        nodes,
+        segments,
+        bends,
+    };
+    for (what, got, want) in [
+        ("nodes", net.nodes.len() as u64, meta.nodes),
+        ("segments", net.segments.len() as u64, meta.segments),
+        ("bends", net.bends.len() as u64, meta.bends),
+    ] {
+        if got != want {
+            return Err(meta_err(format!(
+                "`{what}` = {want}, but the CSV holds {got}"
+            )));
+        }
+    }
+    Ok(StoredNetwork { net, meta })
+}
+
+/// One CSV record with typed accessors whose errors say which column and what was expected.
+struct Row<'a> {
+    rec: &'a csv::StringRecord,
+    header: &'a [&'a str],
+}
+
+impl Row<'_> {
+    fn field(&self, i: usize) -> &str {
+        self.rec.get(i).unwrap_or("")
+    }
+    fn int<T: std::str::FromStr>(&self, i: usize, what: &str) -> Result<T, String> {
+        let s = self.field(i);
+        s.parse().map_err(|_| {
+            format!(
+                "column `{}`: expected a non-negative integer ({what}), found `{s}`",
+                self.header[i]
+            )
+        })
+    }
+    fn float(&self, i: usize, what: &str) -> Result<f64, String> {
+        let s = self.field(i);
+        let v: f64 = s.parse().map_err(|_| {
+            format!(
+                "column `{}`: expected a number ({what}), found `{s}`",
+                self.header[i]
+            )
+        })?;
+        if !v.is_finite() {
+            return Err(format!(
+                "column `{}`: expected a finite number ({what}), found `{s}`",
+                self.header[i]
+            ));
+        }
+        Ok(v)
+    }
+    fn positive(&self, i: usize, what: &str) -> Result<f64, String> {
+        let v = self.float(i, what)?;
+        if v <= 0.0 {
+            return Err(format!(
+                "column `{}`: expected {what} > 0, found {v}",
+                self.header[i]
+            ));
+        }
+        Ok(v)
+    }
+    fn shift(&self, i: usize, what: &str) -> Result<i8, String> {
+        let s = self.field(i);
+        match s.parse::<i8>() {
+            Ok(v) if (-1..=1).contains(&v) => Ok(v),
+            _ => Err(format!(
+                "column `{}`: expected {what} in -1, 0, 1, found `{s}`",
+                self.header[i]
+            )),
+        }
+    }
+}
+
+/// Parse `text` as CSV with exactly the columns of `header`, calling `f` on each record.
+fn for_rows(
+    path: &Path,
+    text: &str,
+    header: &str,
+    mut f: impl FnMut(&Row) -> Result<(), String>,
+) -> Result<(), NetworkIoError> {
+    let malformed = |line: u64, msg: String| NetworkIoError::Malformed {
+        path: path.to_path_buf(),
+        line,
+        msg,
+    };
+    let cols: Vec<&str> = header.split(',').collect();
+    let mut rdr = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let mut rec = csv::StringRecord::new();
+    let mut first = true;
+    loop {
+        match rdr.read_record(&mut rec) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(e) => {
+                let line = e.position().map(|p| p.line()).unwrap_or(0);
+                return Err(malformed(line, format!("unreadable CSV: {e}")));
+            }
+        }
+        let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        if first {
+            first = false;
+            let got: Vec<&str> = rec.iter().collect();
+            if got != cols {
+                return Err(malformed(
+                    line,
+                    format!("expected the header `{header}`, found `{}`", got.join(",")),
+                ));
+            }
+            continue;
+        }
+        if rec.len() != cols.len() {
+            return Err(malformed(
+                line,
+                format!(
+                    "expected {} columns ({header}), found {}",
+                    cols.len(),
+                    rec.len()
+                ),
+            ));
+        }
+        f(&Row {
+            rec: &rec,
+            header: &cols,
+        })
+        .map_err(|msg| malformed(line, msg))?;
+    }
+    if first {
+        return Err(malformed(
+            1,
+            format!("empty file: expected the header `{header}`"),
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,11 @@
+//! SVG figures. No physics here: every number drawn is computed elsewhere.
+
+pub mod network;
+
+/// An error writing a figure.
+#[derive(Debug, thiserror::Error)]
+#[error("drawing {path}: {msg}")]
+pub struct PlotError {
+    pub path: std::path::PathBuf,
+    pub msg: String,
+}

@@ -1,0 +1,178 @@
+//! The network directory format: determinism, byte-exact round trip, and the errors for
+//! malformed files.
+
+use mikado::network::generate::{generate, GenerateParams};
+use mikado::network::io::{read_dir, write_dir, NetworkIoError, NetworkMeta};
+use std::path::{Path, PathBuf};
+
+fn small(seed: u64) -> GenerateParams {
+    GenerateParams {
+        width: 3.0,
+        length: 1.0,
+        density: 8.0,
+        seed,
+        midpoints: 1,
+        merge_tolerance: 5e-5,
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mikado-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn write(p: &GenerateParams, dir: &Path) {
+    let (net, r) = generate(p).unwrap();
+    write_dir(dir, &net, &NetworkMeta::new(p, &r, &net)).unwrap();
+}
+
+fn bytes(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    ["network.toml", "nodes.csv", "segments.csv", "bends.csv"]
+        .iter()
+        .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
+        .collect()
+}
+
+#[test]
+fn same_seed_same_bytes_other_seed_other_network() {
+    let (a, b, c) = (scratch("det-a"), scratch("det-b"), scratch("det-c"));
+    write(&small(7), &a);
+    write(&small(7), &b);
+    write(&small(8), &c);
+    assert_eq!(bytes(&a), bytes(&b));
+    assert_ne!(bytes(&a)[1], bytes(&c)[1]);
+    // Pinned: a change to the draw order, the clipping, the pruning or the format changes this
+    // digest. Update it only for an intended change of the model (and bump FORMAT_VERSION if
+    // the files change meaning).
+    let digest = read_dir(&a).unwrap().digest();
+    assert_eq!(
+        digest,
+        "aad209b95eff497858519751c738db98f7a8550a2f6897366cb85ce20c05b041"
+    );
+}
+
+#[test]
+fn write_read_write_is_byte_identical() {
+    let (a, b) = (scratch("rt-a"), scratch("rt-b"));
+    let mut p = small(3);
+    p.density = 30.0; // dense enough to merge anchors, so rest_angle is exercised
+    write(&p, &a);
+    let stored = read_dir(&a).unwrap();
+    assert!(stored.meta.merges > 0);
+    write_dir(&b, &stored.net, &stored.meta).unwrap();
+    assert_eq!(bytes(&a), bytes(&b));
+    assert_eq!(read_dir(&b).unwrap(), stored);
+}
+
+/// Replace line `line` (1-based) of `file` with `text`, keeping the hash table unchanged.
+fn corrupt(src: &Path, name: &str, file: &str, line: usize, text: &str) -> PathBuf {
+    let d = scratch(name);
+    std::fs::create_dir_all(&d).unwrap();
+    for (n, b) in bytes(src) {
+        std::fs::write(d.join(n), b).unwrap();
+    }
+    let content = std::fs::read_to_string(d.join(file)).unwrap();
+    let mut lines: Vec<String> = content.lines().map(String::from).collect();
+    lines[line - 1] = text.to_string();
+    std::fs::write(d.join(file), lines.join("\n") + "\n").unwrap();
+    d
+}
+
+#[test]
+fn malformed_files_are_rejected_with_file_line_and_expectation() {
+    let good = scratch("good");
+    write(&small(5), &good);
+    let cases = [
+        ("nodes.csv", 1, "id,x,role", "nodes.csv:1", "header"),
+        ("nodes.csv", 3, "1,0.5,free", "nodes.csv:3", "columns"),
+        (
+            "nodes.csv",
+            3,
+            "1,abc,0.5,free",
+            "nodes.csv:3",
+            "expected a number",
+        ),
+        ("nodes.csv", 4, "2,NaN,0.5,free", "nodes.csv:4", "finite"),
+        ("nodes.csv", 2, "0,0.5,0.5,floating", "nodes.csv:2", "role"),
+        ("nodes.csv", 2, "0,9.5,0.5,free", "nodes.csv:2", "outside"),
+        (
+            "nodes.csv",
+            2,
+            "5,0.5,0.5,free",
+            "nodes.csv:2",
+            "expected node id 0",
+        ),
+        (
+            "segments.csv",
+            2,
+            "0,0,999999,0,0.1",
+            "segments.csv:2",
+            "not a node id",
+        ),
+        ("segments.csv", 2, "0,0,1,2,0.1", "segments.csv:2", "shift"),
+        (
+            "segments.csv",
+            2,
+            "0,0,1,0,-0.1",
+            "segments.csv:2",
+            "rest_length > 0",
+        ),
+        (
+            "bends.csv",
+            2,
+            "0,0,1,2,0,0,0.1,inf",
+            "bends.csv:2",
+            "finite",
+        ),
+    ];
+    for (file, line, text, at, what) in cases {
+        let d = corrupt(
+            &good,
+            &format!("bad-{file}-{line}-{what}"),
+            file,
+            line,
+            text,
+        );
+        let err = read_dir(&d).expect_err(text).to_string();
+        assert!(
+            err.contains(at) && err.contains(what),
+            "{text}: got `{err}`"
+        );
+    }
+    // A valid but changed number: every line parses, the hash does not match.
+    let d = scratch("bad-hash");
+    std::fs::create_dir_all(&d).unwrap();
+    for (n, b) in bytes(&good) {
+        std::fs::write(d.join(n), b).unwrap();
+    }
+    let text = std::fs::read_to_string(d.join("segments.csv")).unwrap();
+    let mut lines: Vec<&str> = text.lines().collect();
+    let changed = lines[1]
+        .rsplit_once(',')
+        .map(|(h, _)| format!("{h},0.125"))
+        .unwrap();
+    lines[1] = &changed;
+    std::fs::write(d.join("segments.csv"), lines.join("\n") + "\n").unwrap();
+    match read_dir(&d) {
+        Err(e @ NetworkIoError::Hash { .. }) => assert!(e.to_string().contains("segments.csv")),
+        other => panic!("expected a hash error, got {other:?}"),
+    }
+    // Truncation.
+    let text = std::fs::read_to_string(good.join("bends.csv")).unwrap();
+    let d = scratch("bad-trunc");
+    std::fs::create_dir_all(&d).unwrap();
+    for (n, b) in bytes(&good) {
+        std::fs::write(d.join(n), b).unwrap();
+    }
+    std::fs::write(d.join("bends.csv"), &text[..text.len() / 2]).unwrap();
+    assert!(read_dir(&d).is_err());
+    // Unknown key in network.toml.
+    let meta = std::fs::read_to_string(good.join("network.toml")).unwrap();
+    std::fs::write(d.join("network.toml"), format!("colour = 3\n{meta}")).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains("network.toml") && err.contains("colour"),
+        "{err}"
+    );
+}
