@@ -7,7 +7,9 @@
 //! (stresses, moduli, B) -> `plot` (SVG). `hash` holds content hashes and atomic writes.
 //! See ARCHITECTURE.md for the map and its invariants.
 
+pub mod energy;
 pub mod geom;
 pub mod hash;
+pub mod minimize;
 pub mod network;
 pub mod plot;

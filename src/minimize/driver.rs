@@ -1,0 +1,379 @@
+//! The one minimization loop: stopping test, counters, time limit, tolerance milestones.
+
+use super::{
+    max_abs, HessianPattern, Method, MinimizeError, Objective, SparseHessian, Termination, Value,
+};
+use std::cell::Cell;
+use std::time::{Duration, Instant};
+
+/// Work done by a minimization.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Energy evaluations, with or without the gradient.
+    pub energy_evals: u64,
+    pub gradient_evals: u64,
+    pub hessian_evals: u64,
+    pub factorizations: u64,
+}
+
+/// An objective wrapped so that every evaluation is counted, whatever the method.
+pub struct Counted<'o, O: ?Sized> {
+    pub inner: &'o O,
+    counts: Cell<Counts>,
+}
+
+impl<'o, O: ?Sized> Counted<'o, O> {
+    pub fn new(inner: &'o O) -> Self {
+        Counted {
+            inner,
+            counts: Cell::new(Counts::default()),
+        }
+    }
+    pub fn counts(&self) -> Counts {
+        self.counts.get()
+    }
+    fn bump(&self, f: impl FnOnce(&mut Counts)) {
+        let mut c = self.counts.get();
+        f(&mut c);
+        self.counts.set(c);
+    }
+    /// Record one numerical factorization (called by Newton).
+    pub fn add_factorization(&self) {
+        self.bump(|c| c.factorizations += 1);
+    }
+}
+
+impl<O: Objective + ?Sized> Objective for Counted<'_, O> {
+    fn dim(&self) -> usize {
+        self.inner.dim()
+    }
+    fn value(&self, x: &[f64]) -> f64 {
+        self.bump(|c| c.energy_evals += 1);
+        self.inner.value(x)
+    }
+    fn value_grad(&self, x: &[f64], g: &mut [f64]) -> Value {
+        self.bump(|c| {
+            c.energy_evals += 1;
+            c.gradient_evals += 1
+        });
+        self.inner.value_grad(x, g)
+    }
+}
+
+impl<O: SparseHessian + ?Sized> SparseHessian for Counted<'_, O> {
+    fn pattern(&self) -> &HessianPattern {
+        self.inner.pattern()
+    }
+    fn hessian(&self, x: &[f64], values: &mut [f64]) {
+        self.bump(|c| c.hessian_evals += 1);
+        self.inner.hessian(x, values)
+    }
+}
+
+/// The iterate a method works on.
+#[derive(Clone, Debug)]
+pub struct State {
+    pub x: Vec<f64>,
+    pub g: Vec<f64>,
+    pub energy: f64,
+    pub force_scale: f64,
+}
+
+impl State {
+    /// max |g| / force scale.
+    pub fn residual(&self) -> f64 {
+        max_abs(&self.g) / self.force_scale
+    }
+}
+
+/// Stopping rules.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Relative residual tolerance (max |g| over the force scale).
+    pub ftol: f64,
+    pub max_iter: u64,
+    pub time_limit: Option<Duration>,
+    /// Iterations without improvement of energy or residual before `Stalled`.
+    pub stall_window: u64,
+    /// Tolerances whose first crossing is recorded (with a copy of the state).
+    pub milestones: Vec<f64>,
+    /// For methods without a Hessian: at convergence, probe the lowest curvature with
+    /// Lanczos on finite-difference Hessian products and report `Saddle` if negative.
+    pub check_saddle: bool,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            ftol: DEFAULT_FTOL,
+            max_iter: 1_000_000,
+            time_limit: None,
+            stall_window: 2000,
+            milestones: Vec::new(),
+            check_saddle: false,
+        }
+    }
+}
+
+/// The default relative residual tolerance; see `tests/mechanics.rs` for the check that
+/// tightening it 100x moves the plate stresses by less than 1e-6 relative.
+pub const DEFAULT_FTOL: f64 = 1e-8;
+
+/// The first time the residual fell to `tolerance`.
+#[derive(Clone, Debug)]
+pub struct Milestone {
+    pub tolerance: f64,
+    pub seconds: f64,
+    pub counts: Counts,
+    pub residual: f64,
+    pub x: Vec<f64>,
+}
+
+/// What a minimization returns: the state and how it got there.
+#[derive(Clone, Debug)]
+pub struct Minimized {
+    pub x: Vec<f64>,
+    pub energy: f64,
+    pub residual: f64,
+    pub iterations: u64,
+    pub counts: Counts,
+    pub seconds: f64,
+    pub termination: Termination,
+    pub milestones: Vec<Milestone>,
+}
+
+/// Minimize `obj` from `x0` with `method`.
+pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
+    method: &mut M,
+    obj: &O,
+    x0: Vec<f64>,
+    opts: &Options,
+) -> Result<Minimized, MinimizeError> {
+    if x0.len() != obj.dim() {
+        return Err(MinimizeError::WrongDimension {
+            got: x0.len(),
+            expected: obj.dim(),
+        });
+    }
+    if let Some((index, &value)) = x0.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(MinimizeError::NonFiniteInput { index, value });
+    }
+    let start = Instant::now();
+    method.start();
+    let counted = Counted::new(obj);
+    let mut g = vec![0.0; x0.len()];
+    let v = counted.value_grad(&x0, &mut g);
+    if !v.energy.is_finite() || g.iter().any(|x| !x.is_finite()) {
+        return Err(MinimizeError::NonFiniteEnergy { energy: v.energy });
+    }
+    let mut st = State {
+        x: x0,
+        g,
+        energy: v.energy,
+        force_scale: v.force_scale,
+    };
+    let mut milestones: Vec<Milestone> = Vec::new();
+    let mut pending: Vec<f64> = opts.milestones.clone();
+    pending.sort_by(|a, b| b.total_cmp(a));
+    let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
+    let mut iterations = 0u64;
+    let termination = loop {
+        let r = st.residual();
+        while pending.first().is_some_and(|&t| r <= t) {
+            let t = pending.remove(0);
+            milestones.push(Milestone {
+                tolerance: t,
+                seconds: start.elapsed().as_secs_f64(),
+                counts: counted.counts(),
+                residual: r,
+                x: st.x.clone(),
+            });
+        }
+        if !(st.energy.is_finite() && r.is_finite()) {
+            break Termination::NonFinite;
+        }
+        if r <= opts.ftol {
+            match method.at_convergence(&counted, &mut st) {
+                Ok(true) => {}
+                Ok(false) => {
+                    if opts.check_saddle && curvature(&counted, &st.x).is_saddle() {
+                        break Termination::Saddle;
+                    }
+                    break Termination::Converged;
+                }
+                Err(t) => break t,
+            }
+        }
+        if iterations >= opts.max_iter {
+            break Termination::MaxIter;
+        }
+        if opts.time_limit.is_some_and(|t| start.elapsed() >= t) {
+            break Termination::TimeLimit;
+        }
+        if let Err(t) = method.step(&counted, &mut st) {
+            break t;
+        }
+        iterations += 1;
+        let r = st.residual();
+        let improved_e = st.energy < best_e - 1e-15 * best_e.abs();
+        if improved_e || r < 0.999 * best_r {
+            since_best = 0;
+            best_e = best_e.min(st.energy);
+            best_r = best_r.min(r);
+        } else {
+            since_best += 1;
+            if since_best >= opts.stall_window {
+                break Termination::Stalled;
+            }
+        }
+    };
+    Ok(Minimized {
+        residual: st.residual(),
+        energy: st.energy,
+        x: st.x,
+        iterations,
+        counts: counted.counts(),
+        seconds: start.elapsed().as_secs_f64(),
+        termination,
+        milestones,
+    })
+}
+
+/// Central finite-difference Hessian-vector product: out = (g(x + h v) - g(x - h v)) / 2h.
+pub fn fd_hessian_vector<O: Objective + ?Sized>(obj: &O, x: &[f64], v: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    let h = 1e-6 * (1.0 + max_abs(x));
+    let xp: Vec<f64> = x.iter().zip(v).map(|(a, b)| a + h * b).collect();
+    let xm: Vec<f64> = x.iter().zip(v).map(|(a, b)| a - h * b).collect();
+    let mut gp = vec![0.0; n];
+    let mut gm = vec![0.0; n];
+    obj.value_grad(&xp, &mut gp);
+    obj.value_grad(&xm, &mut gm);
+    for i in 0..n {
+        out[i] = (gp[i] - gm[i]) / (2.0 * h);
+    }
+}
+
+/// Extreme curvatures of the Hessian at `x`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Curvature {
+    pub lowest: f64,
+    pub highest: f64,
+}
+
+impl Curvature {
+    /// True when the lowest curvature is negative beyond finite-difference noise
+    /// (1e-6 of the highest).
+    pub fn is_saddle(&self) -> bool {
+        self.lowest < -1e-6 * self.highest.abs()
+    }
+}
+
+/// Extreme eigenvalue estimates of the Hessian at `x`, by up to 40 Lanczos steps (full
+/// reorthogonalization) on finite-difference Hessian-vector products.
+pub fn curvature<O: Objective + ?Sized>(obj: &O, x: &[f64]) -> Curvature {
+    let n = x.len();
+    if n == 0 {
+        return Curvature {
+            lowest: 0.0,
+            highest: 0.0,
+        };
+    }
+    let steps = 40.min(n);
+    // Deterministic start vector with components of both signs everywhere.
+    let mut q: Vec<f64> = (0..n)
+        .map(|i| ((i as f64 + 1.0) * 0.618_033_988_749_895).fract() - 0.5)
+        .collect();
+    let norm = super::dot(&q, &q).sqrt();
+    q.iter_mut().for_each(|v| *v /= norm);
+    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+    let mut w = vec![0.0; n];
+    let mut basis: Vec<Vec<f64>> = Vec::new();
+    for _ in 0..steps {
+        fd_hessian_vector(obj, x, &q, &mut w);
+        let a = super::dot(&w, &q);
+        basis.push(q.clone());
+        // Full reorthogonalization (twice) replaces the three-term recurrence.
+        for _ in 0..2 {
+            for b in &basis {
+                let c = super::dot(&w, b);
+                w.iter_mut().zip(b).for_each(|(wi, bi)| *wi -= c * bi);
+            }
+        }
+        alpha.push(a);
+        let b = super::dot(&w, &w).sqrt();
+        if b <= 1e-12 * a.abs().max(1e-300) {
+            break;
+        }
+        beta.push(b);
+        q = w.iter().map(|v| v / b).collect();
+    }
+    beta.truncate(alpha.len().saturating_sub(1));
+    let (lowest, highest) = tridiagonal_extreme_eigenvalues(&alpha, &beta);
+    Curvature { lowest, highest }
+}
+
+/// Smallest and largest eigenvalues of the symmetric tridiagonal matrix (diagonal `a`,
+/// off-diagonal `b`) by Sturm-sequence bisection.
+fn tridiagonal_extreme_eigenvalues(a: &[f64], b: &[f64]) -> (f64, f64) {
+    let n = a.len();
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for i in 0..n {
+        let r =
+            if i > 0 { b[i - 1].abs() } else { 0.0 } + if i < b.len() { b[i].abs() } else { 0.0 };
+        lo = lo.min(a[i] - r);
+        hi = hi.max(a[i] + r);
+    }
+    // Number of eigenvalues below s.
+    let below = |s: f64| {
+        let mut count = 0;
+        let mut d = 1.0;
+        for i in 0..n {
+            let off = if i > 0 { b[i - 1] * b[i - 1] / d } else { 0.0 };
+            d = a[i] - s - off;
+            if d == 0.0 {
+                d = -1e-300;
+            }
+            if d < 0.0 {
+                count += 1;
+            }
+        }
+        count
+    };
+    let bisect = |k: usize| {
+        // The k-th smallest eigenvalue (k = 1..n).
+        let (mut l, mut h) = (lo, hi);
+        for _ in 0..200 {
+            let mid = 0.5 * (l + h);
+            if below(mid) >= k {
+                h = mid;
+            } else {
+                l = mid;
+            }
+            if h - l <= 1e-14 * h.abs().max(l.abs()) {
+                break;
+            }
+        }
+        0.5 * (l + h)
+    };
+    (bisect(1), bisect(n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tridiagonal_extremes_match_the_known_spectrum() {
+        // The second-difference matrix tridiag(-1, 2, -1) of size n has eigenvalues
+        // 2 - 2 cos(k pi / (n + 1)).
+        let n = 12;
+        let a = vec![2.0; n];
+        let b = vec![-1.0; n - 1];
+        let (lo, hi) = tridiagonal_extreme_eigenvalues(&a, &b);
+        let pi = std::f64::consts::PI;
+        assert!((lo - (2.0 - 2.0 * (pi / 13.0).cos())).abs() < 1e-12);
+        assert!((hi - (2.0 - 2.0 * (12.0 * pi / 13.0).cos())).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,214 @@
+//! Minimizers of a smooth objective, behind one interface, with one driver loop that owns
+//! the stopping test.
+//!
+//! Convergence is judged on the residual: the largest component of the gradient over the
+//! unknowns (the free nodes; plate nodes are not unknowns) divided by the objective's force
+//! scale (for the network: the mean force on a plate node). Not converging is a value
+//! (`Termination`), never a silent "done"; `Err` is for invalid input.
+
+pub mod cg;
+pub mod driver;
+pub mod fire;
+pub mod lbfgs;
+pub mod linesearch;
+pub mod newton;
+
+pub use driver::{
+    curvature, minimize, Counted, Counts, Curvature, Milestone, Minimized, Options, State,
+};
+use serde::{Deserialize, Serialize};
+
+/// The value of the objective and the force scale against which residuals are judged.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Value {
+    pub energy: f64,
+    pub force_scale: f64,
+}
+
+/// A smooth objective.
+pub trait Objective {
+    fn dim(&self) -> usize;
+    fn value(&self, x: &[f64]) -> f64;
+    /// Energy and force scale; fills `g` with the gradient.
+    fn value_grad(&self, x: &[f64], g: &mut [f64]) -> Value;
+}
+
+/// Lower triangle of a symmetric sparse matrix in compressed sparse columns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HessianPattern {
+    pub n: usize,
+    pub col_ptr: Vec<usize>,
+    /// Row indices, sorted within each column, all >= the column.
+    pub row_idx: Vec<usize>,
+}
+
+impl HessianPattern {
+    /// Index into the values of entry (row, col), row >= col; panics if absent.
+    pub fn slot(&self, row: usize, col: usize) -> u32 {
+        let rows = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        let k = rows.binary_search(&row).expect("entry in the pattern");
+        (self.col_ptr[col] + k) as u32
+    }
+
+    /// y = H x for the symmetric matrix with these lower-triangle values.
+    pub fn mul(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..self.n {
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[k];
+                y[i] += values[k] * x[j];
+                if i != j {
+                    y[j] += values[k] * x[i];
+                }
+            }
+        }
+    }
+
+    /// Positions of the diagonal entries.
+    pub fn diagonal_slots(&self) -> Vec<usize> {
+        (0..self.n).map(|j| self.slot(j, j) as usize).collect()
+    }
+}
+
+/// An objective with an exact sparse Hessian (for Newton).
+pub trait SparseHessian: Objective {
+    fn pattern(&self) -> &HessianPattern;
+    /// Fill the lower-triangle values of the Hessian at `x`, in `pattern()`'s order.
+    fn hessian(&self, x: &[f64], values: &mut [f64]);
+}
+
+/// Why a minimization stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    /// The residual reached the tolerance (and no negative curvature was found where it was
+    /// looked for).
+    Converged,
+    /// The iteration cap was reached first.
+    MaxIter,
+    /// The time limit was reached first.
+    TimeLimit,
+    /// Neither the energy nor the residual improved for many iterations.
+    Stalled,
+    /// The line search found no acceptable step.
+    LineSearchFailed,
+    /// The search direction was not a descent direction even after a restart.
+    NotDescent,
+    /// The residual is small but the state is a saddle (negative curvature found).
+    Saddle,
+    /// The energy or the gradient became NaN or infinite.
+    NonFinite,
+    /// The Hessian could not be factorized even after regularization.
+    FactorizationFailed,
+}
+
+impl Termination {
+    pub fn converged(self) -> bool {
+        self == Termination::Converged
+    }
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Termination::Converged => "converged",
+            Termination::MaxIter => "max_iter",
+            Termination::TimeLimit => "time_limit",
+            Termination::Stalled => "stalled",
+            Termination::LineSearchFailed => "line_search_failed",
+            Termination::NotDescent => "not_descent",
+            Termination::Saddle => "saddle",
+            Termination::NonFinite => "non_finite",
+            Termination::FactorizationFailed => "factorization_failed",
+        }
+    }
+}
+
+/// The minimizer to use.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    clap::ValueEnum,
+    PartialOrd,
+    Ord,
+    Hash,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Nonlinear conjugate gradient (Polak-Ribiere+), the paper's method.
+    Cg,
+    /// FIRE 2.0.
+    Fire,
+    /// Limited-memory BFGS.
+    Lbfgs,
+    /// Newton with the exact sparse Hessian and sparse Cholesky.
+    Newton,
+}
+
+impl Solver {
+    pub const ALL: [Solver; 4] = [Solver::Newton, Solver::Lbfgs, Solver::Cg, Solver::Fire];
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Solver::Cg => "cg",
+            Solver::Fire => "fire",
+            Solver::Lbfgs => "lbfgs",
+            Solver::Newton => "newton",
+        }
+    }
+}
+
+/// Error for input a minimizer refuses.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum MinimizeError {
+    #[error("initial state has a non-finite coordinate at index {index} ({value})")]
+    NonFiniteInput { index: usize, value: f64 },
+    #[error("initial state has {got} coordinates, the objective has {expected}")]
+    WrongDimension { got: usize, expected: usize },
+    #[error("the objective is not finite at the initial state (energy {energy})")]
+    NonFiniteEnergy { energy: f64 },
+}
+
+/// One minimizer's step, driven by `driver::minimize`.
+pub trait Method<O: Objective + ?Sized> {
+    /// Called once before the first step of a minimization (reset per-run state).
+    fn start(&mut self) {}
+    /// Take one step from `st`, updating it in place (x, g, energy, scale).
+    fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination>;
+    /// Called when the residual has reached the tolerance. A method that can detect a
+    /// saddle checks for one: `Ok(true)` if it moved off it (the driver goes on),
+    /// `Ok(false)` if the state is a minimum, `Err(Saddle)` if it cannot escape.
+    fn at_convergence(
+        &mut self,
+        _obj: &Counted<'_, O>,
+        _st: &mut State,
+    ) -> Result<bool, Termination> {
+        Ok(false)
+    }
+}
+
+/// Run `solver` on `obj` from `x0` (the one dispatch point for the enum).
+pub fn run<O: SparseHessian + ?Sized>(
+    solver: Solver,
+    newton: &mut newton::Newton,
+    obj: &O,
+    x0: Vec<f64>,
+    opts: &Options,
+) -> Result<Minimized, MinimizeError> {
+    match solver {
+        Solver::Cg => minimize(&mut cg::ConjugateGradient::default(), obj, x0, opts),
+        Solver::Lbfgs => minimize(&mut lbfgs::Lbfgs::default(), obj, x0, opts),
+        Solver::Fire => minimize(&mut fire::Fire::default(), obj, x0, opts),
+        Solver::Newton => minimize(newton, obj, x0, opts),
+    }
+}
+
+/// Largest absolute component.
+pub fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
