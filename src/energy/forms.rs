@@ -56,9 +56,14 @@ pub struct BendForm {
     pub grad: [Vec2; 2],
 }
 
+/// The signed angle from d1 to d2, exact at large angles (atan2 of cross and dot).
+pub fn bend_angle(d1: Vec2, d2: Vec2) -> f64 {
+    d1.cross(d2).atan2(d1.dot(d2))
+}
+
 /// Paper Eq. 2: e = (kappa/2) (theta - theta0)^2 / l', theta the signed angle from d1 to d2.
 pub fn bend(d1: Vec2, d2: Vec2, theta0: f64, l_prime: f64, kappa: f64) -> BendForm {
-    let theta = d1.cross(d2).atan2(d1.dot(d2));
+    let theta = bend_angle(d1, d2);
     let dtheta = theta - theta0;
     let k = kappa / l_prime;
     // theta = phi(d2) - phi(d1)

@@ -17,7 +17,7 @@
 pub mod forms;
 
 use crate::geom::Vec2;
-use crate::minimize::{HessianPattern, Objective, SparseHessian, Value};
+use crate::minimize::{HessianPattern, Objective, SparseHessian, Value, ROUND_OFF};
 use crate::network::{Network, Role};
 use forms::{bend, bend_hessian, stretch, stretch_energy};
 use std::sync::OnceLock;
@@ -62,6 +62,13 @@ pub struct NetworkEnergy<'a> {
     pub kappa: f64,
     seg_ref: Vec<Vec2>,
     bend_ref: Vec<[Vec2; 2]>,
+    /// theta0 of each bend: the angle of its reference vectors, computed with the energy's
+    /// own formula, so the reference state is stress-free to the last bit. It equals the
+    /// stored `rest_angle` up to round-off (~1e-11 rad for the shortest segments, where
+    /// wrapping x into [0, W) rounds positions on the scale of W, not of the segment); a
+    /// zero instead would leave ~kappa eps W / s^2 spurious forces, comparable to the plate
+    /// forces at gamma = 1e-3.
+    bend_rest: Vec<f64>,
     /// Node -> index of its x dof (y is the next one), or NOT_FREE.
     dof: Vec<u32>,
     /// Node -> index among plate nodes, or NOT_FREE.
@@ -107,8 +114,13 @@ impl<'a> NetworkEnergy<'a> {
                     net.ref_vector(b.b, b.c, b.shift_bc),
                 ]
             })
+            .collect::<Vec<[Vec2; 2]>>();
+        let bend_rest = bend_ref
+            .iter()
+            .map(|&[d1, d2]| forms::bend_angle(d1, d2))
             .collect();
         NetworkEnergy {
+            bend_rest,
             net,
             mu,
             kappa,
@@ -207,10 +219,16 @@ impl<'a> NetworkEnergy<'a> {
             virial[1] += d.y * g.y;
         }
         if self.kappa != 0.0 {
-            for (b, dref) in self.net.bends.iter().zip(&self.bend_ref) {
+            for ((b, dref), &theta0) in self
+                .net
+                .bends
+                .iter()
+                .zip(&self.bend_ref)
+                .zip(&self.bend_rest)
+            {
                 let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
                 let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-                let f = bend(d1, d2, b.rest_angle, b.rest_length, self.kappa);
+                let f = bend(d1, d2, theta0, b.rest_length, self.kappa);
                 parts.bend += f.energy;
                 add(b.a, -1.0 * f.grad[0]);
                 add(b.b, f.grad[0] - f.grad[1]);
@@ -234,10 +252,16 @@ impl<'a> NetworkEnergy<'a> {
             }
         }
         if self.kappa != 0.0 {
-            for (b, dref) in self.net.bends.iter().zip(&self.bend_ref) {
+            for ((b, dref), &theta0) in self
+                .net
+                .bends
+                .iter()
+                .zip(&self.bend_ref)
+                .zip(&self.bend_rest)
+            {
                 let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
                 let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-                parts.bend += bend(d1, d2, b.rest_angle, b.rest_length, self.kappa).energy;
+                parts.bend += bend(d1, d2, theta0, b.rest_length, self.kappa).energy;
             }
         }
         parts
@@ -379,10 +403,17 @@ impl<'a> NetworkEnergy<'a> {
         }
         // Bend: d1 = r_b - r_a, d2 = r_c - r_b; C[vector][node].
         const BEND_C: [[f64; 3]; 2] = [[-1.0, 1.0, 0.0], [0.0, -1.0, 1.0]];
-        for (k, (b, dref)) in self.net.bends.iter().zip(&self.bend_ref).enumerate() {
+        for (k, ((b, dref), &theta0)) in self
+            .net
+            .bends
+            .iter()
+            .zip(&self.bend_ref)
+            .zip(&self.bend_rest)
+            .enumerate()
+        {
             let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
             let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-            let f = bend(d1, d2, b.rest_angle, b.rest_length, self.kappa);
+            let f = bend(d1, d2, theta0, b.rest_length, self.kappa);
             let h = bend_hessian(d1, d2, f.dtheta, b.rest_length, self.kappa);
             let slots = &lay.bend_slots[36 * k..36 * k + 36];
             for p in 0..6 {
@@ -442,6 +473,20 @@ impl Objective for AtStrain<'_> {
             energy: parts.total(),
             force_scale: scale,
         }
+    }
+    /// Round-off floor of the gradient: a stored displacement u_j carries an error up to
+    /// eps |u_j|, which moves g_i by up to sum_j |H_ij| eps |u_j|. Short segments make H
+    /// stiff (a bend across two segments of length s costs ~ kappa / s^3), so near merged
+    /// crosslinks this floor can exceed a tight tolerance although the state is as exact as
+    /// double precision allows.
+    fn gradient_floor(&self, x: &[f64], floor: &mut [f64]) -> bool {
+        let pat = &self.energy.layout().pattern;
+        let mut values = vec![0.0; pat.row_idx.len()];
+        self.energy.hessian_values(self.gamma, x, &mut values);
+        let ax: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+        pat.abs_mul(&values, &ax, floor);
+        floor.iter_mut().for_each(|f| *f *= ROUND_OFF);
+        true
     }
 }
 

@@ -2,6 +2,7 @@
 
 use super::{
     max_abs, HessianPattern, Method, MinimizeError, Objective, SparseHessian, Termination, Value,
+    Verdict,
 };
 use std::cell::Cell;
 use std::time::{Duration, Instant};
@@ -58,6 +59,10 @@ impl<O: Objective + ?Sized> Objective for Counted<'_, O> {
         });
         self.inner.value_grad(x, g)
     }
+    fn gradient_floor(&self, x: &[f64], floor: &mut [f64]) -> bool {
+        self.bump(|c| c.hessian_evals += 1);
+        self.inner.gradient_floor(x, floor)
+    }
 }
 
 impl<O: SparseHessian + ?Sized> SparseHessian for Counted<'_, O> {
@@ -77,14 +82,33 @@ pub struct State {
     pub g: Vec<f64>,
     pub energy: f64,
     pub force_scale: f64,
+    /// Round-off floor of each gradient component (empty: none), set by the driver.
+    pub floor: Vec<f64>,
 }
 
 impl State {
-    /// max |g| / force scale.
+    /// The residual: max over dofs of the gradient beyond its round-off floor,
+    /// max_i (|g_i| - floor_i)+, over the force scale.
     pub fn residual(&self) -> f64 {
+        if self.floor.is_empty() {
+            return self.raw_residual();
+        }
+        let m = self
+            .g
+            .iter()
+            .zip(&self.floor)
+            .fold(0.0f64, |m, (g, f)| m.max(g.abs() - f));
+        m / self.force_scale
+    }
+    /// max |g| / force scale, with no allowance for round-off.
+    pub fn raw_residual(&self) -> f64 {
         max_abs(&self.g) / self.force_scale
     }
 }
+
+/// Iterations between refreshes of the round-off floor once the residual is near the
+/// tolerance.
+const FLOOR_REFRESH: u64 = 20;
 
 /// Stopping rules.
 #[derive(Clone, Debug, PartialEq)]
@@ -98,7 +122,9 @@ pub struct Options {
     /// Tolerances whose first crossing is recorded (with a copy of the state).
     pub milestones: Vec<f64>,
     /// For methods without a Hessian: at convergence, probe the lowest curvature with
-    /// Lanczos on finite-difference Hessian products and report `Saddle` if negative.
+    /// Lanczos on finite-difference Hessian products and report `Saddle` if negative. The
+    /// probe (80 gradient evaluations) can miss a saddle in a large system, but does not
+    /// report one at a minimum.
     pub check_saddle: bool,
 }
 
@@ -110,7 +136,7 @@ impl Default for Options {
             time_limit: None,
             stall_window: 2000,
             milestones: Vec::new(),
-            check_saddle: false,
+            check_saddle: true,
         }
     }
 }
@@ -134,7 +160,10 @@ pub struct Milestone {
 pub struct Minimized {
     pub x: Vec<f64>,
     pub energy: f64,
+    /// Final residual beyond the round-off floor (what convergence is judged on).
     pub residual: f64,
+    /// Final max |g| / force scale, round-off included.
+    pub raw_residual: f64,
     pub iterations: u64,
     pub counts: Counts,
     pub seconds: f64,
@@ -171,13 +200,24 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
         g,
         energy: v.energy,
         force_scale: v.force_scale,
+        floor: Vec::new(),
     };
+    let mut floor_at: Option<u64> = None;
     let mut milestones: Vec<Milestone> = Vec::new();
     let mut pending: Vec<f64> = opts.milestones.clone();
     pending.sort_by(|a, b| b.total_cmp(a));
     let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
     let mut iterations = 0u64;
     let termination = loop {
+        // The floor matters only near the tolerance; refresh it there (one Hessian each).
+        let near = st.raw_residual() <= 1e4 * opts.ftol;
+        if near && floor_at.is_none_or(|k| iterations >= k + FLOOR_REFRESH) {
+            let mut floor = vec![0.0; st.x.len()];
+            if counted.gradient_floor(&st.x, &mut floor) {
+                st.floor = floor;
+            }
+            floor_at = Some(iterations);
+        }
         let r = st.residual();
         while pending.first().is_some_and(|&t| r <= t) {
             let t = pending.remove(0);
@@ -194,8 +234,9 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
         }
         if r <= opts.ftol {
             match method.at_convergence(&counted, &mut st) {
-                Ok(true) => {}
-                Ok(false) => {
+                Ok(Verdict::Moved) => {}
+                Ok(Verdict::Minimum) => break Termination::Converged,
+                Ok(Verdict::Unchecked) => {
                     if opts.check_saddle && curvature(&counted, &st.x).is_saddle() {
                         break Termination::Saddle;
                     }
@@ -229,6 +270,7 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     };
     Ok(Minimized {
         residual: st.residual(),
+        raw_residual: st.raw_residual(),
         energy: st.energy,
         x: st.x,
         iterations,

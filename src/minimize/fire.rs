@@ -2,9 +2,12 @@
 //! dynamics with unit masses, semi-implicit Euler integration, the initial delay and the
 //! half-step correction on uphill motion.
 //!
-//! The time step is set from the stiffest mode of the starting state: dt0 = 0.2/sqrt(lambda_max),
+//! The time step is set from the stiffest mode of the starting state: dt0 = 0.1/sqrt(lambda_max),
 //! with lambda_max from Lanczos on finite-difference Hessian products, so that dt_max = 10 dt0
-//! stays at the explicit stability limit 2/sqrt(lambda_max).
+//! is half the explicit stability limit 2/sqrt(lambda_max). (At dt0 = 0.2/sqrt(lambda_max),
+//! dt_max sits on the limit and the stiff modes of short segments keep triggering restarts: on
+//! a 628-dof test network at kappa = 1e-5 FIRE then did not converge in 570k steps, against 18k
+//! steps with 0.1.)
 
 use super::driver::curvature;
 use super::{dot, Counted, Method, Objective, State, Termination};
@@ -54,7 +57,7 @@ impl<O: Objective + ?Sized> Method<O> for Fire {
             if !(lam > 0.0 && lam.is_finite()) {
                 return Err(Termination::NonFinite);
             }
-            self.dt0 = 0.2 / lam.sqrt();
+            self.dt0 = 0.1 / lam.sqrt();
             self.dt = self.dt0;
             self.v = vec![0.0; n];
             self.alpha = self.alpha0;

@@ -78,6 +78,12 @@ pub fn wolfe<O: Objective + ?Sized>(
     };
     let curvature_ok = |t: &Trial| t.dphi.abs() <= -prm.c2 * d0;
     let finite = |t: &Trial| t.f().is_finite() && t.dphi.is_finite();
+    // Lower than the best point so far; within round-off, judged by the slope: a point
+    // still going downhill is taken as progress, one past the minimum is not.
+    let better = |t: &Trial, lo_f: f64| {
+        let df = t.f() - lo_f;
+        df < -eps_f || (df <= eps_f && t.dphi < 0.0)
+    };
 
     let mut evals = 0;
     // `lo` is the best point satisfying sufficient decrease so far (alpha = 0 at start).
@@ -97,7 +103,7 @@ pub fn wolfe<O: Objective + ?Sized>(
     loop {
         out.eval(obj, st, p, alpha);
         evals += 1;
-        if !finite(out) || !decrease_ok(out) || (lo.alpha > 0.0 && out.f() >= lo_f) {
+        if !finite(out) || !decrease_ok(out) || (lo.alpha > 0.0 && !better(out, lo_f)) {
             hi_alpha = alpha;
             hi_f = if finite(out) { out.f() } else { f64::INFINITY };
             hi_dphi = if finite(out) { out.dphi } else { f64::NAN };
@@ -132,10 +138,15 @@ pub fn wolfe<O: Objective + ?Sized>(
             }
             return Err(Termination::LineSearchFailed);
         }
-        let a = interpolate(lo.alpha, lo_f, lo.dphi, hi_alpha, hi_f, hi_dphi);
+        let a = if (hi_f - lo_f).abs() <= eps_f && hi_dphi.is_finite() {
+            // Energies within round-off of each other: use the derivatives only (secant).
+            secant(lo.alpha, lo.dphi, hi_alpha, hi_dphi)
+        } else {
+            interpolate(lo.alpha, lo_f, lo.dphi, hi_alpha, hi_f, hi_dphi)
+        };
         spare.eval(obj, st, p, a);
         evals += 1;
-        if !finite(spare) || !decrease_ok(spare) || spare.f() >= lo_f {
+        if !finite(spare) || !decrease_ok(spare) || !better(spare, lo_f) {
             hi_alpha = a;
             hi_f = if finite(spare) {
                 spare.f()
@@ -164,6 +175,18 @@ fn finish(lo: Trial, out: &mut Trial, r: Result<(), Termination>) -> Result<(), 
         *out = lo;
     }
     r
+}
+
+/// Zero of the linear interpolant of the slope between lo and hi, safeguarded.
+fn secant(a0: f64, d0: f64, a1: f64, d1: f64) -> f64 {
+    let (lo, hi) = (a0.min(a1), a0.max(a1));
+    let width = hi - lo;
+    let a = a0 - d0 * (a1 - a0) / (d1 - d0);
+    if a.is_finite() && a > lo + 0.1 * width && a < hi - 0.1 * width {
+        a
+    } else {
+        0.5 * (lo + hi)
+    }
 }
 
 /// Safeguarded cubic (or quadratic, or bisection) minimizer of phi on [lo, hi].

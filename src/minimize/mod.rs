@@ -15,6 +15,7 @@ pub mod newton;
 
 pub use driver::{
     curvature, minimize, Counted, Counts, Curvature, Milestone, Minimized, Options, State,
+    DEFAULT_FTOL,
 };
 use serde::{Deserialize, Serialize};
 
@@ -31,7 +32,16 @@ pub trait Objective {
     fn value(&self, x: &[f64]) -> f64;
     /// Energy and force scale; fills `g` with the gradient.
     fn value_grad(&self, x: &[f64], g: &mut [f64]) -> Value;
+    /// The round-off floor of each gradient component at `x`: the part of |g_i| that double
+    /// precision in the state cannot resolve. Returns false if the objective has no estimate.
+    fn gradient_floor(&self, _x: &[f64], _floor: &mut [f64]) -> bool {
+        false
+    }
 }
+
+/// Relative size of the round-off in a stored coordinate, times a safety factor: the
+/// gradient floor is ROUND_OFF * sum_j |H_ij| |x_j| (see `HessianPattern::abs_mul`).
+pub const ROUND_OFF: f64 = 16.0 * f64::EPSILON;
 
 /// Lower triangle of a symmetric sparse matrix in compressed sparse columns.
 #[derive(Clone, Debug, PartialEq)]
@@ -59,6 +69,21 @@ impl HessianPattern {
                 y[i] += values[k] * x[j];
                 if i != j {
                     y[j] += values[k] * x[i];
+                }
+            }
+        }
+    }
+
+    /// y = |H| x, with |H| the entrywise absolute value of the symmetric matrix.
+    pub fn abs_mul(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..self.n {
+            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = self.row_idx[k];
+                let a = values[k].abs();
+                y[i] += a * x[j];
+                if i != j {
+                    y[j] += a * x[i];
                 }
             }
         }
@@ -170,21 +195,32 @@ pub enum MinimizeError {
     NonFiniteEnergy { energy: f64 },
 }
 
+/// What a method found at a point whose residual reached the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    /// The Hessian is positive definite there.
+    Minimum,
+    /// It was a saddle and the method moved off it; minimization goes on.
+    Moved,
+    /// The method cannot tell.
+    Unchecked,
+}
+
 /// One minimizer's step, driven by `driver::minimize`.
 pub trait Method<O: Objective + ?Sized> {
     /// Called once before the first step of a minimization (reset per-run state).
     fn start(&mut self) {}
     /// Take one step from `st`, updating it in place (x, g, energy, scale).
     fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination>;
-    /// Called when the residual has reached the tolerance. A method that can detect a
-    /// saddle checks for one: `Ok(true)` if it moved off it (the driver goes on),
-    /// `Ok(false)` if the state is a minimum, `Err(Saddle)` if it cannot escape.
+    /// Called when the residual has reached the tolerance. A method that can tell a minimum
+    /// from a saddle (Newton, from its Hessian) says which, moving off a saddle if it can;
+    /// the default leaves it to the driver's finite-difference probe.
     fn at_convergence(
         &mut self,
         _obj: &Counted<'_, O>,
         _st: &mut State,
-    ) -> Result<bool, Termination> {
-        Ok(false)
+    ) -> Result<Verdict, Termination> {
+        Ok(Verdict::Unchecked)
     }
 }
 

@@ -14,6 +14,7 @@
 
 use super::{
     dot, max_abs, Counted, HessianPattern, Method, Objective, SparseHessian, State, Termination,
+    Verdict,
 };
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
@@ -247,11 +248,11 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
         &mut self,
         obj: &Counted<'_, O>,
         st: &mut State,
-    ) -> Result<bool, Termination> {
+    ) -> Result<Verdict, Termination> {
         self.load(obj, &st.x)?;
         let tau = self.factorize(obj, 0.0)?;
         if tau == 0.0 {
-            return Ok(false);
+            return Ok(Verdict::Minimum);
         }
         let (mut v, lambda) = self.lowest_mode(obj);
         let max_diag = obj
@@ -261,7 +262,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
             .fold(0.0f64, |m, &k| m.max(self.h[k].abs()));
         if lambda >= -1e-10 * max_diag {
             // Indefinite only at round-off level: a minimum as far as double precision sees.
-            return Ok(false);
+            return Ok(Verdict::Minimum);
         }
         if self.escapes >= MAX_ESCAPES {
             return Err(Termination::Saddle);
@@ -295,7 +296,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
                 st.energy = value.energy;
                 st.force_scale = value.force_scale;
                 self.tau_prev = 0.0;
-                Ok(true)
+                Ok(Verdict::Moved)
             }
             _ => Err(Termination::Saddle),
         }
