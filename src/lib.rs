@@ -7,6 +7,7 @@
 //! (stresses, moduli, B) -> `plot` (SVG). `hash` holds content hashes and atomic writes.
 //! See ARCHITECTURE.md for the map and its invariants.
 
+pub mod bench;
 pub mod energy;
 pub mod geom;
 pub mod hash;

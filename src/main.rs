@@ -2,6 +2,8 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
+use mikado::bench::{peak_rss_bytes, run_bench, BenchParams};
+use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::plot::network::{draw_network, NetworkPicture};
@@ -42,6 +44,29 @@ enum Cmd {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Speed against accuracy of the minimizers on one strain step (issue 3).
+    Bench {
+        #[arg(long, default_value_t = 7.0)]
+        width: f64,
+        #[arg(long, default_value_t = 1.0)]
+        length: f64,
+        #[arg(long, default_value_t = 15.0)]
+        density: f64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Bending stiffnesses, comma separated.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![1e-3, 1e-5, 1e-7])]
+        kappa: Vec<f64>,
+        /// Minimizers, comma separated.
+        #[arg(long, value_delimiter = ',', default_values_t = Solver::ALL.to_vec())]
+        solvers: Vec<Solver>,
+        /// Cap on each run, in seconds.
+        #[arg(long, default_value_t = 30.0)]
+        time_limit: f64,
+        /// Write the table as CSV.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Draw a network (reference state) as SVG.
     Draw {
@@ -107,6 +132,107 @@ fn try_main() -> Result<()> {
                 report.shortest_segment
             );
             println!("written to {}", out.display());
+        }
+        Cmd::Bench {
+            width,
+            length,
+            density,
+            seed,
+            kappa,
+            solvers,
+            time_limit,
+            out,
+        } => {
+            anyhow::ensure!(
+                kappa.iter().all(|k| k.is_finite() && *k > 0.0),
+                "--kappa: expected positive finite values, got {kappa:?}"
+            );
+            anyhow::ensure!(
+                time_limit.is_finite() && time_limit > 0.0,
+                "--time-limit: expected a positive number of seconds, got {time_limit}"
+            );
+            let params = GenerateParams {
+                width,
+                length,
+                density,
+                seed,
+                midpoints: 1,
+                merge_tolerance: GenerateParams::default_merge_tolerance(length),
+            };
+            let t = std::time::Instant::now();
+            let (net, report) = generate(&params)?;
+            let (free, _, _) = net.role_counts();
+            println!(
+                "network W={width} L={length} L/l_c={:.3} seed={seed}: {} nodes, {} dofs, \
+                 shortest segment {:.2e}, generated in {:.2} s",
+                report.measured_density,
+                net.nodes.len(),
+                2 * free,
+                report.shortest_segment,
+                t.elapsed().as_secs_f64()
+            );
+            let bp = BenchParams {
+                kappas: kappa,
+                solvers,
+                time_limit: std::time::Duration::from_secs_f64(time_limit),
+                ..BenchParams::default()
+            };
+            let (rows, refs) = run_bench(&net, &bp, |msg| eprintln!("{msg}"));
+            for r in &refs {
+                println!(
+                    "reference kappa {:e}: sigma_s {:.12e} (newton, residual {:.1e}, {:.2} s, {})",
+                    r.kappa,
+                    r.sigma_s,
+                    r.residual,
+                    r.seconds,
+                    if r.converged {
+                        "converged"
+                    } else {
+                        "NOT converged"
+                    }
+                );
+            }
+            println!(
+                "{:<7} {:>7} {:>9} {:>9} {:>10} {:>10} {:>6} {:>9} {:>11} {}",
+                "solver",
+                "kappa",
+                "tolerance",
+                "seconds",
+                "energy",
+                "gradient",
+                "fact",
+                "residual",
+                "sigma_s_err",
+                "converged"
+            );
+            for r in &rows {
+                println!(
+                    "{:<7} {:>7.0e} {:>9.0e} {:>9.3} {:>10} {:>10} {:>6} {:>9.2e} {:>11.2e} {}",
+                    r.solver,
+                    r.kappa,
+                    r.tolerance,
+                    r.seconds,
+                    r.energy_evals,
+                    r.gradient_evals,
+                    r.factorizations,
+                    r.residual,
+                    r.sigma_s_error,
+                    r.converged
+                );
+            }
+            if let Some(mb) = peak_rss_bytes() {
+                println!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
+            }
+            if let Some(out) = out {
+                let mut w = csv::Writer::from_writer(Vec::new());
+                for r in &rows {
+                    w.serialize(r)?;
+                }
+                let bytes = w.into_inner().context("CSV buffer")?;
+                mikado::hash::write_atomic(&out, &bytes)
+                    .with_context(|| format!("writing {}", out.display()))?;
+                println!("written to {}", out.display());
+            }
         }
         Cmd::Draw { network, out, size } => {
             let stored = read_dir(&network)

@@ -27,6 +27,25 @@ pub fn stretch(d: Vec2, l0: f64, mu: f64) -> (f64, Vec2, [[f64; 2]; 2]) {
     (e, t * n, h)
 }
 
+/// The positive semidefinite part of the stretch Hessian (paper Eq. 1): k n n^T plus the
+/// transverse term k ((l - l0)/l) (I - n n^T) only when the segment is stretched.
+pub fn stretch_hessian_psd(d: Vec2, l0: f64, mu: f64) -> [[f64; 2]; 2] {
+    let l = d.norm();
+    let k = mu / l0;
+    let n = (1.0 / l) * d;
+    let c = ((l - l0) / l).max(0.0);
+    [
+        [
+            k * (n.x * n.x + c * (1.0 - n.x * n.x)),
+            k * (1.0 - c) * n.x * n.y,
+        ],
+        [
+            k * (1.0 - c) * n.x * n.y,
+            k * (n.y * n.y + c * (1.0 - n.y * n.y)),
+        ],
+    ]
+}
+
 /// Stretch energy only (paper Eq. 1).
 pub fn stretch_energy(d: Vec2, l0: f64, mu: f64) -> f64 {
     let dl = d.norm() - l0;

@@ -75,6 +75,8 @@ pub struct NetworkEnergy<'a> {
     plate_index: Vec<u32>,
     n_plate: usize,
     n_dof: usize,
+    /// Per dof: the longest rest length among the node's segments (for the round-off floor).
+    dof_length: Vec<f64>,
     hessian: OnceLock<HessianLayout>,
 }
 
@@ -119,7 +121,19 @@ impl<'a> NetworkEnergy<'a> {
             .iter()
             .map(|&[d1, d2]| forms::bend_angle(d1, d2))
             .collect();
+        let mut dof_length = vec![0.0f64; n_dof];
+        for sg in &net.segments {
+            for v in [sg.a, sg.b] {
+                let k = dof[v as usize];
+                if k != NOT_FREE {
+                    let l = dof_length[k as usize].max(sg.rest_length);
+                    dof_length[k as usize] = l;
+                    dof_length[k as usize + 1] = l;
+                }
+            }
+        }
         NetworkEnergy {
+            dof_length,
             bend_rest,
             net,
             mu,
@@ -152,6 +166,17 @@ impl<'a> NetworkEnergy<'a> {
     fn vector(&self, d: Vec2, gamma: f64, a: u32, b: u32, u: &[f64]) -> Vec2 {
         let du = self.disp(b, u) - self.disp(a, u);
         Vec2::new(d.x + gamma * d.y + du.x, d.y + du.y)
+    }
+
+    /// The affine predictor for a strain increment: every free node moves by
+    /// (dgamma * y, 0) with y its current height, and the top plate by dgamma W. Positions are
+    /// R + gamma (R_y, 0) + u, so in terms of u this is u_x += dgamma u_y.
+    pub fn affine_predict(&self, u: &[f64], dgamma: f64) -> Vec<f64> {
+        let mut out = u.to_vec();
+        for pair in out.chunks_exact_mut(2) {
+            pair[0] += dgamma * pair[1];
+        }
+        out
     }
 
     /// Current position of every node (x not wrapped) for the state (gamma, u).
@@ -380,14 +405,23 @@ impl<'a> NetworkEnergy<'a> {
     }
 
     /// Lower triangle of the exact Hessian over the free dofs, in the layout's pattern.
-    fn hessian_values(&self, gamma: f64, u: &[f64], values: &mut [f64]) {
+    ///
+    /// `projected`: make every term's block positive semidefinite instead (Eq. 1: drop the
+    /// negative transverse stiffness of a compressed segment; Eq. 2: keep the Gauss-Newton
+    /// part k g g^T of the bend). The sum is then positive semidefinite: Newton's fallback
+    /// where the exact Hessian is indefinite (Teran et al. 2005 style per-term projection).
+    fn hessian_values(&self, gamma: f64, u: &[f64], values: &mut [f64], projected: bool) {
         let lay = self.layout();
         values.iter_mut().for_each(|v| *v = 0.0);
         // Segment: d = r_b - r_a, coefficients (-1, +1) on the nodes.
         const SEG_C: [f64; 2] = [-1.0, 1.0];
         for (k, (s, &dref)) in self.net.segments.iter().zip(&self.seg_ref).enumerate() {
             let d = self.vector(dref, gamma, s.a, s.b, u);
-            let (_, _, h) = stretch(d, s.rest_length, self.mu);
+            let h = if projected {
+                forms::stretch_hessian_psd(d, s.rest_length, self.mu)
+            } else {
+                stretch(d, s.rest_length, self.mu).2
+            };
             let slots = &lay.seg_slots[16 * k..16 * k + 16];
             for p in 0..4 {
                 for q in 0..4 {
@@ -414,7 +448,13 @@ impl<'a> NetworkEnergy<'a> {
             let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
             let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
             let f = bend(d1, d2, theta0, b.rest_length, self.kappa);
-            let h = bend_hessian(d1, d2, f.dtheta, b.rest_length, self.kappa);
+            let h = bend_hessian(
+                d1,
+                d2,
+                if projected { 0.0 } else { f.dtheta },
+                b.rest_length,
+                self.kappa,
+            );
             let slots = &lay.bend_slots[36 * k..36 * k + 36];
             for p in 0..6 {
                 for q in 0..6 {
@@ -474,16 +514,23 @@ impl Objective for AtStrain<'_> {
             force_scale: scale,
         }
     }
-    /// Round-off floor of the gradient: a stored displacement u_j carries an error up to
-    /// eps |u_j|, which moves g_i by up to sum_j |H_ij| eps |u_j|. Short segments make H
-    /// stiff (a bend across two segments of length s costs ~ kappa / s^3), so near merged
+    /// Round-off floor of the gradient. A term sees its segment vectors with a rounding
+    /// error up to ~eps (|d| + |u|): from forming D + gamma D_y + (u_b - u_a) and from the
+    /// stored displacements. Through the term's stiffness that moves g_i by up to
+    /// sum_j |H_ij| eps (l_j + |u_j|), with l_j the longest segment at node j. Short segments
+    /// make H stiff (a bend across two segments of length s costs ~kappa/s^3), so near merged
     /// crosslinks this floor can exceed a tight tolerance although the state is as exact as
     /// double precision allows.
     fn gradient_floor(&self, x: &[f64], floor: &mut [f64]) -> bool {
         let pat = &self.energy.layout().pattern;
         let mut values = vec![0.0; pat.row_idx.len()];
-        self.energy.hessian_values(self.gamma, x, &mut values);
-        let ax: Vec<f64> = x.iter().map(|v| v.abs()).collect();
+        self.energy
+            .hessian_values(self.gamma, x, &mut values, false);
+        let ax: Vec<f64> = x
+            .iter()
+            .zip(&self.energy.dof_length)
+            .map(|(v, l)| v.abs() + l)
+            .collect();
         pat.abs_mul(&values, &ax, floor);
         floor.iter_mut().for_each(|f| *f *= ROUND_OFF);
         true
@@ -495,6 +542,10 @@ impl SparseHessian for AtStrain<'_> {
         &self.energy.layout().pattern
     }
     fn hessian(&self, x: &[f64], values: &mut [f64]) {
-        self.energy.hessian_values(self.gamma, x, values)
+        self.energy.hessian_values(self.gamma, x, values, false)
+    }
+    fn hessian_projected(&self, x: &[f64], values: &mut [f64]) -> bool {
+        self.energy.hessian_values(self.gamma, x, values, true);
+        true
     }
 }

@@ -73,6 +73,10 @@ impl<O: SparseHessian + ?Sized> SparseHessian for Counted<'_, O> {
         self.bump(|c| c.hessian_evals += 1);
         self.inner.hessian(x, values)
     }
+    fn hessian_projected(&self, x: &[f64], values: &mut [f64]) -> bool {
+        self.bump(|c| c.hessian_evals += 1);
+        self.inner.hessian_projected(x, values)
+    }
 }
 
 /// The iterate a method works on.
@@ -110,6 +114,9 @@ impl State {
 /// tolerance.
 const FLOOR_REFRESH: u64 = 20;
 
+/// Raw residual below which the round-off floor is estimated.
+const FLOOR_FROM: f64 = 1e-2;
+
 /// Stopping rules.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
@@ -117,8 +124,9 @@ pub struct Options {
     pub ftol: f64,
     pub max_iter: u64,
     pub time_limit: Option<Duration>,
-    /// Iterations without improvement of energy or residual before `Stalled`.
-    pub stall_window: u64,
+    /// Iterations without improvement of energy or residual before `Stalled` (None: the
+    /// method's own default, 2000 for the gradient methods and 10 for Newton).
+    pub stall_window: Option<u64>,
     /// Tolerances whose first crossing is recorded (with a copy of the state).
     pub milestones: Vec<f64>,
     /// For methods without a Hessian: at convergence, probe the lowest curvature with
@@ -134,7 +142,7 @@ impl Default for Options {
             ftol: DEFAULT_FTOL,
             max_iter: 1_000_000,
             time_limit: None,
-            stall_window: 2000,
+            stall_window: None,
             milestones: Vec::new(),
             check_saddle: true,
         }
@@ -189,6 +197,7 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     }
     let start = Instant::now();
     method.start();
+    let stall_window = opts.stall_window.unwrap_or_else(|| method.stall_window());
     let counted = Counted::new(obj);
     let mut g = vec![0.0; x0.len()];
     let v = counted.value_grad(&x0, &mut g);
@@ -209,8 +218,9 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
     let mut iterations = 0u64;
     let termination = loop {
-        // The floor matters only near the tolerance; refresh it there (one Hessian each).
-        let near = st.raw_residual() <= 1e4 * opts.ftol;
+        // The floor matters only once the residual is small; refresh it from there on (one
+        // Hessian evaluation each time). Not tied to ftol: the floor can sit far above it.
+        let near = st.raw_residual() <= FLOOR_FROM;
         if near && floor_at.is_none_or(|k| iterations >= k + FLOOR_REFRESH) {
             let mut floor = vec![0.0; st.x.len()];
             if counted.gradient_floor(&st.x, &mut floor) {
@@ -263,7 +273,7 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
             best_r = best_r.min(r);
         } else {
             since_best += 1;
-            if since_best >= opts.stall_window {
+            if since_best >= stall_window {
                 break Termination::Stalled;
             }
         }

@@ -41,6 +41,11 @@ pub trait Objective {
 
 /// Relative size of the round-off in a stored coordinate, times a safety factor: the
 /// gradient floor is ROUND_OFF * sum_j |H_ij| |x_j| (see `HessianPattern::abs_mul`).
+///
+/// Measured on the W = 7, L/l_c = 15 benchmark network relaxed by Newton at kappa = 1e-3 and
+/// 1e-5: max_i |g_i| / (eps sum_j |H_ij| (l_j + |x_j|)) = 0.5, so the factor 16 leaves a
+/// margin of 32; the displacement error it allows, ~eps l, is far below anything a stress
+/// can resolve.
 pub const ROUND_OFF: f64 = 16.0 * f64::EPSILON;
 
 /// Lower triangle of a symmetric sparse matrix in compressed sparse columns.
@@ -100,6 +105,11 @@ pub trait SparseHessian: Objective {
     fn pattern(&self) -> &HessianPattern;
     /// Fill the lower-triangle values of the Hessian at `x`, in `pattern()`'s order.
     fn hessian(&self, x: &[f64], values: &mut [f64]);
+    /// A positive semidefinite approximation of the Hessian in the same pattern, for where
+    /// the exact one is indefinite; false if the objective has none.
+    fn hessian_projected(&self, _x: &[f64], _values: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// Why a minimization stopped.
@@ -184,6 +194,12 @@ impl Solver {
     }
 }
 
+impl std::fmt::Display for Solver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// Error for input a minimizer refuses.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum MinimizeError {
@@ -210,6 +226,10 @@ pub enum Verdict {
 pub trait Method<O: Objective + ?Sized> {
     /// Called once before the first step of a minimization (reset per-run state).
     fn start(&mut self) {}
+    /// Iterations without improvement before `Stalled`, unless `Options` overrides it.
+    fn stall_window(&self) -> u64 {
+        2000
+    }
     /// Take one step from `st`, updating it in place (x, g, energy, scale).
     fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination>;
     /// Called when the residual has reached the tolerance. A method that can tell a minimum

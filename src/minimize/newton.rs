@@ -39,6 +39,9 @@ pub struct Newton {
     trial_g: Vec<f64>,
     /// Symbolic factorizations computed so far (one per distinct pattern).
     pub symbolic_factorizations: u64,
+    /// Steps taken with the exact Hessian and with the projected one, so far.
+    pub exact_steps: u64,
+    pub projected_steps: u64,
 }
 
 struct Symbolic {
@@ -142,6 +145,7 @@ impl Newton {
         &mut self,
         obj: &Counted<'_, O>,
         tau_start: f64,
+        tries: usize,
     ) -> Result<f64, Termination> {
         let diag = obj.pattern().diagonal_slots();
         let max_diag = diag
@@ -151,7 +155,7 @@ impl Newton {
         let tau_min = 1e-10 * max_diag;
         let mut tau = if tau_start >= tau_min { tau_start } else { 0.0 };
         let sym = self.symbolic.as_mut().expect("load() first");
-        for _ in 0..80 {
+        for _ in 0..tries {
             self.shifted.clone_from(&self.h);
             for &k in &diag {
                 self.shifted[k] += tau;
@@ -188,6 +192,12 @@ impl Newton {
 }
 
 impl<O: SparseHessian + ?Sized> Method<O> for Newton {
+    /// Newton either converges in a few steps or is at its round-off floor: ten steps
+    /// without improvement are enough to tell.
+    fn stall_window(&self) -> u64 {
+        10
+    }
+
     fn start(&mut self) {
         self.tau_prev = 0.0;
         self.escapes = 0;
@@ -195,15 +205,28 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
 
     fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination> {
         self.load(obj, &st.x)?;
-        let tau = self.factorize(
-            obj,
-            if self.tau_prev > 0.0 {
-                self.tau_prev / 8.0
+        // The exact Hessian when it is positive definite (quadratic convergence near a
+        // minimum); else the per-term projected one, which stays a good model of the stiff
+        // directions (a plain shift H + tau I large enough to cover the negative transverse
+        // stiffness of compressed segments, ~mu eps / l, damps the soft bending modes to a
+        // crawl: 80 iterations without converging on the W = 7 benchmark network); the
+        // shift ladder only if the objective has no projection.
+        if self.factorize(obj, 0.0, 1).is_err() {
+            if obj.hessian_projected(&st.x, &mut self.h) {
+                self.factorize(obj, 0.0, 80)?;
+                self.projected_steps += 1;
             } else {
-                0.0
-            },
-        )?;
-        self.tau_prev = tau;
+                let start = if self.tau_prev > 0.0 {
+                    self.tau_prev / 8.0
+                } else {
+                    0.0
+                };
+                self.tau_prev = self.factorize(obj, start, 80)?;
+            }
+        } else {
+            self.tau_prev = 0.0;
+            self.exact_steps += 1;
+        }
         let mut p: Vec<f64> = st.g.iter().map(|v| -v).collect();
         self.symbolic.as_mut().expect("factorized").solve(&mut p);
         let d0 = dot(&st.g, &p);
@@ -250,7 +273,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
         st: &mut State,
     ) -> Result<Verdict, Termination> {
         self.load(obj, &st.x)?;
-        let tau = self.factorize(obj, 0.0)?;
+        let tau = self.factorize(obj, 0.0, 80)?;
         if tau == 0.0 {
             return Ok(Verdict::Minimum);
         }

@@ -1,0 +1,173 @@
+//! `mikado bench`: speed against accuracy of the four minimizers on one strain step.
+//!
+//! Protocol (issue 3): relax the network at gamma_0 with Newton, step to gamma_1 with the
+//! affine guess, and minimize with each solver once, recording when each tolerance of the
+//! ladder is first reached (time, evaluations, factorizations, the state). The error of
+//! sigma_s at each milestone is measured against a Newton run at 1e-4 of the default
+//! tolerance. A run is capped in time; tolerances it did not reach are rows with
+//! `converged = false`.
+
+use crate::energy::NetworkEnergy;
+use crate::minimize::newton::Newton;
+use crate::minimize::{run, Options, Solver, DEFAULT_FTOL};
+use crate::network::Network;
+use serde::Serialize;
+use std::time::Duration;
+
+/// What to benchmark.
+#[derive(Clone, Debug)]
+pub struct BenchParams {
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    pub gamma_from: f64,
+    pub gamma_to: f64,
+    pub time_limit: Duration,
+    /// Tolerances recorded, loosest first; the last is the one each run aims at.
+    pub ladder: Vec<f64>,
+}
+
+impl Default for BenchParams {
+    fn default() -> Self {
+        BenchParams {
+            kappas: vec![1e-3, 1e-5, 1e-7],
+            solvers: Solver::ALL.to_vec(),
+            gamma_from: 0.0100,
+            gamma_to: 0.0125,
+            time_limit: Duration::from_secs(30),
+            ladder: vec![1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, DEFAULT_FTOL],
+        }
+    }
+}
+
+/// One row of the benchmark table (the CSV columns of issue 3).
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchRow {
+    pub solver: &'static str,
+    pub kappa: f64,
+    pub tolerance: f64,
+    pub seconds: f64,
+    pub energy_evals: u64,
+    pub gradient_evals: u64,
+    pub factorizations: u64,
+    pub residual: f64,
+    pub sigma_s_error: f64,
+    pub converged: bool,
+}
+
+/// The reference of one kappa: what the rows are measured against.
+#[derive(Clone, Debug)]
+pub struct Reference {
+    pub kappa: f64,
+    pub sigma_s: f64,
+    pub seconds: f64,
+    pub residual: f64,
+    pub converged: bool,
+}
+
+/// Run the benchmark on `net`; `progress` is told about each finished run.
+pub fn run_bench(
+    net: &Network,
+    p: &BenchParams,
+    mut progress: impl FnMut(&str),
+) -> (Vec<BenchRow>, Vec<Reference>) {
+    let mut rows = Vec::new();
+    let mut refs = Vec::new();
+    for &kappa in &p.kappas {
+        let e = NetworkEnergy::new(net, 1.0, kappa);
+        let mut newton = Newton::default();
+        let opts0 = Options::default();
+        let relaxed = run(
+            Solver::Newton,
+            &mut newton,
+            &e.at(p.gamma_from),
+            vec![0.0; e.n_dof()],
+            &opts0,
+        )
+        .expect("finite start");
+        progress(&format!(
+            "kappa {kappa:e}: relaxed at gamma {} ({}, {:.2} s)",
+            p.gamma_from,
+            relaxed.termination.as_str(),
+            relaxed.seconds
+        ));
+        let guess = e.affine_predict(&relaxed.x, p.gamma_to - p.gamma_from);
+        let obj = e.at(p.gamma_to);
+        let tight = Options {
+            ftol: 1e-4 * DEFAULT_FTOL,
+            ..Options::default()
+        };
+        let reference =
+            run(Solver::Newton, &mut newton, &obj, guess.clone(), &tight).expect("finite start");
+        let sigma_ref = e.stresses(p.gamma_to, &reference.x).sigma_s;
+        refs.push(Reference {
+            kappa,
+            sigma_s: sigma_ref,
+            seconds: reference.seconds,
+            residual: reference.residual,
+            converged: reference.termination.converged(),
+        });
+        for &solver in &p.solvers {
+            let opts = Options {
+                ftol: *p.ladder.last().expect("non-empty ladder"),
+                time_limit: Some(p.time_limit),
+                milestones: p.ladder.clone(),
+                ..Options::default()
+            };
+            let mut fresh = Newton::default();
+            let m = run(solver, &mut fresh, &obj, guess.clone(), &opts).expect("finite start");
+            progress(&format!(
+                "kappa {kappa:e}: {} {} after {:.2} s, residual {:.2e}",
+                solver.as_str(),
+                m.termination.as_str(),
+                m.seconds,
+                m.residual
+            ));
+            for &tol in &p.ladder {
+                let row = match m.milestones.iter().find(|ms| ms.tolerance == tol) {
+                    Some(ms) => {
+                        let s = e.stresses(p.gamma_to, &ms.x).sigma_s;
+                        BenchRow {
+                            solver: solver.as_str(),
+                            kappa,
+                            tolerance: tol,
+                            seconds: ms.seconds,
+                            energy_evals: ms.counts.energy_evals,
+                            gradient_evals: ms.counts.gradient_evals,
+                            factorizations: ms.counts.factorizations,
+                            residual: ms.residual,
+                            sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
+                            // The final tolerance also needs the run's own verdict (a saddle
+                            // reached at the tolerance is not converged).
+                            converged: tol > opts.ftol || m.termination.converged(),
+                        }
+                    }
+                    None => {
+                        let s = e.stresses(p.gamma_to, &m.x).sigma_s;
+                        BenchRow {
+                            solver: solver.as_str(),
+                            kappa,
+                            tolerance: tol,
+                            seconds: m.seconds,
+                            energy_evals: m.counts.energy_evals,
+                            gradient_evals: m.counts.gradient_evals,
+                            factorizations: m.counts.factorizations,
+                            residual: m.residual,
+                            sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
+                            converged: false,
+                        }
+                    }
+                };
+                rows.push(row);
+            }
+        }
+    }
+    (rows, refs)
+}
+
+/// Peak resident memory of this process in bytes (Linux), if known.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
