@@ -10,8 +10,10 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// Write `bytes` to `path` atomically: a temporary file in the same directory, flushed, then
-/// renamed over the target, so a reader never sees a half-written file.
+/// Write `bytes` to `path` atomically: a temporary file in the same directory, then renamed
+/// over the target, so a reader never sees a half-written file. No fsync: it cost 0.5 s of
+/// the 1.1 s of writing a W = 7, L/l_c = 60 network, and what it guards against (a power
+/// loss between write-back and rename) is caught anyway by the sha256 every reader checks.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path
         .parent()
@@ -22,7 +24,6 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
     }
     std::fs::rename(&tmp, path)
 }

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use mikado::bench::{peak_rss_bytes, run_bench, BenchParams};
+use mikado::bench::{bench_generate, peak_rss_bytes, run_bench, BenchParams, GENERATE_SIZES};
 use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
@@ -45,8 +45,12 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Speed against accuracy of the minimizers on one strain step (issue 3).
+    /// Benchmarks: network generation (sizes of issue 2) and speed against accuracy of the
+    /// minimizers on one strain step (issue 3).
     Bench {
+        /// Run only one part.
+        #[arg(long, value_enum)]
+        only: Option<BenchPart>,
         #[arg(long, default_value_t = 7.0)]
         width: f64,
         #[arg(long, default_value_t = 1.0)]
@@ -78,6 +82,12 @@ enum Cmd {
         #[arg(long, default_value_t = 600)]
         size: u32,
     },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum BenchPart {
+    Generate,
+    Minimize,
 }
 
 fn main() {
@@ -134,6 +144,7 @@ fn try_main() -> Result<()> {
             println!("written to {}", out.display());
         }
         Cmd::Bench {
+            only,
             width,
             length,
             density,
@@ -151,6 +162,33 @@ fn try_main() -> Result<()> {
                 time_limit.is_finite() && time_limit > 0.0,
                 "--time-limit: expected a positive number of seconds, got {time_limit}"
             );
+            if only != Some(BenchPart::Minimize) {
+                let scratch =
+                    std::env::temp_dir().join(format!("mikado-bench-{}", std::process::id()));
+                let timings = bench_generate(&GENERATE_SIZES, &scratch)
+                    .map_err(|e| anyhow::anyhow!("generate benchmark: {e}"))?;
+                println!("generate (L = 1, seed 1; peak memory is the process's so far):");
+                println!(
+                    "{:>5} {:>6} {:>9} {:>9} {:>10} {:>8} {:>9}",
+                    "W", "L/l_c", "filaments", "nodes", "generate_s", "write_s", "peak_MB"
+                );
+                for t in &timings {
+                    println!(
+                        "{:>5} {:>6} {:>9} {:>9} {:>10.3} {:>8.3} {:>9.0}",
+                        t.width,
+                        t.density,
+                        t.filaments,
+                        t.nodes,
+                        t.generate_seconds,
+                        t.write_seconds,
+                        t.peak_rss_bytes.map_or(f64::NAN, |b| b as f64 / 1e6)
+                    );
+                }
+                let _ = std::fs::remove_dir_all(&scratch);
+            }
+            if only == Some(BenchPart::Generate) {
+                return Ok(());
+            }
             let params = GenerateParams {
                 width,
                 length,
