@@ -14,3 +14,4 @@ pub mod hash;
 pub mod minimize;
 pub mod network;
 pub mod plot;
+pub mod shear;

@@ -4,6 +4,10 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use mikado::bench::{bench_generate, peak_rss_bytes, run_bench, BenchParams, GENERATE_SIZES};
 use mikado::minimize::Solver;
+use mikado::shear::run_files::{
+    nearest_steps, read_progress, read_state, save_state, write_progress, RunMeta, RunPaths,
+};
+use mikado::shear::{Shear, ShearParams, Step};
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::plot::network::{draw_network, NetworkPicture};
@@ -72,10 +76,52 @@ enum Cmd {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-    /// Draw a network (reference state) as SVG.
+    /// Shear a network stepwise and write the stresses, energies, moduli and B per step.
+    Shear {
+        #[arg(long)]
+        network: PathBuf,
+        #[arg(long)]
+        kappa: f64,
+        #[arg(long, default_value_t = 1.0)]
+        mu: f64,
+        #[arg(long, default_value_t = 1e-3)]
+        gamma_min: f64,
+        #[arg(long, default_value_t = 2.0)]
+        gamma_max: f64,
+        #[arg(long, default_value_t = 40)]
+        steps: usize,
+        #[arg(long, value_enum, default_value_t = Solver::Newton)]
+        solver: Solver,
+        /// Relative residual tolerance.
+        #[arg(long, default_value_t = mikado::minimize::DEFAULT_FTOL)]
+        ftol: f64,
+        /// Shear towards -x.
+        #[arg(long)]
+        negative: bool,
+        /// Save node positions at the steps nearest these strains (comma separated).
+        #[arg(long, value_delimiter = ',')]
+        save_states: Vec<f64>,
+        /// Halvings of the increment allowed per step.
+        #[arg(long, default_value_t = 4)]
+        max_halvings: u32,
+        /// Cap on each minimization in seconds (0: none).
+        #[arg(long, default_value_t = 0.0)]
+        step_time_limit: f64,
+        /// Continue an interrupted run with the same network and parameters.
+        #[arg(long)]
+        resume: bool,
+        /// The run CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Draw a network as SVG: the reference state, or a saved strained state coloured by
+    /// segment strain (red stretched, blue compressed).
     Draw {
         #[arg(long)]
         network: PathBuf,
+        /// A state saved by `shear --save-states` (RUN.states/state-NNN.csv).
+        #[arg(long)]
+        state: Option<PathBuf>,
         #[arg(long)]
         out: PathBuf,
         /// Picture size in pixels.
@@ -88,6 +134,73 @@ enum Cmd {
 enum BenchPart {
     Generate,
     Minimize,
+}
+
+/// Segment strains (l - l0)/l0 from node positions (x unwrapped, as saved by `shear`).
+fn segment_strains(net: &mikado::network::Network, pos: &[mikado::geom::Vec2]) -> Vec<f64> {
+    net.segments
+        .iter()
+        .map(|s| {
+            let a = pos[s.a as usize];
+            let b = pos[s.b as usize];
+            let d = mikado::geom::Vec2::new(b.x + f64::from(s.shift) * net.width - a.x, b.y - a.y);
+            d.norm() / s.rest_length - 1.0
+        })
+        .collect()
+}
+
+/// `mikado shear`: run (or resume) the schedule, writing after every step.
+fn shear_run(
+    stored: &mikado::network::io::StoredNetwork,
+    params: ShearParams,
+    save_states: &[f64],
+    resume: bool,
+    out: &std::path::Path,
+) -> Result<()> {
+    let paths = RunPaths::new(out);
+    let mut shear = Shear::new(&stored.net, params.clone());
+    let mut meta = RunMeta::new(stored, &shear.energy, &params);
+    let mut steps: Vec<Step> = Vec::new();
+    if resume && paths.meta.exists() {
+        let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
+        println!("resuming after {} of {} steps", r.steps.len(), meta.schedule.len());
+        shear = Shear::resume(&stored.net, params.clone(), r.meta.state_gamma, r.u, r.meta.state_sigma_s);
+        steps = r.steps;
+    }
+    let save_at = nearest_steps(&meta.schedule, save_states);
+    let schedule = meta.schedule.clone();
+    for (i, &gamma) in schedule.iter().enumerate().skip(steps.len()) {
+        let step = shear.step_to(gamma);
+        println!(
+            "step {:>3}/{}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
+            i + 1,
+            schedule.len(),
+            step.gamma,
+            step.sigma_s,
+            step.sigma_n,
+            step.termination.as_str(),
+            step.iterations,
+            step.seconds,
+            if step.retries > 0 { format!(", {} halvings", step.retries) } else { String::new() }
+        );
+        steps.push(step);
+        if save_at.contains(&i) {
+            let p = save_state(&paths, i, &shear.energy, gamma, &shear.u, &meta.network_sha256)?;
+            println!("state saved to {}", p.display());
+        }
+        write_progress(&paths, &mut meta, &steps, &shear.u)?;
+    }
+    let failed = steps.iter().filter(|s| !s.converged).count();
+    println!(
+        "{} steps, {failed} not converged, {:.1} s; G_AFF {:.4e}, affine modulus {:.4e}, G0 {}; written to {}",
+        steps.len(),
+        meta.seconds,
+        meta.g_aff,
+        meta.g_affine_measured,
+        meta.g0.map_or("n/a (first step not converged)".to_string(), |g| format!("{g:.4e}")),
+        paths.csv.display()
+    );
+    Ok(())
 }
 
 fn main() {
@@ -272,20 +385,68 @@ fn try_main() -> Result<()> {
                 println!("written to {}", out.display());
             }
         }
-        Cmd::Draw { network, out, size } => {
+        Cmd::Shear {
+            network,
+            kappa,
+            mu,
+            gamma_min,
+            gamma_max,
+            steps,
+            solver,
+            ftol,
+            negative,
+            save_states,
+            max_halvings,
+            step_time_limit,
+            resume,
+            out,
+        } => {
+            let params = ShearParams {
+                kappa,
+                mu,
+                gamma_min,
+                gamma_max,
+                steps,
+                solver,
+                ftol,
+                negative,
+                max_halvings,
+                step_time_limit,
+            };
+            params.validate()?;
+            let stored = read_dir(&network)
+                .with_context(|| format!("reading network {}", network.display()))?;
+            shear_run(&stored, params, &save_states, resume, &out)?;
+        }
+        Cmd::Draw { network, state, out, size } => {
             let stored = read_dir(&network)
                 .with_context(|| format!("reading network {}", network.display()))?;
             let m = &stored.meta;
+            let title = format!(
+                "W = {}, L = {}, L/l_c = {:.2}, seed {}",
+                m.width, m.length, m.measured_density, m.seed
+            );
+            let loaded = match &state {
+                Some(path) => Some(read_state(path, stored.net.nodes.len())?),
+                None => None,
+            };
+            let strains = loaded.as_ref().map(|(_, pos)| segment_strains(&stored.net, pos));
+            let scale = strains.as_ref().map_or(1.0, |s| {
+                let mut a: Vec<f64> = s.iter().map(|v| v.abs()).collect();
+                a.sort_by(|x, y| x.total_cmp(y));
+                // Saturate the colour at the 95th percentile of |strain|.
+                a.get(a.len() * 95 / 100).copied().unwrap_or(1.0).max(1e-12)
+            });
             let pic = NetworkPicture {
                 net: &stored.net,
-                positions: None,
-                gamma: 0.0,
-                segment_strain: None,
-                strain_scale: 1.0,
-                title: format!(
-                    "W = {}, L = {}, L/l_c = {:.2}, seed {}",
-                    m.width, m.length, m.measured_density, m.seed
-                ),
+                positions: loaded.as_ref().map(|(_, p)| p.as_slice()),
+                gamma: loaded.as_ref().map_or(0.0, |(m, _)| m.gamma),
+                segment_strain: strains.as_deref(),
+                strain_scale: scale,
+                title: match &loaded {
+                    Some((sm, _)) => format!("{title}, kappa = {:e}, gamma = {:.4}", sm.kappa, sm.gamma),
+                    None => title,
+                },
             };
             draw_network(&pic, &out, size)?;
             println!("drawn to {}", out.display());

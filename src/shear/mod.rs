@@ -1,0 +1,237 @@
+//! Stepwise simple shear (the paper's protocol): log-spaced strains, each step started from
+//! the previous relaxed state moved affinely, then minimized; halving of the increment on
+//! failure or on a stress jump; the observables of one run.
+
+pub mod observe;
+pub mod run_files;
+
+use crate::energy::NetworkEnergy;
+use crate::minimize::newton::Newton;
+use crate::minimize::{run, Options, Solver, Termination, DEFAULT_FTOL};
+use crate::network::Network;
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// Parameters of one shear run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearParams {
+    pub kappa: f64,
+    pub mu: f64,
+    pub gamma_min: f64,
+    pub gamma_max: f64,
+    pub steps: usize,
+    pub solver: Solver,
+    pub ftol: f64,
+    /// Shear towards -x.
+    pub negative: bool,
+    /// Halvings of the increment allowed per step before a step is written as failed.
+    pub max_halvings: u32,
+    /// Cap on one minimization, in seconds (0: none).
+    pub step_time_limit: f64,
+}
+
+impl Default for ShearParams {
+    fn default() -> Self {
+        ShearParams {
+            kappa: 1e-5,
+            mu: 1.0,
+            gamma_min: 1e-3,
+            gamma_max: 2.0,
+            steps: 40,
+            solver: Solver::Newton,
+            ftol: DEFAULT_FTOL,
+            negative: false,
+            max_halvings: 4,
+            step_time_limit: 0.0,
+        }
+    }
+}
+
+/// A parameter refused before any work: names the key and what was expected.
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("{key}: expected {expected}, got {got}")]
+pub struct InvalidParam {
+    pub key: &'static str,
+    pub expected: &'static str,
+    pub got: String,
+}
+
+impl ShearParams {
+    pub fn validate(&self) -> Result<(), InvalidParam> {
+        let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        if !pos(self.kappa) {
+            return bad("kappa", "a finite number > 0", self.kappa.to_string());
+        }
+        if !pos(self.mu) {
+            return bad("mu", "a finite number > 0", self.mu.to_string());
+        }
+        if !pos(self.gamma_min) {
+            return bad("gamma_min", "a finite number > 0", self.gamma_min.to_string());
+        }
+        if !(pos(self.gamma_max) && self.gamma_max >= self.gamma_min) {
+            return bad("gamma_max", "a finite number >= gamma_min", self.gamma_max.to_string());
+        }
+        if self.steps == 0 || (self.steps == 1 && self.gamma_max != self.gamma_min) {
+            return bad("steps", "at least 2 (1 only when gamma_min = gamma_max)", self.steps.to_string());
+        }
+        if !(pos(self.ftol) && self.ftol < 1.0) {
+            return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
+        }
+        if !(self.step_time_limit.is_finite() && self.step_time_limit >= 0.0) {
+            return bad("step_time_limit", "seconds >= 0", self.step_time_limit.to_string());
+        }
+        Ok(())
+    }
+
+    /// The strains of the run: `steps` values log-spaced from gamma_min to gamma_max, both
+    /// included, negated with `negative`.
+    pub fn schedule(&self) -> Vec<f64> {
+        let sign = if self.negative { -1.0 } else { 1.0 };
+        if self.steps == 1 {
+            return vec![sign * self.gamma_min];
+        }
+        let (a, b) = (self.gamma_min.ln(), self.gamma_max.ln());
+        (0..self.steps)
+            .map(|i| {
+                let g = if i == 0 {
+                    self.gamma_min
+                } else if i == self.steps - 1 {
+                    self.gamma_max
+                } else {
+                    (a + (b - a) * i as f64 / (self.steps - 1) as f64).exp()
+                };
+                sign * g
+            })
+            .collect()
+    }
+}
+
+/// The measured quantities of one relaxed step (the first columns of the run CSV).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Step {
+    pub gamma: f64,
+    pub sigma_s: f64,
+    pub sigma_n: f64,
+    pub energy: f64,
+    pub e_stretch: f64,
+    pub e_bend: f64,
+    pub e_compress: f64,
+    pub residual: f64,
+    pub iterations: u64,
+    pub seconds: f64,
+    pub converged: bool,
+    pub termination: Termination,
+    /// Halvings of the increment this step needed.
+    pub retries: u32,
+    /// The stress still jumped after the last halving (a snap-through).
+    pub snap: bool,
+}
+
+/// A shear run in progress: the network's energy, the relaxed state, the solver's memory.
+pub struct Shear<'a> {
+    pub energy: NetworkEnergy<'a>,
+    pub params: ShearParams,
+    /// Non-affine displacement of the free nodes at `gamma`.
+    pub u: Vec<f64>,
+    pub gamma: f64,
+    last_sigma: Option<f64>,
+    newton: Newton,
+}
+
+impl<'a> Shear<'a> {
+    /// Start at gamma = 0 in the reference state.
+    pub fn new(net: &'a Network, params: ShearParams) -> Self {
+        let energy = NetworkEnergy::new(net, params.mu, params.kappa);
+        let u = vec![0.0; energy.n_dof()];
+        Shear { energy, params, u, gamma: 0.0, last_sigma: None, newton: Newton::default() }
+    }
+
+    /// Continue from a saved state (relaxed at `gamma`, last shear stress `last_sigma`).
+    pub fn resume(net: &'a Network, params: ShearParams, gamma: f64, u: Vec<f64>, last_sigma: Option<f64>) -> Self {
+        let mut s = Shear::new(net, params);
+        assert_eq!(u.len(), s.u.len(), "state of another network");
+        s.u = u;
+        s.gamma = gamma;
+        s.last_sigma = last_sigma;
+        s
+    }
+
+    fn options(&self) -> Options {
+        Options {
+            ftol: self.params.ftol,
+            time_limit: (self.params.step_time_limit > 0.0)
+                .then(|| Duration::from_secs_f64(self.params.step_time_limit)),
+            ..Options::default()
+        }
+    }
+
+    /// A jump of the shear stress between relaxed states at g0 and g1: it changes sign, or
+    /// changes by more than a power law of exponent 4 in gamma would (plus 10%).
+    fn jumped(s0: f64, s1: f64, g0: f64, g1: f64) -> bool {
+        if s0 == 0.0 || g0 == 0.0 {
+            return false;
+        }
+        if s0.signum() != s1.signum() {
+            return true;
+        }
+        (s1 / s0).ln().abs() > 4.0 * (g1 / g0).ln().abs() + 0.1
+    }
+
+    /// Relax at `target` from the current state, halving the increment when a minimization
+    /// fails or the stress jumps, at most `max_halvings` times.
+    pub fn step_to(&mut self, target: f64) -> Step {
+        let opts = self.options();
+        let mut pending = vec![target];
+        let (mut retries, mut iterations, mut seconds) = (0u32, 0u64, 0.0f64);
+        let mut snap = false;
+        let mut termination = Termination::Converged;
+        let mut all_converged = true;
+        let mut residual = 0.0;
+        while let Some(&t) = pending.last() {
+            let guess = self.energy.affine_predict(&self.u, t - self.gamma);
+            let m = run(self.params.solver, &mut self.newton, &self.energy.at(t), guess, &opts)
+                .expect("the relaxed state of the previous step is finite");
+            iterations += m.iterations;
+            seconds += m.seconds;
+            let sigma = self.energy.stresses(t, &m.x).sigma_s;
+            let converged = m.termination.converged();
+            let jump = self.last_sigma.is_some_and(|s0| Self::jumped(s0, sigma, self.gamma, t));
+            if (converged && !jump) || retries >= self.params.max_halvings {
+                // Accept: the target, or an intermediate strain on the way to it.
+                snap |= converged && jump;
+                all_converged &= converged;
+                if !converged {
+                    termination = m.termination;
+                }
+                residual = m.residual;
+                self.u = m.x;
+                self.gamma = t;
+                self.last_sigma = Some(sigma);
+                pending.pop();
+            } else {
+                retries += 1;
+                pending.push(0.5 * (self.gamma + t));
+            }
+        }
+        let parts = self.energy.parts(target, &self.u);
+        let st = self.energy.stresses(target, &self.u);
+        Step {
+            gamma: target,
+            sigma_s: st.sigma_s,
+            sigma_n: st.sigma_n,
+            energy: parts.total(),
+            e_stretch: parts.stretch,
+            e_bend: parts.bend,
+            e_compress: parts.compress,
+            residual,
+            iterations,
+            seconds,
+            converged: all_converged,
+            termination,
+            retries,
+            snap,
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! The files of a shear run, written as the run goes so that an interrupted run keeps its
+//! steps and can be resumed:
+//!
+//! - `RUN.csv`: one row per finished step (`observe::Row`), rewritten atomically after each.
+//! - `RUN.toml`: metadata (`RunMeta`); its `steps_done` is the commit point of a resume.
+//! - `RUN.state.csv`: `dof,u`, the relaxed non-affine displacements after the last step.
+//! - `RUN.states/state-<i>.csv` (+ `.toml`): node positions `id,x,y` at saved strains.
+
+use super::observe::{g_aff, g_affine_measured, rows, Row};
+use super::{ShearParams, Step};
+use crate::energy::NetworkEnergy;
+use crate::hash::write_atomic;
+use crate::network::io::StoredNetwork;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Metadata of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunMeta {
+    pub tool_version: String,
+    pub network_sha256: String,
+    pub width: f64,
+    pub length: f64,
+    pub l_c: f64,
+    pub measured_density: f64,
+    /// The strains of the run, in order.
+    pub schedule: Vec<f64>,
+    /// (pi/16)(mu/L)(L/l_c + 2 l_c/L - 3) with this network's measured l_c.
+    pub g_aff: f64,
+    /// Modulus of the purely affine shear of this network: an exact upper bound on G0.
+    pub g_affine_measured: f64,
+    /// sigma_s / gamma at the smallest strain (if that step converged).
+    pub g0: Option<f64>,
+    pub steps_done: usize,
+    pub complete: bool,
+    /// Wall time of all steps so far, in seconds.
+    pub seconds: f64,
+    /// Strain and shear stress of the saved state (for a resume).
+    pub state_gamma: f64,
+    pub state_sigma_s: Option<f64>,
+    pub params: ShearParams,
+}
+
+/// Paths of a run's files, derived from the CSV path.
+#[derive(Clone, Debug)]
+pub struct RunPaths {
+    pub csv: PathBuf,
+    pub meta: PathBuf,
+    pub state: PathBuf,
+    pub states_dir: PathBuf,
+}
+
+impl RunPaths {
+    pub fn new(csv: &Path) -> Self {
+        let with = |suffix: &str| {
+            let mut s = csv.with_extension("").into_os_string();
+            s.push(suffix);
+            PathBuf::from(s)
+        };
+        RunPaths { csv: csv.to_path_buf(), meta: with(".toml"), state: with(".state.csv"), states_dir: with(".states") }
+    }
+}
+
+/// An error with a run's files.
+#[derive(Debug, thiserror::Error)]
+pub enum RunFileError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{path}: {msg}")]
+    Format { path: PathBuf, msg: String },
+    #[error("{path}: cannot resume: {msg}")]
+    Mismatch { path: PathBuf, msg: String },
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunFileError + '_ {
+    move |source| RunFileError::Io { path: path.to_path_buf(), source }
+}
+
+impl RunMeta {
+    pub fn new(stored: &StoredNetwork, energy: &NetworkEnergy, params: &ShearParams) -> Self {
+        let m = &stored.meta;
+        RunMeta {
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+            network_sha256: stored.digest(),
+            width: m.width,
+            length: m.length,
+            l_c: m.l_c,
+            measured_density: m.measured_density,
+            schedule: params.schedule(),
+            g_aff: g_aff(params.mu, m.length, m.l_c),
+            g_affine_measured: g_affine_measured(energy),
+            g0: None,
+            steps_done: 0,
+            complete: false,
+            seconds: 0.0,
+            state_gamma: 0.0,
+            state_sigma_s: None,
+            params: params.clone(),
+        }
+    }
+}
+
+/// Write the CSV of `steps` (with derived columns), the state and then the metadata, each
+/// atomically; the metadata last, so a crash leaves the previous consistent set.
+pub fn write_progress(paths: &RunPaths, meta: &mut RunMeta, steps: &[Step], u: &[f64]) -> Result<(), RunFileError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows(steps) {
+        w.serialize(&r).map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+    }
+    let bytes = w.into_inner().map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+    write_atomic(&paths.csv, &bytes).map_err(io_err(&paths.csv))?;
+    let mut state = String::from("dof,u\n");
+    for (i, v) in u.iter().enumerate() {
+        state.push_str(&format!("{i},{v:?}\n"));
+    }
+    write_atomic(&paths.state, state.as_bytes()).map_err(io_err(&paths.state))?;
+    meta.steps_done = steps.len();
+    meta.complete = steps.len() == meta.schedule.len();
+    meta.seconds = steps.iter().map(|s| s.seconds).sum();
+    meta.g0 = steps.first().filter(|s| s.converged).map(|s| s.sigma_s / s.gamma);
+    if let Some(last) = steps.last() {
+        meta.state_gamma = last.gamma;
+        meta.state_sigma_s = Some(last.sigma_s);
+    }
+    let text = toml::to_string(meta).map_err(|e| RunFileError::Format { path: paths.meta.clone(), msg: e.to_string() })?;
+    write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))
+}
+
+/// What a resume starts from.
+pub struct Resumed {
+    pub meta: RunMeta,
+    pub steps: Vec<Step>,
+    pub u: Vec<f64>,
+}
+
+/// Read a partial run back, checking that it is the same network and parameters.
+pub fn read_progress(paths: &RunPaths, expect: &RunMeta, n_dof: usize) -> Result<Resumed, RunFileError> {
+    let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
+    let meta: RunMeta =
+        toml::from_str(&text).map_err(|e| RunFileError::Format { path: paths.meta.clone(), msg: e.to_string() })?;
+    let mismatch = |msg: String| RunFileError::Mismatch { path: paths.meta.clone(), msg };
+    if meta.network_sha256 != expect.network_sha256 {
+        return Err(mismatch("it was run on another network (network_sha256 differs)".into()));
+    }
+    if meta.params != expect.params {
+        return Err(mismatch(format!("its parameters differ: {:?} vs {:?}", meta.params, expect.params)));
+    }
+    let mut rdr = csv::Reader::from_path(&paths.csv).map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+    let mut steps = Vec::new();
+    for (i, r) in rdr.deserialize::<Row>().enumerate() {
+        let row = r.map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: format!("line {}: {e}", i + 2) })?;
+        steps.push(row.step());
+    }
+    if steps.len() != meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!("{} rows but the metadata says {} steps are done", steps.len(), meta.steps_done),
+        });
+    }
+    let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
+    let mut u = Vec::with_capacity(n_dof);
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let bad = |msg: String| RunFileError::Format { path: paths.state.clone(), msg: format!("line {}: {msg}", i + 1) };
+        let (k, v) = line.split_once(',').ok_or_else(|| bad("expected `dof,u`".into()))?;
+        if k.parse::<usize>().ok() != Some(u.len()) {
+            return Err(bad(format!("expected dof {}, got {k:?}", u.len())));
+        }
+        let v: f64 = v.parse().map_err(|_| bad(format!("expected a number, got {v:?}")))?;
+        if !v.is_finite() {
+            return Err(bad(format!("expected a finite number, got {v}")));
+        }
+        u.push(v);
+    }
+    if u.len() != n_dof {
+        return Err(RunFileError::Format {
+            path: paths.state.clone(),
+            msg: format!("{} dofs, the network has {n_dof}", u.len()),
+        });
+    }
+    Ok(Resumed { meta, steps, u })
+}
+
+/// Indices of the schedule nearest each requested strain (by |log|, sign ignored).
+pub fn nearest_steps(schedule: &[f64], wanted: &[f64]) -> Vec<usize> {
+    let mut out: Vec<usize> = wanted
+        .iter()
+        .filter_map(|&w| {
+            (0..schedule.len()).min_by(|&a, &b| {
+                let d = |i: usize| (schedule[i].abs().ln() - w.abs().ln()).abs();
+                d(a).total_cmp(&d(b))
+            })
+        })
+        .collect();
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+/// Metadata of a saved state.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StateMeta {
+    pub gamma: f64,
+    pub kappa: f64,
+    pub network_sha256: String,
+}
+
+/// Save node positions at step `index` into the states directory.
+pub fn save_state(
+    paths: &RunPaths,
+    index: usize,
+    energy: &NetworkEnergy,
+    gamma: f64,
+    u: &[f64],
+    network_sha256: &str,
+) -> Result<PathBuf, RunFileError> {
+    std::fs::create_dir_all(&paths.states_dir).map_err(io_err(&paths.states_dir))?;
+    let csv_path = paths.states_dir.join(format!("state-{index:03}.csv"));
+    let mut text = String::from("id,x,y\n");
+    for (i, p) in energy.positions(gamma, u).iter().enumerate() {
+        text.push_str(&format!("{i},{:?},{:?}\n", p.x, p.y));
+    }
+    write_atomic(&csv_path, text.as_bytes()).map_err(io_err(&csv_path))?;
+    let meta = StateMeta { gamma, kappa: energy.kappa, network_sha256: network_sha256.to_string() };
+    let meta_path = csv_path.with_extension("toml");
+    let t = toml::to_string(&meta).map_err(|e| RunFileError::Format { path: meta_path.clone(), msg: e.to_string() })?;
+    write_atomic(&meta_path, t.as_bytes()).map_err(io_err(&meta_path))?;
+    Ok(csv_path)
+}
+
+/// Read a saved state: its metadata and the node positions.
+pub fn read_state(csv_path: &Path, n_nodes: usize) -> Result<(StateMeta, Vec<crate::geom::Vec2>), RunFileError> {
+    let meta_path = csv_path.with_extension("toml");
+    let t = std::fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
+    let meta: StateMeta = toml::from_str(&t).map_err(|e| RunFileError::Format { path: meta_path.clone(), msg: e.to_string() })?;
+    let text = std::fs::read_to_string(csv_path).map_err(io_err(csv_path))?;
+    let mut pos = Vec::with_capacity(n_nodes);
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let bad = |msg: String| RunFileError::Format { path: csv_path.to_path_buf(), msg: format!("line {}: {msg}", i + 1) };
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 3 || f[0].parse::<usize>().ok() != Some(pos.len()) {
+            return Err(bad(format!("expected `{},x,y`, got {line:?}", pos.len())));
+        }
+        let num = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(format!("expected a finite number, got {s:?}")));
+        pos.push(crate::geom::Vec2::new(num(f[1])?, num(f[2])?));
+    }
+    if pos.len() != n_nodes {
+        return Err(RunFileError::Format {
+            path: csv_path.to_path_buf(),
+            msg: format!("{} nodes, the network has {n_nodes}", pos.len()),
+        });
+    }
+    Ok((meta, pos))
+}
