@@ -4,13 +4,11 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use mikado::bench::{bench_generate, peak_rss_bytes, run_bench, BenchParams, GENERATE_SIZES};
 use mikado::minimize::Solver;
-use mikado::shear::run_files::{
-    nearest_steps, read_progress, read_state, save_state, write_progress, RunMeta, RunPaths,
-};
-use mikado::shear::{Shear, ShearParams, Step};
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::plot::network::{draw_network, NetworkPicture};
+use mikado::shear::run_files::{read_state, run_to_files};
+use mikado::shear::ShearParams;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -147,60 +145,6 @@ fn segment_strains(net: &mikado::network::Network, pos: &[mikado::geom::Vec2]) -
             d.norm() / s.rest_length - 1.0
         })
         .collect()
-}
-
-/// `mikado shear`: run (or resume) the schedule, writing after every step.
-fn shear_run(
-    stored: &mikado::network::io::StoredNetwork,
-    params: ShearParams,
-    save_states: &[f64],
-    resume: bool,
-    out: &std::path::Path,
-) -> Result<()> {
-    let paths = RunPaths::new(out);
-    let mut shear = Shear::new(&stored.net, params.clone());
-    let mut meta = RunMeta::new(stored, &shear.energy, &params);
-    let mut steps: Vec<Step> = Vec::new();
-    if resume && paths.meta.exists() {
-        let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
-        println!("resuming after {} of {} steps", r.steps.len(), meta.schedule.len());
-        shear = Shear::resume(&stored.net, params.clone(), r.meta.state_gamma, r.u, r.meta.state_sigma_s);
-        steps = r.steps;
-    }
-    let save_at = nearest_steps(&meta.schedule, save_states);
-    let schedule = meta.schedule.clone();
-    for (i, &gamma) in schedule.iter().enumerate().skip(steps.len()) {
-        let step = shear.step_to(gamma);
-        println!(
-            "step {:>3}/{}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
-            i + 1,
-            schedule.len(),
-            step.gamma,
-            step.sigma_s,
-            step.sigma_n,
-            step.termination.as_str(),
-            step.iterations,
-            step.seconds,
-            if step.retries > 0 { format!(", {} halvings", step.retries) } else { String::new() }
-        );
-        steps.push(step);
-        if save_at.contains(&i) {
-            let p = save_state(&paths, i, &shear.energy, gamma, &shear.u, &meta.network_sha256)?;
-            println!("state saved to {}", p.display());
-        }
-        write_progress(&paths, &mut meta, &steps, &shear.u)?;
-    }
-    let failed = steps.iter().filter(|s| !s.converged).count();
-    println!(
-        "{} steps, {failed} not converged, {:.1} s; G_AFF {:.4e}, affine modulus {:.4e}, G0 {}; written to {}",
-        steps.len(),
-        meta.seconds,
-        meta.g_aff,
-        meta.g_affine_measured,
-        meta.g0.map_or("n/a (first step not converged)".to_string(), |g| format!("{g:.4e}")),
-        paths.csv.display()
-    );
-    Ok(())
 }
 
 fn main() {
@@ -416,9 +360,16 @@ fn try_main() -> Result<()> {
             params.validate()?;
             let stored = read_dir(&network)
                 .with_context(|| format!("reading network {}", network.display()))?;
-            shear_run(&stored, params, &save_states, resume, &out)?;
+            run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
+                println!("{m}")
+            })?;
         }
-        Cmd::Draw { network, state, out, size } => {
+        Cmd::Draw {
+            network,
+            state,
+            out,
+            size,
+        } => {
             let stored = read_dir(&network)
                 .with_context(|| format!("reading network {}", network.display()))?;
             let m = &stored.meta;
@@ -430,7 +381,9 @@ fn try_main() -> Result<()> {
                 Some(path) => Some(read_state(path, stored.net.nodes.len())?),
                 None => None,
             };
-            let strains = loaded.as_ref().map(|(_, pos)| segment_strains(&stored.net, pos));
+            let strains = loaded
+                .as_ref()
+                .map(|(_, pos)| segment_strains(&stored.net, pos));
             let scale = strains.as_ref().map_or(1.0, |s| {
                 let mut a: Vec<f64> = s.iter().map(|v| v.abs()).collect();
                 a.sort_by(|x, y| x.total_cmp(y));
@@ -444,7 +397,9 @@ fn try_main() -> Result<()> {
                 segment_strain: strains.as_deref(),
                 strain_scale: scale,
                 title: match &loaded {
-                    Some((sm, _)) => format!("{title}, kappa = {:e}, gamma = {:.4}", sm.kappa, sm.gamma),
+                    Some((sm, _)) => {
+                        format!("{title}, kappa = {:e}, gamma = {:.4}", sm.kappa, sm.gamma)
+                    }
                     None => title,
                 },
             };

@@ -68,19 +68,35 @@ impl ShearParams {
             return bad("mu", "a finite number > 0", self.mu.to_string());
         }
         if !pos(self.gamma_min) {
-            return bad("gamma_min", "a finite number > 0", self.gamma_min.to_string());
+            return bad(
+                "gamma_min",
+                "a finite number > 0",
+                self.gamma_min.to_string(),
+            );
         }
         if !(pos(self.gamma_max) && self.gamma_max >= self.gamma_min) {
-            return bad("gamma_max", "a finite number >= gamma_min", self.gamma_max.to_string());
+            return bad(
+                "gamma_max",
+                "a finite number >= gamma_min",
+                self.gamma_max.to_string(),
+            );
         }
         if self.steps == 0 || (self.steps == 1 && self.gamma_max != self.gamma_min) {
-            return bad("steps", "at least 2 (1 only when gamma_min = gamma_max)", self.steps.to_string());
+            return bad(
+                "steps",
+                "at least 2 (1 only when gamma_min = gamma_max)",
+                self.steps.to_string(),
+            );
         }
         if !(pos(self.ftol) && self.ftol < 1.0) {
             return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
         }
         if !(self.step_time_limit.is_finite() && self.step_time_limit >= 0.0) {
-            return bad("step_time_limit", "seconds >= 0", self.step_time_limit.to_string());
+            return bad(
+                "step_time_limit",
+                "seconds >= 0",
+                self.step_time_limit.to_string(),
+            );
         }
         Ok(())
     }
@@ -145,11 +161,24 @@ impl<'a> Shear<'a> {
     pub fn new(net: &'a Network, params: ShearParams) -> Self {
         let energy = NetworkEnergy::new(net, params.mu, params.kappa);
         let u = vec![0.0; energy.n_dof()];
-        Shear { energy, params, u, gamma: 0.0, last_sigma: None, newton: Newton::default() }
+        Shear {
+            energy,
+            params,
+            u,
+            gamma: 0.0,
+            last_sigma: None,
+            newton: Newton::default(),
+        }
     }
 
     /// Continue from a saved state (relaxed at `gamma`, last shear stress `last_sigma`).
-    pub fn resume(net: &'a Network, params: ShearParams, gamma: f64, u: Vec<f64>, last_sigma: Option<f64>) -> Self {
+    pub fn resume(
+        net: &'a Network,
+        params: ShearParams,
+        gamma: f64,
+        u: Vec<f64>,
+        last_sigma: Option<f64>,
+    ) -> Self {
         let mut s = Shear::new(net, params);
         assert_eq!(u.len(), s.u.len(), "state of another network");
         s.u = u;
@@ -191,13 +220,21 @@ impl<'a> Shear<'a> {
         let mut residual = 0.0;
         while let Some(&t) = pending.last() {
             let guess = self.energy.affine_predict(&self.u, t - self.gamma);
-            let m = run(self.params.solver, &mut self.newton, &self.energy.at(t), guess, &opts)
-                .expect("the relaxed state of the previous step is finite");
+            let m = run(
+                self.params.solver,
+                &mut self.newton,
+                &self.energy.at(t),
+                guess,
+                &opts,
+            )
+            .expect("the relaxed state of the previous step is finite");
             iterations += m.iterations;
             seconds += m.seconds;
             let sigma = self.energy.stresses(t, &m.x).sigma_s;
             let converged = m.termination.converged();
-            let jump = self.last_sigma.is_some_and(|s0| Self::jumped(s0, sigma, self.gamma, t));
+            let jump = self
+                .last_sigma
+                .is_some_and(|s0| Self::jumped(s0, sigma, self.gamma, t));
             if (converged && !jump) || retries >= self.params.max_halvings {
                 // Accept: the target, or an intermediate strain on the way to it.
                 snap |= converged && jump;

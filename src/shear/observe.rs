@@ -125,8 +125,23 @@ pub fn g_aff(mu: f64, length: f64, l_c: f64) -> f64 {
 /// (E(h) + E(-h)) / (h^2 W^2) with E(0) = 0 and h = 1e-4. Since relaxation can only lower the
 /// energy, this is an exact upper bound on G0.
 pub fn g_affine_measured(e: &NetworkEnergy) -> f64 {
+    affine_second_difference(e, |p| p.total())
+}
+
+/// The stretch part of `g_affine_measured`. Not a bound: the kinks that merged crosslinks
+/// leave (rest angles up to ~0.6 rad next to segments of ~4e-5) bend under the affine shear at
+/// a cost ~kappa/l', which dominates the affine energy for stiff filaments although the kinks
+/// relax locally at no cost to G0. For straight filaments this equals `g_affine_measured`.
+pub fn g_affine_stretch(e: &NetworkEnergy) -> f64 {
+    affine_second_difference(e, |p| p.stretch)
+}
+
+fn affine_second_difference(
+    e: &NetworkEnergy,
+    f: impl Fn(&crate::energy::EnergyParts) -> f64,
+) -> f64 {
     let h = 1e-4;
     let u = vec![0.0; e.n_dof()];
     let w = e.net.width;
-    (e.parts(h, &u).total() + e.parts(-h, &u).total()) / (h * h * w * w)
+    (f(&e.parts(h, &u)) + f(&e.parts(-h, &u))) / (h * h * w * w)
 }

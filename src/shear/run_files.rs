@@ -6,7 +6,7 @@
 //! - `RUN.state.csv`: `dof,u`, the relaxed non-affine displacements after the last step.
 //! - `RUN.states/state-<i>.csv` (+ `.toml`): node positions `id,x,y` at saved strains.
 
-use super::observe::{g_aff, g_affine_measured, rows, Row};
+use super::observe::{g_aff, g_affine_measured, g_affine_stretch, rows, Row};
 use super::{ShearParams, Step};
 use crate::energy::NetworkEnergy;
 use crate::hash::write_atomic;
@@ -30,6 +30,8 @@ pub struct RunMeta {
     pub g_aff: f64,
     /// Modulus of the purely affine shear of this network: an exact upper bound on G0.
     pub g_affine_measured: f64,
+    /// Its stretch part alone (see `observe::g_affine_stretch`).
+    pub g_affine_stretch: f64,
     /// sigma_s / gamma at the smallest strain (if that step converged).
     pub g0: Option<f64>,
     pub steps_done: usize,
@@ -58,7 +60,12 @@ impl RunPaths {
             s.push(suffix);
             PathBuf::from(s)
         };
-        RunPaths { csv: csv.to_path_buf(), meta: with(".toml"), state: with(".state.csv"), states_dir: with(".states") }
+        RunPaths {
+            csv: csv.to_path_buf(),
+            meta: with(".toml"),
+            state: with(".state.csv"),
+            states_dir: with(".states"),
+        }
     }
 }
 
@@ -66,7 +73,10 @@ impl RunPaths {
 #[derive(Debug, thiserror::Error)]
 pub enum RunFileError {
     #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}: {msg}")]
     Format { path: PathBuf, msg: String },
     #[error("{path}: cannot resume: {msg}")]
@@ -74,7 +84,10 @@ pub enum RunFileError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunFileError + '_ {
-    move |source| RunFileError::Io { path: path.to_path_buf(), source }
+    move |source| RunFileError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
 }
 
 impl RunMeta {
@@ -90,6 +103,7 @@ impl RunMeta {
             schedule: params.schedule(),
             g_aff: g_aff(params.mu, m.length, m.l_c),
             g_affine_measured: g_affine_measured(energy),
+            g_affine_stretch: g_affine_stretch(energy),
             g0: None,
             steps_done: 0,
             complete: false,
@@ -103,12 +117,23 @@ impl RunMeta {
 
 /// Write the CSV of `steps` (with derived columns), the state and then the metadata, each
 /// atomically; the metadata last, so a crash leaves the previous consistent set.
-pub fn write_progress(paths: &RunPaths, meta: &mut RunMeta, steps: &[Step], u: &[f64]) -> Result<(), RunFileError> {
+pub fn write_progress(
+    paths: &RunPaths,
+    meta: &mut RunMeta,
+    steps: &[Step],
+    u: &[f64],
+) -> Result<(), RunFileError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows(steps) {
-        w.serialize(&r).map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+        w.serialize(&r).map_err(|e| RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: e.to_string(),
+        })?;
     }
-    let bytes = w.into_inner().map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+    let bytes = w.into_inner().map_err(|e| RunFileError::Format {
+        path: paths.csv.clone(),
+        msg: e.to_string(),
+    })?;
     write_atomic(&paths.csv, &bytes).map_err(io_err(&paths.csv))?;
     let mut state = String::from("dof,u\n");
     for (i, v) in u.iter().enumerate() {
@@ -118,12 +143,18 @@ pub fn write_progress(paths: &RunPaths, meta: &mut RunMeta, steps: &[Step], u: &
     meta.steps_done = steps.len();
     meta.complete = steps.len() == meta.schedule.len();
     meta.seconds = steps.iter().map(|s| s.seconds).sum();
-    meta.g0 = steps.first().filter(|s| s.converged).map(|s| s.sigma_s / s.gamma);
+    meta.g0 = steps
+        .first()
+        .filter(|s| s.converged)
+        .map(|s| s.sigma_s / s.gamma);
     if let Some(last) = steps.last() {
         meta.state_gamma = last.gamma;
         meta.state_sigma_s = Some(last.sigma_s);
     }
-    let text = toml::to_string(meta).map_err(|e| RunFileError::Format { path: paths.meta.clone(), msg: e.to_string() })?;
+    let text = toml::to_string(meta).map_err(|e| RunFileError::Format {
+        path: paths.meta.clone(),
+        msg: e.to_string(),
+    })?;
     write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))
 }
 
@@ -135,38 +166,69 @@ pub struct Resumed {
 }
 
 /// Read a partial run back, checking that it is the same network and parameters.
-pub fn read_progress(paths: &RunPaths, expect: &RunMeta, n_dof: usize) -> Result<Resumed, RunFileError> {
+pub fn read_progress(
+    paths: &RunPaths,
+    expect: &RunMeta,
+    n_dof: usize,
+) -> Result<Resumed, RunFileError> {
     let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
-    let meta: RunMeta =
-        toml::from_str(&text).map_err(|e| RunFileError::Format { path: paths.meta.clone(), msg: e.to_string() })?;
-    let mismatch = |msg: String| RunFileError::Mismatch { path: paths.meta.clone(), msg };
+    let meta: RunMeta = toml::from_str(&text).map_err(|e| RunFileError::Format {
+        path: paths.meta.clone(),
+        msg: e.to_string(),
+    })?;
+    let mismatch = |msg: String| RunFileError::Mismatch {
+        path: paths.meta.clone(),
+        msg,
+    };
     if meta.network_sha256 != expect.network_sha256 {
-        return Err(mismatch("it was run on another network (network_sha256 differs)".into()));
+        return Err(mismatch(
+            "it was run on another network (network_sha256 differs)".into(),
+        ));
     }
     if meta.params != expect.params {
-        return Err(mismatch(format!("its parameters differ: {:?} vs {:?}", meta.params, expect.params)));
+        return Err(mismatch(format!(
+            "its parameters differ: {:?} vs {:?}",
+            meta.params, expect.params
+        )));
     }
-    let mut rdr = csv::Reader::from_path(&paths.csv).map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: e.to_string() })?;
+    let mut rdr = csv::Reader::from_path(&paths.csv).map_err(|e| RunFileError::Format {
+        path: paths.csv.clone(),
+        msg: e.to_string(),
+    })?;
     let mut steps = Vec::new();
     for (i, r) in rdr.deserialize::<Row>().enumerate() {
-        let row = r.map_err(|e| RunFileError::Format { path: paths.csv.clone(), msg: format!("line {}: {e}", i + 2) })?;
+        let row = r.map_err(|e| RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!("line {}: {e}", i + 2),
+        })?;
         steps.push(row.step());
     }
     if steps.len() != meta.steps_done {
         return Err(RunFileError::Format {
             path: paths.csv.clone(),
-            msg: format!("{} rows but the metadata says {} steps are done", steps.len(), meta.steps_done),
+            msg: format!(
+                "{} rows but the metadata says {} steps are done",
+                steps.len(),
+                meta.steps_done
+            ),
         });
     }
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
     let mut u = Vec::with_capacity(n_dof);
     for (i, line) in text.lines().enumerate().skip(1) {
-        let bad = |msg: String| RunFileError::Format { path: paths.state.clone(), msg: format!("line {}: {msg}", i + 1) };
-        let (k, v) = line.split_once(',').ok_or_else(|| bad("expected `dof,u`".into()))?;
+        let bad = |msg: String| RunFileError::Format {
+            path: paths.state.clone(),
+            msg: format!("line {}: {msg}", i + 1),
+        };
+        let (k, v) = line
+            .split_once(',')
+            .ok_or_else(|| bad("expected `dof,u`".into()))?;
         if k.parse::<usize>().ok() != Some(u.len()) {
             return Err(bad(format!("expected dof {}, got {k:?}", u.len())));
         }
-        let v: f64 = v.parse().map_err(|_| bad(format!("expected a number, got {v:?}")))?;
+        let v: f64 = v
+            .parse()
+            .map_err(|_| bad(format!("expected a number, got {v:?}")))?;
         if !v.is_finite() {
             return Err(bad(format!("expected a finite number, got {v}")));
         }
@@ -222,27 +284,48 @@ pub fn save_state(
         text.push_str(&format!("{i},{:?},{:?}\n", p.x, p.y));
     }
     write_atomic(&csv_path, text.as_bytes()).map_err(io_err(&csv_path))?;
-    let meta = StateMeta { gamma, kappa: energy.kappa, network_sha256: network_sha256.to_string() };
+    let meta = StateMeta {
+        gamma,
+        kappa: energy.kappa,
+        network_sha256: network_sha256.to_string(),
+    };
     let meta_path = csv_path.with_extension("toml");
-    let t = toml::to_string(&meta).map_err(|e| RunFileError::Format { path: meta_path.clone(), msg: e.to_string() })?;
+    let t = toml::to_string(&meta).map_err(|e| RunFileError::Format {
+        path: meta_path.clone(),
+        msg: e.to_string(),
+    })?;
     write_atomic(&meta_path, t.as_bytes()).map_err(io_err(&meta_path))?;
     Ok(csv_path)
 }
 
 /// Read a saved state: its metadata and the node positions.
-pub fn read_state(csv_path: &Path, n_nodes: usize) -> Result<(StateMeta, Vec<crate::geom::Vec2>), RunFileError> {
+pub fn read_state(
+    csv_path: &Path,
+    n_nodes: usize,
+) -> Result<(StateMeta, Vec<crate::geom::Vec2>), RunFileError> {
     let meta_path = csv_path.with_extension("toml");
     let t = std::fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
-    let meta: StateMeta = toml::from_str(&t).map_err(|e| RunFileError::Format { path: meta_path.clone(), msg: e.to_string() })?;
+    let meta: StateMeta = toml::from_str(&t).map_err(|e| RunFileError::Format {
+        path: meta_path.clone(),
+        msg: e.to_string(),
+    })?;
     let text = std::fs::read_to_string(csv_path).map_err(io_err(csv_path))?;
     let mut pos = Vec::with_capacity(n_nodes);
     for (i, line) in text.lines().enumerate().skip(1) {
-        let bad = |msg: String| RunFileError::Format { path: csv_path.to_path_buf(), msg: format!("line {}: {msg}", i + 1) };
+        let bad = |msg: String| RunFileError::Format {
+            path: csv_path.to_path_buf(),
+            msg: format!("line {}: {msg}", i + 1),
+        };
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != 3 || f[0].parse::<usize>().ok() != Some(pos.len()) {
             return Err(bad(format!("expected `{},x,y`, got {line:?}", pos.len())));
         }
-        let num = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| bad(format!("expected a finite number, got {s:?}")));
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("expected a finite number, got {s:?}")))
+        };
         pos.push(crate::geom::Vec2::new(num(f[1])?, num(f[2])?));
     }
     if pos.len() != n_nodes {
@@ -252,4 +335,86 @@ pub fn read_state(csv_path: &Path, n_nodes: usize) -> Result<(StateMeta, Vec<cra
         });
     }
     Ok((meta, pos))
+}
+
+/// Run (or resume) the schedule of `params` on `stored`, writing the run's files after every
+/// step. `stop_after` ends the run early after that many steps in total (an interruption, for
+/// tests); `log` is told about each step. Returns the metadata as last written.
+pub fn run_to_files(
+    stored: &StoredNetwork,
+    params: &ShearParams,
+    save_states: &[f64],
+    resume: bool,
+    out: &Path,
+    stop_after: Option<usize>,
+    mut log: impl FnMut(&str),
+) -> Result<RunMeta, RunFileError> {
+    let paths = RunPaths::new(out);
+    let mut shear = super::Shear::new(&stored.net, params.clone());
+    let mut meta = RunMeta::new(stored, &shear.energy, params);
+    let mut steps: Vec<Step> = Vec::new();
+    if resume && paths.meta.exists() {
+        let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
+        log(&format!(
+            "resuming after {} of {} steps",
+            r.steps.len(),
+            meta.schedule.len()
+        ));
+        shear = super::Shear::resume(
+            &stored.net,
+            params.clone(),
+            r.meta.state_gamma,
+            r.u,
+            r.meta.state_sigma_s,
+        );
+        steps = r.steps;
+    }
+    let save_at = nearest_steps(&meta.schedule, save_states);
+    let schedule = meta.schedule.clone();
+    for (i, &gamma) in schedule.iter().enumerate().skip(steps.len()) {
+        if stop_after.is_some_and(|n| steps.len() >= n) {
+            break;
+        }
+        let step = shear.step_to(gamma);
+        log(&format!(
+            "step {:>3}/{}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
+            i + 1,
+            schedule.len(),
+            step.gamma,
+            step.sigma_s,
+            step.sigma_n,
+            step.termination.as_str(),
+            step.iterations,
+            step.seconds,
+            if step.retries > 0 {
+                format!(", {} halvings", step.retries)
+            } else {
+                String::new()
+            }
+        ));
+        steps.push(step);
+        if save_at.contains(&i) {
+            let p = save_state(
+                &paths,
+                i,
+                &shear.energy,
+                gamma,
+                &shear.u,
+                &meta.network_sha256,
+            )?;
+            log(&format!("state saved to {}", p.display()));
+        }
+        write_progress(&paths, &mut meta, &steps, &shear.u)?;
+    }
+    let failed = steps.iter().filter(|s| !s.converged).count();
+    log(&format!(
+        "{} steps, {failed} not converged, {:.1} s; G_AFF {:.4e}, affine modulus {:.4e}, G0 {}; written to {}",
+        steps.len(),
+        meta.seconds,
+        meta.g_aff,
+        meta.g_affine_measured,
+        meta.g0.map_or("n/a (first step not converged)".to_string(), |g| format!("{g:.4e}")),
+        paths.csv.display()
+    ));
+    Ok(meta)
 }

@@ -1,0 +1,281 @@
+//! Issue 4: shear runs, checked against physics and against themselves.
+
+mod common;
+
+use common::generated;
+use mikado::network::generate::{generate, GenerateParams};
+use mikado::network::io::{NetworkMeta, StoredNetwork};
+use mikado::shear::observe::{g_aff, g_affine_measured, g_affine_stretch};
+use mikado::shear::run_files::run_to_files;
+use mikado::shear::{Shear, ShearParams};
+
+fn stored(width: f64, density: f64, seed: u64) -> StoredNetwork {
+    let p = GenerateParams {
+        width,
+        length: 1.0,
+        density,
+        seed,
+        midpoints: 1,
+        merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+    };
+    let (net, report) = generate(&p).unwrap();
+    let meta = NetworkMeta::new(&p, &report, &net);
+    StoredNetwork { net, meta }
+}
+
+#[test]
+fn shear_stress_is_the_strain_derivative_of_the_relaxed_energy() {
+    let net = generated(3.0, 10.0, 2);
+    let w2 = net.width * net.width;
+    for kappa in [1e-3, 1e-5] {
+        let mut shear = Shear::new(
+            &net,
+            ShearParams {
+                kappa,
+                ..ShearParams::default()
+            },
+        );
+        for gamma in [0.01, 0.1, 0.3] {
+            let d = 1e-3 * gamma;
+            let before = shear.step_to(gamma - d);
+            let here = shear.step_to(gamma);
+            let after = shear.step_to(gamma + d);
+            assert!(before.converged && here.converged && after.converged);
+            let de = (after.energy - before.energy) / (2.0 * d);
+            let rel = (de / w2 / here.sigma_s - 1.0).abs();
+            assert!(
+                rel < 1e-3,
+                "kappa {kappa} gamma {gamma}: dE/dgamma/W^2 {} vs sigma_s {} ({rel:.1e})",
+                de / w2,
+                here.sigma_s
+            );
+        }
+    }
+}
+
+#[test]
+fn plate_and_virial_stresses_agree_along_a_run() {
+    let net = generated(3.0, 10.0, 2);
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 8,
+        gamma_max: 1.0,
+        ..ShearParams::default()
+    };
+    let mut shear = Shear::new(&net, params.clone());
+    for gamma in params.schedule() {
+        let step = shear.step_to(gamma);
+        assert!(step.converged);
+        let s = shear.energy.stresses(gamma, &shear.u);
+        let scale = s.sigma_s.abs().max(s.sigma_n.abs());
+        assert!(
+            (s.virial_s - s.sigma_s).abs() < 1e-6 * scale,
+            "gamma {gamma}: {s:?}"
+        );
+        assert!(
+            (s.virial_n - s.sigma_n).abs() < 1e-6 * scale,
+            "gamma {gamma}: {s:?}"
+        );
+    }
+}
+
+#[test]
+fn small_strain_modulus_is_bounded_by_the_affine_one_and_reaches_it_for_stiff_filaments() {
+    // (G0, measured affine modulus, its stretch part, G_AFF)
+    let g0 = |net: &mikado::network::Network, l_c: f64, kappa: f64| {
+        let mut shear = Shear::new(
+            net,
+            ShearParams {
+                kappa,
+                ..ShearParams::default()
+            },
+        );
+        let step = shear.step_to(1e-3);
+        assert!(step.converged);
+        let e = &shear.energy;
+        (
+            step.sigma_s / step.gamma,
+            g_affine_measured(e),
+            g_affine_stretch(e),
+            g_aff(1.0, 1.0, l_c),
+        )
+    };
+    let s = stored(3.0, 10.0, 2);
+    for kappa in [1e-7, 1e-5, 1e-3, 1e-1] {
+        let (g, aff, _, _) = g0(&s.net, s.meta.l_c, kappa);
+        assert!(g > 0.0 && g < aff, "kappa {kappa}: G0 {g} vs affine {aff}");
+    }
+    // Dense and stiff: G0 reaches the affine modulus of the paper's formula and of the
+    // stretching of this network. (The full affine energy also bends the kinks left by merged
+    // crosslinks, a cost ~kappa/l' that relaxes locally: at kappa = 0.1 it makes the exact
+    // bound ~100x G0, so it is only checked as a bound here.)
+    let dense = stored(2.0, 40.0, 5);
+    let (g, aff, stretch, gaff) = g0(&dense.net, dense.meta.l_c, 1e-1);
+    assert!(g < aff);
+    assert!(g / gaff >= 0.9, "dense, stiff: G0/G_AFF = {}", g / gaff);
+    assert!(
+        g / stretch >= 0.9,
+        "dense, stiff: G0/stretch-affine = {}",
+        g / stretch
+    );
+}
+
+#[test]
+fn negative_shear_flips_the_shear_stress_and_keeps_the_normal_stress() {
+    let net = generated(3.0, 10.0, 2);
+    let run = |negative: bool| {
+        let params = ShearParams {
+            kappa: 1e-5,
+            steps: 12,
+            gamma_max: 0.5,
+            negative,
+            ..ShearParams::default()
+        };
+        let mut shear = Shear::new(&net, params.clone());
+        params
+            .schedule()
+            .into_iter()
+            .map(|g| shear.step_to(g))
+            .collect::<Vec<_>>()
+    };
+    let (plus, minus) = (run(false), run(true));
+    for (p, m) in plus.iter().zip(&minus) {
+        assert!(p.converged && m.converged);
+        assert!((p.gamma + m.gamma).abs() < 1e-15);
+        assert!(
+            p.sigma_s > 0.0 && m.sigma_s < 0.0,
+            "gamma {}: {} {}",
+            p.gamma,
+            p.sigma_s,
+            m.sigma_s
+        );
+        if p.gamma >= 0.1 {
+            assert!(
+                p.sigma_n < 0.0 && m.sigma_n < 0.0,
+                "gamma {}: {} {}",
+                p.gamma,
+                p.sigma_n,
+                m.sigma_n
+            );
+        }
+    }
+}
+
+/// The CSV without its wall-time column.
+fn without_seconds(text: &str) -> String {
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "seconds").unwrap();
+    text.lines()
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .filter(|(i, _)| *i != col)
+                .map(|(_, f)| f)
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one() {
+    let s = stored(3.0, 10.0, 2);
+    let dir = std::env::temp_dir().join(format!("mikado-shear-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 10,
+        gamma_max: 0.5,
+        ..ShearParams::default()
+    };
+    let quiet = |_: &str| {};
+    let a = dir.join("a.csv");
+    let b = dir.join("b.csv");
+    let c = dir.join("c.csv");
+    run_to_files(&s, &params, &[], false, &a, None, quiet).unwrap();
+    run_to_files(&s, &params, &[], false, &b, None, quiet).unwrap();
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&b)));
+    // Interrupted after 4 steps, then resumed.
+    let partial = run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
+    assert_eq!(partial.steps_done, 4);
+    assert!(!partial.complete);
+    let done = run_to_files(&s, &params, &[], true, &c, None, quiet).unwrap();
+    assert!(done.complete);
+    assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&c)));
+    // A resume with other parameters is refused, naming the file.
+    let other = ShearParams {
+        kappa: 1e-4,
+        ..params.clone()
+    };
+    let err = run_to_files(&s, &other, &[], true, &c, None, quiet)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("c.toml") && err.contains("parameters differ"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn impossible_parameters_are_refused_with_their_key() {
+    let ok = ShearParams::default();
+    assert!(ok.validate().is_ok());
+    for (p, key) in [
+        (
+            ShearParams {
+                kappa: 0.0,
+                ..ok.clone()
+            },
+            "kappa",
+        ),
+        (
+            ShearParams {
+                kappa: f64::NAN,
+                ..ok.clone()
+            },
+            "kappa",
+        ),
+        (
+            ShearParams {
+                gamma_min: -1e-3,
+                ..ok.clone()
+            },
+            "gamma_min",
+        ),
+        (
+            ShearParams {
+                gamma_max: 1e-4,
+                ..ok.clone()
+            },
+            "gamma_max",
+        ),
+        (
+            ShearParams {
+                steps: 0,
+                ..ok.clone()
+            },
+            "steps",
+        ),
+        (
+            ShearParams {
+                ftol: 0.0,
+                ..ok.clone()
+            },
+            "ftol",
+        ),
+    ] {
+        let err = p.validate().unwrap_err();
+        assert_eq!(err.key, key);
+        assert!(err.to_string().starts_with(key));
+    }
+    let s = ShearParams { steps: 40, ..ok };
+    let sched = s.schedule();
+    assert_eq!(sched.len(), 40);
+    assert_eq!(sched[0], 1e-3);
+    assert_eq!(sched[39], 2.0);
+    let ratios: Vec<f64> = sched.windows(2).map(|w| w[1] / w[0]).collect();
+    assert!(ratios.iter().all(|r| (r / ratios[0] - 1.0).abs() < 1e-12));
+}
