@@ -8,7 +8,7 @@ use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::plot::network::{draw_network, NetworkPicture};
 use mikado::shear::run_files::{read_state, run_to_files};
-use mikado::shear::ShearParams;
+use mikado::shear::{Predictor, ShearParams};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -105,6 +105,9 @@ enum Cmd {
         /// Cap on each minimization in seconds (0: none).
         #[arg(long, default_value_t = 0.0)]
         step_time_limit: f64,
+        /// Initial guess of each step.
+        #[arg(long, value_enum, default_value_t = Predictor::Affine)]
+        predictor: Predictor,
         /// Continue an interrupted run with the same network and parameters.
         #[arg(long)]
         resume: bool,
@@ -342,6 +345,7 @@ fn try_main() -> Result<()> {
             save_states,
             max_halvings,
             step_time_limit,
+            predictor,
             resume,
             out,
         } => {
@@ -356,6 +360,7 @@ fn try_main() -> Result<()> {
                 negative,
                 max_halvings,
                 step_time_limit,
+                predictor,
             };
             params.validate()?;
             let stored = read_dir(&network)

@@ -35,6 +35,8 @@ pub struct Newton {
     tau_prev: f64,
     /// Saddle escapes in the current minimization.
     escapes: u32,
+    /// Consecutive steps taken with the projected Hessian.
+    projected_run: u32,
     trial_x: Vec<f64>,
     trial_g: Vec<f64>,
     /// Symbolic factorizations computed so far (one per distinct pattern).
@@ -201,20 +203,35 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
     fn start(&mut self) {
         self.tau_prev = 0.0;
         self.escapes = 0;
+        self.projected_run = 0;
     }
 
     fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination> {
-        self.load(obj, &st.x)?;
         // The exact Hessian when it is positive definite (quadratic convergence near a
         // minimum); else the per-term projected one, which stays a good model of the stiff
         // directions (a plain shift H + tau I large enough to cover the negative transverse
         // stiffness of compressed segments, ~mu eps / l, damps the soft bending modes to a
         // crawl: 80 iterations without converging on the W = 7 benchmark network); the
-        // shift ladder only if the objective has no projection.
-        if self.factorize(obj, 0.0, 1).is_err() {
+        // shift ladder only if the objective has no projection. After a failed exact
+        // attempt, the exact Hessian is tried again only every third step: a failed
+        // factorization costs as much as a successful one.
+        let try_exact = self.projected_run % 3 == 0;
+        let exact_ok = try_exact && {
+            self.load(obj, &st.x)?;
+            self.factorize(obj, 0.0, 1).is_ok()
+        };
+        if exact_ok {
+            self.tau_prev = 0.0;
+            self.exact_steps += 1;
+            self.projected_run = 0;
+        } else {
+            if !try_exact {
+                self.load(obj, &st.x)?;
+            }
             if obj.hessian_projected(&st.x, &mut self.h) {
                 self.factorize(obj, 0.0, 80)?;
                 self.projected_steps += 1;
+                self.projected_run += 1;
             } else {
                 let start = if self.tau_prev > 0.0 {
                     self.tau_prev / 8.0
@@ -223,9 +240,6 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
                 };
                 self.tau_prev = self.factorize(obj, start, 80)?;
             }
-        } else {
-            self.tau_prev = 0.0;
-            self.exact_steps += 1;
         }
         let mut p: Vec<f64> = st.g.iter().map(|v| -v).collect();
         self.symbolic.as_mut().expect("factorized").solve(&mut p);

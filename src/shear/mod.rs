@@ -29,6 +29,19 @@ pub struct ShearParams {
     pub max_halvings: u32,
     /// Cap on one minimization, in seconds (0: none).
     pub step_time_limit: f64,
+    /// Initial guess of each step.
+    pub predictor: Predictor,
+}
+
+/// The initial guess of a strain step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Predictor {
+    /// The previous relaxed state moved affinely.
+    Affine,
+    /// Also extrapolate the non-affine displacement linearly in gamma from the last two
+    /// relaxed states (affine on the first step).
+    Secant,
 }
 
 impl Default for ShearParams {
@@ -44,6 +57,7 @@ impl Default for ShearParams {
             negative: false,
             max_halvings: 4,
             step_time_limit: 0.0,
+            predictor: Predictor::Affine,
         }
     }
 }
@@ -153,6 +167,8 @@ pub struct Shear<'a> {
     pub u: Vec<f64>,
     pub gamma: f64,
     last_sigma: Option<f64>,
+    /// The relaxed state before the current one (for the secant predictor).
+    previous: Option<(f64, Vec<f64>)>,
     newton: Newton,
 }
 
@@ -167,24 +183,33 @@ impl<'a> Shear<'a> {
             u,
             gamma: 0.0,
             last_sigma: None,
+            previous: None,
             newton: Newton::default(),
         }
     }
 
-    /// Continue from a saved state (relaxed at `gamma`, last shear stress `last_sigma`).
+    /// Continue from a saved state (relaxed at `gamma`, last shear stress `last_sigma`, and
+    /// the state before it for the secant predictor).
     pub fn resume(
         net: &'a Network,
         params: ShearParams,
         gamma: f64,
         u: Vec<f64>,
         last_sigma: Option<f64>,
+        previous: Option<(f64, Vec<f64>)>,
     ) -> Self {
         let mut s = Shear::new(net, params);
         assert_eq!(u.len(), s.u.len(), "state of another network");
         s.u = u;
         s.gamma = gamma;
         s.last_sigma = last_sigma;
+        s.previous = previous;
         s
+    }
+
+    /// The relaxed state before the current one, if any (strain and displacements).
+    pub fn previous(&self) -> Option<(f64, &[f64])> {
+        self.previous.as_ref().map(|(g, u)| (*g, u.as_slice()))
     }
 
     fn options(&self) -> Options {
@@ -193,6 +218,24 @@ impl<'a> Shear<'a> {
             time_limit: (self.params.step_time_limit > 0.0)
                 .then(|| Duration::from_secs_f64(self.params.step_time_limit)),
             ..Options::default()
+        }
+    }
+
+    /// The initial guess at strain `t` (see `Predictor`).
+    fn predict(&self, t: f64) -> Vec<f64> {
+        let dgamma = t - self.gamma;
+        match (&self.previous, self.params.predictor) {
+            (Some((g_prev, u_prev)), Predictor::Secant) if self.gamma != *g_prev => {
+                let r = dgamma / (self.gamma - g_prev);
+                let u: Vec<f64> = self
+                    .u
+                    .iter()
+                    .zip(u_prev)
+                    .map(|(a, b)| a + r * (a - b))
+                    .collect();
+                self.energy.affine_predict(&u, dgamma)
+            }
+            _ => self.energy.affine_predict(&self.u, dgamma),
         }
     }
 
@@ -219,7 +262,7 @@ impl<'a> Shear<'a> {
         let mut all_converged = true;
         let mut residual = 0.0;
         while let Some(&t) = pending.last() {
-            let guess = self.energy.affine_predict(&self.u, t - self.gamma);
+            let guess = self.predict(t);
             let m = run(
                 self.params.solver,
                 &mut self.newton,
@@ -243,7 +286,8 @@ impl<'a> Shear<'a> {
                     termination = m.termination;
                 }
                 residual = m.residual;
-                self.u = m.x;
+                let old = std::mem::replace(&mut self.u, m.x);
+                self.previous = Some((self.gamma, old));
                 self.gamma = t;
                 self.last_sigma = Some(sigma);
                 pending.pop();

@@ -3,7 +3,8 @@
 //!
 //! - `RUN.csv`: one row per finished step (`observe::Row`), rewritten atomically after each.
 //! - `RUN.toml`: metadata (`RunMeta`); its `steps_done` is the commit point of a resume.
-//! - `RUN.state.csv`: `dof,u`, the relaxed non-affine displacements after the last step.
+//! - `RUN.state.csv`: `dof,u,u_prev`, the relaxed non-affine displacements after the last
+//!   step and the step before it (the secant predictor needs both).
 //! - `RUN.states/state-<i>.csv` (+ `.toml`): node positions `id,x,y` at saved strains.
 
 use super::observe::{g_aff, g_affine_measured, g_affine_stretch, rows, Row};
@@ -38,9 +39,11 @@ pub struct RunMeta {
     pub complete: bool,
     /// Wall time of all steps so far, in seconds.
     pub seconds: f64,
-    /// Strain and shear stress of the saved state (for a resume).
+    /// Strain and shear stress of the saved state, and the strain of the one before it
+    /// (for a resume).
     pub state_gamma: f64,
     pub state_sigma_s: Option<f64>,
+    pub state_prev_gamma: Option<f64>,
     pub params: ShearParams,
 }
 
@@ -110,6 +113,7 @@ impl RunMeta {
             seconds: 0.0,
             state_gamma: 0.0,
             state_sigma_s: None,
+            state_prev_gamma: None,
             params: params.clone(),
         }
     }
@@ -122,6 +126,7 @@ pub fn write_progress(
     meta: &mut RunMeta,
     steps: &[Step],
     u: &[f64],
+    previous: Option<(f64, &[f64])>,
 ) -> Result<(), RunFileError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows(steps) {
@@ -135,10 +140,12 @@ pub fn write_progress(
         msg: e.to_string(),
     })?;
     write_atomic(&paths.csv, &bytes).map_err(io_err(&paths.csv))?;
-    let mut state = String::from("dof,u\n");
+    let mut state = String::from("dof,u,u_prev\n");
     for (i, v) in u.iter().enumerate() {
-        state.push_str(&format!("{i},{v:?}\n"));
+        let p = previous.map_or(0.0, |(_, up)| up[i]);
+        state.push_str(&format!("{i},{v:?},{p:?}\n"));
     }
+    meta.state_prev_gamma = previous.map(|(g, _)| g);
     write_atomic(&paths.state, state.as_bytes()).map_err(io_err(&paths.state))?;
     meta.steps_done = steps.len();
     meta.complete = steps.len() == meta.schedule.len();
@@ -163,6 +170,7 @@ pub struct Resumed {
     pub meta: RunMeta,
     pub steps: Vec<Step>,
     pub u: Vec<f64>,
+    pub previous: Option<(f64, Vec<f64>)>,
 }
 
 /// Read a partial run back, checking that it is the same network and parameters.
@@ -215,24 +223,27 @@ pub fn read_progress(
     }
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
     let mut u = Vec::with_capacity(n_dof);
+    let mut u_prev = Vec::with_capacity(n_dof);
     for (i, line) in text.lines().enumerate().skip(1) {
         let bad = |msg: String| RunFileError::Format {
             path: paths.state.clone(),
             msg: format!("line {}: {msg}", i + 1),
         };
-        let (k, v) = line
-            .split_once(',')
-            .ok_or_else(|| bad("expected `dof,u`".into()))?;
-        if k.parse::<usize>().ok() != Some(u.len()) {
-            return Err(bad(format!("expected dof {}, got {k:?}", u.len())));
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 3 || f[0].parse::<usize>().ok() != Some(u.len()) {
+            return Err(bad(format!(
+                "expected `{},u,u_prev`, got {line:?}",
+                u.len()
+            )));
         }
-        let v: f64 = v
-            .parse()
-            .map_err(|_| bad(format!("expected a number, got {v:?}")))?;
-        if !v.is_finite() {
-            return Err(bad(format!("expected a finite number, got {v}")));
-        }
-        u.push(v);
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("expected a finite number, got {s:?}")))
+        };
+        u.push(num(f[1])?);
+        u_prev.push(num(f[2])?);
     }
     if u.len() != n_dof {
         return Err(RunFileError::Format {
@@ -240,7 +251,13 @@ pub fn read_progress(
             msg: format!("{} dofs, the network has {n_dof}", u.len()),
         });
     }
-    Ok(Resumed { meta, steps, u })
+    let previous = meta.state_prev_gamma.map(|g| (g, u_prev));
+    Ok(Resumed {
+        meta,
+        steps,
+        u,
+        previous,
+    })
 }
 
 /// Indices of the schedule nearest each requested strain (by |log|, sign ignored).
@@ -366,6 +383,7 @@ pub fn run_to_files(
             r.meta.state_gamma,
             r.u,
             r.meta.state_sigma_s,
+            r.previous,
         );
         steps = r.steps;
     }
@@ -404,7 +422,7 @@ pub fn run_to_files(
             )?;
             log(&format!("state saved to {}", p.display()));
         }
-        write_progress(&paths, &mut meta, &steps, &shear.u)?;
+        write_progress(&paths, &mut meta, &steps, &shear.u, shear.previous())?;
     }
     let failed = steps.iter().filter(|s| !s.converged).count();
     log(&format!(
