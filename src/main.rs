@@ -8,7 +8,7 @@ use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::plot::network::{draw_network, NetworkPicture};
 use mikado::shear::run_files::{read_state, run_to_files};
-use mikado::shear::{Predictor, ShearParams};
+use mikado::shear::ShearParams;
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -78,36 +78,11 @@ enum Cmd {
     Shear {
         #[arg(long)]
         network: PathBuf,
-        #[arg(long)]
-        kappa: f64,
-        #[arg(long, default_value_t = 1.0)]
-        mu: f64,
-        #[arg(long, default_value_t = 1e-3)]
-        gamma_min: f64,
-        #[arg(long, default_value_t = 2.0)]
-        gamma_max: f64,
-        #[arg(long, default_value_t = 40)]
-        steps: usize,
-        #[arg(long, value_enum, default_value_t = Solver::Newton)]
-        solver: Solver,
-        /// Relative residual tolerance.
-        #[arg(long, default_value_t = mikado::minimize::DEFAULT_FTOL)]
-        ftol: f64,
-        /// Shear towards -x.
-        #[arg(long)]
-        negative: bool,
+        #[command(flatten)]
+        params: ShearParams,
         /// Save node positions at the steps nearest these strains (comma separated).
         #[arg(long, value_delimiter = ',')]
         save_states: Vec<f64>,
-        /// Halvings of the increment allowed per step.
-        #[arg(long, default_value_t = 4)]
-        max_halvings: u32,
-        /// Cap on each minimization in seconds (0: none).
-        #[arg(long, default_value_t = 0.0)]
-        step_time_limit: f64,
-        /// Initial guess of each step.
-        #[arg(long, value_enum, default_value_t = Predictor::Affine)]
-        predictor: Predictor,
         /// Continue an interrupted run with the same network and parameters.
         #[arg(long)]
         resume: bool,
@@ -334,34 +309,11 @@ fn try_main() -> Result<()> {
         }
         Cmd::Shear {
             network,
-            kappa,
-            mu,
-            gamma_min,
-            gamma_max,
-            steps,
-            solver,
-            ftol,
-            negative,
+            params,
             save_states,
-            max_halvings,
-            step_time_limit,
-            predictor,
             resume,
             out,
         } => {
-            let params = ShearParams {
-                kappa,
-                mu,
-                gamma_min,
-                gamma_max,
-                steps,
-                solver,
-                ftol,
-                negative,
-                max_halvings,
-                step_time_limit,
-                predictor,
-            };
             params.validate()?;
             let stored = read_dir(&network)
                 .with_context(|| format!("reading network {}", network.display()))?;

@@ -2,26 +2,10 @@
 
 mod common;
 
-use common::generated;
-use mikado::network::generate::{generate, GenerateParams};
-use mikado::network::io::{NetworkMeta, StoredNetwork};
+use common::{generated, stored};
 use mikado::shear::observe::{g_aff, g_affine_measured, g_affine_stretch};
 use mikado::shear::run_files::run_to_files;
 use mikado::shear::{Shear, ShearParams};
-
-fn stored(width: f64, density: f64, seed: u64) -> StoredNetwork {
-    let p = GenerateParams {
-        width,
-        length: 1.0,
-        density,
-        seed,
-        midpoints: 1,
-        merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
-    };
-    let (net, report) = generate(&p).unwrap();
-    let meta = NetworkMeta::new(&p, &report, &net);
-    StoredNetwork { net, meta }
-}
 
 #[test]
 fn shear_stress_is_the_strain_derivative_of_the_relaxed_energy() {

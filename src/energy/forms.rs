@@ -46,12 +46,6 @@ pub fn stretch_hessian_psd(d: Vec2, l0: f64, mu: f64) -> [[f64; 2]; 2] {
     ]
 }
 
-/// Stretch energy only (paper Eq. 1).
-pub fn stretch_energy(d: Vec2, l0: f64, mu: f64) -> f64 {
-    let dl = d.norm() - l0;
-    0.5 * mu * dl * dl / l0
-}
-
 /// Gradient of the direction angle phi = atan2(d.y, d.x) with respect to d.
 fn dphi(d: Vec2) -> Vec2 {
     let r2 = d.dot(d);

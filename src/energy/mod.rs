@@ -19,7 +19,7 @@ pub mod forms;
 use crate::geom::Vec2;
 use crate::minimize::{HessianPattern, Objective, SparseHessian, Value, ROUND_OFF};
 use crate::network::{Network, Role};
-use forms::{bend, bend_hessian, stretch, stretch_energy};
+use forms::{bend, bend_hessian, stretch};
 use std::sync::OnceLock;
 
 const NOT_FREE: u32 = u32::MAX;
@@ -267,29 +267,7 @@ impl<'a> NetworkEnergy<'a> {
 
     /// Energy parts of the state (gamma, u).
     pub fn parts(&self, gamma: f64, u: &[f64]) -> EnergyParts {
-        let mut parts = EnergyParts::default();
-        for (s, &dref) in self.net.segments.iter().zip(&self.seg_ref) {
-            let d = self.vector(dref, gamma, s.a, s.b, u);
-            let e = stretch_energy(d, s.rest_length, self.mu);
-            parts.stretch += e;
-            if d.norm() < s.rest_length {
-                parts.compress += e;
-            }
-        }
-        if self.kappa != 0.0 {
-            for ((b, dref), &theta0) in self
-                .net
-                .bends
-                .iter()
-                .zip(&self.bend_ref)
-                .zip(&self.bend_rest)
-            {
-                let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
-                let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-                parts.bend += bend(d1, d2, theta0, b.rest_length, self.kappa).energy;
-            }
-        }
-        parts
+        self.accumulate(gamma, u, None, None).0
     }
 
     /// Plate stresses of the state, by the plate forces and by the virial.

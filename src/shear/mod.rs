@@ -12,24 +12,40 @@ use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
-/// Parameters of one shear run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Parameters of one shear run (also the command-line flags of `mikado shear`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, clap::Args)]
+#[command(allow_negative_numbers = true)]
 #[serde(deny_unknown_fields)]
 pub struct ShearParams {
+    /// Bending stiffness kappa (paper Eq. 2).
+    #[arg(long)]
     pub kappa: f64,
+    /// Stretching stiffness mu (paper Eq. 1).
+    #[arg(long, default_value_t = 1.0)]
     pub mu: f64,
+    #[arg(long, default_value_t = 1e-3)]
     pub gamma_min: f64,
+    #[arg(long, default_value_t = 2.0)]
     pub gamma_max: f64,
+    /// Number of strains, log-spaced from gamma-min to gamma-max, both included.
+    #[arg(long, default_value_t = 40)]
     pub steps: usize,
+    #[arg(long, value_enum, default_value_t = Solver::Newton)]
     pub solver: Solver,
+    /// Relative residual tolerance.
+    #[arg(long, default_value_t = DEFAULT_FTOL)]
     pub ftol: f64,
     /// Shear towards -x.
+    #[arg(long)]
     pub negative: bool,
     /// Halvings of the increment allowed per step before a step is written as failed.
+    #[arg(long, default_value_t = 4)]
     pub max_halvings: u32,
     /// Cap on one minimization, in seconds (0: none).
+    #[arg(long, default_value_t = 0.0)]
     pub step_time_limit: f64,
     /// Initial guess of each step.
+    #[arg(long, value_enum, default_value_t = Predictor::Affine)]
     pub predictor: Predictor,
 }
 

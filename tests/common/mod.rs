@@ -3,6 +3,7 @@
 
 use mikado::geom::Vec2;
 use mikado::network::generate::{generate, GenerateParams};
+use mikado::network::io::{NetworkMeta, StoredNetwork};
 use mikado::network::{Bend, Network, Node, Role, Segment};
 
 /// A generated network (default merge tolerance, one midpoint).
@@ -13,6 +14,38 @@ pub fn generated(width: f64, density: f64, seed: u64) -> Network {
         seed,
         GenerateParams::default_merge_tolerance(1.0),
     )
+}
+
+/// A generated network with its metadata (default merge tolerance).
+pub fn stored(width: f64, density: f64, seed: u64) -> StoredNetwork {
+    let p = GenerateParams {
+        width,
+        length: 1.0,
+        density,
+        seed,
+        midpoints: 1,
+        merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+    };
+    let (net, report) = generate(&p).expect("valid parameters");
+    let meta = NetworkMeta::new(&p, &report, &net);
+    StoredNetwork { net, meta }
+}
+
+/// The bends along one chain of consecutive segments, all with rest angle `theta0`.
+fn chain_bends(segments: &[Segment], theta0: f64) -> Vec<Bend> {
+    segments
+        .windows(2)
+        .map(|w| Bend {
+            filament: 0,
+            a: w[0].a,
+            b: w[0].b,
+            c: w[1].b,
+            shift_ab: w[0].shift,
+            shift_bc: w[1].shift,
+            rest_length: 0.5 * (w[0].rest_length + w[1].rest_length),
+            rest_angle: theta0,
+        })
+        .collect()
 }
 
 /// A generated network whose anchors closer than `merge` are merged. A large merge tolerance
@@ -67,18 +100,7 @@ pub fn leaning_filament(n: usize, w: f64, x0: f64) -> Network {
             rest_length: l0,
         })
         .collect();
-    let bends = (0..n - 1)
-        .map(|i| Bend {
-            filament: 0,
-            a: i as u32,
-            b: i as u32 + 1,
-            c: i as u32 + 2,
-            shift_ab: segments[i].shift,
-            shift_bc: segments[i + 1].shift,
-            rest_length: l0,
-            rest_angle: 0.0,
-        })
-        .collect();
+    let bends = chain_bends(&segments, 0.0);
     let net = Network {
         width: w,
         nodes,
@@ -142,18 +164,7 @@ pub fn kinked_chain(w: f64) -> Network {
         s.rest_length = 0.95 * d.norm();
         segments.push(s);
     }
-    let bends = (0..segments.len() - 1)
-        .map(|i| Bend {
-            filament: 0,
-            a: i as u32,
-            b: i as u32 + 1,
-            c: i as u32 + 2,
-            shift_ab: segments[i].shift,
-            shift_bc: segments[i + 1].shift,
-            rest_length: 0.5 * (segments[i].rest_length + segments[i + 1].rest_length),
-            rest_angle: 0.1,
-        })
-        .collect();
+    let bends = chain_bends(&segments, 0.1);
     let net = Network {
         width: w,
         nodes,
