@@ -171,6 +171,43 @@ impl Newton {
         Err(Termination::FactorizationFailed)
     }
 
+    /// From st = x0 + p (accepted), try x0 + 2p, x0 + 4p, ... up to 16p, keeping the lowest
+    /// energy that also satisfies sufficient decrease.
+    fn extend_step<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &Counted<'_, O>,
+        st: &mut State,
+        p: &[f64],
+        f0: f64,
+        d0: f64,
+    ) {
+        let mut alpha = 1.0;
+        for _ in 0..4 {
+            let next = 2.0 * alpha;
+            self.trial_x.clear();
+            // x0 + next p = st.x + (next - alpha) p
+            self.trial_x
+                .extend(st.x.iter().zip(p).map(|(x, p)| x + (next - alpha) * p));
+            self.trial_g.resize(st.x.len(), 0.0);
+            let v = obj.value_grad(&self.trial_x, &mut self.trial_g);
+            let ok = v.energy.is_finite()
+                && self.trial_g.iter().all(|g| g.is_finite())
+                && v.energy < st.energy
+                && v.energy <= f0 + 1e-4 * next * d0;
+            if !ok {
+                return;
+            }
+            std::mem::swap(&mut st.x, &mut self.trial_x);
+            std::mem::swap(&mut st.g, &mut self.trial_g);
+            st.energy = v.energy;
+            st.force_scale = v.force_scale;
+            alpha = next;
+            if dot(&st.g, p) >= 0.5 * d0 {
+                return;
+            }
+        }
+    }
+
     /// Lowest curvature direction of H (unit vector) and its Rayleigh quotient, by inverse
     /// iteration with the current (shifted, positive definite) factorization.
     fn lowest_mode<O: SparseHessian + ?Sized>(&mut self, obj: &Counted<'_, O>) -> (Vec<f64>, f64) {
@@ -268,6 +305,12 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
                 std::mem::swap(&mut st.g, &mut self.trial_g);
                 st.energy = f;
                 st.force_scale = v.force_scale;
+                if alpha == 1.0 && dot(&st.g, &p) < 0.5 * d0 {
+                    // The full step fell well short of the minimum along p (the projected
+                    // model is stiffer than the energy): extend it while the energy falls.
+                    // Evaluations are cheap next to a factorization.
+                    self.extend_step(obj, st, &p, f0, d0);
+                }
                 return Ok(());
             }
             alpha = if finite {
