@@ -284,14 +284,19 @@ impl<'a> Shear<'a> {
         let mut residual = 0.0;
         while let Some(&t) = pending.last() {
             let guess = self.predict(t);
-            let m = run(
+            let mut m = run(
                 self.params.solver,
                 &mut self.newton,
                 &self.energy.at(t),
-                guess,
+                guess.clone(),
                 &opts,
             )
-            .expect("the relaxed state of the previous step is finite");
+            .expect("the state carried between steps is always finite");
+            if m.x.iter().any(|v| !v.is_finite()) {
+                // Never carry a non-finite state on: keep the (finite) guess, flagged.
+                m.x = guess;
+                m.termination = crate::minimize::Termination::NonFinite;
+            }
             iterations += m.iterations;
             seconds += m.seconds;
             let sigma = self.energy.stresses(t, &m.x).sigma_s;
