@@ -263,3 +263,41 @@ fn impossible_parameters_are_refused_with_their_key() {
     let ratios: Vec<f64> = sched.windows(2).map(|w| w[1] / w[0]).collect();
     assert!(ratios.iter().all(|r| (r / ratios[0] - 1.0).abs() < 1e-12));
 }
+
+#[test]
+fn failed_steps_are_flagged_and_never_feed_the_derived_columns_or_the_next_step() {
+    use mikado::shear::observe::rows;
+    let net = generated(3.0, 10.0, 2);
+    // A time cap no minimization can meet: every step fails, after its halvings.
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 5,
+        gamma_max: 0.1,
+        max_halvings: 1,
+        step_time_limit: 1e-12,
+        ..ShearParams::default()
+    };
+    let mut shear = Shear::new(&net, params.clone());
+    let steps: Vec<_> = params
+        .schedule()
+        .into_iter()
+        .map(|g| shear.step_to(g))
+        .collect();
+    for s in &steps {
+        assert!(!s.converged);
+        assert_eq!(s.termination, mikado::minimize::Termination::TimeLimit);
+        assert_eq!(s.retries, 1);
+    }
+    // The run stays at the last relaxed state (the reference), not at a failed one.
+    assert_eq!(shear.gamma, 0.0);
+    for r in rows(&steps) {
+        assert!(r.k.is_none() && r.b.is_none(), "{r:?}");
+    }
+    // One good step among bad ones: only stencils free of failed points give k.
+    let mut mixed = steps.clone();
+    for s in mixed.iter_mut().take(2) {
+        s.converged = true;
+    }
+    let r = rows(&mixed);
+    assert!(r[0].k.is_some() && r[1].k.is_none() && r[4].k.is_none());
+}

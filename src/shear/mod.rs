@@ -223,6 +223,11 @@ impl<'a> Shear<'a> {
         s
     }
 
+    /// Shear stress of the current relaxed state (None before the first step).
+    pub fn last_sigma(&self) -> Option<f64> {
+        self.last_sigma
+    }
+
     /// Newton steps taken so far with the exact and with the projected Hessian.
     pub fn newton_steps(&self) -> (u64, u64) {
         (self.newton.exact_steps, self.newton.projected_steps)
@@ -273,7 +278,9 @@ impl<'a> Shear<'a> {
     }
 
     /// Relax at `target` from the current state, halving the increment when a minimization
-    /// fails or the stress jumps, at most `max_halvings` times.
+    /// fails or the stress jumps, at most `max_halvings` times. A step that still fails is
+    /// reported with `converged = false` and the state stays at the last relaxed strain; a
+    /// jump that survives the halvings is accepted as a snap-through (`snap = true`).
     pub fn step_to(&mut self, target: f64) -> Step {
         let opts = self.options();
         let mut pending = vec![target];
@@ -282,6 +289,7 @@ impl<'a> Shear<'a> {
         let mut termination = Termination::Converged;
         let mut all_converged = true;
         let mut residual = 0.0;
+        let mut failed: Option<Vec<f64>> = None;
         while let Some(&t) = pending.last() {
             let guess = self.predict(t);
             let mut m = run(
@@ -304,26 +312,32 @@ impl<'a> Shear<'a> {
             let jump = self
                 .last_sigma
                 .is_some_and(|s0| Self::jumped(s0, sigma, self.gamma, t));
-            if (converged && !jump) || retries >= self.params.max_halvings {
+            if converged && (!jump || retries >= self.params.max_halvings) {
                 // Accept: the target, or an intermediate strain on the way to it.
-                snap |= converged && jump;
-                all_converged &= converged;
-                if !converged {
-                    termination = m.termination;
-                }
+                snap |= jump;
                 residual = m.residual;
                 let old = std::mem::replace(&mut self.u, m.x);
                 self.previous = Some((self.gamma, old));
                 self.gamma = t;
                 self.last_sigma = Some(sigma);
                 pending.pop();
+            } else if retries >= self.params.max_halvings {
+                // Give up on this step. The row reports the failed attempt (moved affinely to
+                // the target if it was an intermediate strain), flagged; the run goes on from
+                // the last relaxed state, not from the failed one.
+                all_converged = false;
+                termination = m.termination;
+                residual = m.residual;
+                failed = Some(self.energy.affine_predict(&m.x, target - t));
+                break;
             } else {
                 retries += 1;
                 pending.push(0.5 * (self.gamma + t));
             }
         }
-        let parts = self.energy.parts(target, &self.u);
-        let st = self.energy.stresses(target, &self.u);
+        let x_row = failed.as_deref().unwrap_or(&self.u);
+        let parts = self.energy.parts(target, x_row);
+        let st = self.energy.stresses(target, x_row);
         Step {
             gamma: target,
             sigma_s: st.sigma_s,

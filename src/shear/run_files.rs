@@ -119,12 +119,13 @@ impl RunMeta {
     }
 }
 
-/// Write the CSV of `steps` (with derived columns), the state and then the metadata, each
-/// atomically; the metadata last, so a crash leaves the previous consistent set.
+/// Write the CSV of `steps` (with derived columns), the state (`u` relaxed at `relaxed.0` with
+/// shear stress `relaxed.1`) and then the metadata, each atomically; the metadata last, so a crash leaves the previous consistent set.
 pub fn write_progress(
     paths: &RunPaths,
     meta: &mut RunMeta,
     steps: &[Step],
+    relaxed: (f64, Option<f64>),
     u: &[f64],
     previous: Option<(f64, &[f64])>,
 ) -> Result<(), RunFileError> {
@@ -154,10 +155,9 @@ pub fn write_progress(
         .first()
         .filter(|s| s.converged)
         .map(|s| s.sigma_s / s.gamma);
-    if let Some(last) = steps.last() {
-        meta.state_gamma = last.gamma;
-        meta.state_sigma_s = Some(last.sigma_s);
-    }
+    // The state is the last relaxed one, which after a failed step is not the last row's.
+    meta.state_gamma = relaxed.0;
+    meta.state_sigma_s = relaxed.1;
     let text = toml::to_string(meta).map_err(|e| RunFileError::Format {
         path: paths.meta.clone(),
         msg: e.to_string(),
@@ -422,7 +422,8 @@ pub fn run_to_files(
             )?;
             log(&format!("state saved to {}", p.display()));
         }
-        write_progress(&paths, &mut meta, &steps, &shear.u, shear.previous())?;
+        let state = (shear.gamma, shear.last_sigma());
+        write_progress(&paths, &mut meta, &steps, state, &shear.u, shear.previous())?;
     }
     let failed = steps.iter().filter(|s| !s.converged).count();
     log(&format!(
