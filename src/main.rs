@@ -335,7 +335,17 @@ fn try_main() -> Result<()> {
                 m.width, m.length, m.measured_density, m.seed
             );
             let loaded = match &state {
-                Some(path) => Some(read_state(path, stored.net.nodes.len())?),
+                Some(path) => {
+                    let (sm, pos) = read_state(path, stored.net.nodes.len())?;
+                    anyhow::ensure!(
+                        sm.network_sha256 == stored.digest(),
+                        "{}: the state belongs to another network (network_sha256 {} differs from {})",
+                        path.display(),
+                        sm.network_sha256,
+                        stored.digest()
+                    );
+                    Some((sm, pos))
+                }
                 None => None,
             };
             let strains = loaded
