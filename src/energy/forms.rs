@@ -74,20 +74,9 @@ pub fn bend_angle(d1: Vec2, d2: Vec2) -> f64 {
     d1.cross(d2).atan2(d1.dot(d2))
 }
 
-/// The angle from d1 to d2 on the branch within pi of `branch`: atan2 alone jumps by 2 pi
-/// when a filament folds through 180 degrees; measured around the last relaxed angle it stays
-/// continuous.
-pub fn bend_angle_near(d1: Vec2, d2: Vec2, branch: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let raw = bend_angle(d1, d2);
-    let turns = ((branch - raw) / tau).round();
-    raw + tau * turns
-}
-
-/// Paper Eq. 2: e = (kappa/2) (theta - theta0)^2 / l', theta the signed angle from d1 to d2,
-/// taken on the branch nearest `branch` (see `bend_angle_near`).
-pub fn bend(d1: Vec2, d2: Vec2, theta0: f64, branch: f64, l_prime: f64, kappa: f64) -> BendForm {
-    let theta = bend_angle_near(d1, d2, branch);
+/// Paper Eq. 2: e = (kappa/2) (theta - theta0)^2 / l', theta the signed angle from d1 to d2.
+pub fn bend(d1: Vec2, d2: Vec2, theta0: f64, l_prime: f64, kappa: f64) -> BendForm {
+    let theta = bend_angle(d1, d2);
     let dtheta = theta - theta0;
     let k = kappa / l_prime;
     // theta = phi(d2) - phi(d1)
@@ -136,25 +125,12 @@ mod tests {
         assert!((h[0][0] - 2.0).abs() < 1e-15);
         assert!((h[1][1] - 2.0 * 0.1 / 1.1).abs() < 1e-15);
         // A right angle bend: theta = pi/2.
-        let b = bend(Vec2::new(1.0, 0.0), Vec2::new(0.0, 2.0), 0.0, 0.0, 1.5, 3.0);
+        let b = bend(Vec2::new(1.0, 0.0), Vec2::new(0.0, 2.0), 0.0, 1.5, 3.0);
         let expect = 0.5 * 3.0 / 1.5 * std::f64::consts::FRAC_PI_2.powi(2);
         assert!((b.energy - expect).abs() < 1e-14);
         // Near 180 degrees the atan2 form stays exact on both sides of the cut.
-        let b = bend(
-            Vec2::new(1.0, 0.0),
-            Vec2::new(-1.0, 1e-9),
-            0.0,
-            0.0,
-            1.0,
-            1.0,
-        );
+        let b = bend(Vec2::new(1.0, 0.0), Vec2::new(-1.0, 1e-9), 0.0, 1.0, 1.0);
         assert!((b.dtheta - (std::f64::consts::PI - 1e-9)).abs() < 1e-12);
-        // Folding on through 180 degrees: continuous on the branch near pi, not a 2 pi jump.
-        let past = Vec2::new(-1.0, -1e-9);
-        let b = bend(Vec2::new(1.0, 0.0), past, 0.0, 3.0, 1.0, 1.0);
-        assert!((b.dtheta - (std::f64::consts::PI + 1e-9)).abs() < 1e-12);
-        let b = bend(Vec2::new(1.0, 0.0), past, 0.0, 0.0, 1.0, 1.0);
-        assert!((b.dtheta + (std::f64::consts::PI - 1e-9)).abs() < 1e-12);
     }
 
     #[test]
@@ -183,20 +159,13 @@ mod tests {
                 let fdg = (e(h).1 - e(-h).1).x / (2.0 * h);
                 assert!((fdg - hs[i][0]).abs() < 1e-6 * (1.0 + hs[i][0].abs()));
             }
-            let f = bend(d1, d2, 0.1, 0.1, 0.5, 0.7);
+            let f = bend(d1, d2, 0.1, 0.5, 0.7);
             let hb = bend_hessian(d1, d2, f.dtheta, 0.5, 0.7);
             for i in 0..4 {
                 let shifted = |s: f64| {
                     let mut v = [d1.x, d1.y, d2.x, d2.y];
                     v[i] += s;
-                    bend(
-                        Vec2::new(v[0], v[1]),
-                        Vec2::new(v[2], v[3]),
-                        0.1,
-                        0.1,
-                        0.5,
-                        0.7,
-                    )
+                    bend(Vec2::new(v[0], v[1]), Vec2::new(v[2], v[3]), 0.1, 0.5, 0.7)
                 };
                 let (p, m) = (shifted(h), shifted(-h));
                 let fd = (p.energy - m.energy) / (2.0 * h);

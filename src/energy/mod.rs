@@ -69,10 +69,6 @@ pub struct NetworkEnergy<'a> {
     /// zero instead would leave ~kappa eps W / s^2 spurious forces, comparable to the plate
     /// forces at gamma = 1e-3.
     bend_rest: Vec<f64>,
-    /// Per bend, the angle its current value is measured near (`forms::bend_angle_near`):
-    /// theta0 at first, then the last relaxed angle (`follow_bends`), so that a filament
-    /// folding through 180 degrees keeps a continuous energy.
-    bend_branch: Vec<f64>,
     /// Node -> index of its x dof (y is the next one), or NOT_FREE.
     dof: Vec<u32>,
     /// Node -> index among plate nodes, or NOT_FREE.
@@ -121,7 +117,7 @@ impl<'a> NetworkEnergy<'a> {
                 ]
             })
             .collect::<Vec<[Vec2; 2]>>();
-        let bend_rest: Vec<f64> = bend_ref
+        let bend_rest = bend_ref
             .iter()
             .map(|&[d1, d2]| forms::bend_angle(d1, d2))
             .collect();
@@ -136,10 +132,8 @@ impl<'a> NetworkEnergy<'a> {
                 }
             }
         }
-        let bend_branch = bend_rest.clone();
         NetworkEnergy {
             dof_length,
-            bend_branch,
             bend_rest,
             net,
             mu,
@@ -172,31 +166,6 @@ impl<'a> NetworkEnergy<'a> {
     fn vector(&self, d: Vec2, gamma: f64, a: u32, b: u32, u: &[f64]) -> Vec2 {
         let du = self.disp(b, u) - self.disp(a, u);
         Vec2::new(d.x + gamma * d.y + du.x, d.y + du.y)
-    }
-
-    /// Make the current angles of the state (gamma, u) the branches the next evaluations are
-    /// measured near (call after accepting a relaxed state).
-    pub fn follow_bends(&mut self, gamma: f64, u: &[f64]) {
-        for (k, (b, dref)) in self.net.bends.iter().zip(&self.bend_ref).enumerate() {
-            let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
-            let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-            self.bend_branch[k] = forms::bend_angle_near(d1, d2, self.bend_branch[k]);
-        }
-    }
-
-    /// The branch angles (for saving a run's state).
-    pub fn bend_branches(&self) -> &[f64] {
-        &self.bend_branch
-    }
-
-    /// Restore branch angles saved with `bend_branches`.
-    pub fn set_bend_branches(&mut self, branches: Vec<f64>) {
-        assert_eq!(
-            branches.len(),
-            self.bend_branch.len(),
-            "branches of another network"
-        );
-        self.bend_branch = branches;
     }
 
     /// The affine predictor for a strain increment: every free node moves by
@@ -275,17 +244,16 @@ impl<'a> NetworkEnergy<'a> {
             virial[1] += d.y * g.y;
         }
         if self.kappa != 0.0 {
-            for (((b, dref), &theta0), &branch) in self
+            for ((b, dref), &theta0) in self
                 .net
                 .bends
                 .iter()
                 .zip(&self.bend_ref)
                 .zip(&self.bend_rest)
-                .zip(&self.bend_branch)
             {
                 let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
                 let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-                let f = bend(d1, d2, theta0, branch, b.rest_length, self.kappa);
+                let f = bend(d1, d2, theta0, b.rest_length, self.kappa);
                 parts.bend += f.energy;
                 add(b.a, -1.0 * f.grad[0]);
                 add(b.b, f.grad[0] - f.grad[1]);
@@ -447,18 +415,17 @@ impl<'a> NetworkEnergy<'a> {
         }
         // Bend: d1 = r_b - r_a, d2 = r_c - r_b; C[vector][node].
         const BEND_C: [[f64; 3]; 2] = [[-1.0, 1.0, 0.0], [0.0, -1.0, 1.0]];
-        for (k, (((b, dref), &theta0), &branch)) in self
+        for (k, ((b, dref), &theta0)) in self
             .net
             .bends
             .iter()
             .zip(&self.bend_ref)
             .zip(&self.bend_rest)
-            .zip(&self.bend_branch)
             .enumerate()
         {
             let d1 = self.vector(dref[0], gamma, b.a, b.b, u);
             let d2 = self.vector(dref[1], gamma, b.b, b.c, u);
-            let f = bend(d1, d2, theta0, branch, b.rest_length, self.kappa);
+            let f = bend(d1, d2, theta0, b.rest_length, self.kappa);
             let h = bend_hessian(
                 d1,
                 d2,

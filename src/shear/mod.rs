@@ -213,10 +213,8 @@ impl<'a> Shear<'a> {
         u: Vec<f64>,
         last_sigma: Option<f64>,
         previous: Option<(f64, Vec<f64>)>,
-        bend_branches: Vec<f64>,
     ) -> Self {
         let mut s = Shear::new(net, params);
-        s.energy.set_bend_branches(bend_branches);
         assert_eq!(u.len(), s.u.len(), "state of another network");
         s.u = u;
         s.gamma = gamma;
@@ -321,7 +319,6 @@ impl<'a> Shear<'a> {
                 let old = std::mem::replace(&mut self.u, m.x);
                 self.previous = Some((self.gamma, old));
                 self.gamma = t;
-                self.energy.follow_bends(t, &self.u);
                 self.last_sigma = Some(sigma);
                 pending.pop();
             } else if retries >= self.params.max_halvings {

@@ -5,8 +5,6 @@
 //! - `RUN.toml`: metadata (`RunMeta`); its `steps_done` is the commit point of a resume.
 //! - `RUN.state.csv`: `dof,u,u_prev`, the relaxed non-affine displacements after the last
 //!   step and the step before it (the secant predictor needs both).
-//! - `RUN.bends.csv`: `bend,theta`, the branch each bend angle is followed on (see
-//!   `NetworkEnergy::follow_bends`), needed for an exact resume.
 //! - `RUN.states/state-<i>.csv` (+ `.toml`): node positions `id,x,y` at saved strains.
 
 use super::observe::{g_aff, g_affine_measured, g_affine_stretch, rows, Row};
@@ -55,7 +53,6 @@ pub struct RunPaths {
     pub csv: PathBuf,
     pub meta: PathBuf,
     pub state: PathBuf,
-    pub branches: PathBuf,
     pub states_dir: PathBuf,
 }
 
@@ -70,7 +67,6 @@ impl RunPaths {
             csv: csv.to_path_buf(),
             meta: with(".toml"),
             state: with(".state.csv"),
-            branches: with(".bends.csv"),
             states_dir: with(".states"),
         }
     }
@@ -132,13 +128,7 @@ pub fn write_progress(
     relaxed: (f64, Option<f64>),
     u: &[f64],
     previous: Option<(f64, &[f64])>,
-    branches: &[f64],
 ) -> Result<(), RunFileError> {
-    let mut text = String::from("bend,theta\n");
-    for (i, v) in branches.iter().enumerate() {
-        text.push_str(&format!("{i},{v:?}\n"));
-    }
-    write_atomic(&paths.branches, text.as_bytes()).map_err(io_err(&paths.branches))?;
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows(steps) {
         w.serialize(&r).map_err(|e| RunFileError::Format {
@@ -181,7 +171,6 @@ pub struct Resumed {
     pub steps: Vec<Step>,
     pub u: Vec<f64>,
     pub previous: Option<(f64, Vec<f64>)>,
-    pub branches: Vec<f64>,
 }
 
 /// Read a partial run back, checking that it is the same network and parameters.
@@ -189,7 +178,6 @@ pub fn read_progress(
     paths: &RunPaths,
     expect: &RunMeta,
     n_dof: usize,
-    n_bends: usize,
 ) -> Result<Resumed, RunFileError> {
     let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
     let meta: RunMeta = toml::from_str(&text).map_err(|e| RunFileError::Format {
@@ -264,38 +252,11 @@ pub fn read_progress(
         });
     }
     let previous = meta.state_prev_gamma.map(|g| (g, u_prev));
-    let text = std::fs::read_to_string(&paths.branches).map_err(io_err(&paths.branches))?;
-    let mut branches = Vec::new();
-    for (i, line) in text.lines().enumerate().skip(1) {
-        let bad = |msg: String| RunFileError::Format {
-            path: paths.branches.clone(),
-            msg: format!("line {}: {msg}", i + 1),
-        };
-        let (k, v) = line
-            .split_once(',')
-            .ok_or_else(|| bad("expected `bend,theta`".into()))?;
-        if k.parse::<usize>().ok() != Some(branches.len()) {
-            return Err(bad(format!("expected bend {}, got {k:?}", branches.len())));
-        }
-        let v: f64 = v
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite())
-            .ok_or_else(|| bad(format!("expected a finite angle, got {v:?}")))?;
-        branches.push(v);
-    }
-    if branches.len() != n_bends {
-        return Err(RunFileError::Format {
-            path: paths.branches.clone(),
-            msg: format!("{} bends, the network has {n_bends}", branches.len()),
-        });
-    }
     Ok(Resumed {
         meta,
         steps,
         u,
         previous,
-        branches,
     })
 }
 
@@ -410,7 +371,7 @@ pub fn run_to_files(
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
     if resume && paths.meta.exists() {
-        let r = read_progress(&paths, &meta, shear.energy.n_dof(), stored.net.bends.len())?;
+        let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
         log(&format!(
             "resuming after {} of {} steps",
             r.steps.len(),
@@ -423,7 +384,6 @@ pub fn run_to_files(
             r.u,
             r.meta.state_sigma_s,
             r.previous,
-            r.branches,
         );
         steps = r.steps;
     }
@@ -463,15 +423,7 @@ pub fn run_to_files(
             log(&format!("state saved to {}", p.display()));
         }
         let state = (shear.gamma, shear.last_sigma());
-        write_progress(
-            &paths,
-            &mut meta,
-            &steps,
-            state,
-            &shear.u,
-            shear.previous(),
-            shear.energy.bend_branches(),
-        )?;
+        write_progress(&paths, &mut meta, &steps, state, &shear.u, shear.previous())?;
     }
     let failed = steps.iter().filter(|s| !s.converged).count();
     log(&format!(
