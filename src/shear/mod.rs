@@ -44,6 +44,10 @@ pub struct ShearParams {
     /// Cap on one minimization, in seconds (0: none).
     #[arg(long, default_value_t = 0.0)]
     pub step_time_limit: f64,
+    /// Iteration cap on one minimization (0: 500 for Newton, 1,000,000 for the others). A
+    /// cap, unlike a time limit, gives the same result on every machine.
+    #[arg(long, default_value_t = 0)]
+    pub max_iter: u64,
     /// Initial guess of each step.
     #[arg(long, value_enum, default_value_t = Predictor::Affine)]
     pub predictor: Predictor,
@@ -73,10 +77,16 @@ impl Default for ShearParams {
             negative: false,
             max_halvings: 4,
             step_time_limit: 0.0,
+            max_iter: 0,
             predictor: Predictor::Affine,
         }
     }
 }
+
+/// Default iteration cap of a Newton minimization in a shear step. On W = 7, L/l_c = 15 the
+/// converged steps took 4 to 300 iterations (the most, 297, at gamma ~ 0.5 over two halves); a step
+/// at gamma = 2 ran for over 5 minutes without one.
+pub const NEWTON_MAX_ITER: u64 = 500;
 
 /// A parameter refused before any work: names the key and what was expected.
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -243,6 +253,11 @@ impl<'a> Shear<'a> {
             ftol: self.params.ftol,
             time_limit: (self.params.step_time_limit > 0.0)
                 .then(|| Duration::from_secs_f64(self.params.step_time_limit)),
+            max_iter: match (self.params.max_iter, self.params.solver) {
+                (0, Solver::Newton) => NEWTON_MAX_ITER,
+                (0, _) => 1_000_000,
+                (n, _) => n,
+            },
             ..Options::default()
         }
     }
