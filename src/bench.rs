@@ -123,41 +123,27 @@ pub fn run_bench(
                 m.residual
             ));
             for &tol in &p.ladder {
-                let row = match m.milestones.iter().find(|ms| ms.tolerance == tol) {
-                    Some(ms) => {
-                        let s = e.stresses(p.gamma_to, &ms.x).sigma_s;
-                        BenchRow {
-                            solver: solver.as_str(),
-                            kappa,
-                            tolerance: tol,
-                            seconds: ms.seconds,
-                            energy_evals: ms.counts.energy_evals,
-                            gradient_evals: ms.counts.gradient_evals,
-                            factorizations: ms.counts.factorizations,
-                            residual: ms.residual,
-                            sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
-                            // The final tolerance also needs the run's own verdict (a saddle
-                            // reached at the tolerance is not converged).
-                            converged: tol > opts.ftol || m.termination.converged(),
-                        }
-                    }
-                    None => {
-                        let s = e.stresses(p.gamma_to, &m.x).sigma_s;
-                        BenchRow {
-                            solver: solver.as_str(),
-                            kappa,
-                            tolerance: tol,
-                            seconds: m.seconds,
-                            energy_evals: m.counts.energy_evals,
-                            gradient_evals: m.counts.gradient_evals,
-                            factorizations: m.counts.factorizations,
-                            residual: m.residual,
-                            sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
-                            converged: false,
-                        }
-                    }
+                // The first time the run reached `tol`, or its end if it never did.
+                let reached = m.milestones.iter().find(|ms| ms.tolerance == tol);
+                let (seconds, counts, residual, x) = match reached {
+                    Some(ms) => (ms.seconds, ms.counts, ms.residual, &ms.x),
+                    None => (m.seconds, m.counts, m.residual, &m.x),
                 };
-                rows.push(row);
+                let s = e.stresses(p.gamma_to, x).sigma_s;
+                rows.push(BenchRow {
+                    solver: solver.as_str(),
+                    kappa,
+                    tolerance: tol,
+                    seconds,
+                    energy_evals: counts.energy_evals,
+                    gradient_evals: counts.gradient_evals,
+                    factorizations: counts.factorizations,
+                    residual,
+                    sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
+                    // The final tolerance also needs the run's own verdict (a saddle reached
+                    // at the tolerance is not converged).
+                    converged: reached.is_some() && (tol > opts.ftol || m.termination.converged()),
+                });
             }
         }
     }

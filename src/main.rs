@@ -112,19 +112,6 @@ enum BenchPart {
     Minimize,
 }
 
-/// Segment strains (l - l0)/l0 from node positions (x unwrapped, as saved by `shear`).
-fn segment_strains(net: &mikado::network::Network, pos: &[mikado::geom::Vec2]) -> Vec<f64> {
-    net.segments
-        .iter()
-        .map(|s| {
-            let a = pos[s.a as usize];
-            let b = pos[s.b as usize];
-            let d = mikado::geom::Vec2::new(b.x + f64::from(s.shift) * net.width - a.x, b.y - a.y);
-            d.norm() / s.rest_length - 1.0
-        })
-        .collect()
-}
-
 fn main() {
     if let Err(e) = try_main() {
         eprintln!("error: {e:#}");
@@ -350,7 +337,7 @@ fn try_main() -> Result<()> {
             };
             let strains = loaded
                 .as_ref()
-                .map(|(_, pos)| segment_strains(&stored.net, pos));
+                .map(|(_, pos)| stored.net.segment_strains_at(pos));
             let scale = strains.as_ref().map_or(1.0, |s| {
                 let mut a: Vec<f64> = s.iter().map(|v| v.abs()).collect();
                 a.sort_by(|x, y| x.total_cmp(y));

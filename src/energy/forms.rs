@@ -12,18 +12,7 @@ pub fn stretch(d: Vec2, l0: f64, mu: f64) -> (f64, Vec2, [[f64; 2]; 2]) {
     let e = 0.5 * k * (l - l0) * (l - l0);
     let n = (1.0 / l) * d;
     let t = k * (l - l0);
-    // d2e/dd2 = k [n n^T + ((l - l0)/l) (I - n n^T)]
-    let c = (l - l0) / l;
-    let h = [
-        [
-            k * (n.x * n.x + c * (1.0 - n.x * n.x)),
-            k * (1.0 - c) * n.x * n.y,
-        ],
-        [
-            k * (1.0 - c) * n.x * n.y,
-            k * (n.y * n.y + c * (1.0 - n.y * n.y)),
-        ],
-    ];
+    let h = stretch_matrix(k, n, (l - l0) / l);
     (e, t * n, h)
 }
 
@@ -31,18 +20,15 @@ pub fn stretch(d: Vec2, l0: f64, mu: f64) -> (f64, Vec2, [[f64; 2]; 2]) {
 /// transverse term k ((l - l0)/l) (I - n n^T) only when the segment is stretched.
 pub fn stretch_hessian_psd(d: Vec2, l0: f64, mu: f64) -> [[f64; 2]; 2] {
     let l = d.norm();
-    let k = mu / l0;
-    let n = (1.0 / l) * d;
-    let c = ((l - l0) / l).max(0.0);
+    stretch_matrix(mu / l0, (1.0 / l) * d, ((l - l0) / l).max(0.0))
+}
+
+/// k [n n^T + c (I - n n^T)]: the stretch Hessian with transverse factor c = (l - l0)/l.
+fn stretch_matrix(k: f64, n: Vec2, c: f64) -> [[f64; 2]; 2] {
+    let off = k * (1.0 - c) * n.x * n.y;
     [
-        [
-            k * (n.x * n.x + c * (1.0 - n.x * n.x)),
-            k * (1.0 - c) * n.x * n.y,
-        ],
-        [
-            k * (1.0 - c) * n.x * n.y,
-            k * (n.y * n.y + c * (1.0 - n.y * n.y)),
-        ],
+        [k * (n.x * n.x + c * (1.0 - n.x * n.x)), off],
+        [off, k * (n.y * n.y + c * (1.0 - n.y * n.y))],
     ]
 }
 

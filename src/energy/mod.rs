@@ -192,16 +192,6 @@ impl<'a> NetworkEnergy<'a> {
             .collect()
     }
 
-    /// Strain (l - l0)/l0 of every segment.
-    pub fn segment_strains(&self, gamma: f64, u: &[f64]) -> Vec<f64> {
-        self.net
-            .segments
-            .iter()
-            .zip(&self.seg_ref)
-            .map(|(s, &d)| self.vector(d, gamma, s.a, s.b, u).norm() / s.rest_length - 1.0)
-            .collect()
-    }
-
     /// The one pass over all terms: energy parts, optionally the gradient over free dofs, the
     /// force on each plate node and the virial sums (sum d_y f_x, sum d_y f_y).
     fn accumulate(

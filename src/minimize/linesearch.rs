@@ -123,7 +123,10 @@ pub fn wolfe<O: Objective + ?Sized>(
         std::mem::swap(&mut lo, out);
         lo_f = lo.f();
         if evals >= prm.max_evals {
-            return finish(lo, out, Ok(()));
+            {
+                *out = lo;
+                return Ok(());
+            }
         }
         alpha *= 4.0;
     }
@@ -134,7 +137,10 @@ pub fn wolfe<O: Objective + ?Sized>(
         {
             // Accept the best sufficient-decrease point if there is one.
             if lo.alpha > 0.0 {
-                return finish(lo, out, Ok(()));
+                {
+                    *out = lo;
+                    return Ok(());
+                }
             }
             return Err(Termination::LineSearchFailed);
         }
@@ -168,13 +174,6 @@ pub fn wolfe<O: Objective + ?Sized>(
         std::mem::swap(&mut lo, spare);
         lo_f = lo.f();
     }
-}
-
-fn finish(lo: Trial, out: &mut Trial, r: Result<(), Termination>) -> Result<(), Termination> {
-    if r.is_ok() {
-        *out = lo;
-    }
-    r
 }
 
 /// Zero of the linear interpolant of the slope between lo and hi, safeguarded.

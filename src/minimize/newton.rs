@@ -50,6 +50,8 @@ struct Symbolic {
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
     chol: SymbolicCholesky<usize>,
+    /// Positions of the diagonal entries among the values.
+    diag: Vec<usize>,
     l_values: Vec<f64>,
     mem: MemBuffer,
 }
@@ -77,6 +79,7 @@ impl Symbolic {
             col_ptr: pat.col_ptr.clone(),
             row_idx: pat.row_idx.clone(),
             chol,
+            diag: pat.diagonal_slots(),
             l_values,
             mem: MemBuffer::new(req),
         }
@@ -149,21 +152,26 @@ impl Newton {
         tau_start: f64,
         tries: usize,
     ) -> Result<f64, Termination> {
-        let diag = obj.pattern().diagonal_slots();
-        let max_diag = diag
+        let sym = self.symbolic.as_mut().expect("load() first");
+        let max_diag = sym
+            .diag
             .iter()
             .fold(0.0f64, |m, &k| m.max(self.h[k].abs()))
             .max(1e-300);
         let tau_min = 1e-10 * max_diag;
         let mut tau = if tau_start >= tau_min { tau_start } else { 0.0 };
-        let sym = self.symbolic.as_mut().expect("load() first");
         for _ in 0..tries {
-            self.shifted.clone_from(&self.h);
-            for &k in &diag {
-                self.shifted[k] += tau;
-            }
             obj.add_factorization();
-            if sym.factorize(&self.shifted) {
+            let ok = if tau == 0.0 {
+                sym.factorize(&self.h)
+            } else {
+                self.shifted.clone_from(&self.h);
+                for &k in &sym.diag {
+                    self.shifted[k] += tau;
+                }
+                sym.factorize(&self.shifted)
+            };
+            if ok {
                 return Ok(tau);
             }
             tau = (4.0 * tau).max(tau_min);
@@ -335,11 +343,8 @@ impl<O: SparseHessian + ?Sized> Method<O> for Newton {
             return Ok(Verdict::Minimum);
         }
         let (mut v, lambda) = self.lowest_mode(obj);
-        let max_diag = obj
-            .pattern()
-            .diagonal_slots()
-            .iter()
-            .fold(0.0f64, |m, &k| m.max(self.h[k].abs()));
+        let diag = &self.symbolic.as_ref().expect("factorized").diag;
+        let max_diag = diag.iter().fold(0.0f64, |m, &k| m.max(self.h[k].abs()));
         if lambda >= -1e-10 * max_diag {
             // Indefinite only at round-off level: a minimum as far as double precision sees.
             return Ok(Verdict::Minimum);

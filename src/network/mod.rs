@@ -150,6 +150,18 @@ impl Network {
         Ok(())
     }
 
+    /// Strain (l - l0)/l0 of every segment for node positions `pos` (x not wrapped).
+    pub fn segment_strains_at(&self, pos: &[Vec2]) -> Vec<f64> {
+        self.segments
+            .iter()
+            .map(|s| {
+                let (a, b) = (pos[s.a as usize], pos[s.b as usize]);
+                let d = Vec2::new(b.x + f64::from(s.shift) * self.width - a.x, b.y - a.y);
+                d.norm() / s.rest_length - 1.0
+            })
+            .collect()
+    }
+
     /// Reference angle of the bend `a -> b -> c` computed from the node positions.
     pub fn ref_angle(&self, b: &Bend) -> f64 {
         signed_angle(

@@ -238,11 +238,6 @@ impl<'a> Shear<'a> {
         self.last_sigma
     }
 
-    /// Newton steps taken so far with the exact and with the projected Hessian.
-    pub fn newton_steps(&self) -> (u64, u64) {
-        (self.newton.exact_steps, self.newton.projected_steps)
-    }
-
     /// The relaxed state before the current one, if any (strain and displacements).
     pub fn previous(&self) -> Option<(f64, &[f64])> {
         self.previous.as_ref().map(|(g, u)| (*g, u.as_slice()))
