@@ -11,7 +11,7 @@ use crate::energy::NetworkEnergy;
 use crate::minimize::newton::Newton;
 use crate::minimize::{run, Options, Solver, DEFAULT_FTOL};
 use crate::network::Network;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
 /// What to benchmark.
@@ -40,9 +40,9 @@ impl Default for BenchParams {
 }
 
 /// One row of the benchmark table (the CSV columns of issue 3).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BenchRow {
-    pub solver: &'static str,
+    pub solver: Solver,
     pub kappa: f64,
     pub tolerance: f64,
     pub seconds: f64,
@@ -51,6 +51,9 @@ pub struct BenchRow {
     pub factorizations: u64,
     pub residual: f64,
     pub sigma_s_error: f64,
+    /// |sigma_n - reference| / |reference sigma_s|: relative to the shear stress, since
+    /// sigma_n passes through zero at small strain.
+    pub sigma_n_error: f64,
     pub converged: bool,
 }
 
@@ -59,6 +62,7 @@ pub struct BenchRow {
 pub struct Reference {
     pub kappa: f64,
     pub sigma_s: f64,
+    pub sigma_n: f64,
     pub seconds: f64,
     pub residual: f64,
     pub converged: bool,
@@ -98,10 +102,12 @@ pub fn run_bench(
         };
         let reference =
             run(Solver::Newton, &mut newton, &obj, guess.clone(), &tight).expect("finite start");
-        let sigma_ref = e.stresses(p.gamma_to, &reference.x).sigma_s;
+        let stress_ref = e.stresses(p.gamma_to, &reference.x);
+        let sigma_ref = stress_ref.sigma_s;
         refs.push(Reference {
             kappa,
             sigma_s: sigma_ref,
+            sigma_n: stress_ref.sigma_n,
             seconds: reference.seconds,
             residual: reference.residual,
             converged: reference.termination.converged(),
@@ -129,9 +135,10 @@ pub fn run_bench(
                     Some(ms) => (ms.seconds, ms.counts, ms.residual, &ms.x),
                     None => (m.seconds, m.counts, m.residual, &m.x),
                 };
-                let s = e.stresses(p.gamma_to, x).sigma_s;
+                let st = e.stresses(p.gamma_to, x);
+                let s = st.sigma_s;
                 rows.push(BenchRow {
-                    solver: solver.as_str(),
+                    solver,
                     kappa,
                     tolerance: tol,
                     seconds,
@@ -140,6 +147,7 @@ pub fn run_bench(
                     factorizations: counts.factorizations,
                     residual,
                     sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
+                    sigma_n_error: ((st.sigma_n - stress_ref.sigma_n) / sigma_ref).abs(),
                     // The final tolerance also needs the run's own verdict (a saddle reached
                     // at the tolerance is not converged).
                     converged: reached.is_some() && (tol > opts.ftol || m.termination.converged()),

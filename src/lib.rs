@@ -8,10 +8,12 @@
 //! See ARCHITECTURE.md for the map and its invariants.
 
 pub mod bench;
+pub mod collapse;
 pub mod energy;
 pub mod geom;
 pub mod hash;
 pub mod minimize;
 pub mod network;
+pub mod pipeline;
 pub mod plot;
 pub mod shear;

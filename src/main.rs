@@ -6,7 +6,12 @@ use mikado::bench::{bench_generate, peak_rss_bytes, run_bench, BenchParams, GENE
 use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
-use mikado::plot::network::{draw_network, NetworkPicture};
+use mikado::pipeline::audit::{audit, AuditManifest};
+use mikado::pipeline::config::{PipelineFile, Profile};
+use mikado::pipeline::plan::Plan;
+use mikado::pipeline::store::Store;
+use mikado::pipeline::{execute, publish, status_line, Fate};
+use mikado::plot::network::draw_state;
 use mikado::shear::run_files::{read_state, run_to_files};
 use mikado::shear::ShearParams;
 use std::path::PathBuf;
@@ -90,6 +95,35 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Run the pipeline of pipeline.toml: compute what the selected figures need (cached
+    /// artifacts are reused) and write the figures and their audit manifest.
+    Run {
+        #[command(flatten)]
+        args: PipelineArgs,
+        /// Independent artifacts built at once (default: all cores).
+        #[arg(short, long)]
+        jobs: Option<usize>,
+    },
+    /// List the artifacts of a profile's figures: cached, stale, corrupt or missing.
+    Status {
+        #[command(flatten)]
+        args: PipelineArgs,
+    },
+    /// Recompute the artifacts listed in an audit manifest from their seeds, in a scratch
+    /// cache, and compare them with the manifest, artifact by artifact.
+    Audit {
+        manifest: PathBuf,
+        #[arg(long)]
+        figure: Option<String>,
+        /// The cache the manifest was made from (for float differences).
+        #[arg(long, default_value = "cache")]
+        cache: PathBuf,
+        /// Scratch cache (default: a new temporary directory, removed afterwards).
+        #[arg(long)]
+        scratch: Option<PathBuf>,
+        #[arg(short, long)]
+        jobs: Option<usize>,
+    },
     /// Draw a network as SVG: the reference state, or a saved strained state coloured by
     /// segment strain (red stretched, blue compressed).
     Draw {
@@ -106,6 +140,24 @@ enum Cmd {
     },
 }
 
+/// Where the pipeline reads its declaration and keeps its cache.
+#[derive(clap::Args)]
+struct PipelineArgs {
+    /// The profile of pipeline.toml to use.
+    #[arg(long, default_value = "paper")]
+    profile: String,
+    /// Only these figures (and what they need); repeatable. Default: every declared figure.
+    #[arg(long = "figure")]
+    figures: Vec<String>,
+    #[arg(long, default_value = "pipeline.toml")]
+    config: PathBuf,
+    #[arg(long, default_value = "cache")]
+    cache: PathBuf,
+    /// Where the figures and the audit manifest go (default: figures/<profile>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum BenchPart {
     Generate,
@@ -119,8 +171,133 @@ fn main() {
     }
 }
 
+fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+fn log_line(m: &str) {
+    eprintln!("{m}");
+}
+
+fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
+    let file = PipelineFile::load(&args.config)?;
+    let profile = file.profile(&args.profile, &args.config)?.clone();
+    Ok((file, profile))
+}
+
 fn try_main() -> Result<()> {
     match Cli::parse().cmd {
+        Cmd::Run { args, jobs } => {
+            let (_, profile) = load_profile(&args)?;
+            let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+            let store = Store::new(&args.cache);
+            let jobs = jobs.unwrap_or_else(default_jobs).max(1);
+            eprintln!(
+                "profile {}: {} artifacts for {}; {jobs} jobs; cache {}",
+                args.profile,
+                plan.tasks.len(),
+                if args.figures.is_empty() {
+                    "every figure".to_string()
+                } else {
+                    args.figures.join(", ")
+                },
+                args.cache.display()
+            );
+            let outcome = execute(&plan, &store, jobs, &log_line);
+            let out = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+            let figures: Vec<String> = if args.figures.is_empty() {
+                mikado::pipeline::config::FIGURES
+                    .iter()
+                    .filter(|f| profile.figure_declared(f))
+                    .map(|f| f.to_string())
+                    .collect()
+            } else {
+                args.figures.clone()
+            };
+            let manifest = publish(
+                &args.profile,
+                &profile,
+                &figures,
+                &plan,
+                &outcome,
+                &store,
+                &out,
+            )
+            .map_err(anyhow::Error::msg)?;
+            if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
+                eprintln!("nothing to recompute: every artifact was cached");
+            }
+            eprintln!("{}", outcome.summary());
+            eprintln!(
+                "figures in {}, audit manifest {}",
+                out.display(),
+                manifest.display()
+            );
+            for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
+                if let Fate::Failed(e) = f {
+                    eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
+                }
+            }
+            anyhow::ensure!(
+                outcome.failed() == 0,
+                "{} artifacts failed or were skipped",
+                outcome.failed()
+            );
+        }
+        Cmd::Status { args } => {
+            let (_, profile) = load_profile(&args)?;
+            let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+            let store = Store::new(&args.cache);
+            let out = args
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+            let locked = AuditManifest::load(&out.join("audit.toml")).ok();
+            for t in &plan.tasks {
+                println!("{}", status_line(t, &store, locked.as_ref()));
+            }
+        }
+        Cmd::Audit {
+            manifest,
+            figure,
+            cache,
+            scratch,
+            jobs,
+        } => {
+            let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
+            let temp = scratch.is_none();
+            let scratch = scratch.unwrap_or_else(|| {
+                std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
+            });
+            let original = Store::new(&cache);
+            let lines = audit(
+                &m,
+                figure.as_deref(),
+                &Store::new(&scratch),
+                cache.exists().then_some(&original),
+                jobs.unwrap_or_else(default_jobs).max(1),
+                &log_line,
+            )
+            .map_err(anyhow::Error::msg)?;
+            if temp {
+                let _ = std::fs::remove_dir_all(&scratch);
+            }
+            let bad = lines.iter().filter(|l| !l.matched).count();
+            for l in &lines {
+                println!(
+                    "{:<9} {:<70} {} {}",
+                    l.stage,
+                    l.label,
+                    if l.matched { "OK  " } else { "DIFF" },
+                    l.detail
+                );
+            }
+            println!("{} artifacts audited, {bad} differ", lines.len());
+            anyhow::ensure!(bad == 0, "{bad} artifacts do not reproduce");
+        }
         Cmd::Generate {
             width,
             length,
@@ -268,7 +445,7 @@ fn try_main() -> Result<()> {
             for r in &rows {
                 println!(
                     "{:<7} {:>7.0e} {:>9.0e} {:>9.3} {:>10} {:>10} {:>6} {:>9.2e} {:>11.2e} {}",
-                    r.solver,
+                    r.solver.as_str(),
                     r.kappa,
                     r.tolerance,
                     r.seconds,
@@ -316,11 +493,6 @@ fn try_main() -> Result<()> {
         } => {
             let stored = read_dir(&network)
                 .with_context(|| format!("reading network {}", network.display()))?;
-            let m = &stored.meta;
-            let title = format!(
-                "W = {}, L = {}, L/l_c = {:.2}, seed {}",
-                m.width, m.length, m.measured_density, m.seed
-            );
             let loaded = match &state {
                 Some(path) => {
                     let (sm, pos) = read_state(path, stored.net.nodes.len())?;
@@ -335,29 +507,12 @@ fn try_main() -> Result<()> {
                 }
                 None => None,
             };
-            let strains = loaded
-                .as_ref()
-                .map(|(_, pos)| stored.net.segment_strains_at(pos));
-            let scale = strains.as_ref().map_or(1.0, |s| {
-                let mut a: Vec<f64> = s.iter().map(|v| v.abs()).collect();
-                a.sort_by(|x, y| x.total_cmp(y));
-                // Saturate the colour at the 95th percentile of |strain|.
-                a.get(a.len() * 95 / 100).copied().unwrap_or(1.0).max(1e-12)
-            });
-            let pic = NetworkPicture {
-                net: &stored.net,
-                positions: loaded.as_ref().map(|(_, p)| p.as_slice()),
-                gamma: loaded.as_ref().map_or(0.0, |(m, _)| m.gamma),
-                segment_strain: strains.as_deref(),
-                strain_scale: scale,
-                title: match &loaded {
-                    Some((sm, _)) => {
-                        format!("{title}, kappa = {:e}, gamma = {:.4}", sm.kappa, sm.gamma)
-                    }
-                    None => title,
-                },
-            };
-            draw_network(&pic, &out, size)?;
+            draw_state(
+                &stored,
+                loaded.as_ref().map(|(m, p)| (m, p.as_slice())),
+                &out,
+                size,
+            )?;
             println!("drawn to {}", out.display());
         }
     }

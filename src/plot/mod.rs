@@ -1,5 +1,7 @@
 //! SVG figures. No physics here: every number drawn is computed elsewhere.
 
+pub mod chart;
+pub mod figures;
 pub mod network;
 
 /// An error writing a figure.

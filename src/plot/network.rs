@@ -119,3 +119,38 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
     root.present().map_err(|e| err(&e))?;
     Ok(())
 }
+
+/// Draw a stored network, or one of its saved strained states coloured by segment strain
+/// (saturating at the 95th percentile of |strain|), as `mikado draw` and Fig. 1 do.
+/// Returns the segment strains drawn (empty for the reference state).
+pub fn draw_state(
+    stored: &crate::network::io::StoredNetwork,
+    state: Option<(&crate::shear::run_files::StateMeta, &[Vec2])>,
+    out: &Path,
+    size_px: u32,
+) -> Result<Vec<f64>, PlotError> {
+    let m = &stored.meta;
+    let title = format!(
+        "W = {}, L = {}, L/l_c = {:.2}, seed {}",
+        m.width, m.length, m.measured_density, m.seed
+    );
+    let strains = state
+        .map(|(_, pos)| stored.net.segment_strains_at(pos))
+        .unwrap_or_default();
+    let mut a: Vec<f64> = strains.iter().map(|v| v.abs()).collect();
+    a.sort_by(|x, y| x.total_cmp(y));
+    let scale = a.get(a.len() * 95 / 100).copied().unwrap_or(1.0).max(1e-12);
+    let pic = NetworkPicture {
+        net: &stored.net,
+        positions: state.map(|(_, p)| p),
+        gamma: state.map_or(0.0, |(sm, _)| sm.gamma),
+        segment_strain: state.map(|_| strains.as_slice()),
+        strain_scale: scale,
+        title: match state {
+            Some((sm, _)) => format!("{title}, kappa = {:e}, gamma = {:.4}", sm.kappa, sm.gamma),
+            None => title,
+        },
+    };
+    draw_network(&pic, out, size_px)?;
+    Ok(strains)
+}

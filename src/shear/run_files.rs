@@ -437,3 +437,54 @@ pub fn run_to_files(
     ));
     Ok(meta)
 }
+
+/// Read a finished or partial run: its metadata and CSV rows (every float finite or empty).
+pub fn read_run(csv: &Path) -> Result<(RunMeta, Vec<Row>), RunFileError> {
+    let paths = RunPaths::new(csv);
+    let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
+    let meta: RunMeta = toml::from_str(&text).map_err(|e| RunFileError::Format {
+        path: paths.meta.clone(),
+        msg: e.to_string(),
+    })?;
+    let mut rdr = csv::Reader::from_path(&paths.csv).map_err(|e| RunFileError::Format {
+        path: paths.csv.clone(),
+        msg: e.to_string(),
+    })?;
+    let mut rows = Vec::new();
+    for (i, r) in rdr.deserialize::<Row>().enumerate() {
+        let bad = |msg: String| RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!("line {}: {msg}", i + 2),
+        };
+        let row = r.map_err(|e| bad(e.to_string()))?;
+        let floats = [
+            row.gamma,
+            row.sigma_s,
+            row.sigma_n,
+            row.energy,
+            row.g,
+            row.neg_ratio,
+        ];
+        if floats
+            .iter()
+            .chain(row.k.iter())
+            .chain(row.b.iter())
+            .any(|v| !v.is_finite())
+            && row.converged
+        {
+            return Err(bad("a converged row with a value that is not finite".into()));
+        }
+        rows.push(row);
+    }
+    if rows.len() != meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!(
+                "{} rows but the metadata says {} steps are done",
+                rows.len(),
+                meta.steps_done
+            ),
+        });
+    }
+    Ok((meta, rows))
+}

@@ -1,0 +1,394 @@
+//! Observables of a run, normalized as the paper plots them, and their ensemble averages over
+//! seeds (the `observe` and `collapse` stages).
+//!
+//! Normalizations (paper p. 3–4): K/G_AFF and G/G_AFF with G_AFF = (pi/16)(mu/L)(L/l_c + 2 l_c/L
+//! - 3) (`shear::observe::g_aff`); sigma_S/kappa (collapse of -sigma_N/sigma_S and B across
+//! kappa, Fig. 3b, c insets); sigma_S l_c^3 (collapse of B across densities, Fig. 3d inset).
+//! Stresses are as `shear` writes them (force per length of plate, in units of mu).
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The columns of an observation table, after `gamma` and `converged`.
+pub const OBSERVABLES: [&str; 12] = [
+    "sigma_s",
+    "sigma_n",
+    "g",
+    "k",
+    "neg_ratio",
+    "b",
+    "g_over_gaff",
+    "k_over_gaff",
+    "sigma_s_over_gaff",
+    "sigma_n_over_gaff",
+    "sigma_s_over_kappa",
+    "sigma_s_lc3",
+];
+
+/// Index of an observable in [`OBSERVABLES`].
+pub fn col(name: &str) -> usize {
+    OBSERVABLES
+        .iter()
+        .position(|n| *n == name)
+        .unwrap_or_else(|| panic!("unknown observable {name}"))
+}
+
+/// The constants of one run that the normalizations use.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunConstants {
+    pub kappa: f64,
+    pub mu: f64,
+    pub length: f64,
+    pub width: f64,
+    pub l_c: f64,
+    pub measured_density: f64,
+    pub g_aff: f64,
+    pub g_affine_measured: f64,
+    /// Small-strain modulus sigma_s/gamma at the first step (None if it did not converge).
+    pub g0: Option<f64>,
+    pub steps: usize,
+    pub converged_steps: usize,
+}
+
+/// One run's observables at one strain. Unconverged steps keep their row (flagged) and no
+/// values, so nothing downstream can use them as data.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObsRow {
+    pub gamma: f64,
+    pub converged: bool,
+    pub values: [Option<f64>; OBSERVABLES.len()],
+}
+
+/// Observables of one run from its CSV rows.
+pub fn observe(rows: &[crate::shear::observe::Row], c: &RunConstants) -> Vec<ObsRow> {
+    rows.iter()
+        .map(|r| {
+            let mut v = [None; OBSERVABLES.len()];
+            if r.converged {
+                let lc3 = c.l_c.powi(3);
+                let all = [
+                    Some(r.sigma_s),
+                    Some(r.sigma_n),
+                    Some(r.g),
+                    r.k,
+                    Some(r.neg_ratio),
+                    r.b,
+                    Some(r.g / c.g_aff),
+                    r.k.map(|k| k / c.g_aff),
+                    Some(r.sigma_s / c.g_aff),
+                    Some(r.sigma_n / c.g_aff),
+                    Some(r.sigma_s / c.kappa),
+                    Some(r.sigma_s * lc3),
+                ];
+                for (slot, x) in v.iter_mut().zip(all) {
+                    *slot = x.filter(|x| x.is_finite());
+                }
+            }
+            ObsRow {
+                gamma: r.gamma,
+                converged: r.converged,
+                values: v,
+            }
+        })
+        .collect()
+}
+
+/// The ensemble of one point at one strain: how many runs converged there, and the mean and
+/// sample standard deviation of each observable over them. A mean is given only where every
+/// run of the ensemble converged (`n == n_runs`): a mean over the survivors would be biased.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeriesRow {
+    pub gamma: f64,
+    pub n: usize,
+    pub n_runs: usize,
+    pub mean: [Option<f64>; OBSERVABLES.len()],
+    pub std: [Option<f64>; OBSERVABLES.len()],
+}
+
+/// Ensemble statistics of one point (one density, kappa and schedule over seeds).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeriesMeta {
+    pub kappa: f64,
+    pub length: f64,
+    pub width: f64,
+    pub target_density: f64,
+    pub seeds: Vec<u64>,
+    /// Mean over seeds of the measured L/l_c, l_c and G_AFF.
+    pub measured_density: f64,
+    pub l_c: f64,
+    pub g_aff: f64,
+    pub g_affine_measured: f64,
+    pub g0_mean: Option<f64>,
+    pub g0_std: Option<f64>,
+}
+
+fn mean_std(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    let m = xs.iter().sum::<f64>() / n;
+    let var = if xs.len() > 1 {
+        xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    (m, var.sqrt())
+}
+
+/// Average runs with one strain schedule; seeds in the given order (fixed-order sums).
+pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, String> {
+    let n_runs = runs.len();
+    let first = runs.first().ok_or("an ensemble of no runs")?;
+    for (i, r) in runs.iter().enumerate() {
+        if r.len() != first.len() || r.iter().zip(first).any(|(a, b)| a.gamma != b.gamma) {
+            return Err(format!("run {i} has another strain schedule than run 0"));
+        }
+    }
+    Ok((0..first.len())
+        .map(|j| {
+            let n = runs.iter().filter(|r| r[j].converged).count();
+            let mut mean = [None; OBSERVABLES.len()];
+            let mut std = [None; OBSERVABLES.len()];
+            for c in 0..OBSERVABLES.len() {
+                let xs: Vec<f64> = runs.iter().filter_map(|r| r[j].values[c]).collect();
+                if xs.len() == n_runs {
+                    let (m, s) = mean_std(&xs);
+                    mean[c] = Some(m);
+                    std[c] = Some(s);
+                }
+            }
+            SeriesRow {
+                gamma: first[j].gamma,
+                n,
+                n_runs,
+                mean,
+                std,
+            }
+        })
+        .collect())
+}
+
+/// G0 mean and spread over the runs; None unless every run has one.
+pub fn g0_stats(consts: &[RunConstants]) -> (Option<f64>, Option<f64>) {
+    let g: Vec<f64> = consts.iter().filter_map(|c| c.g0).collect();
+    if g.len() != consts.len() || g.is_empty() {
+        return (None, None);
+    }
+    let (m, s) = mean_std(&g);
+    (Some(m), Some(s))
+}
+
+fn fmt(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| format!("{v:e}"))
+}
+
+fn parse_opt(s: &str, what: &str) -> Result<Option<f64>, String> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("{what}: expected a number, got {s:?}"))?;
+    if !v.is_finite() {
+        return Err(format!("{what}: expected a finite number, got {s:?}"));
+    }
+    Ok(Some(v))
+}
+
+/// Errors reading a table: the file, the line and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct TableError {
+    pub path: String,
+    pub message: String,
+}
+
+fn table_err(path: &Path, message: impl Into<String>) -> TableError {
+    TableError {
+        path: path.display().to_string(),
+        message: message.into(),
+    }
+}
+
+pub fn write_observations(path: &Path, rows: &[ObsRow]) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["gamma", "converged"];
+    header.extend(OBSERVABLES);
+    w.write_record(&header)?;
+    for r in rows {
+        let mut rec = vec![format!("{:e}", r.gamma), r.converged.to_string()];
+        rec.extend(r.values.iter().map(|v| fmt(*v)));
+        w.write_record(&rec)?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    crate::hash::write_atomic(path, &bytes)
+}
+
+pub fn read_observations(path: &Path) -> Result<Vec<ObsRow>, TableError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
+    let mut expected = vec!["gamma".to_string(), "converged".to_string()];
+    expected.extend(OBSERVABLES.iter().map(|s| s.to_string()));
+    let header: Vec<String> = r
+        .headers()
+        .map_err(|e| table_err(path, e.to_string()))?
+        .iter()
+        .map(String::from)
+        .collect();
+    if header != expected {
+        return Err(table_err(
+            path,
+            format!("line 1: expected the header {}", expected.join(",")),
+        ));
+    }
+    let mut out = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.map_err(|e| table_err(path, format!("line {line}: {e}")))?;
+        let gamma = parse_opt(&rec[0], &format!("line {line}, gamma"))
+            .map_err(|m| table_err(path, m))?
+            .ok_or_else(|| table_err(path, format!("line {line}: gamma is empty")))?;
+        let converged = match &rec[1] {
+            "true" => true,
+            "false" => false,
+            s => {
+                return Err(table_err(
+                    path,
+                    format!("line {line}, converged: expected true or false, got {s:?}"),
+                ))
+            }
+        };
+        let mut values = [None; OBSERVABLES.len()];
+        for (c, slot) in values.iter_mut().enumerate() {
+            *slot = parse_opt(&rec[c + 2], &format!("line {line}, {}", OBSERVABLES[c]))
+                .map_err(|m| table_err(path, m))?;
+        }
+        out.push(ObsRow {
+            gamma,
+            converged,
+            values,
+        });
+    }
+    Ok(out)
+}
+
+pub fn write_series(path: &Path, rows: &[SeriesRow]) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["gamma".to_string(), "n".into(), "n_runs".into()];
+    for o in OBSERVABLES {
+        header.push(format!("{o}_mean"));
+        header.push(format!("{o}_std"));
+    }
+    w.write_record(&header)?;
+    for r in rows {
+        let mut rec = vec![
+            format!("{:e}", r.gamma),
+            r.n.to_string(),
+            r.n_runs.to_string(),
+        ];
+        for c in 0..OBSERVABLES.len() {
+            rec.push(fmt(r.mean[c]));
+            rec.push(fmt(r.std[c]));
+        }
+        w.write_record(&rec)?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    crate::hash::write_atomic(path, &bytes)
+}
+
+pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, TableError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
+    let width = 3 + 2 * OBSERVABLES.len();
+    let header = r.headers().map_err(|e| table_err(path, e.to_string()))?;
+    if header.len() != width || &header[0] != "gamma" {
+        return Err(table_err(
+            path,
+            format!("line 1: expected {width} columns starting with gamma"),
+        ));
+    }
+    let mut out = Vec::new();
+    for (i, rec) in r.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.map_err(|e| table_err(path, format!("line {line}: {e}")))?;
+        let num = |j: usize| {
+            parse_opt(&rec[j], &format!("line {line}, column {}", j + 1))
+                .map_err(|m| table_err(path, m))
+        };
+        let count = |j: usize| {
+            rec[j].parse::<usize>().map_err(|_| {
+                table_err(
+                    path,
+                    format!("line {line}, column {}: expected a count", j + 1),
+                )
+            })
+        };
+        let gamma = num(0)?.ok_or_else(|| table_err(path, format!("line {line}: no gamma")))?;
+        let mut mean = [None; OBSERVABLES.len()];
+        let mut std = [None; OBSERVABLES.len()];
+        for c in 0..OBSERVABLES.len() {
+            mean[c] = num(3 + 2 * c)?;
+            std[c] = num(4 + 2 * c)?;
+        }
+        out.push(SeriesRow {
+            gamma,
+            n: count(1)?,
+            n_runs: count(2)?,
+            mean,
+            std,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(gamma: f64, converged: bool, x: f64) -> ObsRow {
+        let mut values = [None; OBSERVABLES.len()];
+        if converged {
+            values[0] = Some(x);
+        }
+        ObsRow {
+            gamma,
+            converged,
+            values,
+        }
+    }
+
+    #[test]
+    fn ensemble_means_only_where_every_run_converged() {
+        let a = vec![row(0.1, true, 1.0), row(0.2, true, 2.0)];
+        let b = vec![row(0.1, true, 3.0), row(0.2, false, 0.0)];
+        let s = ensemble(&[a, b]).unwrap();
+        assert_eq!(s[0].mean[0], Some(2.0));
+        assert!((s[0].std[0].unwrap() - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(s[1].n, 1);
+        assert_eq!(s[1].mean[0], None);
+    }
+
+    #[test]
+    fn ensemble_refuses_mixed_schedules() {
+        let a = vec![row(0.1, true, 1.0)];
+        let b = vec![row(0.2, true, 1.0)];
+        assert!(ensemble(&[a, b]).is_err());
+    }
+
+    #[test]
+    fn tables_round_trip_and_corruption_names_the_line() {
+        let dir = std::env::temp_dir().join(format!("mikado-collapse-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("obs.csv");
+        let rows = vec![row(0.1, true, 1.25e-7), row(0.2, false, 0.0)];
+        write_observations(&p, &rows).unwrap();
+        assert_eq!(read_observations(&p).unwrap(), rows);
+        let text = std::fs::read_to_string(&p).unwrap();
+        std::fs::write(&p, text.replacen("1.25e-7", "NaN", 1)).unwrap();
+        let e = read_observations(&p).unwrap_err().to_string();
+        assert!(e.contains("line 2") && e.contains("sigma_s"), "{e}");
+        let s = ensemble(&[rows.clone(), rows]).unwrap();
+        let q = dir.join("series.csv");
+        write_series(&q, &s).unwrap();
+        assert_eq!(read_series(&q).unwrap(), s);
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

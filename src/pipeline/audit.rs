@@ -1,0 +1,263 @@
+//! The audit manifest written beside the figures (profile, seeds, parameters, tool version,
+//! the key and output hashes of every artifact) and `mikado audit`, which recomputes the
+//! listed artifacts from the seeds in a scratch cache and compares them file by file.
+
+use super::config::Profile;
+use super::plan::Plan;
+use super::store::Store;
+use super::Outcome;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AuditEntry {
+    pub stage: String,
+    pub key: String,
+    pub label: String,
+    pub figures: Vec<String>,
+    pub params: String,
+    pub summary: String,
+    pub outputs: BTreeMap<String, String>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AuditManifest {
+    pub profile: String,
+    pub tool_version: String,
+    pub figures: Vec<String>,
+    /// The profile the figures were computed with (seeds and every parameter).
+    pub config: Profile,
+    pub artifacts: Vec<AuditEntry>,
+}
+
+impl AuditManifest {
+    pub fn new(
+        name: &str,
+        profile: &Profile,
+        figures: &[String],
+        plan: &Plan,
+        outcome: &Outcome,
+    ) -> Self {
+        let artifacts = plan
+            .tasks
+            .iter()
+            .zip(&outcome.manifests)
+            .filter_map(|(t, m)| {
+                let m = m.as_ref()?;
+                Some(AuditEntry {
+                    stage: t.stage.name().to_string(),
+                    key: t.key.clone(),
+                    label: t.label.clone(),
+                    figures: t.figures.clone(),
+                    params: t.params.clone(),
+                    summary: m.summary.clone(),
+                    outputs: m.outputs.clone(),
+                })
+            })
+            .collect();
+        AuditManifest {
+            profile: name.to_string(),
+            tool_version: env!("CARGO_PKG_VERSION").to_string(),
+            figures: figures.to_vec(),
+            config: profile.clone(),
+            artifacts,
+        }
+    }
+
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e))
+    }
+}
+
+/// The largest difference between two CSV files of the same shape: per column name, the
+/// largest |a - b| and |a - b| / max(|a|, |b|); cells that are not numbers must be equal.
+pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, String> {
+    let la: Vec<&str> = a.lines().collect();
+    let lb: Vec<&str> = b.lines().collect();
+    if la.len() != lb.len() {
+        return Err(format!("{} lines against {}", la.len(), lb.len()));
+    }
+    let header: Vec<&str> = la
+        .first()
+        .map(|h| h.split(',').collect())
+        .unwrap_or_default();
+    let mut out: BTreeMap<String, (f64, f64)> = BTreeMap::new();
+    for (n, (x, y)) in la.iter().zip(&lb).enumerate().skip(1) {
+        let cx: Vec<&str> = x.split(',').collect();
+        let cy: Vec<&str> = y.split(',').collect();
+        if cx.len() != cy.len() {
+            return Err(format!(
+                "line {}: {} cells against {}",
+                n + 1,
+                cx.len(),
+                cy.len()
+            ));
+        }
+        for (c, (p, q)) in cx.iter().zip(&cy).enumerate() {
+            if p == q {
+                continue;
+            }
+            let name = header.get(c).copied().unwrap_or("?").to_string();
+            match (p.parse::<f64>(), q.parse::<f64>()) {
+                (Ok(u), Ok(v)) => {
+                    let d = (u - v).abs();
+                    let r = d / u.abs().max(v.abs()).max(f64::MIN_POSITIVE);
+                    let e = out.entry(name).or_insert((0.0, 0.0));
+                    e.0 = e.0.max(d);
+                    e.1 = e.1.max(r);
+                }
+                _ => {
+                    return Err(format!(
+                        "line {}, column {name}: {p:?} against {q:?}",
+                        n + 1
+                    ))
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// One artifact's audit verdict.
+#[derive(Clone, Debug)]
+pub struct AuditLine {
+    pub stage: String,
+    pub label: String,
+    pub matched: bool,
+    pub detail: String,
+}
+
+/// Columns that hold wall-clock times: they differ between any two runs by nature.
+pub fn is_timing_column(name: &str) -> bool {
+    name == "seconds"
+}
+
+/// Recompute the manifest's artifacts (of `figure`, or all) in `scratch` and compare.
+/// `original` is the cache the manifest was made from, if still present (for float
+/// differences; without it only hashes are compared).
+pub fn audit(
+    manifest: &AuditManifest,
+    figure: Option<&str>,
+    scratch: &Store,
+    original: Option<&Store>,
+    jobs: usize,
+    log: &(dyn Fn(&str) + Sync),
+) -> Result<Vec<AuditLine>, String> {
+    let figures: Vec<String> = match figure {
+        Some(f) => vec![f.to_string()],
+        None => manifest.figures.clone(),
+    };
+    let plan =
+        Plan::new(&manifest.profile, &manifest.config, &figures).map_err(|e| e.to_string())?;
+    let listed: BTreeMap<&str, &AuditEntry> = manifest
+        .artifacts
+        .iter()
+        .map(|a| (a.key.as_str(), a))
+        .collect();
+    let outcome = super::execute(&plan, scratch, jobs, log);
+    let mut lines = Vec::new();
+    for (i, (t, m)) in plan.tasks.iter().zip(&outcome.manifests).enumerate() {
+        let stage = t.stage.name().to_string();
+        let Some(entry) = listed.get(t.key.as_str()) else {
+            lines.push(AuditLine {
+                stage,
+                label: t.label.clone(),
+                matched: false,
+                detail: "not in the manifest: this tool plans another key (a stage version or parameter changed)".into(),
+            });
+            continue;
+        };
+        let Some(m) = m else {
+            lines.push(AuditLine {
+                stage,
+                label: t.label.clone(),
+                matched: false,
+                detail: format!("recomputation failed: {:?}", outcome.fates[i]),
+            });
+            continue;
+        };
+        let mut diffs = Vec::new();
+        let mut only_timing = true;
+        for (file, sha) in &entry.outputs {
+            match m.outputs.get(file) {
+                Some(s) if s == sha => {}
+                None => {
+                    only_timing = false;
+                    diffs.push(format!("{file}: not produced"));
+                }
+                Some(_) => {
+                    let new = scratch.dir(&stage, &t.key).join(file);
+                    let old = original.map(|o| o.dir(&stage, &t.key).join(file));
+                    let old_text = old.and_then(|p| std::fs::read_to_string(p).ok());
+                    let new_text = std::fs::read_to_string(&new).ok();
+                    match (old_text, new_text, file.ends_with(".csv")) {
+                        (Some(a), Some(b), true) => match csv_difference(&a, &b) {
+                            Ok(cols) => {
+                                let parts: Vec<String> = cols
+                                    .iter()
+                                    .map(|(c, (d, r))| {
+                                        if !is_timing_column(c) {
+                                            only_timing = false;
+                                        }
+                                        format!("{c} max |diff| {d:.3e} (relative {r:.3e})")
+                                    })
+                                    .collect();
+                                diffs.push(format!("{file}: {}", parts.join(", ")));
+                            }
+                            Err(e) => {
+                                only_timing = false;
+                                diffs.push(format!("{file}: differs ({e})"));
+                            }
+                        },
+                        _ => {
+                            // Metadata that records wall time (run.toml, manifests) differs
+                            // for that reason alone when its CSV differs only in timings.
+                            if !(file.ends_with("run.toml")
+                                || file.ends_with(".md") && stage == "plot")
+                            {
+                                only_timing = false;
+                            }
+                            diffs.push(format!("{file}: sha256 differs"));
+                        }
+                    }
+                }
+            }
+        }
+        let matched = diffs.is_empty();
+        let detail = if matched {
+            format!("{} files, hashes match", entry.outputs.len())
+        } else if only_timing {
+            format!("only wall-clock timings differ: {}", diffs.join("; "))
+        } else {
+            diffs.join("; ")
+        };
+        lines.push(AuditLine {
+            stage,
+            label: t.label.clone(),
+            matched: matched || only_timing,
+            detail,
+        });
+    }
+    Ok(lines)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_difference_measures_floats_and_refuses_other_changes() {
+        let a = "gamma,seconds,x\n0.1,1.5,2\n0.2,1.0,3\n";
+        let b = "gamma,seconds,x\n0.1,1.7,2\n0.2,1.0,3.003\n";
+        let d = csv_difference(a, b).unwrap();
+        assert!((d["seconds"].0 - 0.2).abs() < 1e-12);
+        assert!((d["x"].1 - 0.003 / 3.003).abs() < 1e-12);
+        assert!(!d.contains_key("gamma"));
+        assert!(csv_difference(a, "gamma,seconds,x\n0.1,1.5,2\n").is_err());
+        assert!(csv_difference("a\ntrue\n", "a\nfalse\n").is_err());
+    }
+}

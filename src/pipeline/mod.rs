@@ -1,0 +1,513 @@
+//! The pipeline: `pipeline.toml` -> a plan of content-keyed artifacts -> the cache -> the
+//! figures and their audit manifest.
+//!
+//! The runner is a short loop over the fixed stage order (generate, shear, observe,
+//! collapse, bench, plot). Within a stage the artifacts that are not cached are built in
+//! parallel (`jobs` threads, one artifact each: the sums inside a run stay sequential, so
+//! results are the same for every `jobs`). A failed artifact is reported and everything that
+//! depends on it is skipped; unconverged strain steps are not failures but flagged rows.
+
+pub mod audit;
+pub mod config;
+pub mod plan;
+pub mod store;
+
+use crate::bench::{run_bench, BenchParams, BenchRow};
+use crate::collapse::{
+    ensemble, g0_stats, observe, read_observations, read_series, write_observations, write_series,
+    RunConstants, SeriesMeta,
+};
+use crate::hash::write_atomic;
+use crate::network::generate::generate;
+use crate::network::io::{read_dir, write_dir, NetworkMeta};
+use crate::plot::figures::{self, Drawn, Point};
+use crate::plot::network::draw_state;
+use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
+use config::{Fig1, Profile};
+use plan::{Plan, Stage, Task, Work};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+use store::{Lookup, Manifest, Store};
+
+/// How an artifact fared in one pipeline run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fate {
+    Cached,
+    /// Built now (after a corrupt copy was found, when `replaced`).
+    Computed {
+        seconds: f64,
+        replaced: bool,
+    },
+    Failed(String),
+    /// Not attempted: an input failed.
+    Skipped,
+}
+
+/// The result of executing a plan.
+pub struct Outcome {
+    pub fates: Vec<Fate>,
+    pub manifests: Vec<Option<Manifest>>,
+    pub seconds: f64,
+}
+
+impl Outcome {
+    pub fn count(&self, f: impl Fn(&Fate) -> bool) -> usize {
+        self.fates.iter().filter(|x| f(x)).count()
+    }
+    pub fn failed(&self) -> usize {
+        self.count(|f| matches!(f, Fate::Failed(_) | Fate::Skipped))
+    }
+    pub fn summary(&self) -> String {
+        format!(
+            "{} computed, {} cached, {} failed, {} skipped; {:.1} s",
+            self.count(|f| matches!(f, Fate::Computed { .. })),
+            self.count(|f| *f == Fate::Cached),
+            self.count(|f| matches!(f, Fate::Failed(_))),
+            self.count(|f| *f == Fate::Skipped),
+            self.seconds
+        )
+    }
+}
+
+/// Execute `plan` against `store` with `jobs` threads; `log` hears about every artifact.
+pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sync)) -> Outcome {
+    let t0 = Instant::now();
+    let n = plan.tasks.len();
+    let mut fates: Vec<Option<Fate>> = vec![None; n];
+    let mut manifests: Vec<Option<Manifest>> = vec![None; n];
+    for stage in Stage::ALL {
+        let ids = plan.stage_tasks(stage);
+        let mut todo = Vec::new();
+        let mut replaced = vec![false; n];
+        for &i in &ids {
+            let t = &plan.tasks[i];
+            if t.inputs.iter().any(|&j| manifests[j].is_none()) {
+                fates[i] = Some(Fate::Skipped);
+                log(&format!(
+                    "{} {}: skipped (an input failed)",
+                    stage.name(),
+                    t.label
+                ));
+                continue;
+            }
+            match store.lookup(stage.name(), &t.key) {
+                Lookup::Cached(m) => {
+                    fates[i] = Some(Fate::Cached);
+                    manifests[i] = Some(m);
+                }
+                Lookup::Missing => todo.push(i),
+                Lookup::Corrupt(why) => {
+                    log(&format!(
+                        "{} {}: cached copy is corrupt ({why}); recomputing",
+                        stage.name(),
+                        t.label
+                    ));
+                    replaced[i] = true;
+                    todo.push(i);
+                }
+            }
+        }
+        // Longest first (the largest networks), which shortens the stage on several jobs.
+        todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
+        let cached = ids.len() - todo.len();
+        if !ids.is_empty() {
+            log(&format!(
+                "{}: {} artifacts, {} cached, {} to compute",
+                stage.name(),
+                ids.len(),
+                cached,
+                todo.len()
+            ));
+        }
+        let next = AtomicUsize::new(0);
+        let done = AtomicUsize::new(0);
+        let results: Mutex<Vec<(usize, Result<Manifest, String>, f64)>> = Mutex::new(Vec::new());
+        let stage_t0 = Instant::now();
+        let inputs_of = |t: &Task| -> Vec<(PathBuf, Manifest)> {
+            t.inputs
+                .iter()
+                .map(|&j| {
+                    let m = manifests[j].clone().expect("inputs built");
+                    (store.dir(plan.tasks[j].stage.name(), &m.key), m)
+                })
+                .collect()
+        };
+        let prepared: Vec<(usize, Vec<(PathBuf, Manifest)>)> = todo
+            .iter()
+            .map(|&i| (i, inputs_of(&plan.tasks[i])))
+            .collect();
+        std::thread::scope(|s| {
+            for _ in 0..jobs.max(1).min(prepared.len().max(1)) {
+                s.spawn(|| loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some((i, inputs)) = prepared.get(k) else {
+                        break;
+                    };
+                    let t = &plan.tasks[*i];
+                    let started = Instant::now();
+                    let r = build_task(t, inputs, store, log);
+                    let secs = started.elapsed().as_secs_f64();
+                    let finished = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    let left = prepared.len() - finished;
+                    let eta = stage_t0.elapsed().as_secs_f64() / finished as f64 * left as f64;
+                    match &r {
+                        Ok(m) => log(&format!(
+                            "[{} {finished}/{}] {}: {} in {secs:.1} s{}",
+                            stage.name(),
+                            prepared.len(),
+                            t.label,
+                            m.summary,
+                            if left > 0 {
+                                format!(" (stage ETA {eta:.0} s)")
+                            } else {
+                                String::new()
+                            }
+                        )),
+                        Err(e) => log(&format!(
+                            "[{} {finished}/{}] {}: FAILED: {e}",
+                            stage.name(),
+                            prepared.len(),
+                            t.label
+                        )),
+                    }
+                    results
+                        .lock()
+                        .expect("no panics while held")
+                        .push((*i, r, secs));
+                });
+            }
+        });
+        for (i, r, secs) in results.into_inner().expect("threads joined") {
+            match r {
+                Ok(m) => {
+                    fates[i] = Some(Fate::Computed {
+                        seconds: secs,
+                        replaced: replaced[i],
+                    });
+                    manifests[i] = Some(m);
+                }
+                Err(e) => fates[i] = Some(Fate::Failed(e)),
+            }
+        }
+    }
+    Outcome {
+        fates: fates
+            .into_iter()
+            .map(|f| f.expect("every task visited"))
+            .collect(),
+        manifests,
+        seconds: t0.elapsed().as_secs_f64(),
+    }
+}
+
+fn ctx<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> String + '_ {
+    move |e| format!("{what}: {e}")
+}
+
+fn write_toml<T: serde::Serialize>(path: &Path, v: &T) -> Result<(), String> {
+    let text = toml::to_string(v).map_err(ctx(&path.display().to_string()))?;
+    write_atomic(path, text.as_bytes()).map_err(ctx(&path.display().to_string()))
+}
+
+fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
+    let text = std::fs::read_to_string(path).map_err(ctx(&path.display().to_string()))?;
+    toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
+}
+
+/// Build one artifact into its partial directory and commit it.
+fn build_task(
+    t: &Task,
+    inputs: &[(PathBuf, Manifest)],
+    store: &Store,
+    log: &(dyn Fn(&str) + Sync),
+) -> Result<Manifest, String> {
+    let stage = t.stage.name();
+    let partial = store.partial_dir(stage, &t.key);
+    // Only a shear run resumes from a partial directory; anything else starts clean.
+    if !matches!(t.work, Work::Shear(_)) && partial.exists() {
+        std::fs::remove_dir_all(&partial).map_err(ctx(&partial.display().to_string()))?;
+    }
+    std::fs::create_dir_all(&partial).map_err(ctx(&partial.display().to_string()))?;
+    let t0 = Instant::now();
+    let summary = match &t.work {
+        Work::Generate(p) => {
+            let (net, report) = generate(p).map_err(|e| e.to_string())?;
+            let meta = NetworkMeta::new(p, &report, &net);
+            write_dir(&partial, &net, &meta).map_err(|e| e.to_string())?;
+            let (free, _, _) = net.role_counts();
+            format!(
+                "L/l_c {:.3}, {} nodes, {} dofs",
+                report.measured_density,
+                net.nodes.len(),
+                2 * free
+            )
+        }
+        Work::Shear(spec) => {
+            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
+            let csv = partial.join("run.csv");
+            let resume = partial.join("run.toml").exists();
+            let label = t.label.clone();
+            let meta = run_to_files(
+                &stored,
+                &spec.params,
+                &spec.save_states,
+                resume,
+                &csv,
+                None,
+                |m| {
+                    if m.starts_with("resuming") {
+                        log(&format!("shear {label}: {m}"));
+                    }
+                },
+            )
+            .map_err(|e| e.to_string())?;
+            // The resume state is not part of the artifact.
+            let state = partial.join("run.state.csv");
+            std::fs::remove_file(&state).map_err(ctx(&state.display().to_string()))?;
+            let (_, rows) = read_run(&csv).map_err(|e| e.to_string())?;
+            let failed = rows.iter().filter(|r| !r.converged).count();
+            format!(
+                "{} steps, {} not converged, {:.1} s of minimization",
+                rows.len(),
+                failed,
+                meta.seconds
+            )
+        }
+        Work::Observe => {
+            let (meta, rows) = read_run(&inputs[1].0.join("run.csv")).map_err(|e| e.to_string())?;
+            let c = RunConstants {
+                kappa: meta.params.kappa,
+                mu: meta.params.mu,
+                length: meta.length,
+                width: meta.width,
+                l_c: meta.l_c,
+                measured_density: meta.measured_density,
+                g_aff: meta.g_aff,
+                g_affine_measured: meta.g_affine_measured,
+                g0: meta.g0,
+                steps: rows.len(),
+                converged_steps: rows.iter().filter(|r| r.converged).count(),
+            };
+            let obs = observe(&rows, &c);
+            write_observations(&partial.join("observe.csv"), &obs).map_err(|e| e.to_string())?;
+            write_toml(&partial.join("constants.toml"), &c)?;
+            format!("{} of {} steps converged", c.converged_steps, c.steps)
+        }
+        Work::Collapse(spec) => {
+            let mut runs = Vec::new();
+            let mut consts = Vec::new();
+            for (dir, _) in inputs {
+                runs.push(read_observations(&dir.join("observe.csv")).map_err(|e| e.to_string())?);
+                consts.push(read_toml::<RunConstants>(&dir.join("constants.toml"))?);
+            }
+            let series = ensemble(&runs)?;
+            let avg = |f: fn(&RunConstants) -> f64| {
+                consts.iter().map(f).sum::<f64>() / consts.len() as f64
+            };
+            let (g0_mean, g0_std) = g0_stats(&consts);
+            let meta = SeriesMeta {
+                kappa: spec.kappa,
+                length: spec.length,
+                width: spec.width,
+                target_density: spec.density,
+                seeds: spec.seeds.clone(),
+                measured_density: avg(|c| c.measured_density),
+                l_c: avg(|c| c.l_c),
+                g_aff: avg(|c| c.g_aff),
+                g_affine_measured: avg(|c| c.g_affine_measured),
+                g0_mean,
+                g0_std,
+            };
+            write_series(&partial.join("series.csv"), &series).map_err(|e| e.to_string())?;
+            write_toml(&partial.join("series.toml"), &meta)?;
+            let full = series.iter().filter(|r| r.n == r.n_runs).count();
+            format!(
+                "{} seeds, {full} of {} strains converged in every run",
+                spec.seeds.len(),
+                series.len()
+            )
+        }
+        Work::Bench(spec) => {
+            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
+            let bp = BenchParams {
+                kappas: spec.kappas.clone(),
+                solvers: spec.solvers.clone(),
+                time_limit: std::time::Duration::from_secs_f64(spec.time_limit),
+                ..BenchParams::default()
+            };
+            let (rows, _refs) = run_bench(&stored.net, &bp, |_| {});
+            let mut w = csv::Writer::from_writer(Vec::new());
+            for r in &rows {
+                w.serialize(r).map_err(|e| e.to_string())?;
+            }
+            let bytes = w.into_inner().map_err(|e| e.to_string())?;
+            let path = partial.join("bench.csv");
+            write_atomic(&path, &bytes).map_err(ctx(&path.display().to_string()))?;
+            let missed = rows.iter().filter(|r| !r.converged).count();
+            format!("{} rows, {missed} tolerances not reached", rows.len())
+        }
+        Work::Plot(spec) => plot_task(spec, inputs, &partial)?,
+    };
+    let manifest = Manifest {
+        stage: stage.to_string(),
+        version: t.stage.version(),
+        key: t.key.clone(),
+        label: t.label.clone(),
+        tool_version: env!("CARGO_PKG_VERSION").to_string(),
+        params: t.params.clone(),
+        inputs: inputs.iter().map(|(_, m)| m.key.clone()).collect(),
+        outputs: Default::default(),
+        seconds: t0.elapsed().as_secs_f64(),
+        summary,
+    };
+    store
+        .commit(&partial, manifest)
+        .map_err(ctx(&partial.display().to_string()))
+}
+
+fn plot_task(
+    spec: &plan::PlotSpec,
+    inputs: &[(PathBuf, Manifest)],
+    partial: &Path,
+) -> Result<String, String> {
+    let fig = spec.figure.as_str();
+    let write_drawn = |d: &Drawn| -> Result<(), String> {
+        for (ext, text) in [("svg", &d.svg), ("csv", &d.csv), ("md", &d.caption)] {
+            let p = partial.join(format!("{fig}.{ext}"));
+            write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
+        }
+        Ok(())
+    };
+    match fig {
+        "fig1" => {
+            #[derive(serde::Deserialize)]
+            struct Wrap {
+                p: Fig1,
+            }
+            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
+            let net_dir = &inputs[0].0;
+            let run_dir = &inputs[1].0;
+            let stored = read_dir(net_dir).map_err(|e| e.to_string())?;
+            let states = run_dir.join("run.states");
+            let mut best: Option<(f64, PathBuf)> = None;
+            for e in std::fs::read_dir(&states).map_err(ctx(&states.display().to_string()))? {
+                let p = e.map_err(|e| e.to_string())?.path();
+                if p.extension().is_some_and(|x| x == "toml") {
+                    let m: StateMeta = read_toml(&p)?;
+                    let d = (m.gamma.abs().ln() - f.p.gamma.ln()).abs();
+                    if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
+                        best = Some((d, p.with_extension("csv")));
+                    }
+                }
+            }
+            let (_, path) = best.ok_or_else(|| format!("{}: no saved state", states.display()))?;
+            let (sm, pos) = read_state(&path, stored.net.nodes.len()).map_err(|e| e.to_string())?;
+            let svg = partial.join("fig1.svg");
+            let strains =
+                draw_state(&stored, Some((&sm, &pos)), &svg, 700).map_err(|e| e.to_string())?;
+            let mut csv = String::from("segment,strain\n");
+            for (i, s) in strains.iter().enumerate() {
+                csv.push_str(&format!("{i},{s:e}\n"));
+            }
+            let m = &stored.meta;
+            let caption = format!(
+                "Fig. 1. The network at gamma = {:.4} (the saved step nearest {}), kappa = {:e}: segments stretched red, compressed blue, intensity by |strain| (saturating at its 95th percentile). W = {}, L = {}, L/l_c = {} (measured {:.2}), seed {}.",
+                sm.gamma, f.p.gamma, sm.kappa, m.width, m.length, m.target_density, m.measured_density, m.seed
+            );
+            for (ext, text) in [("csv", &csv), ("md", &caption)] {
+                let p = partial.join(format!("fig1.{ext}"));
+                write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
+            }
+            Ok(format!("state at gamma {:.4}", sm.gamma))
+        }
+        "fig6" => {
+            let path = inputs[0].0.join("bench.csv");
+            let mut r = csv::Reader::from_path(&path).map_err(ctx(&path.display().to_string()))?;
+            let mut rows: Vec<BenchRow> = Vec::new();
+            for (i, row) in r.deserialize().enumerate() {
+                rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
+            }
+            let d = figures::fig6(&rows, &inputs[0].1.label)?;
+            write_drawn(&d)?;
+            Ok(format!("{} rows", rows.len()))
+        }
+        _ => {
+            let mut loaded = Vec::new();
+            for (fi, (dir, _)) in spec.inputs.iter().zip(inputs) {
+                let meta: SeriesMeta = read_toml(&dir.join("series.toml"))?;
+                let rows = read_series(&dir.join("series.csv")).map_err(|e| e.to_string())?;
+                loaded.push((fi.role.clone(), meta, rows));
+            }
+            let points: Vec<Point> = loaded
+                .iter()
+                .map(|(role, meta, rows)| Point { role, meta, rows })
+                .collect();
+            let d = match fig {
+                "fig2" => figures::fig2(&points)?,
+                "fig3" => figures::fig3(&points)?,
+                "fig4" => figures::fig4(&points)?,
+                "fig5" => figures::fig5(&points)?,
+                other => return Err(format!("no drawing for {other}")),
+            };
+            write_drawn(&d)?;
+            Ok(format!("{} series", points.len()))
+        }
+    }
+}
+
+/// Copy the figures of an executed plan into `out` and write the audit manifest beside them.
+pub fn publish(
+    profile_name: &str,
+    profile: &Profile,
+    figures: &[String],
+    plan: &Plan,
+    outcome: &Outcome,
+    store: &Store,
+    out: &Path,
+) -> Result<PathBuf, String> {
+    std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if t.stage != Stage::Plot {
+            continue;
+        }
+        let Some(m) = m else { continue };
+        let dir = store.dir("plot", &m.key);
+        for file in m.outputs.keys() {
+            let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
+            write_atomic(&out.join(file), &bytes).map_err(ctx(file))?;
+        }
+    }
+    let manifest = audit::AuditManifest::new(profile_name, profile, figures, plan, outcome);
+    let path = out.join("audit.toml");
+    write_toml(&path, &manifest)?;
+    Ok(path)
+}
+
+/// What `mikado status` shows for one artifact.
+pub fn status_line(t: &Task, store: &Store, locked: Option<&audit::AuditManifest>) -> String {
+    let state = match store.lookup(t.stage.name(), &t.key) {
+        Lookup::Cached(_) => "cached".to_string(),
+        Lookup::Corrupt(why) => format!("corrupt ({why})"),
+        Lookup::Missing => {
+            let stale = locked.is_some_and(|l| {
+                l.artifacts
+                    .iter()
+                    .any(|a| a.stage == t.stage.name() && a.label == t.label && a.key != t.key)
+            });
+            if stale {
+                "stale (parameters changed since the last run)".into()
+            } else {
+                "missing".into()
+            }
+        }
+    };
+    format!(
+        "{:<9} {:<12} {:<70} {}",
+        t.stage.name(),
+        &t.key[..12],
+        t.label,
+        state
+    )
+}

@@ -1,0 +1,518 @@
+//! From a profile and the selected figures to the list of artifacts to build, in stage order
+//! (generate, shear, observe, collapse, bench, plot), each with its content key. An artifact
+//! two figures need appears once.
+
+use super::config::{Profile, FIGURES};
+use super::store::artifact_key;
+use crate::minimize::Solver;
+use crate::network::generate::GenerateParams;
+use crate::shear::ShearParams;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Algorithm versions: bump by hand when the meaning of a stage's output changes.
+pub const GENERATE_VERSION: u32 = 1;
+pub const SHEAR_VERSION: u32 = 1;
+pub const OBSERVE_VERSION: u32 = 1;
+pub const COLLAPSE_VERSION: u32 = 1;
+pub const BENCH_VERSION: u32 = 1;
+pub const PLOT_VERSION: u32 = 1;
+
+/// The pipeline's stages, in the order they run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stage {
+    Generate,
+    Shear,
+    Observe,
+    Collapse,
+    Bench,
+    Plot,
+}
+
+impl Stage {
+    pub const ALL: [Stage; 6] = [
+        Stage::Generate,
+        Stage::Shear,
+        Stage::Observe,
+        Stage::Collapse,
+        Stage::Bench,
+        Stage::Plot,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Generate => "generate",
+            Stage::Shear => "shear",
+            Stage::Observe => "observe",
+            Stage::Collapse => "collapse",
+            Stage::Bench => "bench",
+            Stage::Plot => "plot",
+        }
+    }
+    pub fn version(self) -> u32 {
+        match self {
+            Stage::Generate => GENERATE_VERSION,
+            Stage::Shear => SHEAR_VERSION,
+            Stage::Observe => OBSERVE_VERSION,
+            Stage::Collapse => COLLAPSE_VERSION,
+            Stage::Bench => BENCH_VERSION,
+            Stage::Plot => PLOT_VERSION,
+        }
+    }
+}
+
+/// The strain schedule of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Schedule {
+    /// The profile's `shear` schedule, gamma_min to gamma_max.
+    Full,
+    /// The profile's `small_strain` schedule (G0 only).
+    Small,
+}
+
+/// Parameters of a shear artifact.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ShearSpec {
+    pub params: ShearParams,
+    pub save_states: Vec<f64>,
+}
+
+/// Parameters of a collapse artifact (a point of a figure, over the profile's seeds).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PointSpec {
+    pub width: f64,
+    pub length: f64,
+    pub density: f64,
+    pub kappa: f64,
+    pub schedule: Schedule,
+    pub seeds: Vec<u64>,
+}
+
+/// Parameters of a bench artifact (Fig. 6).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchSpec {
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    pub time_limit: f64,
+}
+
+/// A curve or point set that a figure draws, and the artifact holding it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FigureInput {
+    /// Which part of the figure: "main", "g0", "buckling", "inset", "state", "network", "bench".
+    pub role: String,
+    pub density: f64,
+    pub kappa: f64,
+    pub task: usize,
+}
+
+/// Parameters of a plot artifact: the figure's section of the profile, serialized.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlotSpec {
+    pub figure: String,
+    pub section: String,
+    pub inputs: Vec<FigureInput>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Work {
+    Generate(GenerateParams),
+    Shear(ShearSpec),
+    Observe,
+    Collapse(PointSpec),
+    Bench(BenchSpec),
+    Plot(PlotSpec),
+}
+
+/// One artifact of the plan.
+#[derive(Clone, Debug)]
+pub struct Task {
+    pub stage: Stage,
+    pub label: String,
+    /// Canonical parameters (TOML, field order of the typed struct).
+    pub params: String,
+    pub inputs: Vec<usize>,
+    pub key: String,
+    pub work: Work,
+    /// Figures that need this artifact.
+    pub figures: Vec<String>,
+    /// Rough relative cost, for scheduling only: degrees of freedom ~ (W/L)^2 (L/l_c)^2.
+    pub cost: f64,
+}
+
+/// The artifacts of a profile's selected figures, inputs before the tasks that use them.
+#[derive(Clone, Debug, Default)]
+pub struct Plan {
+    pub tasks: Vec<Task>,
+    by_key: BTreeMap<String, usize>,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{key}: expected {expected}")]
+pub struct PlanError {
+    pub key: String,
+    pub expected: String,
+}
+
+fn canonical<T: Serialize>(v: &T) -> String {
+    #[derive(Serialize)]
+    struct Wrap<'a, T: Serialize> {
+        p: &'a T,
+    }
+    toml::to_string(&Wrap { p: v }).expect("typed parameters serialize to TOML")
+}
+
+impl Plan {
+    fn add(
+        &mut self,
+        stage: Stage,
+        label: String,
+        params: String,
+        inputs: Vec<usize>,
+        work: Work,
+        figure: &str,
+    ) -> usize {
+        let cost = match &work {
+            Work::Generate(g) => (g.width / g.length * g.density).powi(2),
+            _ => inputs
+                .iter()
+                .map(|&i| self.tasks[i].cost)
+                .fold(0.0, f64::max),
+        };
+        let input_keys: Vec<String> = inputs.iter().map(|&i| self.tasks[i].key.clone()).collect();
+        let key = artifact_key(stage.name(), stage.version(), &params, &input_keys);
+        if let Some(&i) = self.by_key.get(&key) {
+            if !self.tasks[i].figures.iter().any(|f| f == figure) {
+                self.tasks[i].figures.push(figure.to_string());
+            }
+            return i;
+        }
+        // Inputs are always added first: the tasks stay in a valid order within a stage,
+        // and `ordered` sorts by stage.
+        self.tasks.push(Task {
+            stage,
+            label,
+            params,
+            inputs,
+            key: key.clone(),
+            work,
+            figures: vec![figure.to_string()],
+            cost,
+        });
+        self.by_key.insert(key, self.tasks.len() - 1);
+        self.tasks.len() - 1
+    }
+
+    /// Indices of the tasks of one stage, in plan order.
+    pub fn stage_tasks(&self, stage: Stage) -> Vec<usize> {
+        (0..self.tasks.len())
+            .filter(|&i| self.tasks[i].stage == stage)
+            .collect()
+    }
+
+    /// The plan of `figures` (all the profile declares when empty) of profile `name`.
+    pub fn new(name: &str, p: &Profile, figures: &[String]) -> Result<Plan, PlanError> {
+        let declared: Vec<&str> = FIGURES
+            .iter()
+            .copied()
+            .filter(|f| p.figure_declared(f))
+            .collect();
+        let selected: Vec<String> = if figures.is_empty() {
+            declared.iter().map(|s| s.to_string()).collect()
+        } else {
+            figures.to_vec()
+        };
+        let mut plan = Plan::default();
+        for fig in &selected {
+            if !FIGURES.contains(&fig.as_str()) {
+                return Err(PlanError {
+                    key: format!("--figure {fig}"),
+                    expected: format!("one of {}", FIGURES.join(", ")),
+                });
+            }
+            if !declared.contains(&fig.as_str()) {
+                return Err(PlanError {
+                    key: format!("profiles.{name}.figures.{fig}"),
+                    expected: format!(
+                        "a declared figure (this profile declares {})",
+                        declared.join(", ")
+                    ),
+                });
+            }
+            plan.add_figure(p, fig);
+        }
+        Ok(plan)
+    }
+
+    fn network(
+        &mut self,
+        p: &Profile,
+        length: f64,
+        density: f64,
+        seed: u64,
+        width: f64,
+        fig: &str,
+    ) -> usize {
+        let g = GenerateParams {
+            width,
+            length,
+            density,
+            seed,
+            midpoints: p.midpoints,
+            merge_tolerance: p
+                .merge_tolerance
+                .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
+        };
+        let label = format!("W={width} L={length} L/lc={density} seed={seed}");
+        self.add(
+            Stage::Generate,
+            label,
+            canonical(&g),
+            vec![],
+            Work::Generate(g),
+            fig,
+        )
+    }
+
+    fn shear_params(p: &Profile, kappa: f64, schedule: Schedule) -> ShearParams {
+        let s = &p.shear;
+        let (gamma_max, steps) = match schedule {
+            Schedule::Full => (s.gamma_max, s.steps),
+            Schedule::Small => (p.small_strain.gamma_max, p.small_strain.steps),
+        };
+        ShearParams {
+            kappa,
+            mu: s.mu,
+            gamma_min: s.gamma_min,
+            gamma_max,
+            steps,
+            solver: s.solver,
+            ftol: s.ftol,
+            negative: false,
+            max_halvings: s.max_halvings,
+            step_time_limit: 0.0,
+            max_iter: s.max_iter,
+            predictor: s.predictor,
+        }
+    }
+
+    /// The collapse artifact of one point over the profile's seeds (with the runs and
+    /// networks beneath it).
+    fn point(
+        &mut self,
+        p: &Profile,
+        length: f64,
+        density: f64,
+        kappa: f64,
+        schedule: Schedule,
+        fig: &str,
+    ) -> usize {
+        let mut observed = Vec::new();
+        for &seed in &p.seeds {
+            let net = self.network(p, length, density, seed, p.width, fig);
+            let spec = ShearSpec {
+                params: Self::shear_params(p, kappa, schedule),
+                save_states: match schedule {
+                    Schedule::Full => p.shear.save_states.clone(),
+                    Schedule::Small => vec![],
+                },
+            };
+            let label = format!("{} kappa={kappa:e} {:?}", self.tasks[net].label, schedule);
+            let run = self.add(
+                Stage::Shear,
+                label.clone(),
+                canonical(&spec),
+                vec![net],
+                Work::Shear(spec),
+                fig,
+            );
+            let obs = self.add(
+                Stage::Observe,
+                label,
+                String::new(),
+                vec![net, run],
+                Work::Observe,
+                fig,
+            );
+            observed.push(obs);
+        }
+        let spec = PointSpec {
+            width: p.width,
+            length,
+            density,
+            kappa,
+            schedule,
+            seeds: p.seeds.clone(),
+        };
+        let label = format!(
+            "W={} L={length} L/lc={density} kappa={kappa:e} {:?} seeds={:?}",
+            p.width, schedule, p.seeds
+        );
+        self.add(
+            Stage::Collapse,
+            label,
+            canonical(&spec),
+            observed,
+            Work::Collapse(spec),
+            fig,
+        )
+    }
+
+    fn add_figure(&mut self, p: &Profile, fig: &str) {
+        let f = &p.figures;
+        let mut inputs = Vec::new();
+        let input = |role: &str, density: f64, kappa: f64, task: usize| FigureInput {
+            role: role.to_string(),
+            density,
+            kappa,
+            task,
+        };
+        let section;
+        match fig {
+            "fig1" => {
+                let x = f.fig1.as_ref().expect("declared");
+                section = canonical(x);
+                let length = x.length.unwrap_or(p.length);
+                // The first seed's run, drawn at its saved state.
+                let net = self.network(p, length, x.density, p.seeds[0], p.width, fig);
+                let spec = ShearSpec {
+                    params: Self::shear_params(p, x.kappa, Schedule::Full),
+                    save_states: p.shear.save_states.clone(),
+                };
+                let label = format!("{} kappa={:e} Full", self.tasks[net].label, x.kappa);
+                let run = self.add(
+                    Stage::Shear,
+                    label,
+                    canonical(&spec),
+                    vec![net],
+                    Work::Shear(spec),
+                    fig,
+                );
+                inputs.push(input("network", x.density, x.kappa, net));
+                inputs.push(input("state", x.density, x.kappa, run));
+            }
+            "fig2" | "fig4" => {
+                let (density, kappas, length) = match fig {
+                    "fig2" => {
+                        let x = f.fig2.as_ref().expect("declared");
+                        section = canonical(x);
+                        (x.density, &x.kappas, x.length)
+                    }
+                    _ => {
+                        let x = f.fig4.as_ref().expect("declared");
+                        section = canonical(x);
+                        (x.density, &x.kappas, x.length)
+                    }
+                };
+                let length = length.unwrap_or(p.length);
+                for &k in kappas {
+                    let t = self.point(p, length, density, k, Schedule::Full, fig);
+                    inputs.push(input("main", density, k, t));
+                }
+            }
+            "fig3" => {
+                let x = f.fig3.as_ref().expect("declared");
+                section = canonical(x);
+                let length = x.length.unwrap_or(p.length);
+                for &k in &x.kappas {
+                    let t = self.point(p, length, x.density, k, Schedule::Full, fig);
+                    inputs.push(input("main", x.density, k, t));
+                }
+                for &d in &x.g0_densities {
+                    for &k in &x.g0_kappas {
+                        let t = self.point(p, length, d, k, Schedule::Small, fig);
+                        inputs.push(input("g0", d, k, t));
+                    }
+                }
+                let bl = x.buckling_length.unwrap_or(length);
+                for &d in &x.buckling_densities {
+                    let t = self.point(p, bl, d, x.buckling_kappa, Schedule::Full, fig);
+                    inputs.push(input("buckling", d, x.buckling_kappa, t));
+                }
+            }
+            "fig5" => {
+                let x = f.fig5.as_ref().expect("declared");
+                section = canonical(x);
+                let length = x.length.unwrap_or(p.length);
+                for &k in &x.kappas {
+                    let t = self.point(p, length, x.density, k, Schedule::Full, fig);
+                    inputs.push(input("main", x.density, k, t));
+                }
+                let il = x.inset_length.unwrap_or(length);
+                for &d in &x.inset_densities {
+                    let t = self.point(p, il, d, x.inset_kappa, Schedule::Full, fig);
+                    inputs.push(input("inset", d, x.inset_kappa, t));
+                }
+            }
+            "fig6" => {
+                let x = f.fig6.as_ref().expect("declared");
+                section = canonical(x);
+                let width = x.width.unwrap_or(p.width);
+                let length = x.length.unwrap_or(p.length);
+                let net = self.network(p, length, x.density, p.seeds[0], width, fig);
+                let spec = BenchSpec {
+                    kappas: x.kappas.clone(),
+                    solvers: x.solvers.clone(),
+                    time_limit: x.time_limit,
+                };
+                let label = format!("{} solvers={:?}", self.tasks[net].label, x.solvers);
+                let b = self.add(
+                    Stage::Bench,
+                    label,
+                    canonical(&spec),
+                    vec![net],
+                    Work::Bench(spec),
+                    fig,
+                );
+                inputs.push(input("bench", x.density, 0.0, b));
+            }
+            other => unreachable!("checked against FIGURES: {other}"),
+        }
+        let spec = PlotSpec {
+            figure: fig.to_string(),
+            section,
+            inputs: inputs.clone(),
+        };
+        // The plot's parameters name its inputs by role and point; their keys enter the
+        // artifact key as inputs.
+        let deps: Vec<usize> = inputs.iter().map(|i| i.task).collect();
+        #[derive(Serialize)]
+        struct Canon<'a> {
+            figure: &'a str,
+            section: &'a str,
+            inputs: Vec<(&'a str, f64, f64)>,
+        }
+        let params = canonical(&Canon {
+            figure: fig,
+            section: &spec.section,
+            inputs: inputs
+                .iter()
+                .map(|i| (i.role.as_str(), i.density, i.kappa))
+                .collect(),
+        });
+        self.add(
+            Stage::Plot,
+            fig.to_string(),
+            params,
+            deps,
+            Work::Plot(spec),
+            fig,
+        );
+    }
+}
+
+impl Profile {
+    pub fn figure_declared(&self, fig: &str) -> bool {
+        let f = &self.figures;
+        match fig {
+            "fig1" => f.fig1.is_some(),
+            "fig2" => f.fig2.is_some(),
+            "fig3" => f.fig3.is_some(),
+            "fig4" => f.fig4.is_some(),
+            "fig5" => f.fig5.is_some(),
+            "fig6" => f.fig6.is_some(),
+            _ => false,
+        }
+    }
+}

@@ -1,0 +1,241 @@
+//! The content-addressed cache: `<root>/<stage>/<key>/` holds an artifact's files and its
+//! `manifest.toml` (stage, version, key, parameters, input keys, the sha256 of every output
+//! file, timings, tool version). An artifact is built in `<root>/<stage>/.<key>.partial/` and
+//! renamed into place when complete, so a reader never sees half an artifact; a present
+//! artifact whose files do not match their recorded hashes is reported corrupt and rebuilt.
+
+use crate::hash::{sha256_hex, write_atomic};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+pub const MANIFEST: &str = "manifest.toml";
+
+/// The evidence kept beside each artifact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    pub stage: String,
+    pub version: u32,
+    pub key: String,
+    pub label: String,
+    pub tool_version: String,
+    /// The stage's canonical parameters (TOML, in the struct's field order).
+    pub params: String,
+    /// Keys of the artifacts this one was computed from.
+    pub inputs: Vec<String>,
+    /// sha256 of each output file, by path relative to the artifact directory.
+    pub outputs: BTreeMap<String, String>,
+    pub seconds: f64,
+    /// One line on how it went (converged steps, failures).
+    pub summary: String,
+}
+
+/// What the cache holds for a key.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Lookup {
+    Cached(Manifest),
+    Missing,
+    /// Present but unusable: why.
+    Corrupt(String),
+}
+
+/// The cache directory.
+#[derive(Clone, Debug)]
+pub struct Store {
+    pub root: PathBuf,
+}
+
+/// The key of an artifact: sha256 of the stage name, its version, its canonical parameters
+/// and the keys of its inputs.
+pub fn artifact_key(stage: &str, version: u32, params: &str, inputs: &[String]) -> String {
+    let mut text = format!("stage {stage}\nversion {version}\nparams\n{params}\ninputs\n");
+    for k in inputs {
+        text.push_str(k);
+        text.push('\n');
+    }
+    sha256_hex(text.as_bytes())
+}
+
+/// sha256 of every file under `dir` except the manifest, by relative path ('/'-separated).
+pub fn hash_tree(dir: &Path) -> std::io::Result<BTreeMap<String, String>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d)? {
+            let entry = entry?;
+            let path = entry.path();
+            if entry.file_type()?.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            let rel = path
+                .strip_prefix(dir)
+                .expect("under dir")
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join("/");
+            if rel == MANIFEST || rel.contains(".tmp.") {
+                continue;
+            }
+            out.insert(rel, sha256_hex(&std::fs::read(&path)?));
+        }
+    }
+    Ok(out)
+}
+
+impl Store {
+    pub fn new(root: impl Into<PathBuf>) -> Self {
+        Store { root: root.into() }
+    }
+
+    pub fn dir(&self, stage: &str, key: &str) -> PathBuf {
+        self.root.join(stage).join(key)
+    }
+
+    /// Where an artifact is built before it is committed. Kept across interruptions, so a
+    /// long stage can resume from it.
+    pub fn partial_dir(&self, stage: &str, key: &str) -> PathBuf {
+        self.root.join(stage).join(format!(".{key}.partial"))
+    }
+
+    /// Look up and verify an artifact: its manifest parses, names this key, and every output
+    /// file exists with the recorded hash.
+    pub fn lookup(&self, stage: &str, key: &str) -> Lookup {
+        let dir = self.dir(stage, key);
+        if !dir.exists() {
+            return Lookup::Missing;
+        }
+        let mpath = dir.join(MANIFEST);
+        let text = match std::fs::read_to_string(&mpath) {
+            Ok(t) => t,
+            Err(e) => return Lookup::Corrupt(format!("{}: {e}", mpath.display())),
+        };
+        let m: Manifest = match toml::from_str(&text) {
+            Ok(m) => m,
+            Err(e) => {
+                return Lookup::Corrupt(format!("{}: {}", mpath.display(), e.message()));
+            }
+        };
+        if m.key != key || m.stage != stage {
+            return Lookup::Corrupt(format!(
+                "{}: records {}/{}, expected {stage}/{key}",
+                mpath.display(),
+                m.stage,
+                m.key
+            ));
+        }
+        let found = match hash_tree(&dir) {
+            Ok(h) => h,
+            Err(e) => return Lookup::Corrupt(format!("{}: {e}", dir.display())),
+        };
+        for (file, sha) in &m.outputs {
+            match found.get(file) {
+                None => return Lookup::Corrupt(format!("{file}: missing")),
+                Some(s) if s != sha => {
+                    return Lookup::Corrupt(format!(
+                        "{file}: sha256 {} differs from the manifest's {}",
+                        &s[..12],
+                        &sha[..12]
+                    ))
+                }
+                _ => {}
+            }
+        }
+        Lookup::Cached(m)
+    }
+
+    /// Commit a built artifact: hash its files into the manifest, write the manifest, and
+    /// rename the partial directory into place (replacing a corrupt one).
+    pub fn commit(&self, partial: &Path, mut manifest: Manifest) -> std::io::Result<Manifest> {
+        manifest.outputs = hash_tree(partial)?;
+        let text = toml::to_string(&manifest).map_err(std::io::Error::other)?;
+        write_atomic(&partial.join(MANIFEST), text.as_bytes())?;
+        let dir = self.dir(&manifest.stage, &manifest.key);
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir)?;
+        }
+        std::fs::rename(partial, &dir)?;
+        Ok(manifest)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("mikado-store-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        d
+    }
+
+    fn manifest(key: &str) -> Manifest {
+        Manifest {
+            stage: "observe".into(),
+            version: 1,
+            key: key.into(),
+            label: "test".into(),
+            tool_version: "0".into(),
+            params: "a = 1\n".into(),
+            inputs: vec![],
+            outputs: BTreeMap::new(),
+            seconds: 0.0,
+            summary: String::new(),
+        }
+    }
+
+    #[test]
+    fn keys_change_with_every_part() {
+        let k = artifact_key("shear", 1, "kappa = 1e-5\n", &["abc".into()]);
+        assert_ne!(
+            k,
+            artifact_key("shear", 2, "kappa = 1e-5\n", &["abc".into()])
+        );
+        assert_ne!(
+            k,
+            artifact_key("shear", 1, "kappa = 1e-6\n", &["abc".into()])
+        );
+        assert_ne!(
+            k,
+            artifact_key("shear", 1, "kappa = 1e-5\n", &["abd".into()])
+        );
+        assert_ne!(
+            k,
+            artifact_key("observe", 1, "kappa = 1e-5\n", &["abc".into()])
+        );
+        assert_eq!(
+            k,
+            artifact_key("shear", 1, "kappa = 1e-5\n", &["abc".into()])
+        );
+    }
+
+    #[test]
+    fn a_committed_artifact_is_found_and_an_altered_one_is_corrupt() {
+        let store = Store::new(scratch("commit"));
+        let key = "k1";
+        assert_eq!(store.lookup("observe", key), Lookup::Missing);
+        let partial = store.partial_dir("observe", key);
+        std::fs::create_dir_all(partial.join("sub")).unwrap();
+        std::fs::write(partial.join("a.csv"), "x\n1\n").unwrap();
+        std::fs::write(partial.join("sub/b.csv"), "y\n2\n").unwrap();
+        let m = store.commit(&partial, manifest(key)).unwrap();
+        assert_eq!(m.outputs.len(), 2);
+        assert!(!partial.exists());
+        match store.lookup("observe", key) {
+            Lookup::Cached(found) => assert_eq!(found, m),
+            other => panic!("expected cached, got {other:?}"),
+        }
+        // Truncate one output: detected by its hash.
+        std::fs::write(store.dir("observe", key).join("sub/b.csv"), "y\n").unwrap();
+        assert!(matches!(store.lookup("observe", key), Lookup::Corrupt(_)));
+        // Remove one: detected too.
+        std::fs::remove_file(store.dir("observe", key).join("sub/b.csv")).unwrap();
+        assert!(matches!(store.lookup("observe", key), Lookup::Corrupt(_)));
+        // A garbled manifest.
+        std::fs::write(store.dir("observe", key).join(MANIFEST), "stage = [").unwrap();
+        assert!(matches!(store.lookup("observe", key), Lookup::Corrupt(_)));
+        let _ = std::fs::remove_dir_all(&store.root);
+    }
+}

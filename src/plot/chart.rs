@@ -1,0 +1,295 @@
+//! Line charts with log axes, legends, spread bars and insets, drawn to an SVG string.
+//! Log axes are drawn as linear axes of log10 of the data, over whole decades, labelled 1eK.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One curve: points (x, y) in data units, optional spread bars (x, y_lo, y_hi).
+#[derive(Clone, Debug, Default)]
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub spread: Vec<(f64, f64, f64)>,
+    pub dashed: bool,
+    /// Markers only, no line.
+    pub markers_only: bool,
+    /// Palette index.
+    pub color: usize,
+}
+
+/// Where an inset sits inside its panel.
+#[derive(Clone, Copy, Debug, Default)]
+pub enum Corner {
+    #[default]
+    UpperLeft,
+    LowerRight,
+    UpperRight,
+    LowerLeft,
+}
+
+/// One panel of a figure.
+#[derive(Clone, Debug, Default)]
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x_log: bool,
+    pub y_log: bool,
+    pub curves: Vec<Curve>,
+    pub inset: Option<(Box<Panel>, Corner)>,
+    /// Where the legend goes (None: no legend).
+    pub legend: Option<SeriesLabelPosition>,
+}
+
+const PALETTE: [RGBColor; 9] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+    RGBColor(127, 127, 127),
+];
+
+pub fn color(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+fn tx(v: f64, log: bool) -> Option<f64> {
+    if log {
+        (v > 0.0 && v.is_finite()).then(|| v.log10())
+    } else {
+        v.is_finite().then_some(v)
+    }
+}
+
+/// The axis range of transformed values: whole decades on log axes, 5% margins on linear ones.
+fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = vals.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if log {
+        lo = lo.floor();
+        hi = hi.ceil();
+        if hi <= lo {
+            hi = lo + 1.0;
+        }
+    } else {
+        if hi <= lo {
+            let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+            lo -= d;
+            hi += d;
+        }
+        let m = 0.05 * (hi - lo);
+        lo -= m;
+        hi += m;
+    }
+    (lo, hi)
+}
+
+fn label(v: f64, log: bool) -> String {
+    if log {
+        if (v - v.round()).abs() < 1e-9 {
+            format!("1e{}", v.round() as i64)
+        } else {
+            String::new()
+        }
+    } else {
+        let a = v.abs();
+        if a != 0.0 && !(1e-3..1e4).contains(&a) {
+            format!("{v:.1e}")
+        } else {
+            format!("{}", (v * 1e6).round() / 1e6)
+        }
+    }
+}
+
+type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let xs = p
+        .curves
+        .iter()
+        .flat_map(|c| c.points.iter().map(|q| q.0))
+        .filter_map(|v| tx(v, p.x_log));
+    let ys = p
+        .curves
+        .iter()
+        .flat_map(|c| {
+            c.points
+                .iter()
+                .map(|q| q.1)
+                .chain(c.spread.iter().flat_map(|s| [s.1, s.2]))
+        })
+        .filter_map(|v| tx(v, p.y_log));
+    let (x0, x1) = range(xs, p.x_log);
+    let (y0, y1) = range(ys, p.y_log);
+    let font = if small { 11 } else { 15 };
+    let mut b = ChartBuilder::on(area);
+    b.margin(if small { 4 } else { 10 })
+        .x_label_area_size(if small { 26 } else { 40 })
+        .y_label_area_size(if small { 40 } else { 62 });
+    if !p.title.is_empty() {
+        b.caption(&p.title, ("sans-serif", font + 2));
+    }
+    let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(|x| e(&x))?;
+    let (xl, yl) = (p.x_log, p.y_log);
+    let nx = if xl {
+        ((x1 - x0) as usize + 1).min(9)
+    } else {
+        6
+    };
+    let ny = if yl {
+        ((y1 - y0) as usize + 1).min(9)
+    } else {
+        6
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(nx)
+        .y_labels(ny)
+        .x_label_formatter(&|v| label(*v, xl))
+        .y_label_formatter(&|v| label(*v, yl))
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", font))
+        .axis_desc_style(("sans-serif", font))
+        .draw()
+        .map_err(|x| e(&x))?;
+    for c in &p.curves {
+        let col = color(c.color);
+        let pts: Vec<(f64, f64)> = c
+            .points
+            .iter()
+            .filter_map(|&(x, y)| Some((tx(x, xl)?, tx(y, yl)?)))
+            .collect();
+        for &(x, lo, hi) in &c.spread {
+            if let (Some(x), Some(lo), Some(hi)) = (tx(x, xl), tx(lo, yl), tx(hi, yl)) {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(x, lo), (x, hi)],
+                        col.mix(0.6).stroke_width(1),
+                    )))
+                    .map_err(|x| e(&x))?;
+            }
+        }
+        let anno = if c.markers_only {
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&q| Circle::new(q, if small { 2 } else { 3 }, col.filled())),
+                )
+                .map_err(|x| e(&x))?
+        } else if c.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    pts.clone(),
+                    6,
+                    4,
+                    col.stroke_width(2),
+                ))
+                .map_err(|x| e(&x))?
+        } else {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+                .map_err(|x| e(&x))?
+        };
+        if !c.label.is_empty() {
+            let dashed = c.dashed;
+            anno.label(c.label.as_str()).legend(move |(x, y)| {
+                if dashed {
+                    PathElement::new(vec![(x, y), (x + 6, y)], col.stroke_width(2))
+                } else {
+                    PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
+                }
+            });
+        }
+    }
+    if let Some(pos) = &p.legend {
+        if p.curves.iter().any(|c| !c.label.is_empty()) {
+            chart
+                .configure_series_labels()
+                .position(pos.clone())
+                .label_font(("sans-serif", font - 2))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .draw()
+                .map_err(|x| e(&x))?;
+        }
+    }
+    if let Some((inset, corner)) = &p.inset {
+        let (w, h) = area.dim_in_pixel();
+        let (iw, ih) = (w * 4 / 10, h * 4 / 10);
+        let (left, top) = match corner {
+            Corner::UpperLeft => (w * 14 / 100, h * 6 / 100),
+            Corner::UpperRight => (w - iw - w * 3 / 100, h * 6 / 100),
+            Corner::LowerRight => (w - iw - w * 3 / 100, h - ih - h * 14 / 100),
+            Corner::LowerLeft => (w * 14 / 100, h - ih - h * 14 / 100),
+        };
+        let sub = area.clone().shrink((left, top), (iw, ih));
+        sub.fill(&WHITE).map_err(|x| e(&x))?;
+        draw_panel(&sub, inset, true)?;
+    }
+    Ok(())
+}
+
+/// Draw panels on a grid of `cols` columns, each `panel_px` pixels, to an SVG string.
+pub fn draw(panels: &[Panel], cols: usize, panel_px: (u32, u32)) -> Result<String, String> {
+    let cols = cols.max(1);
+    let rows = panels.len().div_ceil(cols).max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(
+            &mut svg,
+            (panel_px.0 * cols as u32, panel_px.1 * rows as u32),
+        )
+        .into_drawing_area();
+        root.fill(&WHITE).map_err(|x| x.to_string())?;
+        let areas = root.split_evenly((rows, cols));
+        for (area, p) in areas.iter().zip(panels) {
+            draw_panel(area, p, false)?;
+        }
+        root.present().map_err(|x| x.to_string())?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ranges_cover_whole_decades_and_drop_nonpositive_values() {
+        assert_eq!(range([-2.5, 0.3].into_iter(), true), (-3.0, 1.0));
+        assert_eq!(tx(-1.0, true), None);
+        assert_eq!(tx(100.0, true), Some(2.0));
+        assert_eq!(label(-3.0, true), "1e-3");
+        assert_eq!(label(-2.5, true), "");
+    }
+
+    #[test]
+    fn a_chart_names_its_curves() {
+        let p = Panel {
+            title: "t".into(),
+            x_log: true,
+            y_log: true,
+            curves: vec![Curve {
+                label: "kappa = 1e-5".into(),
+                points: vec![(1e-3, 1e-4), (1e-1, 1e-2)],
+                ..Curve::default()
+            }],
+            legend: Some(SeriesLabelPosition::UpperLeft),
+            ..Panel::default()
+        };
+        let svg = draw(&[p], 1, (400, 300)).unwrap();
+        assert!(svg.contains("kappa = 1e-5"));
+        assert!(svg.contains("1e-3"));
+    }
+}

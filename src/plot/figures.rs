@@ -1,0 +1,579 @@
+//! The paper's figures 2–5 and Fig. 6 (speed against accuracy), from ensemble series.
+//! Each figure is an SVG, the CSV of every point drawn (`panel,curve,x,y,y_std`), and a
+//! caption naming the networks (W, L, L/l_c, seeds) it was computed from. Only converged
+//! points are drawn: a series row without a mean (some run of the ensemble did not converge
+//! there) is left out, and so are values a log axis cannot show (counted in the caption).
+
+use super::chart::{draw, Corner, Curve, Panel};
+use crate::bench::BenchRow;
+use crate::collapse::{col, SeriesMeta, SeriesRow};
+use plotters::prelude::SeriesLabelPosition;
+
+/// One point of a figure (a density and kappa over the profile's seeds) and its series.
+pub struct Point<'a> {
+    pub role: &'a str,
+    pub meta: &'a SeriesMeta,
+    pub rows: &'a [SeriesRow],
+}
+
+/// A drawn figure.
+pub struct Drawn {
+    pub svg: String,
+    pub csv: String,
+    pub caption: String,
+}
+
+struct Builder {
+    csv: String,
+    dropped: usize,
+}
+
+impl Builder {
+    fn new() -> Self {
+        Builder {
+            csv: "panel,curve,x,y,y_std\n".into(),
+            dropped: 0,
+        }
+    }
+
+    /// A curve of observable `y` (negated with `neg`) against `x` from a series.
+    #[allow(clippy::too_many_arguments)]
+    fn curve(
+        &mut self,
+        panel: &str,
+        label: &str,
+        pt: &Point,
+        x: &str,
+        y: &str,
+        neg: bool,
+        logs: (bool, bool),
+        color: usize,
+        dashed: bool,
+    ) -> Curve {
+        let (cx, cy) = (col_or_gamma(x), col(y));
+        let sign = if neg { -1.0 } else { 1.0 };
+        let mut points = Vec::new();
+        let mut spread = Vec::new();
+        for r in pt.rows {
+            let xv = match cx {
+                None => Some(r.gamma),
+                Some(c) => r.mean[c],
+            };
+            let (Some(xv), Some(yv)) = (xv, r.mean[cy]) else {
+                continue;
+            };
+            let yv = sign * yv;
+            let sd = r.std[cy].unwrap_or(0.0);
+            if (logs.0 && xv <= 0.0) || (logs.1 && yv <= 0.0) {
+                self.dropped += 1;
+                continue;
+            }
+            self.csv
+                .push_str(&format!("{panel},{label},{xv:e},{yv:e},{sd:e}\n"));
+            points.push((xv, yv));
+            if r.n_runs > 1 {
+                spread.push((xv, yv - sd, yv + sd));
+            }
+        }
+        Curve {
+            label: label.to_string(),
+            points,
+            spread,
+            dashed,
+            markers_only: false,
+            color,
+        }
+    }
+
+    fn finish(self, panels: &[Panel], cols: usize, caption: String) -> Result<Drawn, String> {
+        let svg = draw(panels, cols, (560, 420))?;
+        let caption = if self.dropped > 0 {
+            format!(
+                "{caption}\n\n{} converged values are not drawn because a log axis cannot show them (zero or of the other sign).",
+                self.dropped
+            )
+        } else {
+            caption
+        };
+        Ok(Drawn {
+            svg,
+            csv: self.csv,
+            caption,
+        })
+    }
+}
+
+fn col_or_gamma(name: &str) -> Option<usize> {
+    (name != "gamma").then(|| col(name))
+}
+
+fn kappa_label(k: f64) -> String {
+    format!("kappa = {k:.0e}")
+}
+
+fn density_label(m: &SeriesMeta) -> String {
+    format!("L/l_c = {}", m.target_density)
+}
+
+/// "W = 7, L = 2, L/l_c = 13 (measured 13.04), seeds [1, 2]" for the points of a role.
+fn networks(points: &[&Point]) -> String {
+    let mut seen: Vec<String> = Vec::new();
+    for p in points {
+        let m = p.meta;
+        let s = format!(
+            "W = {}, L = {}, L/l_c = {} (measured {:.2}), seeds {:?}",
+            m.width, m.length, m.target_density, m.measured_density, m.seeds
+        );
+        if !seen.contains(&s) {
+            seen.push(s);
+        }
+    }
+    seen.join("; ")
+}
+
+fn role<'a>(points: &'a [Point<'a>], r: &str) -> Vec<&'a Point<'a>> {
+    points.iter().filter(|p| p.role == r).collect()
+}
+
+/// Fig. 2: sigma_S (solid) and -sigma_N (dashed) against gamma for several kappa.
+pub fn fig2(points: &[Point]) -> Result<Drawn, String> {
+    let main = role(points, "main");
+    let mut b = Builder::new();
+    let mut curves = Vec::new();
+    for (i, p) in main.iter().enumerate() {
+        let l = kappa_label(p.meta.kappa);
+        curves.push(b.curve(
+            "a",
+            &format!("sigma_S, {l}"),
+            p,
+            "gamma",
+            "sigma_s",
+            false,
+            (true, true),
+            i,
+            false,
+        ));
+        curves.push(b.curve(
+            "a",
+            &format!("-sigma_N, {l}"),
+            p,
+            "gamma",
+            "sigma_n",
+            true,
+            (true, true),
+            i,
+            true,
+        ));
+    }
+    let panel = Panel {
+        title: "Fig. 2: shear (solid) and normal (dashed, -sigma_N) stress".into(),
+        x_label: "gamma".into(),
+        y_label: "sigma_S, -sigma_N".into(),
+        x_log: true,
+        y_log: true,
+        curves,
+        inset: None,
+        legend: Some(SeriesLabelPosition::UpperLeft),
+    };
+    let caption = format!(
+        "Fig. 2. sigma_S (solid) and -sigma_N (dashed) against gamma, one colour per kappa. Networks: {}. Tests: sigma_N < 0 and |sigma_N| ~ sigma_S (claims 1, 2); sigma_S rises and |sigma_N| falls with kappa at fixed strain (claim 3).",
+        networks(&main)
+    );
+    b.finish(&[panel], 1, caption)
+}
+
+/// Fig. 3 (a)–(d).
+pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
+    let main = role(points, "main");
+    let g0 = role(points, "g0");
+    let buck = role(points, "buckling");
+    let mut b = Builder::new();
+    let ll = (true, true);
+    let lin_y = (true, false);
+    let curves =
+        |b: &mut Builder, panel: &str, x: &str, y: &str, logs: (bool, bool)| -> Vec<Curve> {
+            main.iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    b.curve(
+                        panel,
+                        &kappa_label(p.meta.kappa),
+                        p,
+                        x,
+                        y,
+                        false,
+                        logs,
+                        i,
+                        false,
+                    )
+                })
+                .collect()
+        };
+    // (a) K/G_AFF with its inset G0/G_AFF against kappa, one curve per density.
+    let a_curves = curves(&mut b, "a", "sigma_s", "k_over_gaff", ll);
+    let mut densities: Vec<f64> = g0.iter().map(|p| p.meta.target_density).collect();
+    densities.dedup();
+    let mut g0_curves = Vec::new();
+    for (i, d) in densities.iter().enumerate() {
+        let mut pts = Vec::new();
+        let mut spread = Vec::new();
+        for p in g0.iter().filter(|p| p.meta.target_density == *d) {
+            if let Some(g) = p.meta.g0_mean {
+                let y = g / p.meta.g_aff;
+                b.csv.push_str(&format!(
+                    "a_inset,L/l_c = {d},{:e},{y:e},{:e}\n",
+                    p.meta.kappa,
+                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff
+                ));
+                pts.push((p.meta.kappa, y));
+                if p.meta.seeds.len() > 1 {
+                    let s = p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff;
+                    spread.push((p.meta.kappa, y - s, y + s));
+                }
+            }
+        }
+        g0_curves.push(Curve {
+            label: format!("L/l_c = {d}"),
+            points: pts,
+            spread,
+            color: i,
+            ..Curve::default()
+        });
+    }
+    let inset_a = Panel {
+        x_label: "kappa".into(),
+        y_label: "G0/G_AFF".into(),
+        x_log: true,
+        y_log: true,
+        curves: g0_curves,
+        legend: Some(SeriesLabelPosition::LowerRight),
+        ..Panel::default()
+    };
+    let pa = Panel {
+        title: "(a) K/G_AFF; inset G0/G_AFF vs kappa".into(),
+        x_label: "sigma_S".into(),
+        y_label: "K/G_AFF".into(),
+        x_log: true,
+        y_log: true,
+        curves: a_curves,
+        inset: Some((Box::new(inset_a), Corner::UpperLeft)),
+        legend: Some(SeriesLabelPosition::LowerRight),
+    };
+    let pb = Panel {
+        title: "(b) -sigma_N/sigma_S; inset vs sigma_S/kappa".into(),
+        x_label: "sigma_S".into(),
+        y_label: "-sigma_N/sigma_S".into(),
+        x_log: true,
+        y_log: true,
+        curves: curves(&mut b, "b", "sigma_s", "neg_ratio", ll),
+        inset: Some((
+            Box::new(Panel {
+                x_label: "sigma_S/kappa".into(),
+                y_label: "-sigma_N/sigma_S".into(),
+                x_log: true,
+                y_log: true,
+                curves: curves(&mut b, "b_inset", "sigma_s_over_kappa", "neg_ratio", ll),
+                ..Panel::default()
+            }),
+            Corner::LowerRight,
+        )),
+        legend: Some(SeriesLabelPosition::UpperLeft),
+    };
+    let pc = Panel {
+        title: "(c) B; inset vs sigma_S/kappa".into(),
+        x_label: "sigma_S".into(),
+        y_label: "B".into(),
+        x_log: true,
+        y_log: false,
+        curves: curves(&mut b, "c", "sigma_s", "b", lin_y),
+        inset: Some((
+            Box::new(Panel {
+                x_label: "sigma_S/kappa".into(),
+                y_label: "B".into(),
+                x_log: true,
+                y_log: false,
+                curves: curves(&mut b, "c_inset", "sigma_s_over_kappa", "b", lin_y),
+                ..Panel::default()
+            }),
+            Corner::UpperRight,
+        )),
+        legend: Some(SeriesLabelPosition::LowerLeft),
+    };
+    let d_main: Vec<Curve> = buck
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                "d",
+                &density_label(p.meta),
+                p,
+                "sigma_s",
+                "b",
+                false,
+                lin_y,
+                i,
+                false,
+            )
+        })
+        .collect();
+    let d_inset: Vec<Curve> = buck
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                "d_inset",
+                &density_label(p.meta),
+                p,
+                "sigma_s_lc3",
+                "b",
+                false,
+                lin_y,
+                i,
+                false,
+            )
+        })
+        .collect();
+    let pd = Panel {
+        title: format!(
+            "(d) B at kappa = {:.0e}; inset vs sigma_S l_c^3",
+            buck.first().map_or(0.0, |p| p.meta.kappa)
+        ),
+        x_label: "sigma_S".into(),
+        y_label: "B".into(),
+        x_log: true,
+        y_log: false,
+        curves: d_main,
+        inset: Some((
+            Box::new(Panel {
+                x_label: "sigma_S l_c^3".into(),
+                y_label: "B".into(),
+                x_log: true,
+                y_log: false,
+                curves: d_inset,
+                ..Panel::default()
+            }),
+            Corner::UpperRight,
+        )),
+        legend: Some(SeriesLabelPosition::LowerLeft),
+    };
+    let caption = format!(
+        "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (small-strain runs). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
+        networks(&main),
+        networks(&g0),
+        networks(&buck)
+    );
+    b.finish(&[pa, pb, pc, pd], 2, caption)
+}
+
+/// Fig. 4: -sigma_N/G_AFF against sigma_S/G_AFF.
+pub fn fig4(points: &[Point]) -> Result<Drawn, String> {
+    let main = role(points, "main");
+    let mut b = Builder::new();
+    let curves: Vec<Curve> = main
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                "a",
+                &kappa_label(p.meta.kappa),
+                p,
+                "sigma_s_over_gaff",
+                "sigma_n_over_gaff",
+                true,
+                (true, true),
+                i,
+                false,
+            )
+        })
+        .collect();
+    let panel = Panel {
+        title: "Fig. 4: normal against shear stress".into(),
+        x_label: "sigma_S/G_AFF".into(),
+        y_label: "-sigma_N/G_AFF".into(),
+        x_log: true,
+        y_log: true,
+        curves,
+        inset: None,
+        legend: Some(SeriesLabelPosition::UpperLeft),
+    };
+    let caption = format!(
+        "Fig. 4. -sigma_N/G_AFF against sigma_S/G_AFF, one curve per kappa. Networks: {}. Tests: sigma_N ~ sigma_S^2 for stiff filaments over a wide initial range, shrinking as kappa decreases (claim 5).",
+        networks(&main)
+    );
+    b.finish(&[panel], 1, caption)
+}
+
+/// Fig. 5: -sigma_N/sigma_S against gamma; inset at one kappa for several densities.
+pub fn fig5(points: &[Point]) -> Result<Drawn, String> {
+    let main = role(points, "main");
+    let inset = role(points, "inset");
+    let mut b = Builder::new();
+    let curves: Vec<Curve> = main
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                "a",
+                &kappa_label(p.meta.kappa),
+                p,
+                "gamma",
+                "neg_ratio",
+                false,
+                (true, true),
+                i,
+                false,
+            )
+        })
+        .collect();
+    let inset_curves: Vec<Curve> = inset
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                "a_inset",
+                &density_label(p.meta),
+                p,
+                "gamma",
+                "neg_ratio",
+                false,
+                (true, true),
+                i,
+                false,
+            )
+        })
+        .collect();
+    let panel = Panel {
+        title: "Fig. 5: -sigma_N/sigma_S against strain".into(),
+        x_label: "gamma".into(),
+        y_label: "-sigma_N/sigma_S".into(),
+        x_log: true,
+        y_log: true,
+        curves,
+        inset: Some((
+            Box::new(Panel {
+                title: format!(
+                    "kappa = {:.0e}",
+                    inset.first().map_or(0.0, |p| p.meta.kappa)
+                ),
+                x_label: "gamma".into(),
+                y_label: "-sigma_N/sigma_S".into(),
+                x_log: true,
+                y_log: true,
+                curves: inset_curves,
+                legend: Some(SeriesLabelPosition::LowerRight),
+                ..Panel::default()
+            }),
+            Corner::LowerRight,
+        )),
+        legend: Some(SeriesLabelPosition::UpperLeft),
+    };
+    let caption = format!(
+        "Fig. 5. -sigma_N/sigma_S against gamma, one curve per kappa; inset one kappa, several densities. Networks: {}. Inset: {}. Tests: the peak grows and moves to smaller strain as kappa decreases (claim 6); weak kappa dependence at large strain (claim 7); onset strain against density (claim 10).",
+        networks(&main),
+        networks(&inset)
+    );
+    b.finish(&[panel], 1, caption)
+}
+
+/// Fig. 6 (beyond the paper): wall time against the error of sigma_S (top) and sigma_N
+/// (bottom) at each tolerance a minimizer reached, one column per kappa.
+pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
+    let mut kappas: Vec<f64> = rows.iter().map(|r| r.kappa).collect();
+    kappas.dedup();
+    let mut solvers: Vec<&str> = Vec::new();
+    for r in rows {
+        if !solvers.contains(&r.solver.as_str()) {
+            solvers.push(r.solver.as_str());
+        }
+    }
+    let mut csv = String::from("panel,curve,x,y,y_std\n");
+    let mut panels = Vec::new();
+    let mut failures = Vec::new();
+    for (what, name) in [("sigma_s", "sigma_S"), ("sigma_n", "sigma_N")] {
+        for &k in &kappas {
+            let mut curves = Vec::new();
+            for (i, s) in solvers.iter().enumerate() {
+                let mine: Vec<&BenchRow> = rows
+                    .iter()
+                    .filter(|r| r.kappa == k && r.solver.as_str() == *s)
+                    .collect();
+                let reached: Vec<&&BenchRow> = mine.iter().filter(|r| r.converged).collect();
+                let mut label = s.to_string();
+                if reached.len() < mine.len() {
+                    let loosest_missed = mine
+                        .iter()
+                        .filter(|r| !r.converged)
+                        .map(|r| r.tolerance)
+                        .fold(0.0f64, f64::max);
+                    label = format!("{s} (missed {loosest_missed:.0e})");
+                    if what == "sigma_s" {
+                        failures.push(format!(
+                            "{s} at kappa = {k:.0e} did not reach a residual of {loosest_missed:.0e}"
+                        ));
+                    }
+                }
+                let pts: Vec<(f64, f64)> = reached
+                    .iter()
+                    .map(|r| {
+                        let err = if what == "sigma_s" {
+                            r.sigma_s_error
+                        } else {
+                            r.sigma_n_error
+                        };
+                        // An error below 1e-16 is the reference itself: drawn at the floor.
+                        let err = err.max(1e-16);
+                        csv.push_str(&format!("{what}_{k:e},{s},{:e},{err:e},0\n", r.seconds));
+                        (r.seconds, err)
+                    })
+                    .collect();
+                curves.push(Curve {
+                    label,
+                    points: pts,
+                    color: i,
+                    ..Curve::default()
+                });
+                // Where a run that missed a tolerance stopped (time limit or failure): a
+                // marker, not part of the line, so it is never read as a converged point.
+                if let Some(end) = mine.iter().find(|r| !r.converged) {
+                    let err = if what == "sigma_s" {
+                        end.sigma_s_error
+                    } else {
+                        end.sigma_n_error
+                    };
+                    csv.push_str(&format!(
+                        "{what}_{k:e},{s} stopped,{:e},{:e},0\n",
+                        end.seconds,
+                        err.max(1e-16)
+                    ));
+                    curves.push(Curve {
+                        label: format!("{s}: where it stopped"),
+                        points: vec![(end.seconds, err.max(1e-16))],
+                        markers_only: true,
+                        color: i,
+                        ..Curve::default()
+                    });
+                }
+            }
+            panels.push(Panel {
+                title: format!("{name} error, kappa = {k:.0e}"),
+                x_label: "wall time (s)".into(),
+                y_label: format!("relative error of {name}"),
+                x_log: true,
+                y_log: true,
+                curves,
+                inset: None,
+                legend: Some(SeriesLabelPosition::UpperRight),
+            });
+        }
+    }
+    let svg = draw(&panels, kappas.len().max(1), (480, 380))?;
+    let caption = format!(
+        "Fig. 6 (beyond the paper). Wall time against the relative error of sigma_S (top) and sigma_N (bottom, relative to sigma_S) at each residual tolerance 1e-2 ... 1e-8 that a minimizer reached on one strain step (gamma 0.0100 to 0.0125), against Newton at 1e-12. One column per kappa. Network: {network}. {}",
+        if failures.is_empty() {
+            "Every minimizer reached every tolerance.".to_string()
+        } else {
+            format!("Failures (within the time limit): {}.", failures.join("; "))
+        }
+    );
+    Ok(Drawn { svg, csv, caption })
+}
