@@ -2,13 +2,25 @@
 # `make figures`.
 CARGO ?= cargo
 
-.PHONY: test build figures quick bench fmt
+.PHONY: test build figures quick status bench fmt
 
 build:
 	$(CARGO) build --release
 
 test:
 	$(CARGO) test --release --all-targets
+
+# The paper's figures (profile `paper` of pipeline.toml) into figures/paper/, with their
+# CSV data, captions and audit manifest. Cached artifacts (cache/) are reused.
+figures: build
+	./target/release/mikado run --profile paper
+
+# The reduced profile (CI size) into figures/quick/.
+quick: build
+	./target/release/mikado run --profile quick
+
+status: build
+	./target/release/mikado status --profile paper
 
 bench: build
 	./target/release/mikado bench --out figures/bench.csv

@@ -196,6 +196,14 @@ pub fn audit(
                     let new_text = std::fs::read_to_string(&new).ok();
                     match (old_text, new_text, file.ends_with(".csv")) {
                         (Some(a), Some(b), true) => match csv_difference(&a, &b) {
+                            Ok(cols) if cols.is_empty() => {
+                                // Same content as the cached copy, yet not the manifest's
+                                // hash: the manifest and the cache disagree.
+                                only_timing = false;
+                                diffs.push(format!(
+                                    "{file}: sha256 differs from the manifest (the cached copy has the recomputed content)"
+                                ));
+                            }
                             Ok(cols) => {
                                 let parts: Vec<String> = cols
                                     .iter()

@@ -86,7 +86,12 @@ impl Builder {
     }
 
     fn finish(self, panels: &[Panel], cols: usize, caption: String) -> Result<Drawn, String> {
-        let svg = draw(panels, cols, (560, 420))?;
+        let size = if panels.len() == 1 {
+            (760, 560)
+        } else {
+            (560, 420)
+        };
+        let svg = draw(panels, cols, size)?;
         let caption = if self.dropped > 0 {
             format!(
                 "{caption}\n\n{} converged values are not drawn because a log axis cannot show them (zero or of the other sign).",
@@ -173,7 +178,7 @@ pub fn fig2(points: &[Point]) -> Result<Drawn, String> {
         y_log: true,
         curves,
         inset: None,
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(SeriesLabelPosition::LowerRight),
     };
     let caption = format!(
         "Fig. 2. sigma_S (solid) and -sigma_N (dashed) against gamma, one colour per kappa. Networks: {}. Tests: sigma_N < 0 and |sigma_N| ~ sigma_S (claims 1, 2); sigma_S rises and |sigma_N| falls with kappa at fixed strain (claim 3).",
@@ -394,7 +399,7 @@ pub fn fig4(points: &[Point]) -> Result<Drawn, String> {
         y_log: true,
         curves,
         inset: None,
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(SeriesLabelPosition::LowerRight),
     };
     let caption = format!(
         "Fig. 4. -sigma_N/G_AFF against sigma_S/G_AFF, one curve per kappa. Networks: {}. Tests: sigma_N ~ sigma_S^2 for stiff filaments over a wide initial range, shrinking as kappa decreases (claim 5).",

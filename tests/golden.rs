@@ -1,0 +1,89 @@
+//! Golden snapshots of the `quick` profile (pipeline.toml): the observables of every series
+//! that Figs. 1–5 draw, and the network files by hash, pinned under `golden/` with insta.
+//!
+//! Tolerance: floats are written to 4 significant digits (a relative tolerance of 5e-4) and
+//! values below 1e-12 in magnitude as 0, so round-off noise cannot move a snapshot but any
+//! change in the physics does. Fig. 6 (wall-clock timings) is not pinned. A change that
+//! moves a number fails here until the snapshot is reviewed (`cargo insta review`) and
+//! accepted.
+
+use mikado::collapse::{col, read_series, SeriesMeta};
+use mikado::pipeline::config::PipelineFile;
+use mikado::pipeline::execute;
+use mikado::pipeline::plan::{Plan, Stage, Work};
+use mikado::pipeline::store::Store;
+use std::path::Path;
+
+fn sig(x: Option<f64>) -> String {
+    match x {
+        None => "-".into(),
+        Some(v) if v.abs() < 1e-12 => "0".into(),
+        Some(v) => format!("{v:.3e}"),
+    }
+}
+
+#[test]
+fn quick_profile_observables() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file = PipelineFile::load(&root.join("pipeline.toml")).unwrap();
+    let profile = &file.profiles["quick"];
+    let figures: Vec<String> = ["fig1", "fig2", "fig3", "fig4", "fig5"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let plan = Plan::new("quick", profile, &figures).unwrap();
+    let cache = std::env::temp_dir().join(format!("mikado-golden-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&cache);
+    let store = Store::new(&cache);
+    let outcome = execute(&plan, &store, 2, &|_| {});
+    assert_eq!(outcome.failed(), 0, "{:?}", outcome.fates);
+
+    let mut text = String::from(
+        "# quick profile; floats to 4 significant digits, |x| < 1e-12 as 0; '-' = no value (not converged)\n",
+    );
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        let m = m.as_ref().unwrap();
+        if t.stage == Stage::Generate {
+            text.push_str(&format!("\nnetwork {}\n", t.label));
+            for f in ["nodes.csv", "segments.csv", "bends.csv"] {
+                text.push_str(&format!("  {f} {}\n", &m.outputs[f][..16]));
+            }
+        }
+    }
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if !matches!(t.work, Work::Collapse(_)) {
+            continue;
+        }
+        let dir = store.dir("collapse", &m.as_ref().unwrap().key);
+        let meta: SeriesMeta =
+            toml::from_str(&std::fs::read_to_string(dir.join("series.toml")).unwrap()).unwrap();
+        let rows = read_series(&dir.join("series.csv")).unwrap();
+        text.push_str(&format!(
+            "\nseries {}\n  L/l_c {} l_c {} G_AFF {} affine {} G0 {}\n  gamma n sigma_s sigma_n k neg_ratio b\n",
+            t.label,
+            sig(Some(meta.measured_density)),
+            sig(Some(meta.l_c)),
+            sig(Some(meta.g_aff)),
+            sig(Some(meta.g_affine_measured)),
+            sig(meta.g0_mean)
+        ));
+        for r in &rows {
+            let v = |name: &str| sig(r.mean[col(name)]);
+            text.push_str(&format!(
+                "  {} {} {} {} {} {} {}\n",
+                sig(Some(r.gamma)),
+                r.n,
+                v("sigma_s"),
+                v("sigma_n"),
+                v("k"),
+                v("neg_ratio"),
+                v("b")
+            ));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&cache);
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("../golden");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| insta::assert_snapshot!("quick_profile", text));
+}

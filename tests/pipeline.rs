@@ -1,0 +1,223 @@
+//! The pipeline's contract on a tiny profile: caching by content key, recomputation of
+//! exactly what a change touches, corruption detection, results independent of -j, strict
+//! configuration errors, and an audit that reproduces the figures from their seeds.
+
+use mikado::pipeline::audit::{audit, AuditManifest};
+use mikado::pipeline::config::PipelineFile;
+use mikado::pipeline::plan::{Plan, Stage};
+use mikado::pipeline::store::Store;
+use mikado::pipeline::{execute, publish, Fate};
+use std::path::{Path, PathBuf};
+
+const TINY: &str = r#"
+[profiles.tiny]
+width = 2.0
+length = 1.0
+seeds = [1, 2]
+
+[profiles.tiny.shear]
+mu = 1.0
+gamma_min = 1e-3
+gamma_max = 0.1
+steps = 5
+solver = "newton"
+ftol = 1e-8
+max_halvings = 4
+max_iter = 0
+predictor = "affine"
+save_states = [0.1]
+
+[profiles.tiny.small_strain]
+gamma_max = 0.01
+steps = 3
+
+[profiles.tiny.figures.fig1]
+density = 8.0
+kappa = 1e-3
+gamma = 0.1
+
+[profiles.tiny.figures.fig2]
+density = 8.0
+kappas = [1e-3, 1e-5]
+
+[profiles.tiny.figures.fig4]
+density = 8.0
+kappas = [1e-3, 1e-5]
+"#;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mikado-pipeline-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn quiet(_: &str) {}
+
+fn plan_of(text: &str, figures: &[&str]) -> (mikado::pipeline::config::Profile, Plan) {
+    let file = PipelineFile::parse(text, Path::new("test.toml")).unwrap();
+    let p = file.profiles["tiny"].clone();
+    let figs: Vec<String> = figures.iter().map(|s| s.to_string()).collect();
+    let plan = Plan::new("tiny", &p, &figs).unwrap();
+    (p, plan)
+}
+
+fn computed(f: &Fate) -> bool {
+    matches!(f, Fate::Computed { .. })
+}
+
+#[test]
+fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
+    let store = Store::new(scratch("cache"));
+    let (_, plan) = plan_of(TINY, &[]);
+    let first = execute(&plan, &store, 2, &quiet);
+    assert_eq!(first.failed(), 0, "{:?}", first.fates);
+    assert!(first.fates.iter().all(computed));
+    let second = execute(&plan, &store, 2, &quiet);
+    assert!(
+        second.fates.iter().all(|f| *f == Fate::Cached),
+        "{:?}",
+        second.fates
+    );
+
+    // One kappa changed (in both figures): its two runs (one per seed), their observations,
+    // its collapse and the two plots are recomputed; nothing else.
+    let changed = TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]");
+    let (_, plan2) = plan_of(&changed, &[]);
+    let third = execute(&plan2, &store, 2, &quiet);
+    let by_stage = |s: Stage| {
+        plan2
+            .tasks
+            .iter()
+            .zip(&third.fates)
+            .filter(|(t, f)| t.stage == s && computed(f))
+            .count()
+    };
+    assert_eq!(by_stage(Stage::Generate), 0);
+    assert_eq!(by_stage(Stage::Shear), 2);
+    assert_eq!(by_stage(Stage::Observe), 2);
+    assert_eq!(by_stage(Stage::Collapse), 1);
+    assert_eq!(by_stage(Stage::Plot), 2);
+    assert_eq!(third.count(computed), 7);
+
+    // A truncated artifact is detected by its hash and rebuilt, alone.
+    let victim = plan2
+        .tasks
+        .iter()
+        .position(|t| t.stage == Stage::Observe)
+        .unwrap();
+    let file = store
+        .dir("observe", &plan2.tasks[victim].key)
+        .join("observe.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    std::fs::write(&file, &text[..text.len() / 2]).unwrap();
+    let fourth = execute(&plan2, &store, 2, &quiet);
+    assert!(
+        matches!(fourth.fates[victim], Fate::Computed { replaced: true, .. }),
+        "{:?}",
+        fourth.fates[victim]
+    );
+    assert_eq!(fourth.count(computed), 1);
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
+    let _ = std::fs::remove_dir_all(&store.root);
+}
+
+#[test]
+fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
+    let (profile, plan) = plan_of(TINY, &["fig2", "fig1"]);
+    let one = Store::new(scratch("j1"));
+    let two = Store::new(scratch("j2"));
+    let a = execute(&plan, &one, 1, &quiet);
+    let b = execute(&plan, &two, 2, &quiet);
+    for (t, (ma, mb)) in plan.tasks.iter().zip(a.manifests.iter().zip(&b.manifests)) {
+        let (ma, mb) = (ma.as_ref().unwrap(), mb.as_ref().unwrap());
+        for (file, sha) in &ma.outputs {
+            // run.csv and run.toml record wall-clock seconds; everything else is exact.
+            if file.starts_with("run.csv") || file.starts_with("run.toml") {
+                continue;
+            }
+            assert_eq!(
+                Some(sha),
+                mb.outputs.get(file),
+                "{} {}: {file}",
+                t.stage.name(),
+                t.label
+            );
+        }
+    }
+    let out = scratch("figs");
+    let figs = vec!["fig2".to_string(), "fig1".to_string()];
+    let path = publish("tiny", &profile, &figs, &plan, &a, &one, &out).unwrap();
+    assert!(out.join("fig2.svg").exists() && out.join("fig2.csv").exists());
+    assert!(out.join("fig1.svg").exists());
+    let manifest = AuditManifest::load(&path).unwrap();
+    let audit_store = Store::new(scratch("audit"));
+    let lines = audit(&manifest, Some("fig2"), &audit_store, Some(&one), 2, &quiet).unwrap();
+    assert!(!lines.is_empty());
+    for l in &lines {
+        assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
+    }
+    // A manifest whose recorded hash is wrong is reported, not passed.
+    let mut forged = manifest.clone();
+    let e = forged
+        .artifacts
+        .iter_mut()
+        .find(|e| e.stage == "collapse")
+        .unwrap();
+    let file = e.outputs.keys().next().unwrap().clone();
+    e.outputs.insert(file, "0".repeat(64));
+    let lines = audit(&forged, Some("fig2"), &audit_store, Some(&one), 2, &quiet).unwrap();
+    assert!(lines.iter().any(|l| !l.matched));
+    for d in [&one.root, &two.root, &out, &audit_store.root] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+fn refused(text: &str) -> String {
+    match PipelineFile::parse(text, Path::new("pipeline.toml")) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_configurations_are_refused_naming_the_key() {
+    let e = refused(&TINY.replace("steps = 5", "steps = 5\nstpes = 3"));
+    assert!(e.contains("pipeline.toml") && e.contains("stpes"), "{e}");
+    let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, -1e-5]"));
+    assert!(e.contains("profiles.tiny.figures.fig2.kappas[1]"), "{e}");
+    let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = []"));
+    assert!(e.contains("fig2.kappas") && e.contains("non-empty"), "{e}");
+    let e = refused(&TINY.replace("width = 2.0", "width = \"wide\""));
+    assert!(e.contains("width"), "{e}");
+    let e = refused(&TINY.replace("gamma = 0.1", "gamma = 0.05"));
+    assert!(e.contains("fig1.gamma") && e.contains("save_states"), "{e}");
+    let e = refused(&TINY.replace("solver = \"newton\"", "solver = \"magic\""));
+    assert!(e.contains("magic"), "{e}");
+    // A figure the profile does not declare, and one that does not exist.
+    let file = PipelineFile::parse(TINY, Path::new("p.toml")).unwrap();
+    let p = &file.profiles["tiny"];
+    let e = Plan::new("tiny", p, &["fig3".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("profiles.tiny.figures.fig3"), "{e}");
+    let e = Plan::new("tiny", p, &["fig9".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("fig9"), "{e}");
+    let e = file
+        .profile("huge", Path::new("p.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("profiles.huge") && e.contains("tiny"), "{e}");
+}
+
+#[test]
+fn the_repository_pipeline_declaration_is_valid() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.toml");
+    let file = PipelineFile::load(&path).unwrap();
+    for (name, p) in &file.profiles {
+        let plan = Plan::new(name, p, &[]).unwrap();
+        assert!(!plan.tasks.is_empty());
+    }
+    assert!(file.profiles.contains_key("paper") && file.profiles.contains_key("quick"));
+}
