@@ -156,6 +156,21 @@ struct PipelineArgs {
     /// Where the figures and the audit manifest go (default: figures/<profile>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Only the summary (the default when stderr is not a terminal or CI is set).
+    #[arg(long, short)]
+    quiet: bool,
+    /// Progress lines even when stderr is not a terminal.
+    #[arg(long, conflicts_with = "quiet")]
+    verbose: bool,
+}
+
+impl PipelineArgs {
+    fn quiet(&self) -> bool {
+        use std::io::IsTerminal;
+        self.quiet
+            || (!self.verbose
+                && (!std::io::stderr().is_terminal() || std::env::var_os("CI").is_some()))
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -203,7 +218,13 @@ fn try_main() -> Result<()> {
                 },
                 args.cache.display()
             );
-            let outcome = execute(&plan, &store, jobs, &log_line);
+            let quiet = args.quiet();
+            let outcome = execute(&plan, &store, jobs, &|m: &str| {
+                // Failures and corrupt copies are always told.
+                if !quiet || m.contains("FAILED") || m.contains("corrupt") {
+                    eprintln!("{m}");
+                }
+            });
             let out = args
                 .out
                 .clone()
@@ -256,8 +277,13 @@ fn try_main() -> Result<()> {
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
             let locked = AuditManifest::load(&out.join("audit.toml")).ok();
+            use std::io::Write;
+            let mut stdout = std::io::stdout().lock();
             for t in &plan.tasks {
-                println!("{}", status_line(t, &store, locked.as_ref()));
+                // A closed pipe (`| head`) ends the listing quietly.
+                if writeln!(stdout, "{}", status_line(t, &store, locked.as_ref())).is_err() {
+                    break;
+                }
             }
         }
         Cmd::Audit {
