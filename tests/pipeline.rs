@@ -221,3 +221,37 @@ fn the_repository_pipeline_declaration_is_valid() {
     }
     assert!(file.profiles.contains_key("paper") && file.profiles.contains_key("quick"));
 }
+
+#[test]
+fn a_damaged_partial_run_is_discarded_and_recomputed() {
+    let (_, plan) = plan_of(TINY, &["fig2"]);
+    let store = Store::new(scratch("partial"));
+    let shear = plan
+        .tasks
+        .iter()
+        .position(|t| t.stage == Stage::Shear)
+        .unwrap();
+    let partial = store.partial_dir("shear", &plan.tasks[shear].key);
+    std::fs::create_dir_all(&partial).unwrap();
+    std::fs::write(partial.join("run.toml"), "steps_done = [").unwrap();
+    let out = execute(&plan, &store, 1, &quiet);
+    assert_eq!(out.failed(), 0, "{:?}", out.fates);
+    assert!(!partial.exists());
+    // The result equals a clean build's.
+    let clean = Store::new(scratch("partial-clean"));
+    let ref_out = execute(&plan, &clean, 1, &quiet);
+    let a = &out.manifests[shear].as_ref().unwrap().outputs;
+    let b = &ref_out.manifests[shear].as_ref().unwrap().outputs;
+    assert_eq!(a.len(), b.len());
+    let obs = plan
+        .tasks
+        .iter()
+        .position(|t| t.stage == Stage::Observe && t.inputs.contains(&shear))
+        .unwrap();
+    assert_eq!(
+        out.manifests[obs].as_ref().unwrap().outputs,
+        ref_out.manifests[obs].as_ref().unwrap().outputs
+    );
+    let _ = std::fs::remove_dir_all(&store.root);
+    let _ = std::fs::remove_dir_all(&clean.root);
+}

@@ -249,19 +249,36 @@ fn build_task(
             let csv = partial.join("run.csv");
             let resume = partial.join("run.toml").exists();
             let label = t.label.clone();
-            let meta = run_to_files(
-                &stored,
-                &spec.params,
-                &spec.save_states,
-                resume,
-                &csv,
-                None,
-                |m| {
-                    if m.starts_with("resuming") {
-                        log(&format!("shear {label}: {m}"));
-                    }
-                },
-            )
+            let attempt = |resume: bool| {
+                run_to_files(
+                    &stored,
+                    &spec.params,
+                    &spec.save_states,
+                    resume,
+                    &csv,
+                    None,
+                    |m| {
+                        if m.starts_with("resuming") {
+                            log(&format!("shear {label}: {m}"));
+                        }
+                    },
+                )
+            };
+            let meta = match attempt(resume) {
+                Err(e) if resume => {
+                    // A partial run that cannot be resumed (damaged, or another version's)
+                    // is discarded, never trusted: start again from the first step.
+                    log(&format!(
+                        "shear {label}: partial run not resumable ({e}); starting again"
+                    ));
+                    std::fs::remove_dir_all(&partial)
+                        .map_err(ctx(&partial.display().to_string()))?;
+                    std::fs::create_dir_all(&partial)
+                        .map_err(ctx(&partial.display().to_string()))?;
+                    attempt(false)
+                }
+                other => other,
+            }
             .map_err(|e| e.to_string())?;
             // The resume state is not part of the artifact.
             let state = partial.join("run.state.csv");
