@@ -567,7 +567,7 @@ pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
                 y_log: true,
                 curves,
                 inset: None,
-                legend: Some(SeriesLabelPosition::UpperRight),
+                legend: Some(SeriesLabelPosition::LowerRight),
             });
         }
     }
