@@ -62,7 +62,6 @@ pub struct BenchRow {
 pub struct Reference {
     pub kappa: f64,
     pub sigma_s: f64,
-    pub sigma_n: f64,
     pub seconds: f64,
     pub residual: f64,
     pub converged: bool,
@@ -107,7 +106,6 @@ pub fn run_bench(
         refs.push(Reference {
             kappa,
             sigma_s: sigma_ref,
-            sigma_n: stress_ref.sigma_n,
             seconds: reference.seconds,
             residual: reference.residual,
             converged: reference.termination.converged(),

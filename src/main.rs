@@ -229,25 +229,8 @@ fn try_main() -> Result<()> {
                 .out
                 .clone()
                 .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
-            let figures: Vec<String> = if args.figures.is_empty() {
-                mikado::pipeline::config::FIGURES
-                    .iter()
-                    .filter(|f| profile.figure_declared(f))
-                    .map(|f| f.to_string())
-                    .collect()
-            } else {
-                args.figures.clone()
-            };
-            let manifest = publish(
-                &args.profile,
-                &profile,
-                &figures,
-                &plan,
-                &outcome,
-                &store,
-                &out,
-            )
-            .map_err(anyhow::Error::msg)?;
+            let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
+                .map_err(anyhow::Error::msg)?;
             if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
                 eprintln!("nothing to recompute: every artifact was cached");
             }

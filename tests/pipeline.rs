@@ -145,8 +145,7 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
         }
     }
     let out = scratch("figs");
-    let figs = vec!["fig2".to_string(), "fig1".to_string()];
-    let path = publish("tiny", &profile, &figs, &plan, &a, &one, &out).unwrap();
+    let path = publish("tiny", &profile, &plan, &a, &one, &out).unwrap();
     assert!(out.join("fig2.svg").exists() && out.join("fig2.csv").exists());
     assert!(out.join("fig1.svg").exists());
     let manifest = AuditManifest::load(&path).unwrap();

@@ -34,13 +34,7 @@ pub struct AuditManifest {
 }
 
 impl AuditManifest {
-    pub fn new(
-        name: &str,
-        profile: &Profile,
-        figures: &[String],
-        plan: &Plan,
-        outcome: &Outcome,
-    ) -> Self {
+    pub fn new(name: &str, profile: &Profile, plan: &Plan, outcome: &Outcome) -> Self {
         let artifacts = plan
             .tasks
             .iter()
@@ -61,7 +55,7 @@ impl AuditManifest {
         AuditManifest {
             profile: name.to_string(),
             tool_version: env!("CARGO_PKG_VERSION").to_string(),
-            figures: figures.to_vec(),
+            figures: plan.figures.clone(),
             config: profile.clone(),
             artifacts,
         }

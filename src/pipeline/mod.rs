@@ -478,7 +478,6 @@ fn plot_task(
 pub fn publish(
     profile_name: &str,
     profile: &Profile,
-    figures: &[String],
     plan: &Plan,
     outcome: &Outcome,
     store: &Store,
@@ -496,7 +495,7 @@ pub fn publish(
             write_atomic(&out.join(file), &bytes).map_err(ctx(file))?;
         }
     }
-    let manifest = audit::AuditManifest::new(profile_name, profile, figures, plan, outcome);
+    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome);
     let path = out.join("audit.toml");
     write_toml(&path, &manifest)?;
     Ok(path)

@@ -144,6 +144,8 @@ pub struct Task {
 /// The artifacts of a profile's selected figures, inputs before the tasks that use them.
 #[derive(Clone, Debug, Default)]
 pub struct Plan {
+    /// The figures planned, in drawing order as given (every declared one when none was).
+    pub figures: Vec<String>,
     pub tasks: Vec<Task>,
     by_key: BTreeMap<String, usize>,
 }
@@ -242,6 +244,7 @@ impl Plan {
             }
             plan.add_figure(p, fig);
         }
+        plan.figures = selected;
         Ok(plan)
     }
 
@@ -297,6 +300,38 @@ impl Plan {
         }
     }
 
+    /// The shear run of one network (with the network beneath it): (network, run).
+    #[allow(clippy::too_many_arguments)]
+    fn run(
+        &mut self,
+        p: &Profile,
+        length: f64,
+        density: f64,
+        seed: u64,
+        kappa: f64,
+        schedule: Schedule,
+        fig: &str,
+    ) -> (usize, usize) {
+        let net = self.network(p, length, density, seed, p.width, fig);
+        let spec = ShearSpec {
+            params: Self::shear_params(p, kappa, schedule),
+            save_states: match schedule {
+                Schedule::Full => p.shear.save_states.clone(),
+                Schedule::Small => vec![],
+            },
+        };
+        let label = format!("{} kappa={kappa:e} {:?}", self.tasks[net].label, schedule);
+        let run = self.add(
+            Stage::Shear,
+            label,
+            canonical(&spec),
+            vec![net],
+            Work::Shear(spec),
+            fig,
+        );
+        (net, run)
+    }
+
     /// The collapse artifact of one point over the profile's seeds (with the runs and
     /// networks beneath it).
     fn point(
@@ -310,23 +345,8 @@ impl Plan {
     ) -> usize {
         let mut observed = Vec::new();
         for &seed in &p.seeds {
-            let net = self.network(p, length, density, seed, p.width, fig);
-            let spec = ShearSpec {
-                params: Self::shear_params(p, kappa, schedule),
-                save_states: match schedule {
-                    Schedule::Full => p.shear.save_states.clone(),
-                    Schedule::Small => vec![],
-                },
-            };
-            let label = format!("{} kappa={kappa:e} {:?}", self.tasks[net].label, schedule);
-            let run = self.add(
-                Stage::Shear,
-                label.clone(),
-                canonical(&spec),
-                vec![net],
-                Work::Shear(spec),
-                fig,
-            );
+            let (net, run) = self.run(p, length, density, seed, kappa, schedule, fig);
+            let label = self.tasks[run].label.clone();
             let obs = self.add(
                 Stage::Observe,
                 label,
@@ -375,18 +395,13 @@ impl Plan {
                 section = canonical(x);
                 let length = x.length.unwrap_or(p.length);
                 // The first seed's run, drawn at its saved state.
-                let net = self.network(p, length, x.density, p.seeds[0], p.width, fig);
-                let spec = ShearSpec {
-                    params: Self::shear_params(p, x.kappa, Schedule::Full),
-                    save_states: p.shear.save_states.clone(),
-                };
-                let label = format!("{} kappa={:e} Full", self.tasks[net].label, x.kappa);
-                let run = self.add(
-                    Stage::Shear,
-                    label,
-                    canonical(&spec),
-                    vec![net],
-                    Work::Shear(spec),
+                let (net, run) = self.run(
+                    p,
+                    length,
+                    x.density,
+                    p.seeds[0],
+                    x.kappa,
+                    Schedule::Full,
                     fig,
                 );
                 inputs.push(input("network", x.density, x.kappa, net));

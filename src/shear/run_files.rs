@@ -179,11 +179,7 @@ pub fn read_progress(
     expect: &RunMeta,
     n_dof: usize,
 ) -> Result<Resumed, RunFileError> {
-    let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
-    let meta: RunMeta = toml::from_str(&text).map_err(|e| RunFileError::Format {
-        path: paths.meta.clone(),
-        msg: e.to_string(),
-    })?;
+    let (meta, rows) = read_run(&paths.csv)?;
     let mismatch = |msg: String| RunFileError::Mismatch {
         path: paths.meta.clone(),
         msg,
@@ -199,28 +195,7 @@ pub fn read_progress(
             meta.params, expect.params
         )));
     }
-    let mut rdr = csv::Reader::from_path(&paths.csv).map_err(|e| RunFileError::Format {
-        path: paths.csv.clone(),
-        msg: e.to_string(),
-    })?;
-    let mut steps = Vec::new();
-    for (i, r) in rdr.deserialize::<Row>().enumerate() {
-        let row = r.map_err(|e| RunFileError::Format {
-            path: paths.csv.clone(),
-            msg: format!("line {}: {e}", i + 2),
-        })?;
-        steps.push(row.step());
-    }
-    if steps.len() != meta.steps_done {
-        return Err(RunFileError::Format {
-            path: paths.csv.clone(),
-            msg: format!(
-                "{} rows but the metadata says {} steps are done",
-                steps.len(),
-                meta.steps_done
-            ),
-        });
-    }
+    let steps: Vec<Step> = rows.iter().map(Row::step).collect();
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
     let mut u = Vec::with_capacity(n_dof);
     let mut u_prev = Vec::with_capacity(n_dof);

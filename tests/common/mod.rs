@@ -18,17 +18,41 @@ pub fn generated(width: f64, density: f64, seed: u64) -> Network {
 
 /// A generated network with its metadata (default merge tolerance).
 pub fn stored(width: f64, density: f64, seed: u64) -> StoredNetwork {
-    let p = GenerateParams {
+    let p = params(
+        width,
+        density,
+        seed,
+        GenerateParams::default_merge_tolerance(1.0),
+    );
+    let (net, report) = generate(&p).expect("valid parameters");
+    let meta = NetworkMeta::new(&p, &report, &net);
+    StoredNetwork { net, meta }
+}
+
+/// Generation parameters with L = 1 and one midpoint.
+fn params(width: f64, density: f64, seed: u64, merge: f64) -> GenerateParams {
+    GenerateParams {
         width,
         length: 1.0,
         density,
         seed,
         midpoints: 1,
-        merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+        merge_tolerance: merge,
+    }
+}
+
+/// A validated network of one chain: `segments` in order, bends between consecutive ones
+/// with rest angle `theta0`.
+fn chain(width: f64, nodes: Vec<Node>, segments: Vec<Segment>, theta0: f64) -> Network {
+    let bends = chain_bends(&segments, theta0);
+    let net = Network {
+        width,
+        nodes,
+        segments,
+        bends,
     };
-    let (net, report) = generate(&p).expect("valid parameters");
-    let meta = NetworkMeta::new(&p, &report, &net);
-    StoredNetwork { net, meta }
+    net.validate().expect("valid test network");
+    net
 }
 
 /// The bends along one chain of consecutive segments, all with rest angle `theta0`.
@@ -53,15 +77,9 @@ fn chain_bends(segments: &[Segment], theta0: f64) -> Vec<Bend> {
 /// iteration count grows with the stiffness ratio (bends across short segments cost
 /// ~kappa/s^3), converge within seconds.
 pub fn generated_merging(width: f64, density: f64, seed: u64, merge: f64) -> Network {
-    let p = GenerateParams {
-        width,
-        length: 1.0,
-        density,
-        seed,
-        midpoints: 1,
-        merge_tolerance: merge,
-    };
-    generate(&p).expect("valid parameters").0
+    generate(&params(width, density, seed, merge))
+        .expect("valid parameters")
+        .0
 }
 
 /// One straight filament of `n` segments from the bottom plate at x = x0 to the top plate,
@@ -100,15 +118,7 @@ pub fn leaning_filament(n: usize, w: f64, x0: f64) -> Network {
             rest_length: l0,
         })
         .collect();
-    let bends = chain_bends(&segments, 0.0);
-    let net = Network {
-        width: w,
-        nodes,
-        segments,
-        bends,
-    };
-    net.validate().expect("valid test network");
-    net
+    chain(w, nodes, segments, 0.0)
 }
 
 /// The shear strain that compresses the leaning filament's chord by `eps`.
@@ -164,15 +174,7 @@ pub fn kinked_chain(w: f64) -> Network {
         s.rest_length = 0.95 * d.norm();
         segments.push(s);
     }
-    let bends = chain_bends(&segments, 0.1);
-    let net = Network {
-        width: w,
-        nodes,
-        segments,
-        bends,
-    };
-    net.validate().expect("valid test network");
-    net
+    chain(w, nodes, segments, 0.1)
 }
 
 /// A deterministic pseudo-random vector in [-amp, amp]^n.
