@@ -4,7 +4,8 @@
 //! Stages, bottom to top (dependencies point one way):
 //! `geom` -> `network` (generate, prune, refine, CSV) -> `energy` (paper Eqs. 1-2) ->
 //! `minimize` (CG, FIRE, L-BFGS, Newton) -> `shear` (strain schedule) -> `observe`
-//! (stresses, moduli, B) -> `plot` (SVG). `hash` holds content hashes and atomic writes.
+//! (stresses, moduli, B) -> `collapse` -> `plot` (SVG) and `verify` (the paper's claims).
+//! `hash` holds content hashes and atomic writes.
 //! See ARCHITECTURE.md for the map and its invariants.
 
 pub mod bench;
@@ -17,3 +18,4 @@ pub mod network;
 pub mod pipeline;
 pub mod plot;
 pub mod shear;
+pub mod verify;

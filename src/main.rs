@@ -7,13 +7,14 @@ use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, AuditManifest};
-use mikado::pipeline::config::{PipelineFile, Profile};
+use mikado::pipeline::config::{PipelineFile, Profile, CLAIMS};
 use mikado::pipeline::plan::Plan;
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, status_line, Fate};
 use mikado::plot::network::draw_state;
 use mikado::shear::run_files::{read_state, run_to_files};
 use mikado::shear::ShearParams;
+use mikado::verify::{read_claims, Verdict};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -101,6 +102,15 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
+        #[arg(short, long)]
+        jobs: Option<usize>,
+    },
+    /// Judge the paper's claims on the profile's data: run the pipeline of every figure the
+    /// claims need (cached artifacts are reused), write claims.md, claims.csv and mirror.csv
+    /// beside the figures, and exit non-zero when a claim fails.
+    Verify {
+        #[command(flatten)]
+        args: PipelineArgs,
         #[arg(short, long)]
         jobs: Option<usize>,
     },
@@ -200,55 +210,89 @@ fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
     Ok((file, profile))
 }
 
+/// `mikado run`: execute the plan of the selected figures, publish them and their audit
+/// manifest; returns the output directory.
+fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    let store = Store::new(&args.cache);
+    let jobs = jobs.unwrap_or_else(default_jobs).max(1);
+    eprintln!(
+        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}",
+        args.profile,
+        plan.tasks.len(),
+        if args.figures.is_empty() {
+            "every figure".to_string()
+        } else {
+            args.figures.join(", ")
+        },
+        args.cache.display()
+    );
+    let quiet = args.quiet();
+    let outcome = execute(&plan, &store, jobs, &|m: &str| {
+        // Failures and corrupt copies are always told.
+        if !quiet || m.contains("FAILED") || m.contains("corrupt") {
+            eprintln!("{m}");
+        }
+    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
+        .map_err(anyhow::Error::msg)?;
+    if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
+        eprintln!("nothing to recompute: every artifact was cached");
+    }
+    eprintln!("{}", outcome.summary());
+    eprintln!(
+        "figures in {}, audit manifest {}",
+        out.display(),
+        manifest.display()
+    );
+    for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
+        if let Fate::Failed(e) = f {
+            eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
+        }
+    }
+    anyhow::ensure!(
+        outcome.failed() == 0,
+        "{} artifacts failed or were skipped",
+        outcome.failed()
+    );
+    Ok(out)
+}
+
 fn try_main() -> Result<()> {
     match Cli::parse().cmd {
         Cmd::Run { args, jobs } => {
-            let (_, profile) = load_profile(&args)?;
-            let plan = Plan::new(&args.profile, &profile, &args.figures)?;
-            let store = Store::new(&args.cache);
-            let jobs = jobs.unwrap_or_else(default_jobs).max(1);
-            eprintln!(
-                "profile {}: {} artifacts for {}; {jobs} jobs; cache {}",
-                args.profile,
-                plan.tasks.len(),
-                if args.figures.is_empty() {
-                    "every figure".to_string()
-                } else {
-                    args.figures.join(", ")
-                },
-                args.cache.display()
-            );
-            let quiet = args.quiet();
-            let outcome = execute(&plan, &store, jobs, &|m: &str| {
-                // Failures and corrupt copies are always told.
-                if !quiet || m.contains("FAILED") || m.contains("corrupt") {
-                    eprintln!("{m}");
-                }
-            });
-            let out = args
-                .out
-                .clone()
-                .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
-            let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
-                .map_err(anyhow::Error::msg)?;
-            if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
-                eprintln!("nothing to recompute: every artifact was cached");
+            run_pipeline(&args, jobs)?;
+        }
+        Cmd::Verify { mut args, jobs } => {
+            if !args.figures.is_empty() && !args.figures.iter().any(|f| f == CLAIMS) {
+                args.figures.push(CLAIMS.to_string());
             }
-            eprintln!("{}", outcome.summary());
-            eprintln!(
-                "figures in {}, audit manifest {}",
-                out.display(),
-                manifest.display()
-            );
-            for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
-                if let Fate::Failed(e) = f {
-                    eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
-                }
+            let out = run_pipeline(&args, jobs)?;
+            let path = out.join("claims.csv");
+            let claims = read_claims(&path).map_err(anyhow::Error::msg)?;
+            for c in &claims {
+                println!("claim {:>2} {:<10} {}", c.id, c.verdict.label(), c.claim);
             }
+            let failed: Vec<String> = claims
+                .iter()
+                .filter(|c| c.verdict == Verdict::Fail)
+                .map(|c| c.id.to_string())
+                .collect();
+            println!(
+                "table with the numbers: {}",
+                out.join("claims.md").display()
+            );
             anyhow::ensure!(
-                outcome.failed() == 0,
-                "{} artifacts failed or were skipped",
-                outcome.failed()
+                failed.is_empty(),
+                "{} of {} claims fail: {}",
+                failed.len(),
+                claims.len(),
+                failed.join(", ")
             );
         }
         Cmd::Status { args } => {

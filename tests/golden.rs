@@ -1,5 +1,7 @@
 //! Golden snapshots of the `quick` profile (pipeline.toml): the observables of every series
-//! that Figs. 1–5 draw, and the network files by hash, pinned under `golden/` with insta.
+//! that Figs. 1–5 draw, and the network files by hash (`golden/quick_profile.snap`), and the
+//! verdicts of the paper's claims with the numbers behind them (`golden/quick_claims.snap`),
+//! pinned with insta.
 //!
 //! Tolerance: floats are written to 4 significant digits (a relative tolerance of 5e-4) and
 //! values below 1e-12 in magnitude as 0, so round-off noise cannot move a snapshot but any
@@ -12,6 +14,7 @@ use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::execute;
 use mikado::pipeline::plan::{Plan, Stage, Work};
 use mikado::pipeline::store::Store;
+use mikado::verify::read_claims;
 use std::path::Path;
 
 fn sig(x: Option<f64>) -> String {
@@ -27,7 +30,7 @@ fn quick_profile_observables() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let file = PipelineFile::load(&root.join("pipeline.toml")).unwrap();
     let profile = &file.profiles["quick"];
-    let figures: Vec<String> = ["fig1", "fig2", "fig3", "fig4", "fig5"]
+    let figures: Vec<String> = ["fig1", "fig2", "fig3", "fig4", "fig5", "claims"]
         .iter()
         .map(|s| s.to_string())
         .collect();
@@ -81,9 +84,29 @@ fn quick_profile_observables() {
             ));
         }
     }
+    // The claims: measured numbers are printed to 3-4 significant digits by `verify`.
+    let mut claims = String::from("# quick profile: the paper's claims (mikado verify)\n");
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if t.stage != Stage::Verify {
+            continue;
+        }
+        let dir = store.dir("verify", &m.as_ref().unwrap().key);
+        for c in read_claims(&dir.join("claims.csv")).unwrap() {
+            claims.push_str(&format!(
+                "\nclaim {} {}\n  {}\n",
+                c.id,
+                c.verdict.label(),
+                c.measured
+            ));
+        }
+    }
+    assert!(claims.contains("claim 11"), "{claims}");
     let _ = std::fs::remove_dir_all(&cache);
     let mut settings = insta::Settings::clone_current();
     settings.set_snapshot_path("../golden");
     settings.set_prepend_module_to_snapshot(false);
-    settings.bind(|| insta::assert_snapshot!("quick_profile", text));
+    settings.bind(|| {
+        insta::assert_snapshot!("quick_profile", text);
+        insta::assert_snapshot!("quick_claims", claims);
+    });
 }

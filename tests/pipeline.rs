@@ -80,7 +80,7 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
     );
 
     // One kappa changed (in both figures): its two runs (one per seed), their observations,
-    // its collapse and the two plots are recomputed; nothing else.
+    // its collapse, the two plots and the claims judged on them are recomputed; nothing else.
     let changed = TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]");
     let (_, plan2) = plan_of(&changed, &[]);
     let third = execute(&plan2, &store, 2, &quiet);
@@ -97,7 +97,8 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
     assert_eq!(by_stage(Stage::Observe), 2);
     assert_eq!(by_stage(Stage::Collapse), 1);
     assert_eq!(by_stage(Stage::Plot), 2);
-    assert_eq!(third.count(computed), 7);
+    assert_eq!(by_stage(Stage::Verify), 1);
+    assert_eq!(third.count(computed), 8);
 
     // A truncated artifact is detected by its hash and rebuilt, alone.
     let victim = plan2
@@ -179,6 +180,54 @@ fn refused(text: &str) -> String {
 }
 
 #[test]
+fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_verdicts() {
+    let dir = scratch("verify");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    let with_mirror = format!(
+        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3, 1e-5]\n"
+    );
+    std::fs::write(&config, with_mirror).unwrap();
+    let out = dir.join("figures");
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(["verify", "--profile", "tiny", "-q", "-j", "2"])
+        .arg("--config")
+        .arg(&config)
+        .arg("--cache")
+        .arg(dir.join("cache"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
+    assert_eq!(claims.len(), 11);
+    let failed = claims
+        .iter()
+        .any(|c| c.verdict == mikado::verify::Verdict::Fail);
+    assert_eq!(
+        status.status.success(),
+        !failed,
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    // This profile draws Figs. 1, 2 and 4 only: the claims on Figs. 3 and 5 cannot be judged.
+    for id in [2, 4, 6, 7, 8, 9, 10] {
+        assert_eq!(
+            claims[id - 1].verdict,
+            mikado::verify::Verdict::NotTested,
+            "claim {id}"
+        );
+    }
+    // The mirrored runs judge claims 5 and 11, with their data beside the table.
+    assert_ne!(claims[10].verdict, mikado::verify::Verdict::NotTested);
+    let mirror = std::fs::read_to_string(out.join("mirror.csv")).unwrap();
+    assert_eq!(mirror.lines().count(), 1 + 2 * 5, "{mirror}");
+    let md = std::fs::read_to_string(out.join("claims.md")).unwrap();
+    assert!(md.contains("[mirror.csv](mirror.csv)"), "{md}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_configurations_are_refused_naming_the_key() {
     let e = refused(&TINY.replace("steps = 5", "steps = 5\nstpes = 3"));
     assert!(e.contains("pipeline.toml") && e.contains("stpes"), "{e}");
@@ -192,6 +241,15 @@ fn bad_configurations_are_refused_naming_the_key() {
     assert!(e.contains("fig1.gamma") && e.contains("save_states"), "{e}");
     let e = refused(&TINY.replace("solver = \"newton\"", "solver = \"magic\""));
     assert!(e.contains("magic"), "{e}");
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 0.5\nmirror_kappas = [1e-3]\n"
+    ));
+    assert!(e.contains("profiles.tiny.verify.mirror_density"), "{e}");
+    let e = refused(&TINY.replace(
+        "[profiles.tiny.small_strain]",
+        "[profiles.tiny.small_strain]\ngamma_min = 0.1",
+    ));
+    assert!(e.contains("small_strain.gamma_max"), "{e}");
     // A figure the profile does not declare, and one that does not exist.
     let file = PipelineFile::parse(TINY, Path::new("p.toml")).unwrap();
     let p = &file.profiles["tiny"];

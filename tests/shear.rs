@@ -105,6 +105,39 @@ fn small_strain_modulus_is_bounded_by_the_affine_one_and_reaches_it_for_stiff_fi
 }
 
 #[test]
+fn the_kappa_exponent_of_g0_is_the_bending_share_of_the_energy() {
+    // Envelope theorem: at the relaxed state dE/dkappa = E_bend/kappa (the state's own change
+    // does not enter), so d ln G0 / d ln kappa = E_bend/E at small strain. `verify` (claim 4)
+    // reads the exponent off E_bend/E; here it is checked against G0 at two nearby kappa.
+    let net = generated(3.0, 10.0, 2);
+    let run = |kappa: f64| {
+        let mut shear = Shear::new(
+            &net,
+            ShearParams {
+                kappa,
+                ..ShearParams::default()
+            },
+        );
+        let step = shear.step_to(1e-5);
+        assert!(step.converged, "kappa {kappa}");
+        (step.sigma_s / step.gamma, step.e_bend / step.energy)
+    };
+    for kappa in [1e-7, 1e-5, 1e-3] {
+        let h: f64 = 0.02;
+        let (g_lo, _) = run(kappa * (-h).exp());
+        let (g_hi, _) = run(kappa * h.exp());
+        let (_, f) = run(kappa);
+        // Central difference: error O(h^2); measured |exponent - f| ~ 2e-5.
+        let exponent = (g_hi.ln() - g_lo.ln()) / (2.0 * h);
+        assert!(
+            (exponent - f).abs() < 5e-4,
+            "kappa {kappa}: d ln G0/d ln kappa {exponent} against E_bend/E {f}"
+        );
+        assert!(f > 0.0 && f < 1.0, "kappa {kappa}: E_bend/E {f}");
+    }
+}
+
+#[test]
 fn negative_shear_flips_the_shear_stress_and_keeps_the_normal_stress() {
     let net = generated(3.0, 10.0, 2);
     let run = |negative: bool| {

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The columns of an observation table, after `gamma` and `converged`.
-pub const OBSERVABLES: [&str; 12] = [
+pub const OBSERVABLES: [&str; 13] = [
     "sigma_s",
     "sigma_n",
     "g",
@@ -23,6 +23,7 @@ pub const OBSERVABLES: [&str; 12] = [
     "sigma_n_over_gaff",
     "sigma_s_over_kappa",
     "sigma_s_lc3",
+    "bend_fraction",
 ];
 
 /// Index of an observable in [`OBSERVABLES`].
@@ -45,6 +46,8 @@ pub struct RunConstants {
     pub measured_density: f64,
     pub g_aff: f64,
     pub g_affine_measured: f64,
+    /// Its stretch part alone: what G_AFF approximates (`shear::observe::g_affine_stretch`).
+    pub g_affine_stretch: f64,
     /// Small-strain modulus sigma_s/gamma at the first step (None if it did not converge).
     pub g0: Option<f64>,
     pub steps: usize,
@@ -80,6 +83,9 @@ pub fn observe(rows: &[crate::shear::observe::Row], c: &RunConstants) -> Vec<Obs
                     Some(r.sigma_n / c.g_aff),
                     Some(r.sigma_s / c.kappa),
                     Some(r.sigma_s * lc3),
+                    // E_bend / E: at small strain d ln G0 / d ln kappa (dE/dkappa = E_bend/kappa
+                    // at the minimum), 1 where bending dominates, 0 where stretching does.
+                    (r.energy > 0.0).then(|| r.e_bend / r.energy),
                 ];
                 for (slot, x) in v.iter_mut().zip(all) {
                     *slot = x.filter(|x| x.is_finite());
@@ -120,6 +126,7 @@ pub struct SeriesMeta {
     pub l_c: f64,
     pub g_aff: f64,
     pub g_affine_measured: f64,
+    pub g_affine_stretch: f64,
     pub g0_mean: Option<f64>,
     pub g0_std: Option<f64>,
 }

@@ -36,6 +36,9 @@ pub struct Profile {
     /// The short schedule of the small-strain modulus G0 (inset of Fig. 3a).
     pub small_strain: SmallStrain,
     pub figures: Figures,
+    /// What `mikado verify` needs beyond the figures' data (the +/- gamma runs).
+    #[serde(default)]
+    pub verify: Option<VerifySection>,
 }
 
 fn one() -> u32 {
@@ -64,6 +67,10 @@ pub struct ShearSection {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SmallStrain {
+    /// First strain (default: `shear.gamma_min`). G0 is sigma_S/gamma there, so it must lie
+    /// in the linear regime, which for soft dense networks ends well below 1e-3.
+    #[serde(default)]
+    pub gamma_min: Option<f64>,
     pub gamma_max: f64,
     pub steps: usize,
 }
@@ -150,8 +157,24 @@ pub struct Fig6 {
     pub length: Option<f64>,
 }
 
+/// `mikado verify`: the networks also sheared by -gamma (claims 5 and 11: the part of
+/// sigma_N even in gamma), at one density and several kappa.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerifySection {
+    pub mirror_density: f64,
+    pub mirror_kappas: Vec<f64>,
+    pub mirror_length: Option<f64>,
+}
+
 /// Figure names, in drawing order.
 pub const FIGURES: [&str; 6] = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6"];
+
+/// The table of the paper's claims (`mikado verify`), selectable like a figure.
+pub const CLAIMS: &str = "claims";
+
+/// The figures whose series the claims are judged on.
+pub const CLAIM_FIGURES: [&str; 4] = ["fig2", "fig3", "fig4", "fig5"];
 
 /// A `pipeline.toml` that cannot be used: names the file, the key and what was expected.
 #[derive(Debug, thiserror::Error)]
@@ -306,10 +329,13 @@ impl Profile {
             positive(format!("{sh}.save_states[{i}]"), g)?;
         }
         let ss = &self.small_strain;
-        if !(ss.gamma_max.is_finite() && ss.gamma_max > s.gamma_min) {
+        if let Some(g) = ss.gamma_min {
+            positive(format!("{at}.small_strain.gamma_min"), g)?;
+        }
+        if !(ss.gamma_max.is_finite() && ss.gamma_max > ss.gamma_min.unwrap_or(s.gamma_min)) {
             return Err(refuse(
                 format!("{at}.small_strain.gamma_max"),
-                "a strain above shear.gamma_min",
+                "a strain above small_strain.gamma_min (default shear.gamma_min)",
                 ss.gamma_max,
             ));
         }
@@ -383,6 +409,12 @@ impl Profile {
             positive(format!("{fk}.fig6.time_limit"), x.time_limit)?;
             length(format!("{fk}.fig6.length"), x.length)?;
             length(format!("{fk}.fig6.width"), x.width)?;
+        }
+        if let Some(v) = &self.verify {
+            let vk = format!("{at}.verify");
+            density(format!("{vk}.mirror_density"), v.mirror_density)?;
+            positives(format!("{vk}.mirror_kappas"), &v.mirror_kappas)?;
+            length(format!("{vk}.mirror_length"), v.mirror_length)?;
         }
         Ok(())
     }

@@ -23,6 +23,7 @@ use crate::network::io::{read_dir, write_dir, NetworkMeta};
 use crate::plot::figures::{self, Drawn, Point};
 use crate::plot::network::draw_state;
 use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
+use crate::verify;
 use config::{Fig1, Profile};
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
@@ -303,6 +304,7 @@ fn build_task(
                 measured_density: meta.measured_density,
                 g_aff: meta.g_aff,
                 g_affine_measured: meta.g_affine_measured,
+                g_affine_stretch: meta.g_affine_stretch,
                 g0: meta.g0,
                 steps: rows.len(),
                 converged_steps: rows.iter().filter(|r| r.converged).count(),
@@ -334,6 +336,7 @@ fn build_task(
                 l_c: avg(|c| c.l_c),
                 g_aff: avg(|c| c.g_aff),
                 g_affine_measured: avg(|c| c.g_affine_measured),
+                g_affine_stretch: avg(|c| c.g_affine_stretch),
                 g0_mean,
                 g0_std,
             };
@@ -366,6 +369,7 @@ fn build_task(
             format!("{} rows, {missed} tolerances not reached", rows.len())
         }
         Work::Plot(spec) => plot_task(spec, inputs, &partial)?,
+        Work::Verify(spec) => verify_task(spec, inputs, &partial)?,
     };
     let manifest = Manifest {
         stage: stage.to_string(),
@@ -474,6 +478,51 @@ fn plot_task(
     }
 }
 
+/// Judge the claims on every series of the plan (`verify` stage): claims.md, claims.csv and
+/// the +/- gamma data mirror.csv.
+fn verify_task(
+    spec: &plan::VerifySpec,
+    inputs: &[(PathBuf, Manifest)],
+    partial: &Path,
+) -> Result<String, String> {
+    let mut loaded = Vec::new();
+    for (dir, m) in inputs {
+        let meta: SeriesMeta = read_toml(&dir.join("series.toml"))?;
+        let rows = read_series(&dir.join("series.csv")).map_err(|e| e.to_string())?;
+        loaded.push((m.key.clone(), meta, rows));
+    }
+    let series: Vec<verify::Series> = spec
+        .inputs
+        .iter()
+        .zip(&loaded)
+        .map(|(i, (key, meta, rows))| verify::Series {
+            figure: &i.figure,
+            role: &i.role,
+            key,
+            meta,
+            rows,
+        })
+        .collect();
+    let claims = verify::evaluate(&series);
+    let files = [
+        ("claims.md", verify::claims_md(&claims)),
+        ("claims.csv", verify::claims_csv(&claims)?),
+        ("mirror.csv", verify::mirror_csv(&series)),
+    ];
+    for (name, text) in files {
+        let p = partial.join(name);
+        write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
+    }
+    let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    Ok(format!(
+        "{} claims: {} pass, {} fail, {} not tested",
+        claims.len(),
+        count(verify::Verdict::Pass),
+        count(verify::Verdict::Fail),
+        count(verify::Verdict::NotTested)
+    ))
+}
+
 /// Copy the figures of an executed plan into `out` and write the audit manifest beside them.
 pub fn publish(
     profile_name: &str,
@@ -485,11 +534,11 @@ pub fn publish(
 ) -> Result<PathBuf, String> {
     std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if t.stage != Stage::Plot {
+        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
             continue;
         }
         let Some(m) = m else { continue };
-        let dir = store.dir("plot", &m.key);
+        let dir = store.dir(t.stage.name(), &m.key);
         for file in m.outputs.keys() {
             let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
             write_atomic(&out.join(file), &bytes).map_err(ctx(file))?;

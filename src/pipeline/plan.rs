@@ -2,7 +2,7 @@
 //! (generate, shear, observe, collapse, bench, plot), each with its content key. An artifact
 //! two figures need appears once.
 
-use super::config::{Profile, FIGURES};
+use super::config::{Profile, CLAIMS, CLAIM_FIGURES, FIGURES};
 use super::store::artifact_key;
 use crate::minimize::Solver;
 use crate::network::generate::GenerateParams;
@@ -13,10 +13,11 @@ use std::collections::BTreeMap;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 1;
 pub const SHEAR_VERSION: u32 = 1;
-pub const OBSERVE_VERSION: u32 = 1;
-pub const COLLAPSE_VERSION: u32 = 1;
+pub const OBSERVE_VERSION: u32 = 2;
+pub const COLLAPSE_VERSION: u32 = 2;
 pub const BENCH_VERSION: u32 = 1;
 pub const PLOT_VERSION: u32 = 3;
+pub const VERIFY_VERSION: u32 = 1;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -28,16 +29,18 @@ pub enum Stage {
     Collapse,
     Bench,
     Plot,
+    Verify,
 }
 
 impl Stage {
-    pub const ALL: [Stage; 6] = [
+    pub const ALL: [Stage; 7] = [
         Stage::Generate,
         Stage::Shear,
         Stage::Observe,
         Stage::Collapse,
         Stage::Bench,
         Stage::Plot,
+        Stage::Verify,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -47,6 +50,7 @@ impl Stage {
             Stage::Collapse => "collapse",
             Stage::Bench => "bench",
             Stage::Plot => "plot",
+            Stage::Verify => "verify",
         }
     }
     pub fn version(self) -> u32 {
@@ -57,6 +61,7 @@ impl Stage {
             Stage::Collapse => COLLAPSE_VERSION,
             Stage::Bench => BENCH_VERSION,
             Stage::Plot => PLOT_VERSION,
+            Stage::Verify => VERIFY_VERSION,
         }
     }
 }
@@ -87,6 +92,9 @@ pub struct PointSpec {
     pub kappa: f64,
     pub schedule: Schedule,
     pub seeds: Vec<u64>,
+    /// Sheared by -gamma (left out of the key when false, so keys of +gamma points stay).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub negative: bool,
 }
 
 /// Parameters of a bench artifact (Fig. 6).
@@ -107,6 +115,24 @@ pub struct FigureInput {
     pub task: usize,
 }
 
+/// A series the claims are judged on: the figure (or `verify` for the -gamma runs) and its
+/// role there, and the collapse artifact holding it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VerifyInput {
+    pub figure: String,
+    pub role: String,
+    pub density: f64,
+    pub kappa: f64,
+    pub task: usize,
+}
+
+/// Parameters of the verify artifact: every series of the profile's figures, plus the
+/// +gamma and -gamma runs of the `verify` section (roles "plus" and "minus").
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VerifySpec {
+    pub inputs: Vec<VerifyInput>,
+}
+
 /// Parameters of a plot artifact: the figure's section of the profile, serialized.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlotSpec {
@@ -123,6 +149,7 @@ pub enum Work {
     Collapse(PointSpec),
     Bench(BenchSpec),
     Plot(PlotSpec),
+    Verify(VerifySpec),
 }
 
 /// One artifact of the plan.
@@ -213,24 +240,33 @@ impl Plan {
             .collect()
     }
 
-    /// The plan of `figures` (all the profile declares when empty) of profile `name`.
+    /// The plan of `figures` (all the profile declares, and the claims, when empty) of
+    /// profile `name`. Selecting `claims` brings in every declared figure it judges.
     pub fn new(name: &str, p: &Profile, figures: &[String]) -> Result<Plan, PlanError> {
         let declared: Vec<&str> = FIGURES
             .iter()
             .copied()
             .filter(|f| p.figure_declared(f))
             .collect();
-        let selected: Vec<String> = if figures.is_empty() {
+        let mut selected: Vec<String> = if figures.is_empty() {
             declared.iter().map(|s| s.to_string()).collect()
         } else {
-            figures.to_vec()
+            figures.iter().filter(|f| *f != CLAIMS).cloned().collect()
         };
+        let claims = figures.is_empty() || figures.iter().any(|f| f == CLAIMS);
+        if claims {
+            for f in CLAIM_FIGURES {
+                if declared.contains(&f) && !selected.iter().any(|s| s == f) {
+                    selected.push(f.to_string());
+                }
+            }
+        }
         let mut plan = Plan::default();
         for fig in &selected {
             if !FIGURES.contains(&fig.as_str()) {
                 return Err(PlanError {
                     key: format!("--figure {fig}"),
-                    expected: format!("one of {}", FIGURES.join(", ")),
+                    expected: format!("one of {}, {CLAIMS}", FIGURES.join(", ")),
                 });
             }
             if !declared.contains(&fig.as_str()) {
@@ -244,8 +280,75 @@ impl Plan {
             }
             plan.add_figure(p, fig);
         }
+        if claims {
+            plan.add_claims(p);
+            selected.push(CLAIMS.to_string());
+        }
         plan.figures = selected;
         Ok(plan)
+    }
+
+    /// The verify artifact: every series the claims' figures draw, and the +/- gamma runs
+    /// of the profile's `verify` section.
+    fn add_claims(&mut self, p: &Profile) {
+        let mut inputs = Vec::new();
+        for t in &self.tasks {
+            let Work::Plot(spec) = &t.work else { continue };
+            if !CLAIM_FIGURES.contains(&spec.figure.as_str()) {
+                continue;
+            }
+            for i in &spec.inputs {
+                inputs.push(VerifyInput {
+                    figure: spec.figure.clone(),
+                    role: i.role.clone(),
+                    density: i.density,
+                    kappa: i.kappa,
+                    task: i.task,
+                });
+            }
+        }
+        if let Some(v) = &p.verify {
+            let length = v.mirror_length.unwrap_or(p.length);
+            for &kappa in &v.mirror_kappas {
+                for (role, negative) in [("plus", false), ("minus", true)] {
+                    let task = self.signed_point(
+                        p,
+                        length,
+                        v.mirror_density,
+                        kappa,
+                        Schedule::Full,
+                        negative,
+                        CLAIMS,
+                    );
+                    inputs.push(VerifyInput {
+                        figure: CLAIMS.to_string(),
+                        role: role.to_string(),
+                        density: v.mirror_density,
+                        kappa,
+                        task,
+                    });
+                }
+            }
+        }
+        #[derive(Serialize)]
+        struct Canon<'a> {
+            inputs: Vec<(&'a str, &'a str, f64, f64)>,
+        }
+        let params = canonical(&Canon {
+            inputs: inputs
+                .iter()
+                .map(|i| (i.figure.as_str(), i.role.as_str(), i.density, i.kappa))
+                .collect(),
+        });
+        let deps = inputs.iter().map(|i| i.task).collect();
+        self.add(
+            Stage::Verify,
+            CLAIMS.to_string(),
+            params,
+            deps,
+            Work::Verify(VerifySpec { inputs }),
+            CLAIMS,
+        );
     }
 
     fn network(
@@ -278,21 +381,22 @@ impl Plan {
         )
     }
 
-    fn shear_params(p: &Profile, kappa: f64, schedule: Schedule) -> ShearParams {
+    fn shear_params(p: &Profile, kappa: f64, schedule: Schedule, negative: bool) -> ShearParams {
         let s = &p.shear;
-        let (gamma_max, steps) = match schedule {
-            Schedule::Full => (s.gamma_max, s.steps),
-            Schedule::Small => (p.small_strain.gamma_max, p.small_strain.steps),
+        let ss = &p.small_strain;
+        let (gamma_min, gamma_max, steps) = match schedule {
+            Schedule::Full => (s.gamma_min, s.gamma_max, s.steps),
+            Schedule::Small => (ss.gamma_min.unwrap_or(s.gamma_min), ss.gamma_max, ss.steps),
         };
         ShearParams {
             kappa,
             mu: s.mu,
-            gamma_min: s.gamma_min,
+            gamma_min,
             gamma_max,
             steps,
             solver: s.solver,
             ftol: s.ftol,
-            negative: false,
+            negative,
             max_halvings: s.max_halvings,
             step_time_limit: 0.0,
             max_iter: s.max_iter,
@@ -300,7 +404,8 @@ impl Plan {
         }
     }
 
-    /// The shear run of one network (with the network beneath it): (network, run).
+    /// The shear run of one network (with the network beneath it): (network, run). With
+    /// `negative`, the strains of the schedule are negated.
     #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
@@ -310,17 +415,22 @@ impl Plan {
         seed: u64,
         kappa: f64,
         schedule: Schedule,
+        negative: bool,
         fig: &str,
     ) -> (usize, usize) {
         let net = self.network(p, length, density, seed, p.width, fig);
         let spec = ShearSpec {
-            params: Self::shear_params(p, kappa, schedule),
+            params: Self::shear_params(p, kappa, schedule, negative),
             save_states: match schedule {
-                Schedule::Full => p.shear.save_states.clone(),
-                Schedule::Small => vec![],
+                Schedule::Full if !negative => p.shear.save_states.clone(),
+                _ => vec![],
             },
         };
-        let label = format!("{} kappa={kappa:e} {:?}", self.tasks[net].label, schedule);
+        let sense = if negative { " -gamma" } else { "" };
+        let label = format!(
+            "{} kappa={kappa:e} {:?}{sense}",
+            self.tasks[net].label, schedule
+        );
         let run = self.add(
             Stage::Shear,
             label,
@@ -343,9 +453,24 @@ impl Plan {
         schedule: Schedule,
         fig: &str,
     ) -> usize {
+        self.signed_point(p, length, density, kappa, schedule, false, fig)
+    }
+
+    /// [`Plan::point`], sheared by -gamma when `negative`.
+    #[allow(clippy::too_many_arguments)]
+    fn signed_point(
+        &mut self,
+        p: &Profile,
+        length: f64,
+        density: f64,
+        kappa: f64,
+        schedule: Schedule,
+        negative: bool,
+        fig: &str,
+    ) -> usize {
         let mut observed = Vec::new();
         for &seed in &p.seeds {
-            let (net, run) = self.run(p, length, density, seed, kappa, schedule, fig);
+            let (net, run) = self.run(p, length, density, seed, kappa, schedule, negative, fig);
             let label = self.tasks[run].label.clone();
             let obs = self.add(
                 Stage::Observe,
@@ -364,9 +489,11 @@ impl Plan {
             kappa,
             schedule,
             seeds: p.seeds.clone(),
+            negative,
         };
+        let sense = if negative { " -gamma" } else { "" };
         let label = format!(
-            "W={} L={length} L/lc={density} kappa={kappa:e} {:?} seeds={:?}",
+            "W={} L={length} L/lc={density} kappa={kappa:e} {:?}{sense} seeds={:?}",
             p.width, schedule, p.seeds
         );
         self.add(
@@ -402,6 +529,7 @@ impl Plan {
                     p.seeds[0],
                     x.kappa,
                     Schedule::Full,
+                    false,
                     fig,
                 );
                 inputs.push(input("network", x.density, x.kappa, net));

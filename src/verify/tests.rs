@@ -1,0 +1,202 @@
+//! The claim machinery on synthetic series with known answers: every verdict must be able to
+//! fail, and a claim without data is never passed.
+
+use super::*;
+use crate::collapse::OBSERVABLES;
+
+fn meta(density: f64, kappa: f64) -> SeriesMeta {
+    SeriesMeta {
+        kappa,
+        length: 1.0,
+        width: 3.0,
+        target_density: density,
+        seeds: vec![1],
+        measured_density: density,
+        l_c: 1.0 / density,
+        g_aff: 1.0,
+        g_affine_measured: 1.2,
+        g_affine_stretch: 1.1,
+        g0_mean: Some(0.5),
+        g0_std: Some(0.0),
+    }
+}
+
+fn grid(n: usize, lo: f64, hi: f64) -> Vec<f64> {
+    (0..n)
+        .map(|i| (lo.ln() + (hi.ln() - lo.ln()) * i as f64 / (n - 1) as f64).exp())
+        .collect()
+}
+
+/// A series whose observables at strain gamma are `f(gamma)` by name (None: no value).
+fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> {
+    gammas
+        .iter()
+        .map(|&g| {
+            let mut mean = [None; OBSERVABLES.len()];
+            for (c, name) in OBSERVABLES.iter().enumerate() {
+                mean[c] = f(g, name);
+            }
+            SeriesRow {
+                gamma: g,
+                n: 1,
+                n_runs: 1,
+                mean,
+                std: [Some(0.0); OBSERVABLES.len()],
+            }
+        })
+        .collect()
+}
+
+fn series<'a>(
+    figure: &'a str,
+    role: &'a str,
+    key: &'a str,
+    meta: &'a SeriesMeta,
+    rows: &'a [SeriesRow],
+) -> Series<'a> {
+    Series {
+        figure,
+        role,
+        key,
+        meta,
+        rows,
+    }
+}
+
+#[test]
+fn spread_vanishes_after_the_right_rescaling_only() {
+    let xs = grid(60, 1e-4, 1e2);
+    let scales = [1e-2, 1.0, 1e2];
+    // y = tanh(x / c): the same curve once x is divided by c.
+    let raw: Vec<Vec<(f64, f64)>> = scales
+        .iter()
+        .map(|c| xs.iter().map(|&x| (x * c, (x).tanh())).collect())
+        .collect();
+    let scaled: Vec<Vec<(f64, f64)>> = scales
+        .iter()
+        .zip(&raw)
+        .map(|(c, v)| v.iter().map(|&(x, y)| (x / c, y)).collect())
+        .collect();
+    let before = spread(&raw).unwrap();
+    let after = spread(&scaled).unwrap();
+    assert!(before > 0.3, "before {before}");
+    assert!(after < 1e-12, "after {after}");
+    // Disjoint ranges have no spread to measure.
+    let disjoint = vec![vec![(1.0, 1.0), (2.0, 1.0)], vec![(3.0, 1.0), (4.0, 1.0)]];
+    assert_eq!(spread(&disjoint), None);
+}
+
+#[test]
+fn crossings_power_laws_and_onsets_on_exact_curves() {
+    let gs = grid(31, 1e-3, 1.0);
+    // y = gamma: reaches 0.01 at gamma = 0.01 exactly (linear in ln gamma between samples).
+    let p: Vec<(f64, f64)> = gs.iter().map(|&g| (g, g.ln())).collect();
+    let x = first_crossing(&p, 0.01f64.ln(), true).unwrap();
+    assert!((x / 0.01 - 1.0).abs() < 1e-12, "{x}");
+    assert_eq!(first_crossing(&p, 1.0, true), None);
+    // y = gamma^2 (1 + (gamma/gc)^2): exponent 2 + 2 t/(1+t), t = (gamma/gc)^2, leaves
+    // 2 +/- 0.2 where t > 1/9, i.e. gamma > gc/3.
+    let gc = 0.3;
+    let q: Vec<(f64, f64)> = gs
+        .iter()
+        .map(|&g| (g, g * g * (1.0 + (g / gc).powi(2))))
+        .collect();
+    let end = power_law_range(&q, 2.0).unwrap();
+    let ratio = gs[1] / gs[0];
+    assert!(
+        end <= gc / 3.0 * ratio && end >= gc / 3.0 / ratio,
+        "end {end}"
+    );
+    // sigma_N positive up to 0.05, negative after: onset at the first sample beyond 0.05.
+    let m = meta(13.0, 1e-3);
+    let r = rows(&gs, |g, name| (name == "sigma_n").then_some(g - 0.05));
+    let r2 = rows(&gs, |g, name| (name == "sigma_n").then_some(0.05 - g));
+    let s = series("fig2", "main", "a", &m, &r);
+    let onset = negative_onset(&series("fig2", "main", "a", &m, &r2)).unwrap();
+    assert!(onset > 0.05 && onset / ratio <= 0.05, "{onset}");
+    assert_eq!(negative_onset(&s), None);
+}
+
+/// The +gamma and -gamma runs of one kappa with sigma_N = -a gamma^2 + b gamma, sigma_S = g.
+fn mirrored(b: f64) -> (Vec<SeriesRow>, Vec<SeriesRow>) {
+    let gs = grid(16, 1e-3, 1.0);
+    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
+    let model = |g: f64, name: &str| match name {
+        "sigma_s" => Some(g),
+        "sigma_n" => Some(-0.5 * g * g + b * g),
+        "neg_ratio" => Some(-(-0.5 * g * g + b * g) / g),
+        _ => None,
+    };
+    (rows(&gs, model), rows(&neg, model))
+}
+
+#[test]
+fn an_even_normal_stress_passes_claims_1_and_11_and_a_large_odd_term_fails_them() {
+    let m = meta(13.0, 1e-3);
+    // N_f = pi 9 / (2 / 13) = 184 filaments: bound 3/sqrt(184) = 0.22 on |odd| / sigma_S.
+    let bound = FINITE_SIZE_SIGMAS / filaments(&m).sqrt();
+    assert!((bound - 0.2211).abs() < 1e-3, "{bound}");
+    for (b, ok) in [(0.0, true), (0.05, true), (0.5, false)] {
+        let (plus, minus) = mirrored(b);
+        let all = [
+            series("claims", "plus", "p", &m, &plus),
+            series("claims", "minus", "m", &m, &minus),
+        ];
+        let claims = evaluate(&all);
+        let expect = Verdict::of(ok);
+        assert_eq!(claims[10].verdict, expect, "b {b}: {}", claims[10].measured);
+        assert_eq!(claims[0].verdict, expect, "b {b}: {}", claims[0].measured);
+        let parts = mirror_parts(&all[0], &all[1]);
+        assert!(parts.iter().all(|r| (r[4] - b * r[0]).abs() < 1e-15));
+    }
+}
+
+#[test]
+fn peaks_that_grow_and_move_to_smaller_strain_pass_claim_6_and_reversed_ones_fail() {
+    let gs = grid(40, 1e-3, 2.0);
+    // -sigma_N/sigma_S: a log-normal bump of height h at strain g0 per kappa.
+    let bump = |h: f64, g0: f64| {
+        move |g: f64, name: &str| {
+            (name == "neg_ratio").then(|| 0.4 + h * (-(g / g0).ln().powi(2)).exp())
+        }
+    };
+    let kappas = [1e-7, 1e-5, 1e-3];
+    let metas: Vec<SeriesMeta> = kappas.iter().map(|&k| meta(15.0, k)).collect();
+    for (reversed, expect) in [(false, Verdict::Pass), (true, Verdict::Fail)] {
+        let data: Vec<Vec<SeriesRow>> = (0..3)
+            .map(|i| {
+                let j = if reversed { 2 - i } else { i };
+                // Softest (i = 0): highest peak at the smallest strain.
+                rows(&gs, bump(1.5 - 0.5 * j as f64, 0.01 * 5f64.powi(j as i32)))
+            })
+            .collect();
+        let keys = ["a", "b", "c"];
+        let all: Vec<Series> = (0..3)
+            .map(|i| series("fig5", "main", keys[i], &metas[i], &data[i]))
+            .collect();
+        let c = &evaluate(&all)[5];
+        assert_eq!(c.verdict, expect, "{}", c.measured);
+    }
+}
+
+#[test]
+fn claims_without_their_data_are_not_tested_never_passed() {
+    for c in evaluate(&[]) {
+        assert_eq!(
+            c.verdict,
+            Verdict::NotTested,
+            "claim {}: {}",
+            c.id,
+            c.measured
+        );
+    }
+    let claims = evaluate(&[]);
+    let md = claims_md(&claims);
+    assert!(md.contains("0 pass, 0 fail, 11 not tested"), "{md}");
+    let back: Vec<Claim> = {
+        let text = claims_csv(&claims).unwrap();
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        r.deserialize().map(|c| c.unwrap()).collect()
+    };
+    assert_eq!(back, claims);
+}
