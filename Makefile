@@ -2,7 +2,7 @@
 # `make figures`.
 CARGO ?= cargo
 
-.PHONY: test build figures quick status bench fmt
+.PHONY: test build figures verify quick verify-quick status bench fmt
 
 build:
 	$(CARGO) build --release
@@ -15,9 +15,17 @@ test:
 figures: build
 	./target/release/mikado run --profile paper
 
+# The paper's claims judged on the paper profile's data: figures/paper/claims.md (with
+# claims.csv and mirror.csv); computes what is missing, fails when a claim fails.
+verify: build
+	./target/release/mikado verify --profile paper
+
 # The reduced profile (CI size) into figures/quick/.
 quick: build
 	./target/release/mikado run --profile quick
+
+verify-quick: build
+	./target/release/mikado verify --profile quick
 
 status: build
 	./target/release/mikado status --profile paper

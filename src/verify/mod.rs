@@ -59,10 +59,11 @@ pub struct Claim {
     pub sources: String,
 }
 
-/// "The smallest strains" (claims 1, 5): the first decade of the schedule. Below it a single
-/// network's anisotropy (a term linear in gamma, of relative size ~ N_f^(-1/2)) can outweigh
-/// sigma_N's even part, which starts as gamma^2.
-pub const SMALLEST_DECADE: f64 = 10.0;
+/// "A wide initial range" (claim 5): at least a decade of strain from the first one.
+pub const WIDE_RANGE: f64 = 10.0;
+/// A power-law range is resolved when it spans at least this many strains (two local
+/// exponents); shorter ones are below the grid's resolution (claim 5).
+pub const RESOLVED_POINTS: usize = 3;
 /// "Of the order of" (claim 2): within one decade.
 pub const ORDER_OF: f64 = 10.0;
 /// A power law holds locally (claim 5) while the local exponent d ln|y| / d ln gamma is within
@@ -111,7 +112,8 @@ fn xy(s: &Series, x: &str, y: &str) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The strain at which `y` first reaches `level` from below (interpolated in ln gamma).
+/// The strain at which `y` first reaches `level`, from below when `upward`, else from above
+/// (interpolated in ln gamma; the first strain if it starts there).
 fn first_crossing(p: &[(f64, f64)], level: f64, upward: bool) -> Option<f64> {
     let reached = |y: f64| if upward { y >= level } else { y <= level };
     let i = p.iter().position(|&(_, y)| reached(y))?;
@@ -639,7 +641,7 @@ fn claim4(d: &Data) -> Claim {
 fn claim5(d: &Data) -> Claim {
     let text = "For stiff filaments sigma_N ~ gamma^2 (so ~ sigma_S^2) over a wide initial range while sigma_S ~ gamma; the quadratic range shrinks as kappa decreases";
     let threshold = format!(
-        "local exponent of the even part of sigma_N within 2 +/- {} and of sigma_S within 1 +/- {} from the first strain; for the stiffest kappa both over at least a decade of strain ({SMALLEST_DECADE}x); the end of the quadratic range non-increasing as kappa decreases, and lower at the softest than at the stiffest",
+        "local exponent of the even part of sigma_N within 2 +/- {} and of sigma_S within 1 +/- {} from the first strain; for the stiffest kappa both over at least a decade of strain ({WIDE_RANGE}x); the end of the quadratic range non-increasing as kappa decreases (ranges of fewer than {RESOLVED_POINTS} strains count as unresolved, equal), and lower at the softest than at the stiffest",
         2.0 * EXPONENT_TOLERANCE,
         EXPONENT_TOLERANCE
     );
@@ -668,10 +670,23 @@ fn claim5(d: &Data) -> Claim {
     }
     // Stiffest last (mirrors sorted by kappa ascending).
     let (_, start, q_stiff, l_stiff) = ends[ends.len() - 1];
-    let wide = |e: Option<f64>| e.is_some_and(|e| e >= SMALLEST_DECADE * start);
-    let q: Vec<f64> = ends.iter().map(|e| e.2.unwrap_or(start)).collect();
+    let wide = |e: Option<f64>| e.is_some_and(|e| e >= WIDE_RANGE * start);
+    // A range of fewer than RESOLVED_POINTS strains is not resolved: such ends compare as equal
+    // (the floor), so the trend is judged on resolved ranges, not on grid noise.
+    let floor = ms[0]
+        .1
+        .rows
+        .get(RESOLVED_POINTS - 1)
+        .map_or(start, |r| r.gamma.abs());
+    let q: Vec<f64> = ends
+        .iter()
+        .map(|e| e.2.unwrap_or(start).max(floor))
+        .collect();
     let shrinks = q.windows(2).all(|w| w[0] <= w[1]) && q[0] < q[q.len() - 1];
-    let fmt_end = |e: Option<f64>| e.map_or("none".to_string(), g);
+    let fmt_end = |e: Option<f64>| match e {
+        Some(x) if x > floor => g(x),
+        _ => format!("unresolved (<= {})", g(floor)),
+    };
     j.verdict(
         format!(
             "end of sigma_N ~ gamma^2 / sigma_S ~ gamma from gamma {}: {}",
@@ -949,7 +964,7 @@ fn claim10(d: &Data) -> Claim {
 fn claim11(d: &Data) -> Claim {
     let text = "sigma_N is an even function of gamma up to finite-size effects";
     let threshold = format!(
-        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain (linear response) at most {FINITE_SIZE_SIGMAS} |sigma_S| / sqrt(N_f), N_f = pi W^2 / (2 L l_c) filaments; and smaller than the even part wherever -sigma_N(even)/sigma_S >= {NNS_LEVEL}"
+        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain (linear response) at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} / sqrt(N_f), N_f = pi W^2 / (2 L l_c) filaments; and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
     );
     let j = Judge {
         id: 11,
@@ -969,7 +984,7 @@ fn claim11(d: &Data) -> Claim {
         let linear = rows.first().map(|r| (r[4] / r[5]).abs());
         let significant: Vec<&[f64; 6]> = rows
             .iter()
-            .filter(|r| -r[3] / r[5].abs() >= NNS_LEVEL)
+            .filter(|r| -r[3] / r[5].abs() >= bound)
             .collect();
         let worst = significant
             .iter()
@@ -977,7 +992,7 @@ fn claim11(d: &Data) -> Claim {
             .fold(0.0f64, f64::max);
         ok &= linear.is_some_and(|l| l <= bound) && worst < 1.0;
         parts.push(format!(
-            "kappa {}: linear odd/sigma_S = {} (bound {bound:.4}), largest |odd/even| = {worst:.3} over {} strains with significant sigma_N",
+            "kappa {}: linear odd/sigma_S = {} (bound {bound:.4}), largest |odd/even| = {worst:.3} over the {} strains with -sigma_N(even)/sigma_S above it",
             k(*kap),
             linear.map_or("none".into(), |l| format!("{l:.4}")),
             significant.len()
