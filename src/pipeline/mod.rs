@@ -2,8 +2,8 @@
 //! figures and their audit manifest.
 //!
 //! The runner is a short loop over the fixed stage order (generate, shear, observe,
-//! collapse, bench, plot). Within a stage the artifacts that are not cached are built in
-//! parallel (`jobs` threads, one artifact each: the sums inside a run stay sequential, so
+//! collapse, bench, plot, verify). Within a stage the artifacts that are not cached are built
+//! in parallel (`jobs` threads, one artifact each: the sums inside a run stay sequential, so
 //! results are the same for every `jobs`). A failed artifact is reported and everything that
 //! depends on it is skipped; unconverged strain steps are not failures but flagged rows.
 

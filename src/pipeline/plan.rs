@@ -1,6 +1,6 @@
 //! From a profile and the selected figures to the list of artifacts to build, in stage order
-//! (generate, shear, observe, collapse, bench, plot), each with its content key. An artifact
-//! two figures need appears once.
+//! (generate, shear, observe, collapse, bench, plot, verify), each with its content key. An
+//! artifact two figures need appears once.
 
 use super::config::{Profile, CLAIMS, CLAIM_FIGURES, FIGURES};
 use super::store::artifact_key;
@@ -115,7 +115,7 @@ pub struct FigureInput {
     pub task: usize,
 }
 
-/// A series the claims are judged on: the figure (or `verify` for the -gamma runs) and its
+/// A series the claims are judged on: the figure (or `claims` for the mirrored runs) and its
 /// role there, and the collapse artifact holding it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct VerifyInput {

@@ -320,6 +320,15 @@ impl Judge {
     fn verdict(self, measured: String, ok: bool) -> Claim {
         self.claim(measured, Verdict::of(ok))
     }
+    /// A claim of several parts: passes when all hold; the measured text names those that
+    /// do not.
+    fn parts(self, mut measured: String, parts: &[(&str, bool)]) -> Claim {
+        let unmet: Vec<&str> = parts.iter().filter(|p| !p.1).map(|p| p.0).collect();
+        if !unmet.is_empty() {
+            measured.push_str(&format!("; not met: {}", unmet.join(", ")));
+        }
+        self.verdict(measured, unmet.is_empty())
+    }
     /// The profile does not compute what the claim needs: never a pass.
     fn no_data(self, why: &str) -> Claim {
         self.claim(format!("no data: {why}"), Verdict::NotTested)
@@ -423,9 +432,13 @@ fn claim1(d: &Data) -> Claim {
         measured.push_str("; no mirrored runs (even part not tested)");
     }
     let within = worst.is_none_or(|(r, b, _)| r <= b);
-    j.verdict(
+    j.parts(
         measured,
-        within && never.is_empty() && even_n > 0 && even_pos == 0,
+        &[
+            ("positive sigma_N within the finite-size bound", within),
+            ("negative at the last strain", never.is_empty()),
+            ("even part negative", even_n > 0 && even_pos == 0),
+        ],
     )
 }
 
@@ -445,14 +458,14 @@ fn claim2(d: &Data) -> Claim {
         return j.no_data("fig5 not declared");
     }
     let mut parts = Vec::new();
-    let mut ok = true;
+    let mut in_range = true;
     for s in &curves {
         let p = points(s, "neg_ratio");
         let Some(&(gp, peak)) = p.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
-            ok = false;
+            in_range = false;
             continue;
         };
-        ok &= (1.0 / ORDER_OF..=ORDER_OF).contains(&peak);
+        in_range &= (1.0 / ORDER_OF..=ORDER_OF).contains(&peak);
         parts.push(format!(
             "kappa {}: {:.3} at gamma {}",
             k(s.meta.kappa),
@@ -474,18 +487,16 @@ fn claim2(d: &Data) -> Claim {
         .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
         .map(|(i, _)| i);
     let interior = imax.is_some_and(|i| i + 1 < p.len());
-    ok &= best >= 2 && interior;
-    j.verdict(
+    j.parts(
         format!(
-            "peaks: {}; softest above 1 at {best} consecutive strains{}",
-            parts.join(", "),
-            if interior {
-                ""
-            } else {
-                ", maximum at the last strain"
-            }
+            "peaks: {}; softest above 1 at {best} consecutive strains",
+            parts.join(", ")
         ),
-        ok,
+        &[
+            ("every peak of the order of 1", in_range),
+            ("softest above 1 over a range", best >= 2),
+            ("softest maximum before the last strain", interior),
+        ],
     )
 }
 
@@ -633,9 +644,18 @@ fn claim4(d: &Data) -> Claim {
         formula_dev,
         per_density.join("; ")
     );
-    let ok =
-        missing == 0 && bound_ok && formula_ok && rising && linear && saturated && inversions == 0;
-    j.verdict(measured, ok)
+    j.parts(
+        measured,
+        &[
+            ("G0 at every point", missing == 0),
+            ("exact affine bound", bound_ok),
+            ("G_AFF bound", formula_ok),
+            ("exponent rising as kappa falls", rising),
+            ("linear at the softest kappa", linear),
+            ("saturated at the stiffest kappa", saturated),
+            ("increasing with density", inversions == 0),
+        ],
+    )
 }
 
 fn claim5(d: &Data) -> Claim {
@@ -687,7 +707,7 @@ fn claim5(d: &Data) -> Claim {
         Some(x) if x > floor => g(x),
         _ => format!("unresolved (<= {})", g(floor)),
     };
-    j.verdict(
+    j.parts(
         format!(
             "end of sigma_N ~ gamma^2 / sigma_S ~ gamma from gamma {}: {}",
             g(start),
@@ -702,7 +722,11 @@ fn claim5(d: &Data) -> Claim {
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
-        wide(q_stiff) && wide(l_stiff) && shrinks,
+        &[
+            ("wide quadratic range (stiffest)", wide(q_stiff)),
+            ("wide linear range (stiffest)", wide(l_stiff)),
+            ("range shrinking with kappa", shrinks),
+        ],
     )
 }
 
@@ -735,7 +759,7 @@ fn claim6(d: &Data) -> Claim {
     // Sorted by kappa ascending: decreasing kappa is the reverse order.
     let grows = pk.windows(2).all(|w| w[0].1 > w[1].1);
     let moves = pk.windows(2).all(|w| w[0].2 <= w[1].2) && pk[0].2 < pk[pk.len() - 1].2;
-    j.verdict(
+    j.parts(
         format!(
             "L/l_c = {}: {}",
             curves[0].meta.target_density,
@@ -745,7 +769,11 @@ fn claim6(d: &Data) -> Claim {
                 .collect::<Vec<_>>()
                 .join("; ")
         ),
-        pk.len() == curves.len() && grows && moves,
+        &[
+            ("a peak on every curve", pk.len() == curves.len()),
+            ("peak growing", grows),
+            ("peak moving to smaller strain", moves),
+        ],
     )
 }
 
