@@ -226,10 +226,10 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
     }
     if let Some((inset, corner)) = &p.inset {
         let (w, h) = area.dim_in_pixel();
-        let (iw, ih) = (w * 4 / 10, h * 4 / 10);
+        let (iw, ih) = (w * 33 / 100, h * 4 / 10);
         let (left, top) = match corner {
-            Corner::UpperLeft => (w * 14 / 100, h * 6 / 100),
-            Corner::UpperRight => (w - iw - w * 3 / 100, h * 6 / 100),
+            Corner::UpperLeft => (w * 14 / 100, h * 9 / 100),
+            Corner::UpperRight => (w - iw - w * 3 / 100, h * 9 / 100),
             Corner::LowerRight => (w - iw - w * 3 / 100, h - ih - h * 14 / 100),
             Corner::LowerLeft => (w * 14 / 100, h - ih - h * 14 / 100),
         };
