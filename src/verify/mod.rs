@@ -262,7 +262,7 @@ impl<'a> Data<'a> {
             .collect()
     }
 
-    /// The +gamma and -gamma series of each mirrored kappa: (kappa, plus, minus, N_f).
+    /// The +gamma and -gamma series of each mirrored kappa: (kappa, plus, minus).
     fn mirrors(&self) -> Vec<(f64, &'a Series<'a>, &'a Series<'a>)> {
         let plus = self.of("claims", "plus");
         let minus = self.of("claims", "minus");
