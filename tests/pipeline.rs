@@ -245,6 +245,10 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{TINY}\n[profiles.tiny.verify]\nmirror_density = 0.5\nmirror_kappas = [1e-3]\n"
     ));
     assert!(e.contains("profiles.tiny.verify.mirror_density"), "{e}");
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nspread_seeds = [1, 2]\n"
+    ));
+    assert!(e.contains("profiles.tiny.verify.spread_seeds"), "{e}");
     let e = refused(&TINY.replace(
         "[profiles.tiny.small_strain]",
         "[profiles.tiny.small_strain]\ngamma_min = 0.1",

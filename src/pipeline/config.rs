@@ -165,13 +165,17 @@ pub struct VerifySection {
     pub mirror_density: f64,
     pub mirror_kappas: Vec<f64>,
     pub mirror_length: Option<f64>,
+    /// Seeds of the small-strain +/- gamma pairs that measure the seed-to-seed spread of the
+    /// odd part of sigma_N (the finite-size scale of claims 1 and 11); none: an estimate.
+    #[serde(default)]
+    pub spread_seeds: Vec<u64>,
 }
 
 /// Figure names, in drawing order.
 pub const FIGURES: [&str; 6] = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6"];
 
 /// The table of the paper's claims (`mikado verify`), selectable like a figure.
-pub const CLAIMS: &str = "claims";
+pub use crate::verify::CLAIMS;
 
 /// The figures whose series the claims are judged on.
 pub const CLAIM_FIGURES: [&str; 4] = ["fig2", "fig3", "fig4", "fig5"];
@@ -415,6 +419,13 @@ impl Profile {
             density(format!("{vk}.mirror_density"), v.mirror_density)?;
             positives(format!("{vk}.mirror_kappas"), &v.mirror_kappas)?;
             length(format!("{vk}.mirror_length"), v.mirror_length)?;
+            if !v.spread_seeds.is_empty() && v.spread_seeds.len() < 3 {
+                return Err(refuse(
+                    format!("{vk}.spread_seeds"),
+                    "at least 3 seeds (a spread from fewer means little), or none",
+                    &v.spread_seeds,
+                ));
+            }
         }
         Ok(())
     }

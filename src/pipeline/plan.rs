@@ -318,6 +318,7 @@ impl Plan {
                         kappa,
                         Schedule::Full,
                         negative,
+                        &p.seeds,
                         CLAIMS,
                     );
                     inputs.push(VerifyInput {
@@ -327,6 +328,29 @@ impl Plan {
                         kappa,
                         task,
                     });
+                }
+                // The seed-to-seed spread of the odd part in linear response: one +/- gamma
+                // pair of small-strain runs per seed (roles "spread_plus", "spread_minus").
+                for &seed in &v.spread_seeds {
+                    for (role, negative) in [("spread_plus", false), ("spread_minus", true)] {
+                        let task = self.signed_point(
+                            p,
+                            length,
+                            v.mirror_density,
+                            kappa,
+                            Schedule::Small,
+                            negative,
+                            &[seed],
+                            CLAIMS,
+                        );
+                        inputs.push(VerifyInput {
+                            figure: CLAIMS.to_string(),
+                            role: role.to_string(),
+                            density: v.mirror_density,
+                            kappa,
+                            task,
+                        });
+                    }
                 }
             }
         }
@@ -453,10 +477,10 @@ impl Plan {
         schedule: Schedule,
         fig: &str,
     ) -> usize {
-        self.signed_point(p, length, density, kappa, schedule, false, fig)
+        self.signed_point(p, length, density, kappa, schedule, false, &p.seeds, fig)
     }
 
-    /// [`Plan::point`], sheared by -gamma when `negative`.
+    /// [`Plan::point`] over `seeds`, sheared by -gamma when `negative`.
     #[allow(clippy::too_many_arguments)]
     fn signed_point(
         &mut self,
@@ -466,10 +490,11 @@ impl Plan {
         kappa: f64,
         schedule: Schedule,
         negative: bool,
+        seeds: &[u64],
         fig: &str,
     ) -> usize {
         let mut observed = Vec::new();
-        for &seed in &p.seeds {
+        for &seed in seeds {
             let (net, run) = self.run(p, length, density, seed, kappa, schedule, negative, fig);
             let label = self.tasks[run].label.clone();
             let obs = self.add(
@@ -488,13 +513,13 @@ impl Plan {
             density,
             kappa,
             schedule,
-            seeds: p.seeds.clone(),
+            seeds: seeds.to_vec(),
             negative,
         };
         let sense = if negative { " -gamma" } else { "" };
         let label = format!(
-            "W={} L={length} L/lc={density} kappa={kappa:e} {:?}{sense} seeds={:?}",
-            p.width, schedule, p.seeds
+            "W={} L={length} L/lc={density} kappa={kappa:e} {:?}{sense} seeds={seeds:?}",
+            p.width, schedule
         );
         self.add(
             Stage::Collapse,

@@ -90,8 +90,11 @@ pub const COLLAPSE_FACTOR: f64 = 0.5;
 /// Onset of negative normal stress (claim 10): -sigma_N/sigma_S first reaches 0.1.
 pub const NNS_LEVEL: f64 = 0.1;
 /// Finite-size size of the odd part (claims 1, 11): |sigma_N odd| / |sigma_S| at most
-/// 3 / sqrt(N_f), N_f the number of filaments (a sum of N_f random orientation factors of
-/// spread below 1: three standard deviations).
+/// 3 x its seed-to-seed spread. The spread is the root mean square over the `spread_seeds`
+/// of the linear odd coefficient sigma_N(odd)/sigma_S (its ensemble mean is zero by
+/// symmetry), largest over kappa, scaled to another network by sqrt(N_f ratio) (N_f the
+/// number of filaments). Without spread seeds: 1/sqrt(N_f), the orientation estimate (a sum of
+/// N_f random orientation factors of spread below 1), which measured spreads exceed ~3x.
 pub const FINITE_SIZE_SIGMAS: f64 = 3.0;
 
 /// (gamma, mean) of one observable where the whole ensemble converged.
@@ -224,6 +227,16 @@ pub fn filaments(m: &SeriesMeta) -> f64 {
     std::f64::consts::PI * m.width * m.width / (2.0 * m.length * m.l_c)
 }
 
+/// The name of the claims table as a pseudo-figure, and the figure of its own runs (the
+/// mirrored and spread pairs).
+pub const CLAIMS: &str = "claims";
+const CLAIMS_FIGURE: &str = CLAIMS;
+
+/// Root mean square.
+fn rms(x: &[f64]) -> f64 {
+    (x.iter().map(|v| v * v).sum::<f64>() / x.len() as f64).sqrt()
+}
+
 fn g(x: f64) -> String {
     format!("{x:.3e}")
 }
@@ -262,10 +275,75 @@ impl<'a> Data<'a> {
             .collect()
     }
 
+    /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the spread
+    /// pairs, by kappa: (kappa, coefficients over seeds, N_f of those networks).
+    fn spreads(&self) -> Vec<(f64, Vec<f64>, f64)> {
+        let plus = self.of(CLAIMS_FIGURE, "spread_plus");
+        let minus = self.of(CLAIMS_FIGURE, "spread_minus");
+        let mut out: Vec<(f64, Vec<f64>, f64)> = Vec::new();
+        for p in &plus {
+            let Some(m) = minus
+                .iter()
+                .find(|m| m.meta.kappa == p.meta.kappa && m.meta.seeds == p.meta.seeds)
+            else {
+                continue;
+            };
+            let Some(r) = mirror_parts(p, m).first().copied() else {
+                continue;
+            };
+            let c = r[4] / r[5];
+            match out.iter_mut().find(|o| o.0 == p.meta.kappa) {
+                Some(o) => o.1.push(c),
+                None => out.push((p.meta.kappa, vec![c], filaments(p.meta))),
+            }
+        }
+        out
+    }
+
+    /// The finite-size scale b of |sigma_N(odd)| / |sigma_S| for a network like `m` (see
+    /// [`FINITE_SIZE_SIGMAS`]).
+    fn finite_size(&self, m: &SeriesMeta) -> f64 {
+        let spreads: Vec<(f64, f64)> = self
+            .spreads()
+            .into_iter()
+            .filter(|s| s.1.len() >= 3)
+            .map(|(kap, c, nf)| (kap, rms(&c) * (nf / filaments(m)).sqrt()))
+            .collect();
+        // The spread at the network's kappa, else the largest measured.
+        let measured = spreads
+            .iter()
+            .find(|s| s.0 == m.kappa)
+            .map(|s| s.1)
+            .or_else(|| spreads.iter().map(|s| s.1).reduce(f64::max));
+        FINITE_SIZE_SIGMAS * measured.unwrap_or_else(|| 1.0 / filaments(m).sqrt())
+    }
+
+    /// How the finite-size scale was set, for the measured column.
+    fn finite_size_source(&self) -> String {
+        let s: Vec<(f64, Vec<f64>, f64)> = self
+            .spreads()
+            .into_iter()
+            .filter(|s| s.1.len() >= 3)
+            .collect();
+        if s.is_empty() {
+            return "finite-size scale: the orientation estimate 3/sqrt(N_f) (no spread seeds)"
+                .into();
+        }
+        format!(
+            "finite-size scale: rms over {} seeds of the linear odd coefficient (N_f = {:.0}): {}",
+            s[0].1.len(),
+            s[0].2,
+            s.iter()
+                .map(|(kap, c, _)| format!("kappa {}: {:.4}", k(*kap), rms(c)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+
     /// The +gamma and -gamma series of each mirrored kappa: (kappa, plus, minus).
     fn mirrors(&self) -> Vec<(f64, &'a Series<'a>, &'a Series<'a>)> {
-        let plus = self.of("claims", "plus");
-        let minus = self.of("claims", "minus");
+        let plus = self.of(CLAIMS_FIGURE, "plus");
+        let minus = self.of(CLAIMS_FIGURE, "minus");
         plus.into_iter()
             .filter_map(|p| {
                 let m = minus.iter().find(|m| m.meta.kappa == p.meta.kappa)?;
@@ -356,7 +434,7 @@ pub fn evaluate(all: &[Series]) -> Vec<Claim> {
 fn claim1(d: &Data) -> Claim {
     let text = "sigma_N < 0 for every network at all but the smallest strains";
     let threshold = format!(
-        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= {FINITE_SIZE_SIGMAS} sigma_S / sqrt(N_f) (claim 11); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
+        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
     );
     let j = Judge {
         id: 1,
@@ -373,7 +451,7 @@ fn claim1(d: &Data) -> Claim {
     let mut latest: Option<(f64, &Series)> = None;
     let mut never = Vec::new();
     for s in &full {
-        let bound = FINITE_SIZE_SIGMAS / filaments(s.meta).sqrt();
+        let bound = d.finite_size(s.meta);
         for (sn, ss) in xy(s, "sigma_n", "sigma_s") {
             total += 1;
             if sn >= 0.0 {
@@ -424,6 +502,7 @@ fn claim1(d: &Data) -> Claim {
             k(never[0].meta.kappa)
         ));
     }
+    measured.push_str(&format!("; {}", d.finite_size_source()));
     if even_n > 0 {
         measured.push_str(&format!(
             "; even part >= 0 at {even_pos} of {even_n} mirrored strains"
@@ -992,7 +1071,7 @@ fn claim10(d: &Data) -> Claim {
 fn claim11(d: &Data) -> Claim {
     let text = "sigma_N is an even function of gamma up to finite-size effects";
     let threshold = format!(
-        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain (linear response) at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} / sqrt(N_f), N_f = pi W^2 / (2 L l_c) filaments; and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
+        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain (linear response) at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of that linear odd coefficient (spread seeds, small-strain +/- gamma pairs; largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f)); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
     );
     let j = Judge {
         id: 11,
@@ -1007,7 +1086,7 @@ fn claim11(d: &Data) -> Claim {
     let mut ok = true;
     let mut parts = Vec::new();
     for (kap, p, m) in &ms {
-        let bound = FINITE_SIZE_SIGMAS / filaments(p.meta).sqrt();
+        let bound = d.finite_size(p.meta);
         let rows = mirror_parts(p, m);
         let linear = rows.first().map(|r| (r[4] / r[5]).abs());
         let significant: Vec<&[f64; 6]> = rows
@@ -1026,6 +1105,7 @@ fn claim11(d: &Data) -> Claim {
             significant.len()
         ));
     }
+    parts.push(d.finite_size_source());
     j.verdict(parts.join("; "), ok)
 }
 

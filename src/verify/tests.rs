@@ -200,3 +200,56 @@ fn claims_without_their_data_are_not_tested_never_passed() {
     };
     assert_eq!(back, claims);
 }
+
+#[test]
+fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() {
+    // A mirrored network whose odd coefficient is 0.5: beyond the orientation estimate
+    // 3/sqrt(184) = 0.22, within 3 x an rms spread of 0.3 measured on four seeds.
+    let m = meta(13.0, 1e-3);
+    let (plus, minus) = mirrored(0.5);
+    let gs = grid(3, 1e-5, 1e-3);
+    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
+    let coefficients = [0.3, -0.3, 0.3, -0.3];
+    let metas: Vec<SeriesMeta> = (0..4)
+        .map(|i| SeriesMeta {
+            seeds: vec![i as u64 + 1],
+            ..meta(13.0, 1e-3)
+        })
+        .collect();
+    let pairs: Vec<(Vec<SeriesRow>, Vec<SeriesRow>)> = coefficients
+        .iter()
+        .map(|&c| {
+            let model = move |g: f64, name: &str| match name {
+                "sigma_s" => Some(g),
+                "sigma_n" => Some(c * g),
+                _ => None,
+            };
+            (rows(&gs, model), rows(&neg, model))
+        })
+        .collect();
+    let mut all = vec![
+        series("claims", "plus", "p", &m, &plus),
+        series("claims", "minus", "m", &m, &minus),
+    ];
+    assert_eq!(evaluate(&all)[10].verdict, Verdict::Fail);
+    let keys = ["a", "b", "c", "d", "e", "f", "g", "h"];
+    for (i, (p, n)) in pairs.iter().enumerate() {
+        all.push(series("claims", "spread_plus", keys[2 * i], &metas[i], p));
+        all.push(series(
+            "claims",
+            "spread_minus",
+            keys[2 * i + 1],
+            &metas[i],
+            n,
+        ));
+    }
+    let d = Data { all: &all };
+    assert!(
+        (d.finite_size(&m) - 0.9).abs() < 1e-12,
+        "{}",
+        d.finite_size(&m)
+    );
+    let c = &evaluate(&all)[10];
+    assert_eq!(c.verdict, Verdict::Pass, "{}", c.measured);
+    assert!(c.measured.contains("rms over 4 seeds"), "{}", c.measured);
+}
