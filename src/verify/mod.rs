@@ -1130,7 +1130,7 @@ pub fn mirror_csv(all: &[Series]) -> String {
 pub fn claims_md(claims: &[Claim]) -> String {
     let cell = |s: &str| s.replace('|', "\\|");
     let mut out = String::from(
-        "# The paper's claims, judged on this profile's data\n\nEach row: the claim (Conti & MacKintosh 2009), what we measured on this profile's networks, the threshold it is judged by (fixed in `src/verify/mod.rs` from physics, not from the data), and the verdict. `not tested`: the profile does not compute the data the claim needs.\n\n| # | claim | measured | threshold | verdict | data |\n|---|---|---|---|---|---|\n"
+        "# The paper's claims, judged on this profile's data\n\nEach row: the claim (Conti & MacKintosh 2009), what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), and the verdict. `not tested`: the profile does not compute the data the claim needs.\n\n| # | claim | measured | threshold | verdict | data |\n|---|---|---|---|---|---|\n"
     );
     for c in claims {
         let links = c
