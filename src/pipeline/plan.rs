@@ -17,7 +17,7 @@ pub const OBSERVE_VERSION: u32 = 2;
 pub const COLLAPSE_VERSION: u32 = 2;
 pub const BENCH_VERSION: u32 = 1;
 pub const PLOT_VERSION: u32 = 4;
-pub const VERIFY_VERSION: u32 = 2;
+pub const VERIFY_VERSION: u32 = 3;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]

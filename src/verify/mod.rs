@@ -1071,7 +1071,7 @@ fn claim10(d: &Data) -> Claim {
 fn claim11(d: &Data) -> Claim {
     let text = "sigma_N is an even function of gamma up to finite-size effects";
     let threshold = format!(
-        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain (linear response) at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of that linear odd coefficient (spread seeds, small-strain +/- gamma pairs; largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f)); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
+        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain of the run at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of the odd coefficient in linear response (spread seeds: small-strain +/- gamma pairs at the network's kappa, else the largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f)); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
     );
     let j = Judge {
         id: 11,
@@ -1099,7 +1099,7 @@ fn claim11(d: &Data) -> Claim {
             .fold(0.0f64, f64::max);
         ok &= linear.is_some_and(|l| l <= bound) && worst < 1.0;
         parts.push(format!(
-            "kappa {}: linear odd/sigma_S = {} (bound {bound:.4}), largest |odd/even| = {worst:.3} over the {} strains with -sigma_N(even)/sigma_S above it",
+            "kappa {}: odd/sigma_S at the first strain = {} (bound {bound:.4}), largest |odd/even| = {worst:.3} over the {} strains with -sigma_N(even)/sigma_S above it",
             k(*kap),
             linear.map_or("none".into(), |l| format!("{l:.4}")),
             significant.len()
