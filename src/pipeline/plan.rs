@@ -310,47 +310,13 @@ impl Plan {
         if let Some(v) = &p.verify {
             let length = v.mirror_length.unwrap_or(p.length);
             for &kappa in &v.mirror_kappas {
-                for (role, negative) in [("plus", false), ("minus", true)] {
-                    let task = self.signed_point(
-                        p,
-                        length,
-                        v.mirror_density,
-                        kappa,
-                        Schedule::Full,
-                        negative,
-                        &p.seeds,
-                        CLAIMS,
-                    );
-                    inputs.push(VerifyInput {
-                        figure: CLAIMS.to_string(),
-                        role: role.to_string(),
-                        density: v.mirror_density,
-                        kappa,
-                        task,
-                    });
-                }
+                let at = (length, v.mirror_density, kappa);
+                inputs.extend(self.mirrored(p, at, Schedule::Full, &p.seeds, ["plus", "minus"]));
                 // The seed-to-seed spread of the odd part in linear response: one +/- gamma
-                // pair of small-strain runs per seed (roles "spread_plus", "spread_minus").
+                // pair of small-strain runs per seed.
                 for &seed in &v.spread_seeds {
-                    for (role, negative) in [("spread_plus", false), ("spread_minus", true)] {
-                        let task = self.signed_point(
-                            p,
-                            length,
-                            v.mirror_density,
-                            kappa,
-                            Schedule::Small,
-                            negative,
-                            &[seed],
-                            CLAIMS,
-                        );
-                        inputs.push(VerifyInput {
-                            figure: CLAIMS.to_string(),
-                            role: role.to_string(),
-                            density: v.mirror_density,
-                            kappa,
-                            task,
-                        });
-                    }
+                    let roles = ["spread_plus", "spread_minus"];
+                    inputs.extend(self.mirrored(p, at, Schedule::Small, &[seed], roles));
                 }
             }
         }
@@ -373,6 +339,25 @@ impl Plan {
             Work::Verify(VerifySpec { inputs }),
             CLAIMS,
         );
+    }
+
+    /// The +gamma and -gamma points of one network (length, density, kappa) over `seeds`, as
+    /// inputs of the claims with the given roles.
+    fn mirrored(
+        &mut self,
+        p: &Profile,
+        (length, density, kappa): (f64, f64, f64),
+        schedule: Schedule,
+        seeds: &[u64],
+        roles: [&str; 2],
+    ) -> [VerifyInput; 2] {
+        [false, true].map(|negative| VerifyInput {
+            figure: CLAIMS.to_string(),
+            role: roles[usize::from(negative)].to_string(),
+            density,
+            kappa,
+            task: self.signed_point(p, length, density, kappa, schedule, negative, seeds, CLAIMS),
+        })
     }
 
     fn network(

@@ -247,9 +247,20 @@ fn k(x: f64) -> String {
 
 struct Data<'a> {
     all: &'a [Series<'a>],
+    /// The spread pairs' linear odd coefficients (see [`Data::spreads`]), computed once.
+    spread: Vec<(f64, Vec<f64>, f64)>,
 }
 
 impl<'a> Data<'a> {
+    fn new(all: &'a [Series<'a>]) -> Self {
+        let mut d = Data {
+            all,
+            spread: Vec::new(),
+        };
+        d.spread = d.spreads();
+        d
+    }
+
     /// The series of one figure and role, sorted by kappa then density.
     fn of(&self, figure: &str, role: &str) -> Vec<&'a Series<'a>> {
         let mut v: Vec<&Series> = self
@@ -304,10 +315,10 @@ impl<'a> Data<'a> {
     /// [`FINITE_SIZE_SIGMAS`]).
     fn finite_size(&self, m: &SeriesMeta) -> f64 {
         let spreads: Vec<(f64, f64)> = self
-            .spreads()
-            .into_iter()
+            .spread
+            .iter()
             .filter(|s| s.1.len() >= 3)
-            .map(|(kap, c, nf)| (kap, rms(&c) * (nf / filaments(m)).sqrt()))
+            .map(|(kap, c, nf)| (*kap, rms(c) * (nf / filaments(m)).sqrt()))
             .collect();
         // The spread at the network's kappa, else the largest measured.
         let measured = spreads
@@ -320,11 +331,7 @@ impl<'a> Data<'a> {
 
     /// How the finite-size scale was set, for the measured column.
     fn finite_size_source(&self) -> String {
-        let s: Vec<(f64, Vec<f64>, f64)> = self
-            .spreads()
-            .into_iter()
-            .filter(|s| s.1.len() >= 3)
-            .collect();
+        let s: Vec<&(f64, Vec<f64>, f64)> = self.spread.iter().filter(|s| s.1.len() >= 3).collect();
         if s.is_empty() {
             return "finite-size scale: the orientation estimate 3/sqrt(N_f) (no spread seeds)"
                 .into();
@@ -415,7 +422,7 @@ impl Judge {
 
 /// Judge every claim on the profile's series.
 pub fn evaluate(all: &[Series]) -> Vec<Claim> {
-    let d = Data { all };
+    let d = Data::new(all);
     vec![
         claim1(&d),
         claim2(&d),
@@ -1111,7 +1118,7 @@ fn claim11(d: &Data) -> Claim {
 
 /// `mirror.csv`: the +/- gamma parts of every mirrored kappa.
 pub fn mirror_csv(all: &[Series]) -> String {
-    let d = Data { all };
+    let d = Data::new(all);
     let mut out = String::from(
         "kappa,gamma,sigma_n_plus,sigma_n_minus,sigma_n_even,sigma_n_odd,sigma_s_odd\n",
     );

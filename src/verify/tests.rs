@@ -243,7 +243,7 @@ fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() 
             n,
         ));
     }
-    let d = Data { all: &all };
+    let d = Data::new(&all);
     assert!(
         (d.finite_size(&m) - 0.9).abs() < 1e-12,
         "{}",
