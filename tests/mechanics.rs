@@ -428,3 +428,123 @@ fn non_finite_input_is_refused() {
     broken.nodes[3].pos.x = f64::NAN;
     assert!(broken.validate().unwrap_err().contains("node 3"));
 }
+
+/// A vertical filament bottom -> P -> R -> top with a short first segment (s = 1e-3) and a
+/// straight bend at P, and two single-segment struts from the top plate to P at +/- 0.3 in
+/// x whose rest lengths exceed their lengths by `strain`, so that they push P down with a
+/// force F = 2 mu (strain / (1 + strain)) cos(alpha). Nearly all of F goes into the short
+/// segment (stiffness mu/s against 2 mu for P -> R), whose compressive force Eq. 1 bounds by
+/// mu: below that it shortens to ~s (1 - F/mu), above it has no equilibrium.
+fn strut_on_a_short_segment(force: f64) -> Network {
+    use mikado::network::{Bend, Node, Role, Segment};
+    let s = 1e-3;
+    let node = |x: f64, y: f64, role| Node {
+        pos: Vec2::new(x, y),
+        role,
+    };
+    let nodes = vec![
+        node(0.5, 0.0, Role::Bottom),
+        node(0.5, s, Role::Free),
+        node(0.5, 0.5, Role::Free),
+        node(0.5, 1.0, Role::Top),
+        node(0.2, 1.0, Role::Top),
+        node(0.8, 1.0, Role::Top),
+    ];
+    let strut = (0.3f64.powi(2) + (1.0 - s).powi(2)).sqrt();
+    let cos_alpha = (1.0 - s) / strut;
+    // F = 2 mu e cos(alpha) with e = (l0 - l)/l0 the struts' compression.
+    let e = force / (2.0 * cos_alpha);
+    let l0 = strut / (1.0 - e);
+    let seg = |filament, a, b, rest_length| Segment {
+        filament,
+        a,
+        b,
+        shift: 0,
+        rest_length,
+    };
+    let segments = vec![
+        seg(0, 0, 1, s),
+        seg(0, 1, 2, 0.5 - s),
+        seg(0, 2, 3, 0.5),
+        seg(1, 4, 1, l0),
+        seg(2, 5, 1, l0),
+    ];
+    let bends = vec![
+        Bend {
+            filament: 0,
+            a: 0,
+            b: 1,
+            c: 2,
+            shift_ab: 0,
+            shift_bc: 0,
+            rest_length: 0.25,
+            rest_angle: 0.0,
+        },
+        Bend {
+            filament: 0,
+            a: 1,
+            b: 2,
+            c: 3,
+            shift_ab: 0,
+            shift_bc: 0,
+            rest_length: 0.5 - 0.5 * s,
+            rest_angle: 0.0,
+        },
+    ];
+    let net = Network {
+        width: 1.0,
+        nodes,
+        segments,
+        bends,
+    };
+    net.validate().expect("valid test network");
+    net
+}
+
+#[test]
+fn a_short_segment_loaded_beyond_mu_collapses_for_every_minimizer_and_below_mu_holds() {
+    let kappa = 1e-3;
+    // The load is F = 0.8 mu and 1.3 mu at P; the short segment takes F / (1 + 2 s) of it.
+    let holds = strut_on_a_short_segment(0.8);
+    let e = NetworkEnergy::new(&holds, 1.0, kappa);
+    let m = run(
+        Solver::Newton,
+        &mut Newton::default(),
+        &e.at(0.0),
+        vec![0.0; e.n_dof()],
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(m.termination, Termination::Converged);
+    let pos = e.positions(0.0, &m.x);
+    let ratio = holds.segment_strains_at(&pos)[0] + 1.0;
+    // l/l0 = 1 - F_short/mu, F_short a little below 0.8 (the struts relax as P moves).
+    assert!(ratio > 0.2 && ratio < 0.3, "l/l0 = {ratio}");
+    assert!(e.collapsed_segment(0.0, &m.x).is_none());
+
+    let breaks = strut_on_a_short_segment(1.3);
+    let e = NetworkEnergy::new(&breaks, 1.0, kappa);
+    for solver in Solver::ALL {
+        let m = run(
+            solver,
+            &mut Newton::default(),
+            &e.at(0.0),
+            vec![0.0; e.n_dof()],
+            &Options {
+                max_iter: 100_000,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let r = breaks.segment_strains_at(&e.positions(0.0, &m.x))[0] + 1.0;
+        eprintln!("{solver}: {:?} l/l0 {r:e} it {}", m.termination, m.iterations);
+        if solver == Solver::Fire {
+            // FIRE's damped dynamics hovers just outside the cut-off (l/l0 ~ 2e-3) until
+            // it stalls: not converged either way.
+            assert!(!m.termination.converged() && r < 1e-2, "{solver}: l/l0 {r}");
+        } else {
+            assert_eq!(m.termination, Termination::Collapsed, "{solver}");
+            assert_eq!(e.collapsed_segment(0.0, &m.x), Some(0), "{solver}");
+        }
+    }
+}

@@ -255,6 +255,18 @@ impl<'a> NetworkEnergy<'a> {
         (parts, virial)
     }
 
+    /// The first segment shorter than `COLLAPSE_RATIO` of its rest length in the state
+    /// (gamma, u), if any.
+    pub fn collapsed_segment(&self, gamma: f64, u: &[f64]) -> Option<usize> {
+        self.net
+            .segments
+            .iter()
+            .zip(&self.seg_ref)
+            .position(|(s, &dref)| {
+                self.vector(dref, gamma, s.a, s.b, u).norm() < COLLAPSE_RATIO * s.rest_length
+            })
+    }
+
     /// Energy parts of the state (gamma, u).
     pub fn parts(&self, gamma: f64, u: &[f64]) -> EnergyParts {
         self.accumulate(gamma, u, None, None).0
@@ -464,9 +476,25 @@ pub struct AtStrain<'a> {
 /// Floor of the force scale, in units of mu: below it the residual is judged absolutely.
 pub const FORCE_SCALE_FLOOR: f64 = 1e-14;
 
+/// A segment shorter than this fraction of its rest length has collapsed.
+///
+/// Eq. 1's compressive force mu (l0 - l)/l0 is bounded by mu, reached at l = 0: a segment
+/// that must carry more compression than mu, and is too short to buckle first (Euler's
+/// force pi^2 kappa / l^2 above mu), has no equilibrium. The minimizer then drives l to
+/// zero, where the segment's direction, and with it the bend angles of Eq. 2 at its ends,
+/// is undefined and the bend forces grow as 1/l: no method converges. Measured on
+/// W = 3, L = 1, L/l_c = 9, kappa = 1e-3 sheared in 200 steps: a 8.5e-5 half segment
+/// between two close crosslinks is compressed continuously through l/l0 = 0.5, 0.1, 0.003
+/// in converged states up to gamma = 0.45, then collapses. Converged states keep l/l0
+/// above 3e-3 there; 1e-4 leaves a margin of 30.
+pub const COLLAPSE_RATIO: f64 = 1e-4;
+
 impl Objective for AtStrain<'_> {
     fn dim(&self) -> usize {
         self.energy.n_dof
+    }
+    fn collapsed(&self, x: &[f64]) -> bool {
+        self.energy.collapsed_segment(self.gamma, x).is_some()
     }
     fn value(&self, x: &[f64]) -> f64 {
         self.energy.parts(self.gamma, x).total()

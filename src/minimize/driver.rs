@@ -63,6 +63,9 @@ impl<O: Objective + ?Sized> Objective for Counted<'_, O> {
         self.bump(|c| c.hessian_evals += 1);
         self.inner.gradient_floor(x, floor)
     }
+    fn collapsed(&self, x: &[f64]) -> bool {
+        self.inner.collapsed(x)
+    }
 }
 
 impl<O: SparseHessian + ?Sized> SparseHessian for Counted<'_, O> {
@@ -254,6 +257,9 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
                 }
                 Err(t) => break t,
             }
+        }
+        if counted.collapsed(&st.x) {
+            break Termination::Collapsed;
         }
         if iterations >= opts.max_iter {
             break Termination::MaxIter;

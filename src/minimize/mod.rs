@@ -37,6 +37,13 @@ pub trait Objective {
     fn gradient_floor(&self, _x: &[f64], _floor: &mut [f64]) -> bool {
         false
     }
+    /// True when `x` is heading into a singularity of the objective, where no minimum can
+    /// be approached and the gradient grows without bound (for the network: a segment
+    /// compressed to zero length, see `energy::COLLAPSE_RATIO`). Checked by the driver at
+    /// every unconverged iterate.
+    fn collapsed(&self, _x: &[f64]) -> bool {
+        false
+    }
 }
 
 /// Relative size of the round-off in a stored coordinate, times a safety factor: the
@@ -135,6 +142,9 @@ pub enum Termination {
     NonFinite,
     /// The Hessian could not be factorized even after regularization.
     FactorizationFailed,
+    /// The iterate ran into a singularity of the objective (`Objective::collapsed`): a
+    /// segment compressed to zero length, where Eq. 1 has no equilibrium.
+    Collapsed,
 }
 
 impl Termination {
@@ -152,6 +162,7 @@ impl Termination {
             Termination::Saddle => "saddle",
             Termination::NonFinite => "non_finite",
             Termination::FactorizationFailed => "factorization_failed",
+            Termination::Collapsed => "collapsed",
         }
     }
 }

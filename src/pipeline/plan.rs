@@ -12,10 +12,10 @@ use std::collections::BTreeMap;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 1;
-pub const SHEAR_VERSION: u32 = 1;
+pub const SHEAR_VERSION: u32 = 2;
 pub const OBSERVE_VERSION: u32 = 2;
 pub const COLLAPSE_VERSION: u32 = 2;
-pub const BENCH_VERSION: u32 = 1;
+pub const BENCH_VERSION: u32 = 2;
 pub const PLOT_VERSION: u32 = 4;
 pub const VERIFY_VERSION: u32 = 3;
 
