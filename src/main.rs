@@ -2,8 +2,6 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use mikado::bench::{bench_generate, peak_rss_bytes, run_bench, BenchParams, GENERATE_SIZES};
-use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, AuditManifest};
@@ -16,6 +14,8 @@ use mikado::shear::run_files::{read_state, run_to_files};
 use mikado::shear::ShearParams;
 use mikado::verify::{read_claims, Verdict};
 use std::path::PathBuf;
+
+mod cli;
 
 #[derive(Parser)]
 #[command(
@@ -53,33 +53,9 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
-    /// Benchmarks: network generation (sizes of issue 2) and speed against accuracy of the
-    /// minimizers on one strain step (issue 3).
-    Bench {
-        /// Run only one part.
-        #[arg(long, value_enum)]
-        only: Option<BenchPart>,
-        #[arg(long, default_value_t = 7.0)]
-        width: f64,
-        #[arg(long, default_value_t = 1.0)]
-        length: f64,
-        #[arg(long, default_value_t = 15.0)]
-        density: f64,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Bending stiffnesses, comma separated.
-        #[arg(long, value_delimiter = ',', default_values_t = vec![1e-3, 1e-5, 1e-7])]
-        kappa: Vec<f64>,
-        /// Minimizers, comma separated.
-        #[arg(long, value_delimiter = ',', default_values_t = Solver::ALL.to_vec())]
-        solvers: Vec<Solver>,
-        /// Cap on each run, in seconds.
-        #[arg(long, default_value_t = 30.0)]
-        time_limit: f64,
-        /// Write the table as CSV.
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
+    /// Benchmarks: network generation, speed against accuracy of the minimizers on one
+    /// strain step, and whole shear runs solver against solver (`--only shear`).
+    Bench(cli::bench::BenchArgs),
     /// Shear a network stepwise and write the stresses, energies, moduli and B per step.
     Shear {
         #[arg(long)]
@@ -181,12 +157,6 @@ impl PipelineArgs {
             || (!self.verbose
                 && (!std::io::stderr().is_terminal() || std::env::var_os("CI").is_some()))
     }
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-enum BenchPart {
-    Generate,
-    Minimize,
 }
 
 fn main() {
@@ -395,135 +365,7 @@ fn try_main() -> Result<()> {
             );
             println!("written to {}", out.display());
         }
-        Cmd::Bench {
-            only,
-            width,
-            length,
-            density,
-            seed,
-            kappa,
-            solvers,
-            time_limit,
-            out,
-        } => {
-            anyhow::ensure!(
-                kappa.iter().all(|k| k.is_finite() && *k > 0.0),
-                "--kappa: expected positive finite values, got {kappa:?}"
-            );
-            anyhow::ensure!(
-                time_limit.is_finite() && time_limit > 0.0,
-                "--time-limit: expected a positive number of seconds, got {time_limit}"
-            );
-            if only != Some(BenchPart::Minimize) {
-                let scratch =
-                    std::env::temp_dir().join(format!("mikado-bench-{}", std::process::id()));
-                let timings = bench_generate(&GENERATE_SIZES, &scratch)
-                    .map_err(|e| anyhow::anyhow!("generate benchmark: {e}"))?;
-                println!("generate (L = 1, seed 1; peak memory is the process's so far):");
-                println!(
-                    "{:>5} {:>6} {:>9} {:>9} {:>10} {:>8} {:>9}",
-                    "W", "L/l_c", "filaments", "nodes", "generate_s", "write_s", "peak_MB"
-                );
-                for t in &timings {
-                    println!(
-                        "{:>5} {:>6} {:>9} {:>9} {:>10.3} {:>8.3} {:>9.0}",
-                        t.width,
-                        t.density,
-                        t.filaments,
-                        t.nodes,
-                        t.generate_seconds,
-                        t.write_seconds,
-                        t.peak_rss_bytes.map_or(f64::NAN, |b| b as f64 / 1e6)
-                    );
-                }
-                let _ = std::fs::remove_dir_all(&scratch);
-            }
-            if only == Some(BenchPart::Generate) {
-                return Ok(());
-            }
-            let params = GenerateParams {
-                width,
-                length,
-                density,
-                seed,
-                midpoints: 1,
-                merge_tolerance: GenerateParams::default_merge_tolerance(length),
-            };
-            let t = std::time::Instant::now();
-            let (net, report) = generate(&params)?;
-            let (free, _, _) = net.role_counts();
-            println!(
-                "network W={width} L={length} L/l_c={:.3} seed={seed}: {} nodes, {} dofs, \
-                 shortest segment {:.2e}, generated in {:.2} s",
-                report.measured_density,
-                net.nodes.len(),
-                2 * free,
-                report.shortest_segment,
-                t.elapsed().as_secs_f64()
-            );
-            let bp = BenchParams {
-                kappas: kappa,
-                solvers,
-                time_limit: std::time::Duration::from_secs_f64(time_limit),
-                ..BenchParams::default()
-            };
-            let (rows, refs) = run_bench(&net, &bp, |msg| eprintln!("{msg}"));
-            for r in &refs {
-                println!(
-                    "reference kappa {:e}: sigma_s {:.12e} (newton, residual {:.1e}, {:.2} s, {})",
-                    r.kappa,
-                    r.sigma_s,
-                    r.residual,
-                    r.seconds,
-                    if r.converged {
-                        "converged"
-                    } else {
-                        "NOT converged"
-                    }
-                );
-            }
-            println!(
-                "{:<7} {:>7} {:>9} {:>9} {:>10} {:>10} {:>6} {:>9} {:>11} {}",
-                "solver",
-                "kappa",
-                "tolerance",
-                "seconds",
-                "energy",
-                "gradient",
-                "fact",
-                "residual",
-                "sigma_s_err",
-                "converged"
-            );
-            for r in &rows {
-                println!(
-                    "{:<7} {:>7.0e} {:>9.0e} {:>9.3} {:>10} {:>10} {:>6} {:>9.2e} {:>11.2e} {}",
-                    r.solver.as_str(),
-                    r.kappa,
-                    r.tolerance,
-                    r.seconds,
-                    r.energy_evals,
-                    r.gradient_evals,
-                    r.factorizations,
-                    r.residual,
-                    r.sigma_s_error,
-                    r.converged
-                );
-            }
-            if let Some(mb) = peak_rss_bytes() {
-                println!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
-            }
-            if let Some(out) = out {
-                let mut w = csv::Writer::from_writer(Vec::new());
-                for r in &rows {
-                    w.serialize(r)?;
-                }
-                let bytes = w.into_inner().context("CSV buffer")?;
-                mikado::hash::write_atomic(&out, &bytes)
-                    .with_context(|| format!("writing {}", out.display()))?;
-                println!("written to {}", out.display());
-            }
-        }
+        Cmd::Bench(args) => cli::bench::run(args)?,
         Cmd::Shear {
             network,
             params,

@@ -270,13 +270,13 @@ fn relax(net: &Network, kappa: f64, gamma: f64, solver: Solver, opts: &Options) 
 }
 
 #[test]
-fn the_four_minimizers_agree_on_a_small_network() {
+fn the_five_minimizers_agree_on_a_small_network() {
     let net = generated_merging(1.2, 10.0, 7, 9e-3);
     for kappa in [1e-3, 1e-5] {
         let gamma = 0.02;
         let reference = relax(&net, kappa, gamma, Solver::Newton, &Options::default());
         assert_eq!(reference.termination, Termination::Converged);
-        for solver in [Solver::Lbfgs, Solver::Cg, Solver::Fire] {
+        for solver in [Solver::NewtonLs, Solver::Lbfgs, Solver::Cg, Solver::Fire] {
             let r = relax(&net, kappa, gamma, solver, &Options::default());
             assert_eq!(
                 r.termination,
@@ -537,7 +537,10 @@ fn a_short_segment_loaded_beyond_mu_collapses_for_every_minimizer_and_below_mu_h
         )
         .unwrap();
         let r = breaks.segment_strains_at(&e.positions(0.0, &m.x))[0] + 1.0;
-        eprintln!("{solver}: {:?} l/l0 {r:e} it {}", m.termination, m.iterations);
+        eprintln!(
+            "{solver}: {:?} l/l0 {r:e} it {}",
+            m.termination, m.iterations
+        );
         if solver == Solver::Fire {
             // FIRE's damped dynamics hovers just outside the cut-off (l/l0 ~ 2e-3) until
             // it stalls: not converged either way.

@@ -3,9 +3,10 @@
 mod common;
 
 use common::{generated, stored};
+use mikado::minimize::Solver;
 use mikado::shear::observe::{g_aff, g_affine_measured, g_affine_stretch};
 use mikado::shear::run_files::run_to_files;
-use mikado::shear::{Shear, ShearParams};
+use mikado::shear::{Predictor, Shear, ShearParams};
 
 #[test]
 fn shear_stress_is_the_strain_derivative_of_the_relaxed_energy() {
@@ -200,40 +201,101 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
     let s = stored(3.0, 10.0, 2);
     let dir = std::env::temp_dir().join(format!("mikado-shear-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    // Both Newton methods (the trust region keeps a factor from iteration to iteration) and
+    // the tangent predictor (a factorization at each relaxed state) must depend on the
+    // state alone.
+    let variants = [
+        (Solver::Newton, Predictor::Affine),
+        (Solver::NewtonLs, Predictor::Affine),
+        (Solver::Newton, Predictor::Tangent),
+    ];
+    for (solver, predictor) in variants {
+        let params = ShearParams {
+            kappa: 1e-5,
+            steps: 10,
+            gamma_max: 0.5,
+            solver,
+            predictor,
+            ..ShearParams::default()
+        };
+        let quiet = |_: &str| {};
+        let a = dir.join("a.csv");
+        let b = dir.join("b.csv");
+        let c = dir.join("c.csv");
+        run_to_files(&s, &params, &[], false, &a, None, quiet).unwrap();
+        run_to_files(&s, &params, &[], false, &b, None, quiet).unwrap();
+        let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+        assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&b)));
+        // Interrupted after 4 steps, then resumed.
+        let partial = run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
+        assert_eq!(partial.steps_done, 4);
+        assert!(!partial.complete);
+        let done = run_to_files(&s, &params, &[], true, &c, None, quiet).unwrap();
+        assert!(done.complete);
+        assert_eq!(
+            without_seconds(&read(&a)),
+            without_seconds(&read(&c)),
+            "{solver} {predictor:?}"
+        );
+        // A resume with other parameters is refused, naming the file.
+        let other = ShearParams {
+            kappa: 1e-4,
+            ..params.clone()
+        };
+        let err = run_to_files(&s, &other, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.toml") && err.contains("parameters differ"),
+            "{err}"
+        );
+        for f in ["a", "b", "c"] {
+            for ext in ["csv", "toml", "state.csv"] {
+                let _ = std::fs::remove_file(dir.join(format!("{f}.{ext}")));
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_tangent_predictor_errs_at_second_order_in_the_increment_the_affine_one_at_first() {
+    // Linear response of a relaxed state: the equilibrium u*(gamma0 + h) is u* + h du/dgamma
+    // + O(h^2). The tangent guess must approach it as h^2 (error ratio 4 when h doubles),
+    // the affine guess only as h (ratio 2).
+    let net = generated(3.0, 10.0, 2);
     let params = ShearParams {
-        kappa: 1e-5,
-        steps: 10,
-        gamma_max: 0.5,
+        kappa: 1e-3,
         ..ShearParams::default()
     };
-    let quiet = |_: &str| {};
-    let a = dir.join("a.csv");
-    let b = dir.join("b.csv");
-    let c = dir.join("c.csv");
-    run_to_files(&s, &params, &[], false, &a, None, quiet).unwrap();
-    run_to_files(&s, &params, &[], false, &b, None, quiet).unwrap();
-    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
-    assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&b)));
-    // Interrupted after 4 steps, then resumed.
-    let partial = run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
-    assert_eq!(partial.steps_done, 4);
-    assert!(!partial.complete);
-    let done = run_to_files(&s, &params, &[], true, &c, None, quiet).unwrap();
-    assert!(done.complete);
-    assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&c)));
-    // A resume with other parameters is refused, naming the file.
-    let other = ShearParams {
-        kappa: 1e-4,
-        ..params.clone()
+    let gamma0 = 0.01;
+    let errors = |predictor: Predictor| -> Vec<f64> {
+        [1e-4, 2e-4]
+            .iter()
+            .map(|&h| {
+                let p = ShearParams {
+                    predictor,
+                    ..params.clone()
+                };
+                let mut shear = Shear::new(&net, p);
+                assert!(shear.step_to(gamma0).converged);
+                let guess = shear.predict(gamma0 + h);
+                assert!(shear.step_to(gamma0 + h).converged);
+                guess
+                    .iter()
+                    .zip(&shear.u)
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect()
     };
-    let err = run_to_files(&s, &other, &[], true, &c, None, quiet)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        err.contains("c.toml") && err.contains("parameters differ"),
-        "{err}"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
+    let tangent = errors(Predictor::Tangent);
+    let affine = errors(Predictor::Affine);
+    let (rt, ra) = (tangent[1] / tangent[0], affine[1] / affine[0]);
+    assert!((rt - 4.0).abs() < 0.4, "tangent: {tangent:?}, ratio {rt}");
+    assert!((ra - 2.0).abs() < 0.2, "affine: {affine:?}, ratio {ra}");
+    assert!(tangent[0] < 0.05 * affine[0], "{tangent:?} vs {affine:?}");
 }
 
 #[test]

@@ -255,6 +255,21 @@ impl<'a> NetworkEnergy<'a> {
         (parts, virial)
     }
 
+    /// d g / d gamma at fixed u (g the gradient over the free dofs): the force that a strain
+    /// increment puts on the relaxed state, for the tangent predictor. Central difference
+    /// with step 1e-6 (1 + |gamma|): truncation ~1e-12, round-off ~eps |g| / 1e-6 relative.
+    pub fn gradient_strain_derivative(&self, gamma: f64, u: &[f64]) -> Vec<f64> {
+        let h = 1e-6 * (1.0 + gamma.abs());
+        let mut plus = vec![0.0; self.n_dof];
+        let mut minus = vec![0.0; self.n_dof];
+        self.accumulate(gamma + h, u, Some(&mut plus), None);
+        self.accumulate(gamma - h, u, Some(&mut minus), None);
+        plus.iter()
+            .zip(&minus)
+            .map(|(p, m)| (p - m) / (2.0 * h))
+            .collect()
+    }
+
     /// The first segment shorter than `COLLAPSE_RATIO` of its rest length in the state
     /// (gamma, u), if any.
     pub fn collapsed_segment(&self, gamma: f64, u: &[f64]) -> Option<usize> {

@@ -189,19 +189,36 @@ pub enum Solver {
     Fire,
     /// Limited-memory BFGS.
     Lbfgs,
-    /// Newton with the exact sparse Hessian and sparse Cholesky.
+    /// Trust-region Newton: conjugate gradients on the exact sparse Hessian, preconditioned
+    /// by the sparse Cholesky factor of its positive semidefinite projection.
     Newton,
+    /// Newton with a line search: the exact Hessian where positive definite, else the
+    /// projected one, each factorized by sparse Cholesky.
+    #[serde(rename = "newton-ls")]
+    #[value(name = "newton-ls")]
+    NewtonLs,
 }
 
 impl Solver {
-    pub const ALL: [Solver; 4] = [Solver::Newton, Solver::Lbfgs, Solver::Cg, Solver::Fire];
+    pub const ALL: [Solver; 5] = [
+        Solver::Newton,
+        Solver::NewtonLs,
+        Solver::Lbfgs,
+        Solver::Cg,
+        Solver::Fire,
+    ];
     pub fn as_str(self) -> &'static str {
         match self {
             Solver::Cg => "cg",
             Solver::Fire => "fire",
             Solver::Lbfgs => "lbfgs",
             Solver::Newton => "newton",
+            Solver::NewtonLs => "newton-ls",
         }
+    }
+    /// Newton's methods (the exact Hessian and a factorization per iteration).
+    pub fn is_newton(self) -> bool {
+        matches!(self, Solver::Newton | Solver::NewtonLs)
     }
 }
 
@@ -267,7 +284,18 @@ pub fn run<O: SparseHessian + ?Sized>(
         Solver::Cg => minimize(&mut cg::ConjugateGradient::default(), obj, x0, opts),
         Solver::Lbfgs => minimize(&mut lbfgs::Lbfgs::default(), obj, x0, opts),
         Solver::Fire => minimize(&mut fire::Fire::default(), obj, x0, opts),
-        Solver::Newton => minimize(newton, obj, x0, opts),
+        Solver::Newton => minimize(
+            &mut newton::trust_region::TrustRegion::new(newton),
+            obj,
+            x0,
+            opts,
+        ),
+        Solver::NewtonLs => minimize(
+            &mut newton::line_search::LineSearch::new(newton),
+            obj,
+            x0,
+            opts,
+        ),
     }
 }
 

@@ -62,6 +62,9 @@ pub enum Predictor {
     /// Also extrapolate the non-affine displacement linearly in gamma from the last two
     /// relaxed states (affine on the first step).
     Secant,
+    /// The tangent of the equilibrium path: u + dgamma du/dgamma, with
+    /// H du/dgamma = -dg/dgamma at the relaxed state (one factorization of its Hessian).
+    Tangent,
 }
 
 impl Default for ShearParams {
@@ -195,6 +198,8 @@ pub struct Shear<'a> {
     last_sigma: Option<f64>,
     /// The relaxed state before the current one (for the secant predictor).
     previous: Option<(f64, Vec<f64>)>,
+    /// du/dgamma at the relaxed state, once computed (tangent predictor).
+    tangent: Option<Vec<f64>>,
     newton: Newton,
 }
 
@@ -210,6 +215,7 @@ impl<'a> Shear<'a> {
             gamma: 0.0,
             last_sigma: None,
             previous: None,
+            tangent: None,
             newton: Newton::default(),
         }
     }
@@ -233,6 +239,11 @@ impl<'a> Shear<'a> {
         s
     }
 
+    /// Numerical factorizations of Newton's methods and the tangent predictor so far.
+    pub fn factorizations(&self) -> u64 {
+        self.newton.factorizations()
+    }
+
     /// Shear stress of the current relaxed state (None before the first step).
     pub fn last_sigma(&self) -> Option<f64> {
         self.last_sigma
@@ -249,7 +260,7 @@ impl<'a> Shear<'a> {
             time_limit: (self.params.step_time_limit > 0.0)
                 .then(|| Duration::from_secs_f64(self.params.step_time_limit)),
             max_iter: match (self.params.max_iter, self.params.solver) {
-                (0, Solver::Newton) => NEWTON_MAX_ITER,
+                (0, s) if s.is_newton() => NEWTON_MAX_ITER,
                 (0, _) => 1_000_000,
                 (n, _) => n,
             },
@@ -257,9 +268,28 @@ impl<'a> Shear<'a> {
         }
     }
 
+    /// du/dgamma at the relaxed state: H v = -dg/dgamma. None where it cannot be had (the
+    /// Hessian not factorizable); the affine guess is used then.
+    fn tangent(&mut self) -> Option<Vec<f64>> {
+        if self.tangent.is_none() {
+            let mut v = self.energy.gradient_strain_derivative(self.gamma, &self.u);
+            v.iter_mut().for_each(|x| *x = -*x);
+            let obj = self.energy.at(self.gamma);
+            if self.newton.solve_exact(&obj, &self.u, &mut v).is_ok() {
+                self.tangent = Some(v);
+            }
+        }
+        self.tangent.clone()
+    }
+
     /// The initial guess at strain `t` (see `Predictor`).
-    fn predict(&self, t: f64) -> Vec<f64> {
+    pub fn predict(&mut self, t: f64) -> Vec<f64> {
         let dgamma = t - self.gamma;
+        if self.params.predictor == Predictor::Tangent {
+            if let Some(v) = self.tangent() {
+                return self.u.iter().zip(&v).map(|(u, v)| u + dgamma * v).collect();
+            }
+        }
         match (&self.previous, self.params.predictor) {
             (Some((g_prev, u_prev)), Predictor::Secant) if self.gamma != *g_prev => {
                 let r = dgamma / (self.gamma - g_prev);
@@ -328,6 +358,7 @@ impl<'a> Shear<'a> {
                 residual = m.residual;
                 let old = std::mem::replace(&mut self.u, m.x);
                 self.previous = Some((self.gamma, old));
+                self.tangent = None;
                 self.gamma = t;
                 self.last_sigma = Some(sigma);
                 pending.pop();

@@ -1,6 +1,6 @@
-//! `mikado bench`: speed against accuracy of the four minimizers on one strain step.
+//! Speed against accuracy of the minimizers on one strain step.
 //!
-//! Protocol (issue 3): relax the network at gamma_0 with Newton, step to gamma_1 with the
+//! Protocol: relax the network at gamma_0 with Newton, step to gamma_1 with the
 //! affine guess, and minimize with each solver once, recording when each tolerance of the
 //! ladder is first reached (time, evaluations, factorizations, the state). The error of
 //! sigma_s at each milestone is measured against a Newton run at 1e-4 of the default
@@ -154,68 +154,4 @@ pub fn run_bench(
         }
     }
     (rows, refs)
-}
-
-/// Peak resident memory of this process in bytes (Linux), if known.
-pub fn peak_rss_bytes() -> Option<u64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// One generate timing (issue 2): build in memory, then write the CSV directory.
-#[derive(Clone, Debug)]
-pub struct GenerateTiming {
-    pub width: f64,
-    pub density: f64,
-    pub filaments: u64,
-    pub nodes: usize,
-    pub generate_seconds: f64,
-    pub write_seconds: f64,
-    /// Peak resident memory of the process so far (monotone; sizes run smallest first).
-    pub peak_rss_bytes: Option<u64>,
-}
-
-/// The sizes of issue 2's speed targets: W = 7 at L/l_c = 15 and 60, W = 30 at L/l_c = 30.
-pub const GENERATE_SIZES: [(f64, f64); 3] = [(7.0, 15.0), (7.0, 60.0), (30.0, 30.0)];
-
-/// Time `generate` and `write_dir` for each (W, L/l_c) with L = 1, seed 1, writing into
-/// `scratch` (removed afterwards).
-pub fn bench_generate(
-    sizes: &[(f64, f64)],
-    scratch: &std::path::Path,
-) -> Result<Vec<GenerateTiming>, Box<dyn std::error::Error>> {
-    use crate::network::generate::{generate, GenerateParams};
-    use crate::network::io::{write_dir, NetworkMeta};
-    use std::time::Instant;
-    let mut out = Vec::new();
-    for &(width, density) in sizes {
-        let p = GenerateParams {
-            width,
-            length: 1.0,
-            density,
-            seed: 1,
-            midpoints: 1,
-            merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
-        };
-        let t = Instant::now();
-        let (net, report) = generate(&p)?;
-        let generate_seconds = t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let dir = scratch.join(format!("w{width}-d{density}"));
-        write_dir(&dir, &net, &NetworkMeta::new(&p, &report, &net))?;
-        let write_seconds = t.elapsed().as_secs_f64();
-        std::fs::remove_dir_all(&dir)?;
-        out.push(GenerateTiming {
-            width,
-            density,
-            filaments: report.filaments_kept,
-            nodes: net.nodes.len(),
-            generate_seconds,
-            write_seconds,
-            peak_rss_bytes: peak_rss_bytes(),
-        });
-    }
-    Ok(out)
 }

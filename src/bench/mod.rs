@@ -1,0 +1,78 @@
+//! `mikado bench`: network generation, speed against accuracy of the minimizers on one
+//! strain step (`step`), and whole shear runs (`shear`).
+
+pub mod shear;
+pub mod step;
+
+pub use shear::{run_shear_bench, ShearBenchParams, ShearBenchRow};
+pub use step::{run_bench, BenchParams, BenchRow, Reference};
+
+/// Peak resident memory of this process in bytes (Linux), if known.
+pub fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// One generate timing: build in memory, then write the CSV directory.
+#[derive(Clone, Debug)]
+pub struct GenerateTiming {
+    pub width: f64,
+    pub density: f64,
+    pub filaments: u64,
+    pub nodes: usize,
+    pub generate_seconds: f64,
+    pub write_seconds: f64,
+    /// Peak resident memory of the process so far (monotone; sizes run smallest first).
+    pub peak_rss_bytes: Option<u64>,
+}
+
+/// The sizes of the generation benchmark: W = 7 at L/l_c = 15 and 60, W = 30 at L/l_c = 30.
+pub const GENERATE_SIZES: [(f64, f64); 3] = [(7.0, 15.0), (7.0, 60.0), (30.0, 30.0)];
+
+/// Time `generate` and `write_dir` for each (W, L/l_c) with L = 1, seed 1, writing into
+/// `scratch` (removed afterwards).
+pub fn bench_generate(
+    sizes: &[(f64, f64)],
+    scratch: &std::path::Path,
+) -> Result<Vec<GenerateTiming>, Box<dyn std::error::Error>> {
+    use crate::network::generate::{generate, GenerateParams};
+    use crate::network::io::{write_dir, NetworkMeta};
+    use std::time::Instant;
+    let mut out = Vec::new();
+    for &(width, density) in sizes {
+        let p = GenerateParams {
+            width,
+            length: 1.0,
+            density,
+            seed: 1,
+            midpoints: 1,
+            merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+        };
+        let t = Instant::now();
+        let (net, report) = generate(&p)?;
+        let generate_seconds = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let dir = scratch.join(format!("w{width}-d{density}"));
+        write_dir(&dir, &net, &NetworkMeta::new(&p, &report, &net))?;
+        let write_seconds = t.elapsed().as_secs_f64();
+        std::fs::remove_dir_all(&dir)?;
+        out.push(GenerateTiming {
+            width,
+            density,
+            filaments: report.filaments_kept,
+            nodes: net.nodes.len(),
+            generate_seconds,
+            write_seconds,
+            peak_rss_bytes: peak_rss_bytes(),
+        });
+    }
+    Ok(out)
+}
+
+/// Reset the peak resident memory of this process (Linux: `clear_refs` 5), so that the next
+/// `peak_rss_bytes` is the peak of what follows. False where not supported.
+pub fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}

@@ -1,0 +1,267 @@
+//! `mikado bench`: the three benchmarks and their tables.
+
+use anyhow::{Context, Result};
+use mikado::bench::{
+    bench_generate, peak_rss_bytes, run_bench, run_shear_bench, BenchParams, ShearBenchParams,
+    GENERATE_SIZES,
+};
+use mikado::minimize::Solver;
+use mikado::network::generate::{generate, GenerateParams};
+use mikado::network::Network;
+use mikado::shear::ShearParams;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BenchPart {
+    /// Network generation at three sizes.
+    Generate,
+    /// Speed against accuracy of the minimizers on one strain step (gamma 0.0100 -> 0.0125).
+    Minimize,
+    /// Whole shear runs (the paper profile's 40 steps to gamma = 2), solver against solver.
+    Shear,
+}
+
+/// Flags of `mikado bench`. Network and stiffness defaults depend on the part: one strain
+/// step on W = 7, L = 1, L/l_c = 15 at kappa = 1e-3, 1e-5, 1e-7 for every minimizer; shear
+/// runs on W = 7, L = 2, L/l_c = 20 at kappa = 1e-5 for newton-ls and newton.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Run only one part (default: generate and minimize).
+    #[arg(long, value_enum)]
+    only: Option<BenchPart>,
+    /// Box width W, in units of the filament length scale (mu = 1) [default: 7].
+    #[arg(long)]
+    width: Option<f64>,
+    /// Filament length L [default: 1; shear: 2].
+    #[arg(long)]
+    length: Option<f64>,
+    /// Target density L/l_c [default: 15; shear: 20].
+    #[arg(long)]
+    density: Option<f64>,
+    /// Seed of the network.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Bending stiffnesses, comma separated [default: 1e-3,1e-5,1e-7; shear: 1e-5, one value].
+    #[arg(long, value_delimiter = ',')]
+    kappa: Vec<f64>,
+    /// Minimizers, comma separated [default: all; shear: newton-ls,newton].
+    #[arg(long, value_delimiter = ',')]
+    solvers: Vec<Solver>,
+    /// Cap on each one-step run, in seconds (minimize part).
+    #[arg(long, default_value_t = 30.0)]
+    time_limit: f64,
+    /// Shear part: run only the first N strains of the 40-step schedule.
+    #[arg(long)]
+    steps: Option<usize>,
+    /// Write the table (of the minimize or shear part) as CSV.
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+pub fn run(a: BenchArgs) -> Result<()> {
+    anyhow::ensure!(
+        a.kappa.iter().all(|k| k.is_finite() && *k > 0.0),
+        "--kappa: expected positive finite values, got {:?}",
+        a.kappa
+    );
+    anyhow::ensure!(
+        a.time_limit.is_finite() && a.time_limit > 0.0,
+        "--time-limit: expected a positive number of seconds, got {}",
+        a.time_limit
+    );
+    if a.only == Some(BenchPart::Shear) {
+        return shear(&a);
+    }
+    if a.only != Some(BenchPart::Minimize) {
+        generation()?;
+    }
+    if a.only != Some(BenchPart::Generate) {
+        minimize(&a)?;
+    }
+    Ok(())
+}
+
+fn generation() -> Result<()> {
+    let scratch = std::env::temp_dir().join(format!("mikado-bench-{}", std::process::id()));
+    let timings = bench_generate(&GENERATE_SIZES, &scratch)
+        .map_err(|e| anyhow::anyhow!("generate benchmark: {e}"))?;
+    println!("generate (L = 1, seed 1; peak memory is the process's so far):");
+    println!(
+        "{:>5} {:>6} {:>9} {:>9} {:>10} {:>8} {:>9}",
+        "W", "L/l_c", "filaments", "nodes", "generate_s", "write_s", "peak_MB"
+    );
+    for t in &timings {
+        println!(
+            "{:>5} {:>6} {:>9} {:>9} {:>10.3} {:>8.3} {:>9.0}",
+            t.width,
+            t.density,
+            t.filaments,
+            t.nodes,
+            t.generate_seconds,
+            t.write_seconds,
+            t.peak_rss_bytes.map_or(f64::NAN, |b| b as f64 / 1e6)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&scratch);
+    Ok(())
+}
+
+/// Generate the benchmark network and say what it is; returns it with its measured L/l_c.
+fn network(width: f64, length: f64, density: f64, seed: u64) -> Result<(Network, f64)> {
+    let params = GenerateParams {
+        width,
+        length,
+        density,
+        seed,
+        midpoints: 1,
+        merge_tolerance: GenerateParams::default_merge_tolerance(length),
+    };
+    let t = std::time::Instant::now();
+    let (net, report) = generate(&params)?;
+    let (free, _, _) = net.role_counts();
+    println!(
+        "network W={width} L={length} L/l_c={:.3} seed={seed}: {} nodes, {} dofs, \
+         shortest segment {:.2e}, generated in {:.2} s",
+        report.measured_density,
+        net.nodes.len(),
+        2 * free,
+        report.shortest_segment,
+        t.elapsed().as_secs_f64()
+    );
+    Ok((net, report.measured_density))
+}
+
+fn minimize(a: &BenchArgs) -> Result<()> {
+    let (net, _) = network(
+        a.width.unwrap_or(7.0),
+        a.length.unwrap_or(1.0),
+        a.density.unwrap_or(15.0),
+        a.seed,
+    )?;
+    let defaults = BenchParams::default();
+    let bp = BenchParams {
+        kappas: if a.kappa.is_empty() {
+            defaults.kappas.clone()
+        } else {
+            a.kappa.clone()
+        },
+        solvers: if a.solvers.is_empty() {
+            Solver::ALL.to_vec()
+        } else {
+            a.solvers.clone()
+        },
+        time_limit: std::time::Duration::from_secs_f64(a.time_limit),
+        ..defaults
+    };
+    let (rows, refs) = run_bench(&net, &bp, |msg| eprintln!("{msg}"));
+    for r in &refs {
+        println!(
+            "reference kappa {:e}: sigma_s {:.12e} (newton, residual {:.1e}, {:.2} s, {})",
+            r.kappa,
+            r.sigma_s,
+            r.residual,
+            r.seconds,
+            if r.converged {
+                "converged"
+            } else {
+                "NOT converged"
+            }
+        );
+    }
+    println!(
+        "{:<9} {:>7} {:>9} {:>9} {:>10} {:>10} {:>6} {:>9} {:>11} {}",
+        "solver",
+        "kappa",
+        "tolerance",
+        "seconds",
+        "energy",
+        "gradient",
+        "fact",
+        "residual",
+        "sigma_s_err",
+        "converged"
+    );
+    for r in &rows {
+        println!(
+            "{:<9} {:>7.0e} {:>9.0e} {:>9.3} {:>10} {:>10} {:>6} {:>9.2e} {:>11.2e} {}",
+            r.solver.as_str(),
+            r.kappa,
+            r.tolerance,
+            r.seconds,
+            r.energy_evals,
+            r.gradient_evals,
+            r.factorizations,
+            r.residual,
+            r.sigma_s_error,
+            r.converged
+        );
+    }
+    if let Some(mb) = peak_rss_bytes() {
+        println!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
+    }
+    write_csv(a.out.as_deref(), &rows)
+}
+
+fn shear(a: &BenchArgs) -> Result<()> {
+    let kappa = match a.kappa.as_slice() {
+        [] => 1e-5,
+        [k] => *k,
+        more => anyhow::bail!("--kappa: expected one value for the shear part, got {more:?}"),
+    };
+    anyhow::ensure!(
+        a.steps.is_none_or(|n| n > 0),
+        "--steps: expected at least 1"
+    );
+    let length = a.length.unwrap_or(2.0);
+    let (net, density) = network(
+        a.width.unwrap_or(7.0),
+        length,
+        a.density.unwrap_or(20.0),
+        a.seed,
+    )?;
+    let p = ShearBenchParams {
+        kappa,
+        solvers: if a.solvers.is_empty() {
+            vec![Solver::NewtonLs, Solver::Newton]
+        } else {
+            a.solvers.clone()
+        },
+        shear: ShearParams::default(),
+        steps: a.steps,
+    };
+    println!(
+        "{:<9} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8}",
+        "solver", "dof", "steps", "conv", "iterations", "fact", "seconds", "s/step", "peak_MiB"
+    );
+    let rows = run_shear_bench(&net, length, density, &p, |r| {
+        println!(
+            "{:<9} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8}",
+            r.solver.as_str(),
+            r.dof,
+            r.steps,
+            r.converged_steps,
+            r.iterations,
+            r.factorizations,
+            r.seconds,
+            r.seconds / r.steps as f64,
+            r.peak_rss_mib.map_or("-".into(), |m| format!("{m:.0}"))
+        );
+    });
+    write_csv(a.out.as_deref(), &rows)
+}
+
+fn write_csv<T: Serialize>(out: Option<&Path>, rows: &[T]) -> Result<()> {
+    let Some(out) = out else {
+        return Ok(());
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let bytes = w.into_inner().context("CSV buffer")?;
+    mikado::hash::write_atomic(out, &bytes)
+        .with_context(|| format!("writing {}", out.display()))?;
+    println!("written to {}", out.display());
+    Ok(())
+}

@@ -1,0 +1,3 @@
+//! The `mikado` binary's subcommands that need more than a few lines (one function each).
+
+pub mod bench;

@@ -1,0 +1,316 @@
+//! Newton's methods with the exact sparse Hessian and a sparse Cholesky factorization
+//! (faer, supernodal, AMD ordering), and the workspace they share across minimizations.
+//!
+//! - `trust_region`: `--solver newton`, the default. Steihaug-Toint conjugate gradients on
+//!   the exact Hessian, preconditioned by the Cholesky factor of its per-term projection,
+//!   inside a trust region in the norm of that projection.
+//! - `line_search`: `--solver newton-ls`. The exact Hessian where it is positive definite,
+//!   else the projected one, with a backtracking line search.
+//!
+//! Both reuse one symbolic factorization per sparsity pattern (kept in `Newton`, across
+//! iterations and strain steps), and both check at convergence that the Hessian is positive
+//! definite, escaping a saddle along its negative-curvature direction (`Factor::check_minimum`).
+
+pub mod line_search;
+pub mod trust_region;
+
+use super::{dot, Counted, HessianPattern, Objective, SparseHessian, State, Termination, Verdict};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::{Conj, MatMut, Par, Side};
+
+/// Newton's workspace, reusable across minimizations of objectives with one pattern (what
+/// a shear run keeps from step to step), and its counters.
+#[derive(Default)]
+pub struct Newton {
+    pub(crate) factor: Factor,
+    /// Symbolic factorizations computed so far (one per distinct pattern).
+    pub symbolic_factorizations: u64,
+    /// Line search: steps taken with the exact Hessian and with the projected one, so far.
+    pub exact_steps: u64,
+    pub projected_steps: u64,
+    /// Trust region: conjugate-gradient iterations, and trial steps rejected, so far.
+    pub cg_iterations: u64,
+    pub rejected_steps: u64,
+    /// Trust region: conjugate-gradient iterations of the last model step (decides whether
+    /// the factor is still a good enough preconditioner).
+    last_cg: u64,
+}
+
+/// The Hessian values of the current iterate and the Cholesky factor of the last matrix
+/// factorized.
+#[derive(Default)]
+pub(crate) struct Factor {
+    symbolic: Option<Symbolic>,
+    /// Lower-triangle values in the objective's pattern (exact or projected Hessian).
+    pub h: Vec<f64>,
+    shifted: Vec<f64>,
+    /// The last numerical factorization succeeded: `solve` applies the inverse of an SPD
+    /// matrix (a preconditioner even after the iterate has moved on).
+    pub valid: bool,
+    /// Numerical factorizations attempted so far, failed ones included.
+    pub numeric: u64,
+}
+
+struct Symbolic {
+    col_ptr: Vec<usize>,
+    row_idx: Vec<usize>,
+    chol: SymbolicCholesky<usize>,
+    /// Positions of the diagonal entries among the values.
+    diag: Vec<usize>,
+    l_values: Vec<f64>,
+    mem: MemBuffer,
+}
+
+/// Escapes from saddles allowed per minimization before `Saddle` is reported.
+pub(crate) const MAX_ESCAPES: u32 = 20;
+
+impl Symbolic {
+    fn new(pat: &HessianPattern) -> Self {
+        let sym =
+            SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
+        let chol = factorize_symbolic_cholesky(
+            sym,
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .expect("symbolic Cholesky factorization (out of memory?)");
+        let req = StackReq::any_of(&[
+            chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            chol.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let l_values = vec![0.0; chol.len_val()];
+        Symbolic {
+            col_ptr: pat.col_ptr.clone(),
+            row_idx: pat.row_idx.clone(),
+            chol,
+            diag: pat.diagonal_slots(),
+            l_values,
+            mem: MemBuffer::new(req),
+        }
+    }
+
+    /// Numerical LL^T of the matrix with lower-triangle `values`; false if not positive
+    /// definite.
+    fn factorize(&mut self, values: &[f64]) -> bool {
+        let n = self.col_ptr.len() - 1;
+        let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
+        let a = SparseColMatRef::new(sym, values);
+        let stack = MemStack::new(&mut self.mem);
+        self.chol
+            .factorize_numeric_llt(
+                &mut self.l_values,
+                a,
+                Side::Lower,
+                LltRegularization::default(),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
+            .is_ok()
+    }
+
+    /// Solve with the last successful factorization, in place.
+    fn solve(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        let llt = LltRef::new(&self.chol, &self.l_values);
+        let stack = MemStack::new(&mut self.mem);
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            stack,
+        );
+    }
+}
+
+impl Newton {
+    /// Numerical factorizations attempted so far with this workspace, failed ones included.
+    pub fn factorizations(&self) -> u64 {
+        self.factor.numeric
+    }
+
+    /// Make sure the symbolic factorization matches the objective's pattern.
+    fn prepare<O: SparseHessian + ?Sized>(&mut self, obj: &Counted<'_, O>) {
+        let pat = obj.pattern();
+        let same = self
+            .factor
+            .symbolic
+            .as_ref()
+            .is_some_and(|s| s.col_ptr == pat.col_ptr && s.row_idx == pat.row_idx);
+        if !same {
+            self.factor.valid = false;
+            self.factor.symbolic = Some(Symbolic::new(pat));
+            self.symbolic_factorizations += 1;
+        }
+        self.factor.h.resize(pat.row_idx.len(), 0.0);
+    }
+
+    /// Evaluate the exact Hessian at `x` into `factor.h`.
+    fn load<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &Counted<'_, O>,
+        x: &[f64],
+    ) -> Result<(), Termination> {
+        self.prepare(obj);
+        obj.hessian(x, &mut self.factor.h);
+        finite(&self.factor.h)
+    }
+}
+
+impl Newton {
+    /// Solve H(x) v = rhs in place with a fresh factorization of the exact Hessian at `x`
+    /// (shifted by the ladder where it is not positive definite): a function of `x` alone,
+    /// so that a resumed run predicts what an uninterrupted one does. For the tangent
+    /// predictor of a shear run.
+    pub fn solve_exact<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &O,
+        x: &[f64],
+        rhs: &mut [f64],
+    ) -> Result<(), Termination> {
+        let counted = Counted::new(obj);
+        self.load(&counted, x)?;
+        self.factor.factorize(&counted, 0.0, 80)?;
+        self.factor.solve(rhs);
+        finite(rhs)
+    }
+}
+
+fn finite(v: &[f64]) -> Result<(), Termination> {
+    if v.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(Termination::NonFinite)
+    }
+}
+
+impl Factor {
+    /// Largest diagonal entry of `h` in magnitude.
+    fn max_diag(&self) -> f64 {
+        let sym = self.symbolic.as_ref().expect("prepared");
+        sym.diag.iter().fold(0.0f64, |m, &k| m.max(self.h[k].abs()))
+    }
+
+    /// Factorize h + tau I for the smallest tau of the ladder that works, starting from
+    /// `tau_start` (0: h itself first), tau growing 4x from 1e-10 of the largest diagonal
+    /// entry (Nocedal & Wright, Algorithm 3.3). Returns tau.
+    fn factorize<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &Counted<'_, O>,
+        tau_start: f64,
+        tries: usize,
+    ) -> Result<f64, Termination> {
+        let tau_min = 1e-10 * self.max_diag().max(1e-300);
+        let sym = self.symbolic.as_mut().expect("prepared");
+        let mut tau = if tau_start >= tau_min { tau_start } else { 0.0 };
+        for _ in 0..tries {
+            obj.add_factorization();
+            self.numeric += 1;
+            let ok = if tau == 0.0 {
+                sym.factorize(&self.h)
+            } else {
+                self.shifted.clone_from(&self.h);
+                for &k in &sym.diag {
+                    self.shifted[k] += tau;
+                }
+                sym.factorize(&self.shifted)
+            };
+            self.valid = ok;
+            if ok {
+                return Ok(tau);
+            }
+            tau = (4.0 * tau).max(tau_min);
+        }
+        Err(Termination::FactorizationFailed)
+    }
+
+    /// Solve with the last successful factorization, in place.
+    fn solve(&mut self, rhs: &mut [f64]) {
+        self.symbolic.as_mut().expect("factorized").solve(rhs);
+    }
+
+    /// Lowest curvature direction of h (unit vector) and its Rayleigh quotient, by inverse
+    /// iteration with the current (shifted, positive definite) factorization.
+    fn lowest_mode(&mut self, pat: &HessianPattern) -> (Vec<f64>, f64) {
+        let n = pat.n;
+        let mut v: Vec<f64> = (0..n)
+            .map(|i| ((i as f64 + 1.0) * 0.618_033_988_749_895).fract() - 0.5)
+            .collect();
+        for _ in 0..50 {
+            let norm = dot(&v, &v).sqrt();
+            v.iter_mut().for_each(|x| *x /= norm);
+            self.solve(&mut v);
+        }
+        let norm = dot(&v, &v).sqrt();
+        v.iter_mut().for_each(|x| *x /= norm);
+        let mut hv = vec![0.0; n];
+        pat.mul(&self.h, &v, &mut hv);
+        let lambda = dot(&v, &hv);
+        (v, lambda)
+    }
+}
+
+impl Newton {
+    /// At a point whose residual reached the tolerance: a minimum if the exact Hessian is
+    /// positive definite (up to round-off); else a saddle, left along the most negative
+    /// curvature direction (the buckling of a straight, compressed filament) by a search
+    /// that starts where the quadratic model predicts a decrease well above round-off and
+    /// doubles while the energy keeps falling.
+    fn check_minimum<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &Counted<'_, O>,
+        st: &mut State,
+        escapes: &mut u32,
+    ) -> Result<Verdict, Termination> {
+        self.load(obj, &st.x)?;
+        let tau = self.factor.factorize(obj, 0.0, 80)?;
+        if tau == 0.0 {
+            return Ok(Verdict::Minimum);
+        }
+        let (mut v, lambda) = self.factor.lowest_mode(obj.pattern());
+        if lambda >= -1e-10 * self.factor.max_diag() {
+            // Indefinite only at round-off level: a minimum as far as double precision sees.
+            return Ok(Verdict::Minimum);
+        }
+        if *escapes >= MAX_ESCAPES {
+            return Err(Termination::Saddle);
+        }
+        *escapes += 1;
+        if dot(&v, &st.g) > 0.0 {
+            v.iter_mut().for_each(|x| *x = -*x);
+        }
+        let f0 = st.energy;
+        let eps_f = 1e-12 * f0.abs() + 1e-300;
+        let mut alpha = (2.0 * (1e-8 * f0.abs() + 1e-300) / -lambda).sqrt();
+        let mut best: Option<(f64, f64)> = None;
+        let mut g = vec![0.0; st.x.len()];
+        for _ in 0..60 {
+            let x: Vec<f64> = st.x.iter().zip(&v).map(|(x, v)| x + alpha * v).collect();
+            let f = obj.value_grad(&x, &mut g).energy;
+            if !f.is_finite() || best.is_some_and(|(_, fb)| f >= fb) {
+                break;
+            }
+            best = Some((alpha, f));
+            alpha *= 2.0;
+        }
+        match best {
+            Some((alpha, f)) if f < f0 - eps_f => {
+                for (x, v) in st.x.iter_mut().zip(&v) {
+                    *x += alpha * v;
+                }
+                let value = obj.value_grad(&st.x, &mut st.g);
+                st.energy = value.energy;
+                st.force_scale = value.force_scale;
+                Ok(Verdict::Moved)
+            }
+            _ => Err(Termination::Saddle),
+        }
+    }
+}
