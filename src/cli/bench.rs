@@ -8,7 +8,7 @@ use mikado::bench::{
 use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::Network;
-use mikado::shear::ShearParams;
+use mikado::shear::{Predictor, ShearParams};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -54,6 +54,9 @@ pub struct BenchArgs {
     /// Shear part: run only the first N strains of the 40-step schedule.
     #[arg(long)]
     steps: Option<usize>,
+    /// Shear part: the initial guess of each strain step.
+    #[arg(long, value_enum, default_value_t = Predictor::Affine)]
+    predictor: Predictor,
     /// Write the table (of the minimize or shear part) as CSV.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -227,7 +230,10 @@ fn shear(a: &BenchArgs) -> Result<()> {
         } else {
             a.solvers.clone()
         },
-        shear: ShearParams::default(),
+        shear: ShearParams {
+            predictor: a.predictor,
+            ..ShearParams::default()
+        },
         steps: a.steps,
     };
     println!(
