@@ -84,6 +84,42 @@ fn quick_profile_observables() {
             ));
         }
     }
+    // Every published CSV (figures, claims, the +/- gamma data) is CSV: each record has the
+    // header's fields (a label with a comma would add one), and a figure's header is
+    // panel,curve,x,y,y_std.
+    let mut checked = 0;
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
+            continue;
+        }
+        let m = m.as_ref().unwrap();
+        let dir = store.dir(t.stage.name(), &m.key);
+        for name in m.outputs.keys().filter(|f| f.ends_with(".csv")) {
+            let path = dir.join(name);
+            let mut r = csv::Reader::from_path(&path).unwrap();
+            let header = r.headers().unwrap().clone();
+            if name.starts_with("fig") && name != "fig1.csv" {
+                assert!(
+                    header.iter().eq(mikado::plot::table::HEADER),
+                    "{}: {header:?}",
+                    path.display()
+                );
+            }
+            for (i, rec) in r.records().enumerate() {
+                let rec =
+                    rec.unwrap_or_else(|e| panic!("{}: record {}: {e}", path.display(), i + 1));
+                assert_eq!(
+                    rec.len(),
+                    header.len(),
+                    "{}: record {}",
+                    path.display(),
+                    i + 1
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 6, "only {checked} CSV files checked");
     // The claims: measured numbers are printed to 3-4 significant digits by `verify`.
     let mut claims = String::from("# quick profile: the paper's claims (mikado verify)\n");
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {

@@ -7,6 +7,7 @@
 use super::chart::{draw, Corner, Curve, Panel};
 use crate::bench::BenchRow;
 use crate::collapse::{col, SeriesMeta, SeriesRow};
+use crate::plot::table::FigureTable;
 use plotters::prelude::SeriesLabelPosition;
 
 /// One point of a figure (a density and kappa over the profile's seeds) and its series.
@@ -24,14 +25,14 @@ pub struct Drawn {
 }
 
 struct Builder {
-    csv: String,
+    csv: FigureTable,
     dropped: usize,
 }
 
 impl Builder {
     fn new() -> Self {
         Builder {
-            csv: "panel,curve,x,y,y_std\n".into(),
+            csv: FigureTable::default(),
             dropped: 0,
         }
     }
@@ -68,8 +69,7 @@ impl Builder {
                 self.dropped += 1;
                 continue;
             }
-            self.csv
-                .push_str(&format!("{panel},{label},{xv:e},{yv:e},{sd:e}\n"));
+            self.csv.row(panel, label, xv, yv, sd);
             points.push((xv, yv));
             if r.n_runs > 1 {
                 spread.push((xv, yv - sd, yv + sd));
@@ -102,7 +102,7 @@ impl Builder {
         };
         Ok(Drawn {
             svg,
-            csv: self.csv,
+            csv: self.csv.into_string(),
             caption,
         })
     }
@@ -225,11 +225,13 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
         for p in g0.iter().filter(|p| p.meta.target_density == *d) {
             if let Some(g) = p.meta.g0_mean {
                 let y = g / p.meta.g_aff;
-                b.csv.push_str(&format!(
-                    "a_inset,L/l_c = {d},{:e},{y:e},{:e}\n",
+                b.csv.row(
+                    "a_inset",
+                    &format!("L/l_c = {d}"),
                     p.meta.kappa,
-                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff
-                ));
+                    y,
+                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff,
+                );
                 pts.push((p.meta.kappa, y));
                 if p.meta.seeds.len() > 1 {
                     let s = p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff;
@@ -491,7 +493,7 @@ pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
             solvers.push(r.solver.as_str());
         }
     }
-    let mut csv = String::from("panel,curve,x,y,y_std\n");
+    let mut csv = FigureTable::default();
     let mut panels = Vec::new();
     let mut failures = Vec::new();
     for (what, name) in [("sigma_s", "sigma_S"), ("sigma_n", "sigma_N")] {
@@ -527,7 +529,7 @@ pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
                         };
                         // An error below 1e-16 is the reference itself: drawn at the floor.
                         let err = err.max(1e-16);
-                        csv.push_str(&format!("{what}_{k:e},{s},{:e},{err:e},0\n", r.seconds));
+                        csv.row(&format!("{what}_{k:e}"), s, r.seconds, err, 0.0);
                         (r.seconds, err)
                     })
                     .collect();
@@ -545,11 +547,13 @@ pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
                     } else {
                         end.sigma_n_error
                     };
-                    csv.push_str(&format!(
-                        "{what}_{k:e},{s} stopped,{:e},{:e},0\n",
+                    csv.row(
+                        &format!("{what}_{k:e}"),
+                        &format!("{s} stopped"),
                         end.seconds,
-                        err.max(1e-16)
-                    ));
+                        err.max(1e-16),
+                        0.0,
+                    );
                     curves.push(Curve {
                         label: format!("{s}: where it stopped"),
                         points: vec![(end.seconds, err.max(1e-16))],
@@ -580,5 +584,9 @@ pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
             format!("Failures (within the time limit): {}.", failures.join("; "))
         }
     );
-    Ok(Drawn { svg, csv, caption })
+    Ok(Drawn {
+        svg,
+        csv: csv.into_string(),
+        caption,
+    })
 }

@@ -3,6 +3,7 @@
 pub mod chart;
 pub mod figures;
 pub mod network;
+pub mod table;
 
 /// An error writing a figure.
 #[derive(Debug, thiserror::Error)]
