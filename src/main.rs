@@ -21,7 +21,8 @@ mod cli;
 #[command(
     name = "mikado",
     version,
-    about = "Crosslinked stiff-filament networks under shear (Conti & MacKintosh 2009)"
+    about = "Crosslinked stiff-filament networks under shear (Conti & MacKintosh 2009)",
+    long_about = "Crosslinked stiff-filament (Mikado) networks under simple shear, after Conti & MacKintosh, PRL 2009. Units: the stretching stiffness mu = 1 unless given; lengths (W, L, merge tolerance) in any unit, the same for all; kappa in mu times length squared."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -32,7 +33,7 @@ struct Cli {
 enum Cmd {
     /// Build a seeded 2D Mikado network and write it as a CSV directory.
     Generate {
-        /// W: box width and plate separation.
+        /// W: box width and plate separation (the same length unit as L).
         #[arg(long)]
         width: f64,
         /// L: filament length.
@@ -41,13 +42,15 @@ enum Cmd {
         /// Target L/l_c.
         #[arg(long)]
         density: f64,
+        /// Seed of the random deposition (ChaCha20): the same seed and parameters give the
+        /// same bytes.
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// Midpoints between consecutive crosslinks.
         #[arg(long, default_value_t = 1)]
         midpoints: u32,
-        /// Merge anchors closer than this along a filament (absolute length; default 5e-5 L).
-        #[arg(long)]
+        /// Merge anchors closer than this along a filament (absolute length) [default: 5e-5 L].
+        #[arg(long, value_name = "LENGTH")]
         merge_tolerance: Option<f64>,
         /// Output directory.
         #[arg(long)]
@@ -58,6 +61,7 @@ enum Cmd {
     Bench(cli::bench::BenchArgs),
     /// Shear a network stepwise and write the stresses, energies, moduli and B per step.
     Shear {
+        /// The network directory (written by `generate`).
         #[arg(long)]
         network: PathBuf,
         #[command(flatten)]
@@ -87,6 +91,7 @@ enum Cmd {
     Verify {
         #[command(flatten)]
         args: PipelineArgs,
+        /// Independent artifacts built at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
     },
@@ -98,7 +103,9 @@ enum Cmd {
     /// Recompute the artifacts listed in an audit manifest from their seeds, in a scratch
     /// cache, and compare them with the manifest, artifact by artifact.
     Audit {
+        /// The audit manifest of a profile's outputs (figures/<profile>/audit.toml).
         manifest: PathBuf,
+        /// Only this figure's artifacts (and what they need).
         #[arg(long)]
         figure: Option<String>,
         /// The cache the manifest was made from (for float differences).
@@ -107,17 +114,20 @@ enum Cmd {
         /// Scratch cache (default: a new temporary directory, removed afterwards).
         #[arg(long)]
         scratch: Option<PathBuf>,
+        /// Independent artifacts recomputed at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
     },
     /// Draw a network as SVG: the reference state, or a saved strained state coloured by
     /// segment strain (red stretched, blue compressed).
     Draw {
+        /// The network directory (written by `generate`).
         #[arg(long)]
         network: PathBuf,
         /// A state saved by `shear --save-states` (RUN.states/state-NNN.csv).
         #[arg(long)]
         state: Option<PathBuf>,
+        /// The SVG file to write.
         #[arg(long)]
         out: PathBuf,
         /// Picture size in pixels.
@@ -135,8 +145,10 @@ struct PipelineArgs {
     /// Only these figures (and what they need); repeatable. Default: every declared figure.
     #[arg(long = "figure")]
     figures: Vec<String>,
+    /// The pipeline declaration (profiles and the figures they need).
     #[arg(long, default_value = "pipeline.toml")]
     config: PathBuf,
+    /// The content-addressed cache of artifacts (created if missing).
     #[arg(long, default_value = "cache")]
     cache: PathBuf,
     /// Where the figures and the audit manifest go (default: figures/<profile>).
@@ -412,4 +424,33 @@ fn try_main() -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    #[test]
+    fn every_flag_and_argument_of_every_subcommand_is_described() {
+        let cli = Cli::command();
+        let mut missing = Vec::new();
+        for sub in cli.get_subcommands() {
+            assert!(
+                sub.get_about().is_some(),
+                "{} has no description",
+                sub.get_name()
+            );
+            for arg in sub.get_arguments() {
+                let id = arg.get_id().as_str();
+                if id == "help" || id == "version" {
+                    continue;
+                }
+                if arg.get_help().is_none() && arg.get_long_help().is_none() {
+                    missing.push(format!("{} {id}", sub.get_name()));
+                }
+            }
+        }
+        assert!(missing.is_empty(), "undescribed: {missing:?}");
+    }
 }

@@ -17,23 +17,27 @@ use std::time::Duration;
 #[command(allow_negative_numbers = true)]
 #[serde(deny_unknown_fields)]
 pub struct ShearParams {
-    /// Bending stiffness kappa (paper Eq. 2).
+    /// Bending stiffness kappa (paper Eq. 2), in units of mu times length squared.
     #[arg(long)]
     pub kappa: f64,
     /// Stretching stiffness mu (paper Eq. 1).
     #[arg(long, default_value_t = 1.0)]
     pub mu: f64,
+    /// The first (smallest) strain of the schedule.
     #[arg(long, default_value_t = 1e-3)]
     pub gamma_min: f64,
+    /// The last (largest) strain of the schedule.
     #[arg(long, default_value_t = 2.0)]
     pub gamma_max: f64,
     /// Number of strains, log-spaced from gamma-min to gamma-max, both included.
     #[arg(long, default_value_t = 40)]
     pub steps: usize,
+    /// The minimizer of each strain step.
     #[arg(long, value_enum, default_value_t = Solver::Newton)]
     pub solver: Solver,
-    /// Relative residual tolerance.
-    #[arg(long, default_value_t = DEFAULT_FTOL)]
+    /// Relative residual tolerance: the largest gradient component beyond its round-off
+    /// floor, over the mean force on a plate node.
+    #[arg(long, default_value = "1e-8")]
     pub ftol: f64,
     /// Shear towards -x.
     #[arg(long)]
