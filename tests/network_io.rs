@@ -148,9 +148,10 @@ fn malformed_files_are_rejected_with_file_line_and_expectation() {
     }
     let text = std::fs::read_to_string(d.join("segments.csv")).unwrap();
     let mut lines: Vec<&str> = text.lines().collect();
+    // (The filament number: a changed rest length is refused earlier, as inconsistent.)
     let changed = lines[1]
-        .rsplit_once(',')
-        .map(|(h, _)| format!("{h},0.125"))
+        .split_once(',')
+        .map(|(f, rest)| format!("{},{rest}", f.parse::<u32>().unwrap() + 1000))
         .unwrap();
     lines[1] = &changed;
     std::fs::write(d.join("segments.csv"), lines.join("\n") + "\n").unwrap();
@@ -173,6 +174,99 @@ fn malformed_files_are_rejected_with_file_line_and_expectation() {
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(
         err.contains("network.toml") && err.contains("colour"),
+        "{err}"
+    );
+}
+
+#[test]
+fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
+    let good = scratch("consistent");
+    write(&small(5), &good);
+    let line = |file: &str, n: usize| -> Vec<String> {
+        let text = std::fs::read_to_string(good.join(file)).unwrap();
+        text.lines()
+            .nth(n - 1)
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect()
+    };
+    let seg = line("segments.csv", 2);
+    let (a, b) = (seg[1].clone(), seg[2].clone());
+    let ten_times = format!(
+        "{},{a},{b},{},{}",
+        seg[0],
+        seg[3],
+        10.0 * seg[4].parse::<f64>().unwrap()
+    );
+    let self_loop = format!("{},{a},{a},0,{}", seg[0], seg[4]);
+    let bend = line("bends.csv", 2);
+    // The bend's last node replaced by its first: no segment b -> a of that shift follows.
+    let stray_bend = format!(
+        "{},{},{},{},{},{},{},{}",
+        bend[0], bend[1], bend[2], bend[1], bend[4], 1, bend[6], bend[7]
+    );
+    let cases = [
+        ("segments.csv", 2, self_loop, "segments.csv:2", "a = b"),
+        (
+            "segments.csv",
+            2,
+            ten_times,
+            "segments.csv:2",
+            "stress-free",
+        ),
+        (
+            "segments.csv",
+            3,
+            seg.join(","),
+            "segments.csv:3",
+            "already on line 2",
+        ),
+        ("bends.csv", 2, stray_bend, "bends.csv:2", "no segment"),
+    ];
+    for (file, n, text, at, what) in cases {
+        let d = corrupt(
+            &good,
+            &format!("inconsistent-{file}-{n}-{what}"),
+            file,
+            n,
+            &text,
+        );
+        let err = read_dir(&d).expect_err(&text).to_string();
+        assert!(
+            err.contains(at) && err.contains(what),
+            "{text}: got `{err}`"
+        );
+    }
+    // A network with no free node (both ends of its one segment on the plates).
+    let stored = read_dir(&good).unwrap();
+    let mut net = stored.net.clone();
+    let w = net.width;
+    net.nodes = vec![
+        mikado::network::Node {
+            pos: mikado::geom::Vec2::new(0.5, 0.0),
+            role: mikado::network::Role::Bottom,
+        },
+        mikado::network::Node {
+            pos: mikado::geom::Vec2::new(0.5, w),
+            role: mikado::network::Role::Top,
+        },
+    ];
+    net.segments = vec![mikado::network::Segment {
+        filament: 0,
+        a: 0,
+        b: 1,
+        shift: 0,
+        rest_length: w,
+    }];
+    net.bends.clear();
+    let mut meta = stored.meta.clone();
+    (meta.nodes, meta.segments, meta.bends) = (2, 1, 0);
+    let d = scratch("no-free-node");
+    write_dir(&d, &net, &meta).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains("nodes.csv") && err.contains("no free node"),
         "{err}"
     );
 }

@@ -73,6 +73,11 @@ pub enum GenerateError {
         nodes: f64,
         limit_gib: f64,
     },
+    #[error(
+        "no filament path joins the plates at L/l_c = {density} ({deposited} filaments deposited, \
+         none kept): the network would be empty; raise the density or narrow the box"
+    )]
+    Empty { density: f64, deposited: u64 },
 }
 
 /// Memory the generator may plan for.
@@ -668,6 +673,12 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
         crosslinks,
         shortest_segment: net.shortest_segment(),
     };
+    if !net.nodes.iter().any(|n| n.role == Role::Free) {
+        return Err(GenerateError::Empty {
+            density: p.density,
+            deposited: report.filaments_deposited,
+        });
+    }
     Ok((net, report))
 }
 

@@ -163,7 +163,11 @@ fn pruning_leaves_no_dangling_ends_and_only_plate_to_plate_pieces() {
     // Sparse networks have a lot to prune; dense ones little.
     let mut removed = (0, 0);
     for (w, density, seed) in [(5.0, 3.0, 1), (5.0, 4.0, 2), (4.0, 6.0, 3), (7.0, 15.0, 4)] {
-        let (net, r) = generate(&params(w, density, seed)).unwrap();
+        let (net, r) = match generate(&params(w, density, seed)) {
+            // Pruned to nothing: refused as empty (tested below).
+            Err(GenerateError::Empty { .. }) => continue,
+            other => other.unwrap(),
+        };
         assert!(net.validate().is_ok());
         check_pruned(&net);
         assert_eq!(
@@ -307,4 +311,14 @@ fn bad_parameters_are_refused_with_the_key() {
         generate(&huge),
         Err(GenerateError::TooLarge { .. })
     ));
+}
+
+#[test]
+fn a_density_too_low_for_any_plate_to_plate_path_is_an_error_not_an_empty_network() {
+    match generate(&params(3.0, 1e-9, 1)) {
+        Err(GenerateError::Empty { deposited, .. }) => assert!(deposited >= 1),
+        other => panic!("expected an empty-network error, got {other:?}"),
+    }
+    // Just above the rigidity threshold a network survives.
+    assert!(generate(&params(3.0, 9.0, 1)).is_ok());
 }

@@ -276,15 +276,42 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     };
 
     let (path, text) = load("segments.csv")?;
-    let mut segments = Vec::new();
+    let mut segments: Vec<Segment> = Vec::new();
+    // Each segment by its nodes (the lower id first, the shift from it), with its filament
+    // and line: duplicates are refused, and every bend must run along two of them.
+    let mut by_nodes: BTreeMap<(u32, u32, i8), (u32, usize)> = BTreeMap::new();
     for_rows(&path, &text, SEGMENTS_HEADER, |row| {
-        segments.push(Segment {
+        let s = Segment {
             filament: row.int(0, "filament")?,
             a: node(row, 1, "a")?,
             b: node(row, 2, "b")?,
             shift: row.shift(3, "shift")?,
             rest_length: row.positive(4, "rest_length")?,
-        });
+        };
+        if s.a == s.b {
+            return Err(format!(
+                "a = b = {}: a segment joins two different nodes",
+                s.a
+            ));
+        }
+        let (pa, pb) = (nodes[s.a as usize].pos, nodes[s.b as usize].pos);
+        let l = Vec2::new(pb.x + f64::from(s.shift) * w - pa.x, pb.y - pa.y).norm();
+        if (l / s.rest_length - 1.0).abs() > REST_TOLERANCE {
+            return Err(format!(
+                "rest_length = {} but nodes {} and {} are {l} apart: the reference state must be stress-free (rest length = distance within {REST_TOLERANCE:e})",
+                s.rest_length, s.a, s.b
+            ));
+        }
+        let line = segments.len() + 2;
+        if let Some((_, first)) =
+            by_nodes.insert(segment_key(s.a, s.b, s.shift), (s.filament, line))
+        {
+            return Err(format!(
+                "the segment {} -> {} (shift {}) is already on line {first}",
+                s.a, s.b, s.shift
+            ));
+        }
+        segments.push(s);
         Ok(())
     })?;
     check_hash(&path, "segments.csv", &text)?;
@@ -292,7 +319,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let (path, text) = load("bends.csv")?;
     let mut bends = Vec::new();
     for_rows(&path, &text, BENDS_HEADER, |row| {
-        bends.push(Bend {
+        let b = Bend {
             filament: row.int(0, "filament")?,
             a: node(row, 1, "a")?,
             b: node(row, 2, "b")?,
@@ -301,10 +328,30 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             shift_bc: row.shift(5, "shift_bc")?,
             rest_length: row.positive(6, "rest_length")?,
             rest_angle: row.float(7, "rest_angle")?,
-        });
+        };
+        for (x, y, shift) in [(b.a, b.b, b.shift_ab), (b.b, b.c, b.shift_bc)] {
+            match by_nodes.get(&segment_key(x, y, shift)) {
+                Some(&(f, _)) if f == b.filament => {}
+                _ => {
+                    return Err(format!(
+                        "no segment {x} -> {y} (shift {shift}) of filament {} in segments.csv: a bend joins two consecutive segments of its filament",
+                        b.filament
+                    ))
+                }
+            }
+        }
+        bends.push(b);
         Ok(())
     })?;
     check_hash(&path, "bends.csv", &text)?;
+    if !nodes.iter().any(|n| n.role == Role::Free) {
+        return Err(NetworkIoError::Meta {
+            path: dir.join("nodes.csv"),
+            msg:
+                "no free node: the network has nothing to relax (no filament path joins the plates)"
+                    .into(),
+        });
+    }
 
     let net = Network {
         width: w,
@@ -324,6 +371,20 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         }
     }
     Ok(StoredNetwork { net, meta })
+}
+
+/// Largest relative difference between a segment's rest length and the distance of its
+/// nodes: the rest lengths are the reference geometry (a stress-free reference state); the
+/// shortest round-trip floats of the positions agree with them to ~1e-11.
+const REST_TOLERANCE: f64 = 1e-6;
+
+/// A segment's nodes in a fixed order: the lower id first, the shift measured from it.
+fn segment_key(a: u32, b: u32, shift: i8) -> (u32, u32, i8) {
+    if a < b {
+        (a, b, shift)
+    } else {
+        (b, a, -shift)
+    }
 }
 
 /// One CSV record with typed accessors whose errors say which column and what was expected.
