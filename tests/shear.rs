@@ -299,6 +299,33 @@ fn the_tangent_predictor_errs_at_second_order_in_the_increment_the_affine_one_at
 }
 
 #[test]
+fn bad_saved_strains_and_unwritable_outputs_fail_before_the_first_step() {
+    let s = stored(3.0, 10.0, 2);
+    let params = ShearParams {
+        kappa: 1e-3,
+        steps: 3,
+        ..ShearParams::default()
+    };
+    let dir = std::env::temp_dir().join(format!("mikado-shear-early-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("run.csv");
+    let err = run_to_files(&s, &params, &[f64::NAN], false, &out, None, |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("save_states") && err.contains("NaN"), "{err}");
+    // An output directory that does not exist: refused before any minimization, so no
+    // step is logged.
+    let mut logged = 0;
+    let missing = dir.join("no/such/dir/run.csv");
+    let err = run_to_files(&s, &params, &[], false, &missing, None, |_| logged += 1)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("no/such/dir"), "{err}");
+    assert_eq!(logged, 0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn impossible_parameters_are_refused_with_their_key() {
     let ok = ShearParams::default();
     assert!(ok.validate().is_ok());
@@ -327,6 +354,16 @@ fn impossible_parameters_are_refused_with_their_key() {
         (
             ShearParams {
                 gamma_max: 1e-4,
+                ..ok.clone()
+            },
+            "gamma_max",
+        ),
+        (
+            // Equal strains with several steps: K and B would be 0/0.
+            ShearParams {
+                gamma_min: 0.1,
+                gamma_max: 0.1,
+                steps: 3,
                 ..ok.clone()
             },
             "gamma_max",

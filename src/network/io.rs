@@ -79,11 +79,9 @@ impl NetworkMeta {
 /// An error reading or writing a network directory.
 #[derive(Debug, thiserror::Error)]
 pub enum NetworkIoError {
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    // The OS error is part of the message, not a chained source: printed once.
+    #[error("{path}: {err}")]
+    Io { path: PathBuf, err: std::io::Error },
     #[error("{path}:{line}: {msg}")]
     Malformed {
         path: PathBuf,
@@ -162,7 +160,7 @@ fn csv_texts(net: &Network) -> [(&'static str, String); 3] {
 pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), NetworkIoError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
-        move |source| NetworkIoError::Io { path, source }
+        move |err| NetworkIoError::Io { path, err }
     };
     std::fs::create_dir_all(dir).map_err(io(dir))?;
     let mut meta = meta.clone();
@@ -187,9 +185,9 @@ pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), Ne
 /// Read a network directory written by `write_dir`, checking every value and hash.
 pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let meta_path = dir.join("network.toml");
-    let text = std::fs::read_to_string(&meta_path).map_err(|source| NetworkIoError::Io {
+    let text = std::fs::read_to_string(&meta_path).map_err(|err| NetworkIoError::Io {
         path: meta_path.clone(),
-        source,
+        err,
     })?;
     let meta: NetworkMeta = toml::from_str(&text).map_err(|e| NetworkIoError::Meta {
         path: meta_path.clone(),
@@ -214,9 +212,9 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let w = meta.width;
     let load = |name: &str| -> Result<(PathBuf, String), NetworkIoError> {
         let path = dir.join(name);
-        let text = std::fs::read_to_string(&path).map_err(|source| NetworkIoError::Io {
+        let text = std::fs::read_to_string(&path).map_err(|err| NetworkIoError::Io {
             path: path.clone(),
-            source,
+            err,
         })?;
         Ok((path, text))
     };

@@ -135,6 +135,13 @@ impl ShearParams {
                 self.steps.to_string(),
             );
         }
+        if self.steps > 1 && self.gamma_max == self.gamma_min {
+            return bad(
+                "gamma_max",
+                "a number > gamma_min when steps > 1 (the strains must differ)",
+                self.gamma_max.to_string(),
+            );
+        }
         if !(pos(self.ftol) && self.ftol < 1.0) {
             return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
         }

@@ -75,11 +75,9 @@ impl RunPaths {
 /// An error with a run's files.
 #[derive(Debug, thiserror::Error)]
 pub enum RunFileError {
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    // The OS error is part of the message, not a chained source: printed once.
+    #[error("{path}: {err}")]
+    Io { path: PathBuf, err: std::io::Error },
     #[error("{path}: {msg}")]
     Format { path: PathBuf, msg: String },
     #[error("{path}: cannot resume: {msg}")]
@@ -87,9 +85,9 @@ pub enum RunFileError {
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> RunFileError + '_ {
-    move |source| RunFileError::Io {
+    move |err| RunFileError::Io {
         path: path.to_path_buf(),
-        source,
+        err,
     }
 }
 
@@ -295,13 +293,20 @@ pub fn read_state(
     csv_path: &Path,
     n_nodes: usize,
 ) -> Result<(StateMeta, Vec<crate::geom::Vec2>), RunFileError> {
+    // The file asked for first, so that a wrong name is reported as given.
+    let text = std::fs::read_to_string(csv_path).map_err(io_err(csv_path))?;
     let meta_path = csv_path.with_extension("toml");
-    let t = std::fs::read_to_string(&meta_path).map_err(io_err(&meta_path))?;
+    let t = std::fs::read_to_string(&meta_path).map_err(|err| RunFileError::Format {
+        path: meta_path.clone(),
+        msg: format!(
+            "the metadata of the state {} cannot be read: {err}",
+            csv_path.display()
+        ),
+    })?;
     let meta: StateMeta = toml::from_str(&t).map_err(|e| RunFileError::Format {
         path: meta_path.clone(),
         msg: e.to_string(),
     })?;
-    let text = std::fs::read_to_string(csv_path).map_err(io_err(csv_path))?;
     let mut pos = Vec::with_capacity(n_nodes);
     for (i, line) in text.lines().enumerate().skip(1) {
         let bad = |msg: String| RunFileError::Format {
@@ -342,6 +347,12 @@ pub fn run_to_files(
     mut log: impl FnMut(&str),
 ) -> Result<RunMeta, RunFileError> {
     let paths = RunPaths::new(out);
+    if let Some(bad) = save_states.iter().find(|g| !(g.is_finite() && **g != 0.0)) {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!("save_states: expected finite nonzero strains, got {bad}"),
+        });
+    }
     let mut shear = super::Shear::new(&stored.net, params.clone());
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
@@ -361,6 +372,11 @@ pub fn run_to_files(
             r.previous,
         );
         steps = r.steps;
+    }
+    if steps.is_empty() {
+        // Written before the first step, so a path that cannot be written fails now, not
+        // after the first minimization (and a resume from here starts afresh).
+        write_progress(&paths, &mut meta, &steps, (0.0, None), &shear.u, None)?;
     }
     let save_at = nearest_steps(&meta.schedule, save_states);
     let schedule = meta.schedule.clone();
