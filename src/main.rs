@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
-use mikado::pipeline::audit::{audit, AuditManifest};
+use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest};
 use mikado::pipeline::config::{PipelineFile, Profile, CLAIMS};
 use mikado::pipeline::plan::Plan;
 use mikado::pipeline::store::Store;
@@ -114,6 +114,10 @@ enum Cmd {
         /// Scratch cache (default: a new temporary directory, removed afterwards).
         #[arg(long)]
         scratch: Option<PathBuf>,
+        /// Only check the published files beside the manifest against its hashes (seconds,
+        /// no recomputation).
+        #[arg(long)]
+        files_only: bool,
         /// Independent artifacts recomputed at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
@@ -176,6 +180,23 @@ fn main() {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+}
+
+/// Print the audit's lines; an error when any differs.
+fn report_audit(lines: &[AuditLine]) -> Result<()> {
+    let bad = lines.iter().filter(|l| !l.matched).count();
+    for l in lines {
+        println!(
+            "{:<9} {:<70} {} {}",
+            l.stage,
+            l.label,
+            if l.matched { "OK  " } else { "DIFF" },
+            l.detail
+        );
+    }
+    println!("{} checked, {bad} differ", lines.len());
+    anyhow::ensure!(bad == 0, "{bad} do not match the manifest");
+    Ok(())
 }
 
 fn default_jobs() -> usize {
@@ -300,38 +321,35 @@ fn try_main() -> Result<()> {
             figure,
             cache,
             scratch,
+            files_only,
             jobs,
         } => {
             let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
+            let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+            let mut lines = check_published(&m, published_dir, figure.as_deref());
+            if files_only {
+                return report_audit(&lines);
+            }
             let temp = scratch.is_none();
             let scratch = scratch.unwrap_or_else(|| {
                 std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
             });
             let original = Store::new(&cache);
-            let lines = audit(
-                &m,
-                figure.as_deref(),
-                &Store::new(&scratch),
-                cache.exists().then_some(&original),
-                jobs.unwrap_or_else(default_jobs).max(1),
-                &log_line,
-            )
-            .map_err(anyhow::Error::msg)?;
+            lines.extend(
+                audit(
+                    &m,
+                    figure.as_deref(),
+                    &Store::new(&scratch),
+                    cache.exists().then_some(&original),
+                    jobs.unwrap_or_else(default_jobs).max(1),
+                    &log_line,
+                )
+                .map_err(anyhow::Error::msg)?,
+            );
             if temp {
                 let _ = std::fs::remove_dir_all(&scratch);
             }
-            let bad = lines.iter().filter(|l| !l.matched).count();
-            for l in &lines {
-                println!(
-                    "{:<9} {:<70} {} {}",
-                    l.stage,
-                    l.label,
-                    if l.matched { "OK  " } else { "DIFF" },
-                    l.detail
-                );
-            }
-            println!("{} artifacts audited, {bad} differ", lines.len());
-            anyhow::ensure!(bad == 0, "{bad} artifacts do not reproduce");
+            report_audit(&lines)?;
         }
         Cmd::Generate {
             width,

@@ -2,7 +2,7 @@
 //! exactly what a change touches, corruption detection, results independent of -j, strict
 //! configuration errors, and an audit that reproduces the figures from their seeds.
 
-use mikado::pipeline::audit::{audit, AuditManifest};
+use mikado::pipeline::audit::{audit, check_published, AuditManifest};
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
 use mikado::pipeline::store::Store;
@@ -167,6 +167,20 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     e.outputs.insert(file, "0".repeat(64));
     let lines = audit(&forged, Some("fig2"), &audit_store, Some(&one), 2, &quiet).unwrap();
     assert!(lines.iter().any(|l| !l.matched));
+    // The published files are checked against the manifest without recomputation: as
+    // published they match; one value edited in fig2.csv is reported for that artifact.
+    let published = check_published(&manifest, &out, None);
+    assert!(published.iter().any(|l| l.label.contains("fig2")));
+    assert!(published.iter().all(|l| l.matched), "{published:?}");
+    let csv = std::fs::read_to_string(out.join("fig2.csv")).unwrap();
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    let last = lines.last_mut().unwrap();
+    *last = last.replace('e', "1e");
+    std::fs::write(out.join("fig2.csv"), lines.join("\n") + "\n").unwrap();
+    let published = check_published(&manifest, &out, Some("fig2"));
+    let bad: Vec<_> = published.iter().filter(|l| !l.matched).collect();
+    assert_eq!(bad.len(), 1, "{published:?}");
+    assert!(bad[0].detail.contains("fig2.csv"), "{}", bad[0].detail);
     for d in [&one.root, &two.root, &out, &audit_store.root] {
         let _ = std::fs::remove_dir_all(d);
     }

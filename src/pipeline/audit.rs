@@ -130,6 +130,45 @@ pub fn is_timing_column(name: &str) -> bool {
     name == "seconds"
 }
 
+/// Check the published files (figures, their CSV data and captions, the claims) in `dir`,
+/// the manifest's folder, against the hashes the manifest lists for the plot and verify
+/// artifacts they were copied from (of `figure`, or all). No recomputation.
+pub fn check_published(
+    manifest: &AuditManifest,
+    dir: &Path,
+    figure: Option<&str>,
+) -> Vec<AuditLine> {
+    manifest
+        .artifacts
+        .iter()
+        .filter(|a| a.stage == "plot" || a.stage == "verify")
+        .filter(|a| figure.is_none_or(|f| a.figures.iter().any(|g| g == f)))
+        .map(|a| {
+            let diffs: Vec<String> = a
+                .outputs
+                .iter()
+                .filter_map(|(file, sha)| match std::fs::read(dir.join(file)) {
+                    Err(e) => Some(format!("{file}: cannot be read ({e})")),
+                    Ok(bytes) if &crate::hash::sha256_hex(&bytes) != sha => Some(format!(
+                        "{file}: sha256 differs from the manifest (the published file was changed)"
+                    )),
+                    Ok(_) => None,
+                })
+                .collect();
+            AuditLine {
+                stage: "published".into(),
+                label: a.label.clone(),
+                matched: diffs.is_empty(),
+                detail: if diffs.is_empty() {
+                    format!("{} files, hashes match", a.outputs.len())
+                } else {
+                    diffs.join("; ")
+                },
+            }
+        })
+        .collect()
+}
+
 /// Recompute the manifest's artifacts (of `figure`, or all) in `scratch` and compare.
 /// `original` is the cache the manifest was made from, if still present (for float
 /// differences; without it only hashes are compared).
