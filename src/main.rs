@@ -95,7 +95,9 @@ enum Cmd {
         #[arg(short, long)]
         jobs: Option<usize>,
     },
-    /// List the artifacts of a profile's figures: cached, stale, corrupt or missing.
+    /// List the artifacts of a profile's figures: cached, stale, corrupt or missing, and a
+    /// summary line (only the summary with --quiet; --out is where the last run's audit
+    /// manifest is looked for, to tell stale from missing).
     Status {
         #[command(flatten)]
         args: PipelineArgs,
@@ -309,12 +311,26 @@ fn try_main() -> Result<()> {
             let locked = AuditManifest::load(&out.join("audit.toml")).ok();
             use std::io::Write;
             let mut stdout = std::io::stdout().lock();
+            let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
             for t in &plan.tasks {
+                let (line, word) = status_line(t, &store, locked.as_ref());
+                *counts.entry(word).or_default() += 1;
                 // A closed pipe (`| head`) ends the listing quietly.
-                if writeln!(stdout, "{}", status_line(t, &store, locked.as_ref())).is_err() {
-                    break;
+                if !args.quiet && writeln!(stdout, "{line}").is_err() {
+                    return Ok(());
                 }
             }
+            let summary: Vec<String> = ["cached", "stale", "corrupt", "missing"]
+                .iter()
+                .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
+                .collect();
+            let _ = writeln!(
+                stdout,
+                "{} artifacts of profile {}: {}",
+                plan.tasks.len(),
+                args.profile,
+                summary.join(", ")
+            );
         }
         Cmd::Audit {
             manifest,

@@ -550,11 +550,16 @@ pub fn publish(
     Ok(path)
 }
 
-/// What `mikado status` shows for one artifact.
-pub fn status_line(t: &Task, store: &Store, locked: Option<&audit::AuditManifest>) -> String {
-    let state = match store.lookup(t.stage.name(), &t.key) {
-        Lookup::Cached(_) => "cached".to_string(),
-        Lookup::Corrupt(why) => format!("corrupt ({why})"),
+/// What `mikado status` shows for one artifact: its line, and its state in one word
+/// (`cached`, `corrupt`, `stale` or `missing`) for the summary.
+pub fn status_line(
+    t: &Task,
+    store: &Store,
+    locked: Option<&audit::AuditManifest>,
+) -> (String, &'static str) {
+    let (state, word) = match store.lookup(t.stage.name(), &t.key) {
+        Lookup::Cached(_) => ("cached".to_string(), "cached"),
+        Lookup::Corrupt(why) => (format!("corrupt ({why})"), "corrupt"),
         Lookup::Missing => {
             let stale = locked.is_some_and(|l| {
                 l.artifacts
@@ -562,17 +567,21 @@ pub fn status_line(t: &Task, store: &Store, locked: Option<&audit::AuditManifest
                     .any(|a| a.stage == t.stage.name() && a.label == t.label && a.key != t.key)
             });
             if stale {
-                "stale (parameters changed since the last run)".into()
+                (
+                    "stale (parameters changed since the last run)".into(),
+                    "stale",
+                )
             } else {
-                "missing".into()
+                ("missing".into(), "missing")
             }
         }
     };
-    format!(
+    let line = format!(
         "{:<9} {:<12} {:<70} {}",
         t.stage.name(),
         &t.key[..12],
         t.label,
         state
-    )
+    );
+    (line, word)
 }
