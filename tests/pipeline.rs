@@ -249,6 +249,11 @@ fn bad_configurations_are_refused_naming_the_key() {
     assert!(e.contains("profiles.tiny.figures.fig2.kappas[1]"), "{e}");
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = []"));
     assert!(e.contains("fig2.kappas") && e.contains("non-empty"), "{e}");
+    let e = refused(&TINY.replace("seeds = [1, 2]", "seeds = [1, 1]"));
+    assert!(
+        e.contains("profiles.tiny.seeds") && e.contains("distinct"),
+        "{e}"
+    );
     let e = refused(&TINY.replace("width = 2.0", "width = \"wide\""));
     assert!(e.contains("width"), "{e}");
     let e = refused(&TINY.replace("gamma = 0.1", "gamma = 0.05"));
@@ -263,6 +268,10 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nspread_seeds = [1, 2]\n"
     ));
     assert!(e.contains("profiles.tiny.verify.spread_seeds"), "{e}");
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nspread_seeds = [1, 2, 2]\n"
+    ));
+    assert!(e.contains("spread_seeds") && e.contains("distinct"), "{e}");
     let e = refused(&TINY.replace(
         "[profiles.tiny.small_strain]",
         "[profiles.tiny.small_strain]\ngamma_min = 0.1",

@@ -286,6 +286,12 @@ fn densities(key: String, v: &[f64]) -> Result<(), Refusal> {
     Ok(())
 }
 
+fn has_repeats(seeds: &[u64]) -> bool {
+    let mut s = seeds.to_vec();
+    s.sort_unstable();
+    s.windows(2).any(|w| w[0] == w[1])
+}
+
 fn length(key: String, v: Option<f64>) -> Result<(), Refusal> {
     v.map_or(Ok(()), |v| positive(key, v))
 }
@@ -299,6 +305,13 @@ impl Profile {
             return Err(refuse(
                 format!("{at}.seeds"),
                 "at least one seed",
+                &self.seeds,
+            ));
+        }
+        if has_repeats(&self.seeds) {
+            return Err(refuse(
+                format!("{at}.seeds"),
+                "distinct seeds (a repeated seed is the same network counted twice)",
                 &self.seeds,
             ));
         }
@@ -419,6 +432,13 @@ impl Profile {
             density(format!("{vk}.mirror_density"), v.mirror_density)?;
             positives(format!("{vk}.mirror_kappas"), &v.mirror_kappas)?;
             length(format!("{vk}.mirror_length"), v.mirror_length)?;
+            if has_repeats(&v.spread_seeds) {
+                return Err(refuse(
+                    format!("{vk}.spread_seeds"),
+                    "distinct seeds (a repeated seed is the same network counted twice)",
+                    &v.spread_seeds,
+                ));
+            }
             if !v.spread_seeds.is_empty() && v.spread_seeds.len() < 3 {
                 return Err(refuse(
                     format!("{vk}.spread_seeds"),
