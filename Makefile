@@ -1,6 +1,8 @@
 # mikado: the two commands that do everything on a fresh machine are `make test` and
 # `make figures`.
 CARGO ?= cargo
+# The binary cargo builds, wherever CARGO_TARGET_DIR puts it.
+MIKADO = $(or $(CARGO_TARGET_DIR),target)/release/mikado
 
 .PHONY: test build figures verify quick verify-quick status bench fmt
 
@@ -13,25 +15,25 @@ test:
 # The paper's figures (profile `paper` of pipeline.toml) into figures/paper/, with their
 # CSV data, captions and audit manifest. Cached artifacts (cache/) are reused.
 figures: build
-	./target/release/mikado run --profile paper
+	$(MIKADO) run --profile paper
 
 # The paper's claims judged on the paper profile's data: figures/paper/claims.md (with
 # claims.csv and mirror.csv); computes what is missing, fails when a claim fails.
 verify: build
-	./target/release/mikado verify --profile paper
+	$(MIKADO) verify --profile paper
 
 # The reduced profile (CI size) into figures/quick/.
 quick: build
-	./target/release/mikado run --profile quick
+	$(MIKADO) run --profile quick
 
 verify-quick: build
-	./target/release/mikado verify --profile quick
+	$(MIKADO) verify --profile quick
 
 status: build
-	./target/release/mikado status --profile paper
+	$(MIKADO) status --profile paper
 
 bench: build
-	./target/release/mikado bench --out figures/bench.csv
+	$(MIKADO) bench --out figures/bench.csv
 
 fmt:
 	$(CARGO) fmt
