@@ -339,3 +339,73 @@ fn a_damaged_partial_run_is_discarded_and_recomputed() {
     let _ = std::fs::remove_dir_all(&store.root);
     let _ = std::fs::remove_dir_all(&clean.root);
 }
+
+#[test]
+fn two_runs_started_together_on_one_cache_both_finish_with_the_same_complete_outputs() {
+    let dir = scratch("concurrent");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let cache = dir.join("cache");
+    let run = |out: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+            .args(["run", "--profile", "tiny", "-q", "-j", "2"])
+            .arg("--config")
+            .arg(&config)
+            .arg("--cache")
+            .arg(&cache)
+            .arg("--out")
+            .arg(dir.join(out))
+            .spawn()
+            .unwrap()
+    };
+    let (mut a, mut b) = (run("a"), run("b"));
+    let (ra, rb) = (a.wait().unwrap(), b.wait().unwrap());
+    assert!(ra.success() && rb.success(), "{ra:?} {rb:?}");
+    let files = |d: &str| -> Vec<(String, Vec<u8>)> {
+        let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir.join(d))
+            .unwrap()
+            .map(|e| e.unwrap())
+            .map(|e| {
+                (
+                    e.file_name().to_string_lossy().into_owned(),
+                    std::fs::read(e.path()).unwrap(),
+                )
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    let (fa, fb) = (files("a"), files("b"));
+    assert!(
+        fa.iter().any(|(n, _)| n == "fig2.csv"),
+        "{:?}",
+        fa.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    assert_eq!(fa, fb);
+    // Every artifact complete, nothing half-built or temporary left behind.
+    let store = Store::new(&cache);
+    let (profile, plan) = plan_of(TINY, &[]);
+    let _ = profile;
+    for t in &plan.tasks {
+        assert!(
+            matches!(
+                store.lookup(t.stage.name(), &t.key),
+                mikado::pipeline::store::Lookup::Cached(_)
+            ),
+            "{} {}",
+            t.stage.name(),
+            t.label
+        );
+    }
+    for stage in std::fs::read_dir(&cache).unwrap() {
+        for e in std::fs::read_dir(stage.unwrap().path()).unwrap() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(
+                !name.ends_with(".partial") && !name.contains(".tmp."),
+                "left behind: {name}"
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

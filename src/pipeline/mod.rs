@@ -225,6 +225,13 @@ fn build_task(
     log: &(dyn Fn(&str) + Sync),
 ) -> Result<Manifest, String> {
     let stage = t.stage.name();
+    // One builder per artifact across processes: a second run on the same cache waits here,
+    // then finds the artifact built (or resumes what a killed builder left).
+    let lock_path = format!("{}/{stage}/.{}.lock", store.root.display(), t.key);
+    let _lock = store.lock(stage, &t.key).map_err(ctx(&lock_path))?;
+    if let Lookup::Cached(m) = store.lookup(stage, &t.key) {
+        return Ok(m);
+    }
     let partial = store.partial_dir(stage, &t.key);
     // Only a shear run resumes from a partial directory; anything else starts clean.
     if !matches!(t.work, Work::Shear(_)) && partial.exists() {

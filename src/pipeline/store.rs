@@ -146,6 +146,22 @@ impl Store {
         Lookup::Cached(m)
     }
 
+    /// Hold the artifact's build lock: an exclusive OS lock on `<stage>/.<key>.lock`,
+    /// waited for while another process (or a job of a scheduler sharing the cache) builds
+    /// the same artifact, and released when the returned file is dropped or the process
+    /// dies. The lock file itself stays; it holds nothing.
+    pub fn lock(&self, stage: &str, key: &str) -> std::io::Result<std::fs::File> {
+        let dir = self.root.join(stage);
+        std::fs::create_dir_all(&dir)?;
+        let f = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(dir.join(format!(".{key}.lock")))?;
+        f.lock()?;
+        Ok(f)
+    }
+
     /// Commit a built artifact: hash its files into the manifest, write the manifest, and
     /// rename the partial directory into place (replacing a corrupt one).
     pub fn commit(&self, partial: &Path, mut manifest: Manifest) -> std::io::Result<Manifest> {
