@@ -244,6 +244,11 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
+        if let Fate::Failed(e) = f {
+            eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
+        }
+    }
     let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
         .map_err(anyhow::Error::msg)?;
     if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
@@ -255,11 +260,6 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
         out.display(),
         manifest.display()
     );
-    for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
-        if let Fate::Failed(e) = f {
-            eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
-        }
-    }
     anyhow::ensure!(
         outcome.failed() == 0,
         "{} artifacts failed or were skipped",

@@ -409,3 +409,42 @@ fn two_runs_started_together_on_one_cache_both_finish_with_the_same_complete_out
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
+    let dir = scratch("all-or-nothing");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let out = dir.join("figures");
+    let run = |cache: &Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+            .args(["run", "--profile", "tiny", "-q", "--figure", "fig2"])
+            .arg("--config")
+            .arg(&config)
+            .arg("--cache")
+            .arg(cache)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    assert!(run(&dir.join("cache")).status.success());
+    let before = std::fs::read(out.join("audit.toml")).unwrap();
+    assert!(!before.is_empty());
+    // A cache that is a plain file: every artifact fails.
+    let not_a_dir = dir.join("afile");
+    std::fs::write(&not_a_dir, "").unwrap();
+    let failed = run(&not_a_dir);
+    assert!(!failed.status.success());
+    let err = String::from_utf8_lossy(&failed.stderr);
+    assert!(err.contains("nothing published"), "{err}");
+    assert_eq!(std::fs::read(out.join("audit.toml")).unwrap(), before);
+    let leftovers: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".publish."))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -539,7 +539,18 @@ pub fn publish(
     store: &Store,
     out: &Path,
 ) -> Result<PathBuf, String> {
+    // All or nothing: a run with a failed artifact leaves the published outputs as they
+    // were, and the files of a good one are staged first, then renamed into place, the
+    // audit manifest last.
+    if outcome.failed() > 0 {
+        return Err(format!(
+            "{} artifacts failed or were skipped: nothing published, {} left as it was",
+            outcome.failed(),
+            out.display()
+        ));
+    }
     std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
+    let mut staged = Vec::new();
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         if !matches!(t.stage, Stage::Plot | Stage::Verify) {
             continue;
@@ -548,8 +559,13 @@ pub fn publish(
         let dir = store.dir(t.stage.name(), &m.key);
         for file in m.outputs.keys() {
             let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
-            write_atomic(&out.join(file), &bytes).map_err(ctx(file))?;
+            let tmp = out.join(format!(".{file}.publish.{}", std::process::id()));
+            write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))?;
+            staged.push((tmp, out.join(file)));
         }
+    }
+    for (tmp, dest) in &staged {
+        std::fs::rename(tmp, dest).map_err(ctx(&dest.display().to_string()))?;
     }
     let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome);
     let path = out.join("audit.toml");
