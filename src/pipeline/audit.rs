@@ -125,9 +125,47 @@ pub struct AuditLine {
     pub detail: String,
 }
 
-/// Columns that hold wall-clock times: they differ between any two runs by nature.
+/// The fields that hold wall-clock times, and only they, may differ between two runs: CSV
+/// columns and TOML keys of these names (`seconds` of a run's steps in run.csv, of the
+/// benchmark rows in bench.csv, and their sums in run.toml).
+pub const TIMING_FIELDS: [&str; 1] = ["seconds"];
+
+/// Whether a CSV column or TOML key holds a wall-clock time (`TIMING_FIELDS`).
 pub fn is_timing_column(name: &str) -> bool {
-    name == "seconds"
+    TIMING_FIELDS.contains(&name)
+}
+
+/// The keys (dotted paths) at which two TOML documents differ, timing fields left out;
+/// Err if either does not parse.
+pub fn toml_difference(a: &str, b: &str) -> Result<Vec<String>, String> {
+    fn walk(path: &str, a: &toml::Value, b: &toml::Value, out: &mut Vec<String>) {
+        match (a, b) {
+            (toml::Value::Table(x), toml::Value::Table(y)) => {
+                let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                for k in keys {
+                    if is_timing_column(k) {
+                        continue;
+                    }
+                    let p = if path.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{path}.{k}")
+                    };
+                    match (x.get(k), y.get(k)) {
+                        (Some(u), Some(v)) => walk(&p, u, v, out),
+                        _ => out.push(p),
+                    }
+                }
+            }
+            _ if a == b => {}
+            _ => out.push(path.to_string()),
+        }
+    }
+    let pa: toml::Value = toml::from_str(a).map_err(|e| e.to_string())?;
+    let pb: toml::Value = toml::from_str(b).map_err(|e| e.to_string())?;
+    let mut out = Vec::new();
+    walk("", &pa, &pb, &mut out);
+    Ok(out)
 }
 
 /// Check the published files (figures, their CSV data and captions, the claims) in `dir`,
@@ -254,14 +292,23 @@ pub fn audit(
                                 diffs.push(format!("{file}: differs ({e})"));
                             }
                         },
-                        _ => {
-                            // Metadata that records wall time (run.toml, manifests) differs
-                            // for that reason alone when its CSV differs only in timings.
-                            if !(file.ends_with("run.toml")
-                                || file.ends_with(".md") && stage == "plot")
-                            {
-                                only_timing = false;
+                        (Some(a), Some(b), false) if file.ends_with(".toml") => {
+                            match toml_difference(&a, &b) {
+                                Ok(keys) if keys.is_empty() => {
+                                    diffs.push(format!("{file}: only timing fields differ"));
+                                }
+                                Ok(keys) => {
+                                    only_timing = false;
+                                    diffs.push(format!("{file}: {} differ", keys.join(", ")));
+                                }
+                                Err(e) => {
+                                    only_timing = false;
+                                    diffs.push(format!("{file}: differs ({e})"));
+                                }
                             }
+                        }
+                        _ => {
+                            only_timing = false;
                             diffs.push(format!("{file}: sha256 differs"));
                         }
                     }
@@ -300,5 +347,24 @@ mod tests {
         assert!(!d.contains_key("gamma"));
         assert!(csv_difference(a, "gamma,seconds,x\n0.1,1.5,2\n").is_err());
         assert!(csv_difference("a\ntrue\n", "a\nfalse\n").is_err());
+    }
+
+    #[test]
+    fn toml_difference_ignores_only_the_timing_fields() {
+        let a = "g0 = 1.5\nseconds = 3.0\n[x]\nseconds = 1.0\nk = 2\n";
+        assert!(toml_difference(a, &a.replace("3.0", "4.5"))
+            .unwrap()
+            .is_empty());
+        assert!(toml_difference(a, &a.replace("= 1.0", "= 9.0"))
+            .unwrap()
+            .is_empty());
+        assert_eq!(
+            toml_difference(a, &a.replace("g0 = 1.5", "g0 = 123")).unwrap(),
+            vec!["g0".to_string()]
+        );
+        assert_eq!(
+            toml_difference(a, &a.replace("k = 2", "k = 3")).unwrap(),
+            vec!["x.k".to_string()]
+        );
     }
 }
