@@ -70,32 +70,40 @@ impl AuditManifest {
 /// The largest difference between two CSV files of the same shape: per column name, the
 /// largest |a - b| and |a - b| / max(|a|, |b|); cells that are not numbers must be equal.
 pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, String> {
-    let la: Vec<&str> = a.lines().collect();
-    let lb: Vec<&str> = b.lines().collect();
-    if la.len() != lb.len() {
-        return Err(format!("{} lines against {}", la.len(), lb.len()));
+    // Parsed as CSV (quoted labels with commas are one cell), so a difference is reported
+    // under its own column.
+    let records = |text: &str| -> Result<Vec<csv::StringRecord>, String> {
+        csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(text.as_bytes())
+            .records()
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())
+    };
+    let (ra, rb) = (records(a)?, records(b)?);
+    if ra.len() != rb.len() {
+        return Err(format!("{} lines against {}", ra.len(), rb.len()));
     }
-    let header: Vec<&str> = la
+    let header: Vec<String> = ra
         .first()
-        .map(|h| h.split(',').collect())
+        .map(|h| h.iter().map(String::from).collect())
         .unwrap_or_default();
     let mut out: BTreeMap<String, (f64, f64)> = BTreeMap::new();
-    for (n, (x, y)) in la.iter().zip(&lb).enumerate().skip(1) {
-        let cx: Vec<&str> = x.split(',').collect();
-        let cy: Vec<&str> = y.split(',').collect();
-        if cx.len() != cy.len() {
+    for (n, (x, y)) in ra.iter().zip(&rb).enumerate().skip(1) {
+        if x.len() != y.len() {
             return Err(format!(
                 "line {}: {} cells against {}",
                 n + 1,
-                cx.len(),
-                cy.len()
+                x.len(),
+                y.len()
             ));
         }
-        for (c, (p, q)) in cx.iter().zip(&cy).enumerate() {
+        for (c, (p, q)) in x.iter().zip(y.iter()).enumerate() {
             if p == q {
                 continue;
             }
-            let name = header.get(c).copied().unwrap_or("?").to_string();
+            let name = header.get(c).cloned().unwrap_or_else(|| "?".into());
             match (p.parse::<f64>(), q.parse::<f64>()) {
                 (Ok(u), Ok(v)) => {
                     let d = (u - v).abs();
@@ -347,6 +355,10 @@ mod tests {
         assert!(!d.contains_key("gamma"));
         assert!(csv_difference(a, "gamma,seconds,x\n0.1,1.5,2\n").is_err());
         assert!(csv_difference("a\ntrue\n", "a\nfalse\n").is_err());
+        // A quoted label with a comma is one cell: a change in y is reported under y.
+        let f = "panel,curve,x,y,y_std\na,\"sigma_S, kappa = 1e-3\",1e-3,2e-3,0e0\n";
+        let d = csv_difference(f, &f.replace("2e-3", "3e-3")).unwrap();
+        assert_eq!(d.keys().collect::<Vec<_>>(), vec!["y"]);
     }
 
     #[test]
