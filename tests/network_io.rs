@@ -238,6 +238,25 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
             "{text}: got `{err}`"
         );
     }
+    // network.toml edited: a width that is not the plate separation, an l_c that is not
+    // L / (L/l_c).
+    let meta = std::fs::read_to_string(good.join("network.toml")).unwrap();
+    for (from, to, what) in [
+        ("width = 3.0", "width = 3.5", "network.toml's width"),
+        ("l_c = ", "l_c = 1", "l_c"),
+    ] {
+        assert!(meta.contains(from), "{from}");
+        let d = corrupt(
+            &good,
+            &format!("meta-{what}"),
+            "nodes.csv",
+            1,
+            "id,x,y,role",
+        );
+        std::fs::write(d.join("network.toml"), meta.replacen(from, to, 1)).unwrap();
+        let err = read_dir(&d).unwrap_err().to_string();
+        assert!(err.contains(what), "{to}: {err}");
+    }
     // A network with no free node (both ends of its one segment on the plates).
     let stored = read_dir(&good).unwrap();
     let mut net = stored.net.clone();

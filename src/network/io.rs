@@ -209,6 +209,12 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             meta.width
         )));
     }
+    if !(meta.length > 0.0 && (meta.l_c * meta.measured_density / meta.length - 1.0).abs() < 1e-9) {
+        return Err(meta_err(format!(
+            "l_c = {} is not length / measured_density = {} / {}",
+            meta.l_c, meta.length, meta.measured_density
+        )));
+    }
     let w = meta.width;
     let load = |name: &str| -> Result<(PathBuf, String), NetworkIoError> {
         let path = dir.join(name);
@@ -255,6 +261,21 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         }
         let role = Role::parse(row.field(3))
             .ok_or_else(|| format!("role `{}` is not one of free, bottom, top", row.field(3)))?;
+        // The plates are the lines y = 0 and y = W: a width in network.toml that is not the
+        // plate separation of nodes.csv is refused here.
+        match role {
+            Role::Bottom if y != 0.0 => {
+                return Err(format!(
+                    "a bottom-plate node must have y = 0, found y = {y}"
+                ))
+            }
+            Role::Top if y != w => {
+                return Err(format!(
+                    "a top-plate node must have y = W = {w} (network.toml's width), found y = {y}"
+                ))
+            }
+            _ => {}
+        }
         nodes.push(Node {
             pos: Vec2::new(x, y),
             role,
