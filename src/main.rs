@@ -6,7 +6,7 @@ use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest};
 use mikado::pipeline::config::{PipelineFile, Profile, CLAIMS};
-use mikado::pipeline::plan::Plan;
+use mikado::pipeline::plan::{Plan, WORK_BOUND};
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, status_line, Fate};
 use mikado::plot::network::draw_state;
@@ -160,6 +160,9 @@ struct PipelineArgs {
     /// Where the figures and the audit manifest go (default: figures/<profile>).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Run even when the estimated work is above the bound (see `mikado run --help`).
+    #[arg(long)]
+    yes: bool,
     /// Only the summary (the default when stderr is not a terminal or CI is set).
     #[arg(long, short)]
     quiet: bool,
@@ -220,10 +223,18 @@ fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
 fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    let work = plan.estimated_work();
+    anyhow::ensure!(
+        work <= WORK_BOUND || args.yes,
+        "profile {}: the estimated work, {work:.2e} degrees of freedom x strain steps, is above \
+         the bound of {WORK_BOUND:.0e} (about 15 times the paper profile); check the profile, \
+         or pass --yes to run it",
+        args.profile
+    );
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     eprintln!(
-        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}",
+        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated work {work:.2e} dof-steps",
         args.profile,
         plan.tasks.len(),
         if args.figures.is_empty() {
@@ -326,10 +337,11 @@ fn try_main() -> Result<()> {
                 .collect();
             let _ = writeln!(
                 stdout,
-                "{} artifacts of profile {}: {}",
+                "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps",
                 plan.tasks.len(),
                 args.profile,
-                summary.join(", ")
+                summary.join(", "),
+                plan.estimated_work()
             );
         }
         Cmd::Audit {

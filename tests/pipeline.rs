@@ -448,3 +448,28 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_run_far_beyond_the_work_bound_needs_yes() {
+    let dir = scratch("work-bound");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY.replace("steps = 5", "steps = 100000000")).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(["run", "--profile", "tiny", "-q"])
+        .arg("--config")
+        .arg(&config)
+        .arg("--cache")
+        .arg(dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("estimated work") && err.contains("--yes"),
+        "{err}"
+    );
+    // Nothing was computed.
+    assert!(!dir.join("cache").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

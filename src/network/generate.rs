@@ -80,6 +80,16 @@ pub enum GenerateError {
     Empty { density: f64, deposited: u64 },
 }
 
+/// The expected number of filaments and nodes of a network, before it is built.
+/// Filaments: L/l_c ~ (2/pi) N L^2 / W^2 for uniform isotropic rods, so
+/// N ~ (pi/2) (L/l_c) W^2/L^2; crossings ~ N (L/l_c) / 2, each a crosslink with its midpoints.
+pub fn estimated_size(p: &GenerateParams) -> (f64, f64) {
+    let n_fil = 0.5 * PI * p.density * (p.width / p.length).powi(2);
+    let crossings = 0.5 * n_fil * p.density;
+    let nodes = crossings * (1.0 + 2.0 * f64::from(p.midpoints)) + n_fil;
+    (n_fil, nodes)
+}
+
 /// Memory the generator may plan for.
 pub const MEMORY_LIMIT_BYTES: f64 = 12.0 * 1024.0 * 1024.0 * 1024.0;
 
@@ -279,10 +289,7 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
             p.merge_tolerance,
         ));
     }
-    // Filaments: L/l_c ~ (2/pi) N L^2 / W^2 for uniform isotropic rods, so N ~ (pi/2) (L/l_c) W^2/L^2.
-    let n_fil = 0.5 * PI * p.density * (p.width / p.length).powi(2);
-    let crossings = 0.5 * n_fil * p.density;
-    let nodes = crossings * (1.0 + 2.0 * f64::from(p.midpoints)) + n_fil;
+    let (n_fil, nodes) = estimated_size(p);
     // ~ 300 bytes a node over the generator's tables, the network and its CSV text.
     let bytes = 300.0 * nodes + 200.0 * n_fil;
     if bytes > MEMORY_LIMIT_BYTES {

@@ -11,6 +11,11 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
+/// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
+/// `mikado run` and `verify` ask for `--yes`: about 15 times the paper profile (3.3e7 with
+/// L/l_c up to 60, about 1.5 h on a 2-core machine), so a day or more.
+pub const WORK_BOUND: f64 = 5e8;
+
 pub const GENERATE_VERSION: u32 = 1;
 pub const SHEAR_VERSION: u32 = 2;
 pub const OBSERVE_VERSION: u32 = 2;
@@ -234,6 +239,26 @@ impl Plan {
     }
 
     /// Indices of the tasks of one stage, in plan order.
+    /// Estimated work of the plan's shear runs: the sum over runs of degrees of freedom
+    /// (2 per node, `generate::estimated_size`) times strain steps. Cached runs count too:
+    /// this is what a cold run costs.
+    pub fn estimated_work(&self) -> f64 {
+        self.tasks
+            .iter()
+            .filter_map(|t| match &t.work {
+                Work::Shear(spec) => {
+                    let net = t.inputs.iter().find_map(|&i| match &self.tasks[i].work {
+                        Work::Generate(g) => Some(g),
+                        _ => None,
+                    })?;
+                    let (_, nodes) = crate::network::generate::estimated_size(net);
+                    Some(2.0 * nodes * spec.params.steps as f64)
+                }
+                _ => None,
+            })
+            .sum()
+    }
+
     pub fn stage_tasks(&self, stage: Stage) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&i| self.tasks[i].stage == stage)
