@@ -4,7 +4,7 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
-use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest};
+use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest, Sample};
 use mikado::pipeline::config::{PipelineFile, Profile, CLAIMS};
 use mikado::pipeline::plan::{Plan, WORK_BOUND};
 use mikado::pipeline::store::Store;
@@ -120,6 +120,12 @@ enum Cmd {
         /// no recomputation).
         #[arg(long)]
         files_only: bool,
+        /// Recompute only K artifacts drawn at random (with what they need), instead of all.
+        #[arg(long, value_name = "K")]
+        sample: Option<usize>,
+        /// The seed of the sample's draw (the same seed draws the same artifacts).
+        #[arg(long = "seed", default_value_t = 1, requires = "sample")]
+        sample_seed: u64,
         /// Independent artifacts recomputed at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
@@ -350,6 +356,8 @@ fn try_main() -> Result<()> {
             cache,
             scratch,
             files_only,
+            sample,
+            sample_seed,
             jobs,
         } => {
             let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
@@ -367,6 +375,10 @@ fn try_main() -> Result<()> {
                 audit(
                     &m,
                     figure.as_deref(),
+                    sample.map(|count| Sample {
+                        count,
+                        seed: sample_seed,
+                    }),
                     &Store::new(&scratch),
                     cache.exists().then_some(&original),
                     jobs.unwrap_or_else(default_jobs).max(1),

@@ -2,7 +2,7 @@
 //! exactly what a change touches, corruption detection, results independent of -j, strict
 //! configuration errors, and an audit that reproduces the figures from their seeds.
 
-use mikado::pipeline::audit::{audit, check_published, AuditManifest};
+use mikado::pipeline::audit::{audit, check_published, AuditManifest, Sample};
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
 use mikado::pipeline::store::Store;
@@ -151,7 +151,16 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     assert!(out.join("fig1.svg").exists());
     let manifest = AuditManifest::load(&path).unwrap();
     let audit_store = Store::new(scratch("audit"));
-    let lines = audit(&manifest, Some("fig2"), &audit_store, Some(&one), 2, &quiet).unwrap();
+    let lines = audit(
+        &manifest,
+        Some("fig2"),
+        None,
+        &audit_store,
+        Some(&one),
+        2,
+        &quiet,
+    )
+    .unwrap();
     assert!(!lines.is_empty());
     for l in &lines {
         assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
@@ -165,8 +174,34 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
         .unwrap();
     let file = e.outputs.keys().next().unwrap().clone();
     e.outputs.insert(file, "0".repeat(64));
-    let lines = audit(&forged, Some("fig2"), &audit_store, Some(&one), 2, &quiet).unwrap();
+    let lines = audit(
+        &forged,
+        Some("fig2"),
+        None,
+        &audit_store,
+        Some(&one),
+        2,
+        &quiet,
+    )
+    .unwrap();
     assert!(lines.iter().any(|l| !l.matched));
+    // A sampled audit recomputes the drawn artifacts and what they need, no more, and the
+    // same seed draws the same ones.
+    let sample = Some(Sample { count: 2, seed: 7 });
+    let sampled = Store::new(scratch("audit-sample"));
+    let lines = audit(&manifest, None, sample, &sampled, Some(&one), 2, &quiet).unwrap();
+    assert!(
+        !lines.is_empty() && lines.len() < plan.tasks.len(),
+        "{}",
+        lines.len()
+    );
+    assert!(lines.iter().all(|l| l.matched), "{lines:?}");
+    let again = audit(&manifest, None, sample, &sampled, Some(&one), 2, &quiet).unwrap();
+    let labels = |v: &[mikado::pipeline::audit::AuditLine]| -> Vec<String> {
+        v.iter().map(|l| l.label.clone()).collect()
+    };
+    assert_eq!(labels(&lines), labels(&again));
+    let _ = std::fs::remove_dir_all(&sampled.root);
     // The published files are checked against the manifest without recomputation: as
     // published they match; one value edited in fig2.csv is reported for that artifact.
     let published = check_published(&manifest, &out, None);

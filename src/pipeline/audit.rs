@@ -215,12 +215,40 @@ pub fn check_published(
         .collect()
 }
 
-/// Recompute the manifest's artifacts (of `figure`, or all) in `scratch` and compare.
+/// A random sample of the artifacts to recompute (with their inputs): `count` of them,
+/// drawn by ChaCha20 from `seed`, so that a sampled audit can be repeated exactly.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    pub count: usize,
+    pub seed: u64,
+}
+
+impl Sample {
+    /// `count` distinct indices below `n` (all of them if count >= n), in ascending order.
+    pub fn pick(&self, n: usize) -> Vec<usize> {
+        use rand_chacha::rand_core::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha20Rng::seed_from_u64(self.seed);
+        let mut all: Vec<usize> = (0..n).collect();
+        // Partial Fisher-Yates: the first `count` places are the sample.
+        let k = self.count.min(n);
+        for i in 0..k {
+            let j = i + (rng.next_u64() % (n - i) as u64) as usize;
+            all.swap(i, j);
+        }
+        let mut picked = all[..k].to_vec();
+        picked.sort_unstable();
+        picked
+    }
+}
+
+/// Recompute the manifest's artifacts (of `figure`, or all, or a `sample` of them with
+/// their inputs) in `scratch` and compare.
 /// `original` is the cache the manifest was made from, if still present (for float
 /// differences; without it only hashes are compared).
 pub fn audit(
     manifest: &AuditManifest,
     figure: Option<&str>,
+    sample: Option<Sample>,
     scratch: &Store,
     original: Option<&Store>,
     jobs: usize,
@@ -232,6 +260,10 @@ pub fn audit(
     };
     let plan =
         Plan::new(&manifest.profile, &manifest.config, &figures).map_err(|e| e.to_string())?;
+    let plan = match sample {
+        Some(s) => plan.restricted(&s.pick(plan.tasks.len())),
+        None => plan,
+    };
     let listed: BTreeMap<&str, &AuditEntry> = manifest
         .artifacts
         .iter()

@@ -259,6 +259,32 @@ impl Plan {
             .sum()
     }
 
+    /// The plan cut down to the tasks `keep` and everything they need (their inputs,
+    /// transitively), in the original order with the inputs renumbered.
+    pub fn restricted(&self, keep: &[usize]) -> Plan {
+        let mut needed = vec![false; self.tasks.len()];
+        let mut stack: Vec<usize> = keep.to_vec();
+        while let Some(i) = stack.pop() {
+            if !needed[i] {
+                needed[i] = true;
+                stack.extend(&self.tasks[i].inputs);
+            }
+        }
+        let mut index = vec![usize::MAX; self.tasks.len()];
+        let mut out = Plan {
+            figures: self.figures.clone(),
+            ..Plan::default()
+        };
+        for (i, t) in self.tasks.iter().enumerate().filter(|(i, _)| needed[*i]) {
+            index[i] = out.tasks.len();
+            let mut t = t.clone();
+            t.inputs = t.inputs.iter().map(|&j| index[j]).collect();
+            out.by_key.insert(t.key.clone(), out.tasks.len());
+            out.tasks.push(t);
+        }
+        out
+    }
+
     pub fn stage_tasks(&self, stage: Stage) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&i| self.tasks[i].stage == stage)
