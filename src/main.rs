@@ -290,66 +290,8 @@ fn try_main() -> Result<()> {
         Cmd::Run { args, jobs } => {
             run_pipeline(&args, jobs)?;
         }
-        Cmd::Verify { mut args, jobs } => {
-            if !args.figures.is_empty() && !args.figures.iter().any(|f| f == CLAIMS) {
-                args.figures.push(CLAIMS.to_string());
-            }
-            let out = run_pipeline(&args, jobs)?;
-            let path = out.join("claims.csv");
-            let claims = read_claims(&path).map_err(anyhow::Error::msg)?;
-            for c in &claims {
-                println!("claim {:>2} {:<10} {}", c.id, c.verdict.label(), c.claim);
-            }
-            let failed: Vec<String> = claims
-                .iter()
-                .filter(|c| c.verdict == Verdict::Fail)
-                .map(|c| c.id.to_string())
-                .collect();
-            println!(
-                "table with the numbers: {}",
-                out.join("claims.md").display()
-            );
-            anyhow::ensure!(
-                failed.is_empty(),
-                "{} of {} claims fail: {}",
-                failed.len(),
-                claims.len(),
-                failed.join(", ")
-            );
-        }
-        Cmd::Status { args } => {
-            let (_, profile) = load_profile(&args)?;
-            let plan = Plan::new(&args.profile, &profile, &args.figures)?;
-            let store = Store::new(&args.cache);
-            let out = args
-                .out
-                .clone()
-                .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
-            let locked = AuditManifest::load(&out.join("audit.toml")).ok();
-            use std::io::Write;
-            let mut stdout = std::io::stdout().lock();
-            let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
-            for t in &plan.tasks {
-                let (line, word) = status_line(t, &store, locked.as_ref());
-                *counts.entry(word).or_default() += 1;
-                // A closed pipe (`| head`) ends the listing quietly.
-                if !args.quiet && writeln!(stdout, "{line}").is_err() {
-                    return Ok(());
-                }
-            }
-            let summary: Vec<String> = ["cached", "stale", "corrupt", "missing"]
-                .iter()
-                .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
-                .collect();
-            let _ = writeln!(
-                stdout,
-                "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps",
-                plan.tasks.len(),
-                args.profile,
-                summary.join(", "),
-                plan.estimated_work()
-            );
-        }
+        Cmd::Verify { args, jobs } => verify(args, jobs)?,
+        Cmd::Status { args } => status(args)?,
         Cmd::Audit {
             manifest,
             figure,
@@ -359,38 +301,16 @@ fn try_main() -> Result<()> {
             sample,
             sample_seed,
             jobs,
-        } => {
-            let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
-            let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
-            let mut lines = check_published(&m, published_dir, figure.as_deref());
-            if files_only {
-                return report_audit(&lines);
-            }
-            let temp = scratch.is_none();
-            let scratch = scratch.unwrap_or_else(|| {
-                std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
-            });
-            let original = Store::new(&cache);
-            lines.extend(
-                audit(
-                    &m,
-                    figure.as_deref(),
-                    sample.map(|count| Sample {
-                        count,
-                        seed: sample_seed,
-                    }),
-                    &Store::new(&scratch),
-                    cache.exists().then_some(&original),
-                    jobs.unwrap_or_else(default_jobs).max(1),
-                    &log_line,
-                )
-                .map_err(anyhow::Error::msg)?,
-            );
-            if temp {
-                let _ = std::fs::remove_dir_all(&scratch);
-            }
-            report_audit(&lines)?;
-        }
+        } => audit_cmd(
+            manifest,
+            figure,
+            cache,
+            scratch,
+            files_only,
+            sample,
+            sample_seed,
+            jobs,
+        )?,
         Cmd::Generate {
             width,
             length,
@@ -399,42 +319,15 @@ fn try_main() -> Result<()> {
             midpoints,
             merge_tolerance,
             out,
-        } => {
-            let params = GenerateParams {
-                width,
-                length,
-                density,
-                seed,
-                midpoints,
-                merge_tolerance: merge_tolerance
-                    .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
-            };
-            let (net, report) = generate(&params)?;
-            let meta = NetworkMeta::new(&params, &report, &net);
-            write_dir(&out, &net, &meta)?;
-            let (free, bottom, top) = net.role_counts();
-            println!(
-                "network: L/l_c = {:.4} (target {}), l_c = {:.6}; {} filaments deposited, {} kept \
-                 ({} removed as dangling, {} not connected to both plates); {} crossings, {} crosslinks, \
-                 {} merged; nodes {} (free {free}, bottom {bottom}, top {top}), segments {}, bends {}; \
-                 shortest segment {:.3e}",
-                report.measured_density,
-                params.density,
-                report.l_c,
-                report.filaments_deposited,
-                report.filaments_kept,
-                report.filaments_removed_dangling,
-                report.filaments_removed_disconnected,
-                report.crossings,
-                report.crosslinks,
-                report.merges,
-                net.nodes.len(),
-                net.segments.len(),
-                net.bends.len(),
-                report.shortest_segment
-            );
-            println!("written to {}", out.display());
-        }
+        } => generate_cmd(
+            width,
+            length,
+            density,
+            seed,
+            midpoints,
+            merge_tolerance,
+            out,
+        )?,
         Cmd::Bench(args) => cli::bench::run(args)?,
         Cmd::Shear {
             network,
@@ -442,45 +335,216 @@ fn try_main() -> Result<()> {
             save_states,
             resume,
             out,
-        } => {
-            params.validate()?;
-            let stored = read_dir(&network)
-                .with_context(|| format!("reading network {}", network.display()))?;
-            run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
-                println!("{m}")
-            })?;
-        }
+        } => shear(network, params, save_states, resume, out)?,
         Cmd::Draw {
             network,
             state,
             out,
             size,
-        } => {
-            let stored = read_dir(&network)
-                .with_context(|| format!("reading network {}", network.display()))?;
-            let loaded = match &state {
-                Some(path) => {
-                    let (sm, pos) = read_state(path, stored.net.nodes.len())?;
-                    anyhow::ensure!(
-                        sm.network_sha256 == stored.digest(),
-                        "{}: the state belongs to another network (network_sha256 {} differs from {})",
-                        path.display(),
-                        sm.network_sha256,
-                        stored.digest()
-                    );
-                    Some((sm, pos))
-                }
-                None => None,
-            };
-            draw_state(
-                &stored,
-                loaded.as_ref().map(|(m, p)| (m, p.as_slice())),
-                &out,
-                size,
-            )?;
-            println!("drawn to {}", out.display());
+        } => draw(network, state, out, size)?,
+    }
+    Ok(())
+}
+
+/// `mikado verify`.
+fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
+    if !args.figures.is_empty() && !args.figures.iter().any(|f| f == CLAIMS) {
+        args.figures.push(CLAIMS.to_string());
+    }
+    let out = run_pipeline(&args, jobs)?;
+    let path = out.join("claims.csv");
+    let claims = read_claims(&path).map_err(anyhow::Error::msg)?;
+    for c in &claims {
+        println!("claim {:>2} {:<10} {}", c.id, c.verdict.label(), c.claim);
+    }
+    let failed: Vec<String> = claims
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .map(|c| c.id.to_string())
+        .collect();
+    println!(
+        "table with the numbers: {}",
+        out.join("claims.md").display()
+    );
+    anyhow::ensure!(
+        failed.is_empty(),
+        "{} of {} claims fail: {}",
+        failed.len(),
+        claims.len(),
+        failed.join(", ")
+    );
+    Ok(())
+}
+
+/// `mikado status`.
+fn status(args: PipelineArgs) -> Result<()> {
+    let (_, profile) = load_profile(&args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    let store = Store::new(&args.cache);
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    let locked = AuditManifest::load(&out.join("audit.toml")).ok();
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+    for t in &plan.tasks {
+        let (line, word) = status_line(t, &store, locked.as_ref());
+        *counts.entry(word).or_default() += 1;
+        // A closed pipe (`| head`) ends the listing quietly.
+        if !args.quiet && writeln!(stdout, "{line}").is_err() {
+            return Ok(());
         }
     }
+    let summary: Vec<String> = ["cached", "stale", "corrupt", "missing"]
+        .iter()
+        .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
+        .collect();
+    let _ = writeln!(
+        stdout,
+        "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps",
+        plan.tasks.len(),
+        args.profile,
+        summary.join(", "),
+        plan.estimated_work()
+    );
+    Ok(())
+}
+
+/// `mikado audit`.
+fn audit_cmd(
+    manifest: PathBuf,
+    figure: Option<String>,
+    cache: PathBuf,
+    scratch: Option<PathBuf>,
+    files_only: bool,
+    sample: Option<usize>,
+    sample_seed: u64,
+    jobs: Option<usize>,
+) -> Result<()> {
+    let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
+    let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+    let mut lines = check_published(&m, published_dir, figure.as_deref());
+    if files_only {
+        return report_audit(&lines);
+    }
+    let temp = scratch.is_none();
+    let scratch = scratch.unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
+    });
+    let original = Store::new(&cache);
+    lines.extend(
+        audit(
+            &m,
+            figure.as_deref(),
+            sample.map(|count| Sample {
+                count,
+                seed: sample_seed,
+            }),
+            &Store::new(&scratch),
+            cache.exists().then_some(&original),
+            jobs.unwrap_or_else(default_jobs).max(1),
+            &log_line,
+        )
+        .map_err(anyhow::Error::msg)?,
+    );
+    if temp {
+        let _ = std::fs::remove_dir_all(&scratch);
+    }
+    report_audit(&lines)?;
+    Ok(())
+}
+
+/// `mikado generate`.
+fn generate_cmd(
+    width: f64,
+    length: f64,
+    density: f64,
+    seed: u64,
+    midpoints: u32,
+    merge_tolerance: Option<f64>,
+    out: PathBuf,
+) -> Result<()> {
+    let params = GenerateParams {
+        width,
+        length,
+        density,
+        seed,
+        midpoints,
+        merge_tolerance: merge_tolerance
+            .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
+    };
+    let (net, report) = generate(&params)?;
+    let meta = NetworkMeta::new(&params, &report, &net);
+    write_dir(&out, &net, &meta)?;
+    let (free, bottom, top) = net.role_counts();
+    println!(
+            "network: L/l_c = {:.4} (target {}), l_c = {:.6}; {} filaments deposited, {} kept \
+             ({} removed as dangling, {} not connected to both plates); {} crossings, {} crosslinks, \
+             {} merged; nodes {} (free {free}, bottom {bottom}, top {top}), segments {}, bends {}; \
+             shortest segment {:.3e}",
+            report.measured_density,
+            params.density,
+            report.l_c,
+            report.filaments_deposited,
+            report.filaments_kept,
+            report.filaments_removed_dangling,
+            report.filaments_removed_disconnected,
+            report.crossings,
+            report.crosslinks,
+            report.merges,
+            net.nodes.len(),
+            net.segments.len(),
+            net.bends.len(),
+            report.shortest_segment
+        );
+    println!("written to {}", out.display());
+    Ok(())
+}
+
+/// `mikado shear`.
+fn shear(
+    network: PathBuf,
+    params: ShearParams,
+    save_states: Vec<f64>,
+    resume: bool,
+    out: PathBuf,
+) -> Result<()> {
+    params.validate()?;
+    let stored =
+        read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
+        println!("{m}")
+    })?;
+    Ok(())
+}
+
+/// `mikado draw`.
+fn draw(network: PathBuf, state: Option<PathBuf>, out: PathBuf, size: u32) -> Result<()> {
+    let stored =
+        read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    let loaded = match &state {
+        Some(path) => {
+            let (sm, pos) = read_state(path, stored.net.nodes.len())?;
+            anyhow::ensure!(
+                sm.network_sha256 == stored.digest(),
+                "{}: the state belongs to another network (network_sha256 {} differs from {})",
+                path.display(),
+                sm.network_sha256,
+                stored.digest()
+            );
+            Some((sm, pos))
+        }
+        None => None,
+    };
+    draw_state(
+        &stored,
+        loaded.as_ref().map(|(m, p)| (m, p.as_slice())),
+        &out,
+        size,
+    )?;
+    println!("drawn to {}", out.display());
     Ok(())
 }
 
