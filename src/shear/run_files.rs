@@ -293,8 +293,27 @@ pub fn read_state(
     csv_path: &Path,
     n_nodes: usize,
 ) -> Result<(StateMeta, Vec<crate::geom::Vec2>), RunFileError> {
-    // The file asked for first, so that a wrong name is reported as given.
-    let text = std::fs::read_to_string(csv_path).map_err(io_err(csv_path))?;
+    // The file asked for first, so that a wrong name is reported as given, with the states
+    // that are there.
+    let text = std::fs::read_to_string(csv_path).map_err(|err| {
+        let mut saved: Vec<String> = csv_path
+            .parent()
+            .and_then(|d| std::fs::read_dir(d).ok())
+            .into_iter()
+            .flatten()
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n.starts_with("state-") && n.ends_with(".csv"))
+            .collect();
+        saved.sort();
+        RunFileError::Format {
+            path: csv_path.to_path_buf(),
+            msg: if saved.is_empty() {
+                err.to_string()
+            } else {
+                format!("{err}; saved states there: {}", saved.join(", "))
+            },
+        }
+    })?;
     let meta_path = csv_path.with_extension("toml");
     let t = std::fs::read_to_string(&meta_path).map_err(|err| RunFileError::Format {
         path: meta_path.clone(),
@@ -411,7 +430,10 @@ pub fn run_to_files(
                 &shear.u,
                 &meta.network_sha256,
             )?;
-            log(&format!("state saved to {}", p.display()));
+            log(&format!(
+                "state saved to {} (state files number the steps from 0)",
+                p.display()
+            ));
         }
         let state = (shear.gamma, shear.last_sigma());
         write_progress(&paths, &mut meta, &steps, state, &shear.u, shear.previous())?;
