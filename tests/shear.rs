@@ -237,6 +237,24 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             without_seconds(&read(&c)),
             "{solver} {predictor:?}"
         );
+        // A resume from a changed state file is refused, naming it.
+        let partial = run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
+        assert_eq!(partial.steps_done, 4);
+        let state = dir.join("c.state.csv");
+        let text = std::fs::read_to_string(&state).unwrap();
+        // One displacement (`dof,u,u_prev`: the middle column) moved by 1e-9.
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let f: Vec<String> = lines[1].split(',').map(String::from).collect();
+        lines[1] = format!("{},{},{}", f[0], f[1].parse::<f64>().unwrap() + 1e-9, f[2]);
+        std::fs::write(&state, lines.join("\n") + "\n").unwrap();
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.state.csv") && err.contains("changed"),
+            "{err}"
+        );
+        run_to_files(&s, &params, &[], false, &c, None, quiet).unwrap();
         // A resume with other parameters is refused, naming the file.
         let other = ShearParams {
             kappa: 1e-4,

@@ -53,6 +53,8 @@ pub struct RunPaths {
     pub csv: PathBuf,
     pub meta: PathBuf,
     pub state: PathBuf,
+    /// The sha256 of `state`, written with it and checked on `--resume`.
+    pub state_sha256: PathBuf,
     pub states_dir: PathBuf,
 }
 
@@ -67,6 +69,7 @@ impl RunPaths {
             csv: csv.to_path_buf(),
             meta: with(".toml"),
             state: with(".state.csv"),
+            state_sha256: with(".state.sha256"),
             states_dir: with(".states"),
         }
     }
@@ -146,6 +149,8 @@ pub fn write_progress(
     }
     meta.state_prev_gamma = previous.map(|(g, _)| g);
     write_atomic(&paths.state, state.as_bytes()).map_err(io_err(&paths.state))?;
+    let sha = crate::hash::sha256_hex(state.as_bytes());
+    write_atomic(&paths.state_sha256, sha.as_bytes()).map_err(io_err(&paths.state_sha256))?;
     meta.steps_done = steps.len();
     meta.complete = steps.len() == meta.schedule.len();
     meta.seconds = steps.iter().map(|s| s.seconds).sum();
@@ -195,6 +200,14 @@ pub fn read_progress(
     }
     let steps: Vec<Step> = rows.iter().map(Row::step).collect();
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
+    let recorded = std::fs::read_to_string(&paths.state_sha256).unwrap_or_default();
+    if crate::hash::sha256_hex(text.as_bytes()) != recorded.trim() {
+        return Err(mismatch(format!(
+            "{} does not match the sha256 recorded in {}: the state was changed or truncated",
+            paths.state.display(),
+            paths.state_sha256.display()
+        )));
+    }
     let mut u = Vec::with_capacity(n_dof);
     let mut u_prev = Vec::with_capacity(n_dof);
     for (i, line) in text.lines().enumerate().skip(1) {
