@@ -32,50 +32,12 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     /// Build a seeded 2D Mikado network and write it as a CSV directory.
-    Generate {
-        /// W: box width and plate separation (the same length unit as L).
-        #[arg(long)]
-        width: f64,
-        /// L: filament length.
-        #[arg(long, default_value_t = 1.0)]
-        length: f64,
-        /// Target L/l_c.
-        #[arg(long)]
-        density: f64,
-        /// Seed of the random deposition (ChaCha20): the same seed and parameters give the
-        /// same bytes.
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        /// Midpoints between consecutive crosslinks.
-        #[arg(long, default_value_t = 1)]
-        midpoints: u32,
-        /// Merge anchors closer than this along a filament (absolute length) [default: 5e-5 L].
-        #[arg(long, value_name = "LENGTH")]
-        merge_tolerance: Option<f64>,
-        /// Output directory.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Generate(GenerateArgs),
     /// Benchmarks: network generation, speed against accuracy of the minimizers on one
     /// strain step, and whole shear runs solver against solver (`--only shear`).
     Bench(cli::bench::BenchArgs),
     /// Shear a network stepwise and write the stresses, energies, moduli and B per step.
-    Shear {
-        /// The network directory (written by `generate`).
-        #[arg(long)]
-        network: PathBuf,
-        #[command(flatten)]
-        params: ShearParams,
-        /// Save node positions at the steps nearest these strains (comma separated).
-        #[arg(long, value_delimiter = ',')]
-        save_states: Vec<f64>,
-        /// Continue an interrupted run with the same network and parameters.
-        #[arg(long)]
-        resume: bool,
-        /// The run CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Shear(ShearArgs),
     /// Run the pipeline of pipeline.toml: compute what the selected figures need (cached
     /// artifacts are reused) and write the figures and their audit manifest.
     Run {
@@ -102,50 +64,105 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
     },
-    /// Recompute the artifacts listed in an audit manifest from their seeds, in a scratch
-    /// cache, and compare them with the manifest, artifact by artifact.
-    Audit {
-        /// The audit manifest of a profile's outputs (figures/<profile>/audit.toml).
-        manifest: PathBuf,
-        /// Only this figure's artifacts (and what they need).
-        #[arg(long)]
-        figure: Option<String>,
-        /// The cache the manifest was made from (for float differences).
-        #[arg(long, default_value = "cache")]
-        cache: PathBuf,
-        /// Scratch cache (default: a new temporary directory, removed afterwards).
-        #[arg(long)]
-        scratch: Option<PathBuf>,
-        /// Only check the published files beside the manifest against its hashes (seconds,
-        /// no recomputation).
-        #[arg(long)]
-        files_only: bool,
-        /// Recompute only K artifacts drawn at random (with what they need), instead of all.
-        #[arg(long, value_name = "K")]
-        sample: Option<usize>,
-        /// The seed of the sample's draw (the same seed draws the same artifacts).
-        #[arg(long = "seed", default_value_t = 1, requires = "sample")]
-        sample_seed: u64,
-        /// Independent artifacts recomputed at once (default: all cores).
-        #[arg(short, long)]
-        jobs: Option<usize>,
-    },
+    /// Check the published files beside an audit manifest against its hashes, then recompute
+    /// the artifacts it lists (all, one figure's, or a random sample) from their seeds in a
+    /// scratch cache and compare them with the manifest, artifact by artifact.
+    Audit(AuditArgs),
     /// Draw a network as SVG: the reference state, or a saved strained state coloured by
     /// segment strain (red stretched, blue compressed).
-    Draw {
-        /// The network directory (written by `generate`).
-        #[arg(long)]
-        network: PathBuf,
-        /// A state saved by `shear --save-states` (RUN.states/state-NNN.csv).
-        #[arg(long)]
-        state: Option<PathBuf>,
-        /// The SVG file to write.
-        #[arg(long)]
-        out: PathBuf,
-        /// Picture size in pixels.
-        #[arg(long, default_value_t = 600)]
-        size: u32,
-    },
+    Draw(DrawArgs),
+}
+
+/// The flags of `mikado audit`.
+#[derive(clap::Args)]
+struct AuditArgs {
+    /// The audit manifest of a profile's outputs (figures/<profile>/audit.toml).
+    manifest: PathBuf,
+    /// Only this figure's artifacts (and what they need).
+    #[arg(long)]
+    figure: Option<String>,
+    /// The cache the manifest was made from (for float differences).
+    #[arg(long, default_value = "cache")]
+    cache: PathBuf,
+    /// Scratch cache (default: a new temporary directory, removed afterwards).
+    #[arg(long)]
+    scratch: Option<PathBuf>,
+    /// Only check the published files beside the manifest against its hashes (seconds,
+    /// no recomputation).
+    #[arg(long)]
+    files_only: bool,
+    /// Recompute only K artifacts drawn at random (with what they need), instead of all.
+    #[arg(long, value_name = "K")]
+    sample: Option<usize>,
+    /// The seed of the sample's draw (the same seed draws the same artifacts).
+    #[arg(long = "seed", default_value_t = 1, requires = "sample")]
+    sample_seed: u64,
+    /// Independent artifacts recomputed at once (default: all cores).
+    #[arg(short, long)]
+    jobs: Option<usize>,
+}
+
+/// The flags of `mikado generate`.
+#[derive(clap::Args)]
+struct GenerateArgs {
+    /// W: box width and plate separation (the same length unit as L).
+    #[arg(long)]
+    width: f64,
+    /// L: filament length.
+    #[arg(long, default_value_t = 1.0)]
+    length: f64,
+    /// Target L/l_c.
+    #[arg(long)]
+    density: f64,
+    /// Seed of the random deposition (ChaCha20): the same seed and parameters give the
+    /// same bytes.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Midpoints between consecutive crosslinks.
+    #[arg(long, default_value_t = 1)]
+    midpoints: u32,
+    /// Merge anchors closer than this along a filament (absolute length) [default: 5e-5 L].
+    #[arg(long, value_name = "LENGTH")]
+    merge_tolerance: Option<f64>,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The flags of `mikado shear`.
+#[derive(clap::Args)]
+struct ShearArgs {
+    /// The network directory (written by `generate`).
+    #[arg(long)]
+    network: PathBuf,
+    #[command(flatten)]
+    params: ShearParams,
+    /// Save node positions at the steps nearest these strains (comma separated).
+    #[arg(long, value_delimiter = ',')]
+    save_states: Vec<f64>,
+    /// Continue an interrupted run with the same network and parameters.
+    #[arg(long)]
+    resume: bool,
+    /// The run CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// The flags of `mikado draw`.
+#[derive(clap::Args)]
+struct DrawArgs {
+    /// The network directory (written by `generate`).
+    #[arg(long)]
+    network: PathBuf,
+    /// A state saved by `shear --save-states` (RUN.states/state-NNN.csv).
+    #[arg(long)]
+    state: Option<PathBuf>,
+    /// The SVG file to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Picture size in pixels.
+    #[arg(long, default_value_t = 600)]
+    size: u32,
 }
 
 /// Where the pipeline reads its declaration and keeps its cache.
@@ -292,56 +309,11 @@ fn try_main() -> Result<()> {
         }
         Cmd::Verify { args, jobs } => verify(args, jobs)?,
         Cmd::Status { args } => status(args)?,
-        Cmd::Audit {
-            manifest,
-            figure,
-            cache,
-            scratch,
-            files_only,
-            sample,
-            sample_seed,
-            jobs,
-        } => audit_cmd(
-            manifest,
-            figure,
-            cache,
-            scratch,
-            files_only,
-            sample,
-            sample_seed,
-            jobs,
-        )?,
-        Cmd::Generate {
-            width,
-            length,
-            density,
-            seed,
-            midpoints,
-            merge_tolerance,
-            out,
-        } => generate_cmd(
-            width,
-            length,
-            density,
-            seed,
-            midpoints,
-            merge_tolerance,
-            out,
-        )?,
+        Cmd::Audit(a) => audit_cmd(a)?,
+        Cmd::Generate(a) => generate_cmd(a)?,
         Cmd::Bench(args) => cli::bench::run(args)?,
-        Cmd::Shear {
-            network,
-            params,
-            save_states,
-            resume,
-            out,
-        } => shear(network, params, save_states, resume, out)?,
-        Cmd::Draw {
-            network,
-            state,
-            out,
-            size,
-        } => draw(network, state, out, size)?,
+        Cmd::Shear(a) => shear(a)?,
+        Cmd::Draw(a) => draw(a)?,
     }
     Ok(())
 }
@@ -413,16 +385,17 @@ fn status(args: PipelineArgs) -> Result<()> {
 }
 
 /// `mikado audit`.
-fn audit_cmd(
-    manifest: PathBuf,
-    figure: Option<String>,
-    cache: PathBuf,
-    scratch: Option<PathBuf>,
-    files_only: bool,
-    sample: Option<usize>,
-    sample_seed: u64,
-    jobs: Option<usize>,
-) -> Result<()> {
+fn audit_cmd(a: AuditArgs) -> Result<()> {
+    let AuditArgs {
+        manifest,
+        figure,
+        cache,
+        scratch,
+        files_only,
+        sample,
+        sample_seed,
+        jobs,
+    } = a;
     let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
     let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
     let mut lines = check_published(&m, published_dir, figure.as_deref());
@@ -457,15 +430,16 @@ fn audit_cmd(
 }
 
 /// `mikado generate`.
-fn generate_cmd(
-    width: f64,
-    length: f64,
-    density: f64,
-    seed: u64,
-    midpoints: u32,
-    merge_tolerance: Option<f64>,
-    out: PathBuf,
-) -> Result<()> {
+fn generate_cmd(a: GenerateArgs) -> Result<()> {
+    let GenerateArgs {
+        width,
+        length,
+        density,
+        seed,
+        midpoints,
+        merge_tolerance,
+        out,
+    } = a;
     let params = GenerateParams {
         width,
         length,
@@ -504,13 +478,14 @@ fn generate_cmd(
 }
 
 /// `mikado shear`.
-fn shear(
-    network: PathBuf,
-    params: ShearParams,
-    save_states: Vec<f64>,
-    resume: bool,
-    out: PathBuf,
-) -> Result<()> {
+fn shear(a: ShearArgs) -> Result<()> {
+    let ShearArgs {
+        network,
+        params,
+        save_states,
+        resume,
+        out,
+    } = a;
     params.validate()?;
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
@@ -521,7 +496,13 @@ fn shear(
 }
 
 /// `mikado draw`.
-fn draw(network: PathBuf, state: Option<PathBuf>, out: PathBuf, size: u32) -> Result<()> {
+fn draw(a: DrawArgs) -> Result<()> {
+    let DrawArgs {
+        network,
+        state,
+        out,
+        size,
+    } = a;
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
     let loaded = match &state {

@@ -53,6 +53,21 @@ fn scratch(name: &str) -> PathBuf {
 
 fn quiet(_: &str) {}
 
+/// `mikado run --profile tiny -q` on `config` and `cache`, publishing to `out`, with `extra`
+/// flags.
+fn mikado_run(config: &Path, cache: &Path, out: &Path, extra: &[&str]) -> std::process::Command {
+    let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"));
+    c.args(["run", "--profile", "tiny", "-q"])
+        .args(extra)
+        .arg("--config")
+        .arg(config)
+        .arg("--cache")
+        .arg(cache)
+        .arg("--out")
+        .arg(out);
+    c
+}
+
 fn plan_of(text: &str, figures: &[&str]) -> (mikado::pipeline::config::Profile, Plan) {
     let file = PipelineFile::parse(text, Path::new("test.toml")).unwrap();
     let p = file.profiles["tiny"].clone();
@@ -151,16 +166,10 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     assert!(out.join("fig1.svg").exists());
     let manifest = AuditManifest::load(&path).unwrap();
     let audit_store = Store::new(scratch("audit"));
-    let lines = audit(
-        &manifest,
-        Some("fig2"),
-        None,
-        &audit_store,
-        Some(&one),
-        2,
-        &quiet,
-    )
-    .unwrap();
+    let audit_fig2 = |m: &AuditManifest| {
+        audit(m, Some("fig2"), None, &audit_store, Some(&one), 2, &quiet).unwrap()
+    };
+    let lines = audit_fig2(&manifest);
     assert!(!lines.is_empty());
     for l in &lines {
         assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
@@ -174,16 +183,7 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
         .unwrap();
     let file = e.outputs.keys().next().unwrap().clone();
     e.outputs.insert(file, "0".repeat(64));
-    let lines = audit(
-        &forged,
-        Some("fig2"),
-        None,
-        &audit_store,
-        Some(&one),
-        2,
-        &quiet,
-    )
-    .unwrap();
+    let lines = audit_fig2(&forged);
     assert!(lines.iter().any(|l| !l.matched));
     // A sampled audit recomputes the drawn artifacts and what they need, no more, and the
     // same seed draws the same ones.
@@ -383,14 +383,7 @@ fn two_runs_started_together_on_one_cache_both_finish_with_the_same_complete_out
     std::fs::write(&config, TINY).unwrap();
     let cache = dir.join("cache");
     let run = |out: &str| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
-            .args(["run", "--profile", "tiny", "-q", "-j", "2"])
-            .arg("--config")
-            .arg(&config)
-            .arg("--cache")
-            .arg(&cache)
-            .arg("--out")
-            .arg(dir.join(out))
+        mikado_run(&config, &cache, &dir.join(out), &["-j", "2"])
             .spawn()
             .unwrap()
     };
@@ -453,14 +446,7 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
     std::fs::write(&config, TINY).unwrap();
     let out = dir.join("figures");
     let run = |cache: &Path| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
-            .args(["run", "--profile", "tiny", "-q", "--figure", "fig2"])
-            .arg("--config")
-            .arg(&config)
-            .arg("--cache")
-            .arg(cache)
-            .arg("--out")
-            .arg(&out)
+        mikado_run(&config, cache, &out, &["--figure", "fig2"])
             .output()
             .unwrap()
     };
@@ -490,12 +476,7 @@ fn a_run_far_beyond_the_work_bound_needs_yes() {
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("pipeline.toml");
     std::fs::write(&config, TINY.replace("steps = 5", "steps = 100000000")).unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
-        .args(["run", "--profile", "tiny", "-q"])
-        .arg("--config")
-        .arg(&config)
-        .arg("--cache")
-        .arg(dir.join("cache"))
+    let out = mikado_run(&config, &dir.join("cache"), &dir.join("figures"), &[])
         .output()
         .unwrap();
     assert!(!out.status.success());
