@@ -183,10 +183,12 @@ struct PipelineArgs {
     /// Where the figures and the audit manifest go (default: figures/<profile>).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Run even when the estimated work is above the bound (see `mikado run --help`).
+    /// run and verify: go ahead even when the estimated work of a cold run is above 5e8
+    /// degree-of-freedom steps (about 15 times the paper profile).
     #[arg(long)]
     yes: bool,
-    /// Only the summary (the default when stderr is not a terminal or CI is set).
+    /// Only the summary (for run and verify the default when stderr is not a terminal or CI
+    /// is set; status lists every artifact unless given).
     #[arg(long, short)]
     quiet: bool,
     /// Progress lines even when stderr is not a terminal.

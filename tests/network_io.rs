@@ -207,7 +207,13 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
         bend[0], bend[1], bend[2], bend[1], bend[4], 1, bend[6], bend[7]
     );
     let cases = [
-        ("segments.csv", 2, self_loop, "segments.csv:2", "a = b"),
+        (
+            "segments.csv",
+            2,
+            self_loop,
+            "segments.csv:2",
+            "found a = b",
+        ),
         (
             "segments.csv",
             2,

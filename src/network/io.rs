@@ -309,7 +309,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         };
         if s.a == s.b {
             return Err(format!(
-                "a = b = {}: a segment joins two different nodes",
+                "expected two different nodes a and b, found a = b = {}",
                 s.a
             ));
         }

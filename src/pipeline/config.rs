@@ -183,11 +183,9 @@ pub const CLAIM_FIGURES: [&str; 4] = ["fig2", "fig3", "fig4", "fig5"];
 /// A `pipeline.toml` that cannot be used: names the file, the key and what was expected.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
-    #[error("{path}: {source}")]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    // The OS error is part of the message, not a chained source: printed once.
+    #[error("{path}: {err}")]
+    Read { path: PathBuf, err: std::io::Error },
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },
     #[error("{path}: {key}: expected {expected}, got {got}")]
@@ -201,9 +199,9 @@ pub enum ConfigError {
 
 impl PipelineFile {
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        let text = std::fs::read_to_string(path).map_err(|err| ConfigError::Read {
             path: path.to_path_buf(),
-            source,
+            err,
         })?;
         Self::parse(&text, path)
     }
@@ -235,7 +233,7 @@ impl PipelineFile {
                 "one of the declared profiles ({})",
                 self.profiles.keys().cloned().collect::<Vec<_>>().join(", ")
             ),
-            got: "nothing".into(),
+            got: format!("no profile `{name}` in the file"),
         })
     }
 }

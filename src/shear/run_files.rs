@@ -194,8 +194,8 @@ pub fn read_progress(
     }
     if meta.params != expect.params {
         return Err(mismatch(format!(
-            "its parameters differ: {:?} vs {:?}",
-            meta.params, expect.params
+            "its parameters differ: {}",
+            param_differences(&meta.params, &expect.params)
         )));
     }
     let steps: Vec<Step> = rows.iter().map(Row::step).collect();
@@ -337,7 +337,11 @@ pub fn read_state(
     })?;
     let meta: StateMeta = toml::from_str(&t).map_err(|e| RunFileError::Format {
         path: meta_path.clone(),
-        msg: e.to_string(),
+        msg: format!(
+            "{} is not a state saved by `shear --save-states` (those are RUN.states/state-NNN.csv, each with its .toml): {}",
+            csv_path.display(),
+            e.message()
+        ),
     })?;
     let mut pos = Vec::with_capacity(n_nodes);
     for (i, line) in text.lines().enumerate().skip(1) {
@@ -462,6 +466,24 @@ pub fn run_to_files(
         paths.csv.display()
     ));
     Ok(meta)
+}
+
+/// The parameters that differ between a saved run and this one, as `key: saved A, now B`.
+fn param_differences(saved: &ShearParams, now: &ShearParams) -> String {
+    let table = |p: &ShearParams| match toml::Value::try_from(p) {
+        Ok(toml::Value::Table(t)) => t,
+        _ => toml::value::Table::new(),
+    };
+    let (a, b) = (table(saved), table(now));
+    let diffs: Vec<String> = a
+        .iter()
+        .filter(|(k, v)| b.get(*k) != Some(*v))
+        .map(|(k, v)| {
+            let now = b.get(k).map_or("none".to_string(), |x| x.to_string());
+            format!("{k}: run.toml has {v}, this run {now}")
+        })
+        .collect();
+    diffs.join("; ")
 }
 
 /// Read a finished or partial run: its metadata and CSV rows (every float finite or empty).
