@@ -233,8 +233,14 @@ fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
+/// The progress of a recomputation: told when stderr is a terminal (and CI is not set),
+/// failures and corrupt copies always, as for `run`.
 fn log_line(m: &str) {
-    eprintln!("{m}");
+    use std::io::IsTerminal;
+    let interactive = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    if interactive || m.contains("FAILED") || m.contains("corrupt") {
+        eprintln!("{m}");
+    }
 }
 
 fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {

@@ -447,8 +447,16 @@ pub fn run_to_files(
                 &shear.u,
                 &meta.network_sha256,
             )?;
+            let asked = save_states
+                .iter()
+                .min_by(|a, b| {
+                    let d = |w: f64| (gamma.abs().ln() - w.abs().ln()).abs();
+                    d(**a).total_cmp(&d(**b))
+                })
+                .copied()
+                .unwrap_or(gamma);
             log(&format!(
-                "state saved to {} (state files number the steps from 0)",
+                "state at gamma {gamma:.4} (the step nearest {asked}) saved to {} (state files number the steps from 0)",
                 p.display()
             ));
         }
