@@ -30,7 +30,7 @@ pub struct BenchArgs {
     /// Run only one part (default: generate and minimize).
     #[arg(long, value_enum)]
     only: Option<BenchPart>,
-    /// Box width W, in units of the filament length scale (mu = 1) [default: 7].
+    /// Box width W, in the length unit of L [default: 7].
     #[arg(long)]
     width: Option<f64>,
     /// Filament length L [default: 1; shear: 2].
