@@ -494,7 +494,19 @@ fn shear(a: ShearArgs) -> Result<()> {
         resume,
         out,
     } = a;
-    params.validate()?;
+    // Named as the flag the user typed, with the bound a relative check compares against.
+    params.validate().map_err(|e| {
+        let bound = match e.key {
+            "gamma_max" => format!(" (--gamma-min is {})", params.gamma_min),
+            _ => String::new(),
+        };
+        anyhow::anyhow!(
+            "--{}: expected {}, got {}{bound}",
+            e.key.replace('_', "-"),
+            e.expected,
+            e.got
+        )
+    })?;
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
     run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
