@@ -266,11 +266,11 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
         return Err(bad("length", "a finite number > 0", p.length));
     }
     if p.length >= p.width {
-        return Err(bad(
-            "length",
-            "a filament length below the width W",
-            p.length,
-        ));
+        return Err(GenerateError::Invalid {
+            key: "length",
+            expected: "a filament length L below the width W (widen the box or shorten L)",
+            got: format!("L = {} with W = {}", p.length, p.width),
+        });
     }
     if !(p.density.is_finite() && p.density > 0.0) {
         return Err(bad("density", "a finite L/l_c > 0", p.density));
