@@ -129,6 +129,15 @@ pub fn draw_state(
     out: &Path,
     size_px: u32,
 ) -> Result<Vec<f64>, PlotError> {
+    if let Some(dir) = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
+    {
+        return Err(PlotError {
+            path: out.to_path_buf(),
+            msg: format!("the folder {} does not exist", dir.display()),
+        });
+    }
     let m = &stored.meta;
     let title = format!(
         "W = {}, L = {}, L/l_c = {:.2}, seed {}",
