@@ -111,6 +111,14 @@ impl State {
     pub fn raw_residual(&self) -> f64 {
         max_abs(&self.g) / self.force_scale
     }
+    /// Move an evaluated trial point (`x`, its gradient `g` and value `v`) into the state;
+    /// the buffers get the old point, for reuse.
+    pub fn take(&mut self, x: &mut Vec<f64>, g: &mut Vec<f64>, v: Value) {
+        std::mem::swap(&mut self.x, x);
+        std::mem::swap(&mut self.g, g);
+        self.energy = v.energy;
+        self.force_scale = v.force_scale;
+    }
 }
 
 /// Iterations between refreshes of the round-off floor once the residual is near the

@@ -46,11 +46,8 @@ impl Trial {
     }
     /// Move the trial into the state.
     pub fn accept(&mut self, st: &mut State) {
-        std::mem::swap(&mut st.x, &mut self.x);
-        std::mem::swap(&mut st.g, &mut self.g);
         let v = self.value.expect("evaluated trial");
-        st.energy = v.energy;
-        st.force_scale = v.force_scale;
+        st.take(&mut self.x, &mut self.g, v);
     }
 }
 

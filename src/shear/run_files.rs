@@ -252,14 +252,18 @@ pub fn nearest_steps(schedule: &[f64], wanted: &[f64]) -> Vec<usize> {
         .iter()
         .filter_map(|&w| {
             (0..schedule.len()).min_by(|&a, &b| {
-                let d = |i: usize| (schedule[i].abs().ln() - w.abs().ln()).abs();
-                d(a).total_cmp(&d(b))
+                log_distance(schedule[a], w).total_cmp(&log_distance(schedule[b], w))
             })
         })
         .collect();
     out.sort_unstable();
     out.dedup();
     out
+}
+
+/// How far apart two strains are on the log-spaced schedule: |ln|a| - ln|b||.
+fn log_distance(a: f64, b: f64) -> f64 {
+    (a.abs().ln() - b.abs().ln()).abs()
 }
 
 /// Metadata of a saved state.
@@ -449,10 +453,7 @@ pub fn run_to_files(
             )?;
             let asked = save_states
                 .iter()
-                .min_by(|a, b| {
-                    let d = |w: f64| (gamma.abs().ln() - w.abs().ln()).abs();
-                    d(**a).total_cmp(&d(**b))
-                })
+                .min_by(|a, b| log_distance(gamma, **a).total_cmp(&log_distance(gamma, **b)))
                 .copied()
                 .unwrap_or(gamma);
             log(&format!(

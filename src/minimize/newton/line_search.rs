@@ -65,10 +65,7 @@ impl<'w> LineSearch<'w> {
             if !ok {
                 return;
             }
-            std::mem::swap(&mut st.x, &mut self.trial_x);
-            std::mem::swap(&mut st.g, &mut self.trial_g);
-            st.energy = v.energy;
-            st.force_scale = v.force_scale;
+            st.take(&mut self.trial_x, &mut self.trial_g, v);
             alpha = next;
             if dot(&st.g, p) >= 0.5 * d0 {
                 return;
@@ -148,10 +145,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for LineSearch<'_> {
             if finite
                 && (f <= f0 + 1e-4 * alpha * d0 || (f <= f0 + eps_f && max_abs(&self.trial_g) < g0))
             {
-                std::mem::swap(&mut st.x, &mut self.trial_x);
-                std::mem::swap(&mut st.g, &mut self.trial_g);
-                st.energy = f;
-                st.force_scale = v.force_scale;
+                st.take(&mut self.trial_x, &mut self.trial_g, v);
                 if alpha == 1.0 && dot(&st.g, &p) < 0.5 * d0 {
                     // The full step fell well short of the minimum along p (the projected
                     // model is stiffer than the energy): extend it while the energy falls.

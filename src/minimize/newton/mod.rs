@@ -34,9 +34,6 @@ pub struct Newton {
     /// Line search: steps taken with the exact Hessian and with the projected one, so far.
     pub exact_steps: u64,
     pub projected_steps: u64,
-    /// Trust region: conjugate-gradient iterations, and trial steps rejected, so far.
-    pub cg_iterations: u64,
-    pub rejected_steps: u64,
     /// Trust region: conjugate-gradient iterations of the last model step (decides whether
     /// the factor is still a good enough preconditioner).
     last_cg: u64,

@@ -43,6 +43,18 @@ pub struct TrustRegion<'w> {
     lag_ok: bool,
     trial_x: Vec<f64>,
     trial_g: Vec<f64>,
+    cg: CgWork,
+}
+
+/// The vectors of the conjugate-gradient iteration, kept across model steps: the step p,
+/// the model's gradient r = g + H p, z = M^-1 r, the direction d and H d.
+#[derive(Default)]
+struct CgWork {
+    p: Vec<f64>,
+    r: Vec<f64>,
+    z: Vec<f64>,
+    d: Vec<f64>,
+    hd: Vec<f64>,
 }
 
 /// Conjugate-gradient iterations per step at most.
@@ -56,9 +68,8 @@ const LAGGED_CG: u64 = 8;
 /// Accept a trial step when it achieves this fraction of the predicted decrease.
 const ETA_ACCEPT: f64 = 1e-4;
 
-/// The truncated conjugate-gradient solution of the model.
+/// The truncated conjugate-gradient solution of the model (the step itself is `CgWork::p`).
 struct ModelStep {
-    p: Vec<f64>,
     /// ||p||_M.
     norm: f64,
     /// The model's decrease -(g^T p + p^T H p / 2), >= 0.
@@ -78,6 +89,7 @@ impl<'w> TrustRegion<'w> {
             lag_ok: false,
             trial_x: Vec::new(),
             trial_g: Vec::new(),
+            cg: CgWork::default(),
         }
     }
 
@@ -117,48 +129,47 @@ impl<'w> TrustRegion<'w> {
     ) -> ModelStep {
         let n = g.len();
         let pat = obj.pattern();
-        let mut p = vec![0.0; n];
-        let mut r = g.to_vec();
-        let mut z = r.clone();
-        self.w.factor.solve(&mut z);
-        let mut rz = dot(&r, &z);
+        let CgWork { p, r, z, d, hd } = &mut self.cg;
+        p.clear();
+        p.resize(n, 0.0);
+        r.clear();
+        r.extend_from_slice(g);
+        z.clone_from(r);
+        self.w.factor.solve(z);
+        let mut rz = dot(r, z);
         let tol = forcing * rz.max(0.0).sqrt();
-        let mut d: Vec<f64> = z.iter().map(|v| -v).collect();
+        d.clear();
+        d.extend(z.iter().map(|v| -v));
+        hd.resize(n, 0.0);
         let (mut pmp, mut pmd, mut dmd) = (0.0f64, 0.0f64, rz);
-        let mut hd = vec![0.0; n];
         let mut on_edge = false;
         let mut iterations = 0u64;
         for _ in 0..MAX_CG {
             iterations += 1;
-            pat.mul(&self.hx, &d, &mut hd);
-            let dhd = dot(&d, &hd);
-            // Step length to the edge along d: ||p + t d||_M = radius.
-            let to_edge = || {
-                let disc = (pmd * pmd + dmd * (radius * radius - pmp)).max(0.0);
-                (-pmd + disc.sqrt()) / dmd
-            };
-            if !(dhd > 0.0) {
-                let t = to_edge();
-                p.iter_mut().zip(&d).for_each(|(p, d)| *p += t * d);
-                pmp = radius * radius;
-                on_edge = true;
-                break;
-            }
+            pat.mul(&self.hx, d, hd);
+            let dhd = dot(d, hd);
             let alpha = rz / dhd;
             let pmp_next = pmp + 2.0 * alpha * pmd + alpha * alpha * dmd;
-            if pmp_next >= radius * radius {
-                let t = to_edge();
-                p.iter_mut().zip(&d).for_each(|(p, d)| *p += t * d);
+            if !(dhd > 0.0) || pmp_next >= radius * radius {
+                // Negative curvature, or the step would leave the region: go to its edge
+                // along d, ||p + t d||_M = radius.
+                let disc = (pmd * pmd + dmd * (radius * radius - pmp)).max(0.0);
+                let t = (-pmd + disc.sqrt()) / dmd;
+                p.iter_mut().zip(d.iter()).for_each(|(p, d)| *p += t * d);
                 pmp = radius * radius;
                 on_edge = true;
                 break;
             }
-            p.iter_mut().zip(&d).for_each(|(p, d)| *p += alpha * d);
-            r.iter_mut().zip(&hd).for_each(|(r, h)| *r += alpha * h);
+            p.iter_mut()
+                .zip(d.iter())
+                .for_each(|(p, d)| *p += alpha * d);
+            r.iter_mut()
+                .zip(hd.iter())
+                .for_each(|(r, h)| *r += alpha * h);
             pmp = pmp_next;
-            z.clone_from(&r);
-            self.w.factor.solve(&mut z);
-            let rz_next = dot(&r, &z);
+            z.clone_from(r);
+            self.w.factor.solve(z);
+            let rz_next = dot(r, z);
             if rz_next.max(0.0).sqrt() <= tol {
                 break;
             }
@@ -166,17 +177,17 @@ impl<'w> TrustRegion<'w> {
             pmd = beta * (pmd + alpha * dmd);
             dmd = rz_next + beta * beta * dmd;
             rz = rz_next;
-            d.iter_mut().zip(&z).for_each(|(d, z)| *d = -z + beta * *d);
+            d.iter_mut()
+                .zip(z.iter())
+                .for_each(|(d, z)| *d = -z + beta * *d);
         }
-        self.w.cg_iterations += iterations;
         // A step cut off by the region's edge says nothing about the preconditioner.
         self.w.last_cg = if on_edge { u64::MAX } else { iterations };
         // The model's decrease, from one product with H (exact whatever the recurrences
         // accumulated).
-        pat.mul(&self.hx, &p, &mut hd);
-        let decrease = -(dot(g, &p) + 0.5 * dot(&p, &hd));
+        pat.mul(&self.hx, p, hd);
+        let decrease = -(dot(g, p) + 0.5 * dot(p, hd));
         ModelStep {
-            p,
             norm: pmp.max(0.0).sqrt(),
             decrease,
             on_edge,
@@ -221,12 +232,12 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
         let g0 = max_abs(&st.g);
         for _ in 0..MAX_TRIALS {
             let m = self.model_step(obj, &st.g, radius, forcing);
-            if !(m.decrease > 0.0) || m.p.iter().any(|v| !v.is_finite()) {
+            if !(m.decrease > 0.0) || self.cg.p.iter().any(|v| !v.is_finite()) {
                 return Err(Termination::NotDescent);
             }
             self.trial_x.clear();
             self.trial_x
-                .extend(st.x.iter().zip(&m.p).map(|(x, p)| x + p));
+                .extend(st.x.iter().zip(&self.cg.p).map(|(x, p)| x + p));
             self.trial_g.resize(st.x.len(), 0.0);
             let v = obj.value_grad(&self.trial_x, &mut self.trial_g);
             let f = v.energy;
@@ -245,16 +256,12 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
                 radius *= 2.0;
             }
             if rho > ETA_ACCEPT || round_off_ok {
-                std::mem::swap(&mut st.x, &mut self.trial_x);
-                std::mem::swap(&mut st.g, &mut self.trial_g);
-                st.energy = f;
-                st.force_scale = v.force_scale;
+                st.take(&mut self.trial_x, &mut self.trial_g, v);
                 // An interior step says nothing about the radius; keep it at least as
                 // large as the step, so a good model is not held back.
                 self.radius = Some(radius.max(m.norm));
                 return Ok(());
             }
-            self.w.rejected_steps += 1;
             if !(radius > 1e-300) {
                 break;
             }
