@@ -2,7 +2,9 @@
 //! exactly what a change touches, corruption detection, results independent of -j, strict
 //! configuration errors, and an audit that reproduces the figures from their seeds.
 
-use mikado::pipeline::audit::{audit, check_published, AuditManifest, Sample};
+use mikado::pipeline::audit::{
+    audit, check_published, csv_difference, is_timing_column, AuditManifest, Sample,
+};
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
 use mikado::pipeline::store::Store;
@@ -43,6 +45,12 @@ kappas = [1e-3, 1e-5]
 [profiles.tiny.figures.fig4]
 density = 8.0
 kappas = [1e-3, 1e-5]
+
+[profiles.tiny.figures.fig6]
+density = 8.0
+kappas = [1e-3, 1e-4]
+solvers = ["newton", "cg"]
+work_limit = 300.0
 "#;
 
 fn scratch(name: &str) -> PathBuf {
@@ -139,7 +147,7 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
 
 #[test]
 fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
-    let (profile, plan) = plan_of(TINY, &["fig2", "fig1"]);
+    let (profile, plan) = plan_of(TINY, &["fig2", "fig1", "fig6"]);
     let one = Store::new(scratch("j1"));
     let two = Store::new(scratch("j2"));
     let a = execute(&plan, &one, 1, &quiet);
@@ -149,6 +157,15 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
         for (file, sha) in &ma.outputs {
             // run.csv and run.toml record wall-clock seconds; everything else is exact.
             if file.starts_with("run.csv") || file.starts_with("run.toml") {
+                continue;
+            }
+            // The benchmark (capped by work, not time) differs in its wall times alone.
+            if file == "bench.csv" || file == "fig6_seconds.csv" {
+                let read = |s: &Store| {
+                    std::fs::read_to_string(s.dir(t.stage.name(), &ma.key).join(file)).unwrap()
+                };
+                let d = csv_difference(&read(&one), &read(&two)).unwrap();
+                assert!(d.keys().all(|c| is_timing_column(c)), "{file}: {d:?}");
                 continue;
             }
             assert_eq!(
@@ -171,6 +188,22 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     };
     let lines = audit_fig2(&manifest);
     assert!(!lines.is_empty());
+    for l in &lines {
+        assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
+    }
+    // Fig. 6 is audited like any figure: its benchmark is reproduced up to wall times.
+    assert!(out.join("fig6.svg").exists() && out.join("fig6_seconds.csv").exists());
+    let lines = audit(
+        &manifest,
+        Some("fig6"),
+        None,
+        &audit_store,
+        Some(&one),
+        2,
+        &quiet,
+    )
+    .unwrap();
+    assert!(lines.iter().any(|l| l.stage == "bench"), "{lines:?}");
     for l in &lines {
         assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
     }

@@ -1,11 +1,14 @@
 //! `mikado bench`: network generation, speed against accuracy of the minimizers on one
-//! strain step (`step`), and whole shear runs (`shear`).
+//! strain step (`step`), whole shear runs (`shear`), and the cost of each counted
+//! operation (`costs`, the weights of the deterministic work unit).
 
+pub mod costs;
 pub mod shear;
 pub mod step;
 
+pub use costs::measure_costs;
 pub use shear::{run_shear_bench, ShearBenchParams, ShearBenchRow};
-pub use step::{run_bench, BenchParams, BenchRow, Reference};
+pub use step::{run_bench, BenchParams, BenchRow, Reference, RowMark};
 
 /// Peak resident memory of this process in bytes (Linux), if known.
 pub fn peak_rss_bytes() -> Option<u64> {

@@ -1,15 +1,18 @@
-//! Speed against accuracy of the minimizers on one strain step.
+//! Speed against accuracy of the minimizers on one strain step (Fig. 6).
 //!
-//! Protocol: relax the network at gamma_0 with Newton, step to gamma_1 with the
-//! affine guess, and minimize with each solver once, recording when each tolerance of the
-//! ladder is first reached (time, evaluations, factorizations, the state). The error of
-//! sigma_s at each milestone is measured against a Newton run at 1e-4 of the default
-//! tolerance. A run is capped in time; tolerances it did not reach are rows with
-//! `converged = false`.
+//! Protocol: relax the network at gamma_0 with Newton, step to gamma_1 with the affine
+//! guess, and minimize with each solver once under a work budget (`WorkBudget`, in
+//! gradient-evaluation equivalents: deterministic, so the table is the same on every
+//! machine). Along the run the state is recorded at geometrically spaced amounts of work,
+//! at the first crossing of each residual tolerance of the ladder, and where the
+//! Numerical Recipes stopping rule of the paper's minimizer (`frprmn`) would have stopped;
+//! the errors of sigma_S and sigma_N at each are measured against a Newton run at 1e-4 of
+//! the default tolerance. A last row per run says where and why it stopped.
 
 use crate::energy::NetworkEnergy;
 use crate::minimize::newton::Newton;
-use crate::minimize::{run, Options, Solver, DEFAULT_FTOL};
+use crate::minimize::work::{geometric_marks, WorkBudget, WorkCosts};
+use crate::minimize::{run, Mark, Options, Solver, Termination, DEFAULT_FTOL};
 use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -21,9 +24,18 @@ pub struct BenchParams {
     pub solvers: Vec<Solver>,
     pub gamma_from: f64,
     pub gamma_to: f64,
-    pub time_limit: Duration,
+    /// Work budget of each run, in gradient evaluations.
+    pub work_limit: f64,
+    pub costs: WorkCosts,
+    /// Work marks per decade, from one gradient evaluation to `work_limit`.
+    pub marks_per_decade: usize,
+    /// A wall-clock cap besides the work budget (None for audited runs: a run it stops
+    /// would not be reproducible).
+    pub time_limit: Option<Duration>,
     /// Tolerances recorded, loosest first; the last is the one each run aims at.
     pub ladder: Vec<f64>,
+    /// Tolerances of the Numerical Recipes energy rule recorded (`Options::energy_rule`).
+    pub energy_rule: Vec<f64>,
 }
 
 impl Default for BenchParams {
@@ -33,28 +45,55 @@ impl Default for BenchParams {
             solvers: Solver::ALL.to_vec(),
             gamma_from: 0.0100,
             gamma_to: 0.0125,
-            time_limit: Duration::from_secs(30),
+            work_limit: 1e5,
+            costs: WorkCosts::BENCHMARK,
+            marks_per_decade: 4,
+            time_limit: None,
             ladder: vec![1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, DEFAULT_FTOL],
+            energy_rule: vec![1e-6, 1e-8, 1e-10],
         }
     }
 }
 
-/// One row of the benchmark table (the CSV columns of issue 3).
+/// What a row of the table records.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RowMark {
+    /// The first iterate at or beyond `mark_value` gradient evaluations of work.
+    Work,
+    /// The first iterate whose residual fell to `mark_value`.
+    Residual,
+    /// Where the Numerical Recipes rule (`frprmn`) of tolerance `mark_value` would stop.
+    NrRule,
+    /// The last iterate (`termination` says why the run stopped).
+    End,
+}
+
+/// One row of the benchmark table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BenchRow {
     pub solver: Solver,
     pub kappa: f64,
-    pub tolerance: f64,
+    pub mark: RowMark,
+    /// The work, tolerance or rule tolerance of the mark (empty for `end`).
+    pub mark_value: Option<f64>,
+    /// Work done to this iterate, in gradient evaluations (`WorkCosts`).
+    pub work: f64,
+    /// Wall time to this iterate (a timing field: differs from run to run).
     pub seconds: f64,
     pub energy_evals: u64,
     pub gradient_evals: u64,
+    pub hessian_evals: u64,
     pub factorizations: u64,
+    pub solves: u64,
+    pub products: u64,
     pub residual: f64,
     pub sigma_s_error: f64,
     /// |sigma_n - reference| / |reference sigma_s|: relative to the shear stress, since
     /// sigma_n passes through zero at small strain.
     pub sigma_n_error: f64,
-    pub converged: bool,
+    /// How the whole run ended (the same on every row of the run).
+    pub termination: Termination,
 }
 
 /// The reference of one kappa: what the rows are measured against.
@@ -75,6 +114,9 @@ pub fn run_bench(
 ) -> (Vec<BenchRow>, Vec<Reference>) {
     let mut rows = Vec::new();
     let mut refs = Vec::new();
+    let decades = p.work_limit.max(1.0).log10();
+    let count = (decades * p.marks_per_decade as f64).round() as usize + 1;
+    let marks = geometric_marks(1.0, p.work_limit, count);
     for &kappa in &p.kappas {
         let e = NetworkEnergy::new(net, 1.0, kappa);
         let mut newton = Newton::default();
@@ -113,42 +155,54 @@ pub fn run_bench(
         for &solver in &p.solvers {
             let opts = Options {
                 ftol: *p.ladder.last().expect("non-empty ladder"),
-                time_limit: Some(p.time_limit),
+                time_limit: p.time_limit,
                 milestones: p.ladder.clone(),
+                work: Some(WorkBudget {
+                    costs: p.costs,
+                    limit: p.work_limit,
+                    marks: marks.clone(),
+                }),
+                energy_rule: p.energy_rule.clone(),
                 ..Options::default()
             };
             let mut fresh = Newton::default();
             let m = run(solver, &mut fresh, &obj, guess.clone(), &opts).expect("finite start");
             progress(&format!(
-                "kappa {kappa:e}: {} {} after {:.2} s, residual {:.2e}",
+                "kappa {kappa:e}: {} {} after {:.0} gradient evaluations ({:.2} s), residual {:.2e}",
                 solver.as_str(),
                 m.termination.as_str(),
+                p.costs.work(&m.counts),
                 m.seconds,
                 m.residual
             ));
-            for &tol in &p.ladder {
-                // The first time the run reached `tol`, or its end if it never did.
-                let reached = m.milestones.iter().find(|ms| ms.tolerance == tol);
-                let (seconds, counts, residual, x) = match reached {
-                    Some(ms) => (ms.seconds, ms.counts, ms.residual, &ms.x),
-                    None => (m.seconds, m.counts, m.residual, &m.x),
+            let ends = std::iter::once((RowMark::End, None, m.seconds, m.counts, m.residual, &m.x));
+            let marked = m.milestones.iter().map(|ms| {
+                let (kind, value) = match ms.mark {
+                    Mark::Work(w) => (RowMark::Work, w),
+                    Mark::Residual(t) => (RowMark::Residual, t),
+                    Mark::EnergyRule(t) => (RowMark::NrRule, t),
                 };
+                (kind, Some(value), ms.seconds, ms.counts, ms.residual, &ms.x)
+            });
+            for (mark, mark_value, seconds, counts, residual, x) in marked.chain(ends) {
                 let st = e.stresses(p.gamma_to, x);
-                let s = st.sigma_s;
                 rows.push(BenchRow {
                     solver,
                     kappa,
-                    tolerance: tol,
+                    mark,
+                    mark_value,
+                    work: p.costs.work(&counts),
                     seconds,
                     energy_evals: counts.energy_evals,
                     gradient_evals: counts.gradient_evals,
+                    hessian_evals: counts.hessian_evals,
                     factorizations: counts.factorizations,
+                    solves: counts.solves,
+                    products: counts.products,
                     residual,
-                    sigma_s_error: ((s - sigma_ref) / sigma_ref).abs(),
+                    sigma_s_error: ((st.sigma_s - sigma_ref) / sigma_ref).abs(),
                     sigma_n_error: ((st.sigma_n - stress_ref.sigma_n) / sigma_ref).abs(),
-                    // The final tolerance also needs the run's own verdict (a saddle reached
-                    // at the tolerance is not converged).
-                    converged: reached.is_some() && (tol > opts.ftol || m.termination.converged()),
+                    termination: m.termination,
                 });
             }
         }

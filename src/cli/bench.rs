@@ -2,8 +2,8 @@
 
 use anyhow::{Context, Result};
 use mikado::bench::{
-    bench_generate, peak_rss_bytes, run_bench, run_shear_bench, BenchParams, ShearBenchParams,
-    GENERATE_SIZES,
+    bench_generate, measure_costs, peak_rss_bytes, run_bench, run_shear_bench, BenchParams,
+    RowMark, ShearBenchParams, GENERATE_SIZES,
 };
 use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
@@ -20,6 +20,9 @@ pub enum BenchPart {
     Minimize,
     /// Whole shear runs (the paper profile's 40 steps to gamma = 2), solver against solver.
     Shear,
+    /// The cost of each counted operation (energy, Hessian, factorization, solve, product)
+    /// in gradient evaluations: the weights of the work unit of the minimize part and Fig. 6.
+    Costs,
 }
 
 /// Flags of `mikado bench`. Network and stiffness defaults depend on the part: one strain
@@ -48,9 +51,12 @@ pub struct BenchArgs {
     /// Minimizers, comma separated [default: all; shear: newton-ls,newton].
     #[arg(long, value_delimiter = ',')]
     solvers: Vec<Solver>,
-    /// Cap on each one-step run, in seconds (minimize part).
-    #[arg(long, default_value_t = 30.0)]
-    time_limit: f64,
+    /// Work budget of each one-step run, in gradient-evaluation equivalents (minimize part).
+    #[arg(long, default_value_t = 1e5)]
+    work_limit: f64,
+    /// Wall-clock cap on each one-step run, in seconds, besides the work budget (minimize part).
+    #[arg(long)]
+    time_limit: Option<f64>,
     /// Shear part: run only the first N strains of the 40-step schedule.
     #[arg(long)]
     steps: Option<usize>,
@@ -69,12 +75,19 @@ pub fn run(a: BenchArgs) -> Result<()> {
         a.kappa
     );
     anyhow::ensure!(
-        a.time_limit.is_finite() && a.time_limit > 0.0,
-        "--time-limit: expected a positive number of seconds, got {}",
+        a.time_limit.is_none_or(|t| t.is_finite() && t > 0.0),
+        "--time-limit: expected a positive number of seconds, got {:?}",
         a.time_limit
     );
-    if a.only == Some(BenchPart::Shear) {
-        return shear(&a);
+    anyhow::ensure!(
+        a.work_limit.is_finite() && a.work_limit >= 1.0,
+        "--work-limit: expected a number of gradient evaluations >= 1, got {}",
+        a.work_limit
+    );
+    match a.only {
+        Some(BenchPart::Shear) => return shear(&a),
+        Some(BenchPart::Costs) => return costs(&a),
+        _ => {}
     }
     if a.only != Some(BenchPart::Minimize) {
         generation()?;
@@ -135,13 +148,19 @@ fn network(width: f64, length: f64, density: f64, seed: u64) -> Result<(Network,
     Ok((net, report.measured_density))
 }
 
-fn minimize(a: &BenchArgs) -> Result<()> {
-    let (net, _) = network(
+/// The one-step benchmark network (minimize and costs parts): W = 7, L = 1, L/l_c = 15
+/// unless the flags say otherwise.
+fn step_network(a: &BenchArgs) -> Result<(Network, f64)> {
+    network(
         a.width.unwrap_or(7.0),
         a.length.unwrap_or(1.0),
         a.density.unwrap_or(15.0),
         a.seed,
-    )?;
+    )
+}
+
+fn minimize(a: &BenchArgs) -> Result<()> {
+    let (net, _) = step_network(a)?;
     let defaults = BenchParams::default();
     let bp = BenchParams {
         kappas: if a.kappa.is_empty() {
@@ -154,7 +173,8 @@ fn minimize(a: &BenchArgs) -> Result<()> {
         } else {
             a.solvers.clone()
         },
-        time_limit: std::time::Duration::from_secs_f64(a.time_limit),
+        work_limit: a.work_limit,
+        time_limit: a.time_limit.map(std::time::Duration::from_secs_f64),
         ..defaults
     };
     let (rows, refs) = run_bench(&net, &bp, |msg| eprintln!("{msg}"));
@@ -173,37 +193,71 @@ fn minimize(a: &BenchArgs) -> Result<()> {
         );
     }
     println!(
-        "{:<9} {:>7} {:>9} {:>9} {:>10} {:>10} {:>6} {:>9} {:>11} {}",
+        "{:<9} {:>7} {:>9} {:>10} {:>9} {:>6} {:>7} {:>9} {:>11} {:>11} end",
         "solver",
         "kappa",
-        "tolerance",
+        "mark",
+        "work",
         "seconds",
-        "energy",
-        "gradient",
         "fact",
+        "solves",
         "residual",
         "sigma_s_err",
-        "converged"
+        "sigma_n_err"
     );
-    for r in &rows {
+    for r in rows.iter().filter(|r| r.mark != RowMark::Work) {
+        let mark = match (r.mark, r.mark_value) {
+            (RowMark::Residual, Some(t)) => format!("r<={t:.0e}"),
+            (RowMark::NrRule, Some(t)) => format!("nr {t:.0e}"),
+            _ => "end".to_string(),
+        };
         println!(
-            "{:<9} {:>7.0e} {:>9.0e} {:>9.3} {:>10} {:>10} {:>6} {:>9.2e} {:>11.2e} {}",
+            "{:<9} {:>7.0e} {:>9} {:>10.0} {:>9.3} {:>6} {:>7} {:>9.2e} {:>11.2e} {:>11.2e} {}",
             r.solver.as_str(),
             r.kappa,
-            r.tolerance,
+            mark,
+            r.work,
             r.seconds,
-            r.energy_evals,
-            r.gradient_evals,
             r.factorizations,
+            r.solves,
             r.residual,
             r.sigma_s_error,
-            r.converged
+            r.sigma_n_error,
+            r.termination.as_str()
         );
     }
     if let Some(mb) = peak_rss_bytes() {
         println!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
     }
     write_csv(a.out.as_deref(), &rows)
+}
+
+fn costs(a: &BenchArgs) -> Result<()> {
+    let (net, _) = step_network(a)?;
+    let kappas = if a.kappa.is_empty() {
+        vec![1e-5]
+    } else {
+        a.kappa.clone()
+    };
+    println!(
+        "{:>7} {:>12} {:>8} {:>8} {:>13} {:>7} {:>8}",
+        "kappa", "gradient_ms", "energy", "hessian", "factorization", "solve", "product"
+    );
+    for kappa in kappas {
+        let (c, seconds) = measure_costs(&net, kappa, 0.0125, 0.3);
+        println!(
+            "{:>7.0e} {:>12.3} {:>8.2} {:>8.2} {:>13.1} {:>7.2} {:>8.2}",
+            kappa,
+            1e3 * seconds,
+            c.energy,
+            c.hessian,
+            c.factorization,
+            c.solve,
+            c.product
+        );
+    }
+    println!("(costs in gradient evaluations; gradient_ms: one gradient evaluation)");
+    Ok(())
 }
 
 fn shear(a: &BenchArgs) -> Result<()> {

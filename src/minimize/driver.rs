@@ -1,5 +1,6 @@
 //! The one minimization loop: stopping test, counters, time limit, tolerance milestones.
 
+use super::work::WorkBudget;
 use super::{
     max_abs, HessianPattern, Method, MinimizeError, Objective, SparseHessian, Termination, Value,
     Verdict,
@@ -15,6 +16,10 @@ pub struct Counts {
     pub gradient_evals: u64,
     pub hessian_evals: u64,
     pub factorizations: u64,
+    /// Solves with a Cholesky factor (one forward and one back substitution each).
+    pub solves: u64,
+    /// Products of an assembled sparse Hessian with a vector.
+    pub products: u64,
 }
 
 /// An objective wrapped so that every evaluation is counted, whatever the method.
@@ -41,6 +46,14 @@ impl<'o, O: ?Sized> Counted<'o, O> {
     /// Record one numerical factorization (called by Newton).
     pub fn add_factorization(&self) {
         self.bump(|c| c.factorizations += 1);
+    }
+    /// Record `n` solves with a factor (called by Newton).
+    pub fn add_solves(&self, n: u64) {
+        self.bump(|c| c.solves += n);
+    }
+    /// Record `n` sparse Hessian-vector products (called by Newton).
+    pub fn add_products(&self, n: u64) {
+        self.bump(|c| c.products += n);
     }
 }
 
@@ -140,6 +153,14 @@ pub struct Options {
     pub stall_window: Option<u64>,
     /// Tolerances whose first crossing is recorded (with a copy of the state).
     pub milestones: Vec<f64>,
+    /// A cap on the work (in gradient-evaluation equivalents) and the amounts of work at
+    /// which the state is recorded: a deterministic budget, unlike `time_limit`.
+    pub work: Option<WorkBudget>,
+    /// Tolerances of the Numerical Recipes stopping rule of `frprmn` (the paper's
+    /// minimizer): the first iterate whose energy change from the previous one satisfies
+    /// 2 |E_k - E_k-1| <= tol (|E_k| + |E_k-1| + 1e-10) is recorded (`Mark::EnergyRule`);
+    /// the minimization goes on.
+    pub energy_rule: Vec<f64>,
     /// For methods without a Hessian: at convergence, probe the lowest curvature with
     /// Lanczos on finite-difference Hessian products and report `Saddle` if negative. The
     /// probe (80 gradient evaluations) can miss a saddle in a large system, but does not
@@ -155,6 +176,8 @@ impl Default for Options {
             time_limit: None,
             stall_window: None,
             milestones: Vec::new(),
+            work: None,
+            energy_rule: Vec::new(),
             check_saddle: true,
         }
     }
@@ -164,10 +187,24 @@ impl Default for Options {
 /// tightening it 100x moves the plate stresses by less than 1e-6 relative.
 pub const DEFAULT_FTOL: f64 = 1e-8;
 
-/// The first time the residual fell to `tolerance`.
+/// What a milestone marks.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mark {
+    /// The first iterate whose residual fell to this tolerance.
+    Residual(f64),
+    /// The first iterate whose work reached this amount.
+    Work(f64),
+    /// The first iterate where the Numerical Recipes rule of this tolerance would stop.
+    EnergyRule(f64),
+}
+
+/// The NR absolute floor of `frprmn` (its EPS), for energies near zero.
+const ENERGY_RULE_FLOOR: f64 = 1e-10;
+
+/// A recorded iterate of a minimization.
 #[derive(Clone, Debug)]
 pub struct Milestone {
-    pub tolerance: f64,
+    pub mark: Mark,
     pub seconds: f64,
     pub counts: Counts,
     pub residual: f64,
@@ -226,6 +263,12 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     let mut milestones: Vec<Milestone> = Vec::new();
     let mut pending: Vec<f64> = opts.milestones.clone();
     pending.sort_by(|a, b| b.total_cmp(a));
+    let mut work_marks: Vec<f64> = opts.work.as_ref().map_or(Vec::new(), |b| b.marks.clone());
+    work_marks.sort_by(f64::total_cmp);
+    // Loosest first: a looser rule fires no later than a tighter one.
+    let mut rule_pending: Vec<f64> = opts.energy_rule.clone();
+    rule_pending.sort_by(|a, b| b.total_cmp(a));
+    let mut previous_energy: Option<f64> = None;
     let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
     let mut iterations = 0u64;
     let termination = loop {
@@ -240,15 +283,33 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
             floor_at = Some(iterations);
         }
         let r = st.residual();
-        while pending.first().is_some_and(|&t| r <= t) {
-            let t = pending.remove(0);
+        let record = |mark: Mark, milestones: &mut Vec<Milestone>| {
             milestones.push(Milestone {
-                tolerance: t,
+                mark,
                 seconds: start.elapsed().as_secs_f64(),
                 counts: counted.counts(),
                 residual: r,
                 x: st.x.clone(),
-            });
+            })
+        };
+        while pending.first().is_some_and(|&t| r <= t) {
+            let t = pending.remove(0);
+            record(Mark::Residual(t), &mut milestones);
+        }
+        let work = opts.work.as_ref().map(|b| b.costs.work(&counted.counts()));
+        if let Some(w) = work {
+            while work_marks.first().is_some_and(|&m| w >= m) {
+                let m = work_marks.remove(0);
+                record(Mark::Work(m), &mut milestones);
+            }
+        }
+        if let Some(e_prev) = previous_energy {
+            let change = 2.0 * (st.energy - e_prev).abs();
+            let scale = st.energy.abs() + e_prev.abs() + ENERGY_RULE_FLOOR;
+            while rule_pending.first().is_some_and(|&t| change <= t * scale) {
+                let t = rule_pending.remove(0);
+                record(Mark::EnergyRule(t), &mut milestones);
+            }
         }
         if !(st.energy.is_finite() && r.is_finite()) {
             break Termination::NonFinite;
@@ -275,9 +336,16 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
         if opts.time_limit.is_some_and(|t| start.elapsed() >= t) {
             break Termination::TimeLimit;
         }
+        if let (Some(w), Some(b)) = (work, &opts.work) {
+            if w >= b.limit {
+                break Termination::WorkLimit;
+            }
+        }
+        let e_before = st.energy;
         if let Err(t) = method.step(&counted, &mut st) {
             break t;
         }
+        previous_energy = Some(e_before);
         iterations += 1;
         let r = st.residual();
         let improved_e = st.energy < best_e - 1e-15 * best_e.abs();
@@ -429,6 +497,108 @@ fn tridiagonal_extreme_eigenvalues(a: &[f64], b: &[f64]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// f(x) = 1 + x^2 / 2 in one dimension.
+    struct Bowl;
+    impl Objective for Bowl {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn value(&self, x: &[f64]) -> f64 {
+            1.0 + 0.5 * x[0] * x[0]
+        }
+        fn value_grad(&self, x: &[f64], g: &mut [f64]) -> Value {
+            g[0] = x[0];
+            Value {
+                energy: self.value(x),
+                force_scale: 1.0,
+            }
+        }
+    }
+
+    /// Scales x by 1/sqrt(2) each step, so that E_k = 1 + 2^-k from x_0 = sqrt(2).
+    struct Shrink;
+    impl<O: Objective + ?Sized> Method<O> for Shrink {
+        fn step(&mut self, obj: &Counted<'_, O>, st: &mut State) -> Result<(), Termination> {
+            let mut x = vec![st.x[0] / 2f64.sqrt()];
+            let mut g = vec![0.0];
+            let v = obj.value_grad(&x, &mut g);
+            st.take(&mut x, &mut g, v);
+            Ok(())
+        }
+    }
+
+    fn shrink(opts: &Options) -> Minimized {
+        let opts = Options {
+            ftol: 1e-30,
+            max_iter: 60,
+            check_saddle: false,
+            ..opts.clone()
+        };
+        minimize(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts).unwrap()
+    }
+
+    #[test]
+    fn a_work_budget_stops_the_run_and_records_the_first_iterate_past_each_mark() {
+        use crate::minimize::work::{WorkBudget, WorkCosts};
+        let costs = WorkCosts {
+            energy: 0.0,
+            hessian: 0.0,
+            factorization: 0.0,
+            solve: 0.0,
+            product: 0.0,
+        };
+        // One gradient evaluation per step plus the start: work = iterations + 1.
+        let budget = WorkBudget {
+            costs,
+            limit: 10.5,
+            marks: vec![5.0, 2.5],
+        };
+        let m = shrink(&Options {
+            work: Some(budget),
+            ..Options::default()
+        });
+        assert_eq!(m.termination, Termination::WorkLimit);
+        assert_eq!(m.counts.gradient_evals, 11);
+        assert_eq!(m.iterations, 10);
+        let marks: Vec<(Mark, u64)> = m
+            .milestones
+            .iter()
+            .map(|ms| (ms.mark, ms.counts.gradient_evals))
+            .collect();
+        assert_eq!(marks, vec![(Mark::Work(2.5), 3), (Mark::Work(5.0), 5)]);
+        // The energies recorded are those of the iterates: E = 1 + 2^-k after k steps.
+        let e = |ms: &Milestone| 1.0 + 0.5 * ms.x[0] * ms.x[0];
+        assert!((e(&m.milestones[0]) - 1.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_energy_rule_fires_at_the_first_step_numerical_recipes_would_stop_at() {
+        let tols = [1e-2, 1e-4, 1e-6];
+        let m = shrink(&Options {
+            energy_rule: tols.to_vec(),
+            ..Options::default()
+        });
+        for t in tols {
+            // frprmn's test on E_k = 1 + 2^-k, evaluated independently.
+            let energy = |k: i32| 1.0 + 2f64.powi(-k);
+            let expected = (1..60)
+                .find(|&k| {
+                    let (a, b) = (energy(k), energy(k - 1));
+                    2.0 * (a - b).abs() <= t * (a.abs() + b.abs() + 1e-10)
+                })
+                .unwrap();
+            let ms = m
+                .milestones
+                .iter()
+                .find(|ms| ms.mark == Mark::EnergyRule(t))
+                .unwrap();
+            // The start is one evaluation, each step one more.
+            assert_eq!(ms.counts.gradient_evals, expected as u64 + 1, "ftol {t}");
+        }
+        // The rule only records: the run goes on to its own end.
+        assert_eq!(m.termination, Termination::MaxIter);
+    }
 
     #[test]
     fn tridiagonal_extremes_match_the_known_spectrum() {

@@ -12,9 +12,10 @@ pub mod fire;
 pub mod lbfgs;
 pub mod linesearch;
 pub mod newton;
+pub mod work;
 
 pub use driver::{
-    curvature, minimize, Counted, Counts, Curvature, Milestone, Minimized, Options, State,
+    curvature, minimize, Counted, Counts, Curvature, Mark, Milestone, Minimized, Options, State,
     DEFAULT_FTOL,
 };
 use serde::{Deserialize, Serialize};
@@ -130,6 +131,8 @@ pub enum Termination {
     MaxIter,
     /// The time limit was reached first.
     TimeLimit,
+    /// The work budget (`Options::work`) was spent first.
+    WorkLimit,
     /// Neither the energy nor the residual improved for many iterations.
     Stalled,
     /// The line search found no acceptable step.
@@ -156,6 +159,7 @@ impl Termination {
             Termination::Converged => "converged",
             Termination::MaxIter => "max_iter",
             Termination::TimeLimit => "time_limit",
+            Termination::WorkLimit => "work_limit",
             Termination::Stalled => "stalled",
             Termination::LineSearchFailed => "line_search_failed",
             Termination::NotDescent => "not_descent",

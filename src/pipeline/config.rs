@@ -2,6 +2,7 @@
 //! figure (which densities, kappa values and strains it needs). Deserialized strictly, then
 //! validated by [`Profile::validate`] before any computation starts.
 
+use crate::minimize::work::WorkCosts;
 use crate::minimize::Solver;
 use crate::shear::Predictor;
 use serde::{Deserialize, Serialize};
@@ -151,8 +152,12 @@ pub struct Fig6 {
     pub density: f64,
     pub kappas: Vec<f64>,
     pub solvers: Vec<Solver>,
-    /// Cap on each minimization, seconds.
-    pub time_limit: f64,
+    /// Work budget of each minimization, in gradient-evaluation equivalents (deterministic,
+    /// unlike a time limit, so the figure is reproduced byte for byte).
+    pub work_limit: f64,
+    /// Cost of each operation in gradient evaluations (`mikado bench --only costs`); none:
+    /// those measured on the paper profile's benchmark network.
+    pub costs: Option<WorkCosts>,
     pub width: Option<f64>,
     pub length: Option<f64>,
 }
@@ -421,7 +426,20 @@ impl Profile {
                     &x.solvers,
                 ));
             }
-            positive(format!("{fk}.fig6.time_limit"), x.time_limit)?;
+            if !(x.work_limit.is_finite() && x.work_limit >= 1.0) {
+                return Err(refuse(
+                    format!("{fk}.fig6.work_limit"),
+                    "a number of gradient evaluations >= 1",
+                    &x.work_limit,
+                ));
+            }
+            if let Some(bad) = x.costs.as_ref().and_then(|c| c.invalid()) {
+                return Err(refuse(
+                    format!("{fk}.fig6.costs.{bad}"),
+                    "a finite cost >= 0 (in gradient evaluations)",
+                    &x.costs,
+                ));
+            }
             length(format!("{fk}.fig6.length"), x.length)?;
             length(format!("{fk}.fig6.width"), x.width)?;
         }

@@ -12,19 +12,21 @@ pub mod config;
 pub mod plan;
 pub mod store;
 
-use crate::bench::{run_bench, BenchParams, BenchRow};
+use crate::bench::{run_bench, BenchParams, BenchRow, RowMark};
 use crate::collapse::{
     ensemble, g0_stats, observe, read_observations, read_series, write_observations, write_series,
     RunConstants, SeriesMeta,
 };
 use crate::hash::write_atomic;
+use crate::minimize::work::WorkCosts;
 use crate::network::generate::generate;
 use crate::network::io::{read_dir, write_dir, NetworkMeta};
+use crate::plot::fig6;
 use crate::plot::figures::{self, Drawn, Point};
 use crate::plot::network::draw_state;
 use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
 use crate::verify;
-use config::{Fig1, Profile};
+use config::{Fig1, Fig6, Profile};
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -361,7 +363,8 @@ fn build_task(
             let bp = BenchParams {
                 kappas: spec.kappas.clone(),
                 solvers: spec.solvers.clone(),
-                time_limit: std::time::Duration::from_secs_f64(spec.time_limit),
+                work_limit: spec.work_limit,
+                costs: spec.costs,
                 ..BenchParams::default()
             };
             let (rows, _refs) = run_bench(&stored.net, &bp, |_| {});
@@ -372,8 +375,13 @@ fn build_task(
             let bytes = w.into_inner().map_err(|e| e.to_string())?;
             let path = partial.join("bench.csv");
             write_atomic(&path, &bytes).map_err(ctx(&path.display().to_string()))?;
-            let missed = rows.iter().filter(|r| !r.converged).count();
-            format!("{} rows, {missed} tolerances not reached", rows.len())
+            let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
+            let converged = ends.iter().filter(|r| r.termination.converged()).count();
+            format!(
+                "{} rows, {converged} of {} runs converged",
+                rows.len(),
+                ends.len()
+            )
         }
         Work::Plot(spec) => plot_task(spec, inputs, &partial)?,
         Work::Verify(spec) => verify_task(spec, inputs, &partial)?,
@@ -402,8 +410,11 @@ fn plot_task(
 ) -> Result<String, String> {
     let fig = spec.figure.as_str();
     let write_drawn = |d: &Drawn| -> Result<(), String> {
-        for (ext, text) in [("svg", &d.svg), ("csv", &d.csv), ("md", &d.caption)] {
-            let p = partial.join(format!("{fig}.{ext}"));
+        let own = [("svg", &d.svg), ("csv", &d.csv), ("md", &d.caption)]
+            .map(|(ext, text)| (format!("{fig}.{ext}"), text));
+        let extra = d.extra.iter().map(|(name, text)| (name.clone(), text));
+        for (name, text) in own.into_iter().chain(extra) {
+            let p = partial.join(name);
             write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
         }
         Ok(())
@@ -457,7 +468,13 @@ fn plot_task(
             for (i, row) in r.deserialize().enumerate() {
                 rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
             }
-            let d = figures::fig6(&rows, &inputs[0].1.label)?;
+            #[derive(serde::Deserialize)]
+            struct Wrap {
+                p: Fig6,
+            }
+            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
+            let costs = f.p.costs.unwrap_or(WorkCosts::BENCHMARK);
+            let d = fig6::fig6(&rows, &inputs[0].1.label, &costs)?;
             write_drawn(&d)?;
             Ok(format!("{} rows", rows.len()))
         }

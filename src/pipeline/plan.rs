@@ -4,6 +4,7 @@
 
 use super::config::{Profile, CLAIMS, CLAIM_FIGURES, FIGURES};
 use super::store::artifact_key;
+use crate::minimize::work::WorkCosts;
 use crate::minimize::Solver;
 use crate::network::generate::GenerateParams;
 use crate::shear::ShearParams;
@@ -17,11 +18,11 @@ use std::collections::BTreeMap;
 pub const WORK_BOUND: f64 = 5e8;
 
 pub const GENERATE_VERSION: u32 = 1;
-pub const SHEAR_VERSION: u32 = 2;
+pub const SHEAR_VERSION: u32 = 3;
 pub const OBSERVE_VERSION: u32 = 2;
 pub const COLLAPSE_VERSION: u32 = 2;
-pub const BENCH_VERSION: u32 = 2;
-pub const PLOT_VERSION: u32 = 5;
+pub const BENCH_VERSION: u32 = 3;
+pub const PLOT_VERSION: u32 = 6;
 pub const VERIFY_VERSION: u32 = 3;
 
 /// The pipeline's stages, in the order they run.
@@ -107,7 +108,9 @@ pub struct PointSpec {
 pub struct BenchSpec {
     pub kappas: Vec<f64>,
     pub solvers: Vec<Solver>,
-    pub time_limit: f64,
+    /// Work budget of each run, in gradient evaluations.
+    pub work_limit: f64,
+    pub costs: WorkCosts,
 }
 
 /// A curve or point set that a figure draws, and the artifact holding it.
@@ -256,7 +259,8 @@ impl Plan {
                 }
                 _ => None,
             })
-            .sum()
+            // From +0: an empty sum of f64 is -0, printed "-0.00e0".
+            .fold(0.0, |a, b| a + b)
     }
 
     /// The plan cut down to the tasks `keep` and everything they need (their inputs,
@@ -658,9 +662,11 @@ impl Plan {
                 let spec = BenchSpec {
                     kappas: x.kappas.clone(),
                     solvers: x.solvers.clone(),
-                    time_limit: x.time_limit,
+                    work_limit: x.work_limit,
+                    costs: x.costs.unwrap_or(WorkCosts::BENCHMARK),
                 };
-                let label = format!("{} solvers={:?}", self.tasks[net].label, x.solvers);
+                let names: Vec<&str> = x.solvers.iter().map(|s| s.as_str()).collect();
+                let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
                 let b = self.add(
                     Stage::Bench,
                     label,

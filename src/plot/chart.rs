@@ -1,6 +1,8 @@
 //! Line charts with log axes, legends, spread bars and insets, drawn to an SVG string.
 //! Log axes are drawn as linear axes of log10 of the data, over whole decades, labelled 1eK.
 
+use plotters::chart::SeriesAnno;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -15,6 +17,35 @@ pub struct Curve {
     pub markers_only: bool,
     /// Palette index.
     pub color: usize,
+    /// A symbol at every point (besides the line, unless `markers_only`), so that curves
+    /// read apart in grey scale and where they overlap.
+    pub marker: Option<Marker>,
+    /// Symbols drawn larger (an end point).
+    pub big: bool,
+}
+
+/// A point symbol.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    Cross,
+    /// An open circle.
+    Ring,
+}
+
+impl Marker {
+    /// Distinct symbols in a fixed order.
+    pub const ALL: [Marker; 6] = [
+        Marker::Circle,
+        Marker::Square,
+        Marker::Triangle,
+        Marker::Diamond,
+        Marker::Cross,
+        Marker::Ring,
+    ];
 }
 
 /// Where an inset sits inside its panel.
@@ -111,6 +142,89 @@ fn label(v: f64, log: bool) -> String {
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
+/// A legend symbol centred at `at` (pixels): polygon body, outline polyline, and whether
+/// the body is filled. No marker: an empty outline at the centre.
+#[allow(clippy::type_complexity)]
+fn legend_shape(m: Option<Marker>, at: (i32, i32)) -> (Vec<(i32, i32)>, Vec<(i32, i32)>, bool) {
+    let (x, y) = at;
+    let shift = |v: &[(i32, i32)]| v.iter().map(|&(a, b)| (x + a, y + b)).collect::<Vec<_>>();
+    let octagon = [
+        (3, 1),
+        (1, 3),
+        (-1, 3),
+        (-3, 1),
+        (-3, -1),
+        (-1, -3),
+        (1, -3),
+        (3, -1),
+        (3, 1),
+    ];
+    let closed = |v: &[(i32, i32)]| {
+        let mut w = shift(v);
+        w.push(w[0]);
+        w
+    };
+    match m {
+        None => (vec![at], vec![at], false),
+        Some(Marker::Circle) => (shift(&octagon), shift(&octagon), true),
+        Some(Marker::Ring) => (shift(&octagon), shift(&octagon), false),
+        Some(Marker::Square) => {
+            let sq = [(-3, -3), (3, -3), (3, 3), (-3, 3)];
+            (shift(&sq), closed(&sq), true)
+        }
+        Some(Marker::Triangle) => {
+            let t = [(0, -4), (4, 3), (-4, 3)];
+            (shift(&t), closed(&t), true)
+        }
+        Some(Marker::Diamond) => {
+            let d = [(0, -4), (4, 0), (0, 4), (-4, 0)];
+            (shift(&d), closed(&d), true)
+        }
+        Some(Marker::Cross) => (
+            vec![at],
+            shift(&[(-3, -3), (3, 3), (0, 0), (3, -3), (-3, 3)]),
+            false,
+        ),
+    }
+}
+
+type Chart<'c, 'b> = ChartContext<'c, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draw symbol `m` of radius `r` pixels at each of `pts`; returns the series, for its legend.
+fn draw_symbols<'m, 'c, 'b>(
+    chart: &'m mut Chart<'c, 'b>,
+    m: Marker,
+    pts: &[(f64, f64)],
+    r: i32,
+    col: RGBColor,
+) -> Result<&'m mut SeriesAnno<'c, SVGBackend<'b>>, String> {
+    let (fill, line) = (col.filled(), col.stroke_width(2));
+    let at = |q| EmptyElement::at(q);
+    let drawn = match m {
+        Marker::Circle => {
+            chart.draw_series(pts.iter().map(|&q| at(q) + Circle::new((0, 0), r, fill)))
+        }
+        Marker::Ring => {
+            chart.draw_series(pts.iter().map(|&q| at(q) + Circle::new((0, 0), r, line)))
+        }
+        Marker::Square => chart.draw_series(
+            pts.iter()
+                .map(|&q| at(q) + Rectangle::new([(-r, -r), (r, r)], fill)),
+        ),
+        Marker::Triangle => chart.draw_series(
+            pts.iter()
+                .map(|&q| at(q) + Polygon::new(vec![(0, -r - 1), (-r - 1, r), (r + 1, r)], fill)),
+        ),
+        Marker::Diamond => chart.draw_series(pts.iter().map(|&q| {
+            at(q) + Polygon::new(vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)], fill)
+        })),
+        Marker::Cross => chart.draw_series(pts.iter().map(|&q| {
+            at(q) + PathElement::new(vec![(-r, -r), (r, r), (0, 0), (r, -r), (-r, r)], line)
+        })),
+    };
+    drawn.map_err(|x| x.to_string())
+}
+
 fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let xs = p
@@ -180,13 +294,14 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
                     .map_err(|x| e(&x))?;
             }
         }
+        let r = match (small, c.big) {
+            (true, false) => 2,
+            (false, false) => 3,
+            (true, true) => 4,
+            (false, true) => 6,
+        };
         let anno = if c.markers_only {
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&q| Circle::new(q, if small { 2 } else { 3 }, col.filled())),
-                )
-                .map_err(|x| e(&x))?
+            draw_symbols(&mut chart, c.marker.unwrap_or(Marker::Circle), &pts, r, col)?
         } else if c.dashed {
             chart
                 .draw_series(DashedLineSeries::new(
@@ -202,14 +317,29 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
                 .map_err(|x| e(&x))?
         };
         if !c.label.is_empty() {
-            let dashed = c.dashed;
+            let (dashed, only, marker) = (c.dashed, c.markers_only, c.marker);
             anno.label(c.label.as_str()).legend(move |(x, y)| {
-                if dashed {
-                    PathElement::new(vec![(x, y), (x + 6, y)], col.stroke_width(2))
+                let len = if dashed { 6 } else { 16 };
+                let base = EmptyElement::at((x, y));
+                let line = PathElement::new(
+                    vec![(0, 0), (if only { 0 } else { len }, 0)],
+                    col.stroke_width(2),
+                );
+                // One element type for every symbol: a polygon (the filled body) and a
+                // polyline (the outline).
+                let (body, outline, filled) = legend_shape(marker, (8, 0));
+                let fill = if filled {
+                    col.filled()
                 } else {
-                    PathElement::new(vec![(x, y), (x + 16, y)], col.stroke_width(2))
-                }
+                    col.mix(0.0).filled()
+                };
+                base + line
+                    + Polygon::new(body, fill)
+                    + PathElement::new(outline, col.stroke_width(1))
             });
+        }
+        if let (Some(m), false) = (c.marker, c.markers_only) {
+            draw_symbols(&mut chart, m, &pts, r, col)?;
         }
     }
     if let Some(pos) = &p.legend {

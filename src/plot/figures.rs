@@ -1,11 +1,10 @@
-//! The paper's figures 2–5 and Fig. 6 (speed against accuracy), from ensemble series.
+//! The paper's figures 2–5, from ensemble series (Fig. 6 is in `fig6.rs`).
 //! Each figure is an SVG, the CSV of every point drawn (`panel,curve,x,y,y_std`), and a
 //! caption naming the networks (W, L, L/l_c, seeds) it was computed from. Only converged
 //! points are drawn: a series row without a mean (some run of the ensemble did not converge
 //! there) is left out, and so are values a log axis cannot show (counted in the caption).
 
-use super::chart::{draw, Corner, Curve, Panel};
-use crate::bench::BenchRow;
+use super::chart::{draw, Corner, Curve, Marker, Panel};
 use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 use plotters::prelude::SeriesLabelPosition;
@@ -22,6 +21,8 @@ pub struct Drawn {
     pub svg: String,
     pub csv: String,
     pub caption: String,
+    /// Further files beside the figure: (file name, contents).
+    pub extra: Vec<(String, String)>,
 }
 
 struct Builder {
@@ -82,6 +83,10 @@ impl Builder {
             dashed,
             markers_only: false,
             color,
+            // One symbol per kappa or density (as the paper's captions list them), so the
+            // figure reads in grey scale too.
+            marker: Some(Marker::ALL[color % Marker::ALL.len()]),
+            big: false,
         }
     }
 
@@ -104,6 +109,7 @@ impl Builder {
             svg,
             csv: self.csv.into_string(),
             caption,
+            extra: Vec::new(),
         })
     }
 }
@@ -480,113 +486,4 @@ pub fn fig5(points: &[Point]) -> Result<Drawn, String> {
         networks(&inset)
     );
     b.finish(&[panel], 1, caption)
-}
-
-/// Fig. 6 (beyond the paper): wall time against the error of sigma_S (top) and sigma_N
-/// (bottom) at each tolerance a minimizer reached, one column per kappa.
-pub fn fig6(rows: &[BenchRow], network: &str) -> Result<Drawn, String> {
-    let mut kappas: Vec<f64> = rows.iter().map(|r| r.kappa).collect();
-    kappas.dedup();
-    let mut solvers: Vec<&str> = Vec::new();
-    for r in rows {
-        if !solvers.contains(&r.solver.as_str()) {
-            solvers.push(r.solver.as_str());
-        }
-    }
-    let mut csv = FigureTable::default();
-    let mut panels = Vec::new();
-    let mut failures = Vec::new();
-    for (what, name) in [("sigma_s", "sigma_S"), ("sigma_n", "sigma_N")] {
-        for &k in &kappas {
-            let mut curves = Vec::new();
-            for (i, s) in solvers.iter().enumerate() {
-                let mine: Vec<&BenchRow> = rows
-                    .iter()
-                    .filter(|r| r.kappa == k && r.solver.as_str() == *s)
-                    .collect();
-                let reached: Vec<&&BenchRow> = mine.iter().filter(|r| r.converged).collect();
-                let mut label = s.to_string();
-                if reached.len() < mine.len() {
-                    let loosest_missed = mine
-                        .iter()
-                        .filter(|r| !r.converged)
-                        .map(|r| r.tolerance)
-                        .fold(0.0f64, f64::max);
-                    label = format!("{s} (missed {loosest_missed:.0e})");
-                    if what == "sigma_s" {
-                        failures.push(format!(
-                            "{s} at kappa = {k:.0e} did not reach a residual of {loosest_missed:.0e}"
-                        ));
-                    }
-                }
-                let pts: Vec<(f64, f64)> = reached
-                    .iter()
-                    .map(|r| {
-                        let err = if what == "sigma_s" {
-                            r.sigma_s_error
-                        } else {
-                            r.sigma_n_error
-                        };
-                        // An error below 1e-16 is the reference itself: drawn at the floor.
-                        let err = err.max(1e-16);
-                        csv.row(&format!("{what}_{k:e}"), s, r.seconds, err, 0.0);
-                        (r.seconds, err)
-                    })
-                    .collect();
-                curves.push(Curve {
-                    label,
-                    points: pts,
-                    color: i,
-                    ..Curve::default()
-                });
-                // Where a run that missed a tolerance stopped (time limit or failure): a
-                // marker, not part of the line, so it is never read as a converged point.
-                if let Some(end) = mine.iter().find(|r| !r.converged) {
-                    let err = if what == "sigma_s" {
-                        end.sigma_s_error
-                    } else {
-                        end.sigma_n_error
-                    };
-                    csv.row(
-                        &format!("{what}_{k:e}"),
-                        &format!("{s} stopped"),
-                        end.seconds,
-                        err.max(1e-16),
-                        0.0,
-                    );
-                    curves.push(Curve {
-                        label: format!("{s}: where it stopped"),
-                        points: vec![(end.seconds, err.max(1e-16))],
-                        markers_only: true,
-                        color: i,
-                        ..Curve::default()
-                    });
-                }
-            }
-            panels.push(Panel {
-                title: format!("{name} error, kappa = {k:.0e}"),
-                x_label: "wall time (s)".into(),
-                y_label: format!("relative error of {name}"),
-                x_log: true,
-                y_log: true,
-                curves,
-                inset: None,
-                legend: Some(SeriesLabelPosition::LowerRight),
-            });
-        }
-    }
-    let svg = draw(&panels, kappas.len().max(1), (480, 380))?;
-    let caption = format!(
-        "Fig. 6 (beyond the paper). Wall time against the relative error of sigma_S (top) and sigma_N (bottom, relative to sigma_S) at each residual tolerance 1e-2 ... 1e-8 that a minimizer reached on one strain step (gamma 0.0100 to 0.0125), against Newton at 1e-12. One column per kappa. Network: {network}. {}",
-        if failures.is_empty() {
-            "Every minimizer reached every tolerance.".to_string()
-        } else {
-            format!("Failures (within the time limit): {}.", failures.join("; "))
-        }
-    );
-    Ok(Drawn {
-        svg,
-        csv: csv.into_string(),
-        caption,
-    })
 }

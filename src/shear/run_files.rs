@@ -5,7 +5,8 @@
 //! - `RUN.toml`: metadata (`RunMeta`); its `steps_done` is the commit point of a resume.
 //! - `RUN.state.csv`: `dof,u,u_prev`, the relaxed non-affine displacements after the last
 //!   step and the step before it (the secant predictor needs both).
-//! - `RUN.states/state-<i>.csv` (+ `.toml`): node positions `id,x,y` at saved strains.
+//! - `RUN.states/state-<step>.csv` (+ `.toml`): node positions `id,x,y` at saved strains,
+//!   the step counted from 1 as in the progress lines (step 27 of 40: `state-027.csv`).
 
 use super::observe::{g_aff, g_affine_measured, g_affine_stretch, rows, Row};
 use super::{ShearParams, Step};
@@ -275,17 +276,18 @@ pub struct StateMeta {
     pub network_sha256: String,
 }
 
-/// Save node positions at step `index` into the states directory.
+/// Save node positions at strain step `step` (counted from 1, as the progress lines count
+/// them) into the states directory, as `state-<step>.csv`.
 pub fn save_state(
     paths: &RunPaths,
-    index: usize,
+    step: usize,
     energy: &NetworkEnergy,
     gamma: f64,
     u: &[f64],
     network_sha256: &str,
 ) -> Result<PathBuf, RunFileError> {
     std::fs::create_dir_all(&paths.states_dir).map_err(io_err(&paths.states_dir))?;
-    let csv_path = paths.states_dir.join(format!("state-{index:03}.csv"));
+    let csv_path = paths.states_dir.join(format!("state-{step:03}.csv"));
     let mut text = String::from("id,x,y\n");
     for (i, p) in energy.positions(gamma, u).iter().enumerate() {
         text.push_str(&format!("{i},{:?},{:?}\n", p.x, p.y));
@@ -445,7 +447,7 @@ pub fn run_to_files(
         if save_at.contains(&i) {
             let p = save_state(
                 &paths,
-                i,
+                i + 1,
                 &shear.energy,
                 gamma,
                 &shear.u,
@@ -457,7 +459,7 @@ pub fn run_to_files(
                 .copied()
                 .unwrap_or(gamma);
             log(&format!(
-                "state at gamma {gamma:.4} (the step nearest {asked}) saved to {} (state files number the steps from 0)",
+                "state at gamma {gamma:.4} (the step nearest {asked}) saved to {}",
                 p.display()
             ));
         }

@@ -124,6 +124,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for LineSearch<'_> {
         }
         let mut p: Vec<f64> = st.g.iter().map(|v| -v).collect();
         self.w.factor.solve(&mut p);
+        obj.add_solves(1);
         let d0 = dot(&st.g, &p);
         if !(d0 < 0.0) || p.iter().any(|v| !v.is_finite()) {
             return Err(Termination::NotDescent);

@@ -64,6 +64,9 @@ struct Symbolic {
     mem: MemBuffer,
 }
 
+/// Inverse iterations of `Factor::lowest_mode`.
+const LOWEST_MODE_SOLVES: u64 = 50;
+
 /// Escapes from saddles allowed per minimization before `Saddle` is reported.
 pub(crate) const MAX_ESCAPES: u32 = 20;
 
@@ -172,11 +175,26 @@ impl Newton {
         x: &[f64],
         rhs: &mut [f64],
     ) -> Result<(), Termination> {
+        self.factorize_exact(obj, x)?;
+        self.solve_factored(rhs);
+        finite(rhs)
+    }
+
+    /// Factorize the exact Hessian at `x`, shifted by the ladder where it is not positive
+    /// definite; returns the shift.
+    pub fn factorize_exact<O: SparseHessian + ?Sized>(
+        &mut self,
+        obj: &O,
+        x: &[f64],
+    ) -> Result<f64, Termination> {
         let counted = Counted::new(obj);
         self.load(&counted, x)?;
-        self.factor.factorize(&counted, 0.0, 80)?;
+        self.factor.factorize(&counted, 0.0, 80)
+    }
+
+    /// Solve in place with the last factorization (`factorize_exact` or a minimization's).
+    pub fn solve_factored(&mut self, rhs: &mut [f64]) {
         self.factor.solve(rhs);
-        finite(rhs)
     }
 }
 
@@ -240,7 +258,7 @@ impl Factor {
         let mut v: Vec<f64> = (0..n)
             .map(|i| ((i as f64 + 1.0) * 0.618_033_988_749_895).fract() - 0.5)
             .collect();
-        for _ in 0..50 {
+        for _ in 0..LOWEST_MODE_SOLVES {
             let norm = dot(&v, &v).sqrt();
             v.iter_mut().for_each(|x| *x /= norm);
             self.solve(&mut v);
@@ -272,6 +290,8 @@ impl Newton {
             return Ok(Verdict::Minimum);
         }
         let (mut v, lambda) = self.factor.lowest_mode(obj.pattern());
+        obj.add_solves(LOWEST_MODE_SOLVES);
+        obj.add_products(1);
         if lambda >= -1e-10 * self.factor.max_diag() {
             // Indefinite only at round-off level: a minimum as far as double precision sees.
             return Ok(Verdict::Minimum);

@@ -136,6 +136,7 @@ impl<'w> TrustRegion<'w> {
         r.extend_from_slice(g);
         z.clone_from(r);
         self.w.factor.solve(z);
+        obj.add_solves(1);
         let mut rz = dot(r, z);
         let tol = forcing * rz.max(0.0).sqrt();
         d.clear();
@@ -147,6 +148,7 @@ impl<'w> TrustRegion<'w> {
         for _ in 0..MAX_CG {
             iterations += 1;
             pat.mul(&self.hx, d, hd);
+            obj.add_products(1);
             let dhd = dot(d, hd);
             let alpha = rz / dhd;
             let pmp_next = pmp + 2.0 * alpha * pmd + alpha * alpha * dmd;
@@ -169,6 +171,7 @@ impl<'w> TrustRegion<'w> {
             pmp = pmp_next;
             z.clone_from(r);
             self.w.factor.solve(z);
+            obj.add_solves(1);
             let rz_next = dot(r, z);
             if rz_next.max(0.0).sqrt() <= tol {
                 break;
@@ -186,6 +189,7 @@ impl<'w> TrustRegion<'w> {
         // The model's decrease, from one product with H (exact whatever the recurrences
         // accumulated).
         pat.mul(&self.hx, p, hd);
+        obj.add_products(1);
         let decrease = -(dot(g, p) + 0.5 * dot(p, hd));
         ModelStep {
             norm: pmp.max(0.0).sqrt(),
@@ -216,6 +220,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
         // alone would take, which sets the first radius.
         let mut pg = st.g.clone();
         self.w.factor.solve(&mut pg);
+        obj.add_solves(1);
         let g_norm = dot(&st.g, &pg).max(0.0).sqrt();
         if !g_norm.is_finite() {
             return Err(Termination::NonFinite);
