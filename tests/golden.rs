@@ -5,7 +5,8 @@
 //!
 //! Tolerance: floats are written to 4 significant digits (a relative tolerance of 5e-4) and
 //! values below 1e-12 in magnitude as 0, so round-off noise cannot move a snapshot but any
-//! change in the physics does. Fig. 6 (wall-clock timings) is not pinned. A change that
+//! change in the physics does. Fig. 6 is not pinned (its benchmark alone takes half a minute;
+//! `tests/pipeline.rs` checks that it is reproduced up to its wall times). A change that
 //! moves a number fails here until the snapshot is reviewed (`cargo insta review`) and
 //! accepted.
 
@@ -94,11 +95,20 @@ fn quick_profile_observables() {
         }
         let m = m.as_ref().unwrap();
         let dir = store.dir(t.stage.name(), &m.key);
+        // No inset hides a point of its main panel (the caption would say how many).
+        for name in m.outputs.keys().filter(|f| f.ends_with(".md")) {
+            let caption = std::fs::read_to_string(dir.join(name)).unwrap();
+            assert!(
+                !caption.contains(mikado::plot::figures::HIDDEN_BY_INSET),
+                "{name}: {caption}"
+            );
+        }
         for name in m.outputs.keys().filter(|f| f.ends_with(".csv")) {
             let path = dir.join(name);
             let mut r = csv::Reader::from_path(&path).unwrap();
             let header = r.headers().unwrap().clone();
-            if name.starts_with("fig") && name != "fig1.csv" {
+            // figN.csv (fig1.csv has its own columns, fig6_seconds.csv the wall times).
+            if name.starts_with("fig") && name != "fig1.csv" && !name.contains('_') {
                 assert!(
                     header.iter().eq(mikado::plot::table::HEADER),
                     "{}: {header:?}",

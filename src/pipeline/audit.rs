@@ -135,7 +135,7 @@ pub struct AuditLine {
 
 /// The fields that hold wall-clock times, and only they, may differ between two runs: CSV
 /// columns and TOML keys of these names (`seconds` of a run's steps in run.csv, of the
-/// benchmark rows in bench.csv, and their sums in run.toml).
+/// benchmark rows in bench.csv and fig6_seconds.csv, and their sums in run.toml).
 pub const TIMING_FIELDS: [&str; 1] = ["seconds"];
 
 /// Whether a CSV column or TOML key holds a wall-clock time (`TIMING_FIELDS`).

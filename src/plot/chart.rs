@@ -49,7 +49,7 @@ impl Marker {
 }
 
 /// Where an inset sits inside its panel.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Corner {
     #[default]
     UpperLeft,
@@ -225,8 +225,8 @@ fn draw_symbols<'m, 'c, 'b>(
     drawn.map_err(|x| x.to_string())
 }
 
-fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
-    let e = |x: &dyn std::fmt::Display| x.to_string();
+/// The transformed (log10 where the axis is logarithmic) ranges of a panel's data.
+fn data_ranges(p: &Panel) -> ((f64, f64), (f64, f64)) {
     let xs = p
         .curves
         .iter()
@@ -242,25 +242,129 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
                 .chain(c.spread.iter().flat_map(|s| [s.1, s.2]))
         })
         .filter_map(|v| tx(v, p.y_log));
-    let (x0, x1) = range(xs, p.x_log);
-    let (y0, y1) = range(ys, p.y_log);
+    (range(xs, p.x_log), range(ys, p.y_log))
+}
+
+/// The inset's box in pixels of its panel's area (w x h): (left, top, width, height).
+fn inset_box(w: u32, h: u32, corner: Corner) -> (u32, u32, u32, u32) {
+    let (iw, ih) = (w * 33 / 100, h * 4 / 10);
+    let (left, top) = match corner {
+        Corner::UpperLeft => (w * 14 / 100, h * 9 / 100),
+        Corner::UpperRight => (w - iw - w * 3 / 100, h * 9 / 100),
+        Corner::LowerRight => (w - iw - w * 3 / 100, h - ih - h * 14 / 100),
+        Corner::LowerLeft => (w * 14 / 100, h - ih - h * 14 / 100),
+    };
+    (left, top, iw, ih)
+}
+
+/// The chart layout of a panel: margins, label areas, title.
+fn builder<'a, 'b>(
+    area: &'a Area<'b>,
+    p: &Panel,
+    small: bool,
+) -> ChartBuilder<'a, 'b, SVGBackend<'b>> {
     let font = if small { 11 } else { 15 };
     let mut b = ChartBuilder::on(area);
     b.margin(if small { 4 } else { 10 })
         .x_label_area_size(if small { 26 } else { 40 })
         .y_label_area_size(if small { 40 } else { 62 });
     if !p.title.is_empty() {
-        b.caption(&p.title, ("sans-serif", font + 2));
+        b.caption(p.title.clone(), ("sans-serif", font + 2));
     }
-    let mut chart = b.build_cartesian_2d(x0..x1, y0..y1).map_err(|x| e(&x))?;
+    b
+}
+
+/// The plotting rectangle (pixel ranges in x and y) of a panel of `w` x `h` pixels, from a
+/// throwaway chart with the same layout.
+fn plot_rect(
+    w: u32,
+    h: u32,
+    p: &Panel,
+    small: bool,
+) -> (std::ops::Range<i32>, std::ops::Range<i32>) {
+    let mut scratch = String::new();
+    let area = SVGBackend::with_string(&mut scratch, (w, h)).into_drawing_area();
+    let chart = builder(&area, p, small).build_cartesian_2d(0.0..1.0, 0.0..1.0);
+    chart.map_or((0..w as i32, 0..h as i32), |c| {
+        c.plotting_area().get_pixel_range()
+    })
+}
+
+/// Where a panel of `w` x `h` pixels puts its inset so that no point of the main panel
+/// (spread bars included) is hidden: the requested corner if it is free, else the first
+/// free one, else the y axis is extended upwards (a decade at a time on a log axis, 40%
+/// on a linear one, at most 4 times) until a corner is free. Returns the corner, the y
+/// range to draw, and how many points the inset still covers (0 unless the panel is too
+/// full for any of this to help). None for a panel without an inset.
+pub fn place_inset(p: &Panel, w: u32, h: u32, small: bool) -> Option<(Corner, (f64, f64), usize)> {
+    let want = p.inset.as_ref().map(|(_, c)| *c)?;
+    let ((x0, x1), (y0, mut y1)) = data_ranges(p);
+    let (px, py) = plot_rect(w, h, p, small);
+    let points: Vec<(f64, f64)> = p
+        .curves
+        .iter()
+        .flat_map(|c| {
+            c.points
+                .iter()
+                .copied()
+                .chain(c.spread.iter().flat_map(|s| [(s.0, s.1), (s.0, s.2)]))
+        })
+        .filter_map(|(x, y)| Some((tx(x, p.x_log)?, tx(y, p.y_log)?)))
+        .collect();
+    let covered = |corner: Corner, y1: f64| {
+        let (l, t, iw, ih) = inset_box(w, h, corner);
+        // A symbol's radius of margin around the box.
+        let (l, t) = (l as f64 - 4.0, t as f64 - 4.0);
+        let (r, b) = (l + iw as f64 + 8.0, t + ih as f64 + 8.0);
+        points
+            .iter()
+            .filter(|&&(x, y)| {
+                let sx = px.start as f64 + (x - x0) / (x1 - x0) * (px.end - px.start) as f64;
+                let sy = py.end as f64 - (y - y0) / (y1 - y0) * (py.end - py.start) as f64;
+                sx >= l && sx <= r && sy >= t && sy <= b
+            })
+            .count()
+    };
+    let order = [
+        want,
+        Corner::UpperLeft,
+        Corner::UpperRight,
+        Corner::LowerRight,
+        Corner::LowerLeft,
+    ];
+    for _ in 0..=4 {
+        if let Some(&c) = order.iter().find(|&&c| covered(c, y1) == 0) {
+            return Some((c, (y0, y1), 0));
+        }
+        y1 += if p.y_log { 1.0 } else { 0.4 * (y1 - y0) };
+    }
+    let best = order
+        .into_iter()
+        .min_by_key(|&c| covered(c, y1))
+        .expect("four corners");
+    Some((best, (y0, y1), covered(best, y1)))
+}
+
+fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let (w, h) = area.dim_in_pixel();
+    let ((x0, x1), (y0, mut y1)) = data_ranges(p);
+    let placed = place_inset(p, w, h, small);
+    if let Some((_, (_, top), _)) = placed {
+        y1 = top;
+    }
+    let font = if small { 11 } else { 15 };
+    let mut chart = builder(area, p, small)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(|x| e(&x))?;
     let (xl, yl) = (p.x_log, p.y_log);
     let nx = if xl {
-        ((x1 - x0) as usize + 1).min(9)
+        ((x1 - x0) as usize + 1).min(if small { 5 } else { 9 })
     } else {
         6
     };
     let ny = if yl {
-        ((y1 - y0) as usize + 1).min(9)
+        ((y1 - y0) as usize + 1).min(if small { 5 } else { 9 })
     } else {
         6
     };
@@ -354,15 +458,8 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
                 .map_err(|x| e(&x))?;
         }
     }
-    if let Some((inset, corner)) = &p.inset {
-        let (w, h) = area.dim_in_pixel();
-        let (iw, ih) = (w * 33 / 100, h * 4 / 10);
-        let (left, top) = match corner {
-            Corner::UpperLeft => (w * 14 / 100, h * 9 / 100),
-            Corner::UpperRight => (w - iw - w * 3 / 100, h * 9 / 100),
-            Corner::LowerRight => (w - iw - w * 3 / 100, h - ih - h * 14 / 100),
-            Corner::LowerLeft => (w * 14 / 100, h - ih - h * 14 / 100),
-        };
+    if let (Some((inset, _)), Some((corner, _, _))) = (&p.inset, placed) {
+        let (left, top, iw, ih) = inset_box(w, h, corner);
         let sub = area.clone().shrink((left, top), (iw, ih));
         sub.fill(&WHITE).map_err(|x| e(&x))?;
         draw_panel(&sub, inset, true)?;
@@ -402,6 +499,48 @@ mod tests {
         assert_eq!(tx(100.0, true), Some(2.0));
         assert_eq!(label(-3.0, true), "1e-3");
         assert_eq!(label(-2.5, true), "");
+    }
+
+    fn panel_with_inset(points: Vec<(f64, f64)>, corner: Corner) -> Panel {
+        let inset = Panel {
+            curves: vec![Curve {
+                points: vec![(1.0, 1.0), (2.0, 2.0)],
+                ..Curve::default()
+            }],
+            ..Panel::default()
+        };
+        Panel {
+            curves: vec![Curve {
+                points,
+                ..Curve::default()
+            }],
+            inset: Some((Box::new(inset), corner)),
+            ..Panel::default()
+        }
+    }
+
+    #[test]
+    fn an_inset_moves_off_the_data_or_makes_room_above_it() {
+        // A rising line: the upper-left corner is free and is kept.
+        let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
+        let p = panel_with_inset(rising, Corner::UpperLeft);
+        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
+        assert_eq!((c, covered), (Corner::UpperLeft, 0));
+        // A falling line covers the upper left and lower right: another corner is chosen.
+        let falling: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, 50.0 - i as f64)).collect();
+        let p = panel_with_inset(falling, Corner::UpperLeft);
+        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
+        assert_eq!(covered, 0);
+        assert!(matches!(c, Corner::UpperRight | Corner::LowerLeft), "{c:?}");
+        // Data everywhere: the y axis grows above the data until a corner is free.
+        let grid: Vec<(f64, f64)> = (0..400)
+            .map(|i| ((i % 20) as f64, (i / 20) as f64))
+            .collect();
+        let p = panel_with_inset(grid, Corner::LowerRight);
+        let (_, (_, top), covered) = place_inset(&p, 560, 420, false).unwrap();
+        assert_eq!(covered, 0);
+        let ((_, _), (_, data_top)) = data_ranges(&p);
+        assert!(top > data_top, "{top} {data_top}");
     }
 
     #[test]

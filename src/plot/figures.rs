@@ -4,7 +4,7 @@
 //! points are drawn: a series row without a mean (some run of the ensemble did not converge
 //! there) is left out, and so are values a log axis cannot show (counted in the caption).
 
-use super::chart::{draw, Corner, Curve, Marker, Panel};
+use super::chart::{draw, place_inset, Corner, Curve, Marker, Panel};
 use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 use plotters::prelude::SeriesLabelPosition;
@@ -15,6 +15,9 @@ pub struct Point<'a> {
     pub meta: &'a SeriesMeta,
     pub rows: &'a [SeriesRow],
 }
+
+/// What a caption says after the number of points an inset covers, where it covers any.
+pub const HIDDEN_BY_INSET: &str = "points of the main panels lie under an inset";
 
 /// A drawn figure.
 pub struct Drawn {
@@ -97,7 +100,7 @@ impl Builder {
             (560, 420)
         };
         let svg = draw(panels, cols, size)?;
-        let caption = if self.dropped > 0 {
+        let mut caption = if self.dropped > 0 {
             format!(
                 "{caption}\n\n{} converged values are not drawn because a log axis cannot show them (zero or of the other sign).",
                 self.dropped
@@ -105,6 +108,16 @@ impl Builder {
         } else {
             caption
         };
+        let hidden: usize = panels
+            .iter()
+            .filter_map(|p| place_inset(p, size.0, size.1, false))
+            .map(|(_, _, covered)| covered)
+            .sum();
+        if hidden > 0 {
+            caption.push_str(&format!(
+                "\n\n{hidden} {HIDDEN_BY_INSET} (the panels are too full for any placement)."
+            ));
+        }
         Ok(Drawn {
             svg,
             csv: self.csv.into_string(),
