@@ -4,6 +4,7 @@
 
 pub mod costs;
 pub mod shear;
+pub mod stability;
 pub mod step;
 
 pub use costs::measure_costs;

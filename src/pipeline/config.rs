@@ -86,6 +86,7 @@ pub struct Figures {
     pub fig4: Option<Fig4>,
     pub fig5: Option<Fig5>,
     pub fig6: Option<Fig6>,
+    pub fig8: Option<Fig8>,
 }
 
 /// Fig. 1: the strained network, stretched red, compressed blue.
@@ -162,6 +163,24 @@ pub struct Fig6 {
     pub length: Option<f64>,
 }
 
+/// Fig. 8 (beyond the paper): where each minimizer fails, kappa against the strain steps of
+/// a shear run on one network under a work budget per step, and Newton's own steps at
+/// `newton_kappa` against density (the profile's shear runs).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fig8 {
+    pub density: f64,
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    /// Work budget of each step, in gradient-evaluation equivalents.
+    pub work_limit: f64,
+    /// As for Fig. 6; none: those of the paper profile's benchmark network.
+    pub costs: Option<WorkCosts>,
+    pub length: Option<f64>,
+    pub newton_kappa: f64,
+    pub newton_densities: Vec<f64>,
+}
+
 /// `mikado verify`: the networks also sheared by -gamma (claims 5 and 11: the part of
 /// sigma_N even in gamma), at one density and several kappa.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
@@ -177,7 +196,7 @@ pub struct VerifySection {
 }
 
 /// Figure names, in drawing order.
-pub const FIGURES: [&str; 6] = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6"];
+pub const FIGURES: [&str; 7] = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig8"];
 
 /// The table of the paper's claims (`mikado verify`), selectable like a figure.
 pub use crate::verify::CLAIMS;
@@ -247,6 +266,33 @@ type Refusal = (String, String, String);
 
 fn refuse(key: String, expected: &str, got: impl std::fmt::Debug) -> Refusal {
     (key, expected.to_string(), format!("{got:?}"))
+}
+
+/// The minimizers of a benchmark figure, their work budget and its weights.
+fn methods(
+    at: &str,
+    solvers: &[Solver],
+    work_limit: f64,
+    costs: &Option<WorkCosts>,
+) -> Result<(), Refusal> {
+    if solvers.is_empty() {
+        return Err(refuse(format!("{at}.solvers"), "a non-empty list", solvers));
+    }
+    if !(work_limit.is_finite() && work_limit >= 1.0) {
+        return Err(refuse(
+            format!("{at}.work_limit"),
+            "a number of gradient evaluations >= 1",
+            work_limit,
+        ));
+    }
+    if let Some(bad) = costs.as_ref().and_then(|c| c.invalid()) {
+        return Err(refuse(
+            format!("{at}.costs.{bad}"),
+            "a finite cost >= 0 (in gradient evaluations)",
+            costs,
+        ));
+    }
+    Ok(())
 }
 
 fn positive(key: String, v: f64) -> Result<(), Refusal> {
@@ -419,29 +465,17 @@ impl Profile {
         if let Some(x) = &f.fig6 {
             density(format!("{fk}.fig6.density"), x.density)?;
             positives(format!("{fk}.fig6.kappas"), &x.kappas)?;
-            if x.solvers.is_empty() {
-                return Err(refuse(
-                    format!("{fk}.fig6.solvers"),
-                    "a non-empty list",
-                    &x.solvers,
-                ));
-            }
-            if !(x.work_limit.is_finite() && x.work_limit >= 1.0) {
-                return Err(refuse(
-                    format!("{fk}.fig6.work_limit"),
-                    "a number of gradient evaluations >= 1",
-                    &x.work_limit,
-                ));
-            }
-            if let Some(bad) = x.costs.as_ref().and_then(|c| c.invalid()) {
-                return Err(refuse(
-                    format!("{fk}.fig6.costs.{bad}"),
-                    "a finite cost >= 0 (in gradient evaluations)",
-                    &x.costs,
-                ));
-            }
+            methods(&format!("{fk}.fig6"), &x.solvers, x.work_limit, &x.costs)?;
             length(format!("{fk}.fig6.length"), x.length)?;
             length(format!("{fk}.fig6.width"), x.width)?;
+        }
+        if let Some(x) = &f.fig8 {
+            density(format!("{fk}.fig8.density"), x.density)?;
+            positives(format!("{fk}.fig8.kappas"), &x.kappas)?;
+            methods(&format!("{fk}.fig8"), &x.solvers, x.work_limit, &x.costs)?;
+            length(format!("{fk}.fig8.length"), x.length)?;
+            positive(format!("{fk}.fig8.newton_kappa"), x.newton_kappa)?;
+            densities(format!("{fk}.fig8.newton_densities"), &x.newton_densities)?;
         }
         if let Some(v) = &self.verify {
             let vk = format!("{at}.verify");

@@ -12,6 +12,7 @@ pub mod config;
 pub mod plan;
 pub mod store;
 
+use crate::bench::stability::{run_stability, StabilityCell, StabilityParams};
 use crate::bench::{run_bench, BenchParams, BenchRow, RowMark};
 use crate::collapse::{
     ensemble, g0_stats, observe, read_observations, read_series, write_observations, write_series,
@@ -21,12 +22,12 @@ use crate::hash::write_atomic;
 use crate::minimize::work::WorkCosts;
 use crate::network::generate::generate;
 use crate::network::io::{read_dir, write_dir, NetworkMeta};
-use crate::plot::fig6;
 use crate::plot::figures::{self, Drawn, Point};
 use crate::plot::network::draw_state;
+use crate::plot::{fig6, fig8};
 use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
 use crate::verify;
-use config::{Fig1, Fig6, Profile};
+use config::{Fig1, Fig6, Fig8, Profile};
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -368,13 +369,7 @@ fn build_task(
                 ..BenchParams::default()
             };
             let (rows, _refs) = run_bench(&stored.net, &bp, |_| {});
-            let mut w = csv::Writer::from_writer(Vec::new());
-            for r in &rows {
-                w.serialize(r).map_err(|e| e.to_string())?;
-            }
-            let bytes = w.into_inner().map_err(|e| e.to_string())?;
-            let path = partial.join("bench.csv");
-            write_atomic(&path, &bytes).map_err(ctx(&path.display().to_string()))?;
+            write_rows(&partial.join("bench.csv"), &rows)?;
             let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
             let converged = ends.iter().filter(|r| r.termination.converged()).count();
             format!(
@@ -382,6 +377,20 @@ fn build_task(
                 rows.len(),
                 ends.len()
             )
+        }
+        Work::Stability(spec) => {
+            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
+            let sp = StabilityParams {
+                kappas: spec.kappas.clone(),
+                solvers: spec.solvers.clone(),
+                shear: spec.shear.clone(),
+                work_limit: spec.work_limit,
+                costs: spec.costs,
+            };
+            let cells = run_stability(&stored.net, &sp, |_| {});
+            write_rows(&partial.join("stability.csv"), &cells)?;
+            let failed = cells.iter().filter(|c| !c.termination.converged()).count();
+            format!("{} cells, {failed} not converged", cells.len())
         }
         Work::Plot(spec) => plot_task(spec, inputs, &partial)?,
         Work::Verify(spec) => verify_task(spec, inputs, &partial)?,
@@ -401,6 +410,26 @@ fn build_task(
     store
         .commit(&partial, manifest)
         .map_err(ctx(&partial.display().to_string()))
+}
+
+/// Serialize `rows` as CSV (header from the struct) to `path`, atomically.
+fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    let bytes = w.into_inner().map_err(|e| e.to_string())?;
+    write_atomic(path, &bytes).map_err(ctx(&path.display().to_string()))
+}
+
+/// Read the CSV rows of `path`, naming the line of a bad one.
+fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(ctx(&path.display().to_string()))?;
+    let mut rows = Vec::new();
+    for (i, row) in r.deserialize().enumerate() {
+        rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
+    }
+    Ok(rows)
 }
 
 fn plot_task(
@@ -462,12 +491,7 @@ fn plot_task(
             Ok(format!("state at gamma {:.4}", sm.gamma))
         }
         "fig6" => {
-            let path = inputs[0].0.join("bench.csv");
-            let mut r = csv::Reader::from_path(&path).map_err(ctx(&path.display().to_string()))?;
-            let mut rows: Vec<BenchRow> = Vec::new();
-            for (i, row) in r.deserialize().enumerate() {
-                rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
-            }
+            let rows: Vec<BenchRow> = read_rows(&inputs[0].0.join("bench.csv"))?;
             #[derive(serde::Deserialize)]
             struct Wrap {
                 p: Fig6,
@@ -477,6 +501,22 @@ fn plot_task(
             let d = fig6::fig6(&rows, &inputs[0].1.label, &costs)?;
             write_drawn(&d)?;
             Ok(format!("{} rows", rows.len()))
+        }
+        "fig8" => {
+            #[derive(serde::Deserialize)]
+            struct Wrap {
+                p: Fig8,
+            }
+            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
+            let cells: Vec<StabilityCell> = read_rows(&inputs[0].0.join("stability.csv"))?;
+            let mut newton = Vec::new();
+            for (fi, (dir, _)) in spec.inputs.iter().zip(inputs).skip(1) {
+                let (_, rows) = read_run(&dir.join("run.csv")).map_err(|e| e.to_string())?;
+                newton.push((fi.density, rows));
+            }
+            let d = fig8::fig8(&cells, &newton, &f.p, &inputs[0].1.label)?;
+            write_drawn(&d)?;
+            Ok(format!("{} cells", cells.len()))
         }
         _ => {
             let mut loaded = Vec::new();

@@ -113,6 +113,18 @@ pub struct BenchSpec {
     pub costs: WorkCosts,
 }
 
+/// Parameters of a stability-map artifact (Fig. 8).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct StabilitySpec {
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    /// The profile's strain protocol (kappa and solver are set per row).
+    pub shear: ShearParams,
+    /// Work budget of each step, in gradient evaluations.
+    pub work_limit: f64,
+    pub costs: WorkCosts,
+}
+
 /// A curve or point set that a figure draws, and the artifact holding it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FigureInput {
@@ -156,6 +168,7 @@ pub enum Work {
     Observe,
     Collapse(PointSpec),
     Bench(BenchSpec),
+    Stability(StabilitySpec),
     Plot(PlotSpec),
     Verify(VerifySpec),
 }
@@ -677,6 +690,48 @@ impl Plan {
                 );
                 inputs.push(input("bench", x.density, 0.0, b));
             }
+            "fig8" => {
+                let x = f.fig8.as_ref().expect("declared");
+                section = canonical(x);
+                let length = x.length.unwrap_or(p.length);
+                let net = self.network(p, length, x.density, p.seeds[0], p.width, fig);
+                let spec = StabilitySpec {
+                    kappas: x.kappas.clone(),
+                    solvers: x.solvers.clone(),
+                    shear: Self::shear_params(p, x.newton_kappa, Schedule::Full, false),
+                    work_limit: x.work_limit,
+                    costs: x.costs.unwrap_or(WorkCosts::BENCHMARK),
+                };
+                let names: Vec<&str> = x.solvers.iter().map(|s| s.as_str()).collect();
+                let label = format!(
+                    "{} stability solvers={}",
+                    self.tasks[net].label,
+                    names.join(",")
+                );
+                let b = self.add(
+                    Stage::Bench,
+                    label,
+                    canonical(&spec),
+                    vec![net],
+                    Work::Stability(spec),
+                    fig,
+                );
+                inputs.push(input("stability", x.density, 0.0, b));
+                // Newton's steps against density: the profile's own runs of the first seed.
+                for &d in &x.newton_densities {
+                    let (_, run) = self.run(
+                        p,
+                        length,
+                        d,
+                        p.seeds[0],
+                        x.newton_kappa,
+                        Schedule::Full,
+                        false,
+                        fig,
+                    );
+                    inputs.push(input("newton", d, x.newton_kappa, run));
+                }
+            }
             other => unreachable!("checked against FIGURES: {other}"),
         }
         let spec = PlotSpec {
@@ -722,6 +777,7 @@ impl Profile {
             "fig4" => f.fig4.is_some(),
             "fig5" => f.fig5.is_some(),
             "fig6" => f.fig6.is_some(),
+            "fig8" => f.fig8.is_some(),
             _ => false,
         }
     }
