@@ -29,6 +29,15 @@ struct Cli {
     cmd: Cmd,
 }
 
+/// Where `mikado run` builds the artifacts.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Executor {
+    /// In this process, -j artifacts at a time.
+    Local,
+    /// Submitted to SLURM with sbatch.
+    Slurm,
+}
+
 #[derive(Subcommand)]
 enum Cmd {
     /// Build a seeded 2D Mikado network and write it as a CSV directory.
@@ -46,7 +55,19 @@ enum Cmd {
         /// Independent artifacts built at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
+        /// Where the artifacts are built: here, or on a SLURM cluster (one job array per
+        /// stage, a task per missing artifact, then a job that publishes; the command
+        /// submits them, prints the job ids and returns).
+        #[arg(long, value_enum, default_value_t = Executor::Local)]
+        executor: Executor,
+        /// With --executor slurm: an argument passed to every sbatch (repeatable), e.g.
+        /// --sbatch-arg=--partition=short --sbatch-arg=--time=2:00:00.
+        #[arg(long = "sbatch-arg", allow_hyphen_values = true)]
+        sbatch_args: Vec<String>,
     },
+    /// Build one artifact of a profile's plan into the cache (what each task of a SLURM job
+    /// array runs): line --index of the key file --keys.
+    BuildArtifact(cli::slurm::BuildArgs),
     /// Judge the paper's claims on the profile's data: run the pipeline of every figure the
     /// claims need (cached artifacts are reused), write claims.md, claims.csv and mirror.csv
     /// beside the figures, and exit non-zero when a claim fails.
@@ -249,11 +270,8 @@ fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
     Ok((file, profile))
 }
 
-/// `mikado run`: execute the plan of the selected figures, publish them and their audit
-/// manifest; returns the output directory.
-fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
-    let (_, profile) = load_profile(args)?;
-    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+/// The plan's estimated work, refused above `WORK_BOUND` unless --yes was given.
+fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
     let work = plan.estimated_work();
     anyhow::ensure!(
         work <= WORK_BOUND || args.yes,
@@ -262,6 +280,15 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
          or pass --yes to run it",
         args.profile
     );
+    Ok(work)
+}
+
+/// `mikado run`: execute the plan of the selected figures, publish them and their audit
+/// manifest; returns the output directory.
+fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    let work = check_work(args, &plan)?;
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     eprintln!(
@@ -310,11 +337,32 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     Ok(out)
 }
 
+/// `mikado run --executor slurm`: check the plan as a local run would, then submit it.
+fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    check_work(args, &plan)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    cli::slurm::submit(args, &plan, &out, sbatch_args)
+}
+
 fn try_main() -> Result<()> {
     match Cli::parse().cmd {
-        Cmd::Run { args, jobs } => {
+        Cmd::Run {
+            args,
+            jobs,
+            executor: Executor::Local,
+            ..
+        } => {
             run_pipeline(&args, jobs)?;
         }
+        Cmd::Run {
+            args, sbatch_args, ..
+        } => submit_slurm(&args, &sbatch_args)?,
+        Cmd::BuildArtifact(b) => cli::slurm::build(b)?,
         Cmd::Verify { args, jobs } => verify(args, jobs)?,
         Cmd::Status { args } => status(args)?,
         Cmd::Audit(a) => audit_cmd(a)?,

@@ -23,6 +23,9 @@ pub enum BenchPart {
     /// The cost of each counted operation (energy, Hessian, factorization, solve, product)
     /// in gradient evaluations: the weights of the work unit of the minimize part and Fig. 6.
     Costs,
+    /// Fill-reducing orderings of the Hessian against each other: faer's AMD and nested
+    /// dissection from the node coordinates (W = 7, L = 2, L/l_c = 15, 20, 40, 60).
+    Ordering,
 }
 
 /// Flags of `mikado bench`. Network and stiffness defaults depend on the part: one strain
@@ -87,6 +90,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     match a.only {
         Some(BenchPart::Shear) => return shear(&a),
         Some(BenchPart::Costs) => return costs(&a),
+        Some(BenchPart::Ordering) => return ordering(&a),
         _ => {}
     }
     if a.only != Some(BenchPart::Minimize) {
@@ -257,6 +261,58 @@ fn costs(a: &BenchArgs) -> Result<()> {
         );
     }
     println!("(costs in gradient evaluations; gradient_ms: one gradient evaluation)");
+    Ok(())
+}
+
+fn ordering(a: &BenchArgs) -> Result<()> {
+    use mikado::energy::NetworkEnergy;
+    use mikado::minimize::newton::ordering::nested_dissection;
+    use mikado::minimize::newton::ordering_stats;
+    use mikado::minimize::SparseHessian;
+    let densities = a.density.map_or(vec![15.0, 20.0, 40.0, 60.0], |d| vec![d]);
+    println!(
+        "{:>6} {:>8} {:>10} {:>12} {:>12} {:>8} {:>10} {:>10} {:>7}",
+        "L/l_c", "dof", "nnz(H)", "nnz(L) amd", "nnz(L) nd", "ratio", "amd_s", "nd_s", "speedup"
+    );
+    for d in densities {
+        let length = a.length.unwrap_or(2.0);
+        let (net, _) = network(a.width.unwrap_or(7.0), length, d, a.seed)?;
+        let e = NetworkEnergy::new(&net, 1.0, a.kappa.first().copied().unwrap_or(1e-5));
+        let obj = e.at(0.0);
+        let pat = obj.pattern();
+        let mut h = vec![0.0; pat.row_idx.len()];
+        obj.hessian(&vec![0.0; e.n_dof()], &mut h);
+        // The reference Hessian is only semidefinite (floppy bending modes at kappa -> 0):
+        // a small shift makes it factorizable; the fill does not depend on the values.
+        let top = pat
+            .diagonal_slots()
+            .iter()
+            .fold(0.0f64, |m, &k| m.max(h[k]));
+        for k in pat.diagonal_slots() {
+            h[k] += 1e-8 * top;
+        }
+        let t = std::time::Instant::now();
+        let order = nested_dissection(pat, &e.dof_positions());
+        let nd_order_s = t.elapsed().as_secs_f64();
+        let amd = ordering_stats(pat, &h, None, 3).context("AMD factorization")?;
+        let nd =
+            ordering_stats(pat, &h, Some(&order), 3).context("nested-dissection factorization")?;
+        println!(
+            "{:>6} {:>8} {:>10} {:>12} {:>12} {:>8.3} {:>10.4} {:>10.4} {:>7.2}  (orderings: amd {:.3} s incl. symbolic, nd {:.3} s + {:.3} s symbolic)",
+            d,
+            e.n_dof(),
+            pat.row_idx.len(),
+            amd.factor_nonzeros,
+            nd.factor_nonzeros,
+            nd.factor_nonzeros as f64 / amd.factor_nonzeros as f64,
+            amd.numeric_seconds,
+            nd.numeric_seconds,
+            amd.numeric_seconds / nd.numeric_seconds,
+            amd.symbolic_seconds,
+            nd_order_s,
+            nd.symbolic_seconds
+        );
+    }
     Ok(())
 }
 

@@ -1,3 +1,4 @@
 //! The `mikado` binary's subcommands that need more than a few lines (one function each).
 
 pub mod bench;
+pub mod slurm;

@@ -153,6 +153,20 @@ impl<'a> NetworkEnergy<'a> {
         self.n_dof
     }
 
+    /// The reference position of the node of each unknown (x and y dofs alike), for
+    /// geometric orderings of the Hessian.
+    pub fn dof_positions(&self) -> Vec<[f64; 2]> {
+        let mut out = vec![[0.0; 2]; self.n_dof];
+        for (node, &k) in self.dof.iter().enumerate() {
+            if k != NOT_FREE {
+                let p = self.net.nodes[node].pos;
+                out[k as usize] = [p.x, p.y];
+                out[k as usize + 1] = [p.x, p.y];
+            }
+        }
+        out
+    }
+
     fn disp(&self, node: u32, u: &[f64]) -> Vec2 {
         let k = self.dof[node as usize];
         if k == NOT_FREE {

@@ -12,6 +12,7 @@
 //! definite, escaping a saddle along its negative-curvature direction (`Factor::check_minimum`).
 
 pub mod line_search;
+pub mod ordering;
 pub mod trust_region;
 
 use super::{dot, Counted, HessianPattern, Objective, SparseHessian, State, Termination, Verdict};
@@ -162,6 +163,73 @@ impl Newton {
         obj.hessian(x, &mut self.factor.h);
         finite(&self.factor.h)
     }
+}
+
+/// What an ordering gives on one matrix: the nonzeros of the Cholesky factor, and the
+/// seconds of the symbolic and of one numerical factorization (fastest of `repeats`).
+#[derive(Clone, Copy, Debug)]
+pub struct OrderingStats {
+    pub factor_nonzeros: usize,
+    pub symbolic_seconds: f64,
+    pub numeric_seconds: f64,
+}
+
+/// Factorize the positive definite matrix with lower-triangle `values` in `pat` with faer,
+/// ordered by AMD (`order` None) or by `order` (`order[k]`: the unknown eliminated k-th).
+pub fn ordering_stats(
+    pat: &HessianPattern,
+    values: &[f64],
+    order: Option<&[usize]>,
+    repeats: usize,
+) -> Option<OrderingStats> {
+    use faer::perm::PermRef;
+    use std::time::Instant;
+    let n = pat.n;
+    let sym = SymbolicSparseColMatRef::new_checked(n, n, &pat.col_ptr, None, &pat.row_idx);
+    let inverse: Vec<usize> = order.map_or(Vec::new(), |o| {
+        let mut inv = vec![0; n];
+        for (k, &i) in o.iter().enumerate() {
+            inv[i] = k;
+        }
+        inv
+    });
+    let ordering = match order {
+        None => SymmetricOrdering::Amd,
+        Some(o) => SymmetricOrdering::Custom(PermRef::new_checked(o, &inverse, n)),
+    };
+    let t = Instant::now();
+    let chol = factorize_symbolic_cholesky(
+        sym,
+        Side::Lower,
+        ordering,
+        CholeskySymbolicParams::default(),
+    )
+    .ok()?;
+    let symbolic_seconds = t.elapsed().as_secs_f64();
+    let mut l_values = vec![0.0; chol.len_val()];
+    let mut mem =
+        MemBuffer::new(chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()));
+    let a = SparseColMatRef::new(sym, values);
+    let mut best = f64::INFINITY;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        chol.factorize_numeric_llt(
+            &mut l_values,
+            a,
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .ok()?;
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    Some(OrderingStats {
+        factor_nonzeros: chol.len_val(),
+        symbolic_seconds,
+        numeric_seconds: best,
+    })
 }
 
 impl Newton {
