@@ -551,3 +551,42 @@ fn a_short_segment_loaded_beyond_mu_collapses_for_every_minimizer_and_below_mu_h
         }
     }
 }
+
+#[test]
+fn the_automatic_ordering_keeps_the_sparser_factor_of_amd_and_nested_dissection() {
+    use mikado::minimize::newton::ordering::nested_dissection;
+    use mikado::minimize::newton::{ordering_stats, Ordering};
+    use mikado::minimize::SparseHessian;
+    let mut picked_nd = false;
+    for (w, density) in [(3.0, 15.0), (3.0, 30.0)] {
+        let net = generated(w, density, 1);
+        let e = NetworkEnergy::new(&net, 1.0, 1e-5);
+        let obj = e.at(0.01);
+        let pat = obj.pattern();
+        let x = vec![0.0; e.n_dof()];
+        let mut h = vec![0.0; pat.row_idx.len()];
+        obj.hessian_projected(&x, &mut h);
+        for k in pat.diagonal_slots() {
+            h[k] += 1e-6;
+        }
+        let amd = ordering_stats(pat, &h, None, 1).unwrap().factor_nonzeros;
+        let order = nested_dissection(pat, &e.dof_positions());
+        let nd = ordering_stats(pat, &h, Some(&order), 1)
+            .unwrap()
+            .factor_nonzeros;
+        let mut newton = Newton::default();
+        assert_eq!(newton.ordering, Ordering::Auto, "the default");
+        let mut rhs = vec![1.0; e.n_dof()];
+        // One solve prepares the symbolic factorization the automatic choice made.
+        let _ = newton.solve_exact(&obj, &x, &mut rhs);
+        assert_eq!(
+            newton.factor_nonzeros(),
+            Some(amd.min(nd)),
+            "W = {w}, L/l_c = {density}"
+        );
+        picked_nd |= nd < amd;
+    }
+    // The denser network is where nested dissection wins (measured: 0.96 of AMD's fill here,
+    // 0.85 at W = 7, L = 2, L/l_c = 40).
+    assert!(picked_nd);
+}

@@ -6,6 +6,7 @@
 //! runs only the first N strains of the schedule (for the scaling table).
 
 use super::{peak_rss_bytes, reset_peak_rss};
+use crate::minimize::newton::Ordering;
 use crate::minimize::Solver;
 use crate::network::Network;
 use crate::shear::{Shear, ShearParams};
@@ -21,12 +22,15 @@ pub struct ShearBenchParams {
     pub shear: ShearParams,
     /// Strains of the schedule to run (None: all).
     pub steps: Option<usize>,
+    /// Orderings of the factorization; every solver runs with each.
+    pub orderings: Vec<Ordering>,
 }
 
 /// One row of `bench --only shear` (one solver's run).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ShearBenchRow {
     pub solver: Solver,
+    pub ordering: Ordering,
     pub width: f64,
     pub length: f64,
     /// L/l_c as measured on the network.
@@ -53,7 +57,11 @@ pub fn run_shear_bench(
     mut progress: impl FnMut(&ShearBenchRow),
 ) -> Vec<ShearBenchRow> {
     let mut rows = Vec::new();
-    for &solver in &p.solvers {
+    for (&solver, &ordering) in p
+        .solvers
+        .iter()
+        .flat_map(|s| p.orderings.iter().map(move |o| (s, o)))
+    {
         let params = ShearParams {
             kappa: p.kappa,
             solver,
@@ -66,6 +74,7 @@ pub fn run_shear_bench(
         let peak_known = reset_peak_rss();
         let start = Instant::now();
         let mut shear = Shear::new(net, params);
+        shear.set_ordering(ordering);
         let (mut iterations, mut converged) = (0u64, 0usize);
         for &gamma in &schedule {
             let step = shear.step_to(gamma);
@@ -74,6 +83,7 @@ pub fn run_shear_bench(
         }
         let row = ShearBenchRow {
             solver,
+            ordering,
             width: net.width,
             length,
             density,

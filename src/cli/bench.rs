@@ -5,6 +5,7 @@ use mikado::bench::{
     bench_generate, measure_costs, peak_rss_bytes, run_bench, run_shear_bench, BenchParams,
     RowMark, ShearBenchParams, GENERATE_SIZES,
 };
+use mikado::minimize::newton::Ordering;
 use mikado::minimize::Solver;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::Network;
@@ -63,6 +64,10 @@ pub struct BenchArgs {
     /// Shear part: run only the first N strains of the 40-step schedule.
     #[arg(long)]
     steps: Option<usize>,
+    /// Shear part: fill-reducing orderings of the factorization, comma separated; every
+    /// solver runs with each [default: auto].
+    #[arg(long, value_delimiter = ',')]
+    orderings: Vec<Ordering>,
     /// Shear part: the initial guess of each strain step.
     #[arg(long, value_enum, default_value_t = Predictor::Affine)]
     predictor: Predictor,
@@ -345,15 +350,30 @@ fn shear(a: &BenchArgs) -> Result<()> {
             ..ShearParams::default()
         },
         steps: a.steps,
+        orderings: if a.orderings.is_empty() {
+            vec![Ordering::Auto]
+        } else {
+            a.orderings.clone()
+        },
     };
     println!(
-        "{:<9} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8}",
-        "solver", "dof", "steps", "conv", "iterations", "fact", "seconds", "s/step", "peak_MiB"
+        "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8}",
+        "solver",
+        "ord",
+        "dof",
+        "steps",
+        "conv",
+        "iterations",
+        "fact",
+        "seconds",
+        "s/step",
+        "peak_MiB"
     );
     let rows = run_shear_bench(&net, length, density, &p, |r| {
         println!(
-            "{:<9} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8}",
+            "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8}",
             r.solver.as_str(),
+            format!("{:?}", r.ordering).to_lowercase(),
             r.dof,
             r.steps,
             r.converged_steps,

@@ -569,6 +569,9 @@ impl SparseHessian for AtStrain<'_> {
     fn hessian(&self, x: &[f64], values: &mut [f64]) {
         self.energy.hessian_values(self.gamma, x, values, false)
     }
+    fn dof_positions(&self) -> Option<Vec<[f64; 2]>> {
+        Some(self.energy.dof_positions())
+    }
     fn hessian_projected(&self, x: &[f64], values: &mut [f64]) -> bool {
         self.energy.hessian_values(self.gamma, x, values, true);
         true

@@ -93,6 +93,9 @@ impl<O: SparseHessian + ?Sized> SparseHessian for Counted<'_, O> {
         self.bump(|c| c.hessian_evals += 1);
         self.inner.hessian_projected(x, values)
     }
+    fn dof_positions(&self) -> Option<Vec<[f64; 2]>> {
+        self.inner.dof_positions()
+    }
 }
 
 /// The iterate a method works on.

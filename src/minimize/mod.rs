@@ -118,6 +118,11 @@ pub trait SparseHessian: Objective {
     fn hessian_projected(&self, _x: &[f64], _values: &mut [f64]) -> bool {
         false
     }
+    /// The position of each unknown, for a geometric (nested-dissection) ordering of the
+    /// factorization; None if the objective has no geometry.
+    fn dof_positions(&self) -> Option<Vec<[f64; 2]>> {
+        None
+    }
 }
 
 /// Why a minimization stopped.

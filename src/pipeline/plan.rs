@@ -18,7 +18,7 @@ use std::collections::BTreeMap;
 pub const WORK_BOUND: f64 = 5e8;
 
 pub const GENERATE_VERSION: u32 = 1;
-pub const SHEAR_VERSION: u32 = 3;
+pub const SHEAR_VERSION: u32 = 4;
 pub const OBSERVE_VERSION: u32 = 2;
 pub const COLLAPSE_VERSION: u32 = 2;
 pub const BENCH_VERSION: u32 = 3;

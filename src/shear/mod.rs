@@ -250,6 +250,11 @@ impl<'a> Shear<'a> {
         s
     }
 
+    /// The fill-reducing ordering of Newton's factorizations (set before the first step).
+    pub fn set_ordering(&mut self, o: crate::minimize::newton::Ordering) {
+        self.newton.ordering = o;
+    }
+
     /// Numerical factorizations of Newton's methods and the tangent predictor so far.
     pub fn factorizations(&self) -> u64 {
         self.newton.factorizations()

@@ -24,11 +24,14 @@ use faer::sparse::linalg::cholesky::{
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
+use serde::{Deserialize, Serialize};
 
 /// Newton's workspace, reusable across minimizations of objectives with one pattern (what
 /// a shear run keeps from step to step), and its counters.
 #[derive(Default)]
 pub struct Newton {
+    /// The fill-reducing ordering of the sparse Cholesky factor.
+    pub ordering: Ordering,
     pub(crate) factor: Factor,
     /// Symbolic factorizations computed so far (one per distinct pattern).
     pub symbolic_factorizations: u64,
@@ -38,6 +41,25 @@ pub struct Newton {
     /// Trust region: conjugate-gradient iterations of the last model step (decides whether
     /// the factor is still a good enough preconditioner).
     last_cg: u64,
+}
+
+/// How the unknowns are ordered for the Cholesky factorization.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Ordering {
+    /// Whichever of the two below gives the factor with fewer nonzeros (AMD on a tie or
+    /// without positions): a function of the pattern and the reference geometry alone.
+    /// Measured (`mikado bench --only ordering`): AMD on every network up to W = 7, L = 2,
+    /// L/l_c = 20 (nested dissection fills 15-70% more there), nested dissection from
+    /// L/l_c = 30 on (8-20% fewer nonzeros, 1.2-1.5x faster factorizations; a 16-step run
+    /// at L/l_c = 40 took 68 s against 97 s).
+    #[default]
+    Auto,
+    /// faer's approximate minimum degree.
+    Amd,
+    /// Nested dissection by coordinate bisection (`ordering.rs`), where the objective knows
+    /// the positions of its unknowns; AMD otherwise.
+    Nd,
 }
 
 /// The Hessian values of the current iterate and the Cholesky factor of the last matrix
@@ -72,13 +94,22 @@ const LOWEST_MODE_SOLVES: u64 = 50;
 pub(crate) const MAX_ESCAPES: u32 = 20;
 
 impl Symbolic {
-    fn new(pat: &HessianPattern) -> Self {
+    /// The symbolic factorization of `pat`, ordered by AMD, or by `order` (`order[k]`: the
+    /// unknown eliminated k-th).
+    fn new(pat: &HessianPattern, order: Option<&[usize]>) -> Self {
         let sym =
             SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
+        let inverse = order.map(inverse_permutation).unwrap_or_default();
+        let ordering = match order {
+            None => SymmetricOrdering::Amd,
+            Some(o) => {
+                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, &inverse, pat.n))
+            }
+        };
         let chol = factorize_symbolic_cholesky(
             sym,
             Side::Lower,
-            SymmetricOrdering::Amd,
+            ordering,
             CholeskySymbolicParams::default(),
         )
         .expect("symbolic Cholesky factorization (out of memory?)");
@@ -132,6 +163,11 @@ impl Symbolic {
 }
 
 impl Newton {
+    /// Nonzeros of the Cholesky factor of the pattern prepared last (None before any).
+    pub fn factor_nonzeros(&self) -> Option<usize> {
+        self.factor.symbolic.as_ref().map(|s| s.chol.len_val())
+    }
+
     /// Numerical factorizations attempted so far with this workspace, failed ones included.
     pub fn factorizations(&self) -> u64 {
         self.factor.numeric
@@ -147,7 +183,30 @@ impl Newton {
             .is_some_and(|s| s.col_ptr == pat.col_ptr && s.row_idx == pat.row_idx);
         if !same {
             self.factor.valid = false;
-            self.factor.symbolic = Some(Symbolic::new(pat));
+            let nd = || {
+                obj.inner
+                    .dof_positions()
+                    .map(|c| ordering::nested_dissection(pat, &c))
+            };
+            let symbolic = match self.ordering {
+                Ordering::Amd => Symbolic::new(pat, None),
+                Ordering::Nd => Symbolic::new(pat, nd().as_deref()),
+                Ordering::Auto => {
+                    let amd = Symbolic::new(pat, None);
+                    match nd() {
+                        Some(order) => {
+                            let nested = Symbolic::new(pat, Some(&order));
+                            if nested.chol.len_val() < amd.chol.len_val() {
+                                nested
+                            } else {
+                                amd
+                            }
+                        }
+                        None => amd,
+                    }
+                }
+            };
+            self.factor.symbolic = Some(symbolic);
             self.symbolic_factorizations += 1;
         }
         self.factor.h.resize(pat.row_idx.len(), 0.0);
@@ -163,6 +222,15 @@ impl Newton {
         obj.hessian(x, &mut self.factor.h);
         finite(&self.factor.h)
     }
+}
+
+/// The inverse of the permutation `order` (`inv[order[k]] = k`).
+fn inverse_permutation(order: &[usize]) -> Vec<usize> {
+    let mut inv = vec![0; order.len()];
+    for (k, &i) in order.iter().enumerate() {
+        inv[i] = k;
+    }
+    inv
 }
 
 /// What an ordering gives on one matrix: the nonzeros of the Cholesky factor, and the
@@ -186,13 +254,7 @@ pub fn ordering_stats(
     use std::time::Instant;
     let n = pat.n;
     let sym = SymbolicSparseColMatRef::new_checked(n, n, &pat.col_ptr, None, &pat.row_idx);
-    let inverse: Vec<usize> = order.map_or(Vec::new(), |o| {
-        let mut inv = vec![0; n];
-        for (k, &i) in o.iter().enumerate() {
-            inv[i] = k;
-        }
-        inv
-    });
+    let inverse = order.map(inverse_permutation).unwrap_or_default();
     let ordering = match order {
         None => SymmetricOrdering::Amd,
         Some(o) => SymmetricOrdering::Custom(PermRef::new_checked(o, &inverse, n)),
