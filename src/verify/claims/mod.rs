@@ -1,0 +1,11 @@
+//! One unit per claim family; each claim is a function of the `Data`, returning its `Claim`.
+
+mod normal_stress;
+mod onset;
+mod ratio;
+mod small_strain;
+
+pub(crate) use normal_stress::{claim1, claim11, claim2, claim3};
+pub(crate) use onset::{claim10, claim8, claim9};
+pub(crate) use ratio::{claim6, claim7};
+pub(crate) use small_strain::{claim4, claim5};

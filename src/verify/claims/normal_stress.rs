@@ -1,0 +1,246 @@
+//! Claims 1, 2, 3 and 11: the sign, size and ordering of sigma_N, and its odd part.
+
+use super::super::*;
+
+pub(crate) fn claim1(d: &Data) -> Claim {
+    let text = "sigma_N < 0 for every network at all but the smallest strains";
+    let threshold = format!(
+        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
+    );
+    let j = Judge {
+        id: 1,
+        claim: text,
+        threshold,
+        sources: "fig2.csv fig5.csv fig3.csv mirror.csv",
+    };
+    let full = d.full();
+    if full.is_empty() {
+        return j.no_data("no full-strain runs");
+    }
+    let (mut positives, mut total) = (0, 0);
+    let mut worst: Option<(f64, f64, &Series)> = None;
+    let mut latest: Option<(f64, &Series)> = None;
+    let mut never = Vec::new();
+    for s in &full {
+        let bound = d.finite_size(s.meta);
+        for (sn, ss) in xy(s, "sigma_n", "sigma_s") {
+            total += 1;
+            if sn >= 0.0 {
+                positives += 1;
+                let r = sn / ss.abs();
+                if worst.is_none_or(|(w, b, _)| r / bound > w / b) {
+                    worst = Some((r, bound, s));
+                }
+            }
+        }
+        match negative_onset(s) {
+            Some(x) if latest.is_none_or(|(w, _)| x > w) => latest = Some((x, s)),
+            Some(_) => {}
+            None => never.push(*s),
+        }
+    }
+    let (mut even_pos, mut even_n) = (0, 0);
+    for (_, p, m) in d.mirrors() {
+        for r in mirror_parts(p, m) {
+            even_n += 1;
+            even_pos += usize::from(r[3] >= 0.0);
+        }
+    }
+    let mut measured = format!(
+        "{} networks: sigma_N >= 0 at {positives} of {total} strains",
+        full.len()
+    );
+    if let Some((r, b, s)) = worst {
+        measured.push_str(&format!(
+            ", largest sigma_N/sigma_S = {r:.4} against the bound {b:.4} (L/l_c = {}, kappa = {})",
+            s.meta.target_density,
+            k(s.meta.kappa)
+        ));
+    }
+    if let Some((x, s)) = latest {
+        measured.push_str(&format!(
+            "; latest onset of sigma_N < 0 at gamma = {} (L/l_c = {}, kappa = {})",
+            g(x),
+            s.meta.target_density,
+            k(s.meta.kappa)
+        ));
+    }
+    if !never.is_empty() {
+        measured.push_str(&format!(
+            "; {} end with sigma_N >= 0 (first: L/l_c = {}, kappa = {})",
+            never.len(),
+            never[0].meta.target_density,
+            k(never[0].meta.kappa)
+        ));
+    }
+    measured.push_str(&format!("; {}", d.finite_size_source()));
+    if even_n > 0 {
+        measured.push_str(&format!(
+            "; even part >= 0 at {even_pos} of {even_n} mirrored strains"
+        ));
+    } else {
+        measured.push_str("; no mirrored runs (even part not tested)");
+    }
+    let within = worst.is_none_or(|(r, b, _)| r <= b);
+    j.parts(
+        measured,
+        &[
+            ("positive sigma_N within the finite-size bound", within),
+            ("negative at the last strain", never.is_empty()),
+            ("even part negative", even_n > 0 && even_pos == 0),
+        ],
+    )
+}
+
+pub(crate) fn claim2(d: &Data) -> Claim {
+    let text = "|sigma_N| is of the order of sigma_S; for the softest filaments -sigma_N/sigma_S exceeds 1 over a range of small strains (a peak)";
+    let threshold = format!(
+        "every peak of -sigma_N/sigma_S within [1/{ORDER_OF}, {ORDER_OF}]; the softest kappa above 1 at 2 or more consecutive strains, its maximum before the last strain"
+    );
+    let j = Judge {
+        id: 2,
+        claim: text,
+        threshold,
+        sources: "fig5.svg fig5.csv",
+    };
+    let curves = d.of("fig5", "main");
+    if curves.is_empty() {
+        return j.no_data("fig5 not declared");
+    }
+    let mut parts = Vec::new();
+    let mut in_range = true;
+    for s in &curves {
+        let p = points(s, "neg_ratio");
+        let Some(&(gp, peak)) = p.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
+            in_range = false;
+            continue;
+        };
+        in_range &= (1.0 / ORDER_OF..=ORDER_OF).contains(&peak);
+        parts.push(format!(
+            "kappa {}: {:.3} at gamma {}",
+            k(s.meta.kappa),
+            peak,
+            g(gp)
+        ));
+    }
+    let soft = curves[0];
+    let p = points(soft, "neg_ratio");
+    let mut run = 0;
+    let mut best = 0;
+    for &(_, y) in &p {
+        run = if y > 1.0 { run + 1 } else { 0 };
+        best = best.max(run);
+    }
+    let imax = p
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+        .map(|(i, _)| i);
+    let interior = imax.is_some_and(|i| i + 1 < p.len());
+    j.parts(
+        format!(
+            "peaks: {}; softest above 1 at {best} consecutive strains",
+            parts.join(", ")
+        ),
+        &[
+            ("every peak of the order of 1", in_range),
+            ("softest above 1 over a range", best >= 2),
+            ("softest maximum before the last strain", interior),
+        ],
+    )
+}
+
+pub(crate) fn claim3(d: &Data) -> Claim {
+    let text = "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa";
+    let threshold = "the order over kappa holds at every strain where all runs converged (|sigma_N|: where sigma_N < 0 in every run; positive values are the finite-size term of claims 1 and 11)".to_string();
+    let j = Judge {
+        id: 3,
+        claim: text,
+        threshold,
+        sources: "fig2.svg fig2.csv",
+    };
+    let curves = d.of("fig2", "main");
+    if curves.len() < 2 {
+        return j.no_data("fig2 has fewer than two kappa");
+    }
+    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
+    let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
+    let (mut s_ok, mut s_n, mut n_ok, mut n_n) = (0, 0, 0, 0);
+    let mut n_fail: Vec<f64> = Vec::new();
+    let mut s_fail: Vec<f64> = Vec::new();
+    for i in 0..n {
+        let gamma = curves[0].rows[i].gamma;
+        let ss: Option<Vec<f64>> = curves.iter().map(|s| s.rows[i].mean[cs]).collect();
+        let sn: Option<Vec<f64>> = curves.iter().map(|s| s.rows[i].mean[cn]).collect();
+        if let Some(ss) = ss {
+            s_n += 1;
+            if ss.windows(2).all(|w| w[0] < w[1]) {
+                s_ok += 1;
+            } else {
+                s_fail.push(gamma);
+            }
+        }
+        if let Some(sn) = sn.filter(|v| v.iter().all(|&x| x < 0.0)) {
+            n_n += 1;
+            if sn.windows(2).all(|w| w[0].abs() > w[1].abs()) {
+                n_ok += 1;
+            } else {
+                n_fail.push(gamma);
+            }
+        }
+    }
+    let range = |v: &[f64]| match (v.first(), v.last()) {
+        (Some(a), Some(b)) => format!(" (fails at gamma {} to {})", g(*a), g(*b)),
+        _ => String::new(),
+    };
+    let measured = format!(
+        "L/l_c = {}, kappa {} to {}: sigma_S ordered at {s_ok} of {s_n} strains{}; |sigma_N| ordered at {n_ok} of {n_n} strains{}",
+        curves[0].meta.target_density,
+        k(curves[0].meta.kappa),
+        k(curves[curves.len() - 1].meta.kappa),
+        range(&s_fail),
+        range(&n_fail)
+    );
+    j.verdict(measured, s_n > 0 && n_n > 0 && s_ok == s_n && n_ok == n_n)
+}
+
+pub(crate) fn claim11(d: &Data) -> Claim {
+    let text = "sigma_N is an even function of gamma up to finite-size effects";
+    let threshold = format!(
+        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain of the run at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of the odd coefficient in linear response (spread seeds: small-strain +/- gamma pairs at the network's kappa, else the largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f)); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
+    );
+    let j = Judge {
+        id: 11,
+        claim: text,
+        threshold,
+        sources: "mirror.csv",
+    };
+    let ms = d.mirrors();
+    if ms.is_empty() {
+        return j.no_data("no mirrored runs (profile section `verify`)");
+    }
+    let mut ok = true;
+    let mut parts = Vec::new();
+    for (kap, p, m) in &ms {
+        let bound = d.finite_size(p.meta);
+        let rows = mirror_parts(p, m);
+        let linear = rows.first().map(|r| (r[4] / r[5]).abs());
+        let significant: Vec<&[f64; 6]> = rows
+            .iter()
+            .filter(|r| -r[3] / r[5].abs() >= bound)
+            .collect();
+        let worst = significant
+            .iter()
+            .map(|r| (r[4] / r[3]).abs())
+            .fold(0.0f64, f64::max);
+        ok &= linear.is_some_and(|l| l <= bound) && worst < 1.0;
+        parts.push(format!(
+            "kappa {}: odd/sigma_S at the first strain = {} (bound {bound:.4}), largest |odd/even| = {worst:.3} over the {} strains with -sigma_N(even)/sigma_S above it",
+            k(*kap),
+            linear.map_or("none".into(), |l| format!("{l:.4}")),
+            significant.len()
+        ));
+    }
+    parts.push(d.finite_size_source());
+    j.verdict(parts.join("; "), ok)
+}

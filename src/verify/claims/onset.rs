@@ -1,0 +1,153 @@
+//! Claims 8, 9 and 10: the onset of nonlinearity with buckling, the collapses, and the
+//! onset strain against density.
+
+use super::super::*;
+
+pub(crate) fn claim8(d: &Data) -> Claim {
+    let text = "B starts at 1 and falls where K/G_AFF starts to rise: the onset of nonlinearity coincides with buckling";
+    let threshold = format!(
+        "B = 1 at the first strain (its normalization); the strain where B has fallen by {:.0} % within {COINCIDE_DECADES} decade of the strain where K has left G0 by {:.0} %, for every kappa",
+        100.0 * ONSET_CHANGE,
+        100.0 * ONSET_CHANGE
+    );
+    let j = Judge {
+        id: 8,
+        claim: text,
+        threshold,
+        sources: "fig3.svg fig3.csv",
+    };
+    let curves = d.of("fig3", "main");
+    if curves.is_empty() {
+        return j.no_data("fig3 not declared");
+    }
+    let mut ok = true;
+    let mut parts = Vec::new();
+    for s in &curves {
+        let b = points(s, "b");
+        let kk = points(s, "k");
+        let b_first = b.first().map(|p| p.1);
+        ok &= b_first.is_some_and(|v| (v - 1.0).abs() < 1e-9);
+        let gb = first_crossing(&b, 1.0 - ONSET_CHANGE, false);
+        let gk = s.meta.g0_mean.and_then(|g0| {
+            let dev: Vec<(f64, f64)> = kk.iter().map(|&(x, y)| (x, (y / g0 - 1.0).abs())).collect();
+            first_crossing(&dev, ONSET_CHANGE, true)
+        });
+        let sep = match (gb, gk) {
+            (Some(a), Some(b)) => Some((a / b).log10()),
+            _ => None,
+        };
+        ok &= sep.is_some_and(|x| x.abs() <= COINCIDE_DECADES);
+        parts.push(format!(
+            "kappa {}: B at {}, K at {}{}",
+            k(s.meta.kappa),
+            gb.map_or("never".into(), g),
+            gk.map_or("never".into(), g),
+            sep.map_or(String::new(), |x| format!(" ({x:+.2} decades)"))
+        ));
+    }
+    j.verdict(
+        format!(
+            "L/l_c = {}: {}",
+            curves[0].meta.target_density,
+            parts.join("; ")
+        ),
+        ok,
+    )
+}
+
+pub(crate) fn claim9(d: &Data) -> Claim {
+    let text = "-sigma_N/sigma_S and B collapse against sigma_S/kappa across kappa; B collapses against sigma_S l_c^3 across densities";
+    let threshold = format!(
+        "mean relative spread between the curves after rescaling <= {COLLAPSE_FACTOR} x the spread against sigma_S, for each of the three collapses"
+    );
+    let j = Judge {
+        id: 9,
+        claim: text,
+        threshold,
+        sources: "fig3.svg fig3.csv",
+    };
+    let kap = d.of("fig3", "main");
+    let dens = d.of("fig3", "buckling");
+    if kap.len() < 2 || dens.len() < 2 {
+        return j.no_data("fig3 not declared");
+    }
+    let curves = |set: &[&Series], x: &str, y: &str| -> Vec<Vec<(f64, f64)>> {
+        set.iter().map(|s| xy(s, x, y)).collect()
+    };
+    let cases = [
+        (
+            "-sigma_N/sigma_S vs sigma_S/kappa",
+            &kap,
+            "sigma_s_over_kappa",
+            "neg_ratio",
+        ),
+        ("B vs sigma_S/kappa", &kap, "sigma_s_over_kappa", "b"),
+        ("B vs sigma_S l_c^3", &dens, "sigma_s_lc3", "b"),
+    ];
+    let mut ok = true;
+    let mut parts = Vec::new();
+    for (name, set, x, y) in cases {
+        let before = spread(&curves(set, "sigma_s", y));
+        let after = spread(&curves(set, x, y));
+        let pass = match (before, after) {
+            (Some(b), Some(a)) => a <= COLLAPSE_FACTOR * b,
+            // No common range of sigma_S at all: any overlap after rescaling with a small
+            // spread is a collapse; judge the spread after alone against the factor.
+            (None, Some(a)) => a <= COLLAPSE_FACTOR,
+            _ => false,
+        };
+        ok &= pass;
+        parts.push(format!(
+            "{name}: spread {} before, {} after",
+            before.map_or("no overlap".into(), |b| format!("{b:.3}")),
+            after.map_or("no overlap".into(), |a| format!("{a:.3}"))
+        ));
+    }
+    j.verdict(parts.join("; "), ok)
+}
+
+pub(crate) fn claim10(d: &Data) -> Claim {
+    let text = "The strain at which negative normal stress sets in increases with density";
+    let threshold = format!(
+        "the strain where -sigma_N/sigma_S first reaches {NNS_LEVEL} increases from each density to the next, at one kappa"
+    );
+    let j = Judge {
+        id: 10,
+        claim: text,
+        threshold,
+        sources: "fig5.svg fig5.csv fig3.csv",
+    };
+    let mut set: Vec<&Series> = d.of("fig5", "inset");
+    set.extend(d.of("fig3", "buckling"));
+    let kappa = set.first().map(|s| s.meta.kappa);
+    let mut seen = std::collections::BTreeSet::new();
+    set.retain(|s| Some(s.meta.kappa) == kappa && seen.insert(s.key));
+    set.sort_by(|a, b| a.meta.target_density.total_cmp(&b.meta.target_density));
+    if set.len() < 2 {
+        return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
+    }
+    let onsets: Vec<(f64, Option<f64>)> = set
+        .iter()
+        .map(|s| {
+            (
+                s.meta.target_density,
+                first_crossing(&points(s, "neg_ratio"), NNS_LEVEL, true),
+            )
+        })
+        .collect();
+    let ok = onsets
+        .windows(2)
+        .all(|w| matches!((w[0].1, w[1].1), (Some(a), Some(b)) if a < b));
+    j.verdict(
+        format!(
+            "kappa = {}: {}",
+            k(kappa.unwrap_or(f64::NAN)),
+            onsets
+                .iter()
+                .map(|(dd, o)| format!("L/l_c {dd}: {}", o.map_or("never".into(), g)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        ok,
+    )
+}

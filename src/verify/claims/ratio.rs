@@ -1,0 +1,113 @@
+//! Claims 6 and 7: the peak of -sigma_N/sigma_S and its value at large strain.
+
+use super::super::*;
+
+/// (kappa, peak value, strain of the peak) of -sigma_N/sigma_S per curve.
+pub(crate) fn peaks(curves: &[&Series]) -> Vec<(f64, f64, f64)> {
+    curves
+        .iter()
+        .filter_map(|s| {
+            let p = points(s, "neg_ratio");
+            let &(gp, v) = p.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+            Some((s.meta.kappa, v, gp))
+        })
+        .collect()
+}
+
+pub(crate) fn claim6(d: &Data) -> Claim {
+    let text = "The peak of -sigma_N/sigma_S grows and moves to smaller strain as kappa decreases";
+    let threshold = "as kappa decreases: the peak value strictly increases; its strain never increases and ends lower than at the stiffest kappa".to_string();
+    let j = Judge {
+        id: 6,
+        claim: text,
+        threshold,
+        sources: "fig5.svg fig5.csv",
+    };
+    let curves = d.of("fig5", "main");
+    if curves.len() < 2 {
+        return j.no_data("fig5 has fewer than two kappa");
+    }
+    let pk = peaks(&curves);
+    // Sorted by kappa ascending: decreasing kappa is the reverse order.
+    let grows = pk.windows(2).all(|w| w[0].1 > w[1].1);
+    let moves = pk.windows(2).all(|w| w[0].2 <= w[1].2) && pk[0].2 < pk[pk.len() - 1].2;
+    j.parts(
+        format!(
+            "L/l_c = {}: {}",
+            curves[0].meta.target_density,
+            pk.iter()
+                .rev()
+                .map(|(kap, v, gp)| format!("kappa {}: {v:.3} at gamma {}", k(*kap), g(*gp)))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ),
+        &[
+            ("a peak on every curve", pk.len() == curves.len()),
+            ("peak growing", grows),
+            ("peak moving to smaller strain", moves),
+        ],
+    )
+}
+
+/// Least-squares slope of ln|y| against ln x.
+pub(crate) fn log_slope(p: &[(f64, f64)]) -> f64 {
+    let n = p.len() as f64;
+    let (lx, ly): (Vec<f64>, Vec<f64>) = p.iter().map(|(x, y)| (x.ln(), y.abs().ln())).unzip();
+    let mx = lx.iter().sum::<f64>() / n;
+    let my = ly.iter().sum::<f64>() / n;
+    let sxy: f64 = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = lx.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+pub(crate) fn claim7(d: &Data) -> Claim {
+    let text = "At large strain the curves of -sigma_N/sigma_S depend only weakly on kappa";
+    let threshold = format!(
+        "|d ln(-sigma_N/sigma_S) / d ln kappa| < {WEAK_EXPONENT} at the largest strain where every run converged (for contrast, the same slope at the softest curve's peak strain is reported)"
+    );
+    let j = Judge {
+        id: 7,
+        claim: text,
+        threshold,
+        sources: "fig5.svg fig5.csv",
+    };
+    let curves = d.of("fig5", "main");
+    if curves.len() < 2 {
+        return j.no_data("fig5 has fewer than two kappa");
+    }
+    let c = col("neg_ratio");
+    let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
+    let at = |i: usize| -> Option<Vec<(f64, f64)>> {
+        curves
+            .iter()
+            .map(|s| {
+                s.rows[i].mean[c]
+                    .filter(|v| *v > 0.0)
+                    .map(|v| (s.meta.kappa, v))
+            })
+            .collect()
+    };
+    let last = (0..n).rev().find_map(|i| at(i).map(|v| (i, v)));
+    let Some((i, vals)) = last else {
+        return j.no_data("no strain where every run converged with sigma_N < 0");
+    };
+    let slope = log_slope(&vals);
+    let pk = peaks(&curves);
+    let contrast = pk.first().and_then(|&(_, _, gp)| {
+        let j = curves[0].rows.iter().position(|r| r.gamma == gp)?;
+        at(j).map(|v| (gp, log_slope(&v)))
+    });
+    j.verdict(
+        format!(
+            "at gamma = {}: -sigma_N/sigma_S from {:.3} to {:.3}, slope {slope:.4}{}",
+            g(curves[0].rows[i].gamma),
+            vals.iter().map(|v| v.1).fold(f64::MAX, f64::min),
+            vals.iter().map(|v| v.1).fold(f64::MIN, f64::max),
+            contrast.map_or(String::new(), |(gp, s)| format!(
+                "; at the softest peak (gamma = {}) slope {s:.4}",
+                g(gp)
+            ))
+        ),
+        slope.abs() < WEAK_EXPONENT,
+    )
+}

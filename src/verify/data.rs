@@ -1,0 +1,180 @@
+//! The data the claims are judged on (series by figure and role, the mirrored and
+//! seed-spread runs, the finite-size scale), and `Judge`, which turns a measurement into a
+//! `Claim`.
+
+use super::*;
+
+pub(crate) struct Data<'a> {
+    pub(crate) all: &'a [Series<'a>],
+    /// The spread pairs' linear odd coefficients (see [`Data::spreads`]), computed once.
+    pub(crate) spread: Vec<(f64, Vec<f64>, f64)>,
+}
+
+impl<'a> Data<'a> {
+    pub(crate) fn new(all: &'a [Series<'a>]) -> Self {
+        let mut d = Data {
+            all,
+            spread: Vec::new(),
+        };
+        d.spread = d.spreads();
+        d
+    }
+
+    /// The series of one figure and role, sorted by kappa then density.
+    pub(crate) fn of(&self, figure: &str, role: &str) -> Vec<&'a Series<'a>> {
+        let mut v: Vec<&Series> = self
+            .all
+            .iter()
+            .filter(|s| s.figure == figure && s.role == role)
+            .collect();
+        v.sort_by(|a, b| {
+            (a.meta.kappa, a.meta.target_density)
+                .partial_cmp(&(b.meta.kappa, b.meta.target_density))
+                .expect("finite parameters")
+        });
+        v
+    }
+
+    /// Every full-schedule +gamma series, each network once.
+    pub(crate) fn full(&self) -> Vec<&'a Series<'a>> {
+        let mut seen = std::collections::BTreeSet::new();
+        self.all
+            .iter()
+            .filter(|s| matches!(s.role, "main" | "buckling" | "inset" | "plus"))
+            .filter(|s| seen.insert(s.key))
+            .collect()
+    }
+
+    /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the spread
+    /// pairs, by kappa: (kappa, coefficients over seeds, N_f of those networks).
+    pub(crate) fn spreads(&self) -> Vec<(f64, Vec<f64>, f64)> {
+        let plus = self.of(CLAIMS_FIGURE, "spread_plus");
+        let minus = self.of(CLAIMS_FIGURE, "spread_minus");
+        let mut out: Vec<(f64, Vec<f64>, f64)> = Vec::new();
+        for p in &plus {
+            let Some(m) = minus
+                .iter()
+                .find(|m| m.meta.kappa == p.meta.kappa && m.meta.seeds == p.meta.seeds)
+            else {
+                continue;
+            };
+            let Some(r) = mirror_parts(p, m).first().copied() else {
+                continue;
+            };
+            let c = r[4] / r[5];
+            match out.iter_mut().find(|o| o.0 == p.meta.kappa) {
+                Some(o) => o.1.push(c),
+                None => out.push((p.meta.kappa, vec![c], filaments(p.meta))),
+            }
+        }
+        out
+    }
+
+    /// The finite-size scale b of |sigma_N(odd)| / |sigma_S| for a network like `m` (see
+    /// [`FINITE_SIZE_SIGMAS`]).
+    pub(crate) fn finite_size(&self, m: &SeriesMeta) -> f64 {
+        let spreads: Vec<(f64, f64)> = self
+            .spread
+            .iter()
+            .filter(|s| s.1.len() >= 3)
+            .map(|(kap, c, nf)| (*kap, rms(c) * (nf / filaments(m)).sqrt()))
+            .collect();
+        // The spread at the network's kappa, else the largest measured.
+        let measured = spreads
+            .iter()
+            .find(|s| s.0 == m.kappa)
+            .map(|s| s.1)
+            .or_else(|| spreads.iter().map(|s| s.1).reduce(f64::max));
+        FINITE_SIZE_SIGMAS * measured.unwrap_or_else(|| 1.0 / filaments(m).sqrt())
+    }
+
+    /// How the finite-size scale was set, for the measured column.
+    pub(crate) fn finite_size_source(&self) -> String {
+        let s: Vec<&(f64, Vec<f64>, f64)> = self.spread.iter().filter(|s| s.1.len() >= 3).collect();
+        if s.is_empty() {
+            return "finite-size scale: the orientation estimate 3/sqrt(N_f) (no spread seeds)"
+                .into();
+        }
+        format!(
+            "finite-size scale: rms over {} seeds of the linear odd coefficient (N_f = {:.0}): {}",
+            s[0].1.len(),
+            s[0].2,
+            s.iter()
+                .map(|(kap, c, _)| format!("kappa {}: {:.4}", k(*kap), rms(c)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+
+    /// The +gamma and -gamma series of each mirrored kappa: (kappa, plus, minus).
+    pub(crate) fn mirrors(&self) -> Vec<(f64, &'a Series<'a>, &'a Series<'a>)> {
+        let plus = self.of(CLAIMS_FIGURE, "plus");
+        let minus = self.of(CLAIMS_FIGURE, "minus");
+        plus.into_iter()
+            .filter_map(|p| {
+                let m = minus.iter().find(|m| m.meta.kappa == p.meta.kappa)?;
+                Some((p.meta.kappa, p, *m))
+            })
+            .collect()
+    }
+}
+
+/// Even and odd parts of sigma_N and the odd part of sigma_S at each |gamma| both runs
+/// converged: (|gamma|, sigma_N(+), sigma_N(-), even, odd, sigma_S odd).
+pub fn mirror_parts(plus: &Series, minus: &Series) -> Vec<[f64; 6]> {
+    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
+    plus.rows
+        .iter()
+        .zip(minus.rows)
+        .filter(|(a, b)| (a.gamma + b.gamma).abs() <= 1e-12 * a.gamma.abs())
+        .filter_map(|(a, b)| {
+            let (np, nm) = (a.mean[cn]?, b.mean[cn]?);
+            let (sp, sm) = (a.mean[cs]?, b.mean[cs]?);
+            Some([
+                a.gamma.abs(),
+                np,
+                nm,
+                0.5 * (np + nm),
+                0.5 * (np - nm),
+                0.5 * (sp - sm),
+            ])
+        })
+        .collect()
+}
+
+/// A claim being judged: what it says, its threshold and the files it is judged on.
+pub(crate) struct Judge {
+    pub(crate) id: u32,
+    pub(crate) claim: &'static str,
+    pub(crate) threshold: String,
+    pub(crate) sources: &'static str,
+}
+
+impl Judge {
+    pub(crate) fn claim(self, measured: String, verdict: Verdict) -> Claim {
+        Claim {
+            id: self.id,
+            claim: self.claim.into(),
+            measured,
+            threshold: self.threshold,
+            verdict,
+            sources: self.sources.into(),
+        }
+    }
+    pub(crate) fn verdict(self, measured: String, ok: bool) -> Claim {
+        self.claim(measured, Verdict::of(ok))
+    }
+    /// A claim of several parts: passes when all hold; the measured text names those that
+    /// do not.
+    pub(crate) fn parts(self, mut measured: String, parts: &[(&str, bool)]) -> Claim {
+        let unmet: Vec<&str> = parts.iter().filter(|p| !p.1).map(|p| p.0).collect();
+        if !unmet.is_empty() {
+            measured.push_str(&format!("; not met: {}", unmet.join(", ")));
+        }
+        self.verdict(measured, unmet.is_empty())
+    }
+    /// The profile does not compute what the claim needs: never a pass.
+    pub(crate) fn no_data(self, why: &str) -> Claim {
+        self.claim(format!("no data: {why}"), Verdict::NotTested)
+    }
+}

@@ -1,0 +1,70 @@
+//! The claims table as Markdown and CSV, the +/- gamma data as CSV, and the table read back.
+
+use super::*;
+
+/// `mirror.csv`: the +/- gamma parts of every mirrored kappa.
+pub fn mirror_csv(all: &[Series]) -> String {
+    let d = Data::new(all);
+    let mut out = String::from(
+        "kappa,gamma,sigma_n_plus,sigma_n_minus,sigma_n_even,sigma_n_odd,sigma_s_odd\n",
+    );
+    for (kap, p, m) in d.mirrors() {
+        for r in mirror_parts(p, m) {
+            out.push_str(&format!(
+                "{kap:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
+                r[0], r[1], r[2], r[3], r[4], r[5]
+            ));
+        }
+    }
+    out
+}
+
+/// `claims.md`: the table, then what the verdicts mean.
+pub fn claims_md(claims: &[Claim]) -> String {
+    let cell = |s: &str| s.replace('|', "\\|");
+    let mut out = String::from(
+        "# The paper's claims, judged on this profile's data\n\nEach row: the claim (Conti & MacKintosh 2009), what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), and the verdict. `not tested`: the profile does not compute the data the claim needs.\n\n| # | claim | measured | threshold | verdict | data |\n|---|---|---|---|---|---|\n"
+    );
+    for c in claims {
+        let links = c
+            .sources
+            .split_whitespace()
+            .map(|f| format!("[{f}]({f})"))
+            .collect::<Vec<_>>()
+            .join(" ");
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | **{}** | {} |\n",
+            c.id,
+            cell(&c.claim),
+            cell(&c.measured),
+            cell(&c.threshold),
+            c.verdict.label(),
+            links
+        ));
+    }
+    let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    out.push_str(&format!(
+        "\n{} pass, {} fail, {} not tested.\n",
+        count(Verdict::Pass),
+        count(Verdict::Fail),
+        count(Verdict::NotTested)
+    ));
+    out
+}
+
+pub fn claims_csv(claims: &[Claim]) -> Result<String, String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for c in claims {
+        w.serialize(c).map_err(|e| e.to_string())?;
+    }
+    String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+}
+
+/// Read `claims.csv` back (for the exit status of `mikado verify`), naming the bad line.
+pub fn read_claims(path: &std::path::Path) -> Result<Vec<Claim>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    r.deserialize()
+        .enumerate()
+        .map(|(i, c)| c.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2)))
+        .collect()
+}
