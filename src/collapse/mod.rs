@@ -117,6 +117,8 @@ pub struct SeriesRow {
 #[serde(deny_unknown_fields)]
 pub struct SeriesMeta {
     pub kappa: f64,
+    /// Stretching stiffness mu (paper Eq. 1) of the runs.
+    pub mu: f64,
     pub length: f64,
     pub width: f64,
     pub target_density: f64,
@@ -129,6 +131,14 @@ pub struct SeriesMeta {
     pub g_affine_stretch: f64,
     pub g0_mean: Option<f64>,
     pub g0_std: Option<f64>,
+}
+
+/// The length scale of Head, Levine & MacKintosh (PRL 2003) over the filament length:
+/// lambda/L with lambda = l_c (l_c/l_b)^(1/3) and l_b = sqrt(kappa/mu). Where lambda << L
+/// the deformation is affine and G0 -> G_AFF; where lambda ~ L bending dominates, G0 ~ kappa.
+pub fn hlm_lambda_over_length(m: &SeriesMeta) -> f64 {
+    let l_b = (m.kappa / m.mu).sqrt();
+    m.l_c * (m.l_c / l_b).cbrt() / m.length
 }
 
 fn mean_std(xs: &[f64]) -> (f64, f64) {

@@ -86,6 +86,7 @@ pub struct Figures {
     pub fig4: Option<Fig4>,
     pub fig5: Option<Fig5>,
     pub fig6: Option<Fig6>,
+    pub fig7: Option<Fig7>,
     pub fig8: Option<Fig8>,
 }
 
@@ -163,6 +164,16 @@ pub struct Fig6 {
     pub length: Option<f64>,
 }
 
+/// Fig. 7 (beyond the paper): G0/G_AFF against lambda/L (Head, Levine & MacKintosh 2003)
+/// for several densities and kappa, from the small-strain runs.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fig7 {
+    pub densities: Vec<f64>,
+    pub kappas: Vec<f64>,
+    pub length: Option<f64>,
+}
+
 /// Fig. 8 (beyond the paper): where each minimizer fails, kappa against the strain steps of
 /// a shear run on one network under a work budget per step, and Newton's own steps at
 /// `newton_kappa` against density (the profile's shear runs).
@@ -196,13 +207,15 @@ pub struct VerifySection {
 }
 
 /// Figure names, in drawing order.
-pub const FIGURES: [&str; 7] = ["fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig8"];
+pub const FIGURES: [&str; 8] = [
+    "fig1", "fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8",
+];
 
 /// The table of the paper's claims (`mikado verify`), selectable like a figure.
 pub use crate::verify::CLAIMS;
 
 /// The figures whose series the claims are judged on.
-pub const CLAIM_FIGURES: [&str; 4] = ["fig2", "fig3", "fig4", "fig5"];
+pub const CLAIM_FIGURES: [&str; 5] = ["fig2", "fig3", "fig4", "fig5", "fig7"];
 
 /// A `pipeline.toml` that cannot be used: names the file, the key and what was expected.
 #[derive(Debug, thiserror::Error)]
@@ -468,6 +481,11 @@ impl Profile {
             methods(&format!("{fk}.fig6"), &x.solvers, x.work_limit, &x.costs)?;
             length(format!("{fk}.fig6.length"), x.length)?;
             length(format!("{fk}.fig6.width"), x.width)?;
+        }
+        if let Some(x) = &f.fig7 {
+            densities(format!("{fk}.fig7.densities"), &x.densities)?;
+            positives(format!("{fk}.fig7.kappas"), &x.kappas)?;
+            length(format!("{fk}.fig7.length"), x.length)?;
         }
         if let Some(x) = &f.fig8 {
             density(format!("{fk}.fig8.density"), x.density)?;

@@ -24,7 +24,7 @@ use crate::network::generate::generate;
 use crate::network::io::{read_dir, write_dir, NetworkMeta};
 use crate::plot::figures::{self, Drawn, Point};
 use crate::plot::network::draw_state;
-use crate::plot::{fig6, fig8};
+use crate::plot::{fig6, fig7, fig8};
 use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
 use crate::verify;
 use config::{Fig1, Fig6, Fig8, Profile};
@@ -338,6 +338,7 @@ fn build_task(
             let (g0_mean, g0_std) = g0_stats(&consts);
             let meta = SeriesMeta {
                 kappa: spec.kappa,
+                mu: consts.first().map_or(1.0, |c| c.mu),
                 length: spec.length,
                 width: spec.width,
                 target_density: spec.density,
@@ -534,6 +535,7 @@ fn plot_task(
                 "fig3" => figures::fig3(&points)?,
                 "fig4" => figures::fig4(&points)?,
                 "fig5" => figures::fig5(&points)?,
+                "fig7" => fig7::fig7(&points)?,
                 other => return Err(format!("no drawing for {other}")),
             };
             write_drawn(&d)?;

@@ -20,7 +20,7 @@ pub const WORK_BOUND: f64 = 5e8;
 pub const GENERATE_VERSION: u32 = 1;
 pub const SHEAR_VERSION: u32 = 4;
 pub const OBSERVE_VERSION: u32 = 2;
-pub const COLLAPSE_VERSION: u32 = 2;
+pub const COLLAPSE_VERSION: u32 = 3;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 8;
 pub const VERIFY_VERSION: u32 = 3;
@@ -690,6 +690,17 @@ impl Plan {
                 );
                 inputs.push(input("bench", x.density, 0.0, b));
             }
+            "fig7" => {
+                let x = f.fig7.as_ref().expect("declared");
+                section = canonical(x);
+                let length = x.length.unwrap_or(p.length);
+                for &d in &x.densities {
+                    for &k in &x.kappas {
+                        let t = self.point(p, length, d, k, Schedule::Small, fig);
+                        inputs.push(input("hlm", d, k, t));
+                    }
+                }
+            }
             "fig8" => {
                 let x = f.fig8.as_ref().expect("declared");
                 section = canonical(x);
@@ -777,6 +788,7 @@ impl Profile {
             "fig4" => f.fig4.is_some(),
             "fig5" => f.fig5.is_some(),
             "fig6" => f.fig6.is_some(),
+            "fig7" => f.fig7.is_some(),
             "fig8" => f.fig8.is_some(),
             _ => false,
         }

@@ -28,13 +28,13 @@ pub struct Drawn {
     pub extra: Vec<(String, String)>,
 }
 
-struct Builder {
-    csv: FigureTable,
+pub(crate) struct Builder {
+    pub(crate) csv: FigureTable,
     dropped: usize,
 }
 
 impl Builder {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Builder {
             csv: FigureTable::default(),
             dropped: 0,
@@ -93,7 +93,12 @@ impl Builder {
         }
     }
 
-    fn finish(self, panels: &[Panel], cols: usize, caption: String) -> Result<Drawn, String> {
+    pub(crate) fn finish(
+        self,
+        panels: &[Panel],
+        cols: usize,
+        caption: String,
+    ) -> Result<Drawn, String> {
         let size = if panels.len() == 1 {
             (760, 560)
         } else {
@@ -140,7 +145,7 @@ fn density_label(m: &SeriesMeta) -> String {
 }
 
 /// "W = 7, L = 2, L/l_c = 13 (measured 13.04), seeds [1, 2]" for the points of a role.
-fn networks(points: &[&Point]) -> String {
+pub(crate) fn networks(points: &[&Point]) -> String {
     let mut seen: Vec<String> = Vec::new();
     for p in points {
         let m = p.meta;
@@ -155,7 +160,7 @@ fn networks(points: &[&Point]) -> String {
     seen.join("; ")
 }
 
-fn role<'a>(points: &'a [Point<'a>], r: &str) -> Vec<&'a Point<'a>> {
+pub(crate) fn role<'a>(points: &'a [Point<'a>], r: &str) -> Vec<&'a Point<'a>> {
     points.iter().filter(|p| p.role == r).collect()
 }
 

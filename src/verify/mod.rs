@@ -129,6 +129,7 @@ pub fn evaluate(all: &[Series]) -> Vec<Claim> {
         claim9(&d),
         claim10(&d),
         claim11(&d),
+        claim12(&d),
     ]
 }
 

@@ -127,6 +127,21 @@ pub fn spread(curves: &[Vec<(f64, f64)>]) -> Option<f64> {
     Some(total / n as f64)
 }
 
+/// The spread between curves that need not share one range: the mean of `spread` over
+/// every pair of curves whose ranges overlap (curves of different densities against
+/// lambda/L overlap only with their neighbours). None when no pair overlaps.
+pub fn pairwise_spread(curves: &[Vec<(f64, f64)>]) -> Option<f64> {
+    let mut values = Vec::new();
+    for i in 0..curves.len() {
+        for j in i + 1..curves.len() {
+            if let Some(s) = spread(&[curves[i].clone(), curves[j].clone()]) {
+                values.push(s);
+            }
+        }
+    }
+    (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+}
+
 /// Number of filaments of a W x W box at the series' measured l_c: l_c = pi / (2 rho L) for
 /// random straight filaments of length L at number density rho.
 pub fn filaments(m: &SeriesMeta) -> f64 {

@@ -7,6 +7,7 @@ use crate::collapse::OBSERVABLES;
 fn meta(density: f64, kappa: f64) -> SeriesMeta {
     SeriesMeta {
         kappa,
+        mu: 1.0,
         length: 1.0,
         width: 3.0,
         target_density: density,
@@ -192,7 +193,7 @@ fn claims_without_their_data_are_not_tested_never_passed() {
     }
     let claims = evaluate(&[]);
     let md = claims_md(&claims);
-    assert!(md.contains("0 pass, 0 fail, 11 not tested"), "{md}");
+    assert!(md.contains("0 pass, 0 fail, 12 not tested"), "{md}");
     let back: Vec<Claim> = {
         let text = claims_csv(&claims).unwrap();
         let mut r = csv::Reader::from_reader(text.as_bytes());
@@ -252,4 +253,40 @@ fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() 
     let c = &evaluate(&all)[10];
     assert_eq!(c.verdict, Verdict::Pass, "{}", c.measured);
     assert!(c.measured.contains("rms over 4 seeds"), "{}", c.measured);
+}
+
+/// The fig7 series of a G0/G_AFF given as a function of (kappa, lambda/L).
+fn hlm_metas(f: impl Fn(f64, f64) -> f64) -> Vec<SeriesMeta> {
+    let mut out = Vec::new();
+    for density in [7.0, 13.0, 40.0] {
+        for kappa in grid(13, 1e-7, 1e-1) {
+            let mut m = meta(density, kappa);
+            let x = crate::collapse::hlm_lambda_over_length(&m);
+            m.g0_mean = Some(f(kappa, x) * m.g_aff);
+            out.push(m);
+        }
+    }
+    out
+}
+
+fn claim12_on(metas: &[SeriesMeta]) -> Claim {
+    let no_rows: Vec<SeriesRow> = Vec::new();
+    let all: Vec<Series> = metas
+        .iter()
+        .map(|m| series("fig7", "hlm", "k", m, &no_rows))
+        .collect();
+    evaluate(&all).into_iter().find(|c| c.id == 12).unwrap()
+}
+
+#[test]
+fn claim12_passes_a_function_of_lambda_over_l_and_fails_one_of_kappa() {
+    // A crossover at lambda/L = 0.1: the same curve for every density once against lambda/L.
+    let by_lambda = hlm_metas(|_, x| 1.0 / (1.0 + (10.0 * x).powi(3)));
+    assert_eq!(claim12_on(&by_lambda).verdict, Verdict::Pass);
+    // The same crossover set by kappa alone: the densities' curves coincide against kappa
+    // and fall apart against lambda/L.
+    let by_kappa = hlm_metas(|k, _| 1.0 / (1.0 + 1e-4 / k));
+    assert_eq!(claim12_on(&by_kappa).verdict, Verdict::Fail);
+    // Without fig7: not tested, never passed.
+    assert_eq!(claim12_on(&[]).verdict, Verdict::NotTested);
 }

@@ -1,5 +1,5 @@
-//! Claims 8, 9 and 10: the onset of nonlinearity with buckling, the collapses, and the
-//! onset strain against density.
+//! Claims 8, 9, 10 and 12: the onset of nonlinearity with buckling, the collapses (the
+//! paper's, and Head, Levine & MacKintosh's of G0), and the onset strain against density.
 
 use super::super::*;
 
@@ -150,4 +150,54 @@ pub(crate) fn claim10(d: &Data) -> Claim {
         ),
         ok,
     )
+}
+
+/// Beyond the paper: the collapse of Head, Levine & MacKintosh (PRL 2003), judged as the
+/// collapses of claim 9 are.
+pub(crate) fn claim12(d: &Data) -> Claim {
+    let text = "Beyond the paper (Head, Levine & MacKintosh 2003): G0/G_AFF of every density falls on one curve against lambda/L, lambda = l_c (l_c/l_b)^(1/3), l_b = sqrt(kappa/mu)";
+    let threshold = format!(
+        "mean relative spread between the densities' curves against lambda/L <= {COLLAPSE_FACTOR} x their spread against kappa (as claim 9, but averaged over the pairs of curves whose ranges overlap: against lambda/L each density covers its own range)"
+    );
+    let j = Judge {
+        id: 12,
+        claim: text,
+        threshold,
+        sources: "fig7.svg fig7.csv",
+    };
+    let hlm = d.of("fig7", "hlm");
+    let mut densities: Vec<f64> = hlm.iter().map(|s| s.meta.target_density).collect();
+    densities.sort_by(f64::total_cmp);
+    densities.dedup();
+    if densities.len() < 2 {
+        return j.no_data("fig7 not declared, or fewer than two densities");
+    }
+    let curves = |x: &dyn Fn(&SeriesMeta) -> f64| -> Vec<Vec<(f64, f64)>> {
+        densities
+            .iter()
+            .map(|dens| {
+                let mut c: Vec<(f64, f64)> = hlm
+                    .iter()
+                    .filter(|s| s.meta.target_density == *dens)
+                    .filter_map(|s| Some((x(s.meta), s.meta.g0_mean? / s.meta.g_aff)))
+                    .collect();
+                c.sort_by(|a, b| a.0.total_cmp(&b.0));
+                c
+            })
+            .collect()
+    };
+    let before = pairwise_spread(&curves(&|m| m.kappa));
+    let after = pairwise_spread(&curves(&crate::collapse::hlm_lambda_over_length));
+    let measured = format!(
+        "spread {} against kappa, {} against lambda/L (L/l_c = {})",
+        before.map_or("no overlap".into(), |b| format!("{b:.3}")),
+        after.map_or("no overlap".into(), |a| format!("{a:.3}")),
+        densities
+            .iter()
+            .map(|d| d.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let ok = matches!((before, after), (Some(b), Some(a)) if a <= COLLAPSE_FACTOR * b);
+    j.verdict(measured, ok)
 }

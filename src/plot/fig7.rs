@@ -1,0 +1,68 @@
+//! Fig. 7 (beyond the paper): the small-strain modulus against the length scale of Head,
+//! Levine & MacKintosh (PRL 2003), lambda = l_c (l_c/l_b)^(1/3) with l_b = sqrt(kappa/mu).
+//! (a) G0/G_AFF against kappa, one curve per density; (b) the same against lambda/L: where
+//! the curves of all densities fall on one, the crossover from bending-dominated (G0 ~ kappa)
+//! to affine (G0 -> G_AFF) response is set by lambda/L alone (claim 12).
+
+use super::chart::{Curve, Marker, Panel};
+use super::figures::{networks, role, Builder, Drawn, Point};
+use crate::collapse::hlm_lambda_over_length;
+use plotters::prelude::SeriesLabelPosition;
+
+/// Fig. 7 from the small-strain series (role "hlm").
+pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
+    let hlm = role(points, "hlm");
+    let mut densities: Vec<f64> = hlm.iter().map(|p| p.meta.target_density).collect();
+    densities.sort_by(f64::total_cmp);
+    densities.dedup();
+    let mut b = Builder::new();
+    let mut panels = Vec::new();
+    for (panel, x_label) in [("a", "kappa"), ("b", "lambda/L")] {
+        let mut curves = Vec::new();
+        for (i, d) in densities.iter().enumerate() {
+            let mut pts = Vec::new();
+            let mut spread = Vec::new();
+            for p in hlm.iter().filter(|p| p.meta.target_density == *d) {
+                let Some(g) = p.meta.g0_mean else { continue };
+                let x = if panel == "a" {
+                    p.meta.kappa
+                } else {
+                    hlm_lambda_over_length(p.meta)
+                };
+                let (y, s) = (
+                    g / p.meta.g_aff,
+                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff,
+                );
+                b.csv.row(panel, &format!("L/l_c = {d}"), x, y, s);
+                pts.push((x, y));
+                if p.meta.seeds.len() > 1 {
+                    spread.push((x, y - s, y + s));
+                }
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            curves.push(Curve {
+                label: format!("L/l_c = {d}"),
+                points: pts,
+                spread,
+                color: i,
+                marker: Some(Marker::ALL[i % Marker::ALL.len()]),
+                ..Curve::default()
+            });
+        }
+        panels.push(Panel {
+            title: format!("({panel}) G0/G_AFF against {x_label}"),
+            x_label: x_label.into(),
+            y_label: "G0/G_AFF".into(),
+            x_log: true,
+            y_log: true,
+            curves,
+            inset: None,
+            legend: (panel == "a").then_some(SeriesLabelPosition::LowerRight),
+        });
+    }
+    let caption = format!(
+        "Fig. 7 (beyond the paper). The small-strain modulus G0 = sigma_S/gamma (at the first strain of the small-strain schedule) over G_AFF, (a) against kappa and (b) against lambda/L, lambda = l_c (l_c/l_b)^(1/3), l_b = sqrt(kappa/mu) (Head, Levine & MacKintosh, PRL 91, 108102 (2003)), one curve per density. If lambda/L alone sets the crossover from bending-dominated to affine response, the curves of (b) fall on one (claim 12). Networks: {}.",
+        networks(&hlm)
+    );
+    b.finish(&panels, 2, caption)
+}
