@@ -4,7 +4,6 @@
 use super::PlotError;
 use crate::geom::Vec2;
 use crate::network::{Network, Role};
-use plotters::prelude::*;
 use std::path::Path;
 
 /// What to draw: the reference network, or a deformed state of it.
@@ -21,12 +20,22 @@ pub struct NetworkPicture<'a> {
     pub title: String,
 }
 
-/// Draw to an SVG file of `size_px` x `size_px` pixels.
+/// The colour of a segment of strain `e` with the colour saturating at |e| = `scale`:
+/// white through red when stretched, through blue when compressed.
+fn strain_colour(e: f64, scale: f64) -> (u8, u8, u8) {
+    let t = (e.abs() / scale).min(1.0);
+    let fade = (200.0 * (1.0 - t)) as u8;
+    if e >= 0.0 {
+        (220, fade, fade)
+    } else {
+        (fade, fade, 220)
+    }
+}
+
+/// Draw to an SVG file `size_px` pixels wide. Written by hand rather than through plotters,
+/// so that coordinates keep sub-pixel precision (straight filaments stay straight at any
+/// size); a strained state gets a colour scale of segment strain below the picture.
 pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(), PlotError> {
-    let err = |e: &dyn std::fmt::Display| PlotError {
-        path: path.to_path_buf(),
-        msg: e.to_string(),
-    };
     let net = pic.net;
     let w = net.width;
     let shift_top = pic.gamma * w;
@@ -34,39 +43,55 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
         Some(p) => p[i as usize],
         None => net.nodes[i as usize].pos,
     };
-    let root = SVGBackend::new(path, (size_px, size_px + 30)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
     let x_lo = shift_top.min(0.0) - 0.02 * w;
     let x_hi = w + shift_top.max(0.0) + 0.02 * w;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&pic.title, ("sans-serif", 16))
-        .margin(8)
-        .build_cartesian_2d(x_lo..x_hi, -0.03 * w..1.03 * w)
-        .map_err(|e| err(&e))?;
-    let stroke = ((f64::from(size_px) / 500.0).round() as u32).max(1);
-    let colour = |k: usize| -> RGBColor {
-        match pic.segment_strain {
-            None => RGBColor(40, 40, 40),
-            Some(s) => {
-                let t = (s[k].abs() / pic.strain_scale).min(1.0);
-                let fade = (200.0 * (1.0 - t)) as u8;
-                if s[k] >= 0.0 {
-                    RGBColor(220, fade, fade)
-                } else {
-                    RGBColor(fade, fade, 220)
-                }
-            }
-        }
+    let (y_lo, y_hi) = (-0.03 * w, 1.03 * w);
+    let (title_h, bar_h, margin) = (
+        30.0,
+        if pic.segment_strain.is_some() {
+            56.0
+        } else {
+            0.0
+        },
+        8.0,
+    );
+    let width = f64::from(size_px);
+    let scale = (width - 2.0 * margin) / (x_hi - x_lo);
+    let plot_h = (y_hi - y_lo) * scale;
+    let height = title_h + plot_h + bar_h + margin;
+    // Data to pixels: y up.
+    let px = |x: f64| margin + (x - x_lo) * scale;
+    let py = |y: f64| title_h + (y_hi - y) * scale;
+    let stroke = (width / 500.0).max(1.0);
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{size_px}\" height=\"{:.0}\" viewBox=\"0 0 {size_px} {:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{:.1}\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\" text-anchor=\"middle\">{}</text>\n<g stroke-width=\"{stroke:.2}\" stroke-linecap=\"round\">\n",
+        height.ceil(),
+        height.ceil(),
+        width / 2.0,
+        xml_escape(&pic.title)
+    );
+    let mut line = |a: Vec2, bx: f64, by: f64, rgb: (u8, u8, u8)| {
+        svg.push_str(&format!(
+            "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"#{:02x}{:02x}{:02x}\"/>\n",
+            px(a.x),
+            py(a.y),
+            px(bx),
+            py(by),
+            rgb.0,
+            rgb.1,
+            rgb.2
+        ));
     };
     // Each segment in its own image; one whose far end lies outside the box in x is drawn a
     // second time one period over, so the picture shows the periodic wrap.
-    let mut lines = Vec::with_capacity(net.segments.len() * 2);
     for (k, s) in net.segments.iter().enumerate() {
         let a = pos(s.a);
         let b = pos(s.b);
         let bx = b.x + f64::from(s.shift) * w;
-        let style = ShapeStyle::from(&colour(k)).stroke_width(stroke);
-        lines.push(PathElement::new(vec![(a.x, a.y), (bx, b.y)], style));
+        let rgb = pic
+            .segment_strain
+            .map_or((40, 40, 40), |e| strain_colour(e[k], pic.strain_scale));
+        line(a, bx, b.y, rgb);
         let off = if bx > w + shift_top.max(0.0) || a.x > w + shift_top.max(0.0) {
             -w
         } else if bx < shift_top.min(0.0) || a.x < shift_top.min(0.0) {
@@ -75,22 +100,22 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
             0.0
         };
         if off != 0.0 {
-            lines.push(PathElement::new(
-                vec![(a.x + off, a.y), (bx + off, b.y)],
-                style,
-            ));
+            line(Vec2::new(a.x + off, a.y), bx + off, b.y, rgb);
         }
     }
-    chart.draw_series(lines).map_err(|e| err(&e))?;
+    svg.push_str("</g>\n");
     // Plates.
-    let plate = ShapeStyle::from(&BLACK).stroke_width(3 * stroke);
-    chart
-        .draw_series([
-            PathElement::new(vec![(x_lo, 0.0), (x_hi, 0.0)], plate),
-            PathElement::new(vec![(x_lo, w), (x_hi, w)], plate),
-        ])
-        .map_err(|e| err(&e))?;
-    // Crosslinks: nodes on two or more filaments; plate attachments as squares.
+    for y in [0.0, w] {
+        svg.push_str(&format!(
+            "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"black\" stroke-width=\"{:.2}\"/>\n",
+            px(x_lo),
+            py(y),
+            px(x_hi),
+            py(y),
+            3.0 * stroke
+        ));
+    }
+    // Crosslinks: nodes on two or more filaments.
     let mut first_filament = vec![u32::MAX; net.nodes.len()];
     let mut shared = vec![false; net.nodes.len()];
     for s in &net.segments {
@@ -103,21 +128,71 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
             }
         }
     }
-    let dot = ((f64::from(size_px) / 500.0).round() as i32).max(1);
-    chart
-        .draw_series(
-            net.nodes
-                .iter()
-                .enumerate()
-                .filter(|(i, n)| shared[*i] && n.role == Role::Free)
-                .map(|(i, _)| {
-                    let p = pos(i as u32);
-                    Circle::new((p.x, p.y), dot, ShapeStyle::from(&BLACK).filled())
-                }),
-        )
-        .map_err(|e| err(&e))?;
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    svg.push_str("<g fill=\"black\">\n");
+    for (i, n) in net.nodes.iter().enumerate() {
+        if shared[i] && n.role == Role::Free {
+            let p = pos(i as u32);
+            svg.push_str(&format!(
+                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\"/>\n",
+                px(p.x),
+                py(p.y),
+                stroke
+            ));
+        }
+    }
+    svg.push_str("</g>\n");
+    if pic.segment_strain.is_some() {
+        svg.push_str(&colour_bar(
+            pic.strain_scale,
+            width,
+            title_h + plot_h + 10.0,
+        ));
+    }
+    svg.push_str("</svg>\n");
+    crate::hash::write_atomic(path, svg.as_bytes()).map_err(|e| PlotError {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    })
+}
+
+/// The colour scale of segment strain: 21 swatches from -scale to +scale, labelled.
+fn colour_bar(scale: f64, width: f64, top: f64) -> String {
+    let (n, bar_w) = (21usize, 0.6 * width);
+    let left = (width - bar_w) / 2.0;
+    let cell = bar_w / n as f64;
+    let mut out = String::new();
+    for k in 0..n {
+        let e = scale * (2.0 * k as f64 / (n - 1) as f64 - 1.0);
+        let (r, g, b) = strain_colour(e, scale);
+        out.push_str(&format!(
+            "<rect x=\"{:.2}\" y=\"{top:.2}\" width=\"{:.2}\" height=\"14\" fill=\"#{r:02x}{g:02x}{b:02x}\"/>\n",
+            left + k as f64 * cell,
+            cell + 0.2
+        ));
+    }
+    for (x, label) in [
+        (left, format!("{:.2e}", -scale)),
+        (left + bar_w / 2.0, "0".to_string()),
+        (left + bar_w, format!("{scale:.2e}")),
+    ] {
+        out.push_str(&format!(
+            "<text x=\"{x:.2}\" y=\"{:.2}\" font-family=\"sans-serif\" font-size=\"12\" text-anchor=\"middle\">{label}</text>\n",
+            top + 28.0
+        ));
+    }
+    out.push_str(&format!(
+        "<text x=\"{:.2}\" y=\"{:.2}\" font-family=\"sans-serif\" font-size=\"12\" text-anchor=\"middle\">segment strain (l - l0)/l0 (saturating at the 95th percentile of |strain|)</text>\n",
+        width / 2.0,
+        top + 44.0
+    ));
+    out
+}
+
+/// Text safe inside an SVG element.
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// Draw a stored network, or one of its saved strained states coloured by segment strain
@@ -162,4 +237,82 @@ pub fn draw_state(
     };
     draw_network(&pic, out, size_px)?;
     Ok(strains)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::{Node, Segment};
+
+    #[test]
+    fn a_straight_filament_is_drawn_straight_at_sub_pixel_precision() {
+        // One filament of 7 segments across the box at a slope of 1/3: with coordinates
+        // rounded to whole pixels its segments would kink by up to half a pixel.
+        let w = 3.0;
+        let n = 7;
+        let nodes: Vec<Node> = (0..=n)
+            .map(|i| {
+                let t = i as f64 / n as f64;
+                Node {
+                    pos: Vec2::new(0.4 + t, w * t),
+                    role: if i == 0 {
+                        Role::Bottom
+                    } else if i == n {
+                        Role::Top
+                    } else {
+                        Role::Free
+                    },
+                }
+            })
+            .collect();
+        let segments = (0..n)
+            .map(|i| Segment {
+                filament: 0,
+                a: i as u32,
+                b: i as u32 + 1,
+                shift: 0,
+                rest_length: (1.0 + w * w).sqrt() / n as f64,
+            })
+            .collect();
+        let net = Network {
+            width: w,
+            nodes,
+            segments,
+            bends: Vec::new(),
+        };
+        let pic = NetworkPicture {
+            net: &net,
+            positions: None,
+            gamma: 0.0,
+            segment_strain: Some(&[0.01; 7]),
+            strain_scale: 0.01,
+            title: "a <test>".into(),
+        };
+        let path = std::env::temp_dir().join(format!("mikado-draw-{}.svg", std::process::id()));
+        draw_network(&pic, &path, 333).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let _ = std::fs::remove_file(&path);
+        assert!(svg.contains("a &lt;test&gt;"), "the title is escaped");
+        let attr = |l: &str, k: &str| -> f64 {
+            let at = l.find(&format!(" {k}=\"")).unwrap() + k.len() + 3;
+            l[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        let segs: Vec<[f64; 4]> = svg
+            .lines()
+            .filter(|l| l.starts_with("<line") && l.contains("#dc"))
+            .map(|l| [attr(l, "x1"), attr(l, "y1"), attr(l, "x2"), attr(l, "y2")])
+            .collect();
+        assert_eq!(segs.len(), 7);
+        let slope = |s: &[f64; 4]| (s[3] - s[1]) / (s[2] - s[0]);
+        // Slope -3 over 14.5 px per segment: 0.01 px of rounding moves it by ~2e-3, a
+        // whole-pixel grid by up to 0.1.
+        for s in &segs {
+            assert!((slope(s) - slope(&segs[0])).abs() < 1e-2, "{segs:?}");
+        }
+        for p in segs.windows(2) {
+            assert_eq!((p[0][2], p[0][3]), (p[1][0], p[1][1]), "segments meet");
+        }
+        // The colour scale is drawn for a strained state.
+        assert!(svg.contains("segment strain"));
+    }
 }
