@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 /// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
 /// `mikado run` and `verify` ask for `--yes`: about 15 times the paper profile (3.5e7 with
-/// L/l_c up to 60, about 1.5 h on a 2-core machine), so a day or more.
+/// L/l_c up to 60, about 45 min on a 2-core machine), so half a day or more.
 pub const WORK_BOUND: f64 = 5e8;
 
 pub const GENERATE_VERSION: u32 = 1;
