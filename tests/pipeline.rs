@@ -282,7 +282,8 @@ fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_v
         .output()
         .unwrap();
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
-    assert_eq!(claims.len(), 11);
+    // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper).
+    assert_eq!(claims.len(), 12);
     let failed = claims
         .iter()
         .any(|c| c.verdict == mikado::verify::Verdict::Fail);
@@ -292,8 +293,9 @@ fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_v
         "{}",
         String::from_utf8_lossy(&status.stderr)
     );
-    // This profile draws Figs. 1, 2 and 4 only: the claims on Figs. 3 and 5 cannot be judged.
-    for id in [2, 4, 6, 7, 8, 9, 10] {
+    // This profile draws Figs. 1, 2 and 4 only: the claims on Figs. 3, 5 and 7 cannot be
+    // judged.
+    for id in [2, 4, 6, 7, 8, 9, 10, 12] {
         assert_eq!(
             claims[id - 1].verdict,
             mikado::verify::Verdict::NotTested,
