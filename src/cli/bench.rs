@@ -40,16 +40,17 @@ pub struct BenchArgs {
     /// Box width W, in the length unit of L [default: 7].
     #[arg(long)]
     width: Option<f64>,
-    /// Filament length L [default: 1; shear: 2].
+    /// Filament length L [default: 1; shear and ordering: 2].
     #[arg(long)]
     length: Option<f64>,
-    /// Target density L/l_c [default: 15; shear: 20].
+    /// Target density L/l_c [default: 15; shear: 20; ordering: 15, 20, 40 and 60].
     #[arg(long)]
     density: Option<f64>,
     /// Seed of the network.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Bending stiffnesses, comma separated [default: 1e-3,1e-5,1e-7; shear: 1e-5, one value].
+    /// Bending stiffnesses, comma separated [default: 1e-3,1e-5,1e-7; shear: 1e-5, one value;
+    /// costs: 1e-5].
     #[arg(long, value_delimiter = ',')]
     kappa: Vec<f64>,
     /// Minimizers, comma separated [default: all; shear: newton-ls,newton].
@@ -91,6 +92,10 @@ pub fn run(a: BenchArgs) -> Result<()> {
         a.work_limit.is_finite() && a.work_limit >= 1.0,
         "--work-limit: expected a number of gradient evaluations >= 1, got {}",
         a.work_limit
+    );
+    anyhow::ensure!(
+        a.out.is_none() || !matches!(a.only, Some(BenchPart::Costs | BenchPart::Ordering)),
+        "--out: the costs and ordering parts print their table only (--out is for the minimize and shear parts)"
     );
     match a.only {
         Some(BenchPart::Shear) => return shear(&a),

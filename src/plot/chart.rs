@@ -469,19 +469,65 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
 
 /// Draw panels on a grid of `cols` columns, each `panel_px` pixels, to an SVG string.
 pub fn draw(panels: &[Panel], cols: usize, panel_px: (u32, u32)) -> Result<String, String> {
+    draw_keyed(panels, cols, panel_px, &[])
+}
+
+/// As `draw`, with one key for the whole figure in a strip below the panels: each entry
+/// the line and symbol of a curve and its label (curves' own legends are drawn as well
+/// where a panel asks for one).
+pub fn draw_keyed(
+    panels: &[Panel],
+    cols: usize,
+    panel_px: (u32, u32),
+    key: &[Curve],
+) -> Result<String, String> {
     let cols = cols.max(1);
     let rows = panels.len().div_ceil(cols).max(1);
+    let key_h = if key.is_empty() { 0 } else { 34 };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(
             &mut svg,
-            (panel_px.0 * cols as u32, panel_px.1 * rows as u32),
+            (panel_px.0 * cols as u32, panel_px.1 * rows as u32 + key_h),
         )
         .into_drawing_area();
         root.fill(&WHITE).map_err(|x| x.to_string())?;
-        let areas = root.split_evenly((rows, cols));
+        let (top, strip) = root.split_vertically(panel_px.1 * rows as u32);
+        let areas = top.split_evenly((rows, cols));
         for (area, p) in areas.iter().zip(panels) {
             draw_panel(area, p, false)?;
+        }
+        let e = |x: &dyn std::fmt::Display| x.to_string();
+        let mut x = 16i32;
+        for c in key {
+            let col = color(c.color);
+            let y = 16i32;
+            if !c.markers_only {
+                strip
+                    .draw(&PathElement::new(
+                        vec![(x, y), (x + 22, y)],
+                        col.stroke_width(2),
+                    ))
+                    .map_err(|v| e(&v))?;
+            }
+            let (body, outline, filled) = legend_shape(c.marker, (x + 11, y));
+            let fill = if filled {
+                col.filled()
+            } else {
+                col.mix(0.0).filled()
+            };
+            strip.draw(&Polygon::new(body, fill)).map_err(|v| e(&v))?;
+            strip
+                .draw(&PathElement::new(outline, col.stroke_width(1)))
+                .map_err(|v| e(&v))?;
+            strip
+                .draw(&Text::new(
+                    c.label.clone(),
+                    (x + 28, y - 7),
+                    ("sans-serif", 14).into_font(),
+                ))
+                .map_err(|v| e(&v))?;
+            x += 48 + 8 * c.label.len() as i32;
         }
         root.present().map_err(|x| x.to_string())?;
     }

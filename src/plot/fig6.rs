@@ -8,13 +8,12 @@
 //! CG curve where it would have stopped. Wall times are in `fig6_seconds.csv` beside it (a
 //! timing file: only its `seconds` column may differ between runs).
 
-use super::chart::{draw, Curve, Marker, Panel};
+use super::chart::{draw_keyed, Curve, Marker, Panel};
 use super::figures::Drawn;
 use super::table::FigureTable;
 use crate::bench::{BenchRow, RowMark};
 use crate::minimize::work::WorkCosts;
 use crate::minimize::Solver;
-use plotters::prelude::SeriesLabelPosition;
 
 /// Errors below this are the reference itself (round-off): drawn at the floor.
 const ERROR_FLOOR: f64 = 1e-16;
@@ -82,10 +81,7 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                 }
                 let end_label = format!("{} end: {}", s, end.termination.as_str());
                 csv.row(&panel, &end_label, end.work, error(end, what), 0.0);
-                // One legend for the figure: the first panel names the curves.
-                let first = panels.is_empty();
                 curves.push(Curve {
-                    label: if first { s.to_string() } else { String::new() },
                     points: pts,
                     color: i,
                     marker: Some(marker),
@@ -118,11 +114,6 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                 .collect();
             if !nr.is_empty() {
                 curves.push(Curve {
-                    label: if panels.is_empty() {
-                        "cg stopped by the NR rule".into()
-                    } else {
-                        String::new()
-                    },
                     points: nr,
                     markers_only: true,
                     big: true,
@@ -139,11 +130,29 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                 y_log: true,
                 curves,
                 inset: None,
-                legend: panels.is_empty().then_some(SeriesLabelPosition::LowerLeft),
+                // One key for the figure, below the panels.
+                legend: None,
             });
         }
     }
-    let svg = draw(&panels, kappas.len().max(1), (480, 380))?;
+    let mut key: Vec<Curve> = solvers
+        .iter()
+        .enumerate()
+        .map(|(i, s)| Curve {
+            label: s.to_string(),
+            color: i,
+            marker: Some(Marker::ALL[i % Marker::ALL.len()]),
+            ..Curve::default()
+        })
+        .collect();
+    key.push(Curve {
+        label: "cg stopped by the NR rule".into(),
+        color: 8,
+        marker: Some(Marker::Cross),
+        markers_only: true,
+        ..Curve::default()
+    });
+    let svg = draw_keyed(&panels, kappas.len().max(1), (480, 380), &key)?;
     Ok(Drawn {
         svg,
         csv: csv.into_string(),
