@@ -291,8 +291,8 @@ fn plot_rect(
 }
 
 /// Where a panel of `w` x `h` pixels puts its inset so that no point of the main panel
-/// (spread bars included) is hidden: the requested corner if it is free, else the first
-/// free one, else the y axis is extended upwards (a decade at a time on a log axis, 40%
+/// (spread bars included) and not its legend is hidden: the requested corner if it is free,
+/// else the first free one other than the legend's, else the y axis is extended upwards (a decade at a time on a log axis, 40%
 /// on a linear one, at most 4 times) until a corner is free. Returns the corner, the y
 /// range to draw, and how many points the inset still covers (0 unless the panel is too
 /// full for any of this to help). None for a panel without an inset.
@@ -325,13 +325,24 @@ pub fn place_inset(p: &Panel, w: u32, h: u32, small: bool) -> Option<(Corner, (f
             })
             .count()
     };
-    let order = [
+    // Never the corner of the panel's own legend.
+    let legend = match p.legend {
+        Some(SeriesLabelPosition::UpperLeft) => Some(Corner::UpperLeft),
+        Some(SeriesLabelPosition::UpperRight) => Some(Corner::UpperRight),
+        Some(SeriesLabelPosition::LowerLeft) => Some(Corner::LowerLeft),
+        Some(SeriesLabelPosition::LowerRight) => Some(Corner::LowerRight),
+        _ => None,
+    };
+    let order: Vec<Corner> = [
         want,
         Corner::UpperLeft,
         Corner::UpperRight,
         Corner::LowerRight,
         Corner::LowerLeft,
-    ];
+    ]
+    .into_iter()
+    .filter(|c| Some(*c) != legend)
+    .collect();
     for _ in 0..=4 {
         if let Some(&c) = order.iter().find(|&&c| covered(c, y1) == 0) {
             return Some((c, (y0, y1), 0));
@@ -341,7 +352,7 @@ pub fn place_inset(p: &Panel, w: u32, h: u32, small: bool) -> Option<(Corner, (f
     let best = order
         .into_iter()
         .min_by_key(|&c| covered(c, y1))
-        .expect("four corners");
+        .expect("three corners at least");
     Some((best, (y0, y1), covered(best, y1)))
 }
 
@@ -587,6 +598,13 @@ mod tests {
         assert_eq!(covered, 0);
         let ((_, _), (_, data_top)) = data_ranges(&p);
         assert!(top > data_top, "{top} {data_top}");
+        // The corner of the panel's own legend is never taken, even where it is free.
+        let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
+        let mut p = panel_with_inset(rising, Corner::LowerRight);
+        p.legend = Some(SeriesLabelPosition::LowerRight);
+        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
+        assert_eq!(covered, 0);
+        assert_ne!(c, Corner::LowerRight);
     }
 
     #[test]
