@@ -114,7 +114,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
             continue;
         }
         let keys = dir.join(format!("{}.keys", stage.name()));
-        std::fs::write(&keys, missing.join("\n") + "\n")
+        mikado::hash::write_atomic(&keys, (missing.join("\n") + "\n").as_bytes())
             .with_context(|| format!("writing {}", keys.display()))?;
         let mut job = flags.clone();
         job.splice(0..0, ["build-artifact".to_string()]);
