@@ -140,7 +140,7 @@ fn label(v: f64, log: bool) -> String {
     }
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
 /// A legend symbol centred at `at` (pixels): polygon body, outline polyline, and whether
 /// the body is filled. No marker: an empty outline at the centre.
@@ -492,57 +492,76 @@ pub fn draw_keyed(
     panel_px: (u32, u32),
     key: &[Curve],
 ) -> Result<String, String> {
-    let cols = cols.max(1);
-    let rows = panels.len().div_ceil(cols).max(1);
     let key_h = if key.is_empty() { 0 } else { 34 };
+    grid_svg(panels.len(), cols, panel_px, key_h, |areas, strip| {
+        for (area, p) in areas.iter().zip(panels) {
+            draw_panel(area, p, false)?;
+        }
+        draw_key_strip(strip, key)
+    })
+}
+
+/// An SVG of `n` panels of `panel_px` pixels on a grid of `cols` columns, with a strip of
+/// `strip_h` pixels below them; `draw` fills the panel areas (row by row) and the strip.
+pub fn grid_svg(
+    n: usize,
+    cols: usize,
+    panel_px: (u32, u32),
+    strip_h: u32,
+    draw: impl FnOnce(&[Area<'_>], &Area<'_>) -> Result<(), String>,
+) -> Result<String, String> {
+    let cols = cols.max(1);
+    let rows = n.div_ceil(cols).max(1);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(
             &mut svg,
-            (panel_px.0 * cols as u32, panel_px.1 * rows as u32 + key_h),
+            (panel_px.0 * cols as u32, panel_px.1 * rows as u32 + strip_h),
         )
         .into_drawing_area();
         root.fill(&WHITE).map_err(|x| x.to_string())?;
         let (top, strip) = root.split_vertically(panel_px.1 * rows as u32);
-        let areas = top.split_evenly((rows, cols));
-        for (area, p) in areas.iter().zip(panels) {
-            draw_panel(area, p, false)?;
-        }
-        let e = |x: &dyn std::fmt::Display| x.to_string();
-        let mut x = 16i32;
-        for c in key {
-            let col = color(c.color);
-            let y = 16i32;
-            if !c.markers_only {
-                strip
-                    .draw(&PathElement::new(
-                        vec![(x, y), (x + 22, y)],
-                        col.stroke_width(2),
-                    ))
-                    .map_err(|v| e(&v))?;
-            }
-            let (body, outline, filled) = legend_shape(c.marker, (x + 11, y));
-            let fill = if filled {
-                col.filled()
-            } else {
-                col.mix(0.0).filled()
-            };
-            strip.draw(&Polygon::new(body, fill)).map_err(|v| e(&v))?;
-            strip
-                .draw(&PathElement::new(outline, col.stroke_width(1)))
-                .map_err(|v| e(&v))?;
-            strip
-                .draw(&Text::new(
-                    c.label.clone(),
-                    (x + 28, y - 7),
-                    ("sans-serif", 14).into_font(),
-                ))
-                .map_err(|v| e(&v))?;
-            x += 48 + 8 * c.label.len() as i32;
-        }
+        draw(&top.split_evenly((rows, cols)), &strip)?;
         root.present().map_err(|x| x.to_string())?;
     }
     Ok(svg)
+}
+
+/// The entries of a figure's key in a row: each curve's line and symbol, and its label.
+fn draw_key_strip(strip: &Area<'_>, key: &[Curve]) -> Result<(), String> {
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let mut x = 16i32;
+    for c in key {
+        let col = color(c.color);
+        let y = 16i32;
+        if !c.markers_only {
+            strip
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + 22, y)],
+                    col.stroke_width(2),
+                ))
+                .map_err(|v| e(&v))?;
+        }
+        let (body, outline, filled) = legend_shape(c.marker, (x + 11, y));
+        let fill = if filled {
+            col.filled()
+        } else {
+            col.mix(0.0).filled()
+        };
+        strip.draw(&Polygon::new(body, fill)).map_err(|v| e(&v))?;
+        strip
+            .draw(&PathElement::new(outline, col.stroke_width(1)))
+            .map_err(|v| e(&v))?;
+        strip
+            .draw(&Text::new(
+                c.label.clone(),
+                (x + 28, y - 7),
+                ("sans-serif", 14).into_font(),
+            ))
+            .map_err(|v| e(&v))?;
+        x += 48 + 8 * c.label.len() as i32;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

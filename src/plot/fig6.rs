@@ -95,7 +95,11 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                     marker: Some(marker),
                     ..Curve::default()
                 });
-                for r in mine.iter().filter(|r| r.mark == RowMark::NrRule) {
+                // The NR rule's stops, drawn (and listed) for CG, the paper's method.
+                let nr_rows = mine
+                    .iter()
+                    .filter(|r| r.mark == RowMark::NrRule && s == Solver::Cg);
+                for r in nr_rows {
                     let tol = r.mark_value.unwrap_or(f64::NAN);
                     csv.row(
                         &panel,

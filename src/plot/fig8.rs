@@ -6,6 +6,7 @@
 //! Newton run did not converge either. A last panel shows the tool's own shear runs (Newton
 //! with halvings) at one kappa against density. `fig8.csv` has one row per cell.
 
+use super::chart::{grid_svg, Area};
 use super::figures::Drawn;
 use crate::bench::stability::StabilityCell;
 use crate::minimize::{Solver, Termination};
@@ -140,7 +141,7 @@ fn draw_grid(
 }
 
 /// The key below the panels: the colour of each reason, and the green ramp of work.
-fn draw_key(area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>) -> Result<(), String> {
+fn draw_key(area: &Area<'_>) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let style = ("sans-serif", 13).into_font();
     let mut x = 12i32;
@@ -290,25 +291,12 @@ pub fn fig8(
             cells: grid_cells,
         });
     }
-    let cols = 3usize;
-    let panel = (520u32, 300u32);
-    let rows = grids.len().div_ceil(cols).max(1);
-    let key_h = 36u32;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(
-            &mut svg,
-            (panel.0 * cols as u32, panel.1 * rows as u32 + key_h),
-        )
-        .into_drawing_area();
-        root.fill(&WHITE).map_err(|x| x.to_string())?;
-        let (top, bottom) = root.split_vertically(panel.1 * rows as u32);
-        for (area, g) in top.split_evenly((rows, cols)).iter().zip(&grids) {
+    let svg = grid_svg(grids.len(), 3, (520, 300), 36, |areas, strip| {
+        for (area, g) in areas.iter().zip(&grids) {
             draw_grid(area, g)?;
         }
-        draw_key(&bottom)?;
-        root.present().map_err(|x| x.to_string())?;
-    }
+        draw_key(strip)
+    })?;
     let caption = format!(
         "Fig. 8 (beyond the paper). Where each minimizer fails. One panel per minimizer: kappa against the strain steps of a shear run on {network}; cell (kappa, step i) starts from the Newton-relaxed state at step i-1 moved affinely to step i and is minimized to the profile's residual tolerance (shear.ftol) under a budget of {:.0e} gradient evaluations (the work unit of Fig. 6). Green: converged, darker the more work (log scale, up to the budget); other colours: why it stopped (key below); a black dot: the reference Newton step (with halvings) did not converge there either. Steps not converged: {}. Last panel: the profile's own shear runs (Newton with up to 4 halvings) at kappa = {:.0e} against density, darker the more Newton iterations (up to {max_it:.0}); steps not converged: {}. Every cell is a row of fig8.csv.",
         f.work_limit,
