@@ -48,7 +48,7 @@ fn same_seed_same_bytes_other_seed_other_network() {
     let digest = read_dir(&a).unwrap().digest();
     assert_eq!(
         digest,
-        "aad209b95eff497858519751c738db98f7a8550a2f6897366cb85ce20c05b041"
+        "092b946dc39f748156d764611c506a5dca87e927c7138227e78a1849ea4310b8"
     );
 }
 

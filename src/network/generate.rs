@@ -3,17 +3,24 @@
 //!
 //! # Exact recipe (for independent reimplementation)
 //! 1. RNG: `rand_chacha::ChaCha20Rng::from_seed(key)` with `key[0..8] = seed.to_le_bytes()`,
-//!    the other 24 bytes zero. A uniform number is `u = (next_u64() >> 11) * 2^-53`, in [0, 1).
+//!    the other 24 bytes zero, on the stream `set_stream(density.to_bits())` (the IEEE-754
+//!    bits of the target L/l_c): each (seed, density) pair draws its own filaments, so the
+//!    networks of one seed at different densities are independent samples. A uniform number
+//!    is `u = (next_u64() >> 11) * 2^-53`, in [0, 1).
 //! 2. Filament k (k = 0, 1, ...) draws, in this order, `cx = W u`, `cy = W u`, `theta = pi u`.
 //!    Its points are `c + s (cos theta, sin theta)`, `s` in [-L/2, L/2]. x is periodic.
 //! 3. The part with `0 <= y <= W` is kept; an end cut at y = 0 (y = W) is a bottom (top) plate
 //!    node. Every crossing with an earlier filament (any periodic image) is a crosslink.
 //! 4. After each filament, `L/l_c = 2 L n_crossings / total_length_inside`. Deposition stops
 //!    after the first filament with `L/l_c >= target`.
-//! 5. Merging: along each filament, consecutive anchors (crosslinks, plate nodes) closer than
-//!    `merge_tolerance` (an absolute length) become one node, transitively. Its position is
-//!    the mean of its plate points if it has any, else the mean of its crossing points. Bends
-//!    touching a merged node get the reference angle as `rest_angle`; all others get 0.
+//! 5. Merging (`super::merge`): along each filament, consecutive anchors (crosslinks, plate
+//!    nodes) closer than `merge_tolerance` (an absolute length) become one node, transitively.
+//!    Its position is the mean of its plate points if it has any; one of crossings only is
+//!    placed where its kinks cost least (`merge::place`). Then, repeated until nothing changes:
+//!    where two filaments both run from one merged node to one other node less than
+//!    `merge::DOUBLE_BOND_REACH` tolerances away, the two nodes merge. Along a filament, a
+//!    merged node sits at the arc length of its position's projection on the filament's line.
+//!    Bends touching a merged node get the reference angle as `rest_angle`; all others get 0.
 //! 6. Pruning, repeated until nothing changes: a node is an anchor of a filament when it is a
 //!    plate node or is shared with another surviving filament; a filament keeps only its
 //!    anchors, and one with fewer than two is removed. Then only the connected components
@@ -24,6 +31,7 @@
 //!
 //! Crossings are found with a uniform cell list of cells at least L wide (expected O(N)).
 
+use super::merge::{merge, Anchor, Dsu};
 use super::{Bend, Network, Node, Role, Segment};
 use crate::geom::{wrap, Vec2};
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -118,16 +126,16 @@ pub struct GenerateReport {
 
 /// Straight filament clipped to the box, in its own unwrapped frame.
 #[derive(Clone, Copy, Debug)]
-struct Rod {
+pub(super) struct Rod {
     start: Vec2,
-    dir: Vec2,
+    pub(super) dir: Vec2,
     len: f64,
     start_plate: Option<Role>,
     end_plate: Option<Role>,
 }
 
 impl Rod {
-    fn point(&self, s: f64) -> Vec2 {
+    pub(super) fn point(&self, s: f64) -> Vec2 {
         self.start + s * self.dir
     }
 }
@@ -213,10 +221,13 @@ fn uniform(rng: &mut ChaCha20Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-fn rng_from_seed(seed: u64) -> ChaCha20Rng {
+/// The generator of one (seed, target density) pair (step 1 of the recipe).
+fn rng_for(seed: u64, density: f64) -> ChaCha20Rng {
     let mut key = [0u8; 32];
     key[..8].copy_from_slice(&seed.to_le_bytes());
-    ChaCha20Rng::from_seed(key)
+    let mut rng = ChaCha20Rng::from_seed(key);
+    rng.set_stream(density.to_bits());
+    rng
 }
 
 /// Draw filament number k's rod (the caller draws them in order from one RNG).
@@ -306,7 +317,7 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
 /// Deposit rods until the target density is reached; returns the rods, the crossings and the
 /// measured L/l_c.
 fn deposit(p: &GenerateParams) -> (Vec<Rod>, Vec<Crossing>, f64) {
-    let mut rng = rng_from_seed(p.seed);
+    let mut rng = rng_for(p.seed, p.density);
     let mut grid = Grid::new(p.width, p.length);
     let mut rods: Vec<Rod> = Vec::new();
     let mut crossings = Vec::new();
@@ -376,39 +387,6 @@ fn crossings_all_pairs(rods: &[Rod], w: f64) -> Vec<(u32, u32, f64, f64)> {
     out
 }
 
-/// Union-find with path halving.
-struct Dsu(Vec<u32>);
-impl Dsu {
-    fn new(n: usize) -> Self {
-        Dsu((0..n as u32).collect())
-    }
-    fn find(&mut self, mut x: u32) -> u32 {
-        while self.0[x as usize] != x {
-            let p = self.0[self.0[x as usize] as usize];
-            self.0[x as usize] = p;
-            x = p;
-        }
-        x
-    }
-    fn union(&mut self, a: u32, b: u32) -> bool {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra == rb {
-            return false;
-        }
-        let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
-        self.0[hi as usize] = lo;
-        true
-    }
-}
-
-/// One anchor point along a rod: arc length and the point id (crossing ids first, then one
-/// id per plate end).
-#[derive(Clone, Copy)]
-struct Anchor {
-    s: f64,
-    point: u32,
-}
-
 /// Build the network from a seed. Deterministic: the same parameters give the same network.
 pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), GenerateError> {
     check_params(p)?;
@@ -448,64 +426,22 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
     }
 
     // Merge near-coincident anchors.
-    let mut dsu = Dsu::new(points.len());
-    let mut merges = 0u64;
-    for a in &anchors {
-        for pair in a.windows(2) {
-            if pair[1].s - pair[0].s < p.merge_tolerance && dsu.union(pair[0].point, pair[1].point)
-            {
-                merges += 1;
-            }
-        }
-    }
-    // Cluster root -> merged position and role.
-    let mut cluster_size = vec![0u32; points.len()];
-    for k in 0..points.len() as u32 {
-        cluster_size[dsu.find(k) as usize] += 1;
-    }
-    let mut merged_pos = vec![None::<(Vec2, Role)>; points.len()];
-    if merges > 0 {
-        // Sums relative to the root's point, in the minimum image.
-        let mut acc: Vec<(f64, f64, f64, Role)> = vec![(0.0, 0.0, 0.0, Role::Free); points.len()];
-        for k in 0..points.len() {
-            let r = dsu.find(k as u32) as usize;
-            if cluster_size[r] < 2 {
-                continue;
-            }
-            let (pt, role) = points[k];
-            let is_plate = role != Role::Free;
-            let e = &mut acc[r];
-            if is_plate && e.3 == Role::Free {
-                *e = (0.0, 0.0, 0.0, role); // plate points override crossing points
-            }
-            if is_plate || e.3 == Role::Free {
-                let mut dx = pt.x - points[r].0.x;
-                dx -= (dx / w).round() * w;
-                e.0 += dx;
-                e.1 += pt.y;
-                e.2 += 1.0;
-            }
-        }
-        for r in 0..points.len() {
-            if cluster_size[r] >= 2 && dsu.find(r as u32) as usize == r {
-                let e = acc[r];
-                let pos = Vec2::new(wrap(points[r].0.x + e.0 / e.2, w), e.1 / e.2);
-                merged_pos[r] = Some((pos, e.3));
-            }
-        }
-    }
-    let point_of = |root: usize| merged_pos[root].unwrap_or(points[root]);
+    let n_points = points.len();
+    let mut merged = merge(points, &anchors, &rods, p.merge_tolerance, w);
+    let merges = merged.merges;
 
-    // Chains of cluster roots along each rod, with the arc length of first appearance.
+    // Chains of cluster roots along each rod, at the arc length of the root's position
+    // projected on the rod (its anchor's own for an unmerged point).
     let mut chains: Vec<Vec<Anchor>> = anchors
         .iter()
-        .map(|a| {
+        .zip(&rods)
+        .map(|(a, rod)| {
             let mut c: Vec<Anchor> = Vec::with_capacity(a.len());
             for x in a {
-                let root = dsu.find(x.point);
+                let root = merged.dsu.find(x.point);
                 if c.last().map(|l| l.point) != Some(root) {
                     c.push(Anchor {
-                        s: x.s,
+                        s: merged.arc_length_on(rod, root, x.s, w),
                         point: root,
                     });
                 }
@@ -513,12 +449,14 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
             c
         })
         .collect();
+    let cluster_size = &merged.cluster_size;
+    let point_of = |root: usize| merged.point_of(root);
     let is_plate = |root: u32| point_of(root as usize).1 != Role::Free;
 
     // Prune dangling ends, cascading.
     let mut alive: Vec<bool> = chains.iter().map(|c| c.len() >= 2).collect();
     let mut removed_dangling = alive.iter().filter(|a| !**a).count() as u64;
-    let mut count = vec![0u32; points.len()];
+    let mut count = vec![0u32; n_points];
     loop {
         count.iter_mut().for_each(|c| *c = 0);
         for (f, c) in chains.iter().enumerate() {
@@ -550,7 +488,7 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
     }
 
     // Keep components touching both plates.
-    let mut comp = Dsu::new(points.len());
+    let mut comp = Dsu::new(n_points);
     for (f, c) in chains.iter().enumerate() {
         if alive[f] {
             for pair in c.windows(2) {
@@ -558,7 +496,7 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
             }
         }
     }
-    let mut touches = vec![(false, false); points.len()];
+    let mut touches = vec![(false, false); n_points];
     for (f, c) in chains.iter().enumerate() {
         if alive[f] {
             for a in c {
@@ -581,12 +519,12 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
     }
 
     // Refine and number the nodes.
-    let mut node_of = vec![u32::MAX; points.len()];
+    let mut node_of = vec![u32::MAX; n_points];
     let mut nodes: Vec<Node> = Vec::new();
     let mut segments: Vec<Segment> = Vec::new();
     let mut bends: Vec<Bend> = Vec::new();
     let mut merged_node = Vec::new();
-    let mut shares = vec![0u32; points.len()];
+    let mut shares = vec![0u32; n_points];
     let mut kinked_bends = Vec::new();
     let m = p.midpoints as usize;
     for (f, chain) in chains.iter().enumerate() {

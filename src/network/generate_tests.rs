@@ -322,3 +322,30 @@ fn a_density_too_low_for_any_plate_to_plate_path_is_an_error_not_an_empty_networ
     // Just above the rigidity threshold a network survives.
     assert!(generate(&params(3.0, 9.0, 1)).is_ok());
 }
+
+#[test]
+fn merged_crosslinks_leave_the_affine_modulus_independent_of_kappa() {
+    // The affine shear stretches filaments (mu) and bends only the kinks that merges leave
+    // (kappa), so d2E/dgamma2 of the affine shear at kappa = 0.1 against its stretch part
+    // measures the kinks. Before merges were placed by their cost and double bonds merged,
+    // single near-triple points raised it by factors up to 90 on W = 3 networks and by 4-13%
+    // at kappa = 0.1 on these (the paper profile's size).
+    use crate::energy::NetworkEnergy;
+    use crate::shear::observe::{g_affine_measured, g_affine_stretch};
+    let mut merged_networks = 0;
+    for (density, seed) in [(20.0, 1), (30.0, 3), (40.0, 2), (40.0, 3)] {
+        let mut p = params(7.0, density, seed);
+        p.length = 2.0;
+        p.merge_tolerance = GenerateParams::default_merge_tolerance(2.0);
+        let (net, r) = generate(&p).unwrap();
+        merged_networks += usize::from(r.merges > 0);
+        let stretch = g_affine_stretch(&NetworkEnergy::new(&net, 1.0, 1e-7));
+        let stiff = g_affine_measured(&NetworkEnergy::new(&net, 1.0, 0.1));
+        assert!(
+            stiff / stretch - 1.0 < 0.01,
+            "seed {seed} ({} merges): affine modulus {stiff} at kappa = 0.1, stretch part {stretch}",
+            r.merges
+        );
+    }
+    assert!(merged_networks >= 4, "the test needs merged crosslinks");
+}

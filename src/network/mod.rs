@@ -13,6 +13,7 @@
 
 pub mod generate;
 pub mod io;
+mod merge;
 
 use crate::geom::{signed_angle, Vec2};
 use serde::{Deserialize, Serialize};

@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 /// L/l_c up to 60, about 45 min on a 2-core machine), so half a day or more.
 pub const WORK_BOUND: f64 = 5e8;
 
-pub const GENERATE_VERSION: u32 = 1;
+pub const GENERATE_VERSION: u32 = 2;
 pub const SHEAR_VERSION: u32 = 4;
 pub const OBSERVE_VERSION: u32 = 2;
 pub const COLLAPSE_VERSION: u32 = 3;
