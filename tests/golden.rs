@@ -87,7 +87,7 @@ fn quick_profile_observables() {
     }
     // Every published CSV (figures, claims, the +/- gamma data) is CSV: each record has the
     // header's fields (a label with a comma would add one), and a figure's header is
-    // panel,curve,x,y,y_std.
+    // panel,curve,x,y,y_std,n.
     let mut checked = 0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         if !matches!(t.stage, Stage::Plot | Stage::Verify) {

@@ -300,9 +300,6 @@ fn the_five_minimizers_agree_on_a_small_network() {
 
 #[test]
 fn tightening_the_default_tolerance_100x_moves_the_stresses_by_less_than_1e_6() {
-    // At kappa = 1e-5 a network this soft can have several minima near gamma = 0.02, and
-    // which one a descent ends in depends on its path (seeds 2 to 5 of this size have L-BFGS
-    // end in another); on this one every method ends in Newton's.
     let net = generated_merging(1.2, 10.0, 1, 9e-3);
     for solver in [Solver::Newton, Solver::Lbfgs] {
         for kappa in [1e-3, 1e-5] {

@@ -101,15 +101,28 @@ pub fn observe(rows: &[crate::shear::observe::Row], c: &RunConstants) -> Vec<Obs
 }
 
 /// The ensemble of one point at one strain: how many runs converged there, and the mean and
-/// sample standard deviation of each observable over them. A mean is given only where every
-/// run of the ensemble converged (`n == n_runs`): a mean over the survivors would be biased.
+/// sample standard deviation of each observable over the runs that have it. A run whose
+/// step did not converge at this strain is left out of this strain's means (and counted in
+/// `n_runs - n`): it has no state to measure. An observable's own count can be smaller still
+/// (K needs both neighbouring strains, B its first strain). The sample standard deviation
+/// needs two values.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeriesRow {
     pub gamma: f64,
+    /// Runs converged at this strain.
     pub n: usize,
     pub n_runs: usize,
     pub mean: [Option<f64>; OBSERVABLES.len()],
     pub std: [Option<f64>; OBSERVABLES.len()],
+    /// Runs each mean is over.
+    pub count: [usize; OBSERVABLES.len()],
+}
+
+impl SeriesRow {
+    /// The standard error of an observable's mean, std / sqrt(count) (None below two runs).
+    pub fn standard_error(&self, c: usize) -> Option<f64> {
+        self.std[c].map(|s| s / (self.count[c] as f64).sqrt())
+    }
 }
 
 /// Ensemble statistics of one point (one density, kappa and schedule over seeds).
@@ -123,14 +136,24 @@ pub struct SeriesMeta {
     pub width: f64,
     pub target_density: f64,
     pub seeds: Vec<u64>,
-    /// Mean over seeds of the measured L/l_c, l_c and G_AFF.
+    /// Mean over the networks of the measured L/l_c, l_c and G_AFF.
     pub measured_density: f64,
     pub l_c: f64,
     pub g_aff: f64,
     pub g_affine_measured: f64,
     pub g_affine_stretch: f64,
+    /// G0 over the networks whose first step converged: mean, sample standard deviation (two
+    /// or more), and their number.
     pub g0_mean: Option<f64>,
     pub g0_std: Option<f64>,
+    pub g0_count: usize,
+}
+
+impl SeriesMeta {
+    /// The standard error of the mean G0 (None below two networks).
+    pub fn g0_standard_error(&self) -> Option<f64> {
+        self.g0_std.map(|s| s / (self.g0_count as f64).sqrt())
+    }
 }
 
 /// The length scale of Head, Levine & MacKintosh (PRL 2003) over the filament length:
@@ -141,15 +164,13 @@ pub fn hlm_lambda_over_length(m: &SeriesMeta) -> f64 {
     m.l_c * (m.l_c / l_b).cbrt() / m.length
 }
 
-fn mean_std(xs: &[f64]) -> (f64, f64) {
+/// Mean and sample standard deviation (None for one value), summed in the given order.
+fn mean_std(xs: &[f64]) -> (f64, Option<f64>) {
     let n = xs.len() as f64;
     let m = xs.iter().sum::<f64>() / n;
-    let var = if xs.len() > 1 {
-        xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)
-    } else {
-        0.0
-    };
-    (m, var.sqrt())
+    let sd = (xs.len() > 1)
+        .then(|| (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt());
+    (m, sd)
 }
 
 /// Average runs with one strain schedule; seeds in the given order (fixed-order sums).
@@ -166,12 +187,14 @@ pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, String> {
             let n = runs.iter().filter(|r| r[j].converged).count();
             let mut mean = [None; OBSERVABLES.len()];
             let mut std = [None; OBSERVABLES.len()];
+            let mut count = [0; OBSERVABLES.len()];
             for c in 0..OBSERVABLES.len() {
                 let xs: Vec<f64> = runs.iter().filter_map(|r| r[j].values[c]).collect();
-                if xs.len() == n_runs {
+                if !xs.is_empty() {
                     let (m, s) = mean_std(&xs);
                     mean[c] = Some(m);
-                    std[c] = Some(s);
+                    std[c] = s;
+                    count[c] = xs.len();
                 }
             }
             SeriesRow {
@@ -180,19 +203,20 @@ pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, String> {
                 n_runs,
                 mean,
                 std,
+                count,
             }
         })
         .collect())
 }
 
-/// G0 mean and spread over the runs; None unless every run has one.
-pub fn g0_stats(consts: &[RunConstants]) -> (Option<f64>, Option<f64>) {
+/// G0 over the runs that have one: mean, sample standard deviation and their number.
+pub fn g0_stats(consts: &[RunConstants]) -> (Option<f64>, Option<f64>, usize) {
     let g: Vec<f64> = consts.iter().filter_map(|c| c.g0).collect();
-    if g.len() != consts.len() || g.is_empty() {
-        return (None, None);
+    if g.is_empty() {
+        return (None, None, 0);
     }
     let (m, s) = mean_std(&g);
-    (Some(m), Some(s))
+    (Some(m), s, g.len())
 }
 
 fn fmt(x: Option<f64>) -> String {
@@ -294,6 +318,7 @@ pub fn write_series(path: &Path, rows: &[SeriesRow]) -> std::io::Result<()> {
     for o in OBSERVABLES {
         header.push(format!("{o}_mean"));
         header.push(format!("{o}_std"));
+        header.push(format!("{o}_n"));
     }
     w.write_record(&header)?;
     for r in rows {
@@ -305,6 +330,7 @@ pub fn write_series(path: &Path, rows: &[SeriesRow]) -> std::io::Result<()> {
         for c in 0..OBSERVABLES.len() {
             rec.push(fmt(r.mean[c]));
             rec.push(fmt(r.std[c]));
+            rec.push(r.count[c].to_string());
         }
         w.write_record(&rec)?;
     }
@@ -314,7 +340,7 @@ pub fn write_series(path: &Path, rows: &[SeriesRow]) -> std::io::Result<()> {
 
 pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, TableError> {
     let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
-    let width = 3 + 2 * OBSERVABLES.len();
+    let width = 3 + 3 * OBSERVABLES.len();
     let header = r.headers().map_err(|e| table_err(path, e.to_string()))?;
     if header.len() != width || &header[0] != "gamma" {
         return Err(table_err(
@@ -341,9 +367,11 @@ pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, TableError> {
         let gamma = num(0)?.ok_or_else(|| table_err(path, format!("line {line}: no gamma")))?;
         let mut mean = [None; OBSERVABLES.len()];
         let mut std = [None; OBSERVABLES.len()];
+        let mut counts = [0; OBSERVABLES.len()];
         for c in 0..OBSERVABLES.len() {
-            mean[c] = num(3 + 2 * c)?;
-            std[c] = num(4 + 2 * c)?;
+            mean[c] = num(3 + 3 * c)?;
+            std[c] = num(4 + 3 * c)?;
+            counts[c] = count(5 + 3 * c)?;
         }
         out.push(SeriesRow {
             gamma,
@@ -351,6 +379,7 @@ pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, TableError> {
             n_runs: count(2)?,
             mean,
             std,
+            count: counts,
         });
     }
     Ok(out)
@@ -373,14 +402,24 @@ mod tests {
     }
 
     #[test]
-    fn ensemble_means_only_where_every_run_converged() {
+    fn an_unconverged_run_is_left_out_of_that_strains_mean_and_counted() {
         let a = vec![row(0.1, true, 1.0), row(0.2, true, 2.0)];
         let b = vec![row(0.1, true, 3.0), row(0.2, false, 0.0)];
-        let s = ensemble(&[a, b]).unwrap();
-        assert_eq!(s[0].mean[0], Some(2.0));
-        assert!((s[0].std[0].unwrap() - 2f64.sqrt()).abs() < 1e-15);
-        assert_eq!(s[1].n, 1);
-        assert_eq!(s[1].mean[0], None);
+        let c = vec![row(0.1, true, 5.0), row(0.2, true, 6.0)];
+        let s = ensemble(&[a, b, c]).unwrap();
+        assert_eq!(s[0].mean[0], Some(3.0));
+        assert_eq!((s[0].n, s[0].count[0]), (3, 3));
+        // Sample variance of 1, 3, 5 is 4; the standard error 2/sqrt(3).
+        assert!((s[0].std[0].unwrap() - 2.0).abs() < 1e-15);
+        assert!((s[0].standard_error(0).unwrap() - 2.0 / 3f64.sqrt()).abs() < 1e-15);
+        // At 0.2 the unconverged run has no value: the mean is over the other two, and the
+        // counts say so; the unconverged value 0.0 must not enter it.
+        assert_eq!((s[1].n, s[1].n_runs, s[1].count[0]), (2, 3, 2));
+        assert_eq!(s[1].mean[0], Some(4.0));
+        // One value: a mean without a spread.
+        let one = ensemble(&[vec![row(0.1, true, 7.0)]]).unwrap();
+        assert_eq!((one[0].mean[0], one[0].std[0]), (Some(7.0), None));
+        assert_eq!(one[0].standard_error(0), None);
     }
 
     #[test]

@@ -335,7 +335,7 @@ fn build_task(
             let avg = |f: fn(&RunConstants) -> f64| {
                 consts.iter().map(f).sum::<f64>() / consts.len() as f64
             };
-            let (g0_mean, g0_std) = g0_stats(&consts);
+            let (g0_mean, g0_std, g0_count) = g0_stats(&consts);
             let meta = SeriesMeta {
                 kappa: spec.kappa,
                 mu: consts.first().map_or(1.0, |c| c.mu),
@@ -350,12 +350,13 @@ fn build_task(
                 g_affine_stretch: avg(|c| c.g_affine_stretch),
                 g0_mean,
                 g0_std,
+                g0_count,
             };
             write_series(&partial.join("series.csv"), &series).map_err(|e| e.to_string())?;
             write_toml(&partial.join("series.toml"), &meta)?;
             let full = series.iter().filter(|r| r.n == r.n_runs).count();
             format!(
-                "{} seeds, {full} of {} strains converged in every run",
+                "{} networks, {full} of {} strains converged in every run",
                 spec.seeds.len(),
                 series.len()
             )
@@ -581,10 +582,11 @@ fn verify_task(
     }
     let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
     Ok(format!(
-        "{} claims: {} pass, {} fail, {} not tested",
+        "{} claims: {} pass, {} fail, {} not resolved, {} not tested",
         claims.len(),
         count(verify::Verdict::Pass),
         count(verify::Verdict::Fail),
+        count(verify::Verdict::NotResolved),
         count(verify::Verdict::NotTested)
     ))
 }

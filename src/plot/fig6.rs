@@ -77,10 +77,10 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                     .map(|r| (r.work, error(r, what)))
                     .collect();
                 for &(x, y) in &pts {
-                    csv.row(&panel, s.as_str(), x, y, 0.0);
+                    csv.row(&panel, s.as_str(), x, y, None, 1);
                 }
                 let end_label = format!("{} end: {}", s, end.termination.as_str());
-                csv.row(&panel, &end_label, end.work, error(end, what), 0.0);
+                csv.row(&panel, &end_label, end.work, error(end, what), None, 1);
                 curves.push(Curve {
                     points: pts,
                     color: i,
@@ -106,7 +106,8 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
                         &format!("{s} NR rule ftol = {tol:.0e}"),
                         r.work,
                         error(r, what),
-                        0.0,
+                        None,
+                        1,
                     );
                 }
             }

@@ -29,15 +29,15 @@ pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
                 } else {
                     hlm_lambda_over_length(p.meta)
                 };
-                let (y, s) = (
-                    g / p.meta.g_aff,
-                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff,
+                let m = p.meta;
+                b.point(
+                    panel,
+                    &format!("L/l_c = {d}"),
+                    (x, g / m.g_aff),
+                    (m.g0_std.map(|s| s / m.g_aff), m.g0_count, m.g0_count < m.seeds.len()),
+                    &mut pts,
+                    &mut spread,
                 );
-                b.csv.row(panel, &format!("L/l_c = {d}"), x, y, s);
-                pts.push((x, y));
-                if p.meta.seeds.len() > 1 {
-                    spread.push((x, y - s, y + s));
-                }
             }
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             curves.push(Curve {

@@ -1,8 +1,10 @@
 //! The paper's figures 2–5, from ensemble series (Fig. 6 is in `fig6.rs`).
-//! Each figure is an SVG, the CSV of every point drawn (`panel,curve,x,y,y_std`), and a
-//! caption naming the networks (W, L, L/l_c, seeds) it was computed from. Only converged
-//! points are drawn: a series row without a mean (some run of the ensemble did not converge
-//! there) is left out, and so are values a log axis cannot show (counted in the caption).
+//! Each figure is an SVG, the CSV of every point drawn (`panel,curve,x,y,y_std,n`), and a
+//! caption naming the networks (W, L, L/l_c, seeds) it was computed from. A point is the mean
+//! over the networks whose run converged at it, with a bar of one standard error where there
+//! are two or more; a network that did not converge there is left out of the point and the
+//! caption counts the points that lost one. Values a log axis cannot show are left out
+//! (counted in the caption).
 
 use super::chart::{draw, place_inset, Corner, Curve, Marker, Panel};
 use crate::collapse::{col, SeriesMeta, SeriesRow};
@@ -31,6 +33,9 @@ pub struct Drawn {
 pub(crate) struct Builder {
     pub(crate) csv: FigureTable,
     dropped: usize,
+    /// The most networks behind one point, and the points with fewer than their ensemble.
+    most: usize,
+    short: usize,
 }
 
 impl Builder {
@@ -38,6 +43,8 @@ impl Builder {
         Builder {
             csv: FigureTable::default(),
             dropped: 0,
+            most: 0,
+            short: 0,
         }
     }
 
@@ -68,16 +75,12 @@ impl Builder {
                 continue;
             };
             let yv = sign * yv;
-            let sd = r.std[cy].unwrap_or(0.0);
             if (logs.0 && xv <= 0.0) || (logs.1 && yv <= 0.0) {
                 self.dropped += 1;
                 continue;
             }
-            self.csv.row(panel, label, xv, yv, sd);
-            points.push((xv, yv));
-            if r.n_runs > 1 {
-                spread.push((xv, yv - sd, yv + sd));
-            }
+            let (n, lost) = (r.count[cy], r.n < r.n_runs);
+            self.point(panel, label, (xv, yv), (r.std[cy], n, lost), &mut points, &mut spread);
         }
         Curve {
             label: label.to_string(),
@@ -90,6 +93,29 @@ impl Builder {
             // figure reads in grey scale too.
             marker: Some(Marker::ALL[color % Marker::ALL.len()]),
             big: false,
+        }
+    }
+
+    /// One point of a curve: its CSV row, the point, and its bar of one standard error
+    /// (std / sqrt(n)) where two or more networks have it. `stats`: the sample standard
+    /// deviation, the number of networks, and whether a network of the ensemble is missing
+    /// because its run did not converge there.
+    pub(crate) fn point(
+        &mut self,
+        panel: &str,
+        label: &str,
+        (x, y): (f64, f64),
+        (std, n, lost): (Option<f64>, usize, bool),
+        points: &mut Vec<(f64, f64)>,
+        bars: &mut Vec<(f64, f64, f64)>,
+    ) {
+        self.csv.row(panel, label, x, y, std, n);
+        self.most = self.most.max(n);
+        self.short += usize::from(lost);
+        points.push((x, y));
+        if let Some(sd) = std.filter(|_| n > 1) {
+            let se = sd / (n as f64).sqrt();
+            bars.push((x, y - se, y + se));
         }
     }
 
@@ -113,6 +139,17 @@ impl Builder {
         } else {
             caption
         };
+        if self.most > 1 {
+            caption.push_str(
+                "\n\nEach point is the mean over the networks whose run converged at it (n in the CSV); bars: one standard error of the mean, y_std/sqrt(n).",
+            );
+        }
+        if self.short > 0 {
+            caption.push_str(&format!(
+                " At {} points a network did not converge and is left out.",
+                self.short
+            ));
+        }
         let hidden: usize = panels
             .iter()
             .filter_map(|p| place_inset(p, size.0, size.1, false))
@@ -248,19 +285,15 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
         let mut spread = Vec::new();
         for p in g0.iter().filter(|p| p.meta.target_density == *d) {
             if let Some(g) = p.meta.g0_mean {
-                let y = g / p.meta.g_aff;
-                b.csv.row(
+                let m = p.meta;
+                b.point(
                     "a_inset",
                     &format!("L/l_c = {d}"),
-                    p.meta.kappa,
-                    y,
-                    p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff,
+                    (m.kappa, g / m.g_aff),
+                    (m.g0_std.map(|s| s / m.g_aff), m.g0_count, m.g0_count < m.seeds.len()),
+                    &mut pts,
+                    &mut spread,
                 );
-                pts.push((p.meta.kappa, y));
-                if p.meta.seeds.len() > 1 {
-                    let s = p.meta.g0_std.unwrap_or(0.0) / p.meta.g_aff;
-                    spread.push((p.meta.kappa, y - s, y + s));
-                }
             }
         }
         g0_curves.push(Curve {

@@ -1,5 +1,7 @@
 //! The data file beside each figure: every point drawn, one row each, as CSV with the
-//! columns `panel,curve,x,y,y_std`. Written through the csv crate, so a curve label with a
+//! columns `panel,curve,x,y,y_std,n`: y is the mean over the n networks that have the point,
+//! y_std their sample standard deviation (empty for one network); the bars drawn are the
+//! standard error y_std / sqrt(n). Written through the csv crate, so a curve label with a
 //! comma (`sigma_S, kappa = 1e-3`) is quoted and every row has the header's five fields.
 
 /// The rows of one figure's CSV.
@@ -8,7 +10,7 @@ pub struct FigureTable {
 }
 
 /// The columns of a figure's CSV.
-pub const HEADER: [&str; 5] = ["panel", "curve", "x", "y", "y_std"];
+pub const HEADER: [&str; 6] = ["panel", "curve", "x", "y", "y_std", "n"];
 
 impl Default for FigureTable {
     fn default() -> Self {
@@ -19,16 +21,17 @@ impl Default for FigureTable {
 }
 
 impl FigureTable {
-    /// One point: the panel, the curve's label, x, y and the standard deviation of y over
-    /// the networks (0 for one network).
-    pub fn row(&mut self, panel: &str, curve: &str, x: f64, y: f64, y_std: f64) {
+    /// One point: the panel, the curve's label, x, y, the sample standard deviation of y over
+    /// the networks (None for one) and their number.
+    pub fn row(&mut self, panel: &str, curve: &str, x: f64, y: f64, y_std: Option<f64>, n: usize) {
         self.w
             .write_record([
                 panel,
                 curve,
                 &format!("{x:e}"),
                 &format!("{y:e}"),
-                &format!("{y_std:e}"),
+                &y_std.map_or(String::new(), |s| format!("{s:e}")),
+                &n.to_string(),
             ])
             .expect("writing to memory");
     }
@@ -47,7 +50,7 @@ mod tests {
     #[test]
     fn a_label_with_a_comma_is_one_field() {
         let mut t = FigureTable::default();
-        t.row("a", "sigma_S, kappa = 1e-3", 1.0, 2.5, 0.0);
+        t.row("a", "sigma_S, kappa = 1e-3", 1.0, 2.5, None, 1);
         let text = t.into_string();
         let mut r = csv::Reader::from_reader(text.as_bytes());
         assert_eq!(r.headers().unwrap(), HEADER.as_slice());

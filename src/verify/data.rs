@@ -173,6 +173,29 @@ impl Judge {
         }
         self.verdict(measured, unmet.is_empty())
     }
+    /// A claim of several parts judged on an ensemble: fails if a part fails, is not resolved
+    /// if a part is not (and none fails), passes when all pass; the measured text names the
+    /// parts that did not pass.
+    pub(crate) fn judged_parts(self, mut measured: String, parts: &[(&str, Verdict)]) -> Claim {
+        let named = |v: Verdict| -> Vec<&str> {
+            parts.iter().filter(|p| p.1 == v).map(|p| p.0).collect()
+        };
+        let (failed, open) = (named(Verdict::Fail), named(Verdict::NotResolved));
+        if !failed.is_empty() {
+            measured.push_str(&format!("; not met: {}", failed.join(", ")));
+        }
+        if !open.is_empty() {
+            measured.push_str(&format!("; not resolved: {}", open.join(", ")));
+        }
+        let verdict = if !failed.is_empty() {
+            Verdict::Fail
+        } else if !open.is_empty() {
+            Verdict::NotResolved
+        } else {
+            Verdict::Pass
+        };
+        self.claim(measured, verdict)
+    }
     /// The profile does not compute what the claim needs: never a pass.
     pub(crate) fn no_data(self, why: &str) -> Claim {
         self.claim(format!("no data: {why}"), Verdict::NotTested)

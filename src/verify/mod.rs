@@ -14,12 +14,14 @@ use serde::{Deserialize, Serialize};
 
 mod claims;
 mod data;
+mod ensemble;
 mod output;
 mod stats;
 
 use claims::*;
 pub use data::mirror_parts;
 use data::*;
+use ensemble::*;
 pub use output::{claims_csv, claims_md, mirror_csv, read_claims};
 pub(crate) use stats::*;
 pub use stats::{filaments, negative_onset, spread};
@@ -39,6 +41,9 @@ pub struct Series<'a> {
 pub enum Verdict {
     Pass,
     Fail,
+    /// Neither the relation nor its opposite holds beyond RESOLVE_SE standard errors of the
+    /// ensemble: never counted as a pass.
+    NotResolved,
     NotTested,
 }
 
@@ -54,6 +59,7 @@ impl Verdict {
         match self {
             Verdict::Pass => "pass",
             Verdict::Fail => "FAIL",
+            Verdict::NotResolved => "not resolved",
             Verdict::NotTested => "not tested",
         }
     }
@@ -70,6 +76,12 @@ pub struct Claim {
     /// Files (beside `claims.md`) the verdict was computed from, space separated.
     pub sources: String,
 }
+
+/// Orderings and signs on an ensemble (claims 3, 4, 10): a relation holds, or its opposite
+/// does, beyond this many standard errors of the difference of the means (about 95% for
+/// Gaussian errors); in between it is not resolved. Set on 2026-12-15, before any ensemble
+/// was computed; every other threshold here was set before that, on single networks.
+pub const RESOLVE_SE: f64 = 2.0;
 
 /// "A wide initial range" (claim 5): at least a decade of strain from the first one.
 pub const WIDE_RANGE: f64 = 10.0;

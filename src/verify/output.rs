@@ -23,7 +23,7 @@ pub fn mirror_csv(all: &[Series]) -> String {
 pub fn claims_md(claims: &[Claim]) -> String {
     let cell = |s: &str| s.replace('|', "\\|");
     let mut out = String::from(
-        "# The paper's claims, judged on this profile's data\n\nEach row: the claim (Conti & MacKintosh 2009), what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), and the verdict. `not tested`: the profile does not compute the data the claim needs.\n\n| # | claim | measured | threshold | verdict | data |\n|---|---|---|---|---|---|\n"
+        "# The paper's claims, judged on this profile's data\n\nEach row: the claim (Conti & MacKintosh 2009), what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), and the verdict. Orderings (claims 3, 4, 10) are judged on the ensemble means: a relation holds, or fails, where it does so beyond 2 standard errors; in between it is `not resolved`, which is never a pass, and the row says how many networks per point would resolve it at the measured spread. With one network per point there is no error estimate and the point values decide. `not tested`: the profile does not compute the data the claim needs.\n\n| # | claim | measured | threshold | verdict | data |\n|---|---|---|---|---|---|\n"
     );
     for c in claims {
         let links = c
@@ -44,9 +44,10 @@ pub fn claims_md(claims: &[Claim]) -> String {
     }
     let count = |v: Verdict| claims.iter().filter(|c| c.verdict == v).count();
     out.push_str(&format!(
-        "\n{} pass, {} fail, {} not tested.\n",
+        "\n{} pass, {} fail, {} not resolved, {} not tested.\n",
         count(Verdict::Pass),
         count(Verdict::Fail),
+        count(Verdict::NotResolved),
         count(Verdict::NotTested)
     ));
     out

@@ -18,7 +18,8 @@ fn meta(density: f64, kappa: f64) -> SeriesMeta {
         g_affine_measured: 1.2,
         g_affine_stretch: 1.1,
         g0_mean: Some(0.5),
-        g0_std: Some(0.0),
+        g0_std: None,
+        g0_count: 1,
     }
 }
 
@@ -34,15 +35,18 @@ fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> 
         .iter()
         .map(|&g| {
             let mut mean = [None; OBSERVABLES.len()];
+            let mut count = [0; OBSERVABLES.len()];
             for (c, name) in OBSERVABLES.iter().enumerate() {
                 mean[c] = f(g, name);
+                count[c] = usize::from(mean[c].is_some());
             }
             SeriesRow {
                 gamma: g,
                 n: 1,
                 n_runs: 1,
                 mean,
-                std: [Some(0.0); OBSERVABLES.len()],
+                std: [None; OBSERVABLES.len()],
+                count,
             }
         })
         .collect()
@@ -193,7 +197,7 @@ fn claims_without_their_data_are_not_tested_never_passed() {
     }
     let claims = evaluate(&[]);
     let md = claims_md(&claims);
-    assert!(md.contains("0 pass, 0 fail, 12 not tested"), "{md}");
+    assert!(md.contains("0 pass, 0 fail, 0 not resolved, 12 not tested"), "{md}");
     let back: Vec<Claim> = {
         let text = claims_csv(&claims).unwrap();
         let mut r = csv::Reader::from_reader(text.as_bytes());
@@ -289,4 +293,50 @@ fn claim12_passes_a_function_of_lambda_over_l_and_fails_one_of_kappa() {
     assert_eq!(claim12_on(&by_kappa).verdict, Verdict::Fail);
     // Without fig7: not tested, never passed.
     assert_eq!(claim12_on(&[]).verdict, Verdict::NotTested);
+}
+
+/// Claim 10 on two densities whose -sigma_N/sigma_S = 0.1 gamma / onset reach 0.1 at
+/// `onsets`, measured on four networks with a relative standard deviation `rel`.
+fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
+    let gs = grid(9, 1e-3, 1.0);
+    let metas: Vec<SeriesMeta> = [11.0, 20.0]
+        .iter()
+        .map(|&d| SeriesMeta {
+            seeds: vec![1, 2, 3, 4],
+            ..meta(d, 1e-5)
+        })
+        .collect();
+    let c = crate::collapse::col("neg_ratio");
+    let series_rows: Vec<Vec<SeriesRow>> = onsets
+        .iter()
+        .map(|&onset| {
+            let mut r = rows(&gs, move |g, name| (name == "neg_ratio").then(|| 0.1 * g / onset));
+            for row in &mut r {
+                row.n = 4;
+                row.n_runs = 4;
+                row.count[c] = 4;
+                row.std[c] = row.mean[c].map(|m| rel * m);
+            }
+            r
+        })
+        .collect();
+    let all = vec![
+        series("fig5", "inset", "a", &metas[0], &series_rows[0]),
+        series("fig5", "inset", "b", &metas[1], &series_rows[1]),
+    ];
+    evaluate(&all).remove(9)
+}
+
+#[test]
+fn an_ordering_on_an_ensemble_passes_fails_or_is_unresolved_by_its_standard_errors() {
+    // Onsets a factor 2 apart (0.69 in ln gamma). The slope of the ratio in ln gamma at the
+    // crossing is ~0.1, so a relative spread rel gives a standard error of about
+    // rel * 0.1 / 2 / 0.1 = rel / 2 in ln gamma per density.
+    let tight = claim10_with_spread([1e-2, 2e-2], 0.1);
+    assert_eq!(tight.verdict, Verdict::Pass, "{}", tight.measured);
+    let reversed = claim10_with_spread([2e-2, 1e-2], 0.1);
+    assert_eq!(reversed.verdict, Verdict::Fail, "{}", reversed.measured);
+    let loose = claim10_with_spread([1e-2, 2e-2], 1.0);
+    assert_eq!(loose.verdict, Verdict::NotResolved, "{}", loose.measured);
+    assert!(loose.measured.contains("networks per point would resolve"), "{}", loose.measured);
 }

@@ -152,7 +152,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
 
 pub(crate) fn claim3(d: &Data) -> Claim {
     let text = "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa";
-    let threshold = "the order over kappa holds at every strain where all runs converged (|sigma_N|: where sigma_N < 0 in every run; positive values are the finite-size term of claims 1 and 11)".to_string();
+    let threshold = format!("each order between neighbouring kappa at every strain, beyond {RESOLVE_SE} standard errors of the ensemble means (|sigma_N|: where the mean sigma_N < 0 at every kappa; positive values are the finite-size term of claims 1 and 11)");
     let j = Judge {
         id: 3,
         claim: text,
@@ -165,43 +165,67 @@ pub(crate) fn claim3(d: &Data) -> Claim {
     }
     let (cs, cn) = (col("sigma_s"), col("sigma_n"));
     let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
-    let (mut s_ok, mut s_n, mut n_ok, mut n_n) = (0, 0, 0, 0);
+    let (mut ts, mut tn) = (Tally::default(), Tally::default());
+    let (mut s_strains, mut n_strains) = (0, 0);
     let mut n_fail: Vec<f64> = Vec::new();
     let mut s_fail: Vec<f64> = Vec::new();
     for i in 0..n {
         let gamma = curves[0].rows[i].gamma;
-        let ss: Option<Vec<f64>> = curves.iter().map(|s| s.rows[i].mean[cs]).collect();
-        let sn: Option<Vec<f64>> = curves.iter().map(|s| s.rows[i].mean[cn]).collect();
+        let ss: Option<Vec<Estimate>> =
+            curves.iter().map(|s| Estimate::of(&s.rows[i], cs)).collect();
+        let sn: Option<Vec<Estimate>> =
+            curves.iter().map(|s| Estimate::of(&s.rows[i], cn)).collect();
         if let Some(ss) = ss {
-            s_n += 1;
-            if ss.windows(2).all(|w| w[0] < w[1]) {
-                s_ok += 1;
-            } else {
+            s_strains += 1;
+            let before = ts.opposite;
+            for w in ss.windows(2) {
+                ts.add(below(w[0], w[1]));
+            }
+            if ts.opposite > before {
                 s_fail.push(gamma);
             }
         }
-        if let Some(sn) = sn.filter(|v| v.iter().all(|&x| x < 0.0)) {
-            n_n += 1;
-            if sn.windows(2).all(|w| w[0].abs() > w[1].abs()) {
-                n_ok += 1;
-            } else {
+        if let Some(sn) = sn.filter(|v| v.iter().all(|x| x.mean < 0.0)) {
+            n_strains += 1;
+            let before = tn.opposite;
+            for w in sn.windows(2) {
+                tn.add(below(w[1].abs(), w[0].abs()));
+            }
+            if tn.opposite > before {
                 n_fail.push(gamma);
             }
         }
     }
     let range = |v: &[f64]| match (v.first(), v.last()) {
-        (Some(a), Some(b)) => format!(" (fails at gamma {} to {})", g(*a), g(*b)),
+        (Some(a), Some(b)) => format!(" (opposite at gamma {} to {})", g(*a), g(*b)),
         _ => String::new(),
     };
+    let networks = curves.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
     let measured = format!(
-        "L/l_c = {}, kappa {} to {}: sigma_S ordered at {s_ok} of {s_n} strains{}; |sigma_N| ordered at {n_ok} of {n_n} strains{}",
+        "L/l_c = {}, kappa {} to {}, {}: sigma_S order at {s_strains} strains: {}{}; |sigma_N| order at {n_strains} strains: {}{}",
         curves[0].meta.target_density,
         k(curves[0].meta.kappa),
         k(curves[curves.len() - 1].meta.kappa),
+        per_point(networks),
+        ts.describe(),
         range(&s_fail),
+        tn.describe(),
         range(&n_fail)
     );
-    j.verdict(measured, s_n > 0 && n_n > 0 && s_ok == s_n && n_ok == n_n)
+    let part = |t: &Tally, strains: usize| {
+        if strains == 0 {
+            Verdict::Fail
+        } else {
+            t.verdict()
+        }
+    };
+    j.judged_parts(
+        measured,
+        &[
+            ("sigma_S increasing with kappa", part(&ts, s_strains)),
+            ("|sigma_N| decreasing with kappa", part(&tn, n_strains)),
+        ],
+    )
 }
 
 pub(crate) fn claim11(d: &Data) -> Claim {

@@ -109,7 +109,7 @@ pub(crate) fn claim9(d: &Data) -> Claim {
 pub(crate) fn claim10(d: &Data) -> Claim {
     let text = "The strain at which negative normal stress sets in increases with density";
     let threshold = format!(
-        "the strain where -sigma_N/sigma_S first reaches {NNS_LEVEL} increases from each density to the next, at one kappa"
+        "the strain where -sigma_N/sigma_S first reaches {NNS_LEVEL} (of the ensemble mean; its standard error from those of the two bracketing values through the slope) increases from each density to the next, at one kappa, beyond {RESOLVE_SE} standard errors"
     );
     let j = Judge {
         id: 10,
@@ -126,29 +126,41 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     if set.len() < 2 {
         return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
     }
-    let onsets: Vec<(f64, Option<f64>)> = set
+    let onsets: Vec<(f64, Option<Estimate>)> = set
         .iter()
         .map(|s| {
             (
                 s.meta.target_density,
-                first_crossing(&points(s, "neg_ratio"), NNS_LEVEL, true),
+                crossing_estimate(s, "neg_ratio", NNS_LEVEL),
             )
         })
         .collect();
-    let ok = onsets
-        .windows(2)
-        .all(|w| matches!((w[0].1, w[1].1), (Some(a), Some(b)) if a < b));
-    j.verdict(
+    let mut order = Tally::default();
+    for w in onsets.windows(2) {
+        match (w[0].1, w[1].1) {
+            (Some(a), Some(b)) => order.add(below(a, b)),
+            // A density that never reaches the level cannot show the order.
+            _ => order.add(Outcome::Opposite),
+        }
+    }
+    let networks = set.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
+    let shown = |e: &Estimate| match e.se {
+        Some(se) => format!("{} (+/- {:.2} in ln gamma, {} networks)", g(e.mean.exp()), se, e.n),
+        None => g(e.mean.exp()),
+    };
+    j.claim(
         format!(
-            "kappa = {}: {}",
+            "kappa = {}, {}: {}; neighbouring densities: {}",
             k(kappa.unwrap_or(f64::NAN)),
+            per_point(networks),
             onsets
                 .iter()
-                .map(|(dd, o)| format!("L/l_c {dd}: {}", o.map_or("never".into(), g)))
+                .map(|(dd, o)| format!("L/l_c {dd}: {}", o.as_ref().map_or("never".into(), shown)))
                 .collect::<Vec<_>>()
-                .join(", ")
+                .join(", "),
+            order.describe()
         ),
-        ok,
+        order.verdict(),
     )
 }
 

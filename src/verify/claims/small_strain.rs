@@ -6,7 +6,7 @@ use super::super::*;
 pub(crate) fn claim4(d: &Data) -> Claim {
     let text = "G0 <= the network's affine modulus (exact) and <= G_AFF (the formula); G0 ~ kappa for soft filaments, saturating near G_AFF for stiff ones; G0/G_AFF increases with density";
     let threshold = format!(
-        "G0 <= G_affine (the measured affine modulus, an exact bound) x (1 + gamma_min); G0/G_AFF <= 1 + |G_stretch/G_AFF - 1| (G_stretch: the stretch part of G_affine, which the formula approximates); the exponent d ln G0/d ln kappa = E_bend/E (envelope theorem, at the first strain) rising toward 1 as kappa falls at every density and within 1 +/- {LINEAR_TOLERANCE} at the softest kappa of the lowest density, below {SATURATED_EXPONENT} at the stiffest kappa with G0/G_AFF >= {NEAR_AFFINE}; G0/G_AFF increasing with density at every kappa"
+        "G0 <= G_affine (the measured affine modulus, an exact bound) x (1 + gamma_min); G0/G_AFF <= 1 + |G_stretch/G_AFF - 1| (G_stretch: the stretch part of G_affine, which the formula approximates); the exponent d ln G0/d ln kappa = E_bend/E (envelope theorem, at the first strain) rising toward 1 as kappa falls at every density and within 1 +/- {LINEAR_TOLERANCE} at the softest kappa of the lowest density, below {SATURATED_EXPONENT} at the stiffest kappa with G0/G_AFF >= {NEAR_AFFINE}; G0/G_AFF increasing from each density to the next at every kappa, beyond {RESOLVE_SE} standard errors of the ensemble means"
     );
     let j = Judge {
         id: 4,
@@ -71,38 +71,44 @@ pub(crate) fn claim4(d: &Data) -> Claim {
     }
     let linear =
         point(densities[0], kappas[0]).is_some_and(|(_, f)| (f - 1.0).abs() <= LINEAR_TOLERANCE);
-    let mut inversions = 0;
+    let mut by_density = Tally::default();
     for &kap in &kappas {
-        let r: Vec<Option<f64>> = densities
+        let r: Vec<Option<Estimate>> = densities
             .iter()
-            .map(|&dens| point(dens, kap).map(|p| p.0))
+            .map(|&dens| at(dens, kap).and_then(|s| Estimate::g0_over_gaff(s.meta)))
             .collect();
-        inversions += r
-            .windows(2)
-            .filter(|w| !matches!((w[0], w[1]), (Some(a), Some(b)) if a < b))
-            .count();
+        for w in r.windows(2) {
+            match (w[0], w[1]) {
+                (Some(a), Some(b)) => by_density.add(below(a, b)),
+                // A point without G0 cannot show the order.
+                _ => by_density.add(Outcome::Opposite),
+            }
+        }
     }
+    let networks = pts.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
     let measured = format!(
-        "{} points (kappa {} to {}){}: max G0/G_affine = {:.4}, max G0/G_AFF = {:.4}, max |G_stretch/G_AFF - 1| = {:.4}; exponent E_bend/E from softest to stiffest kappa: {}; {inversions} density inversions",
+        "{} points (kappa {} to {}), {}{}: max G0/G_affine = {:.4}, max G0/G_AFF = {:.4}, max |G_stretch/G_AFF - 1| = {:.4}; exponent E_bend/E from softest to stiffest kappa: {}; G0/G_AFF between neighbouring densities: {}",
         pts.len(),
         k(kappas[0]),
         k(kappas[kappas.len() - 1]),
+        per_point(networks),
         if missing > 0 { format!(", {missing} without G0") } else { String::new() },
         bound_ratio,
         formula_ratio,
         formula_dev,
-        per_density.join("; ")
+        per_density.join("; "),
+        by_density.describe()
     );
-    j.parts(
+    j.judged_parts(
         measured,
         &[
-            ("G0 at every point", missing == 0),
-            ("exact affine bound", bound_ok),
-            ("G_AFF bound", formula_ok),
-            ("exponent rising as kappa falls", rising),
-            ("linear at the softest kappa", linear),
-            ("saturated at the stiffest kappa", saturated),
-            ("increasing with density", inversions == 0),
+            ("G0 at every point", Verdict::of(missing == 0)),
+            ("exact affine bound", Verdict::of(bound_ok)),
+            ("G_AFF bound", Verdict::of(formula_ok)),
+            ("exponent rising as kappa falls", Verdict::of(rising)),
+            ("linear at the softest kappa", Verdict::of(linear)),
+            ("saturated at the stiffest kappa", Verdict::of(saturated)),
+            ("increasing with density", by_density.verdict()),
         ],
     )
 }

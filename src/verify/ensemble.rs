@@ -1,0 +1,224 @@
+//! Orderings and signs judged on ensemble means with their standard errors: a relation holds
+//! where it holds beyond [`RESOLVE_SE`] standard errors, its opposite where the opposite does,
+//! and in between it is not resolved, with the ensemble size that would resolve it at the
+//! measured spread. One network per point has no error estimate: its relations are judged on
+//! the point values, as a single network shows them.
+
+use super::*;
+
+/// An ensemble estimate of one number.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Estimate {
+    pub(crate) mean: f64,
+    /// Standard error of the mean; None with one network.
+    pub(crate) se: Option<f64>,
+    /// Networks behind the mean.
+    pub(crate) n: usize,
+}
+
+impl Estimate {
+    /// Observable `c` of a series row (None where no network has it).
+    pub(crate) fn of(r: &SeriesRow, c: usize) -> Option<Estimate> {
+        Some(Estimate {
+            mean: r.mean[c]?,
+            se: r.standard_error(c),
+            n: r.count[c],
+        })
+    }
+    /// The small-strain modulus G0 / G_AFF of a point.
+    pub(crate) fn g0_over_gaff(m: &SeriesMeta) -> Option<Estimate> {
+        Some(Estimate {
+            mean: m.g0_mean? / m.g_aff,
+            se: m.g0_standard_error().map(|s| s / m.g_aff),
+            n: m.g0_count,
+        })
+    }
+    pub(crate) fn abs(self) -> Estimate {
+        Estimate {
+            mean: self.mean.abs(),
+            ..self
+        }
+    }
+}
+
+/// How one relation came out.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Outcome {
+    Holds,
+    Opposite,
+    /// Within RESOLVE_SE standard errors; `needed`: networks per point that would resolve the
+    /// measured difference at the measured spread (standard errors fall as 1/sqrt(n)).
+    Unresolved { needed: usize },
+}
+
+/// Whether `a < b`.
+pub(crate) fn below(a: Estimate, b: Estimate) -> Outcome {
+    let d = b.mean - a.mean;
+    let (Some(sa), Some(sb)) = (a.se, b.se) else {
+        return if d > 0.0 {
+            Outcome::Holds
+        } else {
+            Outcome::Opposite
+        };
+    };
+    let s = sa.hypot(sb);
+    if d > RESOLVE_SE * s {
+        Outcome::Holds
+    } else if d < -RESOLVE_SE * s {
+        Outcome::Opposite
+    } else {
+        let n = a.n.min(b.n) as f64;
+        let needed = (n * (RESOLVE_SE * s / d.abs()).powi(2)).ceil();
+        Outcome::Unresolved {
+            needed: if needed.is_finite() && needed < 1e9 {
+                needed as usize
+            } else {
+                usize::MAX
+            },
+        }
+    }
+}
+
+/// The outcomes of the relations a claim part consists of.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct Tally {
+    pub(crate) holds: usize,
+    pub(crate) opposite: usize,
+    pub(crate) unresolved: usize,
+    /// The largest ensemble an unresolved relation needs.
+    pub(crate) needed: usize,
+}
+
+impl Tally {
+    pub(crate) fn add(&mut self, o: Outcome) {
+        match o {
+            Outcome::Holds => self.holds += 1,
+            Outcome::Opposite => self.opposite += 1,
+            Outcome::Unresolved { needed } => {
+                self.unresolved += 1;
+                self.needed = self.needed.max(needed);
+            }
+        }
+    }
+    /// Fails if any relation is opposite beyond RESOLVE_SE standard errors, is not resolved if
+    /// any is within them, passes if all hold (and there is at least one).
+    pub(crate) fn verdict(&self) -> Verdict {
+        if self.opposite > 0 {
+            Verdict::Fail
+        } else if self.unresolved > 0 {
+            Verdict::NotResolved
+        } else {
+            Verdict::of(self.holds > 0)
+        }
+    }
+    /// "12 hold, 1 opposite, 2 within 2 standard errors (about 9 networks per point would
+    /// resolve them)".
+    pub(crate) fn describe(&self) -> String {
+        let mut s = format!("{} hold", self.holds);
+        if self.opposite > 0 {
+            s.push_str(&format!(", {} opposite", self.opposite));
+        }
+        if self.unresolved > 0 {
+            s.push_str(&format!(
+                ", {} within {RESOLVE_SE} standard errors ({})",
+                self.unresolved,
+                needed_text(self.needed)
+            ));
+        }
+        s
+    }
+}
+
+/// "1 network per point", "4 networks per point".
+pub(crate) fn per_point(n: usize) -> String {
+    format!("{n} network{} per point", if n == 1 { "" } else { "s" })
+}
+
+pub(crate) fn needed_text(n: usize) -> String {
+    if n == usize::MAX {
+        "no measured difference to resolve".into()
+    } else {
+        format!("about {n} networks per point would resolve them at the measured spread")
+    }
+}
+
+/// The strain where a curve first reaches `level` from below (as `first_crossing`), in
+/// ln(gamma), with a standard error propagated from the standard errors of the two values
+/// that bracket the crossing through the curve's slope there.
+pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<Estimate> {
+    let c = col(name);
+    let pts: Vec<(f64, Estimate)> = s
+        .rows
+        .iter()
+        .filter_map(|r| Some((r.gamma, Estimate::of(r, c)?)))
+        .collect();
+    let i = pts.iter().position(|p| p.1.mean >= level)?;
+    let n = pts[i].1.n;
+    if i == 0 {
+        // Reached at the first strain: no slope to propagate through.
+        return Some(Estimate {
+            mean: pts[0].0.ln(),
+            se: pts[0].1.se.map(|_| 0.0),
+            n,
+        });
+    }
+    let ((g0, a), (g1, b)) = (pts[i - 1], pts[i]);
+    let (l0, l1) = (g0.ln(), g1.ln());
+    let slope = (b.mean - a.mean) / (l1 - l0);
+    let t = (level - a.mean) / (b.mean - a.mean);
+    let se = match (a.se, b.se) {
+        (Some(x), Some(y)) => Some(x.max(y) / slope.abs()),
+        _ => None,
+    };
+    Some(Estimate {
+        mean: l0 + t * (l1 - l0),
+        se,
+        n: a.n.min(n),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn est(mean: f64, se: f64, n: usize) -> Estimate {
+        Estimate {
+            mean,
+            se: Some(se),
+            n,
+        }
+    }
+
+    #[test]
+    fn an_order_holds_fails_or_is_unresolved_at_two_standard_errors() {
+        // Difference 1, combined standard error 0.3 (0.3 = hypot(0.18, 0.24)).
+        assert_eq!(below(est(0.0, 0.18, 4), est(1.0, 0.24, 4)), Outcome::Holds);
+        assert_eq!(below(est(1.0, 0.18, 4), est(0.0, 0.24, 4)), Outcome::Opposite);
+        // Difference 0.3 against 2 x 0.3: resolving needs SE 0.15, 4 x (0.6/0.3)^2 = 16.
+        assert_eq!(
+            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4)),
+            Outcome::Unresolved { needed: 16 }
+        );
+        // One network: the point values decide.
+        let one = |m| Estimate {
+            mean: m,
+            se: None,
+            n: 1,
+        };
+        assert_eq!(below(one(0.0), one(1e-9)), Outcome::Holds);
+        assert_eq!(below(one(0.1), one(0.0)), Outcome::Opposite);
+    }
+
+    #[test]
+    fn a_tally_is_never_a_pass_with_an_unresolved_relation() {
+        let mut t = Tally::default();
+        assert_eq!(t.verdict(), Verdict::Fail, "nothing held");
+        t.add(Outcome::Holds);
+        assert_eq!(t.verdict(), Verdict::Pass);
+        t.add(Outcome::Unresolved { needed: 9 });
+        assert_eq!(t.verdict(), Verdict::NotResolved);
+        t.add(Outcome::Opposite);
+        assert_eq!(t.verdict(), Verdict::Fail);
+        assert_eq!(t.needed, 9);
+    }
+}
