@@ -524,3 +524,33 @@ fn a_run_far_beyond_the_work_bound_needs_yes() {
     assert!(!dir.join("cache").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn dense_full_runs_use_the_first_seeds_and_small_strain_runs_all() {
+    // Fig. 2 and 4 at L/l_c = 8 (full schedule), and a Fig. 3 G0 inset (small-strain runs)
+    // with the buckling panel at 8 and 12; from L/l_c = 10 full runs take one seed.
+    let text = TINY.replace("seeds = [1, 2]", "seeds = [1, 2]\ndense = { from_density = 10.0, seeds = 1 }")
+        + "\n[profiles.tiny.figures.fig3]\ndensity = 8.0\nkappas = [1e-3]\ng0_densities = [8.0, 12.0]\ng0_kappas = [1e-3]\nbuckling_kappa = 1e-3\nbuckling_densities = [8.0, 12.0]\n";
+    let (_, plan) = plan_of(&text, &["fig3"]);
+    let mut seen = Vec::new();
+    for t in plan.tasks.iter().filter(|t| t.stage == Stage::Collapse) {
+        let full = t.label.contains(" Full");
+        let twelve = t.label.contains("L/lc=12 ");
+        let seeds = t.label.split("seeds=").nth(1).unwrap().to_string();
+        let expected = if full && twelve { "[1]" } else { "[1, 2]" };
+        assert_eq!(seeds, expected, "{}", t.label);
+        seen.push((full, twelve));
+    }
+    assert!(
+        seen.contains(&(true, true)) && seen.contains(&(false, true)),
+        "{seen:?}"
+    );
+    let e = refused(&TINY.replace(
+        "seeds = [1, 2]",
+        "seeds = [1, 2]\ndense = { from_density = 10.0, seeds = 3 }",
+    ));
+    assert!(
+        e.contains("profiles.tiny.dense.seeds") && e.contains("1 to 2"),
+        "{e}"
+    );
+}

@@ -28,6 +28,9 @@ pub struct Profile {
     pub length: f64,
     /// Seeds of the networks of every point; figures show the mean and spread over them.
     pub seeds: Vec<u64>,
+    /// The full shear runs of the densest networks on fewer seeds, where they cost most.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dense: Option<DenseSection>,
     #[serde(default = "one")]
     pub midpoints: u32,
     /// Merge tolerance (absolute); default 5e-5 L.
@@ -44,6 +47,25 @@ pub struct Profile {
 
 fn one() -> u32 {
     1
+}
+
+/// Points of the full shear schedule at `from_density` (L/l_c) and above use only the first
+/// `seeds` seeds of the profile.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DenseSection {
+    pub from_density: f64,
+    pub seeds: usize,
+}
+
+impl Profile {
+    /// The seeds of a point of the full schedule (`full`) or of the small-strain one.
+    pub fn seeds_for(&self, density: f64, full: bool) -> &[u64] {
+        match &self.dense {
+            Some(d) if full && density >= d.from_density => &self.seeds[..d.seeds],
+            _ => &self.seeds,
+        }
+    }
 }
 
 /// The strain protocol shared by every run of a profile.
@@ -376,6 +398,16 @@ impl Profile {
                 "distinct seeds (a repeated seed is the same network counted twice)",
                 &self.seeds,
             ));
+        }
+        if let Some(d) = &self.dense {
+            positive(format!("{at}.dense.from_density"), d.from_density)?;
+            if d.seeds == 0 || d.seeds > self.seeds.len() {
+                return Err(refuse(
+                    format!("{at}.dense.seeds"),
+                    &format!("1 to {} (the number of seeds)", self.seeds.len()),
+                    d.seeds,
+                ));
+            }
         }
         if self.midpoints == 0 {
             return Err(refuse(format!("{at}.midpoints"), "at least 1", 0));

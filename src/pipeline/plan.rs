@@ -519,8 +519,8 @@ impl Plan {
         (net, run)
     }
 
-    /// The collapse artifact of one point over the profile's seeds (with the runs and
-    /// networks beneath it).
+    /// The collapse artifact of one point over the profile's seeds (`Profile::seeds_for`),
+    /// with the runs and networks beneath it.
     fn point(
         &mut self,
         p: &Profile,
@@ -530,7 +530,8 @@ impl Plan {
         schedule: Schedule,
         fig: &str,
     ) -> usize {
-        self.signed_point(p, length, density, kappa, schedule, false, &p.seeds, fig)
+        let seeds = p.seeds_for(density, schedule == Schedule::Full);
+        self.signed_point(p, length, density, kappa, schedule, false, seeds, fig)
     }
 
     /// [`Plan::point`] over `seeds`, sheared by -gamma when `negative`.
