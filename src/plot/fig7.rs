@@ -34,7 +34,11 @@ pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
                     panel,
                     &format!("L/l_c = {d}"),
                     (x, g / m.g_aff),
-                    (m.g0_std.map(|s| s / m.g_aff), m.g0_count, m.g0_count < m.seeds.len()),
+                    (
+                        m.g0_std.map(|s| s / m.g_aff),
+                        m.g0_count,
+                        m.g0_count < m.seeds.len(),
+                    ),
                     &mut pts,
                     &mut spread,
                 );

@@ -80,7 +80,14 @@ impl Builder {
                 continue;
             }
             let (n, lost) = (r.count[cy], r.n < r.n_runs);
-            self.point(panel, label, (xv, yv), (r.std[cy], n, lost), &mut points, &mut spread);
+            self.point(
+                panel,
+                label,
+                (xv, yv),
+                (r.std[cy], n, lost),
+                &mut points,
+                &mut spread,
+            );
         }
         Curve {
             label: label.to_string(),
@@ -290,7 +297,11 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
                     "a_inset",
                     &format!("L/l_c = {d}"),
                     (m.kappa, g / m.g_aff),
-                    (m.g0_std.map(|s| s / m.g_aff), m.g0_count, m.g0_count < m.seeds.len()),
+                    (
+                        m.g0_std.map(|s| s / m.g_aff),
+                        m.g0_count,
+                        m.g0_count < m.seeds.len(),
+                    ),
                     &mut pts,
                     &mut spread,
                 );

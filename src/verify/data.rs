@@ -177,9 +177,8 @@ impl Judge {
     /// if a part is not (and none fails), passes when all pass; the measured text names the
     /// parts that did not pass.
     pub(crate) fn judged_parts(self, mut measured: String, parts: &[(&str, Verdict)]) -> Claim {
-        let named = |v: Verdict| -> Vec<&str> {
-            parts.iter().filter(|p| p.1 == v).map(|p| p.0).collect()
-        };
+        let named =
+            |v: Verdict| -> Vec<&str> { parts.iter().filter(|p| p.1 == v).map(|p| p.0).collect() };
         let (failed, open) = (named(Verdict::Fail), named(Verdict::NotResolved));
         if !failed.is_empty() {
             measured.push_str(&format!("; not met: {}", failed.join(", ")));

@@ -48,7 +48,9 @@ pub(crate) enum Outcome {
     Opposite,
     /// Within RESOLVE_SE standard errors; `needed`: networks per point that would resolve the
     /// measured difference at the measured spread (standard errors fall as 1/sqrt(n)).
-    Unresolved { needed: usize },
+    Unresolved {
+        needed: usize,
+    },
 }
 
 /// Whether `a < b`.
@@ -193,7 +195,10 @@ mod tests {
     fn an_order_holds_fails_or_is_unresolved_at_two_standard_errors() {
         // Difference 1, combined standard error 0.3 (0.3 = hypot(0.18, 0.24)).
         assert_eq!(below(est(0.0, 0.18, 4), est(1.0, 0.24, 4)), Outcome::Holds);
-        assert_eq!(below(est(1.0, 0.18, 4), est(0.0, 0.24, 4)), Outcome::Opposite);
+        assert_eq!(
+            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4)),
+            Outcome::Opposite
+        );
         // Difference 0.3 against 2 x 0.3: resolving needs SE 0.15, 4 x (0.6/0.3)^2 = 16.
         assert_eq!(
             below(est(0.0, 0.18, 4), est(0.3, 0.24, 4)),

@@ -197,7 +197,10 @@ fn claims_without_their_data_are_not_tested_never_passed() {
     }
     let claims = evaluate(&[]);
     let md = claims_md(&claims);
-    assert!(md.contains("0 pass, 0 fail, 0 not resolved, 12 not tested"), "{md}");
+    assert!(
+        md.contains("0 pass, 0 fail, 0 not resolved, 12 not tested"),
+        "{md}"
+    );
     let back: Vec<Claim> = {
         let text = claims_csv(&claims).unwrap();
         let mut r = csv::Reader::from_reader(text.as_bytes());
@@ -310,7 +313,9 @@ fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
     let series_rows: Vec<Vec<SeriesRow>> = onsets
         .iter()
         .map(|&onset| {
-            let mut r = rows(&gs, move |g, name| (name == "neg_ratio").then(|| 0.1 * g / onset));
+            let mut r = rows(&gs, move |g, name| {
+                (name == "neg_ratio").then(|| 0.1 * g / onset)
+            });
             for row in &mut r {
                 row.n = 4;
                 row.n_runs = 4;
@@ -338,5 +343,9 @@ fn an_ordering_on_an_ensemble_passes_fails_or_is_unresolved_by_its_standard_erro
     assert_eq!(reversed.verdict, Verdict::Fail, "{}", reversed.measured);
     let loose = claim10_with_spread([1e-2, 2e-2], 1.0);
     assert_eq!(loose.verdict, Verdict::NotResolved, "{}", loose.measured);
-    assert!(loose.measured.contains("networks per point would resolve"), "{}", loose.measured);
+    assert!(
+        loose.measured.contains("networks per point would resolve"),
+        "{}",
+        loose.measured
+    );
 }

@@ -171,10 +171,14 @@ pub(crate) fn claim3(d: &Data) -> Claim {
     let mut s_fail: Vec<f64> = Vec::new();
     for i in 0..n {
         let gamma = curves[0].rows[i].gamma;
-        let ss: Option<Vec<Estimate>> =
-            curves.iter().map(|s| Estimate::of(&s.rows[i], cs)).collect();
-        let sn: Option<Vec<Estimate>> =
-            curves.iter().map(|s| Estimate::of(&s.rows[i], cn)).collect();
+        let ss: Option<Vec<Estimate>> = curves
+            .iter()
+            .map(|s| Estimate::of(&s.rows[i], cs))
+            .collect();
+        let sn: Option<Vec<Estimate>> = curves
+            .iter()
+            .map(|s| Estimate::of(&s.rows[i], cn))
+            .collect();
         if let Some(ss) = ss {
             s_strains += 1;
             let before = ts.opposite;

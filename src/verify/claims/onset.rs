@@ -145,7 +145,12 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     }
     let networks = set.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
     let shown = |e: &Estimate| match e.se {
-        Some(se) => format!("{} (+/- {:.2} in ln gamma, {} networks)", g(e.mean.exp()), se, e.n),
+        Some(se) => format!(
+            "{} (+/- {:.2} in ln gamma, {} networks)",
+            g(e.mean.exp()),
+            se,
+            e.n
+        ),
         None => g(e.mean.exp()),
     };
     j.claim(
