@@ -3,47 +3,29 @@
 //! Lengths are in units of the filament length scale chosen by the user (the paper uses
 //! L = 1); the box is `0 <= x < W` (periodic) by `0 <= y <= W` (plates at y = 0 and y = W).
 
-use std::ops::{Add, Mul, Sub};
+/// A 2-vector: nalgebra's stack-allocated `Vector2` (`.x`, `.y`, `+`, `-`, `f64 *`, `dot`,
+/// with the dot product summed as x1 x2 + y1 y2).
+pub type Vec2 = nalgebra::Vector2<f64>;
+/// A 2x2 matrix (the stretch Hessian of one segment).
+pub type Mat2 = nalgebra::Matrix2<f64>;
+/// A 4x4 matrix (the bend Hessian with respect to its two segment vectors).
+pub type Mat4 = nalgebra::Matrix4<f64>;
 
-/// A 2-vector.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-pub struct Vec2 {
-    pub x: f64,
-    pub y: f64,
+/// What the plane geometry needs beyond nalgebra's vector operations.
+pub trait Planar {
+    /// z component of the 3D cross product.
+    fn cross2(self, o: Self) -> f64;
+    /// The length, as `hypot` (no overflow or underflow in the squares; nalgebra's `norm` is
+    /// the square root of the sum of squares and rounds differently).
+    fn length(self) -> f64;
 }
 
-impl Vec2 {
-    pub const fn new(x: f64, y: f64) -> Self {
-        Self { x, y }
-    }
-    pub fn dot(self, o: Vec2) -> f64 {
-        self.x * o.x + self.y * o.y
-    }
-    /// z component of the 3D cross product.
-    pub fn cross(self, o: Vec2) -> f64 {
+impl Planar for Vec2 {
+    fn cross2(self, o: Vec2) -> f64 {
         self.x * o.y - self.y * o.x
     }
-    pub fn norm(self) -> f64 {
+    fn length(self) -> f64 {
         self.x.hypot(self.y)
-    }
-}
-
-impl Add for Vec2 {
-    type Output = Vec2;
-    fn add(self, o: Vec2) -> Vec2 {
-        Vec2::new(self.x + o.x, self.y + o.y)
-    }
-}
-impl Sub for Vec2 {
-    type Output = Vec2;
-    fn sub(self, o: Vec2) -> Vec2 {
-        Vec2::new(self.x - o.x, self.y - o.y)
-    }
-}
-impl Mul<Vec2> for f64 {
-    type Output = Vec2;
-    fn mul(self, v: Vec2) -> Vec2 {
-        Vec2::new(self * v.x, self * v.y)
     }
 }
 
@@ -62,5 +44,5 @@ pub fn wrap(x: f64, w: f64) -> f64 {
 
 /// Signed angle from `a` to `b` in (-pi, pi], exact at large angles (atan2 of cross and dot).
 pub fn signed_angle(a: Vec2, b: Vec2) -> f64 {
-    a.cross(b).atan2(a.dot(b))
+    a.cross2(b).atan2(a.dot(&b))
 }

@@ -16,7 +16,7 @@
 
 pub mod forms;
 
-use crate::geom::Vec2;
+use crate::geom::{Planar, Vec2};
 use crate::minimize::{HessianPattern, Objective, SparseHessian, Value, ROUND_OFF};
 use crate::network::{Network, Role};
 use forms::{bend, bend_hessian, stretch};
@@ -239,7 +239,7 @@ impl<'a> NetworkEnergy<'a> {
             let d = self.vector(dref, gamma, s.a, s.b, u);
             let (e, g, _) = stretch(d, s.rest_length, self.mu);
             parts.stretch += e;
-            if d.norm() < s.rest_length {
+            if d.length() < s.rest_length {
                 parts.compress += e;
             }
             add(s.a, -1.0 * g);
@@ -292,7 +292,7 @@ impl<'a> NetworkEnergy<'a> {
             .iter()
             .zip(&self.seg_ref)
             .position(|(s, &dref)| {
-                self.vector(dref, gamma, s.a, s.b, u).norm() < COLLAPSE_RATIO * s.rest_length
+                self.vector(dref, gamma, s.a, s.b, u).length() < COLLAPSE_RATIO * s.rest_length
             })
     }
 
@@ -436,7 +436,7 @@ impl<'a> NetworkEnergy<'a> {
                 for q in 0..4 {
                     let slot = slots[4 * p + q];
                     if slot != NOT_FREE {
-                        values[slot as usize] += SEG_C[p / 2] * SEG_C[q / 2] * h[p % 2][q % 2];
+                        values[slot as usize] += SEG_C[p / 2] * SEG_C[q / 2] * h[(p % 2, q % 2)];
                     }
                 }
             }
@@ -477,7 +477,7 @@ impl<'a> NetworkEnergy<'a> {
                         for c in 0..2 {
                             let w = BEND_C[a][np] * BEND_C[c][nq];
                             if w != 0.0 {
-                                v += w * h[2 * a + cp][2 * c + cq];
+                                v += w * h[(2 * a + cp, 2 * c + cq)];
                             }
                         }
                     }
@@ -492,7 +492,7 @@ fn mean_norm(v: &[Vec2]) -> f64 {
     if v.is_empty() {
         return 0.0;
     }
-    v.iter().map(|f| f.norm()).sum::<f64>() / v.len() as f64
+    v.iter().map(|f| f.length()).sum::<f64>() / v.len() as f64
 }
 
 /// The energy at a fixed strain, as a function of the free-node displacements: what the

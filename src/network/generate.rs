@@ -33,7 +33,7 @@
 
 use super::merge::{merge, Anchor, Dsu};
 use super::{Bend, Network, Node, Role, Segment};
-use crate::geom::{wrap, Vec2};
+use crate::geom::{wrap, Planar, Vec2};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
 use serde::{Deserialize, Serialize};
@@ -155,13 +155,13 @@ pub struct Crossing {
 fn intersect(a: &Rod, b: &Rod, shift: f64, w: f64) -> Option<(f64, f64, Vec2)> {
     let r = a.len * a.dir;
     let s = b.len * b.dir;
-    let denom = r.cross(s);
+    let denom = r.cross2(s);
     if denom == 0.0 {
         return None;
     }
     let q = Vec2::new(b.start.x + shift * w, b.start.y) - a.start;
-    let t = q.cross(s) / denom;
-    let u = q.cross(r) / denom;
+    let t = q.cross2(s) / denom;
+    let u = q.cross2(r) / denom;
     if (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u) {
         Some((t * a.len, u * b.len, a.point(t * a.len)))
     } else {
@@ -572,7 +572,7 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
                 a,
                 b,
                 shift,
-                rest_length: v.norm(),
+                rest_length: v.length(),
             });
         }
         for k in seg_start + 1..segments.len() {

@@ -188,7 +188,7 @@ fn reference_state_is_consistent_with_rest_lengths_and_angles() {
     let (net, r) = generate(&params(4.0, 40.0, 5)).unwrap();
     assert!(r.merges > 0, "this case should merge some anchors");
     for s in &net.segments {
-        let l = net.ref_vector(s.a, s.b, s.shift).norm();
+        let l = net.ref_vector(s.a, s.b, s.shift).length();
         assert_eq!(l, s.rest_length);
         assert!(l < 1.0);
     }

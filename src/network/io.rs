@@ -7,7 +7,7 @@
 
 use super::generate::{GenerateParams, GenerateReport};
 use super::{Bend, Network, Node, Role, Segment};
-use crate::geom::Vec2;
+use crate::geom::{Planar, Vec2};
 use crate::hash::{sha256_hex, write_atomic};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -314,7 +314,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             ));
         }
         let (pa, pb) = (nodes[s.a as usize].pos, nodes[s.b as usize].pos);
-        let l = Vec2::new(pb.x + f64::from(s.shift) * w - pa.x, pb.y - pa.y).norm();
+        let l = Vec2::new(pb.x + f64::from(s.shift) * w - pa.x, pb.y - pa.y).length();
         if (l / s.rest_length - 1.0).abs() > REST_TOLERANCE {
             return Err(format!(
                 "rest_length = {} but nodes {} and {} are {l} apart: the reference state must be stress-free (rest length = distance within {REST_TOLERANCE:e})",

@@ -92,7 +92,7 @@ impl Merged {
         let p = self.point_of(root as usize).0;
         let mut d = Vec2::new(p.x - on.x, p.y - on.y);
         d.x -= (d.x / w).round() * w;
-        s + rod.dir.dot(d)
+        s + rod.dir.dot(&d)
     }
     fn extent_of(&self, root: u32) -> f64 {
         self.extent.get(root as usize).copied().unwrap_or(0.0)
@@ -209,7 +209,7 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
             let on = rod.point(0.5 * (s0 + s1));
             let p = Vec2::new(near(r, on.x, m), on.y);
             let nrm = Vec2::new(-rod.dir.y, rod.dir.x);
-            let c = nrm.dot(p);
+            let c = nrm.dot(&p);
             let q = &mut lsq[r];
             q[0] += weight * nrm.x * nrm.x;
             q[1] += weight * nrm.x * nrm.y;

@@ -15,7 +15,7 @@ pub mod generate;
 pub mod io;
 mod merge;
 
-use crate::geom::{signed_angle, Vec2};
+use crate::geom::{signed_angle, Planar, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// What a node is attached to.
@@ -158,7 +158,7 @@ impl Network {
             .map(|s| {
                 let (a, b) = (pos[s.a as usize], pos[s.b as usize]);
                 let d = Vec2::new(b.x + f64::from(s.shift) * self.width - a.x, b.y - a.y);
-                d.norm() / s.rest_length - 1.0
+                d.length() / s.rest_length - 1.0
             })
             .collect()
     }

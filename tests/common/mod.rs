@@ -1,6 +1,7 @@
 //! Small networks shared by the integration tests.
 #![allow(dead_code)]
 
+use mikado::geom::Planar;
 use mikado::geom::Vec2;
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{NetworkMeta, StoredNetwork};
@@ -171,7 +172,7 @@ pub fn kinked_chain(w: f64) -> Network {
         }
         .ref_vector(a, a + 1, shift);
         // Rest lengths 5% off the reference so the state is stressed.
-        s.rest_length = 0.95 * d.norm();
+        s.rest_length = 0.95 * d.length();
         segments.push(s);
     }
     chain(w, nodes, segments, 0.1)
