@@ -15,12 +15,20 @@
 //!    after the first filament with `L/l_c >= target`.
 //! 5. Merging (`super::merge`): along each filament, consecutive anchors (crosslinks, plate
 //!    nodes) closer than `merge_tolerance` (an absolute length) become one node, transitively.
-//!    Its position is the mean of its plate points if it has any; one of crossings only is
-//!    placed where its kinks cost least (`merge::place`). Then, repeated until nothing changes:
-//!    where two filaments both run from one merged node to one other node less than
-//!    `merge::DOUBLE_BOND_REACH` tolerances away, the two nodes merge. Along a filament, a
-//!    merged node sits at the arc length of its position's projection on the filament's line.
-//!    Bends touching a merged node get the reference angle as `rest_angle`; all others get 0.
+//!    Then passes, until a pass merges nothing: (a) place every cluster: one with plate
+//!    points at the mean of its plate points; one of crossings only at the point minimizing
+//!    sum_f w_f dist(point, line_f)^2 over the filaments f through it, w_f = a^-3 + b^-3 with
+//!    a, b the arc distances from the cluster's first and last anchor on f to the previous
+//!    and next cluster on f (a missing neighbour adds nothing), unless that point is farther
+//!    from the mean of the cluster's crossings than the cluster's largest distance from its
+//!    root's point, or is not finite: then the mean; (b) list the bonds (consecutive distinct
+//!    clusters on a filament) shorter than `merge::DOUBLE_BOND_REACH` tolerances in arc
+//!    length, as (lower root, higher root, filament), sorted; each pair of equal bonds of two
+//!    filaments merges its two clusters when the distance between their placed positions
+//!    plus both clusters' extents is below the same reach and neither cluster has merged in
+//!    this pass. A cluster's root is its smallest point id. Along a filament, a merged node
+//!    sits at the arc length of its position's projection on the filament's line. Bends
+//!    touching a merged node get the reference angle as `rest_angle`; all others get 0.
 //! 6. Pruning, repeated until nothing changes: a node is an anchor of a filament when it is a
 //!    plate node or is shared with another surviving filament; a filament keeps only its
 //!    anchors, and one with fewer than two is removed. Then only the connected components
@@ -57,7 +65,8 @@ pub struct GenerateParams {
 }
 
 impl GenerateParams {
-    /// The default merge tolerance, 5e-5 L (merges ~0.3% of crosslinks at L/l_c = 60).
+    /// The default merge tolerance, 5e-5 L (at W = 7, L = 2, L/l_c = 60: about 240 merges of
+    /// some 50,000 crossings).
     pub fn default_merge_tolerance(length: f64) -> f64 {
         5e-5 * length
     }

@@ -339,6 +339,18 @@ fn merged_crosslinks_leave_the_affine_modulus_independent_of_kappa() {
         p.merge_tolerance = GenerateParams::default_merge_tolerance(2.0);
         let (net, r) = generate(&p).unwrap();
         merged_networks += usize::from(r.merges > 0);
+        // A merged node projected past a neighbour would fold its filament back (a rest angle
+        // near pi, where the bend angle's branch cut lies); measured: at most 0.90 rad on the
+        // 80 networks W = 7, L = 2, L/l_c 7 to 60, seeds 1 to 8.
+        let kink = net
+            .bends
+            .iter()
+            .map(|b| b.rest_angle.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            kink < 0.5 * std::f64::consts::PI,
+            "seed {seed}: a rest angle of {kink}"
+        );
         let stretch = g_affine_stretch(&NetworkEnergy::new(&net, 1.0, 1e-7));
         let stiff = g_affine_measured(&NetworkEnergy::new(&net, 1.0, 0.1));
         assert!(

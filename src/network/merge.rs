@@ -144,7 +144,7 @@ pub(super) fn merge(
 /// next to segments of a/2 and b/2, at a bending cost ~ delta^2 (1/a^3 + 1/b^3); the position
 /// minimizing the sum over the node's filaments is a 2x2 least-squares problem. Where its
 /// lines are too close to parallel to fix a point (it would land farther from the mean of the
-/// crossings than the cluster is wide), the mean.
+/// crossings than the cluster's largest distance from its root's point), the mean.
 fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
     let n = m.points.len();
     m.cluster_size = vec![0; n];

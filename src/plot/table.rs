@@ -2,7 +2,7 @@
 //! columns `panel,curve,x,y,y_std,n`: y is the mean over the n networks that have the point,
 //! y_std their sample standard deviation (empty for one network); the bars drawn are the
 //! standard error y_std / sqrt(n). Written through the csv crate, so a curve label with a
-//! comma (`sigma_S, kappa = 1e-3`) is quoted and every row has the header's five fields.
+//! comma (`sigma_S, kappa = 1e-3`) is quoted and every row has the header's six fields.
 
 /// The rows of one figure's CSV.
 pub struct FigureTable {

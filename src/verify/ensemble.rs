@@ -53,27 +53,37 @@ pub(crate) enum Outcome {
     },
 }
 
-/// Whether `a < b`.
+/// Whether `a < b`. Where only one side has a standard error (the other rests on a single
+/// network), the missing one is estimated from the other side's per-network spread; where
+/// neither has one (one network per point), the point values decide.
 pub(crate) fn below(a: Estimate, b: Estimate) -> Outcome {
     let d = b.mean - a.mean;
-    let (Some(sa), Some(sb)) = (a.se, b.se) else {
-        return if d > 0.0 {
-            Outcome::Holds
-        } else {
-            Outcome::Opposite
-        };
+    // Per-network standard deviations.
+    let sd = |e: Estimate| e.se.map(|s| s * (e.n as f64).sqrt());
+    let (sa, sb) = match (sd(a), sd(b)) {
+        (None, None) => {
+            return if d > 0.0 {
+                Outcome::Holds
+            } else {
+                Outcome::Opposite
+            }
+        }
+        (x, y) => (x.or(y).unwrap_or(0.0), y.or(x).unwrap_or(0.0)),
     };
-    let s = sa.hypot(sb);
+    let s = (sa * sa / a.n as f64 + sb * sb / b.n as f64).sqrt();
     if d > RESOLVE_SE * s {
         Outcome::Holds
     } else if d < -RESOLVE_SE * s {
         Outcome::Opposite
     } else {
-        let n = a.n.min(b.n) as f64;
-        let needed = (n * (RESOLVE_SE * s / d.abs()).powi(2)).ceil();
+        // With n networks on each side the standard error of d is
+        // sqrt((sa^2 + sb^2) / n): |d| = RESOLVE_SE of it at n = RESOLVE_SE^2 (sa^2 + sb^2) / d^2.
+        // The points are treated as independent: where they share networks (claim 3 compares
+        // kappa on the same networks) their errors correlate and this is conservative.
+        let needed = (RESOLVE_SE * RESOLVE_SE * (sa * sa + sb * sb) / (d * d)).ceil();
         Outcome::Unresolved {
             needed: if needed.is_finite() && needed < 1e9 {
-                needed as usize
+                needed.max(1.0) as usize
             } else {
                 usize::MAX
             },
@@ -145,9 +155,11 @@ pub(crate) fn needed_text(n: usize) -> String {
 }
 
 /// The strain where a curve first reaches `level` from below (as `first_crossing`), in
-/// ln(gamma), with a standard error propagated from the standard errors of the two values
-/// that bracket the crossing through the curve's slope there.
-pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<Estimate> {
+/// ln(gamma), with a standard error propagated from those of the two values that bracket the
+/// crossing, interpolated as the crossing is ((1 - t) s0 + t s1: exact for fully correlated
+/// errors, an upper bound otherwise), through the curve's slope there. A curve at or above
+/// the level from its first strain has its crossing there or before: `censored`.
+pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<(Estimate, bool)> {
     let c = col(name);
     let pts: Vec<(f64, Estimate)> = s
         .rows
@@ -157,26 +169,28 @@ pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<Es
     let i = pts.iter().position(|p| p.1.mean >= level)?;
     let n = pts[i].1.n;
     if i == 0 {
-        // Reached at the first strain: no slope to propagate through.
-        return Some(Estimate {
+        // Reached at the first strain (censored): no slope to propagate through.
+        let e = Estimate {
             mean: pts[0].0.ln(),
             se: pts[0].1.se.map(|_| 0.0),
             n,
-        });
+        };
+        return Some((e, true));
     }
     let ((g0, a), (g1, b)) = (pts[i - 1], pts[i]);
     let (l0, l1) = (g0.ln(), g1.ln());
     let slope = (b.mean - a.mean) / (l1 - l0);
     let t = (level - a.mean) / (b.mean - a.mean);
     let se = match (a.se, b.se) {
-        (Some(x), Some(y)) => Some(x.max(y) / slope.abs()),
+        (Some(x), Some(y)) => Some(((1.0 - t) * x + t * y) / slope.abs()),
         _ => None,
     };
-    Some(Estimate {
+    let e = Estimate {
         mean: l0 + t * (l1 - l0),
         se,
         n: a.n.min(n),
-    })
+    };
+    Some((e, false))
 }
 
 #[cfg(test)]
@@ -199,11 +213,23 @@ mod tests {
             below(est(1.0, 0.18, 4), est(0.0, 0.24, 4)),
             Outcome::Opposite
         );
-        // Difference 0.3 against 2 x 0.3: resolving needs SE 0.15, 4 x (0.6/0.3)^2 = 16.
+        // Difference 0.3 against 2 x 0.3: per-network spreads 0.36 and 0.48, so resolving
+        // needs 4 (0.36^2 + 0.48^2) / 0.3^2 = 16 networks per point.
         assert_eq!(
             below(est(0.0, 0.18, 4), est(0.3, 0.24, 4)),
             Outcome::Unresolved { needed: 16 }
         );
+        // One side on a single network takes the other side's per-network spread (0.48):
+        // the difference 1 is within 2 x sqrt(0.48^2 + 0.48^2 / 4) = 1.07.
+        let single = Estimate {
+            mean: 1.0,
+            se: None,
+            n: 1,
+        };
+        assert!(matches!(
+            below(est(0.0, 0.24, 4), single),
+            Outcome::Unresolved { .. }
+        ));
         // One network: the point values decide.
         let one = |m| Estimate {
             mean: m,

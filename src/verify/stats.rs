@@ -3,7 +3,8 @@
 
 use super::*;
 
-/// (gamma, mean) of one observable where the whole ensemble converged.
+/// (gamma, mean) of one observable where any network of the ensemble has it (the mean over
+/// those that converged there).
 pub(crate) fn points(s: &Series, name: &str) -> Vec<(f64, f64)> {
     let c = col(name);
     s.rows

@@ -126,7 +126,7 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     if set.len() < 2 {
         return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
     }
-    let onsets: Vec<(f64, Option<Estimate>)> = set
+    let onsets: Vec<(f64, Option<(Estimate, bool)>)> = set
         .iter()
         .map(|s| {
             (
@@ -138,20 +138,21 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     let mut order = Tally::default();
     for w in onsets.windows(2) {
         match (w[0].1, w[1].1) {
-            (Some(a), Some(b)) => order.add(below(a, b)),
+            (Some((a, _)), Some((b, _))) => order.add(below(a, b)),
             // A density that never reaches the level cannot show the order.
             _ => order.add(Outcome::Opposite),
         }
     }
     let networks = set.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
-    let shown = |e: &Estimate| match e.se {
-        Some(se) => format!(
+    let shown = |&(e, censored): &(Estimate, bool)| match (censored, e.se) {
+        (true, _) => format!("<= {} (the first strain)", g(e.mean.exp())),
+        (false, Some(se)) => format!(
             "{} (+/- {:.2} in ln gamma, {} networks)",
             g(e.mean.exp()),
             se,
             e.n
         ),
-        None => g(e.mean.exp()),
+        (false, None) => g(e.mean.exp()),
     };
     j.claim(
         format!(

@@ -63,7 +63,7 @@ pub(crate) fn log_slope(p: &[(f64, f64)]) -> f64 {
 pub(crate) fn claim7(d: &Data) -> Claim {
     let text = "At large strain the curves of -sigma_N/sigma_S depend only weakly on kappa";
     let threshold = format!(
-        "|d ln(-sigma_N/sigma_S) / d ln kappa| < {WEAK_EXPONENT} at the largest strain where every run converged (for contrast, the same slope at the softest curve's peak strain is reported)"
+        "|d ln(-sigma_N/sigma_S) / d ln kappa| < {WEAK_EXPONENT} at the largest strain where every kappa's curve has a value (the mean over the networks converged there; for contrast, the same slope at the softest curve's peak strain is reported)"
     );
     let j = Judge {
         id: 7,
@@ -89,7 +89,7 @@ pub(crate) fn claim7(d: &Data) -> Claim {
     };
     let last = (0..n).rev().find_map(|i| at(i).map(|v| (i, v)));
     let Some((i, vals)) = last else {
-        return j.no_data("no strain where every run converged with sigma_N < 0");
+        return j.no_data("no strain where every curve has a value with sigma_N < 0");
     };
     let slope = log_slope(&vals);
     let pk = peaks(&curves);
