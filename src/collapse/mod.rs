@@ -147,6 +147,9 @@ pub struct SeriesMeta {
     pub g0_mean: Option<f64>,
     pub g0_std: Option<f64>,
     pub g0_count: usize,
+    /// The largest G0 / G_affine (the network's own measured affine modulus, an exact upper
+    /// bound) over the networks that have G0: the bound holds network by network.
+    pub g0_over_affine_max: Option<f64>,
 }
 
 impl SeriesMeta {
@@ -207,6 +210,14 @@ pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, String> {
             }
         })
         .collect())
+}
+
+/// The largest G0 / G_affine over the runs that have G0.
+pub fn g0_over_affine_max(consts: &[RunConstants]) -> Option<f64> {
+    consts
+        .iter()
+        .filter_map(|c| c.g0.map(|g| g / c.g_affine_measured))
+        .reduce(f64::max)
 }
 
 /// G0 over the runs that have one: mean, sample standard deviation and their number.
@@ -420,6 +431,30 @@ mod tests {
         let one = ensemble(&[vec![row(0.1, true, 7.0)]]).unwrap();
         assert_eq!((one[0].mean[0], one[0].std[0]), (Some(7.0), None));
         assert_eq!(one[0].standard_error(0), None);
+    }
+
+    #[test]
+    fn the_affine_bound_is_judged_network_by_network() {
+        let c = |g0: Option<f64>, g_affine: f64| RunConstants {
+            kappa: 1e-3,
+            mu: 1.0,
+            length: 1.0,
+            width: 3.0,
+            l_c: 0.1,
+            measured_density: 10.0,
+            g_aff: 1.0,
+            g_affine_measured: g_affine,
+            g_affine_stretch: g_affine,
+            g0,
+            steps: 1,
+            converged_steps: 1,
+        };
+        // Mean G0 1.0 under mean G_affine 1.25, yet the first network exceeds its own bound;
+        // a network without G0 takes no part.
+        let runs = [c(Some(1.1), 1.0), c(Some(0.9), 1.5), c(None, 0.1)];
+        assert_eq!(g0_over_affine_max(&runs), Some(1.1));
+        assert_eq!(g0_stats(&runs).2, 2);
+        assert_eq!(g0_over_affine_max(&runs[2..]), None);
     }
 
     #[test]

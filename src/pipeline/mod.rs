@@ -15,8 +15,8 @@ pub mod store;
 use crate::bench::stability::{run_stability, StabilityCell, StabilityParams};
 use crate::bench::{run_bench, BenchParams, BenchRow, RowMark};
 use crate::collapse::{
-    ensemble, g0_stats, observe, read_observations, read_series, write_observations, write_series,
-    RunConstants, SeriesMeta,
+    ensemble, g0_over_affine_max, g0_stats, observe, read_observations, read_series,
+    write_observations, write_series, RunConstants, SeriesMeta,
 };
 use crate::hash::write_atomic;
 use crate::minimize::work::WorkCosts;
@@ -351,6 +351,7 @@ fn build_task(
                 g0_mean,
                 g0_std,
                 g0_count,
+                g0_over_affine_max: g0_over_affine_max(&consts),
             };
             write_series(&partial.join("series.csv"), &series).map_err(|e| e.to_string())?;
             write_toml(&partial.join("series.toml"), &meta)?;

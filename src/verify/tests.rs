@@ -20,6 +20,7 @@ fn meta(density: f64, kappa: f64) -> SeriesMeta {
         g0_mean: Some(0.5),
         g0_std: None,
         g0_count: 1,
+        g0_over_affine_max: None,
     }
 }
 

@@ -43,8 +43,10 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             continue;
         };
         let m = s.meta;
-        bound_ratio = bound_ratio.max(g / m.g_affine_measured);
-        bound_ok &= g <= m.g_affine_measured * (1.0 + gmin);
+        // Network by network: the bound is exact for each, not for a mean.
+        let r = m.g0_over_affine_max.unwrap_or(g / m.g_affine_measured);
+        bound_ratio = bound_ratio.max(r);
+        bound_ok &= r <= 1.0 + gmin;
         let dev = (m.g_affine_stretch / m.g_aff - 1.0).abs();
         formula_dev = formula_dev.max(dev);
         formula_ratio = formula_ratio.max(g / m.g_aff);
