@@ -70,9 +70,14 @@ impl<'a> Data<'a> {
         out
     }
 
-    /// The finite-size scale b of |sigma_N(odd)| / |sigma_S| for a network like `m` (see
-    /// [`FINITE_SIZE_SIGMAS`]).
+    /// The finite-size scale b of |sigma_N(odd)| / |sigma_S| for the networks of `m` (see
+    /// [`FINITE_SIZE_SIGMAS`]): of one network, over sqrt(n) for the mean of n networks,
+    /// whose odd terms are independent with mean zero.
     pub(crate) fn finite_size(&self, m: &SeriesMeta) -> f64 {
+        self.finite_size_one(m) / (m.seeds.len().max(1) as f64).sqrt()
+    }
+
+    fn finite_size_one(&self, m: &SeriesMeta) -> f64 {
         let spreads: Vec<(f64, f64)> = self
             .spread
             .iter()

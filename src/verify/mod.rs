@@ -119,6 +119,7 @@ pub const NNS_LEVEL: f64 = 0.1;
 /// symmetry), largest over kappa, scaled to another network by sqrt(N_f ratio) (N_f the
 /// number of filaments). Without spread seeds: 1/sqrt(N_f), the orientation estimate (a sum of
 /// N_f random orientation factors of spread below 1), which measured spreads exceed ~3x.
+/// For the ensemble mean of n networks the scale is divided by sqrt(n).
 pub const FINITE_SIZE_SIGMAS: f64 = 3.0;
 
 /// The name of the claims table as a pseudo-figure, and the figure of its own runs (the

@@ -350,3 +350,16 @@ fn an_ordering_on_an_ensemble_passes_fails_or_is_unresolved_by_its_standard_erro
         loose.measured
     );
 }
+
+#[test]
+fn the_finite_size_scale_of_an_ensemble_mean_shrinks_as_one_over_sqrt_n() {
+    let all: Vec<Series> = Vec::new();
+    let d = Data::new(&all);
+    let one = meta(13.0, 1e-3);
+    let four = SeriesMeta {
+        seeds: vec![1, 2, 3, 4],
+        ..meta(13.0, 1e-3)
+    };
+    let (b1, b4) = (d.finite_size(&one), d.finite_size(&four));
+    assert!((b1 / b4 - 2.0).abs() < 1e-12, "{b1} {b4}");
+}

@@ -5,7 +5,7 @@ use super::super::*;
 pub(crate) fn claim1(d: &Data) -> Claim {
     let text = "sigma_N < 0 for every network at all but the smallest strains";
     let threshold = format!(
-        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
+        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11, over sqrt(n) for a mean of n networks); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
     );
     let j = Judge {
         id: 1,
@@ -46,9 +46,11 @@ pub(crate) fn claim1(d: &Data) -> Claim {
             even_pos += usize::from(r[3] >= 0.0);
         }
     }
+    let networks = full.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
     let mut measured = format!(
-        "{} networks: sigma_N >= 0 at {positives} of {total} strains",
-        full.len()
+        "{} curves, {}: sigma_N >= 0 at {positives} of {total} strains",
+        full.len(),
+        per_point(networks)
     );
     if let Some((r, b, s)) = worst {
         measured.push_str(&format!(
@@ -235,7 +237,7 @@ pub(crate) fn claim3(d: &Data) -> Claim {
 pub(crate) fn claim11(d: &Data) -> Claim {
     let text = "sigma_N is an even function of gamma up to finite-size effects";
     let threshold = format!(
-        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain of the run at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of the odd coefficient in linear response (spread seeds: small-strain +/- gamma pairs at the network's kappa, else the largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f)); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
+        "the odd part (sigma_N(+gamma) - sigma_N(-gamma))/2 at the first strain of the run at most b |sigma_S|, b = {FINITE_SIZE_SIGMAS} x the root mean square over seeds of the odd coefficient in linear response (spread seeds: small-strain +/- gamma pairs at the network's kappa, else the largest over kappa; scaled by sqrt of the ratio of filament numbers N_f = pi W^2 / (2 L l_c); without spread seeds b = 3/sqrt(N_f); over sqrt(n) for the mean of n networks); and smaller than the even part wherever the even part is above that finite-size scale (-sigma_N(even)/sigma_S >= b)"
     );
     let j = Judge {
         id: 11,
