@@ -22,7 +22,7 @@
 
 use super::generate::Rod;
 use super::Role;
-use crate::geom::{wrap, Vec2};
+use crate::geom::{wrap, Mat2, Vec2};
 
 /// Double bonds shorter than this many merge tolerances (along both filaments) are merged.
 /// Near-triple points leave them at a few tolerances; longer ones are two nearly parallel
@@ -94,9 +94,6 @@ impl Merged {
         d.x -= (d.x / w).round() * w;
         s + rod.dir.dot(&d)
     }
-    fn extent_of(&self, root: u32) -> f64 {
-        self.extent.get(root as usize).copied().unwrap_or(0.0)
-    }
 }
 
 /// Merge the anchors of every rod (`anchors[f]` sorted by arc length) that are closer than
@@ -125,11 +122,10 @@ pub(super) fn merge(
         points,
         merges,
     };
+    let reach = DOUBLE_BOND_REACH * tolerance;
     loop {
         place(&mut m, rods, anchors, w);
-        let reach = DOUBLE_BOND_REACH * tolerance;
-        let mut grown = vec![false; m.points.len()];
-        let more = merge_double_bonds(&mut m, anchors, reach, w, &mut grown);
+        let more = merge_double_bonds(&mut m, anchors, reach, w);
         if more == 0 {
             return m;
         }
@@ -152,6 +148,7 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
         m.cluster_size[m.dsu.find(k) as usize] += 1;
     }
     m.pos = vec![None; n];
+    m.extent = vec![0.0; n];
     if m.merges == 0 {
         return;
     }
@@ -162,7 +159,6 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
     };
     // Per root: sum of x, sum of y, count and role; and the farthest member from the root.
     let mut acc: Vec<(f64, f64, f64, Role)> = vec![(0.0, 0.0, 0.0, Role::Free); n];
-    let mut spread = vec![0.0f64; n];
     for k in 0..n {
         let r = m.dsu.find(k as u32) as usize;
         if m.cluster_size[r] < 2 {
@@ -175,15 +171,15 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
             *e = (0.0, 0.0, 0.0, role); // plate points override crossing points
         }
         let x = near(r, pt.x, m);
-        spread[r] = spread[r].max((x - m.points[r].0.x).hypot(pt.y - m.points[r].0.y));
+        m.extent[r] = m.extent[r].max((x - m.points[r].0.x).hypot(pt.y - m.points[r].0.y));
         if is_plate || e.3 == Role::Free {
             e.0 += x;
             e.1 += pt.y;
             e.2 += 1.0;
         }
     }
-    // Normal equations of the weighted distances to the filament lines: [a11 a12 a22 b1 b2].
-    let mut lsq = vec![[0.0f64; 5]; n];
+    // Normal equations A x = b of the weighted distances to the filament lines.
+    let mut lsq = vec![(Mat2::zeros(), Vec2::zeros()); n];
     for (rod, a) in rods.iter().zip(anchors) {
         // Runs of one root along the rod: (root, first arc length, last arc length).
         let mut runs: Vec<(u32, f64, f64)> = Vec::new();
@@ -210,29 +206,27 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
             let p = Vec2::new(near(r, on.x, m), on.y);
             let nrm = Vec2::new(-rod.dir.y, rod.dir.x);
             let c = nrm.dot(&p);
-            let q = &mut lsq[r];
-            q[0] += weight * nrm.x * nrm.x;
-            q[1] += weight * nrm.x * nrm.y;
-            q[2] += weight * nrm.y * nrm.y;
-            q[3] += weight * nrm.x * c;
-            q[4] += weight * nrm.y * c;
+            let (a, b) = &mut lsq[r];
+            a[(0, 0)] += weight * nrm.x * nrm.x;
+            a[(0, 1)] += weight * nrm.x * nrm.y;
+            a[(1, 1)] += weight * nrm.y * nrm.y;
+            b.x += weight * nrm.x * c;
+            b.y += weight * nrm.y * c;
         }
     }
-    m.extent = spread.clone();
     for r in 0..n {
         if m.cluster_size[r] < 2 || m.dsu.find(r as u32) as usize != r {
             continue;
         }
         let e = acc[r];
         let mean = Vec2::new(e.0 / e.2, e.1 / e.2);
-        let q = lsq[r];
-        let det = q[0] * q[2] - q[1] * q[1];
-        let best = Vec2::new(
-            (q[2] * q[3] - q[1] * q[4]) / det,
-            (q[0] * q[4] - q[1] * q[3]) / det,
-        );
+        // Cramer's rule on the symmetric A (its upper triangle).
+        let (a, b) = lsq[r];
+        let (a11, a12, a22) = (a[(0, 0)], a[(0, 1)], a[(1, 1)]);
+        let det = a11 * a22 - a12 * a12;
+        let best = Vec2::new((a22 * b.x - a12 * b.y) / det, (a11 * b.y - a12 * b.x) / det);
         let dist = (best.x - mean.x).hypot(best.y - mean.y);
-        let pos = if e.3 == Role::Free && dist.is_finite() && dist <= spread[r] {
+        let pos = if e.3 == Role::Free && dist.is_finite() && dist <= m.extent[r] {
             best
         } else {
             mean
@@ -244,13 +238,7 @@ fn place(m: &mut Merged, rods: &[Rod], anchors: &[Vec<Anchor>], w: f64) {
 /// Merge the two ends of every short pair of consecutive clusters that two filaments share:
 /// after a merge at a near-triple point, the two filaments through the third crossing both
 /// run from the merged node to it.
-fn merge_double_bonds(
-    m: &mut Merged,
-    anchors: &[Vec<Anchor>],
-    reach: f64,
-    w: f64,
-    grown: &mut [bool],
-) -> u64 {
+fn merge_double_bonds(m: &mut Merged, anchors: &[Vec<Anchor>], reach: f64, w: f64) -> u64 {
     // (lower root, higher root, filament) of every bond shorter than `reach` along its filament
     let mut bonds: Vec<(u32, u32, usize)> = Vec::new();
     for (f, a) in anchors.iter().enumerate() {
@@ -267,6 +255,8 @@ fn merge_double_bonds(
     }
     bonds.sort_unstable();
     let mut merges = 0;
+    // A cluster merges once per pass, so that its extent is known when it merges again.
+    let mut grown = vec![false; m.points.len()];
     for pair in bonds.windows(2) {
         let (a, b) = (pair[0], pair[1]);
         if (a.0, a.1) == (b.0, b.1) && a.2 != b.2 && !grown[a.0 as usize] && !grown[a.1 as usize] {
@@ -274,7 +264,7 @@ fn merge_double_bonds(
             let (pa, pb) = (m.point_of(ra as usize).0, m.point_of(rb as usize).0);
             let mut dx = pb.x - pa.x;
             dx -= (dx / w).round() * w;
-            let size = dx.hypot(pb.y - pa.y) + m.extent_of(ra) + m.extent_of(rb);
+            let size = dx.hypot(pb.y - pa.y) + m.extent[ra as usize] + m.extent[rb as usize];
             if size < reach && m.dsu.union(ra, rb) {
                 grown[ra as usize] = true;
                 grown[rb as usize] = true;

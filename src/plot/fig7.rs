@@ -23,25 +23,13 @@ pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
             let mut pts = Vec::new();
             let mut spread = Vec::new();
             for p in hlm.iter().filter(|p| p.meta.target_density == *d) {
-                let Some(g) = p.meta.g0_mean else { continue };
                 let x = if panel == "a" {
                     p.meta.kappa
                 } else {
                     hlm_lambda_over_length(p.meta)
                 };
-                let m = p.meta;
-                b.point(
-                    panel,
-                    &format!("L/l_c = {d}"),
-                    (x, g / m.g_aff),
-                    (
-                        m.g0_std.map(|s| s / m.g_aff),
-                        m.g0_count,
-                        m.g0_count < m.seeds.len(),
-                    ),
-                    &mut pts,
-                    &mut spread,
-                );
+                let label = format!("L/l_c = {d}");
+                b.g0_point(panel, &label, x, p.meta, &mut pts, &mut spread);
             }
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             curves.push(Curve {

@@ -126,6 +126,26 @@ impl Builder {
         }
     }
 
+    /// One point of G0/G_AFF at abscissa `x` (none where no network has G0), with the
+    /// standard error over the networks that have it.
+    pub(crate) fn g0_point(
+        &mut self,
+        panel: &str,
+        label: &str,
+        x: f64,
+        m: &SeriesMeta,
+        points: &mut Vec<(f64, f64)>,
+        bars: &mut Vec<(f64, f64, f64)>,
+    ) {
+        let Some(g) = m.g0_mean else { return };
+        let stats = (
+            m.g0_std.map(|s| s / m.g_aff),
+            m.g0_count,
+            m.g0_count < m.seeds.len(),
+        );
+        self.point(panel, label, (x, g / m.g_aff), stats, points, bars);
+    }
+
     pub(crate) fn finish(
         self,
         panels: &[Panel],
@@ -291,21 +311,15 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
         let mut pts = Vec::new();
         let mut spread = Vec::new();
         for p in g0.iter().filter(|p| p.meta.target_density == *d) {
-            if let Some(g) = p.meta.g0_mean {
-                let m = p.meta;
-                b.point(
-                    "a_inset",
-                    &format!("L/l_c = {d}"),
-                    (m.kappa, g / m.g_aff),
-                    (
-                        m.g0_std.map(|s| s / m.g_aff),
-                        m.g0_count,
-                        m.g0_count < m.seeds.len(),
-                    ),
-                    &mut pts,
-                    &mut spread,
-                );
-            }
+            let label = format!("L/l_c = {d}");
+            b.g0_point(
+                "a_inset",
+                &label,
+                p.meta.kappa,
+                p.meta,
+                &mut pts,
+                &mut spread,
+            );
         }
         g0_curves.push(Curve {
             label: format!("L/l_c = {d}"),
