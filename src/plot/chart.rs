@@ -263,7 +263,7 @@ fn builder<'a, 'b>(
     p: &Panel,
     small: bool,
 ) -> ChartBuilder<'a, 'b, SVGBackend<'b>> {
-    let font = if small { 11 } else { 15 };
+    let font = font_size(small);
     let mut b = ChartBuilder::on(area);
     b.margin(if small { 4 } else { 10 })
         .x_label_area_size(if small { 26 } else { 40 })
@@ -290,14 +290,103 @@ fn plot_rect(
     })
 }
 
-/// Where a panel of `w` x `h` pixels puts its inset so that no point of the main panel
-/// (spread bars included) and not its legend is hidden: the requested corner if it is free,
-/// else the first free one other than the legend's, else the y axis is extended upwards (a decade at a time on a log axis, 40%
-/// on a linear one, at most 4 times) until a corner is free. Returns the corner, the y
-/// range to draw, and how many points the inset still covers (0 unless the panel is too
-/// full for any of this to help). None for a panel without an inset.
-pub fn place_inset(p: &Panel, w: u32, h: u32, small: bool) -> Option<(Corner, (f64, f64), usize)> {
-    let want = p.inset.as_ref().map(|(_, c)| *c)?;
+/// Where a panel puts its legend and its inset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    /// The legend's corner (None: the panel draws no legend).
+    pub legend: Option<Corner>,
+    /// The inset's corner (None: the panel has no inset).
+    pub inset: Option<Corner>,
+    /// The top of the y axis to draw (transformed units): the data's, or higher to make room.
+    pub y_top: f64,
+    /// Points of the main panel (spread bars included) under the legend or the inset: 0
+    /// unless the panel is too full for any placement to help.
+    pub covered: usize,
+}
+
+impl From<&SeriesLabelPosition> for Corner {
+    fn from(p: &SeriesLabelPosition) -> Corner {
+        match p {
+            SeriesLabelPosition::UpperRight => Corner::UpperRight,
+            SeriesLabelPosition::LowerLeft => Corner::LowerLeft,
+            SeriesLabelPosition::LowerRight => Corner::LowerRight,
+            _ => Corner::UpperLeft,
+        }
+    }
+}
+
+fn position(c: Corner) -> SeriesLabelPosition {
+    match c {
+        Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
+        Corner::UpperRight => SeriesLabelPosition::UpperRight,
+        Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
+        Corner::LowerRight => SeriesLabelPosition::LowerRight,
+    }
+}
+
+/// The font size of a panel's labels, and of its legend.
+fn font_size(small: bool) -> u32 {
+    if small {
+        11
+    } else {
+        15
+    }
+}
+
+/// The legend's size in pixels, as plotters lays it out: the text block of the labels, the
+/// symbol area (30) and a margin (10) on every side.
+fn legend_size(p: &Panel, small: bool) -> Option<(i32, i32)> {
+    let labels: Vec<&str> = p
+        .curves
+        .iter()
+        .filter(|c| !c.label.is_empty())
+        .map(|c| c.label.as_str())
+        .collect();
+    if p.legend.is_none() || labels.is_empty() {
+        return None;
+    }
+    let font: TextStyle = ("sans-serif", font_size(small) - 2).into();
+    let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
+    for l in labels {
+        text.push_line(l);
+    }
+    let (w, h) = text.estimate_dimension().ok()?;
+    Some((w + 30 + 20, h + 20))
+}
+
+/// A box in pixels of the panel's area: (left, top, right, bottom).
+type PixelBox = (f64, f64, f64, f64);
+
+/// The legend's box in a plotting area (`px`, `py` in pixels), 5 pixels in from `corner`.
+fn legend_box(
+    px: &std::ops::Range<i32>,
+    py: &std::ops::Range<i32>,
+    size: (i32, i32),
+    corner: Corner,
+) -> PixelBox {
+    let (lw, lh) = (size.0 as f64, size.1 as f64);
+    let left = match corner {
+        Corner::UpperLeft | Corner::LowerLeft => px.start as f64 + 5.0,
+        Corner::UpperRight | Corner::LowerRight => px.end as f64 - lw - 5.0,
+    };
+    let top = match corner {
+        Corner::UpperLeft | Corner::UpperRight => py.start as f64 + 5.0,
+        Corner::LowerLeft | Corner::LowerRight => py.end as f64 - lh - 5.0,
+    };
+    (left, top, left + lw, top + lh)
+}
+
+fn overlap(a: PixelBox, b: PixelBox) -> bool {
+    a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+}
+
+/// Where a panel of `w` x `h` pixels puts its legend and its inset so that neither hides a
+/// point of the main panel (spread bars included) nor the other: the requested corners if
+/// they are free, else the inset moves first (to the first free corner), then the legend;
+/// where no pair of corners is free the y axis is extended upwards (a decade at a time on a
+/// log axis, 40% on a linear one, at most 4 times). If the panel is too full for any of
+/// this, the placement that hides the fewest points, and their number.
+pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Layout {
     let ((x0, x1), (y0, mut y1)) = data_ranges(p);
     let (px, py) = plot_rect(w, h, p, small);
     let points: Vec<(f64, f64)> = p
@@ -311,60 +400,98 @@ pub fn place_inset(p: &Panel, w: u32, h: u32, small: bool) -> Option<(Corner, (f
         })
         .filter_map(|(x, y)| Some((tx(x, p.x_log)?, tx(y, p.y_log)?)))
         .collect();
-    let covered = |corner: Corner, y1: f64| {
-        let (l, t, iw, ih) = inset_box(w, h, corner);
-        // A symbol's radius of margin around the box.
-        let (l, t) = (l as f64 - 4.0, t as f64 - 4.0);
-        let (r, b) = (l + iw as f64 + 8.0, t + ih as f64 + 8.0);
+    // Points in a box with a symbol's radius of margin, on a y axis up to `y1`.
+    let covered = |b: PixelBox, y1: f64| {
+        let (l, t, r, bt) = (b.0 - 4.0, b.1 - 4.0, b.2 + 4.0, b.3 + 4.0);
         points
             .iter()
             .filter(|&&(x, y)| {
                 let sx = px.start as f64 + (x - x0) / (x1 - x0) * (px.end - px.start) as f64;
                 let sy = py.end as f64 - (y - y0) / (y1 - y0) * (py.end - py.start) as f64;
-                sx >= l && sx <= r && sy >= t && sy <= b
+                sx >= l && sx <= r && sy >= t && sy <= bt
             })
             .count()
     };
-    // Never the corner of the panel's own legend.
-    let legend = match p.legend {
-        Some(SeriesLabelPosition::UpperLeft) => Some(Corner::UpperLeft),
-        Some(SeriesLabelPosition::UpperRight) => Some(Corner::UpperRight),
-        Some(SeriesLabelPosition::LowerLeft) => Some(Corner::LowerLeft),
-        Some(SeriesLabelPosition::LowerRight) => Some(Corner::LowerRight),
-        _ => None,
+    let corners = |first: Corner| {
+        let mut v = vec![first];
+        for c in [
+            Corner::UpperLeft,
+            Corner::UpperRight,
+            Corner::LowerRight,
+            Corner::LowerLeft,
+        ] {
+            if c != first {
+                v.push(c);
+            }
+        }
+        v
     };
-    let order: Vec<Corner> = [
-        want,
-        Corner::UpperLeft,
-        Corner::UpperRight,
-        Corner::LowerRight,
-        Corner::LowerLeft,
-    ]
-    .into_iter()
-    .filter(|c| Some(*c) != legend)
-    .collect();
+    let legend = legend_size(p, small).map(|size| {
+        let want = Corner::from(p.legend.as_ref().expect("a legend has a position"));
+        (size, corners(want))
+    });
+    let inset = p.inset.as_ref().map(|(_, c)| corners(*c));
+    let inset_px = |c: Corner| {
+        let (l, t, iw, ih) = inset_box(w, h, c);
+        (l as f64, t as f64, (l + iw) as f64, (t + ih) as f64)
+    };
+    // Every pair of corners, in order of preference, with the points it hides.
+    let candidates = |y1: f64| {
+        let mut out: Vec<(Option<Corner>, Option<Corner>, usize)> = Vec::new();
+        let legends: Vec<Option<Corner>> = match &legend {
+            Some((_, cs)) => cs.iter().copied().map(Some).collect(),
+            None => vec![None],
+        };
+        for lc in legends {
+            let lbox = lc.map(|c| legend_box(&px, &py, legend.as_ref().expect("legend").0, c));
+            let insets: Vec<Option<Corner>> = match &inset {
+                Some(cs) => cs.iter().copied().map(Some).collect(),
+                None => vec![None],
+            };
+            for ic in insets {
+                let ibox = ic.map(inset_px);
+                if let (Some(a), Some(b)) = (lbox, ibox) {
+                    if overlap(a, b) {
+                        continue;
+                    }
+                }
+                let n = lbox.map_or(0, |b| covered(b, y1)) + ibox.map_or(0, |b| covered(b, y1));
+                out.push((lc, ic, n));
+            }
+        }
+        out
+    };
     for _ in 0..=4 {
-        if let Some(&c) = order.iter().find(|&&c| covered(c, y1) == 0) {
-            return Some((c, (y0, y1), 0));
+        if let Some(&(l, i, _)) = candidates(y1).iter().find(|c| c.2 == 0) {
+            return Layout {
+                legend: l,
+                inset: i,
+                y_top: y1,
+                covered: 0,
+            };
         }
         y1 += if p.y_log { 1.0 } else { 0.4 * (y1 - y0) };
     }
-    let best = order
-        .into_iter()
-        .min_by_key(|&c| covered(c, y1))
-        .expect("three corners at least");
-    Some((best, (y0, y1), covered(best, y1)))
+    let (l, i, n) = candidates(y1).into_iter().min_by_key(|c| c.2).unwrap_or((
+        legend.map(|(_, cs)| cs[0]),
+        inset.map(|cs| cs[0]),
+        0,
+    ));
+    Layout {
+        legend: l,
+        inset: i,
+        y_top: y1,
+        covered: n,
+    }
 }
 
 fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (w, h) = area.dim_in_pixel();
-    let ((x0, x1), (y0, mut y1)) = data_ranges(p);
-    let placed = place_inset(p, w, h, small);
-    if let Some((_, (_, top), _)) = placed {
-        y1 = top;
-    }
-    let font = if small { 11 } else { 15 };
+    let ((x0, x1), (y0, _)) = data_ranges(p);
+    let placed = layout(p, w, h, small);
+    let y1 = placed.y_top;
+    let font = font_size(small);
     let mut chart = builder(area, p, small)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
@@ -457,19 +584,17 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
             draw_symbols(&mut chart, m, &pts, r, col)?;
         }
     }
-    if let Some(pos) = &p.legend {
-        if p.curves.iter().any(|c| !c.label.is_empty()) {
-            chart
-                .configure_series_labels()
-                .position(pos.clone())
-                .label_font(("sans-serif", font - 2))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .draw()
-                .map_err(|x| e(&x))?;
-        }
+    if let Some(corner) = placed.legend {
+        chart
+            .configure_series_labels()
+            .position(position(corner))
+            .label_font(("sans-serif", font - 2))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .draw()
+            .map_err(|x| e(&x))?;
     }
-    if let (Some((inset, _)), Some((corner, _, _))) = (&p.inset, placed) {
+    if let (Some((inset, _)), Some(corner)) = (&p.inset, placed.inset) {
         let (left, top, iw, ih) = inset_box(w, h, corner);
         let sub = area.clone().shrink((left, top), (iw, ih));
         sub.fill(&WHITE).map_err(|x| e(&x))?;
@@ -600,30 +725,68 @@ mod tests {
         // A rising line: the upper-left corner is free and is kept.
         let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
         let p = panel_with_inset(rising, Corner::UpperLeft);
-        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
-        assert_eq!((c, covered), (Corner::UpperLeft, 0));
+        let l = layout(&p, 560, 420, false);
+        assert_eq!((l.inset, l.covered), (Some(Corner::UpperLeft), 0));
         // A falling line covers the upper left and lower right: another corner is chosen.
         let falling: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, 50.0 - i as f64)).collect();
         let p = panel_with_inset(falling, Corner::UpperLeft);
-        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
-        assert_eq!(covered, 0);
-        assert!(matches!(c, Corner::UpperRight | Corner::LowerLeft), "{c:?}");
+        let l = layout(&p, 560, 420, false);
+        assert_eq!(l.covered, 0);
+        assert!(
+            matches!(l.inset, Some(Corner::UpperRight | Corner::LowerLeft)),
+            "{l:?}"
+        );
         // Data everywhere: the y axis grows above the data until a corner is free.
         let grid: Vec<(f64, f64)> = (0..400)
             .map(|i| ((i % 20) as f64, (i / 20) as f64))
             .collect();
         let p = panel_with_inset(grid, Corner::LowerRight);
-        let (_, (_, top), covered) = place_inset(&p, 560, 420, false).unwrap();
-        assert_eq!(covered, 0);
+        let l = layout(&p, 560, 420, false);
+        assert_eq!(l.covered, 0);
         let ((_, _), (_, data_top)) = data_ranges(&p);
-        assert!(top > data_top, "{top} {data_top}");
+        assert!(l.y_top > data_top, "{} {data_top}", l.y_top);
         // The corner of the panel's own legend is never taken, even where it is free.
         let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
         let mut p = panel_with_inset(rising, Corner::LowerRight);
+        p.curves[0].label = "rising".into();
         p.legend = Some(SeriesLabelPosition::LowerRight);
-        let (c, _, covered) = place_inset(&p, 560, 420, false).unwrap();
-        assert_eq!(covered, 0);
-        assert_ne!(c, Corner::LowerRight);
+        let l = layout(&p, 560, 420, false);
+        assert_eq!(l.covered, 0);
+        assert_eq!(l.legend, Some(Corner::LowerRight));
+        assert_ne!(l.inset, Some(Corner::LowerRight));
+    }
+
+    #[test]
+    fn a_legend_moves_off_the_data() {
+        // A falling line through the upper left: the legend asked there goes elsewhere.
+        let falling: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, 50.0 - i as f64)).collect();
+        let mut p = Panel {
+            curves: vec![Curve {
+                label: "a long label for a falling line".into(),
+                points: falling,
+                ..Curve::default()
+            }],
+            legend: Some(SeriesLabelPosition::UpperLeft),
+            ..Panel::default()
+        };
+        let l = layout(&p, 560, 420, false);
+        assert_eq!(l.covered, 0);
+        assert!(
+            matches!(l.legend, Some(Corner::UpperRight | Corner::LowerLeft)),
+            "{l:?}"
+        );
+        // Its box is where plotters draws it: at the requested corner of a free panel the
+        // drawn SVG's legend rectangle starts 5 pixels in from the plotting area.
+        p.curves[0].points = vec![(0.0, 0.0), (1.0, 0.0)];
+        let (px, py) = plot_rect(560, 420, &p, false);
+        let size = legend_size(&p, false).unwrap();
+        let b = legend_box(&px, &py, size, Corner::UpperLeft);
+        let svg = draw(&[p.clone()], 1, (560, 420)).unwrap();
+        let rect = format!(
+            r#"<rect x="{}" y="{}" width="{}" height="{}""#,
+            b.0, b.1, size.0, size.1
+        );
+        assert!(svg.contains(&rect), "{rect} not in {svg}");
     }
 
     #[test]

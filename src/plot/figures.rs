@@ -6,7 +6,7 @@
 //! caption counts the points that lost one. Values a log axis cannot show are left out
 //! (counted in the caption).
 
-use super::chart::{draw, place_inset, Corner, Curve, Marker, Panel};
+use super::chart::{draw, layout, Corner, Curve, Marker, Panel};
 use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 use plotters::prelude::SeriesLabelPosition;
@@ -19,7 +19,7 @@ pub struct Point<'a> {
 }
 
 /// What a caption says after the number of points an inset covers, where it covers any.
-pub const HIDDEN_BY_INSET: &str = "points of the main panels lie under an inset";
+pub const HIDDEN_BY_INSET: &str = "points of the main panels lie under an inset or a legend";
 
 /// A drawn figure.
 pub struct Drawn {
@@ -179,8 +179,7 @@ impl Builder {
         }
         let hidden: usize = panels
             .iter()
-            .filter_map(|p| place_inset(p, size.0, size.1, false))
-            .map(|(_, _, covered)| covered)
+            .map(|p| layout(p, size.0, size.1, false).covered)
             .sum();
         if hidden > 0 {
             caption.push_str(&format!(
