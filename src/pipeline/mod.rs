@@ -113,7 +113,8 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                 }
             }
         }
-        // Longest first (the largest networks), which shortens the stage on several jobs.
+        // Longest first (the largest networks, the most steps), which shortens the stage on
+        // several jobs.
         todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
         let cached = ids.len() - todo.len();
         if !ids.is_empty() {
@@ -126,7 +127,10 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             ));
         }
         let next = AtomicUsize::new(0);
-        let done = AtomicUsize::new(0);
+        // Finished artifacts and their summed cost, for the ETA: the stage's remaining cost
+        // at the rate measured so far.
+        let done = Mutex::new((0usize, 0.0f64));
+        let stage_cost: f64 = todo.iter().map(|&i| plan.tasks[i].cost).sum();
         let results: Mutex<Vec<(usize, Result<Manifest, String>, f64)>> = Mutex::new(Vec::new());
         let stage_t0 = Instant::now();
         let inputs_of = |t: &Task| -> Vec<(PathBuf, Manifest)> {
@@ -153,9 +157,15 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                     let started = Instant::now();
                     let r = build_task(t, inputs, store, log);
                     let secs = started.elapsed().as_secs_f64();
-                    let finished = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    let (finished, done_cost) = {
+                        let mut d = done.lock().expect("no panics while held");
+                        d.0 += 1;
+                        d.1 += t.cost;
+                        *d
+                    };
                     let left = prepared.len() - finished;
-                    let eta = stage_t0.elapsed().as_secs_f64() / finished as f64 * left as f64;
+                    let eta = stage_t0.elapsed().as_secs_f64() * (stage_cost - done_cost).max(0.0)
+                        / done_cost.max(f64::MIN_POSITIVE);
                     match &r {
                         Ok(m) => log(&format!(
                             "[{} {finished}/{}] {}: {} in {secs:.1} s{}",

@@ -185,7 +185,8 @@ pub struct Task {
     pub work: Work,
     /// Figures that need this artifact.
     pub figures: Vec<String>,
-    /// Rough relative cost, for scheduling only: degrees of freedom ~ (W/L)^2 (L/l_c)^2.
+    /// Rough relative cost, for the order of the work and the progress lines' ETA only:
+    /// degrees of freedom ~ (W/L)^2 (L/l_c)^2, times the strain steps from a shear run on.
     pub cost: f64,
 }
 
@@ -223,12 +224,14 @@ impl Plan {
         work: Work,
         figure: &str,
     ) -> usize {
+        let inherited = inputs
+            .iter()
+            .map(|&i| self.tasks[i].cost)
+            .fold(0.0, f64::max);
         let cost = match &work {
             Work::Generate(g) => (g.width / g.length * g.density).powi(2),
-            _ => inputs
-                .iter()
-                .map(|&i| self.tasks[i].cost)
-                .fold(0.0, f64::max),
+            Work::Shear(spec) => inherited * spec.params.steps as f64,
+            _ => inherited,
         };
         let input_keys: Vec<String> = inputs.iter().map(|&i| self.tasks[i].key.clone()).collect();
         let key = artifact_key(stage.name(), stage.version(), &params, &input_keys);
