@@ -33,6 +33,18 @@ impl Estimate {
             n: m.g0_count,
         })
     }
+    /// Observable `name` of a series at strain `gamma` (None where no network has it there).
+    pub(crate) fn at(s: &Series, name: &str, gamma: f64) -> Option<Estimate> {
+        let r = s.rows.iter().find(|r| r.gamma == gamma)?;
+        Estimate::of(r, col(name))
+    }
+    /// "1.806 +/- 0.041 (8 networks)"; "1.806 (1 network)" without a standard error.
+    pub(crate) fn show(&self) -> String {
+        match self.se {
+            Some(se) => format!("{:.3} +/- {se:.3} ({})", self.mean, networks(self.n)),
+            None => format!("{:.3} ({})", self.mean, networks(self.n)),
+        }
+    }
     pub(crate) fn abs(self) -> Estimate {
         Estimate {
             mean: self.mean.abs(),
@@ -143,7 +155,17 @@ impl Tally {
 
 /// "1 network per point", "4 networks per point".
 pub(crate) fn per_point(n: usize) -> String {
-    format!("{n} network{} per point", if n == 1 { "" } else { "s" })
+    format!("{} per point", networks(n))
+}
+
+/// "1 network", "4 networks".
+pub(crate) fn networks(n: usize) -> String {
+    format!("{n} network{}", if n == 1 { "" } else { "s" })
+}
+
+/// The largest number of networks behind any of `series`' points.
+pub(crate) fn most_networks(series: &[&Series]) -> usize {
+    series.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0)
 }
 
 pub(crate) fn needed_text(n: usize) -> String {
@@ -166,7 +188,18 @@ pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<(E
         .iter()
         .filter_map(|r| Some((r.gamma, Estimate::of(r, c)?)))
         .collect();
-    let i = pts.iter().position(|p| p.1.mean >= level)?;
+    crossing(&pts, level, true)
+}
+
+/// As [`crossing_estimate`], on (gamma, estimate) points, reaching `level` from below
+/// (`upward`) or from above.
+pub(crate) fn crossing(
+    pts: &[(f64, Estimate)],
+    level: f64,
+    upward: bool,
+) -> Option<(Estimate, bool)> {
+    let reached = |y: f64| if upward { y >= level } else { y <= level };
+    let i = pts.iter().position(|p| reached(p.1.mean))?;
     let n = pts[i].1.n;
     if i == 0 {
         // Reached at the first strain (censored): no slope to propagate through.

@@ -363,3 +363,81 @@ fn the_finite_size_scale_of_an_ensemble_mean_shrinks_as_one_over_sqrt_n() {
     let (b1, b4) = (d.finite_size(&one), d.finite_size(&four));
     assert!((b1 / b4 - 2.0).abs() < 1e-12, "{b1} {b4}");
 }
+
+#[test]
+fn the_slope_error_is_the_propagated_error_of_the_means() {
+    // The slope is linear in ln y: its standard error must equal the root sum of squares of
+    // the slope's changes when each mean alone moves by its standard error (to first order).
+    let est = |mean: f64, se: f64| Estimate {
+        mean,
+        se: Some(se),
+        n: 8,
+    };
+    let p = vec![
+        (1e-7, est(0.45, 0.02)),
+        (1e-6, est(0.44, 0.01)),
+        (1e-5, est(0.43, 0.03)),
+        (1e-4, est(0.46, 0.005)),
+    ];
+    let means = |q: &[(f64, Estimate)]| -> Vec<(f64, f64)> {
+        q.iter().map(|(x, e)| (*x, e.mean)).collect()
+    };
+    let s0 = claims::log_slope(&means(&p));
+    let mut var = 0.0;
+    for i in 0..p.len() {
+        let h = 1e-6 * p[i].1.se.unwrap();
+        let mut q = p.clone();
+        q[i].1.mean += h;
+        let ds = (claims::log_slope(&means(&q)) - s0) / h;
+        var += (ds * p[i].1.se.unwrap()).powi(2);
+    }
+    let se = claims::log_slope_se(&p).unwrap();
+    assert!(
+        (se - var.sqrt()).abs() < 1e-5 * se,
+        "{se} against {}",
+        var.sqrt()
+    );
+    // One network per point: no error to propagate.
+    let single: Vec<(f64, Estimate)> = p
+        .iter()
+        .map(|(x, e)| {
+            (
+                *x,
+                Estimate {
+                    se: None,
+                    n: 1,
+                    ..*e
+                },
+            )
+        })
+        .collect();
+    assert_eq!(claims::log_slope_se(&single), None);
+    assert_eq!(single[0].1.show(), "0.450 (1 network)");
+    assert_eq!(p[0].1.show(), "0.450 +/- 0.020 (8 networks)");
+}
+
+#[test]
+fn a_falling_crossing_has_the_error_of_its_bracketing_values_through_the_slope() {
+    // B falls linearly in ln gamma from 1 by 0.05 per unit: it reaches 0.9 at ln gamma = 2,
+    // between the points at 1.5 and 2.5 (t = 1/2), with error (0.01 + 0.03)/2 / 0.05 = 0.4.
+    let pts: Vec<(f64, Estimate)> = [0.0, 1.5, 2.5, 3.5]
+        .iter()
+        .zip([0.0, 0.01, 0.03, 0.0])
+        .map(|(&l, se)| {
+            (
+                f64::exp(l),
+                Estimate {
+                    mean: 1.0 - 0.05 * l,
+                    se: Some(se),
+                    n: 4,
+                },
+            )
+        })
+        .collect();
+    let (e, censored) = crossing(&pts, 0.9, false).unwrap();
+    assert!(!censored);
+    assert!((e.mean - 2.0).abs() < 1e-12, "{}", e.mean);
+    assert!((e.se.unwrap() - 0.4).abs() < 1e-12, "{:?}", e.se);
+    // Upward, the same points never reach 1.1.
+    assert!(crossing(&pts, 1.1, true).is_none());
+}

@@ -119,9 +119,9 @@ pub(crate) fn claim2(d: &Data) -> Claim {
         };
         in_range &= (1.0 / ORDER_OF..=ORDER_OF).contains(&peak);
         parts.push(format!(
-            "kappa {}: {:.3} at gamma {}",
+            "kappa {}: {} at gamma {}",
             k(s.meta.kappa),
-            peak,
+            Estimate::at(s, "neg_ratio", gp).map_or(format!("{peak:.3}"), |e| e.show()),
             g(gp)
         ));
     }
@@ -272,5 +272,13 @@ pub(crate) fn claim11(d: &Data) -> Claim {
         ));
     }
     parts.push(d.finite_size_source());
-    j.verdict(parts.join("; "), ok)
+    let mirrored: Vec<&Series> = ms.iter().flat_map(|(_, p, m)| [*p, *m]).collect();
+    j.verdict(
+        format!(
+            "{}: {}",
+            per_point(most_networks(&mirrored)),
+            parts.join("; ")
+        ),
+        ok,
+    )
 }

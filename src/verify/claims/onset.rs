@@ -37,18 +37,49 @@ pub(crate) fn claim8(d: &Data) -> Claim {
             _ => None,
         };
         ok &= sep.is_some_and(|x| x.abs() <= COINCIDE_DECADES);
+        // The separation's standard error, in decades, from those of the two onsets (in
+        // ln gamma, as claim 10's; K's deviation from G0 taking the error of K alone).
+        let rows = |name: &str, f: &dyn Fn(f64) -> f64| -> Vec<(f64, Estimate)> {
+            let c = col(name);
+            s.rows
+                .iter()
+                .filter_map(|r| {
+                    let e = Estimate::of(r, c)?;
+                    Some((
+                        r.gamma,
+                        Estimate {
+                            mean: f(e.mean),
+                            se: e.se.map(|x| f(e.mean + x) - f(e.mean)).map(f64::abs),
+                            ..e
+                        },
+                    ))
+                })
+                .collect()
+        };
+        let se_b = crossing(&rows("b", &|v| v), 1.0 - ONSET_CHANGE, false).and_then(|c| c.0.se);
+        let se_k = s.meta.g0_mean.and_then(|g0| {
+            crossing(&rows("k", &|v| (v / g0 - 1.0).abs()), ONSET_CHANGE, true).and_then(|c| c.0.se)
+        });
+        let se = match (se_b, se_k) {
+            (Some(a), Some(b)) => Some(a.hypot(b) / std::f64::consts::LN_10),
+            _ => None,
+        };
         parts.push(format!(
             "kappa {}: B at {}, K at {}{}",
             k(s.meta.kappa),
             gb.map_or("never".into(), g),
             gk.map_or("never".into(), g),
-            sep.map_or(String::new(), |x| format!(" ({x:+.2} decades)"))
+            sep.map_or(String::new(), |x| match se {
+                Some(e) => format!(" ({x:+.2} +/- {e:.2} decades)"),
+                None => format!(" ({x:+.2} decades)"),
+            })
         ));
     }
     j.verdict(
         format!(
-            "L/l_c = {}: {}",
+            "L/l_c = {}, {}: {}",
             curves[0].meta.target_density,
+            per_point(most_networks(&curves)),
             parts.join("; ")
         ),
         ok,
@@ -103,7 +134,8 @@ pub(crate) fn claim9(d: &Data) -> Claim {
             after.map_or("no overlap".into(), |a| format!("{a:.3}"))
         ));
     }
-    j.verdict(parts.join("; "), ok)
+    let n = most_networks(&kap).max(most_networks(&dens));
+    j.verdict(format!("{}: {}", per_point(n), parts.join("; ")), ok)
 }
 
 pub(crate) fn claim10(d: &Data) -> Claim {
@@ -207,7 +239,8 @@ pub(crate) fn claim12(d: &Data) -> Claim {
     let before = pairwise_spread(&curves(&|m| m.kappa));
     let after = pairwise_spread(&curves(&crate::collapse::hlm_lambda_over_length));
     let measured = format!(
-        "spread {} against kappa, {} against lambda/L (L/l_c = {})",
+        "{}: spread {} against kappa, {} against lambda/L (L/l_c = {})",
+        per_point(most_networks(&hlm)),
         before.map_or("no overlap".into(), |b| format!("{b:.3}")),
         after.map_or("no overlap".into(), |a| format!("{a:.3}")),
         densities

@@ -166,7 +166,10 @@ pub(crate) fn claim5(d: &Data) -> Claim {
     };
     j.parts(
         format!(
-            "end of sigma_N ~ gamma^2 / sigma_S ~ gamma from gamma {}: {}",
+            "{}: end of sigma_N ~ gamma^2 / sigma_S ~ gamma from gamma {}: {}",
+            per_point(most_networks(
+                &ms.iter().flat_map(|(_, p, m)| [*p, *m]).collect::<Vec<_>>()
+            )),
             g(start),
             ends.iter()
                 .rev()
