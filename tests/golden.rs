@@ -95,11 +95,11 @@ fn quick_profile_observables() {
         }
         let m = m.as_ref().unwrap();
         let dir = store.dir(t.stage.name(), &m.key);
-        // No inset hides a point of its main panel (the caption would say how many).
+        // No inset or legend hides a point of its main panel (the caption would say how many).
         for name in m.outputs.keys().filter(|f| f.ends_with(".md")) {
             let caption = std::fs::read_to_string(dir.join(name)).unwrap();
             assert!(
-                !caption.contains(mikado::plot::figures::HIDDEN_BY_INSET),
+                !caption.contains(mikado::plot::figures::HIDDEN_POINTS),
                 "{name}: {caption}"
             );
         }

@@ -127,12 +127,12 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             ));
         }
         let next = AtomicUsize::new(0);
-        // Finished artifacts and their summed cost, for the ETA: the stage's remaining cost
-        // at the rate measured so far.
-        let done = Mutex::new((0usize, 0.0f64));
+        // Finished artifacts, their summed cost and their summed seconds, for the ETA: the
+        // stage's remaining cost at the seconds per cost measured so far, over the jobs.
+        let done = Mutex::new((0usize, 0.0f64, 0.0f64));
+        let workers = jobs.max(1).min(todo.len().max(1));
         let stage_cost: f64 = todo.iter().map(|&i| plan.tasks[i].cost).sum();
         let results: Mutex<Vec<(usize, Result<Manifest, String>, f64)>> = Mutex::new(Vec::new());
-        let stage_t0 = Instant::now();
         let inputs_of = |t: &Task| -> Vec<(PathBuf, Manifest)> {
             t.inputs
                 .iter()
@@ -147,7 +147,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             .map(|&i| (i, inputs_of(&plan.tasks[i])))
             .collect();
         std::thread::scope(|s| {
-            for _ in 0..jobs.max(1).min(prepared.len().max(1)) {
+            for _ in 0..workers {
                 s.spawn(|| loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some((i, inputs)) = prepared.get(k) else {
@@ -157,15 +157,17 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                     let started = Instant::now();
                     let r = build_task(t, inputs, store, log);
                     let secs = started.elapsed().as_secs_f64();
-                    let (finished, done_cost) = {
+                    let (finished, done_cost, done_secs) = {
                         let mut d = done.lock().expect("no panics while held");
                         d.0 += 1;
                         d.1 += t.cost;
+                        d.2 += secs;
                         *d
                     };
                     let left = prepared.len() - finished;
-                    let eta = stage_t0.elapsed().as_secs_f64() * (stage_cost - done_cost).max(0.0)
-                        / done_cost.max(f64::MIN_POSITIVE);
+                    let eta = (stage_cost - done_cost).max(0.0) * done_secs
+                        / done_cost.max(f64::MIN_POSITIVE)
+                        / workers as f64;
                     match &r {
                         Ok(m) => log(&format!(
                             "[{} {finished}/{}] {}: {} in {secs:.1} s{}",

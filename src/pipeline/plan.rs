@@ -186,7 +186,8 @@ pub struct Task {
     /// Figures that need this artifact.
     pub figures: Vec<String>,
     /// Rough relative cost, for the order of the work and the progress lines' ETA only:
-    /// degrees of freedom ~ (W/L)^2 (L/l_c)^2, times the strain steps from a shear run on.
+    /// degrees of freedom ~ (W/L)^2 (L/l_c)^2 of the network, times the strain steps for a
+    /// shear run and the artifacts built from it (a benchmark keeps its network's).
     pub cost: f64,
 }
 

@@ -68,8 +68,8 @@ pub struct Panel {
     pub y_log: bool,
     pub curves: Vec<Curve>,
     pub inset: Option<(Box<Panel>, Corner)>,
-    /// Where the legend goes (None: no legend).
-    pub legend: Option<SeriesLabelPosition>,
+    /// The corner the legend prefers (None: no legend); `layout` moves it off the data.
+    pub legend: Option<Corner>,
 }
 
 const PALETTE: [RGBColor; 9] = [
@@ -304,17 +304,6 @@ pub struct Layout {
     pub covered: usize,
 }
 
-impl From<&SeriesLabelPosition> for Corner {
-    fn from(p: &SeriesLabelPosition) -> Corner {
-        match p {
-            SeriesLabelPosition::UpperRight => Corner::UpperRight,
-            SeriesLabelPosition::LowerLeft => Corner::LowerLeft,
-            SeriesLabelPosition::LowerRight => Corner::LowerRight,
-            _ => Corner::UpperLeft,
-        }
-    }
-}
-
 fn position(c: Corner) -> SeriesLabelPosition {
     match c {
         Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
@@ -335,7 +324,7 @@ fn font_size(small: bool) -> u32 {
 
 /// The legend's size in pixels, as plotters lays it out: the text block of the labels, the
 /// symbol area (30) and a margin (10) on every side.
-fn legend_size(p: &Panel, small: bool) -> Option<(i32, i32)> {
+fn legend_size(p: &Panel, small: bool) -> Result<Option<(i32, i32)>, String> {
     let labels: Vec<&str> = p
         .curves
         .iter()
@@ -343,15 +332,17 @@ fn legend_size(p: &Panel, small: bool) -> Option<(i32, i32)> {
         .map(|c| c.label.as_str())
         .collect();
     if p.legend.is_none() || labels.is_empty() {
-        return None;
+        return Ok(None);
     }
     let font: TextStyle = ("sans-serif", font_size(small) - 2).into();
     let mut text = MultiLineText::<_, &str>::new((0, 0), &font);
     for l in labels {
         text.push_line(l);
     }
-    let (w, h) = text.estimate_dimension().ok()?;
-    Some((w + 30 + 20, h + 20))
+    let (w, h) = text
+        .estimate_dimension()
+        .map_err(|e| format!("legend text: {e}"))?;
+    Ok(Some((w + 30 + 20, h + 20)))
 }
 
 /// A box in pixels of the panel's area: (left, top, right, bottom).
@@ -386,7 +377,7 @@ fn overlap(a: PixelBox, b: PixelBox) -> bool {
 /// where no pair of corners is free the y axis is extended upwards (a decade at a time on a
 /// log axis, 40% on a linear one, at most 4 times). If the panel is too full for any of
 /// this, the placement that hides the fewest points, and their number.
-pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Layout {
+pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, String> {
     let ((x0, x1), (y0, mut y1)) = data_ranges(p);
     let (px, py) = plot_rect(w, h, p, small);
     let points: Vec<(f64, f64)> = p
@@ -426,8 +417,8 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Layout {
         }
         v
     };
-    let legend = legend_size(p, small).map(|size| {
-        let want = Corner::from(p.legend.as_ref().expect("a legend has a position"));
+    let legend = legend_size(p, small)?.map(|size| {
+        let want = p.legend.expect("a legend has a corner");
         (size, corners(want))
     });
     let inset = p.inset.as_ref().map(|(_, c)| corners(*c));
@@ -461,35 +452,46 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Layout {
         }
         out
     };
-    for _ in 0..=4 {
+    for extended in 0..=4 {
         if let Some(&(l, i, _)) = candidates(y1).iter().find(|c| c.2 == 0) {
-            return Layout {
+            return Ok(Layout {
                 legend: l,
                 inset: i,
                 y_top: y1,
                 covered: 0,
-            };
+            });
         }
-        y1 += if p.y_log { 1.0 } else { 0.4 * (y1 - y0) };
+        if extended < 4 {
+            y1 += if p.y_log { 1.0 } else { 0.4 * (y1 - y0) };
+        }
     }
-    let (l, i, n) = candidates(y1).into_iter().min_by_key(|c| c.2).unwrap_or((
-        legend.map(|(_, cs)| cs[0]),
-        inset.map(|cs| cs[0]),
-        0,
-    ));
-    Layout {
+    // The fewest points hidden; where every pair overlaps, the preferred corners, and the
+    // points under both boxes.
+    let (l, i, n) = candidates(y1)
+        .into_iter()
+        .min_by_key(|c| c.2)
+        .unwrap_or_else(|| {
+            let l = legend
+                .as_ref()
+                .map(|(size, cs)| (cs[0], legend_box(&px, &py, *size, cs[0])));
+            let i = inset.as_ref().map(|cs| cs[0]);
+            let n =
+                l.map_or(0, |(_, b)| covered(b, y1)) + i.map_or(0, |c| covered(inset_px(c), y1));
+            (l.map(|x| x.0), i, n)
+        });
+    Ok(Layout {
         legend: l,
         inset: i,
         y_top: y1,
         covered: n,
-    }
+    })
 }
 
 fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (w, h) = area.dim_in_pixel();
     let ((x0, x1), (y0, _)) = data_ranges(p);
-    let placed = layout(p, w, h, small);
+    let placed = layout(p, w, h, small)?;
     let y1 = placed.y_top;
     let font = font_size(small);
     let mut chart = builder(area, p, small)
@@ -725,12 +727,12 @@ mod tests {
         // A rising line: the upper-left corner is free and is kept.
         let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
         let p = panel_with_inset(rising, Corner::UpperLeft);
-        let l = layout(&p, 560, 420, false);
+        let l = layout(&p, 560, 420, false).unwrap();
         assert_eq!((l.inset, l.covered), (Some(Corner::UpperLeft), 0));
         // A falling line covers the upper left and lower right: another corner is chosen.
         let falling: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, 50.0 - i as f64)).collect();
         let p = panel_with_inset(falling, Corner::UpperLeft);
-        let l = layout(&p, 560, 420, false);
+        let l = layout(&p, 560, 420, false).unwrap();
         assert_eq!(l.covered, 0);
         assert!(
             matches!(l.inset, Some(Corner::UpperRight | Corner::LowerLeft)),
@@ -741,7 +743,7 @@ mod tests {
             .map(|i| ((i % 20) as f64, (i / 20) as f64))
             .collect();
         let p = panel_with_inset(grid, Corner::LowerRight);
-        let l = layout(&p, 560, 420, false);
+        let l = layout(&p, 560, 420, false).unwrap();
         assert_eq!(l.covered, 0);
         let ((_, _), (_, data_top)) = data_ranges(&p);
         assert!(l.y_top > data_top, "{} {data_top}", l.y_top);
@@ -749,8 +751,8 @@ mod tests {
         let rising: Vec<(f64, f64)> = (0..50).map(|i| (i as f64, i as f64)).collect();
         let mut p = panel_with_inset(rising, Corner::LowerRight);
         p.curves[0].label = "rising".into();
-        p.legend = Some(SeriesLabelPosition::LowerRight);
-        let l = layout(&p, 560, 420, false);
+        p.legend = Some(Corner::LowerRight);
+        let l = layout(&p, 560, 420, false).unwrap();
         assert_eq!(l.covered, 0);
         assert_eq!(l.legend, Some(Corner::LowerRight));
         assert_ne!(l.inset, Some(Corner::LowerRight));
@@ -766,10 +768,10 @@ mod tests {
                 points: falling,
                 ..Curve::default()
             }],
-            legend: Some(SeriesLabelPosition::UpperLeft),
+            legend: Some(Corner::UpperLeft),
             ..Panel::default()
         };
-        let l = layout(&p, 560, 420, false);
+        let l = layout(&p, 560, 420, false).unwrap();
         assert_eq!(l.covered, 0);
         assert!(
             matches!(l.legend, Some(Corner::UpperRight | Corner::LowerLeft)),
@@ -779,7 +781,7 @@ mod tests {
         // drawn SVG's legend rectangle starts 5 pixels in from the plotting area.
         p.curves[0].points = vec![(0.0, 0.0), (1.0, 0.0)];
         let (px, py) = plot_rect(560, 420, &p, false);
-        let size = legend_size(&p, false).unwrap();
+        let size = legend_size(&p, false).unwrap().unwrap();
         let b = legend_box(&px, &py, size, Corner::UpperLeft);
         let svg = draw(&[p.clone()], 1, (560, 420)).unwrap();
         let rect = format!(
@@ -800,7 +802,7 @@ mod tests {
                 points: vec![(1e-3, 1e-4), (1e-1, 1e-2)],
                 ..Curve::default()
             }],
-            legend: Some(SeriesLabelPosition::UpperLeft),
+            legend: Some(Corner::UpperLeft),
             ..Panel::default()
         };
         let svg = draw(&[p], 1, (400, 300)).unwrap();

@@ -4,10 +4,9 @@
 //! the curves of all densities fall on one, the crossover from bending-dominated (G0 ~ kappa)
 //! to affine (G0 -> G_AFF) response is set by lambda/L alone (claim 12).
 
-use super::chart::{Curve, Marker, Panel};
+use super::chart::{Corner, Curve, Marker, Panel};
 use super::figures::{networks, role, Builder, Drawn, Point};
 use crate::collapse::hlm_lambda_over_length;
-use plotters::prelude::SeriesLabelPosition;
 
 /// Fig. 7 from the small-strain series (role "hlm").
 pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
@@ -49,7 +48,7 @@ pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
             y_log: true,
             curves,
             inset: None,
-            legend: (panel == "a").then_some(SeriesLabelPosition::LowerRight),
+            legend: (panel == "a").then_some(Corner::LowerRight),
         });
     }
     let caption = format!(

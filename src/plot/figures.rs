@@ -9,7 +9,6 @@
 use super::chart::{draw, layout, Corner, Curve, Marker, Panel};
 use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
-use plotters::prelude::SeriesLabelPosition;
 
 /// One point of a figure (a density and kappa over the profile's seeds) and its series.
 pub struct Point<'a> {
@@ -18,8 +17,8 @@ pub struct Point<'a> {
     pub rows: &'a [SeriesRow],
 }
 
-/// What a caption says after the number of points an inset covers, where it covers any.
-pub const HIDDEN_BY_INSET: &str = "points of the main panels lie under an inset or a legend";
+/// What a caption says after the number of points an inset or a legend covers, where they cover any.
+pub const HIDDEN_POINTS: &str = "points of the main panels lie under an inset or a legend";
 
 /// A drawn figure.
 pub struct Drawn {
@@ -177,13 +176,13 @@ impl Builder {
                 self.short
             ));
         }
-        let hidden: usize = panels
-            .iter()
-            .map(|p| layout(p, size.0, size.1, false).covered)
-            .sum();
+        let mut hidden = 0;
+        for p in panels {
+            hidden += layout(p, size.0, size.1, false)?.covered;
+        }
         if hidden > 0 {
             caption.push_str(&format!(
-                "\n\n{hidden} {HIDDEN_BY_INSET} (the panels are too full for any placement)."
+                "\n\n{hidden} {HIDDEN_POINTS} (the panels are too full for any placement)."
             ));
         }
         Ok(Drawn {
@@ -265,7 +264,7 @@ pub fn fig2(points: &[Point]) -> Result<Drawn, String> {
         y_log: true,
         curves,
         inset: None,
-        legend: Some(SeriesLabelPosition::LowerRight),
+        legend: Some(Corner::LowerRight),
     };
     let caption = format!(
         "Fig. 2. sigma_S (solid) and -sigma_N (dashed) against gamma, one colour per kappa. Networks: {}. Tests: sigma_N < 0 and |sigma_N| ~ sigma_S (claims 1, 2); sigma_S rises and |sigma_N| falls with kappa at fixed strain (claim 3).",
@@ -334,7 +333,7 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
         x_log: true,
         y_log: true,
         curves: g0_curves,
-        legend: Some(SeriesLabelPosition::LowerRight),
+        legend: Some(Corner::LowerRight),
         ..Panel::default()
     };
     let pa = Panel {
@@ -345,7 +344,7 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
         y_log: true,
         curves: a_curves,
         inset: Some((Box::new(inset_a), Corner::UpperLeft)),
-        legend: Some(SeriesLabelPosition::LowerRight),
+        legend: Some(Corner::LowerRight),
     };
     let pb = Panel {
         title: "(b) -sigma_N/sigma_S; inset vs sigma_S/kappa".into(),
@@ -365,7 +364,7 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
             }),
             Corner::LowerRight,
         )),
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(Corner::UpperLeft),
     };
     let pc = Panel {
         title: "(c) B; inset vs sigma_S/kappa".into(),
@@ -385,7 +384,7 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
             }),
             Corner::UpperRight,
         )),
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(Corner::UpperLeft),
     };
     let d_main: Vec<Curve> = buck
         .iter()
@@ -442,7 +441,7 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
             }),
             Corner::UpperRight,
         )),
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(Corner::UpperLeft),
     };
     let caption = format!(
         "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (small-strain runs). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
@@ -482,7 +481,7 @@ pub fn fig4(points: &[Point]) -> Result<Drawn, String> {
         y_log: true,
         curves,
         inset: None,
-        legend: Some(SeriesLabelPosition::LowerRight),
+        legend: Some(Corner::LowerRight),
     };
     let caption = format!(
         "Fig. 4. -sigma_N/G_AFF against sigma_S/G_AFF, one curve per kappa. Networks: {}. Tests: sigma_N ~ sigma_S^2 for stiff filaments over a wide initial range, shrinking as kappa decreases (claim 5).",
@@ -548,12 +547,12 @@ pub fn fig5(points: &[Point]) -> Result<Drawn, String> {
                 x_log: true,
                 y_log: true,
                 curves: inset_curves,
-                legend: Some(SeriesLabelPosition::LowerRight),
+                legend: Some(Corner::LowerRight),
                 ..Panel::default()
             }),
             Corner::LowerRight,
         )),
-        legend: Some(SeriesLabelPosition::UpperLeft),
+        legend: Some(Corner::UpperLeft),
     };
     let caption = format!(
         "Fig. 5. -sigma_N/sigma_S against gamma, one curve per kappa; inset one kappa, several densities. Networks: {}. Inset: {}. Tests: the peak grows and moves to smaller strain as kappa decreases (claim 6); weak kappa dependence at large strain (claim 7); onset strain against density (claim 10).",

@@ -163,9 +163,17 @@ pub(crate) fn networks(n: usize) -> String {
     format!("{n} network{}", if n == 1 { "" } else { "s" })
 }
 
-/// The largest number of networks behind any of `series`' points.
-pub(crate) fn most_networks(series: &[&Series]) -> usize {
-    series.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0)
+/// "8 networks per point", or "4 to 8 networks per point" where `series` (a claim's
+/// points) rest on different numbers of networks (the profile's `dense` runs). A point
+/// where a network did not converge has fewer; the claims' data files count those.
+pub(crate) fn networks_per_point(series: &[&Series]) -> String {
+    let n = series.iter().map(|s| s.meta.seeds.len());
+    let (lo, hi) = (n.clone().min().unwrap_or(0), n.max().unwrap_or(0));
+    if lo == hi {
+        per_point(hi)
+    } else {
+        format!("{lo} to {hi} networks per point")
+    }
 }
 
 pub(crate) fn needed_text(n: usize) -> String {

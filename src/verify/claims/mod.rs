@@ -7,5 +7,7 @@ mod small_strain;
 
 pub(crate) use normal_stress::{claim1, claim11, claim2, claim3};
 pub(crate) use onset::{claim10, claim12, claim8, claim9};
-pub(crate) use ratio::{claim6, claim7, log_slope, log_slope_se};
+pub(crate) use ratio::{claim6, claim7};
+#[cfg(test)]
+pub(crate) use ratio::{log_slope, log_slope_se};
 pub(crate) use small_strain::{claim4, claim5};

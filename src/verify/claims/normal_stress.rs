@@ -46,11 +46,11 @@ pub(crate) fn claim1(d: &Data) -> Claim {
             even_pos += usize::from(r[3] >= 0.0);
         }
     }
-    let networks = full.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
+    let networks = networks_per_point(&full);
     let mut measured = format!(
         "{} curves, {}: sigma_N >= 0 at {positives} of {total} strains",
         full.len(),
-        per_point(networks)
+        networks
     );
     if let Some((r, b, s)) = worst {
         measured.push_str(&format!(
@@ -206,13 +206,13 @@ pub(crate) fn claim3(d: &Data) -> Claim {
         (Some(a), Some(b)) => format!(" (opposite at gamma {} to {})", g(*a), g(*b)),
         _ => String::new(),
     };
-    let networks = curves.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
+    let networks = networks_per_point(&curves);
     let measured = format!(
         "L/l_c = {}, kappa {} to {}, {}: sigma_S order at {s_strains} strains: {}{}; |sigma_N| order at {n_strains} strains: {}{}",
         curves[0].meta.target_density,
         k(curves[0].meta.kappa),
         k(curves[curves.len() - 1].meta.kappa),
-        per_point(networks),
+        networks,
         ts.describe(),
         range(&s_fail),
         tn.describe(),
@@ -274,11 +274,7 @@ pub(crate) fn claim11(d: &Data) -> Claim {
     parts.push(d.finite_size_source());
     let mirrored: Vec<&Series> = ms.iter().flat_map(|(_, p, m)| [*p, *m]).collect();
     j.verdict(
-        format!(
-            "{}: {}",
-            per_point(most_networks(&mirrored)),
-            parts.join("; ")
-        ),
+        format!("{}: {}", networks_per_point(&mirrored), parts.join("; ")),
         ok,
     )
 }

@@ -38,27 +38,32 @@ pub(crate) fn claim8(d: &Data) -> Claim {
         };
         ok &= sep.is_some_and(|x| x.abs() <= COINCIDE_DECADES);
         // The separation's standard error, in decades, from those of the two onsets (in
-        // ln gamma, as claim 10's; K's deviation from G0 taking the error of K alone).
-        let rows = |name: &str, f: &dyn Fn(f64) -> f64| -> Vec<(f64, Estimate)> {
+        // ln gamma, as claim 10's), added in quadrature as if independent: B and K come from
+        // the same networks, so this is a rough scale. K's deviation |K/G0 - 1| takes the
+        // error of K alone, se(K)/G0.
+        let rows = |name: &str, scale: f64, f: &dyn Fn(f64) -> f64| -> Vec<(f64, Estimate)> {
             let c = col(name);
             s.rows
                 .iter()
                 .filter_map(|r| {
                     let e = Estimate::of(r, c)?;
+                    let se = e.se.map(|x| x * scale);
                     Some((
                         r.gamma,
                         Estimate {
                             mean: f(e.mean),
-                            se: e.se.map(|x| f(e.mean + x) - f(e.mean)).map(f64::abs),
+                            se,
                             ..e
                         },
                     ))
                 })
                 .collect()
         };
-        let se_b = crossing(&rows("b", &|v| v), 1.0 - ONSET_CHANGE, false).and_then(|c| c.0.se);
+        let se_b =
+            crossing(&rows("b", 1.0, &|v| v), 1.0 - ONSET_CHANGE, false).and_then(|c| c.0.se);
         let se_k = s.meta.g0_mean.and_then(|g0| {
-            crossing(&rows("k", &|v| (v / g0 - 1.0).abs()), ONSET_CHANGE, true).and_then(|c| c.0.se)
+            let dev = rows("k", 1.0 / g0, &|v| (v / g0 - 1.0).abs());
+            crossing(&dev, ONSET_CHANGE, true).and_then(|c| c.0.se)
         });
         let se = match (se_b, se_k) {
             (Some(a), Some(b)) => Some(a.hypot(b) / std::f64::consts::LN_10),
@@ -79,7 +84,7 @@ pub(crate) fn claim8(d: &Data) -> Claim {
         format!(
             "L/l_c = {}, {}: {}",
             curves[0].meta.target_density,
-            per_point(most_networks(&curves)),
+            networks_per_point(&curves),
             parts.join("; ")
         ),
         ok,
@@ -134,8 +139,8 @@ pub(crate) fn claim9(d: &Data) -> Claim {
             after.map_or("no overlap".into(), |a| format!("{a:.3}"))
         ));
     }
-    let n = most_networks(&kap).max(most_networks(&dens));
-    j.verdict(format!("{}: {}", per_point(n), parts.join("; ")), ok)
+    let n = networks_per_point(&[kap.as_slice(), dens.as_slice()].concat());
+    j.verdict(format!("{n}: {}", parts.join("; ")), ok)
 }
 
 pub(crate) fn claim10(d: &Data) -> Claim {
@@ -175,7 +180,7 @@ pub(crate) fn claim10(d: &Data) -> Claim {
             _ => order.add(Outcome::Opposite),
         }
     }
-    let networks = set.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
+    let networks = networks_per_point(&set);
     let shown = |&(e, censored): &(Estimate, bool)| match (censored, e.se) {
         (true, _) => format!("<= {} (the first strain)", g(e.mean.exp())),
         (false, Some(se)) => format!(
@@ -190,7 +195,7 @@ pub(crate) fn claim10(d: &Data) -> Claim {
         format!(
             "kappa = {}, {}: {}; neighbouring densities: {}",
             k(kappa.unwrap_or(f64::NAN)),
-            per_point(networks),
+            networks,
             onsets
                 .iter()
                 .map(|(dd, o)| format!("L/l_c {dd}: {}", o.as_ref().map_or("never".into(), shown)))
@@ -240,7 +245,7 @@ pub(crate) fn claim12(d: &Data) -> Claim {
     let after = pairwise_spread(&curves(&crate::collapse::hlm_lambda_over_length));
     let measured = format!(
         "{}: spread {} against kappa, {} against lambda/L (L/l_c = {})",
-        per_point(most_networks(&hlm)),
+        networks_per_point(&hlm),
         before.map_or("no overlap".into(), |b| format!("{b:.3}")),
         after.map_or("no overlap".into(), |a| format!("{a:.3}")),
         densities

@@ -62,7 +62,7 @@ pub(crate) fn log_slope_se(p: &[(f64, Estimate)]) -> Option<f64> {
     let mut var = 0.0;
     for (x, (_, e)) in lx.iter().zip(p) {
         let w = (x - mx) / sxx;
-        var += (w * e.se? / e.mean).powi(2);
+        var += (w * e.se? / e.mean.abs()).powi(2);
     }
     Some(var.sqrt())
 }

@@ -87,13 +87,13 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             }
         }
     }
-    let networks = pts.iter().map(|s| s.meta.seeds.len()).max().unwrap_or(0);
+    let networks = networks_per_point(&pts);
     let measured = format!(
         "{} points (kappa {} to {}), {}{}: max G0/G_affine = {:.4}, max G0/G_AFF = {:.4}, max |G_stretch/G_AFF - 1| = {:.4}; exponent E_bend/E from softest to stiffest kappa: {}; G0/G_AFF between neighbouring densities: {}",
         pts.len(),
         k(kappas[0]),
         k(kappas[kappas.len() - 1]),
-        per_point(networks),
+        networks,
         if missing > 0 { format!(", {missing} without G0") } else { String::new() },
         bound_ratio,
         formula_ratio,
@@ -167,9 +167,7 @@ pub(crate) fn claim5(d: &Data) -> Claim {
     j.parts(
         format!(
             "{}: end of sigma_N ~ gamma^2 / sigma_S ~ gamma from gamma {}: {}",
-            per_point(most_networks(
-                &ms.iter().flat_map(|(_, p, m)| [*p, *m]).collect::<Vec<_>>()
-            )),
+            networks_per_point(&ms.iter().flat_map(|(_, p, m)| [*p, *m]).collect::<Vec<_>>()),
             g(start),
             ends.iter()
                 .rev()
