@@ -205,7 +205,7 @@ struct PipelineArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// run and verify: go ahead even when the estimated work of a cold run is above 5e8
-    /// degree-of-freedom steps (about 15 times the paper profile).
+    /// degree-of-freedom steps (about 3 times the paper profile).
     #[arg(long)]
     yes: bool,
     /// Only the summary (for run and verify the default when stderr is not a terminal or CI
@@ -276,7 +276,7 @@ fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
     anyhow::ensure!(
         work <= WORK_BOUND || args.yes,
         "profile {}: the estimated work, {work:.2e} degrees of freedom x strain steps, is above \
-         the bound of {WORK_BOUND:.0e} (about 15 times the paper profile); check the profile, \
+         the bound of {WORK_BOUND:.0e} (about 3 times the paper profile); check the profile, \
          or pass --yes to run it",
         args.profile
     );

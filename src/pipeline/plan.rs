@@ -13,8 +13,9 @@ use std::collections::BTreeMap;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 /// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
-/// `mikado run` and `verify` ask for `--yes`: about 15 times the paper profile (3.5e7 with
-/// L/l_c up to 60, about 45 min on a 2-core machine), so half a day or more.
+/// `mikado run` and `verify` ask for `--yes`: about 3 times the paper profile (1.8e8 for its
+/// ensemble, 8 networks per point and 4 for the full runs from L/l_c = 30 to 60, about
+/// 2.5 h on a 2-core machine), so most of a day.
 pub const WORK_BOUND: f64 = 5e8;
 
 pub const GENERATE_VERSION: u32 = 2;
