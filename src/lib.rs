@@ -17,5 +17,6 @@ pub mod minimize;
 pub mod network;
 pub mod pipeline;
 pub mod plot;
+pub mod scene;
 pub mod shear;
 pub mod verify;

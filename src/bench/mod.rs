@@ -9,7 +9,7 @@ pub mod step;
 
 pub use costs::measure_costs;
 pub use shear::{run_shear_bench, ShearBenchParams, ShearBenchRow};
-pub use step::{run_bench, BenchParams, BenchRow, Reference, RowMark};
+pub use step::{run_bench, BenchParams, BenchRow, BenchSpec, Reference, RowMark};
 
 /// Peak resident memory of this process in bytes (Linux), if known.
 pub fn peak_rss_bytes() -> Option<u64> {

@@ -16,8 +16,8 @@ use crate::network::Network;
 use crate::shear::{Shear, ShearParams};
 use serde::{Deserialize, Serialize};
 
-/// What to map.
-#[derive(Clone, Debug)]
+/// What to map (also the parameters of the pipeline's stability artifact: Fig. 8).
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StabilityParams {
     pub kappas: Vec<f64>,
     pub solvers: Vec<Solver>,
@@ -175,3 +175,6 @@ mod tests {
         }
     }
 }
+
+/// The pipeline's name for the parameters of a stability artifact.
+pub type StabilitySpec = StabilityParams;

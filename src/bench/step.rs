@@ -38,6 +38,29 @@ pub struct BenchParams {
     pub energy_rule: Vec<f64>,
 }
 
+/// The parameters of the pipeline's benchmark artifact (Fig. 6): the rest of
+/// [`BenchParams`] keeps its defaults.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BenchSpec {
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    /// Work budget of each run, in gradient evaluations.
+    pub work_limit: f64,
+    pub costs: WorkCosts,
+}
+
+impl BenchSpec {
+    pub fn params(&self) -> BenchParams {
+        BenchParams {
+            kappas: self.kappas.clone(),
+            solvers: self.solvers.clone(),
+            work_limit: self.work_limit,
+            costs: self.costs,
+            ..BenchParams::default()
+        }
+    }
+}
+
 impl Default for BenchParams {
     fn default() -> Self {
         BenchParams {

@@ -40,6 +40,7 @@
 //! Crossings are found with a uniform cell list of cells at least L wide (expected O(N)).
 
 use super::merge::{merge, Anchor, Dsu};
+use super::rod::Rod;
 use super::{Bend, Network, Node, Role, Segment};
 use crate::geom::{wrap, Planar, Vec2};
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -131,22 +132,6 @@ pub struct GenerateReport {
     /// Crosslink nodes of the final network (nodes shared by two or more filaments).
     pub crosslinks: u64,
     pub shortest_segment: f64,
-}
-
-/// Straight filament clipped to the box, in its own unwrapped frame.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Rod {
-    start: Vec2,
-    pub(super) dir: Vec2,
-    len: f64,
-    start_plate: Option<Role>,
-    end_plate: Option<Role>,
-}
-
-impl Rod {
-    pub(super) fn point(&self, s: f64) -> Vec2 {
-        self.start + s * self.dir
-    }
 }
 
 /// A crossing of rods `i < j` at arc lengths `si`, `sj`; `p` is the point, x wrapped.

@@ -20,7 +20,7 @@
 //! it now stays within 0.4% of its stretch part up to kappa = 0.1 (README, "Merged
 //! crosslinks").
 
-use super::generate::Rod;
+use super::rod::Rod;
 use super::Role;
 use crate::geom::{wrap, Mat2, Vec2};
 

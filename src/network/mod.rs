@@ -14,6 +14,7 @@
 pub mod generate;
 pub mod io;
 mod merge;
+mod rod;
 
 use crate::geom::{signed_angle, Planar, Vec2};
 use serde::{Deserialize, Serialize};

@@ -12,22 +12,19 @@ pub mod config;
 pub mod plan;
 pub mod store;
 
-use crate::bench::stability::{run_stability, StabilityCell, StabilityParams};
-use crate::bench::{run_bench, BenchParams, BenchRow, RowMark};
+use crate::bench::run_bench;
+use crate::bench::stability::run_stability;
+use crate::bench::RowMark;
 use crate::collapse::{
-    ensemble, g0_over_affine_max, g0_stats, observe, read_observations, read_series,
-    write_observations, write_series, RunConstants, SeriesMeta,
+    ensemble, g0_over_affine_max, g0_stats, observe, read_observations, write_observations,
+    write_series, RunConstants, SeriesMeta,
 };
-use crate::hash::write_atomic;
-use crate::minimize::work::WorkCosts;
+use crate::hash::{write_atomic, write_rows};
 use crate::network::generate::generate;
 use crate::network::io::{read_dir, write_dir, NetworkMeta};
-use crate::plot::figures::{self, Drawn, Point};
-use crate::plot::network::draw_state;
-use crate::plot::{fig6, fig7, fig8};
-use crate::shear::run_files::{read_run, read_state, run_to_files, StateMeta};
-use crate::verify;
-use config::{Fig1, Fig6, Fig8, Profile};
+use crate::scene::Input;
+use crate::shear::run_files::{read_run, run_to_files};
+use config::Profile;
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -376,14 +373,7 @@ fn build_task(
         }
         Work::Bench(spec) => {
             let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
-            let bp = BenchParams {
-                kappas: spec.kappas.clone(),
-                solvers: spec.solvers.clone(),
-                work_limit: spec.work_limit,
-                costs: spec.costs,
-                ..BenchParams::default()
-            };
-            let (rows, _refs) = run_bench(&stored.net, &bp, |_| {});
+            let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
             write_rows(&partial.join("bench.csv"), &rows)?;
             let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
             let converged = ends.iter().filter(|r| r.termination.converged()).count();
@@ -395,20 +385,12 @@ fn build_task(
         }
         Work::Stability(spec) => {
             let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
-            let sp = StabilityParams {
-                kappas: spec.kappas.clone(),
-                solvers: spec.solvers.clone(),
-                shear: spec.shear.clone(),
-                work_limit: spec.work_limit,
-                costs: spec.costs,
-            };
-            let cells = run_stability(&stored.net, &sp, |_| {});
+            let cells = run_stability(&stored.net, spec, |_| {});
             write_rows(&partial.join("stability.csv"), &cells)?;
             let failed = cells.iter().filter(|c| !c.termination.converged()).count();
             format!("{} cells, {failed} not converged", cells.len())
         }
-        Work::Plot(spec) => plot_task(spec, inputs, &partial)?,
-        Work::Verify(spec) => verify_task(spec, inputs, &partial)?,
+        Work::Scene(spec) => scene_task(spec, inputs, &partial)?,
     };
     let manifest = Manifest {
         stage: stage.to_string(),
@@ -427,181 +409,32 @@ fn build_task(
         .map_err(ctx(&partial.display().to_string()))
 }
 
-/// Serialize `rows` as CSV (header from the struct) to `path`, atomically.
-fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).map_err(|e| e.to_string())?;
-    }
-    let bytes = w.into_inner().map_err(|e| e.to_string())?;
-    write_atomic(path, &bytes).map_err(ctx(&path.display().to_string()))
-}
-
-/// Read the CSV rows of `path`, naming the line of a bad one.
-fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(ctx(&path.display().to_string()))?;
-    let mut rows = Vec::new();
-    for (i, row) in r.deserialize().enumerate() {
-        rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
-    }
-    Ok(rows)
-}
-
-fn plot_task(
-    spec: &plan::PlotSpec,
+/// Draw a figure or judge the claims (`plot` and `verify` stages): the scene's files.
+fn scene_task(
+    spec: &plan::SceneSpec,
     inputs: &[(PathBuf, Manifest)],
     partial: &Path,
 ) -> Result<String, String> {
-    let fig = spec.figure.as_str();
-    let write_drawn = |d: &Drawn| -> Result<(), String> {
-        let own = [("svg", &d.svg), ("csv", &d.csv), ("md", &d.caption)]
-            .map(|(ext, text)| (format!("{fig}.{ext}"), text));
-        let extra = d.extra.iter().map(|(name, text)| (name.clone(), text));
-        for (name, text) in own.into_iter().chain(extra) {
-            let p = partial.join(name);
-            write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
-        }
-        Ok(())
-    };
-    match fig {
-        "fig1" => {
-            #[derive(serde::Deserialize)]
-            struct Wrap {
-                p: Fig1,
-            }
-            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
-            let net_dir = &inputs[0].0;
-            let run_dir = &inputs[1].0;
-            let stored = read_dir(net_dir).map_err(|e| e.to_string())?;
-            let states = run_dir.join("run.states");
-            let mut best: Option<(f64, PathBuf)> = None;
-            for e in std::fs::read_dir(&states).map_err(ctx(&states.display().to_string()))? {
-                let p = e.map_err(|e| e.to_string())?.path();
-                if p.extension().is_some_and(|x| x == "toml") {
-                    let m: StateMeta = read_toml(&p)?;
-                    let d = (m.gamma.abs().ln() - f.p.gamma.ln()).abs();
-                    if best.as_ref().is_none_or(|(bd, _)| d < *bd) {
-                        best = Some((d, p.with_extension("csv")));
-                    }
-                }
-            }
-            let (_, path) = best.ok_or_else(|| format!("{}: no saved state", states.display()))?;
-            let (sm, pos) = read_state(&path, stored.net.nodes.len()).map_err(|e| e.to_string())?;
-            let svg = partial.join("fig1.svg");
-            let strains =
-                draw_state(&stored, Some((&sm, &pos)), &svg, 700).map_err(|e| e.to_string())?;
-            let mut csv = String::from("segment,strain\n");
-            for (i, s) in strains.iter().enumerate() {
-                csv.push_str(&format!("{i},{s:e}\n"));
-            }
-            let m = &stored.meta;
-            let caption = format!(
-                "Fig. 1. The network at gamma = {:.4} (the saved step nearest {}), kappa = {:e}: segments stretched red, compressed blue, intensity by |strain| (saturating at its 95th percentile). W = {}, L = {}, L/l_c = {} (measured {:.2}), seed {}.",
-                sm.gamma, f.p.gamma, sm.kappa, m.width, m.length, m.target_density, m.measured_density, m.seed
-            );
-            for (ext, text) in [("csv", &csv), ("md", &caption)] {
-                let p = partial.join(format!("fig1.{ext}"));
-                write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
-            }
-            Ok(format!("state at gamma {:.4}", sm.gamma))
-        }
-        "fig6" => {
-            let rows: Vec<BenchRow> = read_rows(&inputs[0].0.join("bench.csv"))?;
-            #[derive(serde::Deserialize)]
-            struct Wrap {
-                p: Fig6,
-            }
-            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
-            let costs = f.p.costs.unwrap_or(WorkCosts::BENCHMARK);
-            let d = fig6::fig6(&rows, &inputs[0].1.label, &costs)?;
-            write_drawn(&d)?;
-            Ok(format!("{} rows", rows.len()))
-        }
-        "fig8" => {
-            #[derive(serde::Deserialize)]
-            struct Wrap {
-                p: Fig8,
-            }
-            let f: Wrap = toml::from_str(&spec.section).map_err(|e| e.to_string())?;
-            let cells: Vec<StabilityCell> = read_rows(&inputs[0].0.join("stability.csv"))?;
-            let mut newton = Vec::new();
-            for (fi, (dir, _)) in spec.inputs.iter().zip(inputs).skip(1) {
-                let (_, rows) = read_run(&dir.join("run.csv")).map_err(|e| e.to_string())?;
-                newton.push((fi.density, rows));
-            }
-            let d = fig8::fig8(&cells, &newton, &f.p, &inputs[0].1.label)?;
-            write_drawn(&d)?;
-            Ok(format!("{} cells", cells.len()))
-        }
-        _ => {
-            let mut loaded = Vec::new();
-            for (fi, (dir, _)) in spec.inputs.iter().zip(inputs) {
-                let meta: SeriesMeta = read_toml(&dir.join("series.toml"))?;
-                let rows = read_series(&dir.join("series.csv")).map_err(|e| e.to_string())?;
-                loaded.push((fi.role.clone(), meta, rows));
-            }
-            let points: Vec<Point> = loaded
-                .iter()
-                .map(|(role, meta, rows)| Point { role, meta, rows })
-                .collect();
-            let d = match fig {
-                "fig2" => figures::fig2(&points)?,
-                "fig3" => figures::fig3(&points)?,
-                "fig4" => figures::fig4(&points)?,
-                "fig5" => figures::fig5(&points)?,
-                "fig7" => fig7::fig7(&points)?,
-                other => return Err(format!("no drawing for {other}")),
-            };
-            write_drawn(&d)?;
-            Ok(format!("{} series", points.len()))
-        }
-    }
-}
-
-/// Judge the claims on every series of the plan (`verify` stage): claims.md, claims.csv and
-/// the +/- gamma data mirror.csv.
-fn verify_task(
-    spec: &plan::VerifySpec,
-    inputs: &[(PathBuf, Manifest)],
-    partial: &Path,
-) -> Result<String, String> {
-    let mut loaded = Vec::new();
-    for (dir, m) in inputs {
-        let meta: SeriesMeta = read_toml(&dir.join("series.toml"))?;
-        let rows = read_series(&dir.join("series.csv")).map_err(|e| e.to_string())?;
-        loaded.push((m.key.clone(), meta, rows));
-    }
-    let series: Vec<verify::Series> = spec
+    let given: Vec<Input> = spec
         .inputs
         .iter()
-        .zip(&loaded)
-        .map(|(i, (key, meta, rows))| verify::Series {
-            figure: &i.figure,
-            role: &i.role,
-            key,
-            meta,
-            rows,
+        .zip(inputs)
+        .map(|(i, (dir, m))| Input {
+            need: &i.need,
+            dir,
+            key: &m.key,
+            label: &m.label,
         })
         .collect();
-    let claims = verify::evaluate(&series);
-    let files = [
-        ("claims.md", verify::claims_md(&claims)),
-        ("claims.csv", verify::claims_csv(&claims)?),
-        ("mirror.csv", verify::mirror_csv(&series)),
-    ];
-    for (name, text) in files {
+    let r = spec
+        .scene
+        .render(&given, partial)
+        .map_err(|e| e.to_string())?;
+    for (name, text) in &r.files {
         let p = partial.join(name);
         write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
     }
-    let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
-    Ok(format!(
-        "{} claims: {} pass, {} fail, {} not resolved, {} not tested",
-        claims.len(),
-        count(verify::Verdict::Pass),
-        count(verify::Verdict::Fail),
-        count(verify::Verdict::NotResolved),
-        count(verify::Verdict::NotTested)
-    ))
+    Ok(r.summary)
 }
 
 /// Copy the figures of an executed plan into `out` and write the audit manifest beside them.

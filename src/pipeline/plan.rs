@@ -2,14 +2,16 @@
 //! (generate, shear, observe, collapse, bench, plot, verify), each with its content key. An
 //! artifact two figures need appears once.
 
-use super::config::{Profile, CLAIMS, CLAIM_FIGURES, FIGURES};
+use super::config::Profile;
 use super::store::artifact_key;
-use crate::minimize::work::WorkCosts;
-use crate::minimize::Solver;
+use crate::bench::stability::StabilitySpec;
+use crate::bench::BenchSpec;
 use crate::network::generate::GenerateParams;
+use crate::scene::{self, Need, Scene, Schedule, Seeds, What, CLAIMS};
 use crate::shear::ShearParams;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 /// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
@@ -73,16 +75,6 @@ impl Stage {
     }
 }
 
-/// The strain schedule of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Schedule {
-    /// The profile's `shear` schedule, gamma_min to gamma_max.
-    Full,
-    /// The profile's `small_strain` schedule (G0 only).
-    Small,
-}
-
 /// Parameters of a shear artifact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ShearSpec {
@@ -104,62 +96,29 @@ pub struct PointSpec {
     pub negative: bool,
 }
 
-/// Parameters of a bench artifact (Fig. 6).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct BenchSpec {
-    pub kappas: Vec<f64>,
-    pub solvers: Vec<Solver>,
-    /// Work budget of each run, in gradient evaluations.
-    pub work_limit: f64,
-    pub costs: WorkCosts,
-}
-
-/// Parameters of a stability-map artifact (Fig. 8).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct StabilitySpec {
-    pub kappas: Vec<f64>,
-    pub solvers: Vec<Solver>,
-    /// The profile's strain protocol (kappa and solver are set per row).
-    pub shear: ShearParams,
-    /// Work budget of each step, in gradient evaluations.
-    pub work_limit: f64,
-    pub costs: WorkCosts,
-}
-
-/// A curve or point set that a figure draws, and the artifact holding it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct FigureInput {
-    /// Which part of the figure: "main", "g0", "buckling", "inset", "state", "network", "bench".
-    pub role: String,
-    pub density: f64,
-    pub kappa: f64,
+/// One input of a scene: what it needs, and the artifact that holds it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneInput {
+    /// The scene that declared the need.
+    pub scene: &'static str,
+    pub need: Need,
     pub task: usize,
 }
 
-/// A series the claims are judged on: the figure (or `claims` for the mirrored runs) and its
-/// role there, and the collapse artifact holding it.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct VerifyInput {
-    pub figure: String,
-    pub role: String,
-    pub density: f64,
-    pub kappa: f64,
-    pub task: usize,
+/// Parameters of a plot or verify artifact: the scene and its inputs in the order of its
+/// needs (for the claims: the judged needs of the other scenes first).
+#[derive(Clone, Debug)]
+pub struct SceneSpec {
+    pub scene: Arc<dyn Scene>,
+    pub inputs: Vec<SceneInput>,
 }
 
-/// Parameters of the verify artifact: every series of the profile's figures, plus the
-/// +gamma and -gamma runs of the `verify` section (roles "plus" and "minus").
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct VerifySpec {
-    pub inputs: Vec<VerifyInput>,
-}
-
-/// Parameters of a plot artifact: the figure's section of the profile, serialized.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PlotSpec {
-    pub figure: String,
-    pub section: String,
-    pub inputs: Vec<FigureInput>,
+impl PartialEq for SceneSpec {
+    fn eq(&self, o: &Self) -> bool {
+        self.scene.name() == o.scene.name()
+            && self.scene.section() == o.scene.section()
+            && self.inputs == o.inputs
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -170,8 +129,8 @@ pub enum Work {
     Collapse(PointSpec),
     Bench(BenchSpec),
     Stability(StabilitySpec),
-    Plot(PlotSpec),
-    Verify(VerifySpec),
+    /// A figure (plot stage) or the claims (verify stage).
+    Scene(SceneSpec),
 }
 
 /// One artifact of the plan.
@@ -208,13 +167,7 @@ pub struct PlanError {
     pub expected: String,
 }
 
-fn canonical<T: Serialize>(v: &T) -> String {
-    #[derive(Serialize)]
-    struct Wrap<'a, T: Serialize> {
-        p: &'a T,
-    }
-    toml::to_string(&Wrap { p: v }).expect("typed parameters serialize to TOML")
-}
+use scene::canonical;
 
 impl Plan {
     fn add(
@@ -314,123 +267,199 @@ impl Plan {
     }
 
     /// The plan of `figures` (all the profile declares, and the claims, when empty) of
-    /// profile `name`. Selecting `claims` brings in every declared figure it judges.
+    /// profile `name`. Selecting `claims` brings in every declared figure whose series the
+    /// claims judge.
     pub fn new(name: &str, p: &Profile, figures: &[String]) -> Result<Plan, PlanError> {
-        let declared: Vec<&str> = FIGURES
-            .iter()
-            .copied()
-            .filter(|f| p.figure_declared(f))
-            .collect();
-        let mut selected: Vec<String> = if figures.is_empty() {
-            declared.iter().map(|s| s.to_string()).collect()
-        } else {
-            figures.iter().filter(|f| *f != CLAIMS).cloned().collect()
-        };
+        let at = format!("profiles.{name}");
+        let declared = p.scenes(&at).map_err(|(key, expected, got)| PlanError {
+            key,
+            expected: format!("{expected}, got {got}"),
+        })?;
+        let names: Vec<&str> = declared.iter().map(|s| s.name()).collect();
         let claims = figures.is_empty() || figures.iter().any(|f| f == CLAIMS);
+        let mut selected: Vec<Arc<dyn Scene>> = Vec::new();
+        for fig in figures.iter().filter(|f| *f != CLAIMS) {
+            if !scene::names().contains(&fig.as_str()) {
+                return Err(PlanError {
+                    key: format!("--figure {fig}"),
+                    expected: format!("one of {}, {CLAIMS}", scene::names().join(", ")),
+                });
+            }
+            let Some(s) = declared.iter().find(|s| s.name() == fig) else {
+                return Err(PlanError {
+                    key: format!("{at}.figures.{fig}"),
+                    expected: format!(
+                        "a declared figure (this profile declares {})",
+                        names.join(", ")
+                    ),
+                });
+            };
+            if !selected.iter().any(|x| x.name() == s.name()) {
+                selected.push(s.clone());
+            }
+        }
+        if figures.is_empty() {
+            selected = declared.clone();
+        }
         if claims {
-            for f in CLAIM_FIGURES {
-                if declared.contains(&f) && !selected.iter().any(|s| s == f) {
-                    selected.push(f.to_string());
+            let ctx = p.context();
+            for s in &declared {
+                let judged = s.needs(&ctx).iter().any(|n| n.source.is_some());
+                if judged && !selected.iter().any(|x| x.name() == s.name()) {
+                    selected.push(s.clone());
                 }
             }
         }
         let mut plan = Plan::default();
-        for fig in &selected {
-            if !FIGURES.contains(&fig.as_str()) {
-                return Err(PlanError {
-                    key: format!("--figure {fig}"),
-                    expected: format!("one of {}, {CLAIMS}", FIGURES.join(", ")),
-                });
-            }
-            if !declared.contains(&fig.as_str()) {
-                return Err(PlanError {
-                    key: format!("profiles.{name}.figures.{fig}"),
-                    expected: format!(
-                        "a declared figure (this profile declares {})",
-                        declared.join(", ")
-                    ),
-                });
-            }
-            plan.add_figure(p, fig);
+        for s in &selected {
+            plan.add_scene(p, s.clone(), &[]);
         }
+        plan.figures = selected.iter().map(|s| s.name().to_string()).collect();
         if claims {
-            plan.add_claims(p);
-            selected.push(CLAIMS.to_string());
+            let judged: Vec<SceneInput> = plan
+                .tasks
+                .iter()
+                .filter_map(|t| match &t.work {
+                    Work::Scene(spec) => Some(spec.inputs.iter()),
+                    _ => None,
+                })
+                .flatten()
+                .filter(|i| i.need.source.is_some())
+                .cloned()
+                .collect();
+            plan.add_scene(p, Arc::new(p.claims()), &judged);
+            plan.figures.push(CLAIMS.to_string());
         }
-        plan.figures = selected;
         Ok(plan)
     }
 
-    /// The verify artifact: every series the claims' figures draw, and the +/- gamma runs
-    /// of the profile's `verify` section.
-    fn add_claims(&mut self, p: &Profile) {
-        let mut inputs = Vec::new();
-        for t in &self.tasks {
-            let Work::Plot(spec) = &t.work else { continue };
-            if !CLAIM_FIGURES.contains(&spec.figure.as_str()) {
-                continue;
-            }
-            for i in &spec.inputs {
-                inputs.push(VerifyInput {
-                    figure: spec.figure.clone(),
-                    role: i.role.clone(),
-                    density: i.density,
-                    kappa: i.kappa,
-                    task: i.task,
-                });
-            }
+    /// A scene's artifact and everything beneath it; `judged` (the claims' only) are inputs
+    /// already planned, before its own.
+    fn add_scene(&mut self, p: &Profile, s: Arc<dyn Scene>, judged: &[SceneInput]) {
+        let fig = s.name();
+        let mut inputs = judged.to_vec();
+        for need in s.needs(&p.context()) {
+            let task = self.need(p, &need, fig);
+            inputs.push(SceneInput {
+                scene: fig,
+                need,
+                task,
+            });
         }
-        if let Some(v) = &p.verify {
-            let length = v.mirror_length.unwrap_or(p.length);
-            for &kappa in &v.mirror_kappas {
-                let at = (length, v.mirror_density, kappa);
-                inputs.extend(self.mirrored(p, at, Schedule::Full, &p.seeds, ["plus", "minus"]));
-                // The seed-to-seed spread of the odd part in linear response: one +/- gamma
-                // pair of small-strain runs per seed.
-                for &seed in &v.spread_seeds {
-                    let roles = ["spread_plus", "spread_minus"];
-                    inputs.extend(self.mirrored(p, at, Schedule::Small, &[seed], roles));
-                }
+        let deps: Vec<usize> = inputs.iter().map(|i| i.task).collect();
+        let (stage, params) = if s.judges() {
+            // The verify artifact's parameters name its inputs by scene, role and point;
+            // their keys enter the artifact key as inputs.
+            #[derive(Serialize)]
+            struct Canon<'a> {
+                inputs: Vec<(&'a str, &'a str, f64, f64)>,
             }
-        }
-        #[derive(Serialize)]
-        struct Canon<'a> {
-            inputs: Vec<(&'a str, &'a str, f64, f64)>,
-        }
-        let params = canonical(&Canon {
-            inputs: inputs
-                .iter()
-                .map(|i| (i.figure.as_str(), i.role.as_str(), i.density, i.kappa))
-                .collect(),
-        });
-        let deps = inputs.iter().map(|i| i.task).collect();
-        self.add(
-            Stage::Verify,
-            CLAIMS.to_string(),
-            params,
-            deps,
-            Work::Verify(VerifySpec { inputs }),
-            CLAIMS,
-        );
+            let params = canonical(&Canon {
+                inputs: inputs
+                    .iter()
+                    .map(|i| (i.scene, i.need.role, i.need.density, i.need.kappa))
+                    .collect(),
+            });
+            (Stage::Verify, params)
+        } else {
+            #[derive(Serialize)]
+            struct Canon<'a> {
+                figure: &'a str,
+                section: &'a str,
+                inputs: Vec<(&'a str, f64, f64)>,
+            }
+            let section = s.section();
+            let params = canonical(&Canon {
+                figure: fig,
+                section: &section,
+                inputs: inputs
+                    .iter()
+                    .map(|i| (i.need.role, i.need.density, i.need.kappa))
+                    .collect(),
+            });
+            (Stage::Plot, params)
+        };
+        let spec = SceneSpec {
+            scene: s.clone(),
+            inputs,
+        };
+        self.add(stage, fig.to_string(), params, deps, Work::Scene(spec), fig);
     }
 
-    /// The +gamma and -gamma points of one network (length, density, kappa) over `seeds`, as
-    /// inputs of the claims with the given roles.
-    fn mirrored(
-        &mut self,
-        p: &Profile,
-        (length, density, kappa): (f64, f64, f64),
-        schedule: Schedule,
-        seeds: &[u64],
-        roles: [&str; 2],
-    ) -> [VerifyInput; 2] {
-        [false, true].map(|negative| VerifyInput {
-            figure: CLAIMS.to_string(),
-            role: roles[usize::from(negative)].to_string(),
-            density,
-            kappa,
-            task: self.signed_point(p, length, density, kappa, schedule, negative, seeds, CLAIMS),
-        })
+    /// The artifact that satisfies one need (with what it needs beneath it).
+    fn need(&mut self, p: &Profile, need: &Need, fig: &str) -> usize {
+        match &need.what {
+            What::Series(pt) => {
+                let full = pt.schedule == Schedule::Full;
+                let seeds = match &pt.seeds {
+                    Seeds::Profile => p.seeds_for(pt.density, full).to_vec(),
+                    Seeds::These(s) => s.clone(),
+                };
+                let at = (pt.length, pt.density, pt.kappa);
+                self.signed_point(p, at, pt.schedule, pt.negative, &seeds, fig)
+            }
+            What::Network {
+                width,
+                length,
+                density,
+            } => {
+                let width = width.unwrap_or(p.width);
+                self.network(p, *length, *density, p.seeds[0], width, fig)
+            }
+            What::Run {
+                length,
+                density,
+                kappa,
+            } => {
+                let at = (*length, *density, *kappa);
+                self.run(p, at, p.seeds[0], Schedule::Full, false, fig).1
+            }
+            What::Bench {
+                width,
+                length,
+                density,
+                spec,
+            } => {
+                let net = self.network(p, *length, *density, p.seeds[0], *width, fig);
+                let names: Vec<&str> = spec.solvers.iter().map(|s| s.as_str()).collect();
+                let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
+                let work = Work::Bench(spec.clone());
+                self.add(Stage::Bench, label, canonical(spec), vec![net], work, fig)
+            }
+            What::Stability {
+                length,
+                density,
+                shear_kappa,
+                kappas,
+                solvers,
+                work_limit,
+                costs,
+            } => {
+                let net = self.network(p, *length, *density, p.seeds[0], p.width, fig);
+                let spec = StabilitySpec {
+                    kappas: kappas.clone(),
+                    solvers: solvers.clone(),
+                    shear: Self::shear_params(p, *shear_kappa, Schedule::Full, false),
+                    work_limit: *work_limit,
+                    costs: *costs,
+                };
+                let names: Vec<&str> = solvers.iter().map(|s| s.as_str()).collect();
+                let label = format!(
+                    "{} stability solvers={}",
+                    self.tasks[net].label,
+                    names.join(",")
+                );
+                let params = canonical(&spec);
+                self.add(
+                    Stage::Bench,
+                    label,
+                    params,
+                    vec![net],
+                    Work::Stability(spec),
+                    fig,
+                )
+            }
+        }
     }
 
     fn network(
@@ -488,14 +517,11 @@ impl Plan {
 
     /// The shear run of one network (with the network beneath it): (network, run). With
     /// `negative`, the strains of the schedule are negated.
-    #[allow(clippy::too_many_arguments)]
     fn run(
         &mut self,
         p: &Profile,
-        length: f64,
-        density: f64,
+        (length, density, kappa): (f64, f64, f64),
         seed: u64,
-        kappa: f64,
         schedule: Schedule,
         negative: bool,
         fig: &str,
@@ -524,29 +550,12 @@ impl Plan {
         (net, run)
     }
 
-    /// The collapse artifact of one point over the profile's seeds (`Profile::seeds_for`),
-    /// with the runs and networks beneath it.
-    fn point(
-        &mut self,
-        p: &Profile,
-        length: f64,
-        density: f64,
-        kappa: f64,
-        schedule: Schedule,
-        fig: &str,
-    ) -> usize {
-        let seeds = p.seeds_for(density, schedule == Schedule::Full);
-        self.signed_point(p, length, density, kappa, schedule, false, seeds, fig)
-    }
-
-    /// [`Plan::point`] over `seeds`, sheared by -gamma when `negative`.
-    #[allow(clippy::too_many_arguments)]
+    /// The collapse artifact of one point (length, density, kappa) over `seeds`, sheared by
+    /// -gamma when `negative`, with the runs and networks beneath it.
     fn signed_point(
         &mut self,
         p: &Profile,
-        length: f64,
-        density: f64,
-        kappa: f64,
+        (length, density, kappa): (f64, f64, f64),
         schedule: Schedule,
         negative: bool,
         seeds: &[u64],
@@ -554,7 +563,8 @@ impl Plan {
     ) -> usize {
         let mut observed = Vec::new();
         for &seed in seeds {
-            let (net, run) = self.run(p, length, density, seed, kappa, schedule, negative, fig);
+            let at = (length, density, kappa);
+            let (net, run) = self.run(p, at, seed, schedule, negative, fig);
             let label = self.tasks[run].label.clone();
             let obs = self.add(
                 Stage::Observe,
@@ -588,215 +598,5 @@ impl Plan {
             Work::Collapse(spec),
             fig,
         )
-    }
-
-    fn add_figure(&mut self, p: &Profile, fig: &str) {
-        let f = &p.figures;
-        let mut inputs = Vec::new();
-        let input = |role: &str, density: f64, kappa: f64, task: usize| FigureInput {
-            role: role.to_string(),
-            density,
-            kappa,
-            task,
-        };
-        let section;
-        match fig {
-            "fig1" => {
-                let x = f.fig1.as_ref().expect("declared");
-                section = canonical(x);
-                let length = x.length.unwrap_or(p.length);
-                // The first seed's run, drawn at its saved state.
-                let (net, run) = self.run(
-                    p,
-                    length,
-                    x.density,
-                    p.seeds[0],
-                    x.kappa,
-                    Schedule::Full,
-                    false,
-                    fig,
-                );
-                inputs.push(input("network", x.density, x.kappa, net));
-                inputs.push(input("state", x.density, x.kappa, run));
-            }
-            "fig2" | "fig4" => {
-                let (density, kappas, length) = match fig {
-                    "fig2" => {
-                        let x = f.fig2.as_ref().expect("declared");
-                        section = canonical(x);
-                        (x.density, &x.kappas, x.length)
-                    }
-                    _ => {
-                        let x = f.fig4.as_ref().expect("declared");
-                        section = canonical(x);
-                        (x.density, &x.kappas, x.length)
-                    }
-                };
-                let length = length.unwrap_or(p.length);
-                for &k in kappas {
-                    let t = self.point(p, length, density, k, Schedule::Full, fig);
-                    inputs.push(input("main", density, k, t));
-                }
-            }
-            "fig3" => {
-                let x = f.fig3.as_ref().expect("declared");
-                section = canonical(x);
-                let length = x.length.unwrap_or(p.length);
-                for &k in &x.kappas {
-                    let t = self.point(p, length, x.density, k, Schedule::Full, fig);
-                    inputs.push(input("main", x.density, k, t));
-                }
-                for &d in &x.g0_densities {
-                    for &k in &x.g0_kappas {
-                        let t = self.point(p, length, d, k, Schedule::Small, fig);
-                        inputs.push(input("g0", d, k, t));
-                    }
-                }
-                let bl = x.buckling_length.unwrap_or(length);
-                for &d in &x.buckling_densities {
-                    let t = self.point(p, bl, d, x.buckling_kappa, Schedule::Full, fig);
-                    inputs.push(input("buckling", d, x.buckling_kappa, t));
-                }
-            }
-            "fig5" => {
-                let x = f.fig5.as_ref().expect("declared");
-                section = canonical(x);
-                let length = x.length.unwrap_or(p.length);
-                for &k in &x.kappas {
-                    let t = self.point(p, length, x.density, k, Schedule::Full, fig);
-                    inputs.push(input("main", x.density, k, t));
-                }
-                let il = x.inset_length.unwrap_or(length);
-                for &d in &x.inset_densities {
-                    let t = self.point(p, il, d, x.inset_kappa, Schedule::Full, fig);
-                    inputs.push(input("inset", d, x.inset_kappa, t));
-                }
-            }
-            "fig6" => {
-                let x = f.fig6.as_ref().expect("declared");
-                section = canonical(x);
-                let width = x.width.unwrap_or(p.width);
-                let length = x.length.unwrap_or(p.length);
-                let net = self.network(p, length, x.density, p.seeds[0], width, fig);
-                let spec = BenchSpec {
-                    kappas: x.kappas.clone(),
-                    solvers: x.solvers.clone(),
-                    work_limit: x.work_limit,
-                    costs: x.costs.unwrap_or(WorkCosts::BENCHMARK),
-                };
-                let names: Vec<&str> = x.solvers.iter().map(|s| s.as_str()).collect();
-                let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
-                let b = self.add(
-                    Stage::Bench,
-                    label,
-                    canonical(&spec),
-                    vec![net],
-                    Work::Bench(spec),
-                    fig,
-                );
-                inputs.push(input("bench", x.density, 0.0, b));
-            }
-            "fig7" => {
-                let x = f.fig7.as_ref().expect("declared");
-                section = canonical(x);
-                let length = x.length.unwrap_or(p.length);
-                for &d in &x.densities {
-                    for &k in &x.kappas {
-                        let t = self.point(p, length, d, k, Schedule::Small, fig);
-                        inputs.push(input("hlm", d, k, t));
-                    }
-                }
-            }
-            "fig8" => {
-                let x = f.fig8.as_ref().expect("declared");
-                section = canonical(x);
-                let length = x.length.unwrap_or(p.length);
-                let net = self.network(p, length, x.density, p.seeds[0], p.width, fig);
-                let spec = StabilitySpec {
-                    kappas: x.kappas.clone(),
-                    solvers: x.solvers.clone(),
-                    shear: Self::shear_params(p, x.newton_kappa, Schedule::Full, false),
-                    work_limit: x.work_limit,
-                    costs: x.costs.unwrap_or(WorkCosts::BENCHMARK),
-                };
-                let names: Vec<&str> = x.solvers.iter().map(|s| s.as_str()).collect();
-                let label = format!(
-                    "{} stability solvers={}",
-                    self.tasks[net].label,
-                    names.join(",")
-                );
-                let b = self.add(
-                    Stage::Bench,
-                    label,
-                    canonical(&spec),
-                    vec![net],
-                    Work::Stability(spec),
-                    fig,
-                );
-                inputs.push(input("stability", x.density, 0.0, b));
-                // Newton's steps against density: the profile's own runs of the first seed.
-                for &d in &x.newton_densities {
-                    let (_, run) = self.run(
-                        p,
-                        length,
-                        d,
-                        p.seeds[0],
-                        x.newton_kappa,
-                        Schedule::Full,
-                        false,
-                        fig,
-                    );
-                    inputs.push(input("newton", d, x.newton_kappa, run));
-                }
-            }
-            other => unreachable!("checked against FIGURES: {other}"),
-        }
-        let spec = PlotSpec {
-            figure: fig.to_string(),
-            section,
-            inputs: inputs.clone(),
-        };
-        // The plot's parameters name its inputs by role and point; their keys enter the
-        // artifact key as inputs.
-        let deps: Vec<usize> = inputs.iter().map(|i| i.task).collect();
-        #[derive(Serialize)]
-        struct Canon<'a> {
-            figure: &'a str,
-            section: &'a str,
-            inputs: Vec<(&'a str, f64, f64)>,
-        }
-        let params = canonical(&Canon {
-            figure: fig,
-            section: &spec.section,
-            inputs: inputs
-                .iter()
-                .map(|i| (i.role.as_str(), i.density, i.kappa))
-                .collect(),
-        });
-        self.add(
-            Stage::Plot,
-            fig.to_string(),
-            params,
-            deps,
-            Work::Plot(spec),
-            fig,
-        );
-    }
-}
-
-impl Profile {
-    pub fn figure_declared(&self, fig: &str) -> bool {
-        let f = &self.figures;
-        match fig {
-            "fig1" => f.fig1.is_some(),
-            "fig2" => f.fig2.is_some(),
-            "fig3" => f.fig3.is_some(),
-            "fig4" => f.fig4.is_some(),
-            "fig5" => f.fig5.is_some(),
-            "fig6" => f.fig6.is_some(),
-            "fig7" => f.fig7.is_some(),
-            "fig8" => f.fig8.is_some(),
-            _ => false,
-        }
     }
 }

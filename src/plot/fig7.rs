@@ -5,12 +5,12 @@
 //! to affine (G0 -> G_AFF) response is set by lambda/L alone (claim 12).
 
 use super::chart::{Corner, Curve, Marker, Panel};
-use super::figures::{networks, role, Builder, Drawn, Point};
+use super::figures::{networks, refs, Builder, Drawn, Point};
 use crate::collapse::hlm_lambda_over_length;
 
-/// Fig. 7 from the small-strain series (role "hlm").
+/// Fig. 7 from the small-strain series.
 pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
-    let hlm = role(points, "hlm");
+    let hlm = refs(points);
     let mut densities: Vec<f64> = hlm.iter().map(|p| p.meta.target_density).collect();
     densities.sort_by(f64::total_cmp);
     densities.dedup();

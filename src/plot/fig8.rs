@@ -10,7 +10,6 @@ use super::chart::{grid_svg, Area};
 use super::figures::Drawn;
 use crate::bench::stability::StabilityCell;
 use crate::minimize::{Solver, Termination};
-use crate::pipeline::config::Fig8;
 use crate::shear::observe::Row;
 use plotters::prelude::*;
 
@@ -214,11 +213,13 @@ fn table(cells: &[StabilityCell], newton: &[(f64, Vec<Row>)]) -> Result<String, 
     String::from_utf8(bytes).map_err(|x| x.to_string())
 }
 
-/// Fig. 8 from the stability cells and the Newton runs at `f.newton_kappa` by density.
+/// Fig. 8 from the stability cells (each under `work_limit`) and the Newton runs at
+/// `newton_kappa` by density.
 pub fn fig8(
     cells: &[StabilityCell],
     newton: &[(f64, Vec<Row>)],
-    f: &Fig8,
+    work_limit: f64,
+    newton_kappa: f64,
     network: &str,
 ) -> Result<Drawn, String> {
     let mut solvers: Vec<Solver> = Vec::new();
@@ -250,7 +251,7 @@ pub fn fig8(
                     col: c.step,
                     row: kappas.iter().position(|k| *k == c.kappa).unwrap_or(0),
                     termination: c.termination,
-                    shade: log_share(c.work, f.work_limit),
+                    shade: log_share(c.work, work_limit),
                     dot: !c.reference_converged,
                 })
                 .collect(),
@@ -284,7 +285,7 @@ pub fn fig8(
         grids.push(Grid {
             title: format!(
                 "shear runs (newton, halvings), kappa = {:.0e}",
-                f.newton_kappa
+                newton_kappa
             ),
             rows: newton.iter().map(|(d, _)| format!("L/l_c {d}")).collect(),
             gammas: newton[0].1.iter().map(|r| r.gamma).collect(),
@@ -299,9 +300,9 @@ pub fn fig8(
     })?;
     let caption = format!(
         "Fig. 8 (beyond the paper). Where each minimizer fails. One panel per minimizer: kappa against the strain steps of a shear run on {network}; cell (kappa, step i) starts from the Newton-relaxed state at step i-1 moved affinely to step i and is minimized to the profile's residual tolerance (shear.ftol) under a budget of {:.0e} gradient evaluations (the work unit of Fig. 6). Green: converged, darker the more work (log scale, up to the budget); other colours: why it stopped (key below); a black dot: the reference Newton step (with halvings) did not converge there either. Steps not converged: {}. Last panel: the profile's own shear runs (Newton with up to 4 halvings) at kappa = {:.0e} against density, darker the more Newton iterations (up to {max_it:.0}); steps not converged: {}. Every cell is a row of fig8.csv.",
-        f.work_limit,
+        work_limit,
         summary.join(", "),
-        f.newton_kappa,
+        newton_kappa,
         if newton_failed.is_empty() {
             "none shown".to_string()
         } else {

@@ -12,7 +12,6 @@ use crate::plot::table::FigureTable;
 
 /// One point of a figure (a density and kappa over the profile's seeds) and its series.
 pub struct Point<'a> {
-    pub role: &'a str,
     pub meta: &'a SeriesMeta,
     pub rows: &'a [SeriesRow],
 }
@@ -222,13 +221,13 @@ pub(crate) fn networks(points: &[&Point]) -> String {
     seen.join("; ")
 }
 
-pub(crate) fn role<'a>(points: &'a [Point<'a>], r: &str) -> Vec<&'a Point<'a>> {
-    points.iter().filter(|p| p.role == r).collect()
+pub(crate) fn refs<'a>(points: &'a [Point<'a>]) -> Vec<&'a Point<'a>> {
+    points.iter().collect()
 }
 
 /// Fig. 2: sigma_S (solid) and -sigma_N (dashed) against gamma for several kappa.
-pub fn fig2(points: &[Point]) -> Result<Drawn, String> {
-    let main = role(points, "main");
+pub fn fig2(main: &[Point]) -> Result<Drawn, String> {
+    let main = refs(main);
     let mut b = Builder::new();
     let mut curves = Vec::new();
     for (i, p) in main.iter().enumerate() {
@@ -273,11 +272,10 @@ pub fn fig2(points: &[Point]) -> Result<Drawn, String> {
     b.finish(&[panel], 1, caption)
 }
 
-/// Fig. 3 (a)–(d).
-pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
-    let main = role(points, "main");
-    let g0 = role(points, "g0");
-    let buck = role(points, "buckling");
+/// Fig. 3 (a)–(d): the kappa series of (a)-(c), the G0 points of (a)'s inset, the
+/// density series of (d).
+pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, String> {
+    let (main, g0, buck) = (refs(main), refs(g0), refs(buck));
     let mut b = Builder::new();
     let ll = (true, true);
     let lin_y = (true, false);
@@ -453,8 +451,8 @@ pub fn fig3(points: &[Point]) -> Result<Drawn, String> {
 }
 
 /// Fig. 4: -sigma_N/G_AFF against sigma_S/G_AFF.
-pub fn fig4(points: &[Point]) -> Result<Drawn, String> {
-    let main = role(points, "main");
+pub fn fig4(main: &[Point]) -> Result<Drawn, String> {
+    let main = refs(main);
     let mut b = Builder::new();
     let curves: Vec<Curve> = main
         .iter()
@@ -491,9 +489,9 @@ pub fn fig4(points: &[Point]) -> Result<Drawn, String> {
 }
 
 /// Fig. 5: -sigma_N/sigma_S against gamma; inset at one kappa for several densities.
-pub fn fig5(points: &[Point]) -> Result<Drawn, String> {
-    let main = role(points, "main");
-    let inset = role(points, "inset");
+/// Fig. 5: the kappa series and the inset's density series.
+pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, String> {
+    let (main, inset) = (refs(main), refs(inset));
     let mut b = Builder::new();
     let curves: Vec<Curve> = main
         .iter()

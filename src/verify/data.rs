@@ -1,4 +1,4 @@
-//! The data the claims are judged on (series by figure and role, the mirrored and
+//! The data the claims are judged on (series by source, the mirrored and
 //! seed-spread runs, the finite-size scale), and `Judge`, which turns a measurement into a
 //! `Claim`.
 
@@ -20,13 +20,9 @@ impl<'a> Data<'a> {
         d
     }
 
-    /// The series of one figure and role, sorted by kappa then density.
-    pub(crate) fn of(&self, figure: &str, role: &str) -> Vec<&'a Series<'a>> {
-        let mut v: Vec<&Series> = self
-            .all
-            .iter()
-            .filter(|s| s.figure == figure && s.role == role)
-            .collect();
+    /// The series of one source, sorted by kappa then density.
+    pub(crate) fn of(&self, source: Source) -> Vec<&'a Series<'a>> {
+        let mut v: Vec<&Series> = self.all.iter().filter(|s| s.source == source).collect();
         v.sort_by(|a, b| {
             (a.meta.kappa, a.meta.target_density)
                 .partial_cmp(&(b.meta.kappa, b.meta.target_density))
@@ -40,7 +36,7 @@ impl<'a> Data<'a> {
         let mut seen = std::collections::BTreeSet::new();
         self.all
             .iter()
-            .filter(|s| matches!(s.role, "main" | "buckling" | "inset" | "plus"))
+            .filter(|s| s.source.full_plus())
             .filter(|s| seen.insert(s.key))
             .collect()
     }
@@ -48,8 +44,8 @@ impl<'a> Data<'a> {
     /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the spread
     /// pairs, by kappa: (kappa, coefficients over seeds, N_f of those networks).
     pub(crate) fn spreads(&self) -> Vec<(f64, Vec<f64>, f64)> {
-        let plus = self.of(CLAIMS_FIGURE, "spread_plus");
-        let minus = self.of(CLAIMS_FIGURE, "spread_minus");
+        let plus = self.of(Source::SpreadPlus);
+        let minus = self.of(Source::SpreadMinus);
         let mut out: Vec<(f64, Vec<f64>, f64)> = Vec::new();
         for p in &plus {
             let Some(m) = minus
@@ -113,8 +109,8 @@ impl<'a> Data<'a> {
 
     /// The +gamma and -gamma series of each mirrored kappa: (kappa, plus, minus).
     pub(crate) fn mirrors(&self) -> Vec<(f64, &'a Series<'a>, &'a Series<'a>)> {
-        let plus = self.of(CLAIMS_FIGURE, "plus");
-        let minus = self.of(CLAIMS_FIGURE, "minus");
+        let plus = self.of(Source::Plus);
+        let minus = self.of(Source::Minus);
         plus.into_iter()
             .filter_map(|p| {
                 let m = minus.iter().find(|m| m.meta.kappa == p.meta.kappa)?;

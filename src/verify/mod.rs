@@ -26,10 +26,48 @@ pub use output::{claims_csv, claims_md, mirror_csv, read_claims};
 pub(crate) use stats::*;
 pub use stats::{filaments, negative_onset, spread};
 
-/// One series of the profile: where it is drawn (figure, role) and its data.
+/// Where a series comes from: the part of a figure that draws it, or the claims' own
+/// +/- gamma runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// Fig. 2: sigma_S and sigma_N against gamma, by kappa.
+    Stresses,
+    /// Fig. 3 (a)-(c): K, -sigma_N/sigma_S and B against sigma_S, by kappa.
+    Response,
+    /// Fig. 3 (a), inset: the small-strain G0, by density and kappa.
+    G0,
+    /// Fig. 3 (d): B at one kappa, by density.
+    Buckling,
+    /// Fig. 4: sigma_N against sigma_S, by kappa.
+    NormalVsShear,
+    /// Fig. 5: -sigma_N/sigma_S against gamma, by kappa.
+    Ratio,
+    /// Fig. 5, inset: the same at one kappa, by density.
+    RatioDensity,
+    /// Fig. 7: G0/G_AFF against lambda/L (small-strain runs).
+    Hlm,
+    /// The `verify` section's networks sheared by +gamma and by -gamma.
+    Plus,
+    Minus,
+    /// The small-strain +/- gamma pairs of the spread seeds.
+    SpreadPlus,
+    SpreadMinus,
+}
+
+impl Source {
+    /// A full-schedule +gamma run.
+    pub fn full_plus(self) -> bool {
+        use Source::*;
+        matches!(
+            self,
+            Stresses | Response | Buckling | NormalVsShear | Ratio | RatioDensity | Plus
+        )
+    }
+}
+
+/// One series of the profile: where it comes from and its data.
 pub struct Series<'a> {
-    pub figure: &'a str,
-    pub role: &'a str,
+    pub source: Source,
     /// The collapse artifact's key: the same point drawn in two figures is one network.
     pub key: &'a str,
     pub meta: &'a SeriesMeta,
@@ -121,11 +159,6 @@ pub const NNS_LEVEL: f64 = 0.1;
 /// N_f random orientation factors of spread below 1), which measured spreads exceed ~3x.
 /// For the ensemble mean of n networks the scale is divided by sqrt(n).
 pub const FINITE_SIZE_SIGMAS: f64 = 3.0;
-
-/// The name of the claims table as a pseudo-figure, and the figure of its own runs (the
-/// mirrored and spread pairs).
-pub const CLAIMS: &str = "claims";
-const CLAIMS_FIGURE: &str = CLAIMS;
 
 /// Judge every claim on the profile's series.
 pub fn evaluate(all: &[Series]) -> Vec<Claim> {

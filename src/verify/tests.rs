@@ -54,15 +54,13 @@ fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> 
 }
 
 fn series<'a>(
-    figure: &'a str,
-    role: &'a str,
+    source: Source,
     key: &'a str,
     meta: &'a SeriesMeta,
     rows: &'a [SeriesRow],
 ) -> Series<'a> {
     Series {
-        figure,
-        role,
+        source,
         key,
         meta,
         rows,
@@ -117,8 +115,8 @@ fn crossings_power_laws_and_onsets_on_exact_curves() {
     let m = meta(13.0, 1e-3);
     let r = rows(&gs, |g, name| (name == "sigma_n").then_some(g - 0.05));
     let r2 = rows(&gs, |g, name| (name == "sigma_n").then_some(0.05 - g));
-    let s = series("fig2", "main", "a", &m, &r);
-    let onset = negative_onset(&series("fig2", "main", "a", &m, &r2)).unwrap();
+    let s = series(Source::Stresses, "a", &m, &r);
+    let onset = negative_onset(&series(Source::Stresses, "a", &m, &r2)).unwrap();
     assert!(onset > 0.05 && onset / ratio <= 0.05, "{onset}");
     assert_eq!(negative_onset(&s), None);
 }
@@ -145,8 +143,8 @@ fn an_even_normal_stress_passes_claims_1_and_11_and_a_large_odd_term_fails_them(
     for (b, ok) in [(0.0, true), (0.05, true), (0.5, false)] {
         let (plus, minus) = mirrored(b);
         let all = [
-            series("claims", "plus", "p", &m, &plus),
-            series("claims", "minus", "m", &m, &minus),
+            series(Source::Plus, "p", &m, &plus),
+            series(Source::Minus, "m", &m, &minus),
         ];
         let claims = evaluate(&all);
         let expect = Verdict::of(ok);
@@ -178,7 +176,7 @@ fn peaks_that_grow_and_move_to_smaller_strain_pass_claim_6_and_reversed_ones_fai
             .collect();
         let keys = ["a", "b", "c"];
         let all: Vec<Series> = (0..3)
-            .map(|i| series("fig5", "main", keys[i], &metas[i], &data[i]))
+            .map(|i| series(Source::Ratio, keys[i], &metas[i], &data[i]))
             .collect();
         let c = &evaluate(&all)[5];
         assert_eq!(c.verdict, expect, "{}", c.measured);
@@ -237,20 +235,14 @@ fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() 
         })
         .collect();
     let mut all = vec![
-        series("claims", "plus", "p", &m, &plus),
-        series("claims", "minus", "m", &m, &minus),
+        series(Source::Plus, "p", &m, &plus),
+        series(Source::Minus, "m", &m, &minus),
     ];
     assert_eq!(evaluate(&all)[10].verdict, Verdict::Fail);
     let keys = ["a", "b", "c", "d", "e", "f", "g", "h"];
     for (i, (p, n)) in pairs.iter().enumerate() {
-        all.push(series("claims", "spread_plus", keys[2 * i], &metas[i], p));
-        all.push(series(
-            "claims",
-            "spread_minus",
-            keys[2 * i + 1],
-            &metas[i],
-            n,
-        ));
+        all.push(series(Source::SpreadPlus, keys[2 * i], &metas[i], p));
+        all.push(series(Source::SpreadMinus, keys[2 * i + 1], &metas[i], n));
     }
     let d = Data::new(&all);
     assert!(
@@ -281,7 +273,7 @@ fn claim12_on(metas: &[SeriesMeta]) -> Claim {
     let no_rows: Vec<SeriesRow> = Vec::new();
     let all: Vec<Series> = metas
         .iter()
-        .map(|m| series("fig7", "hlm", "k", m, &no_rows))
+        .map(|m| series(Source::Hlm, "k", m, &no_rows))
         .collect();
     evaluate(&all).into_iter().find(|c| c.id == 12).unwrap()
 }
@@ -327,8 +319,8 @@ fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
         })
         .collect();
     let all = vec![
-        series("fig5", "inset", "a", &metas[0], &series_rows[0]),
-        series("fig5", "inset", "b", &metas[1], &series_rows[1]),
+        series(Source::RatioDensity, "a", &metas[0], &series_rows[0]),
+        series(Source::RatioDensity, "b", &metas[1], &series_rows[1]),
     ];
     evaluate(&all).remove(9)
 }

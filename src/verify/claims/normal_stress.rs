@@ -105,7 +105,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
         threshold,
         sources: "fig5.svg fig5.csv",
     };
-    let curves = d.of("fig5", "main");
+    let curves = d.of(Source::Ratio);
     if curves.is_empty() {
         return j.no_data("fig5 not declared");
     }
@@ -161,7 +161,7 @@ pub(crate) fn claim3(d: &Data) -> Claim {
         threshold,
         sources: "fig2.svg fig2.csv",
     };
-    let curves = d.of("fig2", "main");
+    let curves = d.of(Source::Stresses);
     if curves.len() < 2 {
         return j.no_data("fig2 has fewer than two kappa");
     }

@@ -16,7 +16,7 @@ pub(crate) fn claim8(d: &Data) -> Claim {
         threshold,
         sources: "fig3.svg fig3.csv",
     };
-    let curves = d.of("fig3", "main");
+    let curves = d.of(Source::Response);
     if curves.is_empty() {
         return j.no_data("fig3 not declared");
     }
@@ -102,8 +102,8 @@ pub(crate) fn claim9(d: &Data) -> Claim {
         threshold,
         sources: "fig3.svg fig3.csv",
     };
-    let kap = d.of("fig3", "main");
-    let dens = d.of("fig3", "buckling");
+    let kap = d.of(Source::Response);
+    let dens = d.of(Source::Buckling);
     if kap.len() < 2 || dens.len() < 2 {
         return j.no_data("fig3 not declared");
     }
@@ -154,8 +154,8 @@ pub(crate) fn claim10(d: &Data) -> Claim {
         threshold,
         sources: "fig5.svg fig5.csv fig3.csv",
     };
-    let mut set: Vec<&Series> = d.of("fig5", "inset");
-    set.extend(d.of("fig3", "buckling"));
+    let mut set: Vec<&Series> = d.of(Source::RatioDensity);
+    set.extend(d.of(Source::Buckling));
     let kappa = set.first().map(|s| s.meta.kappa);
     let mut seen = std::collections::BTreeSet::new();
     set.retain(|s| Some(s.meta.kappa) == kappa && seen.insert(s.key));
@@ -220,7 +220,7 @@ pub(crate) fn claim12(d: &Data) -> Claim {
         threshold,
         sources: "fig7.svg fig7.csv",
     };
-    let hlm = d.of("fig7", "hlm");
+    let hlm = d.of(Source::Hlm);
     let mut densities: Vec<f64> = hlm.iter().map(|s| s.meta.target_density).collect();
     densities.sort_by(f64::total_cmp);
     densities.dedup();

@@ -24,7 +24,7 @@ pub(crate) fn claim6(d: &Data) -> Claim {
         threshold,
         sources: "fig5.svg fig5.csv",
     };
-    let curves = d.of("fig5", "main");
+    let curves = d.of(Source::Ratio);
     if curves.len() < 2 {
         return j.no_data("fig5 has fewer than two kappa");
     }
@@ -89,7 +89,7 @@ pub(crate) fn claim7(d: &Data) -> Claim {
         threshold,
         sources: "fig5.svg fig5.csv",
     };
-    let curves = d.of("fig5", "main");
+    let curves = d.of(Source::Ratio);
     if curves.len() < 2 {
         return j.no_data("fig5 has fewer than two kappa");
     }

@@ -14,7 +14,7 @@ pub(crate) fn claim4(d: &Data) -> Claim {
         threshold,
         sources: "fig3.svg fig3.csv",
     };
-    let pts = d.of("fig3", "g0");
+    let pts = d.of(Source::G0);
     if pts.is_empty() {
         return j.no_data("fig3 not declared");
     }

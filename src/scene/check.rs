@@ -1,0 +1,85 @@
+//! Checks of the values of a `pipeline.toml` section, each naming the key at fault.
+
+/// A refused value: (key, expected, got).
+pub type Refusal = (String, String, String);
+
+pub fn refuse(key: String, expected: &str, got: impl std::fmt::Debug) -> Refusal {
+    (key, expected.to_string(), format!("{got:?}"))
+}
+
+pub fn positive(key: String, v: f64) -> Result<(), Refusal> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(refuse(key, "a positive finite number", v))
+    }
+}
+
+pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
+    if v.is_empty() {
+        return Err(refuse(key, "a non-empty list", v));
+    }
+    for (i, &x) in v.iter().enumerate() {
+        positive(format!("{key}[{i}]"), x)?;
+    }
+    Ok(())
+}
+
+pub fn density(key: String, v: f64) -> Result<(), Refusal> {
+    if v.is_finite() && v > 1.0 {
+        Ok(())
+    } else {
+        Err(refuse(
+            key,
+            "a density L/l_c above 1 (below, no network spans the plates)",
+            v,
+        ))
+    }
+}
+
+pub fn densities(key: String, v: &[f64]) -> Result<(), Refusal> {
+    if v.is_empty() {
+        return Err(refuse(key, "a non-empty list", v));
+    }
+    for (i, &x) in v.iter().enumerate() {
+        density(format!("{key}[{i}]"), x)?;
+    }
+    Ok(())
+}
+
+pub fn length(key: String, v: Option<f64>) -> Result<(), Refusal> {
+    v.map_or(Ok(()), |v| positive(key, v))
+}
+
+pub fn has_repeats(seeds: &[u64]) -> bool {
+    let mut s = seeds.to_vec();
+    s.sort_unstable();
+    s.windows(2).any(|w| w[0] == w[1])
+}
+
+/// The minimizers of a benchmark figure, their work budget and its weights.
+pub fn methods(
+    at: &str,
+    solvers: &[crate::minimize::Solver],
+    work_limit: f64,
+    costs: &Option<crate::minimize::work::WorkCosts>,
+) -> Result<(), Refusal> {
+    if solvers.is_empty() {
+        return Err(refuse(format!("{at}.solvers"), "a non-empty list", solvers));
+    }
+    if !(work_limit.is_finite() && work_limit >= 1.0) {
+        return Err(refuse(
+            format!("{at}.work_limit"),
+            "a number of gradient evaluations >= 1",
+            work_limit,
+        ));
+    }
+    if let Some(bad) = costs.as_ref().and_then(|c| c.invalid()) {
+        return Err(refuse(
+            format!("{at}.costs.{bad}"),
+            "a finite cost >= 0 (in gradient evaluations)",
+            costs,
+        ));
+    }
+    Ok(())
+}

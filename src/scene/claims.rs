@@ -1,0 +1,159 @@
+//! The paper's claims judged on the profile's data (`claims.md`, `claims.csv`, `mirror.csv`):
+//! the series the figures draw (their [`Scene::sources`]), and the +/- gamma runs of the
+//! profile's `verify` section.
+
+use super::check::{density, has_repeats, length, positives, refuse};
+use super::{
+    canonical, load_series, Context, Input, Need, Point, Refusal, Rendered, Scene, SceneError,
+    Schedule, Seeds, What,
+};
+use crate::verify::{self, Source};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub const NAME: &str = "claims";
+
+/// The profile's `verify` section: the networks also sheared by -gamma (claims 5 and 11:
+/// the part of sigma_N even in gamma), at one density and several kappa.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct VerifySection {
+    pub mirror_density: f64,
+    pub mirror_kappas: Vec<f64>,
+    pub mirror_length: Option<f64>,
+    /// Seeds of the small-strain +/- gamma pairs that measure the seed-to-seed spread of the
+    /// odd part of sigma_N (the finite-size scale of claims 1 and 11); none: an estimate.
+    #[serde(default)]
+    pub spread_seeds: Vec<u64>,
+}
+
+impl VerifySection {
+    /// Check every value; `at` is the section's key.
+    pub fn validate(&self, at: &str) -> Result<(), Refusal> {
+        density(format!("{at}.mirror_density"), self.mirror_density)?;
+        positives(format!("{at}.mirror_kappas"), &self.mirror_kappas)?;
+        length(format!("{at}.mirror_length"), self.mirror_length)?;
+        if has_repeats(&self.spread_seeds) {
+            return Err(refuse(
+                format!("{at}.spread_seeds"),
+                "distinct seeds (a repeated seed is the same network counted twice)",
+                &self.spread_seeds,
+            ));
+        }
+        if !self.spread_seeds.is_empty() && self.spread_seeds.len() < 3 {
+            return Err(refuse(
+                format!("{at}.spread_seeds"),
+                "at least 3 seeds (a spread from fewer means little), or none",
+                &self.spread_seeds,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The claims table; without a `verify` section it judges the figures' series alone.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Claims(pub Option<VerifySection>);
+
+/// The +gamma and -gamma points of one network over `seeds`, with the claims' roles.
+fn pair(
+    roles: [(&'static str, Source); 2],
+    length: f64,
+    density: f64,
+    kappa: f64,
+    s: Schedule,
+    seeds: &[u64],
+) -> [Need; 2] {
+    [false, true].map(|negative| Need {
+        role: roles[usize::from(negative)].0,
+        density,
+        kappa,
+        source: Some(roles[usize::from(negative)].1),
+        what: What::Series(Point {
+            length,
+            density,
+            kappa,
+            schedule: s,
+            negative,
+            seeds: Seeds::These(seeds.to_vec()),
+        }),
+    })
+}
+
+/// The roles of the claims' own needs and where the claims read them.
+const MIRROR: [(&str, Source); 2] = [("plus", Source::Plus), ("minus", Source::Minus)];
+const SPREAD: [(&str, Source); 2] = [
+    ("spread_plus", Source::SpreadPlus),
+    ("spread_minus", Source::SpreadMinus),
+];
+
+impl Scene for Claims {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+    fn section(&self) -> String {
+        canonical(&self.0)
+    }
+    fn needs(&self, ctx: &Context) -> Vec<Need> {
+        let Some(v) = &self.0 else { return Vec::new() };
+        let length = v.mirror_length.unwrap_or(ctx.length);
+        let d = v.mirror_density;
+        let mut out = Vec::new();
+        for &k in &v.mirror_kappas {
+            out.extend(pair(MIRROR, length, d, k, Schedule::Full, &ctx.seeds));
+            // The seed-to-seed spread of the odd part in linear response: one +/- gamma
+            // pair of small-strain runs per seed.
+            for &seed in &v.spread_seeds {
+                out.extend(pair(SPREAD, length, d, k, Schedule::Small, &[seed]));
+            }
+        }
+        out
+    }
+    fn judges(&self) -> bool {
+        true
+    }
+    fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
+        let mut loaded = Vec::new();
+        for i in inputs {
+            let source = i
+                .need
+                .source
+                .ok_or_else(|| err(format!("{}: not a series the claims read", i.label)))?;
+            loaded.push((source, i.key, load_series(i.dir).map_err(err)?));
+        }
+        let series: Vec<verify::Series> = loaded
+            .iter()
+            .map(|(source, key, l)| verify::Series {
+                source: *source,
+                key,
+                meta: &l.meta,
+                rows: &l.rows,
+            })
+            .collect();
+        let claims = verify::evaluate(&series);
+        let files = vec![
+            ("claims.md".to_string(), verify::claims_md(&claims)),
+            (
+                "claims.csv".to_string(),
+                verify::claims_csv(&claims).map_err(err)?,
+            ),
+            ("mirror.csv".to_string(), verify::mirror_csv(&series)),
+        ];
+        let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
+        Ok(Rendered {
+            files,
+            summary: format!(
+                "{} claims: {} pass, {} fail, {} not resolved, {} not tested",
+                claims.len(),
+                count(verify::Verdict::Pass),
+                count(verify::Verdict::Fail),
+                count(verify::Verdict::NotResolved),
+                count(verify::Verdict::NotTested)
+            ),
+        })
+    }
+}
+
+fn err(e: impl std::fmt::Display) -> SceneError {
+    SceneError::new(NAME, e)
+}

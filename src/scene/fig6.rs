@@ -1,0 +1,92 @@
+//! Fig. 6 (beyond the paper): wall time against the error of sigma_S and sigma_N per
+//! minimizer, on one strain step of the first seed's network.
+
+use super::check::{density, length, methods, positives};
+use super::{
+    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
+};
+use crate::bench::{BenchRow, BenchSpec};
+use crate::hash::read_rows;
+use crate::minimize::work::WorkCosts;
+use crate::minimize::Solver;
+use crate::plot::fig6;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub const KIND: Kind = Kind {
+    name: "fig6",
+    parse,
+};
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fig6 {
+    pub density: f64,
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    /// Work budget of each minimization, in gradient-evaluation equivalents (deterministic,
+    /// unlike a time limit, so the figure is reproduced byte for byte).
+    pub work_limit: f64,
+    /// Cost of each operation in gradient evaluations (`mikado bench --only costs`); none:
+    /// those measured on the paper profile's benchmark network.
+    pub costs: Option<WorkCosts>,
+    pub width: Option<f64>,
+    pub length: Option<f64>,
+}
+
+fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+    let x: Fig6 = typed(v, at)?;
+    density(format!("{at}.density"), x.density)?;
+    positives(format!("{at}.kappas"), &x.kappas)?;
+    methods(at, &x.solvers, x.work_limit, &x.costs)?;
+    length(format!("{at}.length"), x.length)?;
+    length(format!("{at}.width"), x.width)?;
+    Ok(Box::new(x))
+}
+
+impl Fig6 {
+    fn costs(&self) -> WorkCosts {
+        self.costs.unwrap_or(WorkCosts::BENCHMARK)
+    }
+}
+
+impl Scene for Fig6 {
+    fn name(&self) -> &'static str {
+        KIND.name
+    }
+    fn section(&self) -> String {
+        canonical(self)
+    }
+    fn needs(&self, ctx: &Context) -> Vec<Need> {
+        vec![Need {
+            role: "bench",
+            density: self.density,
+            kappa: 0.0,
+            source: None,
+            what: What::Bench {
+                width: self.width.unwrap_or(ctx.width),
+                length: self.length.unwrap_or(ctx.length),
+                density: self.density,
+                spec: BenchSpec {
+                    kappas: self.kappas.clone(),
+                    solvers: self.solvers.clone(),
+                    work_limit: self.work_limit,
+                    costs: self.costs(),
+                },
+            },
+        }]
+    }
+    fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
+        let rows: Vec<BenchRow> = read_rows(&inputs[0].dir.join("bench.csv")).map_err(err)?;
+        let d = fig6::fig6(&rows, inputs[0].label, &self.costs()).map_err(err)?;
+        Ok(Rendered::figure(
+            KIND.name,
+            d,
+            format!("{} rows", rows.len()),
+        ))
+    }
+}
+
+fn err(e: impl std::fmt::Display) -> SceneError {
+    SceneError::new(KIND.name, e)
+}

@@ -1,0 +1,116 @@
+//! Fig. 8 (beyond the paper): where each minimizer fails, kappa against the strain steps of
+//! a shear run on the first seed's network under a work budget per step, and Newton's own
+//! steps at `newton_kappa` against density (the profile's shear runs).
+
+use super::check::{densities, density, length, methods, positive, positives};
+use super::{
+    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
+};
+use crate::bench::stability::StabilityCell;
+use crate::hash::read_rows;
+use crate::minimize::work::WorkCosts;
+use crate::minimize::Solver;
+use crate::plot::fig8;
+use crate::shear::run_files::read_run;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub const KIND: Kind = Kind {
+    name: "fig8",
+    parse,
+};
+
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fig8 {
+    pub density: f64,
+    pub kappas: Vec<f64>,
+    pub solvers: Vec<Solver>,
+    /// Work budget of each step, in gradient-evaluation equivalents.
+    pub work_limit: f64,
+    /// As for Fig. 6; none: those of the paper profile's benchmark network.
+    pub costs: Option<WorkCosts>,
+    pub length: Option<f64>,
+    pub newton_kappa: f64,
+    pub newton_densities: Vec<f64>,
+}
+
+fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+    let x: Fig8 = typed(v, at)?;
+    density(format!("{at}.density"), x.density)?;
+    positives(format!("{at}.kappas"), &x.kappas)?;
+    methods(at, &x.solvers, x.work_limit, &x.costs)?;
+    length(format!("{at}.length"), x.length)?;
+    positive(format!("{at}.newton_kappa"), x.newton_kappa)?;
+    densities(format!("{at}.newton_densities"), &x.newton_densities)?;
+    Ok(Box::new(x))
+}
+
+impl Scene for Fig8 {
+    fn name(&self) -> &'static str {
+        KIND.name
+    }
+    fn section(&self) -> String {
+        canonical(self)
+    }
+    fn needs(&self, ctx: &Context) -> Vec<Need> {
+        let length = self.length.unwrap_or(ctx.length);
+        let mut v = vec![Need {
+            role: "stability",
+            density: self.density,
+            kappa: 0.0,
+            source: None,
+            what: What::Stability {
+                length,
+                density: self.density,
+                shear_kappa: self.newton_kappa,
+                kappas: self.kappas.clone(),
+                solvers: self.solvers.clone(),
+                work_limit: self.work_limit,
+                costs: self.costs.unwrap_or(WorkCosts::BENCHMARK),
+            },
+        }];
+        // Newton's steps against density: the profile's own runs of the first seed.
+        for &d in &self.newton_densities {
+            let kappa = self.newton_kappa;
+            v.push(Need {
+                role: "newton",
+                density: d,
+                kappa,
+                source: None,
+                what: What::Run {
+                    length,
+                    density: d,
+                    kappa,
+                },
+            });
+        }
+        v
+    }
+    fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
+        let cells: Vec<StabilityCell> =
+            read_rows(&inputs[0].dir.join("stability.csv")).map_err(err)?;
+        let mut newton = Vec::new();
+        for i in &inputs[1..] {
+            let (_, rows) = read_run(&i.dir.join("run.csv")).map_err(err)?;
+            newton.push((i.need.density, rows));
+        }
+        let d = fig8::fig8(
+            &cells,
+            &newton,
+            self.work_limit,
+            self.newton_kappa,
+            inputs[0].label,
+        )
+        .map_err(err)?;
+        Ok(Rendered::figure(
+            KIND.name,
+            d,
+            format!("{} cells", cells.len()),
+        ))
+    }
+}
+
+fn err(e: impl std::fmt::Display) -> SceneError {
+    SceneError::new(KIND.name, e)
+}

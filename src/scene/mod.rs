@@ -1,0 +1,255 @@
+//! Scenes: each figure and the claims table is a type that declares the data it needs (a
+//! list of [`Need`]s: ensemble points, a network, a run, a benchmark) and, given that data,
+//! draws or judges it. [`REGISTRY`] lists them; the planner (`pipeline::plan`) turns the
+//! needs of the selected scenes into content-keyed artifacts, each built once.
+//!
+//! Adding a figure: one file here with its settings (a serde struct, the section
+//! `[profiles.P.figures.NAME]` of `pipeline.toml`), its needs and its drawing, and one line
+//! in [`REGISTRY`].
+
+pub mod check;
+pub mod claims;
+pub mod fig1;
+pub mod fig2;
+pub mod fig3;
+pub mod fig4;
+pub mod fig5;
+pub mod fig6;
+pub mod fig7;
+pub mod fig8;
+mod load;
+
+use crate::bench::BenchSpec;
+use crate::verify::Source;
+use serde::Serialize;
+use std::path::Path;
+
+pub use check::Refusal;
+pub use load::{load_series, Loaded};
+
+/// The strain schedule of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Schedule {
+    /// The profile's `shear` schedule, gamma_min to gamma_max.
+    Full,
+    /// The profile's `small_strain` schedule (G0 only).
+    Small,
+}
+
+/// Which networks a point is averaged over.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Seeds {
+    /// The profile's seeds (fewer for the full runs of dense networks, `Profile::seeds_for`).
+    Profile,
+    /// Exactly these.
+    These(Vec<u64>),
+}
+
+/// One ensemble point: a density and kappa, over networks, sheared on a schedule.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    pub length: f64,
+    pub density: f64,
+    pub kappa: f64,
+    pub schedule: Schedule,
+    /// Sheared by -gamma.
+    pub negative: bool,
+    pub seeds: Seeds,
+}
+
+/// What a scene needs, one artifact each. `role`, `density` and `kappa` name the part of the
+/// scene it serves (in labels and the artifact keys; never matched on).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Need {
+    pub role: &'static str,
+    pub density: f64,
+    pub kappa: f64,
+    /// Where the claims read it, if they do.
+    pub source: Option<Source>,
+    pub what: What,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum What {
+    /// The ensemble series of a point (the `collapse` artifact).
+    Series(Point),
+    /// The network of the profile's first seed (`width` none: the profile's).
+    Network {
+        width: Option<f64>,
+        length: f64,
+        density: f64,
+    },
+    /// The full +gamma run of the first seed's network, with its saved states.
+    Run {
+        length: f64,
+        density: f64,
+        kappa: f64,
+    },
+    /// A minimizer benchmark on the first seed's network.
+    Bench {
+        width: f64,
+        length: f64,
+        density: f64,
+        spec: BenchSpec,
+    },
+    /// A stability map on the first seed's network: every solver at every kappa on every
+    /// step of the profile's full schedule (at `shear_kappa`, whose solver and kappa each
+    /// row replaces), under `work_limit` gradient evaluations per step.
+    Stability {
+        length: f64,
+        density: f64,
+        shear_kappa: f64,
+        kappas: Vec<f64>,
+        solvers: Vec<crate::minimize::Solver>,
+        work_limit: f64,
+        costs: crate::minimize::work::WorkCosts,
+    },
+}
+
+impl Need {
+    /// The ensemble series of a +gamma point over the profile's seeds.
+    pub fn series(role: &'static str, length: f64, density: f64, kappa: f64, s: Schedule) -> Need {
+        Need {
+            role,
+            density,
+            kappa,
+            source: None,
+            what: What::Series(Point {
+                length,
+                density,
+                kappa,
+                schedule: s,
+                negative: false,
+                seeds: Seeds::Profile,
+            }),
+        }
+    }
+
+    /// The same need, read by the claims as `s`.
+    pub fn judged_as(self, s: Source) -> Need {
+        Need {
+            source: Some(s),
+            ..self
+        }
+    }
+}
+
+/// What the profile gives every scene.
+#[derive(Clone, Debug)]
+pub struct Context {
+    pub width: f64,
+    pub length: f64,
+    /// The profile's seeds.
+    pub seeds: Vec<u64>,
+    /// Strains at which the full runs keep node positions.
+    pub save_states: Vec<f64>,
+}
+
+/// One built input of a scene, in the order of its needs.
+pub struct Input<'a> {
+    pub need: &'a Need,
+    /// The artifact's directory and key.
+    pub dir: &'a Path,
+    pub key: &'a str,
+    pub label: &'a str,
+}
+
+/// The files a scene writes, and a one-line summary.
+pub struct Rendered {
+    pub files: Vec<(String, String)>,
+    pub summary: String,
+}
+
+impl Rendered {
+    /// `NAME.svg`, `NAME.csv`, `NAME.md` and the figure's extra files.
+    pub fn figure(name: &str, d: crate::plot::figures::Drawn, summary: String) -> Rendered {
+        let mut files = vec![
+            (format!("{name}.svg"), d.svg),
+            (format!("{name}.csv"), d.csv),
+            (format!("{name}.md"), d.caption),
+        ];
+        files.extend(d.extra);
+        Rendered { files, summary }
+    }
+}
+
+/// A scene that could not be drawn or judged.
+#[derive(Debug, thiserror::Error)]
+#[error("{scene}: {msg}")]
+pub struct SceneError {
+    pub scene: &'static str,
+    pub msg: String,
+}
+
+impl SceneError {
+    pub fn new(scene: &'static str, msg: impl std::fmt::Display) -> SceneError {
+        SceneError {
+            scene,
+            msg: msg.to_string(),
+        }
+    }
+}
+
+/// A figure or the claims table.
+pub trait Scene: std::fmt::Debug + Send + Sync {
+    /// The key of its section in `pipeline.toml` and the stem of its files.
+    fn name(&self) -> &'static str;
+    /// Its settings as canonical TOML (field order of the struct; part of the plot key).
+    fn section(&self) -> String;
+    /// What it needs, in the order `render` receives it.
+    fn needs(&self, ctx: &Context) -> Vec<Need>;
+    /// The claims table judges the needs of every other selected scene that have a
+    /// `source` besides its own needs (`render`'s inputs are those, in the scenes' order,
+    /// then its own needs), in the `verify` stage.
+    fn judges(&self) -> bool {
+        false
+    }
+    /// Draw or judge; `out` is the artifact's directory, where a drawing that writes its own
+    /// file puts it (the returned files are written there too).
+    fn render(&self, inputs: &[Input], out: &Path) -> Result<Rendered, SceneError>;
+}
+
+/// A kind of scene: its name and how its section of `pipeline.toml` becomes one.
+pub struct Kind {
+    pub name: &'static str,
+    /// Parse and validate the section (`at`: its key, for errors).
+    pub parse: fn(&toml::Value, &Context, &str) -> Result<Box<dyn Scene>, Refusal>,
+}
+
+/// Every figure, in drawing order. The claims table is `claims::Claims`, built from the
+/// profile's `verify` section.
+pub const REGISTRY: &[Kind] = &[
+    fig1::KIND,
+    fig2::KIND,
+    fig3::KIND,
+    fig4::KIND,
+    fig5::KIND,
+    fig6::KIND,
+    fig7::KIND,
+    fig8::KIND,
+];
+
+/// The name of the claims table, selectable like a figure.
+pub const CLAIMS: &str = claims::NAME;
+
+/// The names of the registered figures.
+pub fn names() -> Vec<&'static str> {
+    REGISTRY.iter().map(|k| k.name).collect()
+}
+
+/// Parse one section with the typed settings of its kind: serde, unknown keys refused.
+pub fn typed<T: serde::de::DeserializeOwned>(v: &toml::Value, at: &str) -> Result<T, Refusal> {
+    v.clone()
+        .try_into()
+        .map_err(|e: toml::de::Error| check::refuse(at.to_string(), "a valid section", e.message()))
+}
+
+/// Canonical TOML of a scene's settings (the field order of its struct).
+pub fn canonical<T: Serialize>(v: &T) -> String {
+    #[derive(Serialize)]
+    struct Wrap<'a, T: Serialize> {
+        p: &'a T,
+    }
+    toml::to_string(&Wrap { p: v }).expect("typed settings serialize to TOML")
+}
