@@ -206,7 +206,7 @@ struct PipelineArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// run and verify: go ahead even when the estimated work of a cold run is above 5e8
-    /// degree-of-freedom steps (about 3 times the paper profile).
+    /// degree-of-freedom steps (about 2 times the paper profile).
     #[arg(long)]
     yes: bool,
     /// Only the summary (for run and verify the default when stderr is not a terminal or CI
@@ -277,7 +277,7 @@ fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
     anyhow::ensure!(
         work <= WORK_BOUND || args.yes,
         "profile {}: the estimated work, {work:.2e} degrees of freedom x strain steps, is above \
-         the bound of {WORK_BOUND:.0e} (about 3 times the paper profile); check the profile, \
+         the bound of {WORK_BOUND:.0e} (about 2 times the paper profile); check the profile, \
          or pass --yes to run it",
         args.profile
     );
@@ -418,9 +418,18 @@ fn status(args: PipelineArgs) -> Result<()> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+    // Core-seconds of the cached artifacts: in all, and for each scene that needs them.
+    let mut measured: std::collections::BTreeMap<&str, f64> = Default::default();
+    let mut measured_all = 0.0;
     for t in &plan.tasks {
-        let (line, word) = status_line(t, &store, locked.as_ref());
+        let (line, word, seconds) = status_line(t, &store, locked.as_ref());
         *counts.entry(word).or_default() += 1;
+        if let Some(s) = seconds {
+            measured_all += s;
+            for f in &t.figures {
+                *measured.entry(f.as_str()).or_default() += s;
+            }
+        }
         // A closed pipe (`| head`) ends the listing quietly.
         if !args.quiet && writeln!(stdout, "{line}").is_err() {
             return Ok(());
@@ -432,7 +441,23 @@ fn status(args: PipelineArgs) -> Result<()> {
         .collect();
     let _ = writeln!(
         stdout,
-        "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps",
+        "{:<10} {:>6} {:>22} {:>20}",
+        "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
+    );
+    for (name, runs, work) in plan.scene_costs(&profile) {
+        let secs = measured.get(name.as_str()).copied().unwrap_or(0.0);
+        let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>22.3e} {secs:>20.0}");
+    }
+    let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
+    let _ = writeln!(
+        stdout,
+        "{:<10} {shear:>6} {:>22.3e} {measured_all:>20.0}",
+        "all",
+        plan.estimated_work()
+    );
+    let _ = writeln!(
+        stdout,
+        "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps (each run once, as far as its longest window)",
         plan.tasks.len(),
         args.profile,
         summary.join(", "),

@@ -85,6 +85,31 @@ fn quick_profile_observables() {
             ));
         }
     }
+    // The shared grid starts in the linear regime: in every run, at every kappa and density
+    // of the profile, K at the first strain is within 1% of G0 = sigma_S/gamma there (K is
+    // the one-sided difference to the second strain, so this measures how linear sigma_S is
+    // across the first step).
+    let mut linear = 0;
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if t.stage != Stage::Shear {
+            continue;
+        }
+        let dir = store.dir("shear", &m.as_ref().unwrap().key);
+        let (_, rows) = mikado::shear::run_files::read_run(&dir.join("run.csv")).unwrap();
+        let first = &rows[0];
+        let k = first
+            .k
+            .unwrap_or_else(|| panic!("{}: no K at the first strain", t.label));
+        assert!(
+            (k / first.g - 1.0).abs() < 0.01,
+            "{}: K {k:e} against G0 {:e} at gamma {:e}",
+            t.label,
+            first.g,
+            first.gamma
+        );
+        linear += 1;
+    }
+    assert!(linear >= 20, "only {linear} runs checked");
     // Every published CSV (figures, claims, the +/- gamma data) is CSV: each record has the
     // header's fields (a label with a comma would add one), and a figure's header is
     // panel,curve,x,y,y_std,n.

@@ -29,10 +29,6 @@ max_iter = 0
 predictor = "affine"
 save_states = [0.1]
 
-[profiles.tiny.small_strain]
-gamma_max = 0.01
-steps = 3
-
 [profiles.tiny.figures.fig1]
 density = 8.0
 kappa = 1e-3
@@ -342,11 +338,26 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nspread_seeds = [1, 2, 2]\n"
     ));
     assert!(e.contains("spread_seeds") && e.contains("distinct"), "{e}");
-    let e = refused(&TINY.replace(
-        "[profiles.tiny.small_strain]",
-        "[profiles.tiny.small_strain]\ngamma_min = 0.1",
+    // The small-strain schedule is the first strains of the shared grid now: the old
+    // section is refused by name.
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.small_strain]\ngamma_max = 0.01\nsteps = 3\n"
     ));
-    assert!(e.contains("small_strain.gamma_max"), "{e}");
+    assert!(e.contains("small_strain"), "{e}");
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.figures.fig5]\ndensity = 8.0\nkappas = [1e-3]\ninset_kappa = 1e-3\ninset_densities = [8.0]\ninset_gamma_max = -1.0\n"
+    ));
+    assert!(
+        e.contains("profiles.tiny.figures.fig5.inset_gamma_max"),
+        "{e}"
+    );
+    let e = refused(&format!(
+        "{TINY}\n[profiles.tiny.figures.fig9]\ndensity = 8.0\n"
+    ));
+    assert!(
+        e.contains("profiles.tiny.figures.fig9") && e.contains("fig8"),
+        "{e}"
+    );
     // A figure the profile does not declare, and one that does not exist.
     let file = PipelineFile::parse(TINY, Path::new("p.toml")).unwrap();
     let p = &file.profiles["tiny"];
@@ -534,7 +545,7 @@ fn dense_full_runs_use_the_first_seeds_and_small_strain_runs_all() {
     let (_, plan) = plan_of(&text, &["fig3"]);
     let mut seen = Vec::new();
     for t in plan.tasks.iter().filter(|t| t.stage == Stage::Collapse) {
-        let full = t.label.contains(" Full");
+        let full = t.label.contains(" 5 strains");
         let twelve = t.label.contains("L/lc=12 ");
         let seeds = t.label.split("seeds=").nth(1).unwrap().to_string();
         let expected = if full && twelve { "[1]" } else { "[1, 2]" };
@@ -553,4 +564,75 @@ fn dense_full_runs_use_the_first_seeds_and_small_strain_runs_all() {
         e.contains("profiles.tiny.dense.seeds") && e.contains("1 to 2"),
         "{e}"
     );
+}
+
+/// Fig. 3 at L/l_c = 8 with its buckling panel at kappa = 1e-4 (no other scene runs that
+/// kappa) to `window`.
+fn buckling_to(window: &str) -> String {
+    format!(
+        "{TINY}\n[profiles.tiny.figures.fig3]\ndensity = 8.0\nkappas = [1e-3]\ng0_densities = [8.0]\ng0_kappas = [1e-3]\nbuckling_kappa = 1e-4\nbuckling_densities = [8.0]\n{window}"
+    )
+}
+
+#[test]
+fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it() {
+    // One run per network, kappa and direction: the G0 inset's kappa = 1e-3 at L/l_c = 8 is
+    // the first strains of the main panel's run, not a run of its own.
+    let short = buckling_to("buckling_gamma_max = 0.01\n");
+    let (_, plan) = plan_of(&short, &["fig3"]);
+    let runs: Vec<&str> = plan
+        .tasks
+        .iter()
+        .filter(|t| t.stage == Stage::Shear)
+        .map(|t| t.label.as_str())
+        .collect();
+    let at = |kappa: &str| runs.iter().filter(|l| l.contains(kappa)).count();
+    assert_eq!(at("kappa=1e-3"), 2, "{runs:#?}"); // seeds 1 and 2
+    assert!(
+        runs.iter()
+            .filter(|l| l.contains("kappa=1e-3"))
+            .all(|l| l.contains("(5 strains)")),
+        "{runs:#?}"
+    );
+    // The buckling panel to 0.01: the grid's first 3 strains (1e-3, 3.2e-3, 1e-2).
+    assert!(
+        runs.iter()
+            .filter(|l| l.contains("kappa=1e-4"))
+            .all(|l| l.contains("(3 strains)")),
+        "{runs:#?}"
+    );
+    let store = Store::new(scratch("window"));
+    let first = execute(&plan, &store, 2, &quiet);
+    assert_eq!(first.failed(), 0);
+    // The whole grid now: the two kappa = 1e-4 runs continue their cached beginnings.
+    let (_, longer) = plan_of(&buckling_to(""), &["fig3"]);
+    let said = std::sync::Mutex::new(Vec::new());
+    let log = |m: &str| said.lock().unwrap().push(m.to_string());
+    let second = execute(&longer, &store, 2, &log);
+    assert_eq!(second.failed(), 0);
+    let said = said.into_inner().unwrap();
+    let continued = said
+        .iter()
+        .filter(|m| m.contains("continuing the cached run of its first 3 strains"))
+        .count();
+    assert_eq!(continued, 2, "{said:#?}");
+    // ... and give the same bytes as runs computed in one go (but for wall times).
+    let cold = Store::new(scratch("window-cold"));
+    assert_eq!(execute(&longer, &cold, 2, &quiet).failed(), 0);
+    for (t, m) in longer.tasks.iter().zip(&second.manifests) {
+        let m = m.as_ref().unwrap();
+        for file in m.outputs.keys() {
+            let read = |s: &Store| std::fs::read(s.dir(t.stage.name(), &m.key).join(file)).unwrap();
+            let (a, b) = (read(&store), read(&cold));
+            if file == "run.csv" {
+                let text = |v: Vec<u8>| String::from_utf8(v).unwrap();
+                let d = csv_difference(&text(a), &text(b)).unwrap();
+                assert!(d.keys().all(|c| is_timing_column(c)), "{}: {d:?}", t.label);
+            } else if file != "run.toml" {
+                assert!(a == b, "{} {}: {file} differs", t.stage.name(), t.label);
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&store.root);
+    let _ = std::fs::remove_dir_all(&cold.root);
 }

@@ -30,7 +30,8 @@ pub struct Profile {
     pub length: f64,
     /// Seeds of the networks of every point; figures show the mean and spread over them.
     pub seeds: Vec<u64>,
-    /// The full shear runs of the densest networks on fewer seeds, where they cost most.
+    /// The runs of the densest networks beyond linear response on fewer seeds, where they
+    /// cost most.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dense: Option<DenseSection>,
     #[serde(default = "one")]
@@ -40,7 +41,6 @@ pub struct Profile {
     pub merge_tolerance: Option<f64>,
     pub shear: ShearSection,
     /// The short schedule of the small-strain modulus G0 (inset of Fig. 3a).
-    pub small_strain: SmallStrain,
     /// The figures, by name: each section is parsed by its scene (`crate::scene::REGISTRY`).
     pub figures: BTreeMap<String, toml::Value>,
     /// What `mikado verify` needs beyond the figures' data (the +/- gamma runs).
@@ -52,8 +52,8 @@ fn one() -> u32 {
     1
 }
 
-/// Points of the full shear schedule at `from_density` (L/l_c) and above use only the first
-/// `seeds` seeds of the profile.
+/// Points beyond linear response (every window but the small-strain one) at `from_density`
+/// (L/l_c) and above use only the first `seeds` seeds of the profile.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DenseSection {
@@ -62,10 +62,10 @@ pub struct DenseSection {
 }
 
 impl Profile {
-    /// The seeds of a point of the full schedule (`full`) or of the small-strain one.
-    pub fn seeds_for(&self, density: f64, full: bool) -> &[u64] {
+    /// The seeds of a point beyond linear response (`beyond`) or of a small-strain one.
+    pub fn seeds_for(&self, density: f64, beyond: bool) -> &[u64] {
         match &self.dense {
-            Some(d) if full && density >= d.from_density => &self.seeds[..d.seeds],
+            Some(d) if beyond && density >= d.from_density => &self.seeds[..d.seeds],
             _ => &self.seeds,
         }
     }
@@ -88,17 +88,6 @@ pub struct ShearSection {
     /// Strains at which node positions are kept (Fig. 1 draws one of them).
     #[serde(default)]
     pub save_states: Vec<f64>,
-}
-
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct SmallStrain {
-    /// First strain (default: `shear.gamma_min`). G0 is sigma_S/gamma there, so it must lie
-    /// in the linear regime, which for soft dense networks ends well below 1e-3.
-    #[serde(default)]
-    pub gamma_min: Option<f64>,
-    pub gamma_max: f64,
-    pub steps: usize,
 }
 
 /// A `pipeline.toml` that cannot be used: names the file, the key and what was expected.
@@ -253,24 +242,6 @@ impl Profile {
         positive(format!("{sh}.ftol"), s.ftol)?;
         for (i, &g) in s.save_states.iter().enumerate() {
             positive(format!("{sh}.save_states[{i}]"), g)?;
-        }
-        let ss = &self.small_strain;
-        if let Some(g) = ss.gamma_min {
-            positive(format!("{at}.small_strain.gamma_min"), g)?;
-        }
-        if !(ss.gamma_max.is_finite() && ss.gamma_max > ss.gamma_min.unwrap_or(s.gamma_min)) {
-            return Err(refuse(
-                format!("{at}.small_strain.gamma_max"),
-                "a strain above small_strain.gamma_min (default shear.gamma_min)",
-                ss.gamma_max,
-            ));
-        }
-        if ss.steps < 3 {
-            return Err(refuse(
-                format!("{at}.small_strain.steps"),
-                "at least 3 steps",
-                ss.steps,
-            ));
         }
         self.scenes(at)?;
         if let Some(v) = &self.verify {

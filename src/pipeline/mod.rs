@@ -23,7 +23,7 @@ use crate::hash::{write_atomic, write_rows};
 use crate::network::generate::generate;
 use crate::network::io::{read_dir, write_dir, NetworkMeta};
 use crate::scene::Input;
-use crate::shear::run_files::{read_run, run_to_files};
+use crate::shear::run_files::{continue_from, read_run, run_to_files};
 use config::Profile;
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
@@ -267,8 +267,32 @@ fn build_task(
         Work::Shear(spec) => {
             let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
             let csv = partial.join("run.csv");
-            let resume = partial.join("run.toml").exists();
+            let mut resume = partial.join("run.toml").exists();
             let label = t.label.clone();
+            let points = spec.params.schedule().len();
+            if !resume {
+                // A cached shorter window of the same run is its beginning: continue it.
+                if let Some((n, dir)) = store.longest_before(stage, &spec.lineage, points) {
+                    match continue_from(&dir.join("run.csv"), &csv, &spec.params) {
+                        Ok(()) => {
+                            log(&format!(
+                                "shear {label}: continuing the cached run of its first {n} strains"
+                            ));
+                            resume = true;
+                        }
+                        // Never trusted half-way: start from the first strain instead.
+                        Err(e) => {
+                            log(&format!(
+                                "shear {label}: cannot continue the cached run ({e}); starting again"
+                            ));
+                            std::fs::remove_dir_all(&partial)
+                                .map_err(ctx(&partial.display().to_string()))?;
+                            std::fs::create_dir_all(&partial)
+                                .map_err(ctx(&partial.display().to_string()))?;
+                        }
+                    }
+                }
+            }
             let attempt = |resume: bool| {
                 run_to_files(
                     &stored,
@@ -300,9 +324,7 @@ fn build_task(
                 other => other,
             }
             .map_err(|e| e.to_string())?;
-            // The resume state is not part of the artifact.
-            let state = partial.join("run.state.csv");
-            std::fs::remove_file(&state).map_err(ctx(&state.display().to_string()))?;
+            // The resume state stays in the artifact: a longer window continues from it.
             let (_, rows) = read_run(&csv).map_err(|e| e.to_string())?;
             let failed = rows.iter().filter(|r| !r.converged).count();
             format!(
@@ -337,7 +359,11 @@ fn build_task(
             let mut runs = Vec::new();
             let mut consts = Vec::new();
             for (dir, _) in inputs {
-                runs.push(read_observations(&dir.join("observe.csv")).map_err(|e| e.to_string())?);
+                let mut obs =
+                    read_observations(&dir.join("observe.csv")).map_err(|e| e.to_string())?;
+                // The run may go further than this series' window (another scene's).
+                obs.truncate(spec.points);
+                runs.push(obs);
                 consts.push(read_toml::<RunConstants>(&dir.join("constants.toml"))?);
             }
             let series = ensemble(&runs)?;
@@ -404,9 +430,16 @@ fn build_task(
         seconds: t0.elapsed().as_secs_f64(),
         summary,
     };
-    store
+    let m = store
         .commit(&partial, manifest)
-        .map_err(ctx(&partial.display().to_string()))
+        .map_err(ctx(&partial.display().to_string()))?;
+    if let Work::Shear(spec) = &t.work {
+        let points = spec.params.schedule().len();
+        store
+            .record_lineage(stage, &spec.lineage, points, &m.key)
+            .map_err(ctx(&format!("{stage}/.lineage/{}", spec.lineage)))?;
+    }
+    Ok(m)
 }
 
 /// Draw a figure or judge the claims (`plot` and `verify` stages): the scene's files.
@@ -480,15 +513,20 @@ pub fn publish(
     Ok(path)
 }
 
-/// What `mikado status` shows for one artifact: its line, and its state in one word
-/// (`cached`, `corrupt`, `stale` or `missing`) for the summary.
+/// What `mikado status` shows for one artifact: its line, its state in one word (`cached`,
+/// `corrupt`, `stale` or `missing`) for the summary, and the seconds it took to build when
+/// it is cached.
 pub fn status_line(
     t: &Task,
     store: &Store,
     locked: Option<&audit::AuditManifest>,
-) -> (String, &'static str) {
+) -> (String, &'static str, Option<f64>) {
+    let mut seconds = None;
     let (state, word) = match store.lookup(t.stage.name(), &t.key) {
-        Lookup::Cached(_) => ("cached".to_string(), "cached"),
+        Lookup::Cached(m) => {
+            seconds = Some(m.seconds);
+            ("cached".to_string(), "cached")
+        }
         Lookup::Corrupt(why) => (format!("corrupt ({why})"), "corrupt"),
         Lookup::Missing => {
             let stale = locked.is_some_and(|l| {
@@ -513,5 +551,5 @@ pub fn status_line(
         t.label,
         state
     );
-    (line, word)
+    (line, word, seconds)
 }

@@ -7,23 +7,23 @@ use super::store::artifact_key;
 use crate::bench::stability::StabilitySpec;
 use crate::bench::BenchSpec;
 use crate::network::generate::GenerateParams;
-use crate::scene::{self, Need, Scene, Schedule, Seeds, What, CLAIMS};
+use crate::scene::{self, Need, Point, Scene, Seeds, What, Window, CLAIMS, SMALL_POINTS};
 use crate::shear::ShearParams;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 /// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
-/// `mikado run` and `verify` ask for `--yes`: about 3 times the paper profile (1.8e8 for its
-/// ensemble, 8 networks per point and 4 for the full runs from L/l_c = 30 to 60, about
-/// 2.5 h on a 2-core machine), so most of a day.
+/// `mikado run` and `verify` ask for `--yes`: about 2 times the paper profile (2.5e8 for its
+/// ensemble on the shared grid, 8 networks per point and 4 beyond linear response from
+/// L/l_c = 30 to 60), so most of a day on a 2-core machine.
 pub const WORK_BOUND: f64 = 5e8;
 
+/// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
-pub const SHEAR_VERSION: u32 = 4;
+pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 2;
-pub const COLLAPSE_VERSION: u32 = 5;
+pub const COLLAPSE_VERSION: u32 = 6;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 18;
 pub const VERIFY_VERSION: u32 = 8;
@@ -80,6 +80,10 @@ impl Stage {
 pub struct ShearSpec {
     pub params: ShearParams,
     pub save_states: Vec<f64>,
+    /// The key of the run without its window: runs of one lineage differ only in how far
+    /// along the grid they go, and a longer one continues a shorter one (not in the key).
+    #[serde(skip)]
+    pub lineage: String,
 }
 
 /// Parameters of a collapse artifact (a point of a figure, over the profile's seeds).
@@ -89,7 +93,8 @@ pub struct PointSpec {
     pub length: f64,
     pub density: f64,
     pub kappa: f64,
-    pub schedule: Schedule,
+    /// The series' strains: the first `points` of the profile's grid.
+    pub points: usize,
     pub seeds: Vec<u64>,
     /// Sheared by -gamma (left out of the key when false, so keys of +gamma points stay).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
@@ -158,6 +163,22 @@ pub struct Plan {
     pub figures: Vec<String>,
     pub tasks: Vec<Task>,
     by_key: BTreeMap<String, usize>,
+    /// The strains each run goes to: the longest window any selected scene asks of it.
+    windows: BTreeMap<RunId, usize>,
+}
+
+/// A shear run of one network at one kappa and direction: (length, density, kappa) as
+/// bits, the seed, -gamma.
+type RunId = (u64, u64, u64, u64, bool);
+
+fn run_id((length, density, kappa): (f64, f64, f64), seed: u64, negative: bool) -> RunId {
+    (
+        length.to_bits(),
+        density.to_bits(),
+        kappa.to_bits(),
+        seed,
+        negative,
+    )
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -185,7 +206,7 @@ impl Plan {
             .fold(0.0, f64::max);
         let cost = match &work {
             Work::Generate(g) => (g.width / g.length * g.density).powi(2),
-            Work::Shear(spec) => inherited * spec.params.steps as f64,
+            Work::Shear(spec) => inherited * spec.params.schedule().len() as f64,
             _ => inherited,
         };
         let input_keys: Vec<String> = inputs.iter().map(|&i| self.tasks[i].key.clone()).collect();
@@ -226,7 +247,7 @@ impl Plan {
                         _ => None,
                     })?;
                     let (_, nodes) = crate::network::generate::estimated_size(net);
-                    Some(2.0 * nodes * spec.params.steps as f64)
+                    Some(2.0 * nodes * spec.params.schedule().len() as f64)
                 }
                 _ => None,
             })
@@ -311,6 +332,18 @@ impl Plan {
             }
         }
         let mut plan = Plan::default();
+        // The union per run: how far along the grid every run goes.
+        let ctx = p.context();
+        let mut all: Vec<Need> = selected.iter().flat_map(|s| s.needs(&ctx)).collect();
+        if claims {
+            all.extend(p.claims().needs(&ctx));
+        }
+        for n in &all {
+            for (id, points) in Self::runs_of(p, n) {
+                let w = plan.windows.entry(id).or_insert(0);
+                *w = (*w).max(points);
+            }
+        }
         for s in &selected {
             plan.add_scene(p, s.clone(), &[]);
         }
@@ -390,13 +423,10 @@ impl Plan {
     fn need(&mut self, p: &Profile, need: &Need, fig: &str) -> usize {
         match &need.what {
             What::Series(pt) => {
-                let full = pt.schedule == Schedule::Full;
-                let seeds = match &pt.seeds {
-                    Seeds::Profile => p.seeds_for(pt.density, full).to_vec(),
-                    Seeds::These(s) => s.clone(),
-                };
+                let seeds = Self::seeds_of(p, pt);
                 let at = (pt.length, pt.density, pt.kappa);
-                self.signed_point(p, at, pt.schedule, pt.negative, &seeds, fig)
+                let points = Self::points(p, pt.window);
+                self.signed_point(p, at, points, pt.negative, &seeds, fig)
             }
             What::Network {
                 width,
@@ -412,7 +442,7 @@ impl Plan {
                 kappa,
             } => {
                 let at = (*length, *density, *kappa);
-                self.run(p, at, p.seeds[0], Schedule::Full, false, fig).1
+                self.run(p, at, p.seeds[0], false, fig).1
             }
             What::Bench {
                 width,
@@ -439,7 +469,7 @@ impl Plan {
                 let spec = StabilitySpec {
                     kappas: kappas.clone(),
                     solvers: solvers.clone(),
-                    shear: Self::shear_params(p, *shear_kappa, Schedule::Full, false),
+                    shear: Self::shear_params(p, *shear_kappa, false),
                     work_limit: *work_limit,
                     costs: *costs,
                 };
@@ -462,6 +492,58 @@ impl Plan {
         }
     }
 
+    fn generate_params(
+        p: &Profile,
+        length: f64,
+        density: f64,
+        seed: u64,
+        width: f64,
+    ) -> GenerateParams {
+        GenerateParams {
+            width,
+            length,
+            density,
+            seed,
+            midpoints: p.midpoints,
+            merge_tolerance: p
+                .merge_tolerance
+                .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
+        }
+    }
+
+    /// The estimated cold cost of each selected scene planned alone, in the plan's order:
+    /// (scene, shear runs, degree-of-freedom steps), each run as far as that scene needs it.
+    /// The claims count their own +/- gamma runs only (the figures they judge are listed
+    /// on their own).
+    pub fn scene_costs(&self, p: &Profile) -> Vec<(String, usize, f64)> {
+        let ctx = p.context();
+        let mut scenes: Vec<Arc<dyn Scene>> = p.scenes("").unwrap_or_default();
+        scenes.push(Arc::new(p.claims()));
+        self.figures
+            .iter()
+            .filter_map(|name| scenes.iter().find(|s| s.name() == name))
+            .map(|s| {
+                let mut runs: BTreeMap<RunId, usize> = BTreeMap::new();
+                for n in s.needs(&ctx) {
+                    for (id, points) in Self::runs_of(p, &n) {
+                        let w = runs.entry(id).or_insert(0);
+                        *w = (*w).max(points);
+                    }
+                }
+                let work = runs
+                    .iter()
+                    .map(|(&(length, density, _, seed, _), &points)| {
+                        let (l, d) = (f64::from_bits(length), f64::from_bits(density));
+                        let g = Self::generate_params(p, l, d, seed, p.width);
+                        let (_, nodes) = crate::network::generate::estimated_size(&g);
+                        2.0 * nodes * points as f64
+                    })
+                    .fold(0.0, |a, b| a + b);
+                (s.name().to_string(), runs.len(), work)
+            })
+            .collect()
+    }
+
     fn network(
         &mut self,
         p: &Profile,
@@ -471,16 +553,7 @@ impl Plan {
         width: f64,
         fig: &str,
     ) -> usize {
-        let g = GenerateParams {
-            width,
-            length,
-            density,
-            seed,
-            midpoints: p.midpoints,
-            merge_tolerance: p
-                .merge_tolerance
-                .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
-        };
+        let g = Self::generate_params(p, length, density, seed, width);
         let label = format!("W={width} L={length} L/lc={density} seed={seed}");
         self.add(
             Stage::Generate,
@@ -492,19 +565,15 @@ impl Plan {
         )
     }
 
-    fn shear_params(p: &Profile, kappa: f64, schedule: Schedule, negative: bool) -> ShearParams {
+    /// The profile's strain protocol at `kappa` (the whole grid).
+    fn shear_params(p: &Profile, kappa: f64, negative: bool) -> ShearParams {
         let s = &p.shear;
-        let ss = &p.small_strain;
-        let (gamma_min, gamma_max, steps) = match schedule {
-            Schedule::Full => (s.gamma_min, s.gamma_max, s.steps),
-            Schedule::Small => (ss.gamma_min.unwrap_or(s.gamma_min), ss.gamma_max, ss.steps),
-        };
         ShearParams {
             kappa,
             mu: s.mu,
-            gamma_min,
-            gamma_max,
-            steps,
+            gamma_min: s.gamma_min,
+            gamma_max: s.gamma_max,
+            steps: s.steps,
             solver: s.solver,
             ftol: s.ftol,
             negative,
@@ -512,6 +581,53 @@ impl Plan {
             step_time_limit: 0.0,
             max_iter: s.max_iter,
             predictor: s.predictor,
+            window: None,
+        }
+    }
+
+    /// The strains of the grid a window covers.
+    fn points(p: &Profile, w: Window) -> usize {
+        let s = &p.shear;
+        match w {
+            Window::Full => s.steps,
+            Window::Small => SMALL_POINTS.min(s.steps),
+            Window::Until(g) => {
+                let grid = Self::shear_params(p, 1.0, false).grid();
+                let n = grid.iter().take_while(|&&x| x <= g * (1.0 + 1e-12)).count();
+                n.max(SMALL_POINTS).min(s.steps)
+            }
+        }
+    }
+
+    /// The networks of a point.
+    fn seeds_of(p: &Profile, pt: &Point) -> Vec<u64> {
+        match &pt.seeds {
+            // The dense networks' fewer seeds hold beyond linear response.
+            Seeds::Profile => p.seeds_for(pt.density, pt.window != Window::Small).to_vec(),
+            Seeds::These(s) => s.clone(),
+        }
+    }
+
+    /// The runs a need uses and how far along the grid it needs each.
+    fn runs_of(p: &Profile, n: &Need) -> Vec<(RunId, usize)> {
+        match &n.what {
+            What::Series(pt) => {
+                let points = Self::points(p, pt.window);
+                let at = (pt.length, pt.density, pt.kappa);
+                Self::seeds_of(p, pt)
+                    .into_iter()
+                    .map(|seed| (run_id(at, seed, pt.negative), points))
+                    .collect()
+            }
+            What::Run {
+                length,
+                density,
+                kappa,
+            } => {
+                let id = run_id((*length, *density, *kappa), p.seeds[0], false);
+                vec![(id, p.shear.steps)]
+            }
+            _ => Vec::new(),
         }
     }
 
@@ -522,22 +638,46 @@ impl Plan {
         p: &Profile,
         (length, density, kappa): (f64, f64, f64),
         seed: u64,
-        schedule: Schedule,
         negative: bool,
         fig: &str,
     ) -> (usize, usize) {
         let net = self.network(p, length, density, seed, p.width, fig);
+        let id = run_id((length, density, kappa), seed, negative);
+        let points = self.windows.get(&id).copied().unwrap_or(p.shear.steps);
+        let whole = Self::shear_params(p, kappa, negative);
+        let grid = whole.grid();
+        // The saved states this window reaches (placed on the whole grid, as the run does).
+        let save_states: Vec<f64> = if negative {
+            Vec::new()
+        } else {
+            let at = crate::shear::run_files::nearest_steps(&grid, &p.shear.save_states);
+            p.shear
+                .save_states
+                .iter()
+                .zip(at)
+                .filter(|(_, i)| *i < points)
+                .map(|(g, _)| *g)
+                .collect()
+        };
+        let lineage = artifact_key(
+            "shear-lineage",
+            Stage::Shear.version(),
+            &canonical(&whole),
+            std::slice::from_ref(&self.tasks[net].key),
+        );
         let spec = ShearSpec {
-            params: Self::shear_params(p, kappa, schedule, negative),
-            save_states: match schedule {
-                Schedule::Full if !negative => p.shear.save_states.clone(),
-                _ => vec![],
+            params: ShearParams {
+                window: (points < whole.steps).then_some(points),
+                ..whole
             },
+            save_states,
+            lineage,
         };
         let sense = if negative { " -gamma" } else { "" };
         let label = format!(
-            "{} kappa={kappa:e} {:?}{sense}",
-            self.tasks[net].label, schedule
+            "{} kappa={kappa:e} to gamma {:.3e} ({points} strains){sense}",
+            self.tasks[net].label,
+            grid[points - 1].abs()
         );
         let run = self.add(
             Stage::Shear,
@@ -556,7 +696,7 @@ impl Plan {
         &mut self,
         p: &Profile,
         (length, density, kappa): (f64, f64, f64),
-        schedule: Schedule,
+        points: usize,
         negative: bool,
         seeds: &[u64],
         fig: &str,
@@ -564,7 +704,7 @@ impl Plan {
         let mut observed = Vec::new();
         for &seed in seeds {
             let at = (length, density, kappa);
-            let (net, run) = self.run(p, at, seed, schedule, negative, fig);
+            let (net, run) = self.run(p, at, seed, negative, fig);
             let label = self.tasks[run].label.clone();
             let obs = self.add(
                 Stage::Observe,
@@ -581,14 +721,14 @@ impl Plan {
             length,
             density,
             kappa,
-            schedule,
+            points,
             seeds: seeds.to_vec(),
             negative,
         };
         let sense = if negative { " -gamma" } else { "" };
         let label = format!(
-            "W={} L={length} L/lc={density} kappa={kappa:e} {:?}{sense} seeds={seeds:?}",
-            p.width, schedule
+            "W={} L={length} L/lc={density} kappa={kappa:e} {points} strains{sense} seeds={seeds:?}",
+            p.width
         );
         self.add(
             Stage::Collapse,

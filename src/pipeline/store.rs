@@ -162,6 +162,46 @@ impl Store {
         Ok(f)
     }
 
+    /// Record that the artifact `key` of `stage` is the beginning of `lineage` to `points`
+    /// strains (`<stage>/.lineage/<lineage>/<points>`, holding the key), so that a longer
+    /// run of the same lineage can continue it.
+    pub fn record_lineage(
+        &self,
+        stage: &str,
+        lineage: &str,
+        points: usize,
+        key: &str,
+    ) -> std::io::Result<()> {
+        let dir = self.root.join(stage).join(".lineage").join(lineage);
+        std::fs::create_dir_all(&dir)?;
+        write_atomic(&dir.join(format!("{points:08}")), key.as_bytes())
+    }
+
+    /// The longest cached (and verified) artifact of `lineage` with fewer than `points`
+    /// strains: (its strains, its directory).
+    pub fn longest_before(
+        &self,
+        stage: &str,
+        lineage: &str,
+        points: usize,
+    ) -> Option<(usize, PathBuf)> {
+        let dir = self.root.join(stage).join(".lineage").join(lineage);
+        let mut found: Vec<(usize, String)> = std::fs::read_dir(&dir)
+            .ok()?
+            .filter_map(|e| {
+                let e = e.ok()?;
+                let n: usize = e.file_name().to_str()?.parse().ok()?;
+                let key = std::fs::read_to_string(e.path()).ok()?;
+                (n < points).then(|| (n, key.trim().to_string()))
+            })
+            .collect();
+        found.sort();
+        found.into_iter().rev().find_map(|(n, key)| {
+            matches!(self.lookup(stage, &key), Lookup::Cached(_))
+                .then(|| (n, self.dir(stage, &key)))
+        })
+    }
+
     /// Commit a built artifact: hash its files into the manifest, write the manifest, and
     /// rename the partial directory into place (replacing a corrupt one).
     pub fn commit(&self, partial: &Path, mut manifest: Manifest) -> std::io::Result<Manifest> {

@@ -5,7 +5,7 @@
 use super::check::{density, has_repeats, length, positives, refuse};
 use super::{
     canonical, load_series, Context, Input, Need, Point, Refusal, Rendered, Scene, SceneError,
-    Schedule, Seeds, What,
+    Seeds, What, Window,
 };
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
@@ -61,7 +61,7 @@ fn pair(
     length: f64,
     density: f64,
     kappa: f64,
-    s: Schedule,
+    w: Window,
     seeds: &[u64],
 ) -> [Need; 2] {
     [false, true].map(|negative| Need {
@@ -73,7 +73,7 @@ fn pair(
             length,
             density,
             kappa,
-            schedule: s,
+            window: w,
             negative,
             seeds: Seeds::These(seeds.to_vec()),
         }),
@@ -100,11 +100,11 @@ impl Scene for Claims {
         let d = v.mirror_density;
         let mut out = Vec::new();
         for &k in &v.mirror_kappas {
-            out.extend(pair(MIRROR, length, d, k, Schedule::Full, &ctx.seeds));
+            out.extend(pair(MIRROR, length, d, k, Window::Full, &ctx.seeds));
             // The seed-to-seed spread of the odd part in linear response: one +/- gamma
             // pair of small-strain runs per seed.
             for &seed in &v.spread_seeds {
-                out.extend(pair(SPREAD, length, d, k, Schedule::Small, &[seed]));
+                out.extend(pair(SPREAD, length, d, k, Window::Small, &[seed]));
             }
         }
         out

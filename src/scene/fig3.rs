@@ -5,7 +5,7 @@
 use super::check::{densities, density, length, positive, positives};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Schedule,
+    Window,
 };
 use crate::plot::figures;
 use crate::verify::Source;
@@ -28,6 +28,10 @@ pub struct Fig3 {
     pub buckling_kappa: f64,
     pub buckling_densities: Vec<f64>,
     pub buckling_length: Option<f64>,
+    /// Panel (d) to this strain only (default: the profile's `shear.gamma_max`): the
+    /// buckling transition, not the stretching regime beyond it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub buckling_gamma_max: Option<f64>,
 }
 
 fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
@@ -40,6 +44,9 @@ fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refus
     positive(format!("{at}.buckling_kappa"), x.buckling_kappa)?;
     densities(format!("{at}.buckling_densities"), &x.buckling_densities)?;
     length(format!("{at}.buckling_length"), x.buckling_length)?;
+    if let Some(g) = x.buckling_gamma_max {
+        positive(format!("{at}.buckling_gamma_max"), g)?;
+    }
     Ok(Box::new(x))
 }
 
@@ -67,19 +74,20 @@ impl Scene for Fig3 {
             .kappas
             .iter()
             .map(|&k| {
-                Need::series("main", length, self.density, k, Schedule::Full)
+                Need::series("main", length, self.density, k, Window::Full)
                     .judged_as(Source::Response)
             })
             .collect();
         for &d in &self.g0_densities {
             for &k in &self.g0_kappas {
-                v.push(Need::series("g0", length, d, k, Schedule::Small).judged_as(Source::G0));
+                v.push(Need::series("g0", length, d, k, Window::Small).judged_as(Source::G0));
             }
         }
         let bl = self.buckling_length.unwrap_or(length);
+        let w = self.buckling_gamma_max.map_or(Window::Full, Window::Until);
         for &d in &self.buckling_densities {
             let k = self.buckling_kappa;
-            v.push(Need::series("buckling", bl, d, k, Schedule::Full).judged_as(Source::Buckling));
+            v.push(Need::series("buckling", bl, d, k, w).judged_as(Source::Buckling));
         }
         v
     }

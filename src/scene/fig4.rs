@@ -3,7 +3,7 @@
 use super::check::{density, length, positives};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Schedule,
+    Window,
 };
 use crate::plot::figures;
 use crate::verify::Source;
@@ -43,7 +43,7 @@ impl Scene for Fig4 {
         self.kappas
             .iter()
             .map(|&k| {
-                Need::series("main", length, self.density, k, Schedule::Full)
+                Need::series("main", length, self.density, k, Window::Full)
                     .judged_as(Source::NormalVsShear)
             })
             .collect()

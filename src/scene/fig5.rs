@@ -4,7 +4,7 @@
 use super::check::{densities, density, length, positive, positives};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Schedule,
+    Window,
 };
 use crate::plot::figures;
 use crate::verify::Source;
@@ -25,6 +25,9 @@ pub struct Fig5 {
     pub inset_kappa: f64,
     pub inset_densities: Vec<f64>,
     pub inset_length: Option<f64>,
+    /// The inset to this strain only (default: the profile's `shear.gamma_max`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inset_gamma_max: Option<f64>,
 }
 
 fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
@@ -35,6 +38,9 @@ fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refus
     positive(format!("{at}.inset_kappa"), x.inset_kappa)?;
     densities(format!("{at}.inset_densities"), &x.inset_densities)?;
     length(format!("{at}.inset_length"), x.inset_length)?;
+    if let Some(g) = x.inset_gamma_max {
+        positive(format!("{at}.inset_gamma_max"), g)?;
+    }
     Ok(Box::new(x))
 }
 
@@ -51,14 +57,14 @@ impl Scene for Fig5 {
             .kappas
             .iter()
             .map(|&k| {
-                Need::series("main", length, self.density, k, Schedule::Full)
-                    .judged_as(Source::Ratio)
+                Need::series("main", length, self.density, k, Window::Full).judged_as(Source::Ratio)
             })
             .collect();
         let il = self.inset_length.unwrap_or(length);
+        let w = self.inset_gamma_max.map_or(Window::Full, Window::Until);
         for &d in &self.inset_densities {
             let k = self.inset_kappa;
-            v.push(Need::series("inset", il, d, k, Schedule::Full).judged_as(Source::RatioDensity));
+            v.push(Need::series("inset", il, d, k, w).judged_as(Source::RatioDensity));
         }
         v
     }

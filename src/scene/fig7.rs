@@ -4,7 +4,7 @@
 use super::check::{densities, length, positives};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Schedule,
+    Window,
 };
 use crate::plot::fig7;
 use crate::verify::Source;
@@ -44,7 +44,7 @@ impl Scene for Fig7 {
         let mut v = Vec::new();
         for &d in &self.densities {
             for &k in &self.kappas {
-                v.push(Need::series("hlm", length, d, k, Schedule::Small).judged_as(Source::Hlm));
+                v.push(Need::series("hlm", length, d, k, Window::Small).judged_as(Source::Hlm));
             }
         }
         v

@@ -27,15 +27,22 @@ use std::path::Path;
 pub use check::Refusal;
 pub use load::{load_series, Loaded};
 
-/// The strain schedule of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Schedule {
-    /// The profile's `shear` schedule, gamma_min to gamma_max.
+/// How far along the profile's strain grid a scene needs a series. Every run of a network
+/// (at one kappa and direction) is one run on the profile's grid, as long as the longest
+/// window any selected scene asks of it; each series is cut to its own window.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Window {
+    /// The whole grid, to the profile's `shear.gamma_max`.
     Full,
-    /// The profile's `small_strain` schedule (G0 only).
+    /// The first [`SMALL_POINTS`] strains: linear response (G0 at the first, K and B by
+    /// finite differences over three).
     Small,
+    /// The strains of the grid up to this one (at least [`SMALL_POINTS`]).
+    Until(f64),
 }
+
+/// The strains of a [`Window::Small`] series.
+pub const SMALL_POINTS: usize = 3;
 
 /// Which networks a point is averaged over.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,7 +59,7 @@ pub struct Point {
     pub length: f64,
     pub density: f64,
     pub kappa: f64,
-    pub schedule: Schedule,
+    pub window: Window,
     /// Sheared by -gamma.
     pub negative: bool,
     pub seeds: Seeds,
@@ -109,7 +116,7 @@ pub enum What {
 
 impl Need {
     /// The ensemble series of a +gamma point over the profile's seeds.
-    pub fn series(role: &'static str, length: f64, density: f64, kappa: f64, s: Schedule) -> Need {
+    pub fn series(role: &'static str, length: f64, density: f64, kappa: f64, w: Window) -> Need {
         Need {
             role,
             density,
@@ -119,7 +126,7 @@ impl Need {
                 length,
                 density,
                 kappa,
-                schedule: s,
+                window: w,
                 negative: false,
                 seeds: Seeds::Profile,
             }),

@@ -55,6 +55,11 @@ pub struct ShearParams {
     /// Initial guess of each step.
     #[arg(long, value_enum, default_value_t = Predictor::Affine)]
     pub predictor: Predictor,
+    /// Run only the first N strains of the schedule (the grid stays that of --steps, so a
+    /// shorter window is the beginning of a longer one and can be continued). Default: all.
+    #[arg(long, value_name = "N")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<usize>,
 }
 
 /// The initial guess of a strain step.
@@ -86,6 +91,7 @@ impl Default for ShearParams {
             step_time_limit: 0.0,
             max_iter: 0,
             predictor: Predictor::Affine,
+            window: None,
         }
     }
 }
@@ -142,6 +148,15 @@ impl ShearParams {
                 self.gamma_max.to_string(),
             );
         }
+        if let Some(w) = self.window {
+            if w == 0 || w > self.steps {
+                return bad(
+                    "window",
+                    "a number of strains from 1 to steps",
+                    w.to_string(),
+                );
+            }
+        }
         if !(pos(self.ftol) && self.ftol < 1.0) {
             return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
         }
@@ -155,9 +170,17 @@ impl ShearParams {
         Ok(())
     }
 
-    /// The strains of the run: `steps` values log-spaced from gamma_min to gamma_max, both
-    /// included, negated with `negative`.
+    /// The strains of the run: the first `window` strains of the grid.
     pub fn schedule(&self) -> Vec<f64> {
+        let mut g = self.grid();
+        g.truncate(self.window.unwrap_or(self.steps));
+        g
+    }
+
+    /// The grid: `steps` values log-spaced from gamma_min to gamma_max, both included,
+    /// negated with `negative`. Each value depends only on (gamma_min, gamma_max, steps) and
+    /// its index.
+    pub fn grid(&self) -> Vec<f64> {
         let sign = if self.negative { -1.0 } else { 1.0 };
         if self.steps == 1 {
             return vec![sign * self.gamma_min];

@@ -420,7 +420,12 @@ pub fn run_to_files(
         // after the first minimization (and a resume from here starts afresh).
         write_progress(&paths, &mut meta, &steps, (0.0, None), &shear.u, None)?;
     }
-    let save_at = nearest_steps(&meta.schedule, save_states);
+    // The saved strains are placed on the whole grid, so that a window has the states of
+    // the longer run it begins (and no state nearest a strain beyond its end).
+    let save_at: Vec<usize> = nearest_steps(&params.grid(), save_states)
+        .into_iter()
+        .filter(|&i| i < meta.schedule.len())
+        .collect();
     let schedule = meta.schedule.clone();
     for (i, &gamma) in schedule.iter().enumerate().skip(steps.len()) {
         if stop_after.is_some_and(|n| steps.len() >= n) {
@@ -477,6 +482,69 @@ pub fn run_to_files(
         paths.csv.display()
     ));
     Ok(meta)
+}
+
+/// Start the files of a run at `out` (the run's CSV path) from a finished run at `from`
+/// whose schedule is the beginning of this one's (the same parameters but a shorter
+/// `window`): its files are copied, with this run's parameters written into the metadata,
+/// so that `run_to_files(.., resume = true, ..)` continues it. The continued run is the same
+/// bytes as one computed in one go (the resume state holds everything the next step needs).
+pub fn continue_from(from: &Path, out: &Path, params: &ShearParams) -> Result<(), RunFileError> {
+    let src = RunPaths::new(from);
+    let dst = RunPaths::new(out);
+    let (mut meta, _) = read_run(&src.csv)?;
+    let mismatch = |msg: String| RunFileError::Mismatch {
+        path: src.meta.clone(),
+        msg,
+    };
+    let shorter = ShearParams {
+        window: meta.params.window,
+        ..params.clone()
+    };
+    if meta.params != shorter {
+        return Err(mismatch(format!(
+            "not the beginning of this run: {}",
+            param_differences(&meta.params, &shorter)
+        )));
+    }
+    let grid = params.schedule();
+    if !meta.complete
+        || meta.schedule.len() > grid.len()
+        || grid[..meta.schedule.len()] != meta.schedule[..]
+    {
+        return Err(mismatch(format!(
+            "its {} strains are not the first of this run's {}",
+            meta.schedule.len(),
+            grid.len()
+        )));
+    }
+    for (a, b) in [
+        (&src.csv, &dst.csv),
+        (&src.state, &dst.state),
+        (&src.state_sha256, &dst.state_sha256),
+    ] {
+        let bytes = std::fs::read(a).map_err(io_err(a))?;
+        write_atomic(b, &bytes).map_err(io_err(b))?;
+    }
+    if src.states_dir.is_dir() {
+        std::fs::create_dir_all(&dst.states_dir).map_err(io_err(&dst.states_dir))?;
+        let entries = std::fs::read_dir(&src.states_dir).map_err(io_err(&src.states_dir))?;
+        for e in entries {
+            let e = e.map_err(io_err(&src.states_dir))?;
+            let to = dst.states_dir.join(e.file_name());
+            let bytes = std::fs::read(e.path()).map_err(io_err(&to))?;
+            write_atomic(&to, &bytes).map_err(io_err(&to))?;
+        }
+    }
+    // The metadata last: it is the commit point of the resume.
+    meta.params = params.clone();
+    meta.schedule = grid;
+    meta.complete = false;
+    let text = toml::to_string(&meta).map_err(|e| RunFileError::Format {
+        path: dst.meta.clone(),
+        msg: e.to_string(),
+    })?;
+    write_atomic(&dst.meta, text.as_bytes()).map_err(io_err(&dst.meta))
 }
 
 /// The parameters that differ between a saved run and this one, as `key: saved A, now B`.
