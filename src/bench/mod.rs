@@ -80,3 +80,44 @@ pub fn bench_generate(
 pub fn reset_peak_rss() -> bool {
     std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
+
+/// A benchmark artifact that could not be built: its network could not be read, or its rows
+/// not written.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    #[error(transparent)]
+    Network(#[from] crate::network::io::NetworkIoError),
+    #[error("{0}")]
+    Write(String),
+}
+
+/// The `bench` stage's artifact of Fig. 6: `bench.csv` in `out`, on the network in `net`.
+pub fn build_bench(
+    spec: &BenchSpec,
+    net: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<String, BuildError> {
+    let stored = crate::network::io::read_dir(net)?;
+    let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
+    crate::hash::write_rows(&out.join("bench.csv"), &rows).map_err(BuildError::Write)?;
+    let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
+    let converged = ends.iter().filter(|r| r.termination.converged()).count();
+    Ok(format!(
+        "{} rows, {converged} of {} runs converged",
+        rows.len(),
+        ends.len()
+    ))
+}
+
+/// The `bench` stage's artifact of Fig. 8: `stability.csv` in `out`.
+pub fn build_stability(
+    spec: &stability::StabilitySpec,
+    net: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<String, BuildError> {
+    let stored = crate::network::io::read_dir(net)?;
+    let cells = stability::run_stability(&stored.net, spec, |_| {});
+    crate::hash::write_rows(&out.join("stability.csv"), &cells).map_err(BuildError::Write)?;
+    let failed = cells.iter().filter(|c| !c.termination.converged()).count();
+    Ok(format!("{} cells, {failed} not converged", cells.len()))
+}

@@ -9,6 +9,9 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+pub mod build;
+pub use build::PointSpec;
+
 /// The columns of an observation table, after `gamma` and `converged`.
 pub const OBSERVABLES: [&str; 13] = [
     "sigma_s",

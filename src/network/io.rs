@@ -5,7 +5,7 @@
 //! again gives identical bytes. Readers reject malformed input with the file, the line and
 //! what was expected.
 
-use super::generate::{GenerateParams, GenerateReport};
+use super::generate::{generate, GenerateError, GenerateParams, GenerateReport};
 use super::{Bend, Network, Node, Role, Segment};
 use crate::geom::{Planar, Vec2};
 use crate::hash::{sha256_hex, write_atomic};
@@ -526,4 +526,27 @@ fn for_rows(
         ));
     }
     Ok(())
+}
+
+/// A `generate` artifact that could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum BuildError {
+    #[error(transparent)]
+    Generate(#[from] GenerateError),
+    #[error(transparent)]
+    Io(#[from] NetworkIoError),
+}
+
+/// The `generate` stage's artifact: the network of `p` written into `out`.
+pub fn build(p: &GenerateParams, out: &Path) -> Result<String, BuildError> {
+    let (net, report) = generate(p)?;
+    let meta = NetworkMeta::new(p, &report, &net);
+    write_dir(out, &net, &meta)?;
+    let (free, _, _) = net.role_counts();
+    Ok(format!(
+        "L/l_c {:.3}, {} nodes, {} dofs",
+        report.measured_density,
+        net.nodes.len(),
+        2 * free
+    ))
 }

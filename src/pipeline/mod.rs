@@ -12,18 +12,12 @@ pub mod config;
 pub mod plan;
 pub mod store;
 
-use crate::bench::run_bench;
-use crate::bench::stability::run_stability;
-use crate::bench::RowMark;
-use crate::collapse::{
-    ensemble, g0_over_affine_max, g0_stats, observe, read_observations, write_observations,
-    write_series, RunConstants, SeriesMeta,
-};
-use crate::hash::{write_atomic, write_rows};
-use crate::network::generate::generate;
-use crate::network::io::{read_dir, write_dir, NetworkMeta};
+use crate::bench::{build_bench, build_stability};
+use crate::collapse::build::{build_observe, build_point};
+use crate::hash::write_atomic;
+use crate::network;
 use crate::scene::Input;
-use crate::shear::run_files::{continue_from, read_run, run_to_files};
+use crate::shear::run_files::{build_run, continue_from};
 use config::Profile;
 use plan::{Plan, Stage, Task, Work};
 use std::path::{Path, PathBuf};
@@ -224,11 +218,6 @@ fn write_toml<T: serde::Serialize>(path: &Path, v: &T) -> Result<(), String> {
     write_atomic(path, text.as_bytes()).map_err(ctx(&path.display().to_string()))
 }
 
-fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, String> {
-    let text = std::fs::read_to_string(path).map_err(ctx(&path.display().to_string()))?;
-    toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))
-}
-
 /// Build one artifact into its partial directory and commit it.
 fn build_task(
     t: &Task,
@@ -252,34 +241,18 @@ fn build_task(
     std::fs::create_dir_all(&partial).map_err(ctx(&partial.display().to_string()))?;
     let t0 = Instant::now();
     let summary = match &t.work {
-        Work::Generate(p) => {
-            let (net, report) = generate(p).map_err(|e| e.to_string())?;
-            let meta = NetworkMeta::new(p, &report, &net);
-            write_dir(&partial, &net, &meta).map_err(|e| e.to_string())?;
-            let (free, _, _) = net.role_counts();
-            format!(
-                "L/l_c {:.3}, {} nodes, {} dofs",
-                report.measured_density,
-                net.nodes.len(),
-                2 * free
-            )
-        }
+        Work::Generate(p) => network::io::build(p, &partial).map_err(|e| e.to_string())?,
         Work::Shear(spec) => {
-            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
-            let csv = partial.join("run.csv");
-            let mut resume = partial.join("run.toml").exists();
             let label = t.label.clone();
             let points = spec.params.schedule().len();
-            if !resume {
+            let csv = partial.join("run.csv");
+            if !partial.join("run.toml").exists() {
                 // A cached shorter window of the same run is its beginning: continue it.
                 if let Some((n, dir)) = store.longest_before(stage, &spec.lineage, points) {
                     match continue_from(&dir.join("run.csv"), &csv, &spec.params) {
-                        Ok(()) => {
-                            log(&format!(
-                                "shear {label}: continuing the cached run of its first {n} strains"
-                            ));
-                            resume = true;
-                        }
+                        Ok(()) => log(&format!(
+                            "shear {label}: continuing the cached run of its first {n} strains"
+                        )),
                         // Never trusted half-way: start from the first strain instead.
                         Err(e) => {
                             log(&format!(
@@ -293,128 +266,26 @@ fn build_task(
                     }
                 }
             }
-            let attempt = |resume: bool| {
-                run_to_files(
-                    &stored,
-                    &spec.params,
-                    &spec.save_states,
-                    resume,
-                    &csv,
-                    None,
-                    |m| {
-                        if m.starts_with("resuming") {
-                            log(&format!("shear {label}: {m}"));
-                        }
-                    },
-                )
-            };
-            let meta = match attempt(resume) {
-                Err(e) if resume => {
-                    // A partial run that cannot be resumed (damaged, or another version's)
-                    // is discarded, never trusted: start again from the first step.
-                    log(&format!(
-                        "shear {label}: partial run not resumable ({e}); starting again"
-                    ));
-                    std::fs::remove_dir_all(&partial)
-                        .map_err(ctx(&partial.display().to_string()))?;
-                    std::fs::create_dir_all(&partial)
-                        .map_err(ctx(&partial.display().to_string()))?;
-                    attempt(false)
-                }
-                other => other,
-            }
-            .map_err(|e| e.to_string())?;
-            // The resume state stays in the artifact: a longer window continues from it.
-            let (_, rows) = read_run(&csv).map_err(|e| e.to_string())?;
-            let failed = rows.iter().filter(|r| !r.converged).count();
-            format!(
-                "{} steps, {} not converged, {:.1} s of minimization",
-                rows.len(),
-                failed,
-                meta.seconds
+            let said = |m: &str| log(&format!("shear {label}: {m}"));
+            build_run(
+                &inputs[0].0,
+                &spec.params,
+                &spec.save_states,
+                &partial,
+                &said,
             )
+            .map_err(|e| e.to_string())?
         }
-        Work::Observe => {
-            let (meta, rows) = read_run(&inputs[1].0.join("run.csv")).map_err(|e| e.to_string())?;
-            let c = RunConstants {
-                kappa: meta.params.kappa,
-                mu: meta.params.mu,
-                length: meta.length,
-                width: meta.width,
-                l_c: meta.l_c,
-                measured_density: meta.measured_density,
-                g_aff: meta.g_aff,
-                g_affine_measured: meta.g_affine_measured,
-                g_affine_stretch: meta.g_affine_stretch,
-                g0: meta.g0,
-                steps: rows.len(),
-                converged_steps: rows.iter().filter(|r| r.converged).count(),
-            };
-            let obs = observe(&rows, &c);
-            write_observations(&partial.join("observe.csv"), &obs).map_err(|e| e.to_string())?;
-            write_toml(&partial.join("constants.toml"), &c)?;
-            format!("{} of {} steps converged", c.converged_steps, c.steps)
-        }
+        Work::Observe => build_observe(&inputs[1].0, &partial).map_err(|e| e.to_string())?,
         Work::Collapse(spec) => {
-            let mut runs = Vec::new();
-            let mut consts = Vec::new();
-            for (dir, _) in inputs {
-                let mut obs =
-                    read_observations(&dir.join("observe.csv")).map_err(|e| e.to_string())?;
-                // The run may go further than this series' window (another scene's).
-                obs.truncate(spec.points);
-                runs.push(obs);
-                consts.push(read_toml::<RunConstants>(&dir.join("constants.toml"))?);
-            }
-            let series = ensemble(&runs)?;
-            let avg = |f: fn(&RunConstants) -> f64| {
-                consts.iter().map(f).sum::<f64>() / consts.len() as f64
-            };
-            let (g0_mean, g0_std, g0_count) = g0_stats(&consts);
-            let meta = SeriesMeta {
-                kappa: spec.kappa,
-                mu: consts.first().map_or(1.0, |c| c.mu),
-                length: spec.length,
-                width: spec.width,
-                target_density: spec.density,
-                seeds: spec.seeds.clone(),
-                measured_density: avg(|c| c.measured_density),
-                l_c: avg(|c| c.l_c),
-                g_aff: avg(|c| c.g_aff),
-                g_affine_measured: avg(|c| c.g_affine_measured),
-                g_affine_stretch: avg(|c| c.g_affine_stretch),
-                g0_mean,
-                g0_std,
-                g0_count,
-                g0_over_affine_max: g0_over_affine_max(&consts),
-            };
-            write_series(&partial.join("series.csv"), &series).map_err(|e| e.to_string())?;
-            write_toml(&partial.join("series.toml"), &meta)?;
-            let full = series.iter().filter(|r| r.n == r.n_runs).count();
-            format!(
-                "{} networks, {full} of {} strains converged in every run",
-                spec.seeds.len(),
-                series.len()
-            )
+            let dirs: Vec<&Path> = inputs.iter().map(|(d, _)| d.as_path()).collect();
+            build_point(spec, &dirs, &partial).map_err(|e| e.to_string())?
         }
         Work::Bench(spec) => {
-            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
-            let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
-            write_rows(&partial.join("bench.csv"), &rows)?;
-            let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
-            let converged = ends.iter().filter(|r| r.termination.converged()).count();
-            format!(
-                "{} rows, {converged} of {} runs converged",
-                rows.len(),
-                ends.len()
-            )
+            build_bench(spec, &inputs[0].0, &partial).map_err(|e| e.to_string())?
         }
         Work::Stability(spec) => {
-            let stored = read_dir(&inputs[0].0).map_err(|e| e.to_string())?;
-            let cells = run_stability(&stored.net, spec, |_| {});
-            write_rows(&partial.join("stability.csv"), &cells)?;
-            let failed = cells.iter().filter(|c| !c.termination.converged()).count();
-            format!("{} cells, {failed} not converged", cells.len())
+            build_stability(spec, &inputs[0].0, &partial).map_err(|e| e.to_string())?
         }
         Work::Scene(spec) => scene_task(spec, inputs, &partial)?,
     };

@@ -86,20 +86,7 @@ pub struct ShearSpec {
     pub lineage: String,
 }
 
-/// Parameters of a collapse artifact (a point of a figure, over the profile's seeds).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct PointSpec {
-    pub width: f64,
-    pub length: f64,
-    pub density: f64,
-    pub kappa: f64,
-    /// The series' strains: the first `points` of the profile's grid.
-    pub points: usize,
-    pub seeds: Vec<u64>,
-    /// Sheared by -gamma (left out of the key when false, so keys of +gamma points stay).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub negative: bool,
-}
+pub use crate::collapse::PointSpec;
 
 /// One input of a scene: what it needs, and the artifact that holds it.
 #[derive(Clone, Debug, PartialEq)]

@@ -484,6 +484,50 @@ pub fn run_to_files(
     Ok(meta)
 }
 
+/// The `shear` stage's artifact: the run of `params` on the network in `net`, its files in
+/// the directory `out` (`run.csv` and the rest). A partial run left there (interrupted, or
+/// begun by [`continue_from`]) is resumed; one that cannot be resumed (damaged, or another
+/// version's) is discarded, never trusted, and the run starts again from the first strain.
+/// The resume state stays: a longer window continues from it. `log` hears of resumes.
+pub fn build_run(
+    net: &Path,
+    params: &ShearParams,
+    save_states: &[f64],
+    out: &Path,
+    log: &dyn Fn(&str),
+) -> Result<String, RunFileError> {
+    let stored = crate::network::io::read_dir(net).map_err(|e| RunFileError::Format {
+        path: net.to_path_buf(),
+        msg: e.to_string(),
+    })?;
+    let csv = out.join("run.csv");
+    let resume = RunPaths::new(&csv).meta.exists();
+    let attempt = |resume: bool| {
+        run_to_files(&stored, params, save_states, resume, &csv, None, |m| {
+            if m.starts_with("resuming") {
+                log(m);
+            }
+        })
+    };
+    let meta = match attempt(resume) {
+        Err(e) if resume => {
+            log(&format!("partial run not resumable ({e}); starting again"));
+            std::fs::remove_dir_all(out).map_err(io_err(out))?;
+            std::fs::create_dir_all(out).map_err(io_err(out))?;
+            attempt(false)
+        }
+        other => other,
+    }?;
+    let (_, rows) = read_run(&csv)?;
+    let failed = rows.iter().filter(|r| !r.converged).count();
+    Ok(format!(
+        "{} steps, {} not converged, {:.1} s of minimization",
+        rows.len(),
+        failed,
+        meta.seconds
+    ))
+}
+
 /// Start the files of a run at `out` (the run's CSV path) from a finished run at `from`
 /// whose schedule is the beginning of this one's (the same parameters but a shorter
 /// `window`): its files are copied, with this run's parameters written into the metadata,
