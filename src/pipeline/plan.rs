@@ -318,6 +318,12 @@ impl Plan {
                 }
             }
         }
+        Ok(Plan::of_scenes(p, &selected, claims))
+    }
+
+    /// The plan of the given scenes of profile `p` (registered or not), and of the claims
+    /// table over them when `claims`.
+    pub fn of_scenes(p: &Profile, selected: &[Arc<dyn Scene>], claims: bool) -> Plan {
         let mut plan = Plan::default();
         // The union per run: how far along the grid every run goes.
         let ctx = p.context();
@@ -331,7 +337,7 @@ impl Plan {
                 *w = (*w).max(points);
             }
         }
-        for s in &selected {
+        for s in selected {
             plan.add_scene(p, s.clone(), &[]);
         }
         plan.figures = selected.iter().map(|s| s.name().to_string()).collect();
@@ -350,7 +356,7 @@ impl Plan {
             plan.add_scene(p, Arc::new(p.claims()), &judged);
             plan.figures.push(CLAIMS.to_string());
         }
-        Ok(plan)
+        plan
     }
 
     /// A scene's artifact and everything beneath it; `judged` (the claims' only) are inputs
