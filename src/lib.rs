@@ -5,10 +5,11 @@
 //! `geom` -> `network` (generate, prune, refine, CSV) -> `energy` (paper Eqs. 1-2) ->
 //! `minimize` (CG, FIRE, L-BFGS, Newton) -> `shear` (strain schedule) -> `observe`
 //! (stresses, moduli, B) -> `collapse` -> `plot` (SVG) and `verify` (the paper's claims).
-//! `hash` holds content hashes and atomic writes.
+//! `hash` holds content hashes and atomic writes, `choice` the named values of settings.
 //! See ARCHITECTURE.md for the map and its invariants.
 
 pub mod bench;
+pub mod choice;
 pub mod collapse;
 pub mod energy;
 pub mod geom;

@@ -12,7 +12,6 @@ use mikado::pipeline::{execute, publish, status_line, Fate};
 use mikado::plot::network::draw_state;
 use mikado::scene::CLAIMS;
 use mikado::shear::run_files::{read_state, run_to_files};
-use mikado::shear::ShearParams;
 use mikado::verify::{read_claims, Verdict};
 use std::path::PathBuf;
 
@@ -158,7 +157,7 @@ struct ShearArgs {
     #[arg(long)]
     network: PathBuf,
     #[command(flatten)]
-    params: ShearParams,
+    params: cli::flags::ShearFlags,
     /// Save node positions at the steps nearest these strains (comma separated).
     #[arg(long, value_delimiter = ',')]
     save_states: Vec<f64>,
@@ -568,6 +567,7 @@ fn shear(a: ShearArgs) -> Result<()> {
         resume,
         out,
     } = a;
+    let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
         let bound = match e.key {

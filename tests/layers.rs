@@ -178,3 +178,27 @@ fn no_two_sibling_files_import_each_other() {
         cycles.join("\n")
     );
 }
+
+#[test]
+fn the_library_knows_nothing_of_the_command_line() {
+    // clap and anyhow live in the binary (main.rs, cli/) only; the library's errors are
+    // typed.
+    let mut files = Vec::new();
+    rust_files(Path::new("src"), &mut files);
+    let mut found = Vec::new();
+    for f in &files {
+        let top = module_of(f);
+        if top.first().is_some_and(|t| t == "main" || t == "cli") {
+            continue;
+        }
+        let Some(code) = library_code(f) else {
+            continue;
+        };
+        for word in ["clap::", "anyhow"] {
+            if code.contains(word) {
+                found.push(format!("{} uses {word}", f.display()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "{}", found.join("\n"));
+}

@@ -54,7 +54,7 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     kappa: Vec<f64>,
     /// Minimizers, comma separated [default: all; shear: newton-ls,newton].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = super::flags::choice::<Solver>())]
     solvers: Vec<Solver>,
     /// Work budget of each one-step run, in gradient-evaluation equivalents (minimize part).
     #[arg(long, default_value_t = 1e5)]
@@ -67,10 +67,10 @@ pub struct BenchArgs {
     steps: Option<usize>,
     /// Shear part: fill-reducing orderings of the factorization, comma separated; every
     /// solver runs with each [default: auto].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = super::flags::choice::<Ordering>())]
     orderings: Vec<Ordering>,
     /// Shear part: the initial guess of each strain step.
-    #[arg(long, value_enum, default_value_t = Predictor::Affine)]
+    #[arg(long, value_parser = super::flags::choice::<Predictor>(), default_value = "affine")]
     predictor: Predictor,
     /// Write the table (of the minimize or shear part) as CSV.
     #[arg(long)]

@@ -177,19 +177,7 @@ impl Termination {
 }
 
 /// The minimizer to use.
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    clap::ValueEnum,
-    PartialOrd,
-    Ord,
-    Hash,
-)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
     /// Nonlinear conjugate gradient (Polak-Ribiere+), the paper's method.
@@ -204,7 +192,6 @@ pub enum Solver {
     /// Newton with a line search: the exact Hessian where positive definite, else the
     /// projected one, each factorized by sparse Cholesky.
     #[serde(rename = "newton-ls")]
-    #[value(name = "newton-ls")]
     NewtonLs,
 }
 
@@ -228,6 +215,26 @@ impl Solver {
     /// Newton's methods (the exact Hessian and a factorization per iteration).
     pub fn is_newton(self) -> bool {
         matches!(self, Solver::Newton | Solver::NewtonLs)
+    }
+}
+
+impl crate::choice::Choice for Solver {
+    const ALL: &'static [Solver] = &Solver::ALL;
+    fn name(self) -> &'static str {
+        self.as_str()
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Solver::Cg => "Nonlinear conjugate gradient (Polak-Ribiere+), the paper's method",
+            Solver::Fire => "FIRE 2.0",
+            Solver::Lbfgs => "Limited-memory BFGS",
+            Solver::Newton => {
+                "Trust-region Newton on the exact sparse Hessian (sparse Cholesky preconditioner)"
+            }
+            Solver::NewtonLs => {
+                "Newton with a line search (exact Hessian where positive definite, else projected)"
+            }
+        }
     }
 }
 

@@ -12,58 +12,44 @@ use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
-/// Parameters of one shear run (also the command-line flags of `mikado shear`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, clap::Args)]
-#[command(allow_negative_numbers = true)]
+/// Parameters of one shear run (the binary's `mikado shear` flags set them).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShearParams {
     /// Bending stiffness kappa (paper Eq. 2), in units of mu times length squared.
-    #[arg(long)]
     pub kappa: f64,
     /// Stretching stiffness mu (paper Eq. 1).
-    #[arg(long, default_value_t = 1.0)]
     pub mu: f64,
     /// The first (smallest) strain of the schedule.
-    #[arg(long, default_value_t = 1e-3)]
     pub gamma_min: f64,
     /// The last (largest) strain of the schedule.
-    #[arg(long, default_value_t = 2.0)]
     pub gamma_max: f64,
     /// Number of strains, log-spaced from gamma-min to gamma-max, both included.
-    #[arg(long, default_value_t = 40)]
     pub steps: usize,
     /// The minimizer of each strain step.
-    #[arg(long, value_enum, default_value_t = Solver::Newton)]
     pub solver: Solver,
     /// Relative residual tolerance: the largest gradient component beyond its round-off
     /// floor, over the mean force on a plate node.
-    #[arg(long, default_value = "1e-8")]
     pub ftol: f64,
     /// Shear towards -x.
-    #[arg(long)]
     pub negative: bool,
     /// Halvings of the increment allowed per step before a step is written as failed.
-    #[arg(long, default_value_t = 4)]
     pub max_halvings: u32,
     /// Cap on one minimization, in seconds (0: none).
-    #[arg(long, default_value_t = 0.0)]
     pub step_time_limit: f64,
     /// Iteration cap on one minimization (0: 500 for Newton, 1,000,000 for the others). A
     /// cap, unlike a time limit, gives the same result on every machine.
-    #[arg(long, default_value_t = 0)]
     pub max_iter: u64,
     /// Initial guess of each step.
-    #[arg(long, value_enum, default_value_t = Predictor::Affine)]
     pub predictor: Predictor,
     /// Run only the first N strains of the schedule (the grid stays that of --steps, so a
     /// shorter window is the beginning of a longer one and can be continued). Default: all.
-    #[arg(long, value_name = "N")]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<usize>,
 }
 
 /// The initial guess of a strain step.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Predictor {
     /// The previous relaxed state moved affinely.
@@ -74,6 +60,28 @@ pub enum Predictor {
     /// The tangent of the equilibrium path: u + dgamma du/dgamma, with
     /// H du/dgamma = -dg/dgamma at the relaxed state (one factorization of its Hessian).
     Tangent,
+}
+
+impl crate::choice::Choice for Predictor {
+    const ALL: &'static [Predictor] = &[Predictor::Affine, Predictor::Secant, Predictor::Tangent];
+    fn name(self) -> &'static str {
+        match self {
+            Predictor::Affine => "affine",
+            Predictor::Secant => "secant",
+            Predictor::Tangent => "tangent",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Predictor::Affine => "the previous relaxed state moved affinely",
+            Predictor::Secant => {
+                "also the non-affine displacement extrapolated from the last two states"
+            }
+            Predictor::Tangent => {
+                "the tangent of the equilibrium path (one factorization per step)"
+            }
+        }
+    }
 }
 
 impl Default for ShearParams {

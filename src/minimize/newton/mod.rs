@@ -44,7 +44,7 @@ pub struct Newton {
 }
 
 /// How the unknowns are ordered for the Cholesky factorization.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Ordering {
     /// Whichever of the two below gives the factor with fewer nonzeros (AMD on a tie or
@@ -60,6 +60,24 @@ pub enum Ordering {
     /// Nested dissection by coordinate bisection (`ordering.rs`), where the objective knows
     /// the positions of its unknowns; AMD otherwise.
     Nd,
+}
+
+impl crate::choice::Choice for Ordering {
+    const ALL: &'static [Ordering] = &[Ordering::Auto, Ordering::Amd, Ordering::Nd];
+    fn name(self) -> &'static str {
+        match self {
+            Ordering::Auto => "auto",
+            Ordering::Amd => "amd",
+            Ordering::Nd => "nd",
+        }
+    }
+    fn help(self) -> &'static str {
+        match self {
+            Ordering::Auto => "whichever of amd and nd gives the sparser factor",
+            Ordering::Amd => "faer's approximate minimum degree",
+            Ordering::Nd => "nested dissection by coordinate bisection of the unknowns' positions",
+        }
+    }
 }
 
 /// The Hessian values of the current iterate and the Cholesky factor of the last matrix
