@@ -28,22 +28,43 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
-/// Serialize `rows` as CSV (header from the struct) to `path`, atomically.
-pub fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).map_err(|e| e.to_string())?;
+/// A CSV table that could not be written or read: the file, the line (counted from 1, the
+/// header included) where known, and what went wrong.
+#[derive(Debug, thiserror::Error)]
+#[error("{}{}: {msg}", path.display(), line.map_or(String::new(), |l| format!(": line {l}")))]
+pub struct RowsError {
+    pub path: std::path::PathBuf,
+    pub line: Option<usize>,
+    pub msg: String,
+}
+
+fn rows_err(path: &Path, line: Option<usize>) -> impl FnOnce(String) -> RowsError + '_ {
+    move |msg| RowsError {
+        path: path.to_path_buf(),
+        line,
+        msg,
     }
-    let bytes = w.into_inner().map_err(|e| e.to_string())?;
-    write_atomic(path, &bytes).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Serialize `rows` as CSV (header from the struct) to `path`, atomically.
+pub fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), RowsError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for (i, r) in rows.iter().enumerate() {
+        w.serialize(r)
+            .map_err(|e| rows_err(path, Some(i + 2))(e.to_string()))?;
+    }
+    let bytes = w
+        .into_inner()
+        .map_err(|e| rows_err(path, None)(e.to_string()))?;
+    write_atomic(path, &bytes).map_err(|e| rows_err(path, None)(e.to_string()))
 }
 
 /// Read the CSV rows of `path`, naming the line of a bad one.
-pub fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, RowsError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| rows_err(path, None)(e.to_string()))?;
     let mut rows = Vec::new();
     for (i, row) in r.deserialize().enumerate() {
-        rows.push(row.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2))?);
+        rows.push(row.map_err(|e| rows_err(path, Some(i + 2))(e.to_string()))?);
     }
     Ok(rows)
 }

@@ -87,8 +87,8 @@ pub fn reset_peak_rss() -> bool {
 pub enum BuildError {
     #[error(transparent)]
     Network(#[from] crate::network::io::NetworkIoError),
-    #[error("{0}")]
-    Write(String),
+    #[error(transparent)]
+    Write(#[from] crate::hash::RowsError),
 }
 
 /// The `bench` stage's artifact of Fig. 6: `bench.csv` in `out`, on the network in `net`.
@@ -99,7 +99,7 @@ pub fn build_bench(
 ) -> Result<String, BuildError> {
     let stored = crate::network::io::read_dir(net)?;
     let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
-    crate::hash::write_rows(&out.join("bench.csv"), &rows).map_err(BuildError::Write)?;
+    crate::hash::write_rows(&out.join("bench.csv"), &rows)?;
     let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
     let converged = ends.iter().filter(|r| r.termination.converged()).count();
     Ok(format!(
@@ -117,7 +117,7 @@ pub fn build_stability(
 ) -> Result<String, BuildError> {
     let stored = crate::network::io::read_dir(net)?;
     let cells = stability::run_stability(&stored.net, spec, |_| {});
-    crate::hash::write_rows(&out.join("stability.csv"), &cells).map_err(BuildError::Write)?;
+    crate::hash::write_rows(&out.join("stability.csv"), &cells)?;
     let failed = cells.iter().filter(|c| !c.termination.converged()).count();
     Ok(format!("{} cells, {failed} not converged", cells.len()))
 }

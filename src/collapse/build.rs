@@ -124,3 +124,10 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
         series.len()
     ))
 }
+
+/// The point a collapse artifact holds: its `series.toml` and `series.csv`.
+pub fn read_point(dir: &Path) -> Result<(SeriesMeta, Vec<super::SeriesRow>), BuildError> {
+    let meta = read_toml(&dir.join("series.toml"))?;
+    let rows = super::read_series(&dir.join("series.csv"))?;
+    Ok((meta, rows))
+}

@@ -1,7 +1,8 @@
 //! Reading a scene's inputs from their artifact directories.
 
 use super::{Input, SceneError};
-use crate::collapse::{read_series, SeriesMeta, SeriesRow};
+use crate::collapse::build::{read_point, BuildError};
+use crate::collapse::{SeriesMeta, SeriesRow};
 use std::path::Path;
 
 /// An ensemble point as the collapse stage wrote it.
@@ -10,12 +11,9 @@ pub struct Loaded {
     pub rows: Vec<SeriesRow>,
 }
 
-/// The point of a collapse artifact's directory (`series.toml`, `series.csv`).
-pub fn load_series(dir: &Path) -> Result<Loaded, String> {
-    let path = dir.join("series.toml");
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let meta = toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e.message()))?;
-    let rows = read_series(&dir.join("series.csv")).map_err(|e| e.to_string())?;
+/// The point of a collapse artifact's directory.
+pub fn load_series(dir: &Path) -> Result<Loaded, BuildError> {
+    let (meta, rows) = read_point(dir)?;
     Ok(Loaded { meta, rows })
 }
 
