@@ -42,7 +42,8 @@ pub struct Profile {
     pub shear: ShearSection,
     /// The short schedule of the small-strain modulus G0 (inset of Fig. 3a).
     /// The figures, by name: each section is parsed by its scene (`crate::scene::REGISTRY`).
-    pub figures: BTreeMap<String, toml::Value>,
+    /// (Spanned: where each section begins in the file, for errors.)
+    pub figures: BTreeMap<String, toml::Spanned<toml::Value>>,
     /// What `mikado verify` needs beyond the figures' data (the +/- gamma runs).
     #[serde(default)]
     pub verify: Option<VerifySection>,
@@ -125,11 +126,23 @@ impl PipelineFile {
         })?;
         for (name, p) in &file.profiles {
             p.validate(&format!("profiles.{name}"))
-                .map_err(|(key, expected, got)| ConfigError::Invalid {
-                    path: path.to_path_buf(),
-                    key,
-                    expected,
-                    got,
+                .map_err(|(key, expected, got)| {
+                    // A figure's section is checked by its scene: say where it begins.
+                    let at = format!("profiles.{name}.figures.");
+                    let line = key
+                        .strip_prefix(&at)
+                        .and_then(|rest| p.figures.get(rest.split('.').next()?))
+                        .map(|v| 1 + text[..v.span().start].matches('\n').count());
+                    let key = match line {
+                        Some(l) => format!("line {l}: {key}"),
+                        None => key,
+                    };
+                    ConfigError::Invalid {
+                        path: path.to_path_buf(),
+                        key,
+                        expected,
+                        got,
+                    }
                 })?;
         }
         Ok(file)
@@ -175,7 +188,8 @@ impl Profile {
         let mut out = Vec::new();
         for kind in scene::REGISTRY {
             if let Some(v) = self.figures.get(kind.name) {
-                out.push((kind.parse)(v, &ctx, &format!("{at}.figures.{}", kind.name))?.into());
+                let key = format!("{at}.figures.{}", kind.name);
+                out.push((kind.parse)(v.get_ref(), &ctx, &key)?.into());
             }
         }
         Ok(out)

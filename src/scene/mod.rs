@@ -247,9 +247,13 @@ pub fn names() -> Vec<&'static str> {
 
 /// Parse one section with the typed settings of its kind: serde, unknown keys refused.
 pub fn typed<T: serde::de::DeserializeOwned>(v: &toml::Value, at: &str) -> Result<T, Refusal> {
-    v.clone()
-        .try_into()
-        .map_err(|e: toml::de::Error| check::refuse(at.to_string(), "a valid section", e.message()))
+    v.clone().try_into().map_err(|e: toml::de::Error| {
+        check::refuse(
+            at.to_string(),
+            "this figure's keys, each of its type",
+            e.message(),
+        )
+    })
 }
 
 /// Canonical TOML of a scene's settings (the field order of its struct).
