@@ -28,43 +28,55 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path)
 }
 
-/// A CSV table that could not be written or read: the file, the line (counted from 1, the
-/// header included) where known, and what went wrong.
+/// A file (a CSV table, a TOML record) that could not be written or read: the file, the line
+/// (counted from 1, a CSV header included) where known, and what went wrong.
 #[derive(Debug, thiserror::Error)]
 #[error("{}{}: {msg}", path.display(), line.map_or(String::new(), |l| format!(": line {l}")))]
-pub struct RowsError {
+pub struct FileError {
     pub path: std::path::PathBuf,
     pub line: Option<usize>,
     pub msg: String,
 }
 
-fn rows_err(path: &Path, line: Option<usize>) -> impl FnOnce(String) -> RowsError + '_ {
-    move |msg| RowsError {
+fn file_err(path: &Path, line: Option<usize>) -> impl FnOnce(String) -> FileError + '_ {
+    move |msg| FileError {
         path: path.to_path_buf(),
         line,
         msg,
     }
 }
 
+/// Serialize `v` as TOML to `path`, atomically.
+pub fn write_toml<T: serde::Serialize>(path: &Path, v: &T) -> Result<(), FileError> {
+    let text = toml::to_string(v).map_err(|e| file_err(path, None)(e.to_string()))?;
+    write_atomic(path, text.as_bytes()).map_err(|e| file_err(path, None)(e.to_string()))
+}
+
+/// Read the TOML record at `path` (toml's message names the line and the key).
+pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, FileError> {
+    let text = std::fs::read_to_string(path).map_err(|e| file_err(path, None)(e.to_string()))?;
+    toml::from_str(&text).map_err(|e| file_err(path, None)(e.to_string().trim_end().to_string()))
+}
+
 /// Serialize `rows` as CSV (header from the struct) to `path`, atomically.
-pub fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), RowsError> {
+pub fn write_rows<T: serde::Serialize>(path: &Path, rows: &[T]) -> Result<(), FileError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for (i, r) in rows.iter().enumerate() {
         w.serialize(r)
-            .map_err(|e| rows_err(path, Some(i + 2))(e.to_string()))?;
+            .map_err(|e| file_err(path, Some(i + 2))(e.to_string()))?;
     }
     let bytes = w
         .into_inner()
-        .map_err(|e| rows_err(path, None)(e.to_string()))?;
-    write_atomic(path, &bytes).map_err(|e| rows_err(path, None)(e.to_string()))
+        .map_err(|e| file_err(path, None)(e.to_string()))?;
+    write_atomic(path, &bytes).map_err(|e| file_err(path, None)(e.to_string()))
 }
 
 /// Read the CSV rows of `path`, naming the line of a bad one.
-pub fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, RowsError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| rows_err(path, None)(e.to_string()))?;
+pub fn read_rows<T: serde::de::DeserializeOwned>(path: &Path) -> Result<Vec<T>, FileError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| file_err(path, None)(e.to_string()))?;
     let mut rows = Vec::new();
     for (i, row) in r.deserialize().enumerate() {
-        rows.push(row.map_err(|e| rows_err(path, Some(i + 2))(e.to_string()))?);
+        rows.push(row.map_err(|e| file_err(path, Some(i + 2))(e.to_string()))?);
     }
     Ok(rows)
 }

@@ -417,7 +417,8 @@ fn status(args: PipelineArgs) -> Result<()> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
-    // Core-seconds of the cached artifacts: in all, and for each scene that needs them.
+    // Core-seconds of the cached artifacts: in all, and for each scene that needs them (a
+    // shared artifact counts for each; a continued run, its continuation).
     let mut measured: std::collections::BTreeMap<&str, f64> = Default::default();
     let mut measured_all = 0.0;
     for t in &plan.tasks {
@@ -440,17 +441,17 @@ fn status(args: PipelineArgs) -> Result<()> {
         .collect();
     let _ = writeln!(
         stdout,
-        "{:<10} {:>6} {:>22} {:>20}",
+        "{:<10} {:>6} {:>24} {:>20}",
         "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
     );
     for (name, runs, work) in plan.scene_costs(&profile) {
         let secs = measured.get(name.as_str()).copied().unwrap_or(0.0);
-        let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>22.3e} {secs:>20.0}");
+        let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
     }
     let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
     let _ = writeln!(
         stdout,
-        "{:<10} {shear:>6} {:>22.3e} {measured_all:>20.0}",
+        "{:<10} {shear:>6} {:>24.3e} {measured_all:>20.0}",
         "all",
         plan.estimated_work()
     );

@@ -77,6 +77,23 @@ fn named_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
             if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
                 continue;
             }
+            // `crate::{a::X, b}` names a and b.
+            if let Some(inner) = rest.strip_prefix('{') {
+                let body = &inner[..inner.find('}').unwrap_or(inner.len())];
+                for item in body.split(',') {
+                    let name: String = item
+                        .trim()
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    if !name.is_empty() && name != "self" {
+                        let mut full = base.clone();
+                        full.push(name);
+                        out.push(full);
+                    }
+                }
+                continue;
+            }
             let path: String = rest
                 .chars()
                 .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':')

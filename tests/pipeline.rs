@@ -3,7 +3,8 @@
 //! configuration errors, and an audit that reproduces the figures from their seeds.
 
 use mikado::pipeline::audit::{
-    audit, check_published, csv_difference, is_timing_column, AuditManifest, Sample,
+    audit, check_published, csv_difference, is_timing_column, toml_difference, AuditManifest,
+    Sample,
 };
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
@@ -624,15 +625,49 @@ fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it()
         for file in m.outputs.keys() {
             let read = |s: &Store| std::fs::read(s.dir(t.stage.name(), &m.key).join(file)).unwrap();
             let (a, b) = (read(&store), read(&cold));
+            let text = |v: Vec<u8>| String::from_utf8(v).unwrap();
             if file == "run.csv" {
-                let text = |v: Vec<u8>| String::from_utf8(v).unwrap();
                 let d = csv_difference(&text(a), &text(b)).unwrap();
                 assert!(d.keys().all(|c| is_timing_column(c)), "{}: {d:?}", t.label);
-            } else if file != "run.toml" {
+            } else if file == "run.toml" {
+                let d = toml_difference(&text(a), &text(b)).unwrap();
+                assert!(d.iter().all(|k| is_timing_column(k)), "{}: {d:?}", t.label);
+            } else {
                 assert!(a == b, "{} {}: {file} differs", t.stage.name(), t.label);
             }
         }
     }
     let _ = std::fs::remove_dir_all(&store.root);
     let _ = std::fs::remove_dir_all(&cold.root);
+}
+
+#[test]
+fn a_series_cut_from_a_longer_run_is_the_series_of_a_run_of_its_own_window() {
+    // Fig. 3(d) to 0.01 (3 strains) alone, and with Fig. 5's inset taking the same networks
+    // and kappa to the end: K and B at its last strain are the one-sided differences of its
+    // own strains either way, so the series are the same bytes.
+    let short = buckling_to("buckling_gamma_max = 0.01\n");
+    let with_inset = format!(
+        "{short}\n[profiles.tiny.figures.fig5]\ndensity = 8.0\nkappas = [1e-3]\ninset_kappa = 1e-4\ninset_densities = [8.0]\n"
+    );
+    let series = |text: &str, figures: &[&str], name: &str| -> String {
+        let (_, plan) = plan_of(text, figures);
+        let store = Store::new(scratch(name));
+        let out = execute(&plan, &store, 2, &quiet);
+        assert_eq!(out.failed(), 0);
+        let (t, m) = plan
+            .tasks
+            .iter()
+            .zip(&out.manifests)
+            .find(|(t, _)| t.stage == Stage::Collapse && t.label.contains("kappa=1e-4 3 strains"))
+            .expect("the buckling point");
+        let m = m.as_ref().unwrap();
+        let text = std::fs::read_to_string(store.dir(t.stage.name(), &m.key).join("series.csv"));
+        let _ = std::fs::remove_dir_all(&store.root);
+        text.unwrap()
+    };
+    let alone = series(&short, &["fig3"], "cut-alone");
+    let shared = series(&with_inset, &["fig3", "fig5"], "cut-shared");
+    assert_eq!(alone.lines().count(), 4, "{alone}");
+    assert_eq!(alone, shared);
 }

@@ -88,7 +88,7 @@ pub enum BuildError {
     #[error(transparent)]
     Network(#[from] crate::network::io::NetworkIoError),
     #[error(transparent)]
-    Write(#[from] crate::hash::RowsError),
+    Write(#[from] crate::hash::FileError),
 }
 
 /// The `bench` stage's artifact of Fig. 6: `bench.csv` in `out`, on the network in `net`.

@@ -87,3 +87,68 @@ impl ShearFlags {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        flags: ShearFlags,
+    }
+
+    #[test]
+    fn the_flags_default_to_the_librarys_parameters_and_set_every_field() {
+        let d = Cli::parse_from(["x", "--kappa", "1e-5"]).flags.params();
+        assert_eq!(d, ShearParams::default());
+        let all = Cli::parse_from([
+            "x",
+            "--kappa",
+            "2e-4",
+            "--mu",
+            "2",
+            "--gamma-min",
+            "1e-4",
+            "--gamma-max",
+            "0.5",
+            "--steps",
+            "7",
+            "--solver",
+            "cg",
+            "--ftol",
+            "1e-6",
+            "--negative",
+            "--max-halvings",
+            "2",
+            "--step-time-limit",
+            "3",
+            "--max-iter",
+            "9",
+            "--predictor",
+            "tangent",
+            "--window",
+            "5",
+        ])
+        .flags
+        .params();
+        let expected = ShearParams {
+            kappa: 2e-4,
+            mu: 2.0,
+            gamma_min: 1e-4,
+            gamma_max: 0.5,
+            steps: 7,
+            solver: Solver::Cg,
+            ftol: 1e-6,
+            negative: true,
+            max_halvings: 2,
+            step_time_limit: 3.0,
+            max_iter: 9,
+            predictor: Predictor::Tangent,
+            window: Some(5),
+        };
+        assert_eq!(all, expected);
+        assert!(Cli::try_parse_from(["x", "--kappa", "1", "--solver", "magic"]).is_err());
+    }
+}

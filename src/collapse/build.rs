@@ -5,10 +5,10 @@ use super::{
     ensemble, g0_over_affine_max, g0_stats, observe, read_observations, write_observations,
     write_series, RunConstants, SeriesMeta, TableError,
 };
-use crate::hash::write_atomic;
+use crate::hash::{read_toml, write_toml, FileError};
 use crate::shear::run_files::{read_run, RunFileError};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// An observe or collapse artifact that could not be built: the file and what went wrong.
 #[derive(Debug, thiserror::Error)]
@@ -17,27 +17,18 @@ pub enum BuildError {
     Run(#[from] RunFileError),
     #[error(transparent)]
     Table(#[from] TableError),
-    #[error("{path}: {msg}")]
-    File { path: PathBuf, msg: String },
+    #[error(transparent)]
+    File(#[from] crate::hash::FileError),
     #[error("{0}")]
     Ensemble(String),
 }
 
-fn file_err(path: &Path) -> impl FnOnce(String) -> BuildError + '_ {
-    move |msg| BuildError::File {
+fn io_err(path: &Path, e: std::io::Error) -> BuildError {
+    BuildError::File(FileError {
         path: path.to_path_buf(),
-        msg,
-    }
-}
-
-fn write_toml<T: Serialize>(path: &Path, v: &T) -> Result<(), BuildError> {
-    let text = toml::to_string(v).map_err(|e| file_err(path)(e.to_string()))?;
-    write_atomic(path, text.as_bytes()).map_err(|e| file_err(path)(e.to_string()))
-}
-
-fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, BuildError> {
-    let text = std::fs::read_to_string(path).map_err(|e| file_err(path)(e.to_string()))?;
-    toml::from_str(&text).map_err(|e| file_err(path)(e.message().to_string()))
+        line: None,
+        msg: e.to_string(),
+    })
 }
 
 /// Parameters of a collapse artifact: a point of a scene over its networks.
@@ -55,9 +46,14 @@ pub struct PointSpec {
     pub negative: bool,
 }
 
-/// The observe artifact of the run in `run_dir`: `observe.csv` and `constants.toml` in `out`.
-pub fn build_observe(run_dir: &Path, out: &Path) -> Result<String, BuildError> {
+/// The observe artifact of the first `points` strains of the run in `run_dir`:
+/// `observe.csv` and `constants.toml` in `out`. The derived columns (K and B, finite
+/// differences) are computed from those strains alone, so that they are what a run of
+/// exactly that window has, whatever the run's own length.
+pub fn build_observe(run_dir: &Path, points: usize, out: &Path) -> Result<String, BuildError> {
     let (meta, rows) = read_run(&run_dir.join("run.csv"))?;
+    let steps: Vec<_> = rows.iter().take(points).map(|r| r.step()).collect();
+    let rows = crate::shear::observe::rows(&steps);
     let c = RunConstants {
         kappa: meta.params.kappa,
         mu: meta.params.mu,
@@ -74,7 +70,7 @@ pub fn build_observe(run_dir: &Path, out: &Path) -> Result<String, BuildError> {
     };
     let obs = observe(&rows, &c);
     let path = out.join("observe.csv");
-    write_observations(&path, &obs).map_err(|e| file_err(&path)(e.to_string()))?;
+    write_observations(&path, &obs).map_err(|e| io_err(&path, e))?;
     write_toml(&out.join("constants.toml"), &c)?;
     Ok(format!(
         "{} of {} steps converged",
@@ -83,13 +79,14 @@ pub fn build_observe(run_dir: &Path, out: &Path) -> Result<String, BuildError> {
 }
 
 /// The collapse artifact of a point over the observe artifacts in `observed` (one per
-/// network, in seed order): `series.csv` and `series.toml` in `out`. Each run is cut to the
-/// point's strains (a run may go further for another scene).
+/// network, in seed order, each observed to the point's strains): `series.csv` and
+/// `series.toml` in `out`.
 pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<String, BuildError> {
     let mut runs = Vec::new();
     let mut consts = Vec::new();
     for dir in observed {
         let mut obs = read_observations(&dir.join("observe.csv"))?;
+        // Observed to the point's strains already; a longer table would be a planner bug.
         obs.truncate(spec.points);
         runs.push(obs);
         consts.push(read_toml::<RunConstants>(&dir.join("constants.toml"))?);
@@ -115,7 +112,7 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
         g0_over_affine_max: g0_over_affine_max(&consts),
     };
     let path = out.join("series.csv");
-    write_series(&path, &series).map_err(|e| file_err(&path)(e.to_string()))?;
+    write_series(&path, &series).map_err(|e| io_err(&path, e))?;
     write_toml(&out.join("series.toml"), &meta)?;
     let full = series.iter().filter(|r| r.n == r.n_runs).count();
     Ok(format!(

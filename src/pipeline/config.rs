@@ -40,7 +40,6 @@ pub struct Profile {
     #[serde(default)]
     pub merge_tolerance: Option<f64>,
     pub shear: ShearSection,
-    /// The short schedule of the small-strain modulus G0 (inset of Fig. 3a).
     /// The figures, by name: each section is parsed by its scene (`crate::scene::REGISTRY`).
     /// (Spanned: where each section begins in the file, for errors.)
     pub figures: BTreeMap<String, toml::Spanned<toml::Value>>,

@@ -14,7 +14,7 @@ pub mod store;
 
 use crate::bench::{build_bench, build_stability};
 use crate::collapse::build::{build_observe, build_point};
-use crate::hash::write_atomic;
+use crate::hash::{write_atomic, write_toml};
 use crate::network;
 use crate::scene::Input;
 use crate::shear::run_files::{build_run, continue_from};
@@ -89,6 +89,12 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             }
             match store.lookup(stage.name(), &t.key) {
                 Lookup::Cached(m) => {
+                    // Indexed again (idempotent): a builder that died between its commit
+                    // and the index leaves a run that a longer window could not find.
+                    if let Work::Shear(spec) = &t.work {
+                        let n = spec.params.schedule().len();
+                        let _ = store.record_lineage(stage.name(), &spec.lineage, n, &t.key);
+                    }
                     fates[i] = Some(Fate::Cached);
                     manifests[i] = Some(m);
                 }
@@ -213,11 +219,6 @@ fn ctx<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> String + '_ {
     move |e| format!("{what}: {e}")
 }
 
-fn write_toml<T: serde::Serialize>(path: &Path, v: &T) -> Result<(), String> {
-    let text = toml::to_string(v).map_err(ctx(&path.display().to_string()))?;
-    write_atomic(path, text.as_bytes()).map_err(ctx(&path.display().to_string()))
-}
-
 /// Build one artifact into its partial directory and commit it.
 fn build_task(
     t: &Task,
@@ -247,7 +248,9 @@ fn build_task(
             let points = spec.params.schedule().len();
             let csv = partial.join("run.csv");
             if !partial.join("run.toml").exists() {
-                // A cached shorter window of the same run is its beginning: continue it.
+                // A cached shorter window of the same run is its beginning: continue it. Its
+                // files are read without its lock: a copy being replaced at that moment
+                // fails a check of continue_from or of the resume, and the run starts afresh.
                 if let Some((n, dir)) = store.longest_before(stage, &spec.lineage, points) {
                     match continue_from(&dir.join("run.csv"), &csv, &spec.params) {
                         Ok(()) => log(&format!(
@@ -276,7 +279,9 @@ fn build_task(
             )
             .map_err(|e| e.to_string())?
         }
-        Work::Observe => build_observe(&inputs[1].0, &partial).map_err(|e| e.to_string())?,
+        Work::Observe(points) => {
+            build_observe(&inputs[1].0, *points, &partial).map_err(|e| e.to_string())?
+        }
         Work::Collapse(spec) => {
             let dirs: Vec<&Path> = inputs.iter().map(|(d, _)| d.as_path()).collect();
             build_point(spec, &dirs, &partial).map_err(|e| e.to_string())?
@@ -380,7 +385,7 @@ pub fn publish(
     }
     let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome);
     let path = out.join("audit.toml");
-    write_toml(&path, &manifest)?;
+    write_toml(&path, &manifest).map_err(|e| e.to_string())?;
     Ok(path)
 }
 

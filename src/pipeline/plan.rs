@@ -22,7 +22,7 @@ pub const WORK_BOUND: f64 = 5e8;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
 pub const SHEAR_VERSION: u32 = 5;
-pub const OBSERVE_VERSION: u32 = 2;
+pub const OBSERVE_VERSION: u32 = 3;
 pub const COLLAPSE_VERSION: u32 = 6;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 18;
@@ -117,7 +117,8 @@ impl PartialEq for SceneSpec {
 pub enum Work {
     Generate(GenerateParams),
     Shear(ShearSpec),
-    Observe,
+    /// The observables of a run's first strains.
+    Observe(usize),
     Collapse(PointSpec),
     Bench(BenchSpec),
     Stability(StabilitySpec),
@@ -157,6 +158,13 @@ pub struct Plan {
 /// A shear run of one network at one kappa and direction: (length, density, kappa) as
 /// bits, the seed, -gamma.
 type RunId = (u64, u64, u64, u64, bool);
+
+/// The estimated work of a run of `points` strains on the network of `g`: degrees of
+/// freedom (2 per node, `generate::estimated_size`) times strains.
+fn run_work(g: &GenerateParams, points: usize) -> f64 {
+    let (_, nodes) = crate::network::generate::estimated_size(g);
+    2.0 * nodes * points as f64
+}
 
 fn run_id((length, density, kappa): (f64, f64, f64), seed: u64, negative: bool) -> RunId {
     (
@@ -220,7 +228,6 @@ impl Plan {
         self.tasks.len() - 1
     }
 
-    /// Indices of the tasks of one stage, in plan order.
     /// Estimated work of the plan's shear runs: the sum over runs of degrees of freedom
     /// (2 per node, `generate::estimated_size`) times strain steps. Cached runs count too:
     /// this is what a cold run costs.
@@ -233,8 +240,7 @@ impl Plan {
                         Work::Generate(g) => Some(g),
                         _ => None,
                     })?;
-                    let (_, nodes) = crate::network::generate::estimated_size(net);
-                    Some(2.0 * nodes * spec.params.schedule().len() as f64)
+                    Some(run_work(net, spec.params.schedule().len()))
                 }
                 _ => None,
             })
@@ -268,6 +274,7 @@ impl Plan {
         out
     }
 
+    /// Indices of the tasks of one stage, in plan order.
     pub fn stage_tasks(&self, stage: Stage) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&i| self.tasks[i].stage == stage)
@@ -324,19 +331,15 @@ impl Plan {
     /// The plan of the given scenes of profile `p` (registered or not), and of the claims
     /// table over them when `claims`.
     pub fn of_scenes(p: &Profile, selected: &[Arc<dyn Scene>], claims: bool) -> Plan {
-        let mut plan = Plan::default();
-        // The union per run: how far along the grid every run goes.
         let ctx = p.context();
         let mut all: Vec<Need> = selected.iter().flat_map(|s| s.needs(&ctx)).collect();
         if claims {
             all.extend(p.claims().needs(&ctx));
         }
-        for n in &all {
-            for (id, points) in Self::runs_of(p, n) {
-                let w = plan.windows.entry(id).or_insert(0);
-                *w = (*w).max(points);
-            }
-        }
+        let mut plan = Plan {
+            windows: Self::union(p, &all),
+            ..Plan::default()
+        };
         for s in selected {
             plan.add_scene(p, s.clone(), &[]);
         }
@@ -516,20 +519,12 @@ impl Plan {
             .iter()
             .filter_map(|name| scenes.iter().find(|s| s.name() == name))
             .map(|s| {
-                let mut runs: BTreeMap<RunId, usize> = BTreeMap::new();
-                for n in s.needs(&ctx) {
-                    for (id, points) in Self::runs_of(p, &n) {
-                        let w = runs.entry(id).or_insert(0);
-                        *w = (*w).max(points);
-                    }
-                }
+                let runs = Self::union(p, &s.needs(&ctx));
                 let work = runs
                     .iter()
                     .map(|(&(length, density, _, seed, _), &points)| {
                         let (l, d) = (f64::from_bits(length), f64::from_bits(density));
-                        let g = Self::generate_params(p, l, d, seed, p.width);
-                        let (_, nodes) = crate::network::generate::estimated_size(&g);
-                        2.0 * nodes * points as f64
+                        run_work(&Self::generate_params(p, l, d, seed, p.width), points)
                     })
                     .fold(0.0, |a, b| a + b);
                 (s.name().to_string(), runs.len(), work)
@@ -596,9 +591,24 @@ impl Plan {
     fn seeds_of(p: &Profile, pt: &Point) -> Vec<u64> {
         match &pt.seeds {
             // The dense networks' fewer seeds hold beyond linear response.
-            Seeds::Profile => p.seeds_for(pt.density, pt.window != Window::Small).to_vec(),
+            Seeds::Profile => {
+                let beyond = Self::points(p, pt.window) > SMALL_POINTS;
+                p.seeds_for(pt.density, beyond).to_vec()
+            }
             Seeds::These(s) => s.clone(),
         }
+    }
+
+    /// The runs the needs use, each as far along the grid as the longest of them asks.
+    fn union(p: &Profile, needs: &[Need]) -> BTreeMap<RunId, usize> {
+        let mut runs: BTreeMap<RunId, usize> = BTreeMap::new();
+        for n in needs {
+            for (id, points) in Self::runs_of(p, n) {
+                let w = runs.entry(id).or_insert(0);
+                *w = (*w).max(points);
+            }
+        }
+        runs
     }
 
     /// The runs a need uses and how far along the grid it needs each.
@@ -636,26 +646,43 @@ impl Plan {
     ) -> (usize, usize) {
         let net = self.network(p, length, density, seed, p.width, fig);
         let id = run_id((length, density, kappa), seed, negative);
-        let points = self.windows.get(&id).copied().unwrap_or(p.shear.steps);
+        let points = *self
+            .windows
+            .get(&id)
+            .expect("the union covers every run the scenes need");
         let whole = Self::shear_params(p, kappa, negative);
         let grid = whole.grid();
         // The saved states this window reaches (placed on the whole grid, as the run does).
         let save_states: Vec<f64> = if negative {
             Vec::new()
         } else {
-            let at = crate::shear::run_files::nearest_steps(&grid, &p.shear.save_states);
+            let within = |g: f64| {
+                crate::shear::run_files::nearest_steps(&grid, &[g])
+                    .first()
+                    .is_some_and(|&i| i < points)
+            };
             p.shear
                 .save_states
                 .iter()
-                .zip(at)
-                .filter(|(_, i)| *i < points)
-                .map(|(g, _)| *g)
+                .copied()
+                .filter(|&g| within(g))
                 .collect()
         };
+        // Everything but the window: the saved strains too, all of them (a continued run
+        // saves the ones its longer window reaches).
+        #[derive(Serialize)]
+        struct Lineage<'a> {
+            params: &'a ShearParams,
+            save_states: &'a [f64],
+        }
+        let all_saved: &[f64] = if negative { &[] } else { &p.shear.save_states };
         let lineage = artifact_key(
             "shear-lineage",
             Stage::Shear.version(),
-            &canonical(&whole),
+            &canonical(&Lineage {
+                params: &whole,
+                save_states: all_saved,
+            }),
             std::slice::from_ref(&self.tasks[net].key),
         );
         let spec = ShearSpec {
@@ -670,7 +697,7 @@ impl Plan {
         let label = format!(
             "{} kappa={kappa:e} to gamma {:.3e} ({points} strains){sense}",
             self.tasks[net].label,
-            grid[points - 1].abs()
+            grid.get(points.saturating_sub(1)).map_or(0.0, |g| g.abs())
         );
         let run = self.add(
             Stage::Shear,
@@ -698,13 +725,19 @@ impl Plan {
         for &seed in seeds {
             let at = (length, density, kappa);
             let (net, run) = self.run(p, at, seed, negative, fig);
-            let label = self.tasks[run].label.clone();
+            // The observables of the point's own strains, whatever the run's length: K and B
+            // (finite differences) at its last strain as a run of exactly that window has them.
+            let label = format!("{} observed to {points} strains", self.tasks[run].label);
+            #[derive(Serialize)]
+            struct Canon {
+                points: usize,
+            }
             let obs = self.add(
                 Stage::Observe,
                 label,
-                String::new(),
+                canonical(&Canon { points }),
                 vec![net, run],
-                Work::Observe,
+                Work::Observe(points),
                 fig,
             );
             observed.push(obs);

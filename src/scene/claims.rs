@@ -1,5 +1,5 @@
 //! The paper's claims judged on the profile's data (`claims.md`, `claims.csv`, `mirror.csv`):
-//! the series the figures draw (their [`Scene::sources`]), and the +/- gamma runs of the
+//! the series the figures draw (their needs with a `source`), and the +/- gamma runs of the
 //! profile's `verify` section.
 
 use super::check::{density, has_repeats, length, positives, refuse};

@@ -510,7 +510,9 @@ pub fn build_run(
         })
     };
     let meta = match attempt(resume) {
-        Err(e) if resume => {
+        // Only a partial run that is not this run's (another network, parameters or
+        // version) or is damaged; an I/O error (a full disk) keeps it for the next try.
+        Err(e @ (RunFileError::Mismatch { .. } | RunFileError::Format { .. })) if resume => {
             log(&format!("partial run not resumable ({e}); starting again"));
             std::fs::remove_dir_all(out).map_err(io_err(out))?;
             std::fs::create_dir_all(out).map_err(io_err(out))?;
@@ -553,11 +555,11 @@ pub fn continue_from(from: &Path, out: &Path, params: &ShearParams) -> Result<()
     }
     let grid = params.schedule();
     if !meta.complete
-        || meta.schedule.len() > grid.len()
+        || meta.schedule.len() >= grid.len()
         || grid[..meta.schedule.len()] != meta.schedule[..]
     {
         return Err(mismatch(format!(
-            "its {} strains are not the first of this run's {}",
+            "its {} strains are not fewer than, and the first of, this run's {}",
             meta.schedule.len(),
             grid.len()
         )));
