@@ -417,8 +417,8 @@ fn status(args: PipelineArgs) -> Result<()> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
-    // Core-seconds of the cached artifacts: in all, and for each scene that needs them (a
-    // shared artifact counts for each; a continued run, its continuation).
+    // Core-seconds of the cached artifacts cold: in all, and for each scene that needs them
+    // (a shared artifact counts for each).
     let mut measured: std::collections::BTreeMap<&str, f64> = Default::default();
     let mut measured_all = 0.0;
     for t in &plan.tasks {
@@ -426,8 +426,11 @@ fn status(args: PipelineArgs) -> Result<()> {
         *counts.entry(word).or_default() += 1;
         if let Some(s) = seconds {
             measured_all += s;
-            for f in &t.figures {
-                *measured.entry(f.as_str()).or_default() += s;
+            // Shear runs are counted per scene below, to each scene's own strains.
+            if t.stage != mikado::pipeline::plan::Stage::Shear {
+                for f in &t.figures {
+                    *measured.entry(f.as_str()).or_default() += s;
+                }
             }
         }
         // A closed pipe (`| head`) ends the listing quietly.
@@ -444,8 +447,24 @@ fn status(args: PipelineArgs) -> Result<()> {
         "{:<10} {:>6} {:>24} {:>20}",
         "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
     );
-    for (name, runs, work) in plan.scene_costs(&profile) {
-        let secs = measured.get(name.as_str()).copied().unwrap_or(0.0);
+    for c in plan.scene_costs(&profile) {
+        // A scene's runs up to its own strains (a run may go further for another scene),
+        // and its other artifacts (benchmarks) as built.
+        let mut secs: f64 = c
+            .runs
+            .iter()
+            .filter_map(|&(i, points)| {
+                let m = match store.lookup("shear", &plan.tasks[i].key) {
+                    mikado::pipeline::store::Lookup::Cached(m) => m,
+                    _ => return None,
+                };
+                let csv = store.dir("shear", &m.key).join("run.csv");
+                let (_, rows) = mikado::shear::run_files::read_run(&csv).ok()?;
+                Some(rows.iter().take(points).map(|r| r.seconds).sum::<f64>())
+            })
+            .sum();
+        secs += measured.get(c.scene.as_str()).copied().unwrap_or(0.0);
+        let (name, runs, work) = (&c.scene, c.runs.len(), c.work);
         let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
     }
     let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();

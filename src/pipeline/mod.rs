@@ -390,8 +390,9 @@ pub fn publish(
 }
 
 /// What `mikado status` shows for one artifact: its line, its state in one word (`cached`,
-/// `corrupt`, `stale` or `missing`) for the summary, and the seconds it took to build when
-/// it is cached.
+/// `corrupt`, `stale` or `missing`) for the summary, and, when it is cached, the seconds it
+/// costs cold (a shear run: the minimization time of all its strains; anything else: its
+/// build).
 pub fn status_line(
     t: &Task,
     store: &Store,
@@ -400,7 +401,19 @@ pub fn status_line(
     let mut seconds = None;
     let (state, word) = match store.lookup(t.stage.name(), &t.key) {
         Lookup::Cached(m) => {
-            seconds = Some(m.seconds);
+            seconds = Some(match t.stage {
+                // What the run costs cold: the minimization seconds of every strain in its
+                // record (across resumes and continuations), not this artifact's build.
+                Stage::Shear => {
+                    #[derive(serde::Deserialize)]
+                    struct Timed {
+                        seconds: f64,
+                    }
+                    let path = store.dir(t.stage.name(), &m.key).join("run.toml");
+                    crate::hash::read_toml::<Timed>(&path).map_or(m.seconds, |r| r.seconds)
+                }
+                _ => m.seconds,
+            });
             ("cached".to_string(), "cached")
         }
         Lookup::Corrupt(why) => (format!("corrupt ({why})"), "corrupt"),

@@ -153,6 +153,18 @@ pub struct Plan {
     by_key: BTreeMap<String, usize>,
     /// The strains each run goes to: the longest window any selected scene asks of it.
     windows: BTreeMap<RunId, usize>,
+    /// The shear task of each run.
+    runs: BTreeMap<RunId, usize>,
+}
+
+/// What one scene costs alone: its runs (the plan's shear task and the strains the scene
+/// needs of it) and their estimated work.
+#[derive(Clone, Debug)]
+pub struct SceneCost {
+    pub scene: String,
+    pub runs: Vec<(usize, usize)>,
+    /// Degrees of freedom x strains, each run as far as this scene needs it.
+    pub work: f64,
 }
 
 /// A shear run of one network at one kappa and direction: (length, density, kappa) as
@@ -507,11 +519,10 @@ impl Plan {
         }
     }
 
-    /// The estimated cold cost of each selected scene planned alone, in the plan's order:
-    /// (scene, shear runs, degree-of-freedom steps), each run as far as that scene needs it.
-    /// The claims count their own +/- gamma runs only (the figures they judge are listed
-    /// on their own).
-    pub fn scene_costs(&self, p: &Profile) -> Vec<(String, usize, f64)> {
+    /// The estimated cold cost of each selected scene planned alone, in the plan's order,
+    /// each run as far as that scene needs it. The claims count their own +/- gamma runs
+    /// only (the figures they judge are listed on their own).
+    pub fn scene_costs(&self, p: &Profile) -> Vec<SceneCost> {
         let ctx = p.context();
         let mut scenes: Vec<Arc<dyn Scene>> = p.scenes("").unwrap_or_default();
         scenes.push(Arc::new(p.claims()));
@@ -527,7 +538,14 @@ impl Plan {
                         run_work(&Self::generate_params(p, l, d, seed, p.width), points)
                     })
                     .fold(0.0, |a, b| a + b);
-                (s.name().to_string(), runs.len(), work)
+                SceneCost {
+                    scene: s.name().to_string(),
+                    runs: runs
+                        .iter()
+                        .filter_map(|(id, &points)| Some((*self.runs.get(id)?, points)))
+                        .collect(),
+                    work,
+                }
             })
             .collect()
     }
@@ -707,6 +725,7 @@ impl Plan {
             Work::Shear(spec),
             fig,
         );
+        self.runs.insert(id, run);
         (net, run)
     }
 
