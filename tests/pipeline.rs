@@ -339,6 +339,17 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nspread_seeds = [1, 2, 2]\n"
     ));
     assert!(e.contains("spread_seeds") && e.contains("distinct"), "{e}");
+    // One validator for a shear run and a profile's grid; no curve twice.
+    let e = refused(&TINY.replace("ftol = 1e-8", "ftol = 5.0"));
+    assert!(
+        e.contains("profiles.tiny.shear.ftol") && e.contains("(0, 1)"),
+        "{e}"
+    );
+    let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-3]"));
+    assert!(
+        e.contains("figures.fig2.kappas[1]") && e.contains("distinct"),
+        "{e}"
+    );
     // The small-strain schedule is the first strains of the shared grid now: the old
     // section is refused by name.
     let e = refused(&format!(

@@ -90,6 +90,27 @@ pub struct ShearSection {
     pub save_states: Vec<f64>,
 }
 
+impl ShearSection {
+    /// The parameters of a run on the whole grid at `kappa`.
+    pub fn params(&self, kappa: f64, negative: bool) -> crate::shear::ShearParams {
+        crate::shear::ShearParams {
+            kappa,
+            mu: self.mu,
+            gamma_min: self.gamma_min,
+            gamma_max: self.gamma_max,
+            steps: self.steps,
+            solver: self.solver,
+            ftol: self.ftol,
+            negative,
+            max_halvings: self.max_halvings,
+            step_time_limit: 0.0,
+            max_iter: self.max_iter,
+            predictor: self.predictor,
+            window: None,
+        }
+    }
+}
+
 /// A `pipeline.toml` that cannot be used: names the file, the key and what was expected.
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
@@ -236,8 +257,10 @@ impl Profile {
         }
         let s = &self.shear;
         let sh = format!("{at}.shear");
-        positive(format!("{sh}.mu"), s.mu)?;
-        positive(format!("{sh}.gamma_min"), s.gamma_min)?;
+        // The checks of a shear run (as `mikado shear` makes them), then the profile's own.
+        s.params(1.0, false)
+            .validate()
+            .map_err(|e| (format!("{sh}.{}", e.key), e.expected.to_string(), e.got))?;
         if !(s.gamma_max.is_finite() && s.gamma_max > s.gamma_min) {
             return Err(refuse(
                 format!("{sh}.gamma_max"),
@@ -252,7 +275,6 @@ impl Profile {
                 s.steps,
             ));
         }
-        positive(format!("{sh}.ftol"), s.ftol)?;
         for (i, &g) in s.save_states.iter().enumerate() {
             positive(format!("{sh}.save_states[{i}]"), g)?;
         }

@@ -573,22 +573,7 @@ impl Plan {
 
     /// The profile's strain protocol at `kappa` (the whole grid).
     fn shear_params(p: &Profile, kappa: f64, negative: bool) -> ShearParams {
-        let s = &p.shear;
-        ShearParams {
-            kappa,
-            mu: s.mu,
-            gamma_min: s.gamma_min,
-            gamma_max: s.gamma_max,
-            steps: s.steps,
-            solver: s.solver,
-            ftol: s.ftol,
-            negative,
-            max_halvings: s.max_halvings,
-            step_time_limit: 0.0,
-            max_iter: s.max_iter,
-            predictor: s.predictor,
-            window: None,
-        }
+        p.shear.params(kappa, negative)
     }
 
     /// The strains of the grid a window covers.

@@ -22,6 +22,20 @@ pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
     for (i, &x) in v.iter().enumerate() {
         positive(format!("{key}[{i}]"), x)?;
     }
+    distinct(key, v)
+}
+
+/// No value twice: a repeated kappa or density is the same curve drawn twice.
+fn distinct(key: String, v: &[f64]) -> Result<(), Refusal> {
+    for (i, x) in v.iter().enumerate() {
+        if v[..i].contains(x) {
+            return Err(refuse(
+                format!("{key}[{i}]"),
+                "distinct values (a repeated one is the same curve drawn twice)",
+                x,
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -44,7 +58,7 @@ pub fn densities(key: String, v: &[f64]) -> Result<(), Refusal> {
     for (i, &x) in v.iter().enumerate() {
         density(format!("{key}[{i}]"), x)?;
     }
-    Ok(())
+    distinct(key, v)
 }
 
 pub fn length(key: String, v: Option<f64>) -> Result<(), Refusal> {
