@@ -148,6 +148,9 @@ struct GenerateArgs {
     /// Output directory.
     #[arg(long)]
     out: PathBuf,
+    /// Replace a network already in --out.
+    #[arg(long)]
+    force: bool,
 }
 
 /// The flags of `mikado shear`.
@@ -181,8 +184,8 @@ struct DrawArgs {
     /// The SVG file to write.
     #[arg(long)]
     out: PathBuf,
-    /// Picture size in pixels.
-    #[arg(long, default_value_t = 600)]
+    /// Picture size in pixels (16 to 20,000).
+    #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u32).range(16..=20_000))]
     size: u32,
 }
 
@@ -408,6 +411,11 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
 fn status(args: PipelineArgs) -> Result<()> {
     let (_, profile) = load_profile(&args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    anyhow::ensure!(
+        !args.cache.exists() || args.cache.is_dir(),
+        "--cache {}: expected a cache directory (or none yet), got a file",
+        args.cache.display()
+    );
     let store = Store::new(&args.cache);
     let out = args
         .out
@@ -498,6 +506,19 @@ fn audit_cmd(a: AuditArgs) -> Result<()> {
         jobs,
     } = a;
     let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
+    // Refused before anything is checked: an audit that checks nothing is no audit.
+    if let Some(f) = &figure {
+        anyhow::ensure!(
+            m.figures.iter().any(|g| g == f),
+            "--figure {f}: expected a figure of {} ({}), got one it does not list",
+            manifest.display(),
+            m.figures.join(", ")
+        );
+    }
+    anyhow::ensure!(
+        sample != Some(0),
+        "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
+    );
     let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     if files_only {
@@ -540,7 +561,23 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
         midpoints,
         merge_tolerance,
         out,
+        force,
     } = a;
+    // As a profile does (`midpoints` at least 1): without a midpoint a segment between two
+    // crosslinks bends only at its ends and cannot buckle; the paper refines every segment.
+    anyhow::ensure!(
+        midpoints >= 1,
+        "--midpoints 0: expected at least 1 (without a midpoint a segment between two crosslinks \
+         cannot buckle; the paper adds midpoints between consecutive crosslinks)"
+    );
+    let existing = out.join("network.toml");
+    anyhow::ensure!(
+        force || !existing.exists(),
+        "--out {}: expected a new directory or an empty one, got one with a network ({}); \
+         --force replaces it",
+        out.display(),
+        existing.display()
+    );
     let params = GenerateParams {
         width,
         length,

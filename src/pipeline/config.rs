@@ -248,7 +248,11 @@ impl Profile {
             }
         }
         if self.midpoints == 0 {
-            return Err(refuse(format!("{at}.midpoints"), "at least 1", 0));
+            return Err(refuse(
+                format!("{at}.midpoints"),
+                "at least 1 (without a midpoint a segment between two crosslinks cannot buckle)",
+                0,
+            ));
         }
         if let Some(t) = self.merge_tolerance {
             if !(t.is_finite() && t >= 0.0) {

@@ -1,0 +1,118 @@
+//! Command-line input the tool refuses before doing anything, each with a message that names
+//! the flag and what was expected (and exits non-zero).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn mikado(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mikado-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn refused(args: &[&str], words: &[&str]) {
+    let (ok, err) = mikado(args);
+    assert!(!ok, "{args:?} was accepted");
+    for w in words {
+        assert!(err.contains(w), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
+    let dir = scratch("generate");
+    let out = dir.join("net");
+    let out_s = out.to_str().unwrap();
+    let base = ["generate", "--width", "3", "--density", "8", "--out", out_s];
+    refused(
+        &[&base[..], &["--midpoints", "0"]].concat(),
+        &["--midpoints 0", "at least 1"],
+    );
+    assert!(!out.exists(), "nothing written");
+    assert!(mikado(&base).0);
+    let before = std::fs::read(out.join("nodes.csv")).unwrap();
+    refused(
+        &[&base[..], &["--seed", "2"]].concat(),
+        &["--out", "--force"],
+    );
+    assert_eq!(
+        std::fs::read(out.join("nodes.csv")).unwrap(),
+        before,
+        "kept"
+    );
+    assert!(mikado(&[&base[..], &["--seed", "2", "--force"]].concat()).0);
+    assert_ne!(
+        std::fs::read(out.join("nodes.csv")).unwrap(),
+        before,
+        "replaced"
+    );
+    refused(
+        &[
+            "draw",
+            "--network",
+            out_s,
+            "--out",
+            dir.join("x.svg").to_str().unwrap(),
+            "--size",
+            "0",
+        ],
+        &["--size"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn status_and_audit_refuse_what_would_check_nothing() {
+    let dir = scratch("status");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let config = concat!(env!("CARGO_MANIFEST_DIR"), "/pipeline.toml");
+    refused(
+        &[
+            "status",
+            "--profile",
+            "quick",
+            "--config",
+            config,
+            "--cache",
+            file.to_str().unwrap(),
+        ],
+        &["--cache", "a file"],
+    );
+    // An audit manifest of the quick profile, as `run` writes it (no artifacts needed to
+    // refuse these).
+    let file_text = std::fs::read_to_string(config).unwrap();
+    let pf = mikado::pipeline::config::PipelineFile::parse(&file_text, config.as_ref()).unwrap();
+    let profile = &pf.profiles["quick"];
+    let plan = mikado::pipeline::plan::Plan::new("quick", profile, &[]).unwrap();
+    let outcome = mikado::pipeline::Outcome {
+        fates: vec![],
+        manifests: vec![None; plan.tasks.len()],
+        seconds: 0.0,
+    };
+    let m = mikado::pipeline::audit::AuditManifest::new("quick", profile, &plan, &outcome);
+    let path = dir.join("audit.toml");
+    std::fs::write(&path, toml::to_string(&m).unwrap()).unwrap();
+    let p = path.to_str().unwrap();
+    refused(
+        &["audit", p, "--sample", "0"],
+        &["--sample 0", "at least 1"],
+    );
+    refused(
+        &["audit", p, "--files-only", "--figure", "fig9"],
+        &["--figure fig9", "fig8"],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
