@@ -682,3 +682,40 @@ fn a_series_cut_from_a_longer_run_is_the_series_of_a_run_of_its_own_window() {
     assert_eq!(alone.lines().count(), 4, "{alone}");
     assert_eq!(alone, shared);
 }
+
+#[test]
+fn one_figure_of_a_manifest_is_audited_on_the_runs_the_manifest_has() {
+    // Fig. 3(d) alone would take its kappa = 1e-4 runs to 0.01; with Fig. 5's inset in the
+    // manifest they go to the end. Auditing Fig. 3 alone recomputes the manifest's runs.
+    let text = format!(
+        "{}\n[profiles.tiny.figures.fig5]\ndensity = 8.0\nkappas = [1e-3]\ninset_kappa = 1e-4\ninset_densities = [8.0]\n",
+        buckling_to("buckling_gamma_max = 0.01\n")
+    );
+    let (profile, plan) = plan_of(&text, &["fig3", "fig5"]);
+    let store = Store::new(scratch("audit-one-cache"));
+    let outcome = execute(&plan, &store, 2, &quiet);
+    assert_eq!(outcome.failed(), 0);
+    let out = scratch("audit-one-figs");
+    let path = publish("tiny", &profile, &plan, &outcome, &store, &out).unwrap();
+    let manifest = AuditManifest::load(&path).unwrap();
+    let scratch_store = Store::new(scratch("audit-one-scratch"));
+    let lines = audit(
+        &manifest,
+        Some("fig3"),
+        None,
+        &scratch_store,
+        Some(&store),
+        2,
+        &quiet,
+    )
+    .unwrap();
+    assert!(lines
+        .iter()
+        .any(|l| l.label.contains("kappa=1e-4") && l.label.contains("(5 strains)")));
+    for l in &lines {
+        assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
+    }
+    for d in [&store.root, &out, &scratch_store.root] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}

@@ -254,12 +254,19 @@ pub fn audit(
     jobs: usize,
     log: &(dyn Fn(&str) + Sync),
 ) -> Result<Vec<AuditLine>, String> {
-    let figures: Vec<String> = match figure {
-        Some(f) => vec![f.to_string()],
-        None => manifest.figures.clone(),
+    // The manifest's whole plan, then one figure's part of it: a figure planned alone could
+    // take its runs to other windows than the union of the manifest's figures did.
+    let plan = Plan::new(&manifest.profile, &manifest.config, &manifest.figures)
+        .map_err(|e| e.to_string())?;
+    let plan = match figure {
+        Some(f) => {
+            let mine: Vec<usize> = (0..plan.tasks.len())
+                .filter(|&i| plan.tasks[i].figures.iter().any(|g| g == f))
+                .collect();
+            plan.restricted(&mine)
+        }
+        None => plan,
     };
-    let plan =
-        Plan::new(&manifest.profile, &manifest.config, &figures).map_err(|e| e.to_string())?;
     let plan = match sample {
         Some(s) => plan.restricted(&s.pick(plan.tasks.len())),
         None => plan,
