@@ -1,6 +1,7 @@
 //! Line charts with log axes, legends, spread bars and insets, drawn to an SVG string.
 //! Log axes are drawn as linear axes of log10 of the data, over whole decades, labelled 1eK.
 
+use super::DrawError;
 use plotters::chart::SeriesAnno;
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -197,7 +198,7 @@ fn draw_symbols<'m, 'c, 'b>(
     pts: &[(f64, f64)],
     r: i32,
     col: RGBColor,
-) -> Result<&'m mut SeriesAnno<'c, SVGBackend<'b>>, String> {
+) -> Result<&'m mut SeriesAnno<'c, SVGBackend<'b>>, DrawError> {
     let (fill, line) = (col.filled(), col.stroke_width(2));
     let at = |q| EmptyElement::at(q);
     let drawn = match m {
@@ -222,7 +223,7 @@ fn draw_symbols<'m, 'c, 'b>(
             at(q) + PathElement::new(vec![(-r, -r), (r, r), (0, 0), (r, -r), (-r, r)], line)
         })),
     };
-    drawn.map_err(|x| x.to_string())
+    drawn.map_err(|x| DrawError(x.to_string()))
 }
 
 /// The transformed (log10 where the axis is logarithmic) ranges of a panel's data.
@@ -324,7 +325,7 @@ fn font_size(small: bool) -> u32 {
 
 /// The legend's size in pixels, as plotters lays it out: the text block of the labels, the
 /// symbol area (30) and a margin (10) on every side.
-fn legend_size(p: &Panel, small: bool) -> Result<Option<(i32, i32)>, String> {
+fn legend_size(p: &Panel, small: bool) -> Result<Option<(i32, i32)>, DrawError> {
     let labels: Vec<&str> = p
         .curves
         .iter()
@@ -377,7 +378,7 @@ fn overlap(a: PixelBox, b: PixelBox) -> bool {
 /// where no pair of corners is free the y axis is extended upwards (a decade at a time on a
 /// log axis, 40% on a linear one, at most 4 times). If the panel is too full for any of
 /// this, the placement that hides the fewest points, and their number.
-pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, String> {
+pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawError> {
     let ((x0, x1), (y0, mut y1)) = data_ranges(p);
     let (px, py) = plot_rect(w, h, p, small);
     let points: Vec<(f64, f64)> = p
@@ -487,7 +488,7 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, String> 
     })
 }
 
-fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
+fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), DrawError> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (w, h) = area.dim_in_pixel();
     let ((x0, x1), (y0, _)) = data_ranges(p);
@@ -606,7 +607,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), String> {
 }
 
 /// Draw panels on a grid of `cols` columns, each `panel_px` pixels, to an SVG string.
-pub fn draw(panels: &[Panel], cols: usize, panel_px: (u32, u32)) -> Result<String, String> {
+pub fn draw(panels: &[Panel], cols: usize, panel_px: (u32, u32)) -> Result<String, DrawError> {
     draw_keyed(panels, cols, panel_px, &[])
 }
 
@@ -618,7 +619,7 @@ pub fn draw_keyed(
     cols: usize,
     panel_px: (u32, u32),
     key: &[Curve],
-) -> Result<String, String> {
+) -> Result<String, DrawError> {
     let key_h = if key.is_empty() { 0 } else { 34 };
     grid_svg(panels.len(), cols, panel_px, key_h, |areas, strip| {
         for (area, p) in areas.iter().zip(panels) {
@@ -635,8 +636,8 @@ pub fn grid_svg(
     cols: usize,
     panel_px: (u32, u32),
     strip_h: u32,
-    draw: impl FnOnce(&[Area<'_>], &Area<'_>) -> Result<(), String>,
-) -> Result<String, String> {
+    draw: impl FnOnce(&[Area<'_>], &Area<'_>) -> Result<(), DrawError>,
+) -> Result<String, DrawError> {
     let cols = cols.max(1);
     let rows = n.div_ceil(cols).max(1);
     let mut svg = String::new();
@@ -655,7 +656,7 @@ pub fn grid_svg(
 }
 
 /// The entries of a figure's key in a row: each curve's line and symbol, and its label.
-fn draw_key_strip(strip: &Area<'_>, key: &[Curve]) -> Result<(), String> {
+fn draw_key_strip(strip: &Area<'_>, key: &[Curve]) -> Result<(), DrawError> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let mut x = 16i32;
     for c in key {

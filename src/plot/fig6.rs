@@ -11,6 +11,7 @@
 use super::chart::{draw_keyed, Curve, Marker, Panel};
 use super::figures::Drawn;
 use super::table::FigureTable;
+use super::DrawError;
 use crate::bench::{BenchRow, RowMark};
 use crate::minimize::work::WorkCosts;
 use crate::minimize::Solver;
@@ -53,7 +54,7 @@ fn path<'r>(rows: &[&'r BenchRow]) -> Vec<&'r BenchRow> {
 }
 
 /// Fig. 6 from the benchmark rows; `network` names the benchmark network.
-pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn, String> {
+pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn, DrawError> {
     let mut kappas: Vec<f64> = rows.iter().map(|r| r.kappa).collect();
     kappas.dedup();
     let solvers = solvers(rows);
@@ -227,7 +228,7 @@ fn caption(
 }
 
 /// The wall time of every recorded state: `solver,kappa,mark,mark_value,work,seconds`.
-fn seconds_table(rows: &[BenchRow]) -> Result<String, String> {
+fn seconds_table(rows: &[BenchRow]) -> Result<String, DrawError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let e = |x: csv::Error| x.to_string();
     w.write_record(["solver", "kappa", "mark", "mark_value", "work", "seconds"])
@@ -250,5 +251,5 @@ fn seconds_table(rows: &[BenchRow]) -> Result<String, String> {
         .map_err(e)?;
     }
     let bytes = w.into_inner().map_err(|x| x.to_string())?;
-    String::from_utf8(bytes).map_err(|x| x.to_string())
+    String::from_utf8(bytes).map_err(|x| DrawError(x.to_string()))
 }

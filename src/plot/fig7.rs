@@ -6,10 +6,11 @@
 
 use super::chart::{Corner, Curve, Marker, Panel};
 use super::figures::{networks, refs, Builder, Drawn, Point};
+use super::DrawError;
 use crate::collapse::hlm_lambda_over_length;
 
 /// Fig. 7 from the small-strain series.
-pub fn fig7(points: &[Point]) -> Result<Drawn, String> {
+pub fn fig7(points: &[Point]) -> Result<Drawn, DrawError> {
     let hlm = refs(points);
     let mut densities: Vec<f64> = hlm.iter().map(|p| p.meta.target_density).collect();
     densities.sort_by(f64::total_cmp);

@@ -8,6 +8,7 @@
 
 use super::chart::{grid_svg, Area};
 use super::figures::Drawn;
+use super::DrawError;
 use crate::bench::stability::StabilityCell;
 use crate::minimize::{Solver, Termination};
 use crate::shear::observe::Row;
@@ -78,7 +79,7 @@ fn log_share(v: f64, max: f64) -> f64 {
 fn draw_grid(
     area: &DrawingArea<SVGBackend<'_>, plotters::coord::Shift>,
     g: &Grid,
-) -> Result<(), String> {
+) -> Result<(), DrawError> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let n = g.gammas.len().max(1);
     let m = g.rows.len().max(1);
@@ -140,11 +141,11 @@ fn draw_grid(
 }
 
 /// The key below the panels: the colour of each reason, and the green ramp of work.
-fn draw_key(area: &Area<'_>) -> Result<(), String> {
+fn draw_key(area: &Area<'_>) -> Result<(), DrawError> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let style = ("sans-serif", 13).into_font();
     let mut x = 12i32;
-    let put = |label: &str, colour: RGBColor, x: &mut i32| -> Result<(), String> {
+    let put = |label: &str, colour: RGBColor, x: &mut i32| -> Result<(), DrawError> {
         area.draw(&Rectangle::new([(*x, 10), (*x + 14, 24)], colour.filled()))
             .map_err(|v| e(&v))?;
         area.draw(&Text::new(label.to_string(), (*x + 18, 11), style.clone()))
@@ -161,7 +162,7 @@ fn draw_key(area: &Area<'_>) -> Result<(), String> {
 }
 
 /// The CSV of every cell.
-fn table(cells: &[StabilityCell], newton: &[(f64, Vec<Row>)]) -> Result<String, String> {
+fn table(cells: &[StabilityCell], newton: &[(f64, Vec<Row>)]) -> Result<String, DrawError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let e = |x: csv::Error| x.to_string();
     w.write_record([
@@ -210,7 +211,7 @@ fn table(cells: &[StabilityCell], newton: &[(f64, Vec<Row>)]) -> Result<String, 
         }
     }
     let bytes = w.into_inner().map_err(|x| x.to_string())?;
-    String::from_utf8(bytes).map_err(|x| x.to_string())
+    String::from_utf8(bytes).map_err(|x| DrawError(x.to_string()))
 }
 
 /// Fig. 8 from the stability cells (each under `work_limit`) and the Newton runs at
@@ -221,7 +222,7 @@ pub fn fig8(
     work_limit: f64,
     newton_kappa: f64,
     network: &str,
-) -> Result<Drawn, String> {
+) -> Result<Drawn, DrawError> {
     let mut solvers: Vec<Solver> = Vec::new();
     for c in cells {
         if !solvers.contains(&c.solver) {

@@ -7,6 +7,7 @@
 //! (counted in the caption).
 
 use super::chart::{draw, layout, Corner, Curve, Marker, Panel};
+use super::DrawError;
 use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 
@@ -149,7 +150,7 @@ impl Builder {
         panels: &[Panel],
         cols: usize,
         caption: String,
-    ) -> Result<Drawn, String> {
+    ) -> Result<Drawn, DrawError> {
         let size = if panels.len() == 1 {
             (760, 560)
         } else {
@@ -226,7 +227,7 @@ pub(crate) fn refs<'a>(points: &'a [Point<'a>]) -> Vec<&'a Point<'a>> {
 }
 
 /// Fig. 2: sigma_S (solid) and -sigma_N (dashed) against gamma for several kappa.
-pub fn fig2(main: &[Point]) -> Result<Drawn, String> {
+pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
     let main = refs(main);
     let mut b = Builder::new();
     let mut curves = Vec::new();
@@ -274,7 +275,7 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, String> {
 
 /// Fig. 3 (a)–(d): the kappa series of (a)-(c), the G0 points of (a)'s inset, the
 /// density series of (d).
-pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, String> {
+pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawError> {
     let (main, g0, buck) = (refs(main), refs(g0), refs(buck));
     let mut b = Builder::new();
     let ll = (true, true);
@@ -451,7 +452,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, Strin
 }
 
 /// Fig. 4: -sigma_N/G_AFF against sigma_S/G_AFF.
-pub fn fig4(main: &[Point]) -> Result<Drawn, String> {
+pub fn fig4(main: &[Point]) -> Result<Drawn, DrawError> {
     let main = refs(main);
     let mut b = Builder::new();
     let curves: Vec<Curve> = main
@@ -490,7 +491,7 @@ pub fn fig4(main: &[Point]) -> Result<Drawn, String> {
 
 /// Fig. 5: -sigma_N/sigma_S against gamma; inset at one kappa for several densities.
 /// Fig. 5: the kappa series and the inset's density series.
-pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, String> {
+pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
     let (main, inset) = (refs(main), refs(inset));
     let mut b = Builder::new();
     let curves: Vec<Curve> = main

@@ -15,3 +15,15 @@ pub struct PlotError {
     pub path: std::path::PathBuf,
     pub msg: String,
 }
+
+/// A figure that could not be drawn: the drawing backend's or the table writer's complaint,
+/// with what was being drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct DrawError(pub String);
+
+impl From<String> for DrawError {
+    fn from(s: String) -> Self {
+        DrawError(s)
+    }
+}
