@@ -505,7 +505,7 @@ fn audit_cmd(a: AuditArgs) -> Result<()> {
         sample_seed,
         jobs,
     } = a;
-    let m = AuditManifest::load(&manifest).map_err(anyhow::Error::msg)?;
+    let m = AuditManifest::load(&manifest)?;
     // Refused before anything is checked: an audit that checks nothing is no audit.
     if let Some(f) = &figure {
         anyhow::ensure!(

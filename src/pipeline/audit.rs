@@ -61,9 +61,8 @@ impl AuditManifest {
         }
     }
 
-    pub fn load(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        toml::from_str(&text).map_err(|e| format!("{}: {}", path.display(), e))
+    pub fn load(path: &Path) -> Result<Self, crate::hash::FileError> {
+        crate::hash::read_toml(path)
     }
 }
 

@@ -53,12 +53,15 @@ pub fn claims_md(claims: &[Claim]) -> String {
     out
 }
 
-pub fn claims_csv(claims: &[Claim]) -> Result<String, String> {
+/// `claims.csv`: one row per claim (the csv crate quotes what needs quoting).
+pub fn claims_csv(claims: &[Claim]) -> Result<String, csv::Error> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for c in claims {
-        w.serialize(c).map_err(|e| e.to_string())?;
+        w.serialize(c)?;
     }
-    String::from_utf8(w.into_inner().map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+    let bytes = w.into_inner().map_err(|e| e.into_error())?;
+    // The csv crate writes the UTF-8 of the claims' strings.
+    Ok(String::from_utf8(bytes).expect("CSV of UTF-8 strings"))
 }
 
 /// Read `claims.csv` back (for the exit status of `mikado verify`), naming the bad line.
