@@ -7,6 +7,7 @@
 //! `[profiles.P.figures.NAME]` of `pipeline.toml`), its needs and its drawing, and one line
 //! in [`REGISTRY`].
 
+pub mod by_kappa;
 pub mod check;
 pub mod claims;
 pub mod fig1;
