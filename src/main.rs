@@ -125,6 +125,7 @@ struct AuditArgs {
 
 /// The flags of `mikado generate`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 struct GenerateArgs {
     /// W: box width and plate separation (the same length unit as L).
     #[arg(long)]
@@ -155,6 +156,7 @@ struct GenerateArgs {
 
 /// The flags of `mikado shear`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 struct ShearArgs {
     /// The network directory (written by `generate`).
     #[arg(long)]
@@ -174,6 +176,7 @@ struct ShearArgs {
 
 /// The flags of `mikado draw`.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 struct DrawArgs {
     /// The network directory (written by `generate`).
     #[arg(long)]

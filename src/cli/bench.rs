@@ -33,6 +33,7 @@ pub enum BenchPart {
 /// step on W = 7, L = 1, L/l_c = 15 at kappa = 1e-3, 1e-5, 1e-7 for every minimizer; shear
 /// runs on W = 7, L = 2, L/l_c = 20 at kappa = 1e-5 for newton-ls and newton.
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct BenchArgs {
     /// Run only one part (default: generate and minimize).
     #[arg(long, value_enum)]
