@@ -39,6 +39,19 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &[&base[..], &["--midpoints", "0"]].concat(),
         &["--midpoints 0", "at least 1"],
     );
+    // A negative number is a value, refused by the check that knows what it means.
+    refused(
+        &[
+            "generate",
+            "--width",
+            "-3",
+            "--density",
+            "8",
+            "--out",
+            out_s,
+        ],
+        &["width", "got -3"],
+    );
     assert!(!out.exists(), "nothing written");
     assert!(mikado(&base).0);
     let before = std::fs::read(out.join("nodes.csv")).unwrap();
