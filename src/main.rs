@@ -7,8 +7,9 @@ use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest, Sample};
 use mikado::pipeline::config::{PipelineFile, Profile};
 use mikado::pipeline::plan::{Plan, WORK_BOUND};
+use mikado::pipeline::status::Status;
 use mikado::pipeline::store::Store;
-use mikado::pipeline::{execute, publish, status_line, Fate};
+use mikado::pipeline::{execute, publish, Fate};
 use mikado::plot::network::draw_state;
 use mikado::scene::CLAIMS;
 use mikado::shear::run_files::{read_state, run_to_files};
@@ -428,22 +429,10 @@ fn status(args: PipelineArgs) -> Result<()> {
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
     let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
-    // Core-seconds of the cached artifacts cold: in all, and for each scene that needs them
-    // (a shared artifact counts for each).
-    let mut measured: std::collections::BTreeMap<&str, f64> = Default::default();
-    let mut measured_all = 0.0;
-    for t in &plan.tasks {
-        let (line, word, seconds) = status_line(t, &store, locked.as_ref());
+    let status = Status::of(&plan, &store);
+    for (i, t) in plan.tasks.iter().enumerate() {
+        let (line, word) = status.line(i, t, locked.as_ref());
         *counts.entry(word).or_default() += 1;
-        if let Some(s) = seconds {
-            measured_all += s;
-            // Shear runs are counted per scene below, to each scene's own strains.
-            if t.stage != mikado::pipeline::plan::Stage::Shear {
-                for f in &t.figures {
-                    *measured.entry(f.as_str()).or_default() += s;
-                }
-            }
-        }
         // A closed pipe (`| head`) ends the listing quietly.
         if !args.quiet && writeln!(stdout, "{line}").is_err() {
             return Ok(());
@@ -458,25 +447,18 @@ fn status(args: PipelineArgs) -> Result<()> {
         "{:<10} {:>6} {:>24} {:>20}",
         "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
     );
-    for c in plan.scene_costs(&profile) {
-        // A scene's runs up to its own strains (a run may go further for another scene),
-        // and its other artifacts (benchmarks) as built.
-        let mut secs: f64 = c
-            .runs
-            .iter()
-            .filter_map(|&(i, points)| {
-                let m = match store.lookup("shear", &plan.tasks[i].key) {
-                    mikado::pipeline::store::Lookup::Cached(m) => m,
-                    _ => return None,
-                };
-                let csv = store.dir("shear", &m.key).join("run.csv");
-                let (_, rows) = mikado::shear::run_files::read_run(&csv).ok()?;
-                Some(rows.iter().take(points).map(|r| r.seconds).sum::<f64>())
-            })
-            .sum();
-        secs += measured.get(c.scene.as_str()).copied().unwrap_or(0.0);
-        let (name, runs, work) = (&c.scene, c.runs.len(), c.work);
+    for s in status.scenes(&plan, &profile) {
+        let (name, runs, work) = (&s.cost.scene, s.cost.runs.len(), s.cost.work);
+        let secs = s.seconds;
         let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
+    }
+    let measured_all = status.total_seconds();
+    if status.unreadable > 0 {
+        let _ = writeln!(
+            stdout,
+            "({} cached shear runs have a run.csv that cannot be read: their seconds are left out)",
+            status.unreadable
+        );
     }
     let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
     let _ = writeln!(
@@ -576,8 +558,8 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
     let existing = out.join("network.toml");
     anyhow::ensure!(
         force || !existing.exists(),
-        "--out {}: expected a new directory or an empty one, got one with a network ({}); \
-         --force replaces it",
+        "--out {}: expected a directory without a network, got one with a network ({}); \
+         --force replaces its network files (other files stay)",
         out.display(),
         existing.display()
     );

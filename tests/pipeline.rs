@@ -719,3 +719,92 @@ fn one_figure_of_a_manifest_is_audited_on_the_runs_the_manifest_has() {
         let _ = std::fs::remove_dir_all(d);
     }
 }
+
+#[test]
+fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
+    // Fig. 3(d) needs the kappa = 1e-4 runs to 0.01 (3 strains), Fig. 5's inset to the end
+    // (5): Fig. 3 is charged the first 3 strains' seconds of those runs, Fig. 5 all 5, the
+    // total each run once.
+    let text = format!(
+        "{}\n[profiles.tiny.figures.fig5]\ndensity = 8.0\nkappas = [1e-3]\ninset_kappa = 1e-4\ninset_densities = [8.0]\n",
+        buckling_to("buckling_gamma_max = 0.01\n")
+    );
+    let (profile, plan) = plan_of(&text, &["fig3", "fig5"]);
+    let store = Store::new(scratch("status-cache"));
+    let before = mikado::pipeline::status::Status::of(&plan, &store);
+    assert_eq!(before.total_seconds(), 0.0);
+    assert!(before
+        .scenes(&plan, &profile)
+        .iter()
+        .all(|s| s.seconds == 0.0));
+    let outcome = execute(&plan, &store, 2, &quiet);
+    assert_eq!(outcome.failed(), 0);
+    let status = mikado::pipeline::status::Status::of(&plan, &store);
+    // The kappa = 1e-4 runs, read independently: their per-strain seconds.
+    let mut first3 = 0.0;
+    let mut all5 = 0.0;
+    let mut shear_total = 0.0;
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if t.stage != Stage::Shear {
+            continue;
+        }
+        let dir = store.dir("shear", &m.as_ref().unwrap().key);
+        let (_, rows) = mikado::shear::run_files::read_run(&dir.join("run.csv")).unwrap();
+        let s: Vec<f64> = rows.iter().map(|r| r.seconds).collect();
+        shear_total += s.iter().sum::<f64>();
+        if t.label.contains("kappa=1e-4") {
+            assert_eq!(s.len(), 5, "{}", t.label);
+            first3 += s[..3].iter().sum::<f64>();
+            all5 += s.iter().sum::<f64>();
+        }
+    }
+    // The kappa = 1e-3 runs at L/l_c = 8 (both scenes' main panels, and Fig. 3's G0 inset
+    // to 3 strains: the same runs), whole; each scene's other artifacts as built.
+    let mut main = 0.0;
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if t.stage == Stage::Shear && t.label.contains("kappa=1e-3") {
+            let dir = store.dir("shear", &m.as_ref().unwrap().key);
+            let (_, rows) = mikado::shear::run_files::read_run(&dir.join("run.csv")).unwrap();
+            main += rows.iter().map(|r| r.seconds).sum::<f64>();
+        }
+    }
+    let built = |scene: &str| -> f64 {
+        plan.tasks
+            .iter()
+            .zip(&outcome.manifests)
+            .filter(|(t, _)| t.stage != Stage::Shear && t.figures.iter().any(|f| f == scene))
+            .map(|(_, m)| m.as_ref().unwrap().seconds)
+            .sum()
+    };
+    let scenes = status.scenes(&plan, &profile);
+    let of = |name: &str| {
+        scenes
+            .iter()
+            .find(|s| s.cost.scene == name)
+            .unwrap()
+            .seconds
+    };
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+    assert!(first3 < all5);
+    assert!(
+        close(of("fig3"), main + first3 + built("fig3")),
+        "{} {}",
+        of("fig3"),
+        main + first3 + built("fig3")
+    );
+    assert!(
+        close(of("fig5"), main + all5 + built("fig5")),
+        "{} {}",
+        of("fig5"),
+        main + all5 + built("fig5")
+    );
+    let others: f64 = plan
+        .tasks
+        .iter()
+        .zip(&outcome.manifests)
+        .filter(|(t, _)| t.stage != Stage::Shear)
+        .map(|(_, m)| m.as_ref().unwrap().seconds)
+        .sum();
+    assert!(close(status.total_seconds(), shear_total + others));
+    let _ = std::fs::remove_dir_all(&store.root);
+}

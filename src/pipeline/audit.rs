@@ -257,6 +257,12 @@ pub fn audit(
     // take its runs to other windows than the union of the manifest's figures did.
     let plan = Plan::new(&manifest.profile, &manifest.config, &manifest.figures)
         .map_err(|e| e.to_string())?;
+    if let Some(f) = figure.filter(|f| !manifest.figures.iter().any(|g| g == f)) {
+        return Err(format!(
+            "--figure {f}: expected a figure of the manifest ({}), got one it does not list",
+            manifest.figures.join(", ")
+        ));
+    }
     let plan = match figure {
         Some(f) => {
             let mine: Vec<usize> = (0..plan.tasks.len())

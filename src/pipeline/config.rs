@@ -261,10 +261,9 @@ impl Profile {
         }
         let s = &self.shear;
         let sh = format!("{at}.shear");
-        // The checks of a shear run (as `mikado shear` makes them), then the profile's own.
-        s.params(1.0, false)
-            .validate()
-            .map_err(|e| (format!("{sh}.{}", e.key), e.expected.to_string(), e.got))?;
+        // The profile's own, stricter checks of the grid, then those of a shear run (as
+        // `mikado shear` makes them).
+        positive(format!("{sh}.gamma_min"), s.gamma_min)?;
         if !(s.gamma_max.is_finite() && s.gamma_max > s.gamma_min) {
             return Err(refuse(
                 format!("{sh}.gamma_max"),
@@ -279,6 +278,9 @@ impl Profile {
                 s.steps,
             ));
         }
+        s.params(1.0, false)
+            .validate()
+            .map_err(|e| (format!("{sh}.{}", e.key), e.expected.to_string(), e.got))?;
         for (i, &g) in s.save_states.iter().enumerate() {
             positive(format!("{sh}.save_states[{i}]"), g)?;
         }

@@ -10,6 +10,7 @@
 pub mod audit;
 pub mod config;
 pub mod plan;
+pub mod status;
 pub mod store;
 
 use crate::bench::{build_bench, build_stability};
@@ -387,58 +388,4 @@ pub fn publish(
     let path = out.join("audit.toml");
     write_toml(&path, &manifest).map_err(|e| e.to_string())?;
     Ok(path)
-}
-
-/// What `mikado status` shows for one artifact: its line, its state in one word (`cached`,
-/// `corrupt`, `stale` or `missing`) for the summary, and, when it is cached, the seconds it
-/// costs cold (a shear run: the minimization time of all its strains; anything else: its
-/// build).
-pub fn status_line(
-    t: &Task,
-    store: &Store,
-    locked: Option<&audit::AuditManifest>,
-) -> (String, &'static str, Option<f64>) {
-    let mut seconds = None;
-    let (state, word) = match store.lookup(t.stage.name(), &t.key) {
-        Lookup::Cached(m) => {
-            seconds = Some(match t.stage {
-                // What the run costs cold: the minimization seconds of every strain in its
-                // record (across resumes and continuations), not this artifact's build.
-                Stage::Shear => {
-                    #[derive(serde::Deserialize)]
-                    struct Timed {
-                        seconds: f64,
-                    }
-                    let path = store.dir(t.stage.name(), &m.key).join("run.toml");
-                    crate::hash::read_toml::<Timed>(&path).map_or(m.seconds, |r| r.seconds)
-                }
-                _ => m.seconds,
-            });
-            ("cached".to_string(), "cached")
-        }
-        Lookup::Corrupt(why) => (format!("corrupt ({why})"), "corrupt"),
-        Lookup::Missing => {
-            let stale = locked.is_some_and(|l| {
-                l.artifacts
-                    .iter()
-                    .any(|a| a.stage == t.stage.name() && a.label == t.label && a.key != t.key)
-            });
-            if stale {
-                (
-                    "stale (parameters changed since the last run)".into(),
-                    "stale",
-                )
-            } else {
-                ("missing".into(), "missing")
-            }
-        }
-    };
-    let line = format!(
-        "{:<9} {:<12} {:<70} {}",
-        t.stage.name(),
-        &t.key[..12],
-        t.label,
-        state
-    );
-    (line, word, seconds)
 }

@@ -283,6 +283,14 @@ impl Plan {
             out.by_key.insert(t.key.clone(), out.tasks.len());
             out.tasks.push(t);
         }
+        // The runs kept, renumbered; their windows are the whole plan's.
+        out.windows = self.windows.clone();
+        out.runs = self
+            .runs
+            .iter()
+            .filter(|(_, &i)| needed[i])
+            .map(|(id, &i)| (*id, index[i]))
+            .collect();
         out
     }
 

@@ -25,13 +25,13 @@ pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
     distinct(key, v)
 }
 
-/// No value twice: a repeated kappa or density is the same curve drawn twice.
+/// No value twice: a repeated kappa or density is the same point counted twice.
 fn distinct(key: String, v: &[f64]) -> Result<(), Refusal> {
     for (i, x) in v.iter().enumerate() {
         if v[..i].contains(x) {
             return Err(refuse(
                 format!("{key}[{i}]"),
-                "distinct values (a repeated one is the same curve drawn twice)",
+                "distinct values (a repeated one is the same point counted twice)",
                 x,
             ));
         }
