@@ -26,7 +26,7 @@ pub const OBSERVE_VERSION: u32 = 3;
 pub const COLLAPSE_VERSION: u32 = 6;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 18;
-pub const VERIFY_VERSION: u32 = 8;
+pub const VERIFY_VERSION: u32 = 9;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]

@@ -10,6 +10,29 @@ pub(crate) struct Data<'a> {
     pub(crate) spread: Vec<(f64, Vec<f64>, f64)>,
 }
 
+/// The series of `set` with each point (length, density, kappa, networks) once, the
+/// longest kept, in the order of their first appearance.
+pub(crate) fn once_per_point<'a>(set: Vec<&'a Series<'a>>) -> Vec<&'a Series<'a>> {
+    let point = |s: &Series| {
+        let m = s.meta;
+        (
+            m.length.to_bits(),
+            m.target_density.to_bits(),
+            m.kappa.to_bits(),
+            m.seeds.clone(),
+        )
+    };
+    let mut out: Vec<&Series> = Vec::new();
+    for s in set {
+        match out.iter_mut().find(|o| point(o) == point(s)) {
+            Some(o) if s.rows.len() > o.rows.len() => *o = s,
+            Some(_) => {}
+            None => out.push(s),
+        }
+    }
+    out
+}
+
 impl<'a> Data<'a> {
     pub(crate) fn new(all: &'a [Series<'a>]) -> Self {
         let mut d = Data {
@@ -31,14 +54,11 @@ impl<'a> Data<'a> {
         v
     }
 
-    /// Every full-schedule +gamma series, each network once.
+    /// Every +gamma series beyond linear response, each point once: two figures may draw
+    /// the same networks at one kappa to different strains, and the longer series stands
+    /// for both (its first strains are the shorter one's).
     pub(crate) fn full(&self) -> Vec<&'a Series<'a>> {
-        let mut seen = std::collections::BTreeSet::new();
-        self.all
-            .iter()
-            .filter(|s| s.source.full_plus())
-            .filter(|s| seen.insert(s.key))
-            .collect()
+        once_per_point(self.all.iter().filter(|s| s.source.full_plus()).collect())
     }
 
     /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the spread

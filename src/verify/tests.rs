@@ -433,3 +433,27 @@ fn a_falling_crossing_has_the_error_of_its_bracketing_values_through_the_slope()
     // Upward, the same points never reach 1.1.
     assert!(crossing(&pts, 1.1, true).is_none());
 }
+
+#[test]
+fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
+    // L/l_c = 11 in Fig. 5's inset (to the end) and in Fig. 3(d) (cut shorter), with
+    // L/l_c = 20 in Fig. 3(d) only: two densities, one ordered pair, not three.
+    let gs = grid(31, 1e-3, 1.0);
+    let metas = [meta(11.0, 1e-5), meta(20.0, 1e-5)];
+    let long = rows(&gs, |g, name| (name == "neg_ratio").then(|| 0.1 * g / 1e-2));
+    let short: Vec<SeriesRow> = long[..20].to_vec();
+    let later = rows(&gs, |g, name| (name == "neg_ratio").then(|| 0.1 * g / 2e-2));
+    let all = vec![
+        series(Source::RatioDensity, "inset-11", &metas[0], &long),
+        series(Source::Buckling, "panel-d-11", &metas[0], &short),
+        series(Source::Buckling, "panel-d-20", &metas[1], &later),
+    ];
+    let c = evaluate(&all).remove(9);
+    assert_eq!(c.measured.matches("L/l_c 11").count(), 1, "{}", c.measured);
+    assert!(c.measured.contains("1 hold"), "{}", c.measured);
+    // And once among the +gamma series of claim 1 (the longer of the two).
+    let d = Data::new(&all);
+    let full = d.full();
+    assert_eq!(full.len(), 2);
+    assert!(full.iter().any(|s| s.key == "inset-11"));
+}

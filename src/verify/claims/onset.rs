@@ -157,8 +157,9 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     let mut set: Vec<&Series> = d.of(Source::RatioDensity);
     set.extend(d.of(Source::Buckling));
     let kappa = set.first().map(|s| s.meta.kappa);
-    let mut seen = std::collections::BTreeSet::new();
-    set.retain(|s| Some(s.meta.kappa) == kappa && seen.insert(s.key));
+    set.retain(|s| Some(s.meta.kappa) == kappa);
+    // A density in both figures is one point (its networks), however far each draws it.
+    let mut set = once_per_point(set);
     set.sort_by(|a, b| a.meta.target_density.total_cmp(&b.meta.target_density));
     if set.len() < 2 {
         return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
