@@ -25,7 +25,7 @@ pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 3;
 pub const COLLAPSE_VERSION: u32 = 6;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 18;
+pub const PLOT_VERSION: u32 = 20;
 pub const VERIFY_VERSION: u32 = 9;
 
 /// The pipeline's stages, in the order they run.

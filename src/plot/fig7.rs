@@ -53,7 +53,7 @@ pub fn fig7(points: &[Point]) -> Result<Drawn, DrawError> {
         });
     }
     let caption = format!(
-        "Fig. 7 (beyond the paper). The small-strain modulus G0 = sigma_S/gamma (at the first strain of the small-strain schedule) over G_AFF, (a) against kappa and (b) against lambda/L, lambda = l_c (l_c/l_b)^(1/3), l_b = sqrt(kappa/mu) (Head, Levine & MacKintosh, PRL 91, 108102 (2003)), one curve per density. If lambda/L alone sets the crossover from bending-dominated to affine response, the curves of (b) fall on one (claim 12). Networks: {}.",
+        "Fig. 7 (beyond the paper). The small-strain modulus G0 = sigma_S/gamma (at the first strain of the profile's grid) over G_AFF, (a) against kappa and (b) against lambda/L, lambda = l_c (l_c/l_b)^(1/3), l_b = sqrt(kappa/mu) (Head, Levine & MacKintosh, PRL 91, 108102 (2003)), one curve per density. If lambda/L alone sets the crossover from bending-dominated to affine response, the curves of (b) fall on one (claim 12). Networks: {}.",
         networks(&hlm)
     );
     b.finish(&panels, 2, caption)

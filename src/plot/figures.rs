@@ -443,7 +443,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
         legend: Some(Corner::UpperLeft),
     };
     let caption = format!(
-        "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (small-strain runs). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
+        "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (G0 at the first strain of the grid). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
         networks(&main),
         networks(&g0),
         networks(&buck)
