@@ -485,7 +485,7 @@ impl Plan {
                 let spec = StabilitySpec {
                     kappas: kappas.clone(),
                     solvers: solvers.clone(),
-                    shear: Self::shear_params(p, *shear_kappa, false),
+                    shear: p.shear.params(*shear_kappa, false),
                     work_limit: *work_limit,
                     costs: *costs,
                 };
@@ -579,11 +579,6 @@ impl Plan {
         )
     }
 
-    /// The profile's strain protocol at `kappa` (the whole grid).
-    fn shear_params(p: &Profile, kappa: f64, negative: bool) -> ShearParams {
-        p.shear.params(kappa, negative)
-    }
-
     /// The strains of the grid a window covers.
     fn points(p: &Profile, w: Window) -> usize {
         let s = &p.shear;
@@ -591,7 +586,7 @@ impl Plan {
             Window::Full => s.steps,
             Window::Small => SMALL_POINTS.min(s.steps),
             Window::Until(g) => {
-                let grid = Self::shear_params(p, 1.0, false).grid();
+                let grid = p.shear.params(1.0, false).grid();
                 let n = grid.iter().take_while(|&&x| x <= g * (1.0 + 1e-12)).count();
                 n.max(SMALL_POINTS).min(s.steps)
             }
@@ -661,7 +656,7 @@ impl Plan {
             .windows
             .get(&id)
             .expect("the union covers every run the scenes need");
-        let whole = Self::shear_params(p, kappa, negative);
+        let whole = p.shear.params(kappa, negative);
         let grid = whole.grid();
         // The saved states this window reaches (placed on the whole grid, as the run does).
         let save_states: Vec<f64> = if negative {
