@@ -18,6 +18,8 @@ use mikado::pipeline::store::Store;
 use mikado::verify::read_claims;
 use std::path::Path;
 
+mod referee;
+
 fn sig(x: Option<f64>) -> String {
     match x {
         None => "-".into(),
@@ -112,7 +114,7 @@ fn quick_profile_observables() {
     assert!(linear >= 20, "only {linear} runs checked");
     // Every published CSV (figures, claims, the +/- gamma data) is CSV: each record has the
     // header's fields (a label with a comma would add one), and a figure's header is
-    // panel,curve,x,y,y_std,n.
+    // panel,curve,x,y,y_std,n,drawn.
     let mut checked = 0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         if !matches!(t.stage, Stage::Plot | Stage::Verify) {
@@ -162,11 +164,16 @@ fn quick_profile_observables() {
             continue;
         }
         let dir = store.dir("verify", &m.as_ref().unwrap().key);
+        // A referee recomputes claims 2 and 10 from the published files alone.
+        let agreed = referee::recompute(&dir, 15.0, 1e-5);
+        assert!(agreed >= 9, "only {agreed} numbers recomputed");
         for c in read_claims(&dir.join("claims.csv")).unwrap() {
             claims.push_str(&format!(
-                "\nclaim {} {}\n  {}\n",
+                "\nclaim {} ({}) {}, {}\n  {}\n",
                 c.id,
+                c.reading.split(':').next().unwrap_or(""),
                 c.verdict.label(),
+                c.robustness,
                 c.measured
             ));
         }

@@ -99,8 +99,9 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
         second.fates
     );
 
-    // One kappa changed (in both figures): its two runs (one per seed), their observations,
-    // its collapse, the two plots and the claims judged on them are recomputed; nothing else.
+    // One kappa changed (in both figures): its four runs (one per seed and direction of
+    // shear), their two symmetrized observations, its collapse, the two plots and the claims
+    // judged on them are recomputed; nothing else.
     let changed = TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]");
     let (_, plan2) = plan_of(&changed, &[]);
     let third = execute(&plan2, &store, 2, &quiet);
@@ -113,12 +114,12 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
             .count()
     };
     assert_eq!(by_stage(Stage::Generate), 0);
-    assert_eq!(by_stage(Stage::Shear), 2);
+    assert_eq!(by_stage(Stage::Shear), 4);
     assert_eq!(by_stage(Stage::Observe), 2);
     assert_eq!(by_stage(Stage::Collapse), 1);
     assert_eq!(by_stage(Stage::Plot), 2);
     assert_eq!(by_stage(Stage::Verify), 1);
-    assert_eq!(third.count(computed), 8);
+    assert_eq!(third.count(computed), 10);
 
     // A truncated artifact is detected by its hash and rebuilt, alone.
     let victim = plan2
@@ -279,8 +280,10 @@ fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_v
         .output()
         .unwrap();
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
-    // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper).
-    assert_eq!(claims.len(), 12);
+    // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper), each with
+    // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them.
+    let registered = claims.iter().filter(|c| c.reading == "registered").count();
+    assert_eq!((registered, claims.len()), (12, 16));
     let failed = claims
         .iter()
         .any(|c| c.verdict == mikado::verify::Verdict::Fail);
@@ -292,15 +295,14 @@ fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_v
     );
     // This profile draws Figs. 1, 2 and 4 only: the claims on Figs. 3, 5 and 7 cannot be
     // judged.
+    let of = |id: u32| claims.iter().filter(move |c| c.id == id);
     for id in [2, 4, 6, 7, 8, 9, 10, 12] {
-        assert_eq!(
-            claims[id - 1].verdict,
-            mikado::verify::Verdict::NotTested,
-            "claim {id}"
-        );
+        for c in of(id) {
+            assert_eq!(c.verdict, mikado::verify::Verdict::NotTested, "claim {id}");
+        }
     }
     // The mirrored runs judge claims 5 and 11, with their data beside the table.
-    assert_ne!(claims[10].verdict, mikado::verify::Verdict::NotTested);
+    assert!(of(11).all(|c| c.verdict != mikado::verify::Verdict::NotTested));
     let mirror = std::fs::read_to_string(out.join("mirror.csv")).unwrap();
     assert_eq!(mirror.lines().count(), 1 + 2 * 5, "{mirror}");
     let md = std::fs::read_to_string(out.join("claims.md")).unwrap();
@@ -599,7 +601,7 @@ fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it()
         .map(|t| t.label.as_str())
         .collect();
     let at = |kappa: &str| runs.iter().filter(|l| l.contains(kappa)).count();
-    assert_eq!(at("kappa=1e-3"), 2, "{runs:#?}"); // seeds 1 and 2
+    assert_eq!(at("kappa=1e-3"), 4, "{runs:#?}"); // seeds 1 and 2, +gamma and -gamma
     assert!(
         runs.iter()
             .filter(|l| l.contains("kappa=1e-3"))
@@ -616,7 +618,7 @@ fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it()
     let store = Store::new(scratch("window"));
     let first = execute(&plan, &store, 2, &quiet);
     assert_eq!(first.failed(), 0);
-    // The whole grid now: the two kappa = 1e-4 runs continue their cached beginnings.
+    // The whole grid now: the four kappa = 1e-4 runs continue their cached beginnings.
     let (_, longer) = plan_of(&buckling_to(""), &["fig3"]);
     let said = std::sync::Mutex::new(Vec::new());
     let log = |m: &str| said.lock().unwrap().push(m.to_string());
@@ -627,7 +629,7 @@ fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it()
         .iter()
         .filter(|m| m.contains("continuing the cached run of its first 3 strains"))
         .count();
-    assert_eq!(continued, 2, "{said:#?}");
+    assert_eq!(continued, 4, "{said:#?}");
     // ... and give the same bytes as runs computed in one go (but for wall times).
     let cold = Store::new(scratch("window-cold"));
     assert_eq!(execute(&longer, &cold, 2, &quiet).failed(), 0);

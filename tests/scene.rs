@@ -85,7 +85,8 @@ fn a_scene_outside_the_registry_is_planned_drawn_and_shares_the_runs_it_can() {
         kappa: 1e-3,
         gamma_max: 0.01,
     });
-    // Alone: two runs (seeds 1, 2) to 1e-2, the grid's first 3 strains.
+    // Alone: four runs (seeds 1, 2, each sheared both ways) to 1e-2, the grid's first 3
+    // strains.
     let alone = Plan::of_scenes(p, std::slice::from_ref(&table), false);
     let runs = |plan: &Plan| -> Vec<String> {
         plan.stage_tasks(Stage::Shear)
@@ -94,12 +95,12 @@ fn a_scene_outside_the_registry_is_planned_drawn_and_shares_the_runs_it_can() {
             .collect()
     };
     let r = runs(&alone);
-    assert_eq!(r.len(), 2, "{r:#?}");
+    assert_eq!(r.len(), 4, "{r:#?}");
     assert!(r.iter().all(|l| l.contains("(3 strains)")), "{r:#?}");
-    // With Fig. 2 (the same networks and kappa to 0.1): the same two runs, to the end.
+    // With Fig. 2 (the same networks and kappa to 0.1): the same four runs, to the end.
     let both = Plan::of_scenes(p, &[fig2, table.clone()], false);
     let r = runs(&both);
-    assert_eq!(r.len(), 2, "{r:#?}");
+    assert_eq!(r.len(), 4, "{r:#?}");
     assert!(r.iter().all(|l| l.contains("(5 strains)")), "{r:#?}");
     // Drawn: its own strains only, from those longer runs.
     let root = std::env::temp_dir().join(format!("mikado-scene-{}", std::process::id()));

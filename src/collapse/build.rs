@@ -1,6 +1,8 @@
 //! The `observe` and `collapse` stages' artifacts: what each reads from its inputs'
 //! directories and writes into its own.
 
+use super::networks::{read_networks, read_steps, write_networks, write_steps};
+use super::networks::{NetworkRows, RunStep};
 use super::{
     ensemble, g0_over_affine_max, g0_stats, observe, read_observations, write_observations,
     write_series, RunConstants, SeriesMeta, TableError,
@@ -38,21 +40,68 @@ pub struct PointSpec {
     pub length: f64,
     pub density: f64,
     pub kappa: f64,
+    /// Midpoints between consecutive crosslinks (the networks' discretization).
+    pub midpoints: u32,
     /// The series' strains: the first `points` of the profile's grid.
     pub points: usize,
     pub seeds: Vec<u64>,
     /// Sheared by -gamma (left out of the key when false, so keys of +gamma points stay).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub negative: bool,
+    /// Each network sheared both ways, symmetrized (left out of the key when false).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub pair: bool,
 }
 
-/// The observe artifact of the first `points` strains of the run in `run_dir`:
-/// `observe.csv` and `constants.toml` in `out`. The derived columns (K and B, finite
-/// differences) are computed from those strains alone, so that they are what a run of
-/// exactly that window has, whatever the run's own length.
-pub fn build_observe(run_dir: &Path, points: usize, out: &Path) -> Result<String, BuildError> {
-    let (meta, rows) = read_run(&run_dir.join("run.csv"))?;
-    let steps: Vec<_> = rows.iter().take(points).map(|r| r.step()).collect();
+/// The observe artifact of the first `points` strains of one network's run in `runs[0]`,
+/// or of its +gamma and -gamma runs in `runs[0]` and `runs[1]` symmetrized
+/// (`shear::observe::symmetrize`): `observe.csv` and `constants.toml` in `out`, and the
+/// runs' own steps in `steps.csv` (under the network's `seed`). The derived columns (K and B, finite differences) are
+/// computed from those strains alone, so that they are what a run of exactly that window
+/// has, whatever the run's own length.
+pub fn build_observe(
+    runs: &[&Path],
+    points: usize,
+    seed: u64,
+    out: &Path,
+) -> Result<String, BuildError> {
+    let mut read = Vec::new();
+    for dir in runs {
+        let (meta, rows) = read_run(&dir.join("run.csv"))?;
+        let steps: Vec<_> = rows.iter().take(points).map(|r| r.step()).collect();
+        read.push((meta, steps));
+    }
+    let raw: Vec<RunStep> = read
+        .iter()
+        .flat_map(|(meta, steps)| steps.iter().map(move |s| RunStep::of(seed, meta, s)))
+        .collect();
+    write_steps(&out.join("steps.csv"), &raw)?;
+    let (meta, steps) = match read.as_slice() {
+        [one] => (&one.0, one.1.clone()),
+        [plus, minus] => {
+            if plus.0.network_sha256 != minus.0.network_sha256 {
+                return Err(BuildError::Ensemble(format!(
+                    "{} and {}: a +/-gamma pair must be one network",
+                    runs[0].display(),
+                    runs[1].display()
+                )));
+            }
+            let s = crate::shear::observe::symmetrize(&plus.1, &minus.1).map_err(|e| {
+                BuildError::Ensemble(format!(
+                    "{} and {}: {e}",
+                    runs[0].display(),
+                    runs[1].display()
+                ))
+            })?;
+            (&plus.0, s)
+        }
+        _ => {
+            return Err(BuildError::Ensemble(format!(
+                "{} runs: expected 1 or 2",
+                runs.len()
+            )))
+        }
+    };
     let rows = crate::shear::observe::rows(&steps);
     let c = RunConstants {
         kappa: meta.params.kappa,
@@ -64,7 +113,7 @@ pub fn build_observe(run_dir: &Path, points: usize, out: &Path) -> Result<String
         g_aff: meta.g_aff,
         g_affine_measured: meta.g_affine_measured,
         g_affine_stretch: meta.g_affine_stretch,
-        g0: meta.g0,
+        g0: rows.first().filter(|r| r.converged).map(|r| r.g),
         steps: rows.len(),
         converged_steps: rows.iter().filter(|r| r.converged).count(),
     };
@@ -72,25 +121,44 @@ pub fn build_observe(run_dir: &Path, points: usize, out: &Path) -> Result<String
     let path = out.join("observe.csv");
     write_observations(&path, &obs).map_err(|e| io_err(&path, e))?;
     write_toml(&out.join("constants.toml"), &c)?;
+    let pair = if read.len() == 2 {
+        " of the +/-gamma pair"
+    } else {
+        ""
+    };
     Ok(format!(
-        "{} of {} steps converged",
+        "{} of {} steps{pair} converged",
         c.converged_steps, c.steps
     ))
 }
 
 /// The collapse artifact of a point over the observe artifacts in `observed` (one per
 /// network, in seed order, each observed to the point's strains): `series.csv` and
-/// `series.toml` in `out`.
+/// `series.toml` in `out`, and the per-network tables (`collapse::networks`): `networks.csv`
+/// and `runs.csv`.
 pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<String, BuildError> {
     let mut runs = Vec::new();
     let mut consts = Vec::new();
+    let mut steps = Vec::new();
     for dir in observed {
         let mut obs = read_observations(&dir.join("observe.csv"))?;
         // Observed to the point's strains already; a longer table would be a planner bug.
         obs.truncate(spec.points);
         runs.push(obs);
         consts.push(read_toml::<RunConstants>(&dir.join("constants.toml"))?);
+        steps.extend(read_steps(&dir.join("steps.csv"))?);
     }
+    let nets: Vec<NetworkRows> = spec
+        .seeds
+        .iter()
+        .zip(&runs)
+        .map(|(&seed, rows)| NetworkRows {
+            seed,
+            rows: rows.clone(),
+        })
+        .collect();
+    write_networks(&out.join("networks.csv"), &nets)?;
+    write_steps(&out.join("runs.csv"), &steps)?;
     let series = ensemble(&runs).map_err(BuildError::Ensemble)?;
     let avg = |f: fn(&RunConstants) -> f64| consts.iter().map(f).sum::<f64>() / consts.len() as f64;
     let (g0_mean, g0_std, g0_count) = g0_stats(&consts);
@@ -100,6 +168,7 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
         length: spec.length,
         width: spec.width,
         target_density: spec.density,
+        midpoints: spec.midpoints,
         seeds: spec.seeds.clone(),
         measured_density: avg(|c| c.measured_density),
         l_c: avg(|c| c.l_c),
@@ -127,4 +196,13 @@ pub fn read_point(dir: &Path) -> Result<(SeriesMeta, Vec<super::SeriesRow>), Bui
     let meta = read_toml(&dir.join("series.toml"))?;
     let rows = super::read_series(&dir.join("series.csv"))?;
     Ok((meta, rows))
+}
+
+/// A collapse artifact's per-network tables: each network's observables (`networks.csv`) and
+/// its runs' steps (`runs.csv`).
+pub fn read_point_networks(dir: &Path) -> Result<(Vec<NetworkRows>, Vec<RunStep>), BuildError> {
+    Ok((
+        read_networks(&dir.join("networks.csv"))?,
+        read_steps(&dir.join("runs.csv"))?,
+    ))
 }

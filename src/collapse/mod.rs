@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub mod build;
+pub mod networks;
 pub use build::PointSpec;
 
 /// The columns of an observation table, after `gamma` and `converged`.
@@ -138,6 +139,8 @@ pub struct SeriesMeta {
     pub length: f64,
     pub width: f64,
     pub target_density: f64,
+    /// Midpoints between consecutive crosslinks (the networks' discretization).
+    pub midpoints: u32,
     pub seeds: Vec<u64>,
     /// Mean over the networks of the measured L/l_c, l_c and G_AFF.
     pub measured_density: f64,
@@ -299,31 +302,42 @@ pub fn read_observations(path: &Path) -> Result<Vec<ObsRow>, TableError> {
     for (i, rec) in r.records().enumerate() {
         let line = i + 2;
         let rec = rec.map_err(|e| table_err(path, format!("line {line}: {e}")))?;
-        let gamma = parse_opt(&rec[0], &format!("line {line}, gamma"))
-            .map_err(|m| table_err(path, m))?
-            .ok_or_else(|| table_err(path, format!("line {line}: gamma is empty")))?;
-        let converged = match &rec[1] {
-            "true" => true,
-            "false" => false,
-            s => {
-                return Err(table_err(
-                    path,
-                    format!("line {line}, converged: expected true or false, got {s:?}"),
-                ))
-            }
-        };
-        let mut values = [None; OBSERVABLES.len()];
-        for (c, slot) in values.iter_mut().enumerate() {
-            *slot = parse_opt(&rec[c + 2], &format!("line {line}, {}", OBSERVABLES[c]))
-                .map_err(|m| table_err(path, m))?;
-        }
-        out.push(ObsRow {
-            gamma,
-            converged,
-            values,
-        });
+        out.push(obs_row(path, &rec, 0, line)?);
     }
     Ok(out)
+}
+
+/// The observation row of a record whose `gamma` column is `at` (then `converged` and the
+/// observables), naming the file, line and column of a bad value.
+pub(crate) fn obs_row(
+    path: &Path,
+    rec: &csv::StringRecord,
+    at: usize,
+    line: usize,
+) -> Result<ObsRow, TableError> {
+    let gamma = parse_opt(&rec[at], &format!("line {line}, gamma"))
+        .map_err(|m| table_err(path, m))?
+        .ok_or_else(|| table_err(path, format!("line {line}: gamma is empty")))?;
+    let converged = match &rec[at + 1] {
+        "true" => true,
+        "false" => false,
+        s => {
+            return Err(table_err(
+                path,
+                format!("line {line}, converged: expected true or false, got {s:?}"),
+            ))
+        }
+    };
+    let mut values = [None; OBSERVABLES.len()];
+    for (c, slot) in values.iter_mut().enumerate() {
+        *slot = parse_opt(&rec[at + 2 + c], &format!("line {line}, {}", OBSERVABLES[c]))
+            .map_err(|m| table_err(path, m))?;
+    }
+    Ok(ObsRow {
+        gamma,
+        converged,
+        values,
+    })
 }
 
 pub fn write_series(path: &Path, rows: &[SeriesRow]) -> std::io::Result<()> {

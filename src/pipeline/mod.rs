@@ -280,8 +280,9 @@ fn build_task(
             )
             .map_err(|e| e.to_string())?
         }
-        Work::Observe(points) => {
-            build_observe(&inputs[1].0, *points, &partial).map_err(|e| e.to_string())?
+        Work::Observe { points, seed, .. } => {
+            let runs: Vec<&Path> = inputs[1..].iter().map(|(d, _)| d.as_path()).collect();
+            build_observe(&runs, *points, *seed, &partial).map_err(|e| e.to_string())?
         }
         Work::Collapse(spec) => {
             let dirs: Vec<&Path> = inputs.iter().map(|(d, _)| d.as_path()).collect();

@@ -7,7 +7,9 @@ use super::store::artifact_key;
 use crate::bench::stability::StabilitySpec;
 use crate::bench::BenchSpec;
 use crate::network::generate::GenerateParams;
-use crate::scene::{self, Need, Point, Scene, Seeds, What, Window, CLAIMS, SMALL_POINTS};
+use crate::scene::{
+    self, Direction, Need, Point, Scene, Seeds, What, Window, CLAIMS, SMALL_POINTS,
+};
 use crate::shear::ShearParams;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -22,11 +24,11 @@ pub const WORK_BOUND: f64 = 5e8;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
 pub const SHEAR_VERSION: u32 = 5;
-pub const OBSERVE_VERSION: u32 = 3;
-pub const COLLAPSE_VERSION: u32 = 6;
+pub const OBSERVE_VERSION: u32 = 4;
+pub const COLLAPSE_VERSION: u32 = 7;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 20;
-pub const VERIFY_VERSION: u32 = 9;
+pub const PLOT_VERSION: u32 = 23;
+pub const VERIFY_VERSION: u32 = 10;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -117,8 +119,13 @@ impl PartialEq for SceneSpec {
 pub enum Work {
     Generate(GenerateParams),
     Shear(ShearSpec),
-    /// The observables of a run's first strains.
-    Observe(usize),
+    /// The observables of a run's first strains (`pair`: of a +gamma and a -gamma run of one
+    /// network, symmetrized).
+    Observe {
+        points: usize,
+        pair: bool,
+        seed: u64,
+    },
     Collapse(PointSpec),
     Bench(BenchSpec),
     Stability(StabilitySpec),
@@ -442,7 +449,7 @@ impl Plan {
                 let seeds = Self::seeds_of(p, pt);
                 let at = (pt.length, pt.density, pt.kappa);
                 let points = Self::points(p, pt.window);
-                self.signed_point(p, at, points, pt.negative, &seeds, fig)
+                self.point(p, at, points, pt.direction, &seeds, fig)
             }
             What::Network {
                 width,
@@ -623,10 +630,13 @@ impl Plan {
             What::Series(pt) => {
                 let points = Self::points(p, pt.window);
                 let at = (pt.length, pt.density, pt.kappa);
-                Self::seeds_of(p, pt)
-                    .into_iter()
-                    .map(|seed| (run_id(at, seed, pt.negative), points))
-                    .collect()
+                let mut v = Vec::new();
+                for seed in Self::seeds_of(p, pt) {
+                    for &negative in pt.direction.runs() {
+                        v.push((run_id(at, seed, negative), points));
+                    }
+                }
+                v
             }
             What::Run {
                 length,
@@ -717,34 +727,49 @@ impl Plan {
         (net, run)
     }
 
-    /// The collapse artifact of one point (length, density, kappa) over `seeds`, sheared by
-    /// -gamma when `negative`, with the runs and networks beneath it.
-    fn signed_point(
+    /// The collapse artifact of one point (length, density, kappa) over `seeds`, sheared in
+    /// `direction`, with the runs and networks beneath it.
+    fn point(
         &mut self,
         p: &Profile,
         (length, density, kappa): (f64, f64, f64),
         points: usize,
-        negative: bool,
+        direction: Direction,
         seeds: &[u64],
         fig: &str,
     ) -> usize {
+        let pair = direction == Direction::Pair;
         let mut observed = Vec::new();
         for &seed in seeds {
             let at = (length, density, kappa);
-            let (net, run) = self.run(p, at, seed, negative, fig);
+            let mut deps = Vec::new();
+            for &negative in direction.runs() {
+                let (net, run) = self.run(p, at, seed, negative, fig);
+                if deps.is_empty() {
+                    deps.push(net);
+                }
+                deps.push(run);
+            }
             // The observables of the point's own strains, whatever the run's length: K and B
             // (finite differences) at its last strain as a run of exactly that window has them.
-            let label = format!("{} observed to {points} strains", self.tasks[run].label);
+            let run_label = &self.tasks[deps[1]].label;
+            let label = if pair {
+                format!("{run_label} +/-gamma observed to {points} strains")
+            } else {
+                format!("{run_label} observed to {points} strains")
+            };
             #[derive(Serialize)]
             struct Canon {
                 points: usize,
+                #[serde(skip_serializing_if = "std::ops::Not::not")]
+                pair: bool,
             }
             let obs = self.add(
                 Stage::Observe,
                 label,
-                canonical(&Canon { points }),
-                vec![net, run],
-                Work::Observe(points),
+                canonical(&Canon { points, pair }),
+                deps,
+                Work::Observe { points, pair, seed },
                 fig,
             );
             observed.push(obs);
@@ -754,11 +779,17 @@ impl Plan {
             length,
             density,
             kappa,
+            midpoints: p.midpoints,
             points,
             seeds: seeds.to_vec(),
-            negative,
+            negative: direction == Direction::Minus,
+            pair,
         };
-        let sense = if negative { " -gamma" } else { "" };
+        let sense = match direction {
+            Direction::Plus => "",
+            Direction::Minus => " -gamma",
+            Direction::Pair => " +/-gamma",
+        };
         let label = format!(
             "W={} L={length} L/lc={density} kappa={kappa:e} {points} strains{sense} seeds={seeds:?}",
             p.width

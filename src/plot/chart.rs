@@ -300,6 +300,8 @@ pub struct Layout {
     pub inset: Option<Corner>,
     /// The top of the y axis to draw (transformed units): the data's, or higher to make room.
     pub y_top: f64,
+    /// The bottom of the y axis (below the data's where it was extended downwards).
+    pub y_bottom: f64,
     /// Points of the main panel (spread bars included) under the legend or the inset: 0
     /// unless the panel is too full for any placement to help.
     pub covered: usize,
@@ -379,7 +381,7 @@ fn overlap(a: PixelBox, b: PixelBox) -> bool {
 /// log axis, 40% on a linear one, at most 4 times). If the panel is too full for any of
 /// this, the placement that hides the fewest points, and their number.
 pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawError> {
-    let ((x0, x1), (y0, mut y1)) = data_ranges(p);
+    let ((x0, x1), (y0, y1)) = data_ranges(p);
     let (px, py) = plot_rect(w, h, p, small);
     let points: Vec<(f64, f64)> = p
         .curves
@@ -392,8 +394,8 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawErro
         })
         .filter_map(|(x, y)| Some((tx(x, p.x_log)?, tx(y, p.y_log)?)))
         .collect();
-    // Points in a box with a symbol's radius of margin, on a y axis up to `y1`.
-    let covered = |b: PixelBox, y1: f64| {
+    // Points in a box with a symbol's radius of margin, on a y axis from `y0` to `y1`.
+    let covered = |b: PixelBox, (y0, y1): (f64, f64)| {
         let (l, t, r, bt) = (b.0 - 4.0, b.1 - 4.0, b.2 + 4.0, b.3 + 4.0);
         points
             .iter()
@@ -428,7 +430,7 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawErro
         (l as f64, t as f64, (l + iw) as f64, (t + ih) as f64)
     };
     // Every pair of corners, in order of preference, with the points it hides.
-    let candidates = |y1: f64| {
+    let candidates = |ys: (f64, f64)| {
         let mut out: Vec<(Option<Corner>, Option<Corner>, usize)> = Vec::new();
         let legends: Vec<Option<Corner>> = match &legend {
             Some((_, cs)) => cs.iter().copied().map(Some).collect(),
@@ -447,28 +449,38 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawErro
                         continue;
                     }
                 }
-                let n = lbox.map_or(0, |b| covered(b, y1)) + ibox.map_or(0, |b| covered(b, y1));
+                let n = lbox.map_or(0, |b| covered(b, ys)) + ibox.map_or(0, |b| covered(b, ys));
                 out.push((lc, ic, n));
             }
         }
         out
     };
-    for extended in 0..=4 {
-        if let Some(&(l, i, _)) = candidates(y1).iter().find(|c| c.2 == 0) {
+    // The y axis as drawn: the data's, then extended upwards, downwards, or both.
+    let step = |n: f64| if p.y_log { n } else { 0.4 * n * (y1 - y0) };
+    let mut ranges = vec![(y0, y1)];
+    for n in 1..=4 {
+        let n = n as f64;
+        ranges.extend([
+            (y0, y1 + step(n)),
+            (y0 - step(n), y1),
+            (y0 - step(n), y1 + step(n)),
+        ]);
+    }
+    for &ys in &ranges {
+        if let Some(&(l, i, _)) = candidates(ys).iter().find(|c| c.2 == 0) {
             return Ok(Layout {
                 legend: l,
                 inset: i,
-                y_top: y1,
+                y_bottom: ys.0,
+                y_top: ys.1,
                 covered: 0,
             });
         }
-        if extended < 4 {
-            y1 += if p.y_log { 1.0 } else { 0.4 * (y1 - y0) };
-        }
     }
-    // The fewest points hidden; where every pair overlaps, the preferred corners, and the
-    // points under both boxes.
-    let (l, i, n) = candidates(y1)
+    // The fewest points hidden, on the most extended axis; where every pair overlaps, the
+    // preferred corners, and the points under both boxes.
+    let ys = *ranges.last().expect("at least the data's range");
+    let (l, i, n) = candidates(ys)
         .into_iter()
         .min_by_key(|c| c.2)
         .unwrap_or_else(|| {
@@ -477,13 +489,14 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawErro
                 .map(|(size, cs)| (cs[0], legend_box(&px, &py, *size, cs[0])));
             let i = inset.as_ref().map(|cs| cs[0]);
             let n =
-                l.map_or(0, |(_, b)| covered(b, y1)) + i.map_or(0, |c| covered(inset_px(c), y1));
+                l.map_or(0, |(_, b)| covered(b, ys)) + i.map_or(0, |c| covered(inset_px(c), ys));
             (l.map(|x| x.0), i, n)
         });
     Ok(Layout {
         legend: l,
         inset: i,
-        y_top: y1,
+        y_bottom: ys.0,
+        y_top: ys.1,
         covered: n,
     })
 }
@@ -491,9 +504,9 @@ pub fn layout(p: &Panel, w: u32, h: u32, small: bool) -> Result<Layout, DrawErro
 fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), DrawError> {
     let e = |x: &dyn std::fmt::Display| x.to_string();
     let (w, h) = area.dim_in_pixel();
-    let ((x0, x1), (y0, _)) = data_ranges(p);
+    let ((x0, x1), _) = data_ranges(p);
     let placed = layout(p, w, h, small)?;
-    let y1 = placed.y_top;
+    let (y0, y1) = (placed.y_bottom, placed.y_top);
     let font = font_size(small);
     let mut chart = builder(area, p, small)
         .build_cartesian_2d(x0..x1, y0..y1)

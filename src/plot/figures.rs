@@ -1,5 +1,5 @@
 //! The paper's figures 2–5, from ensemble series (Fig. 6 is in `fig6.rs`).
-//! Each figure is an SVG, the CSV of every point drawn (`panel,curve,x,y,y_std,n`), and a
+//! Each figure is an SVG, the CSV of every point (`panel,curve,x,y,y_std,n,drawn`), and a
 //! caption naming the networks (W, L, L/l_c, seeds) it was computed from. A point is the mean
 //! over the networks whose run converged at it, with a bar of one standard error where there
 //! are two or more; a network that did not converge there is left out of the point and the
@@ -15,6 +15,17 @@ use crate::plot::table::FigureTable;
 pub struct Point<'a> {
     pub meta: &'a SeriesMeta,
     pub rows: &'a [SeriesRow],
+    /// Each network's observables (empty: the means of `rows` are used as they are).
+    pub networks: &'a [crate::collapse::networks::NetworkRows],
+}
+
+/// The mean, sample standard deviation (two or more) and number of `xs`.
+fn stats(xs: &[f64]) -> (f64, Option<f64>, usize) {
+    let n = xs.len() as f64;
+    let m = xs.iter().sum::<f64>() / n;
+    let sd = (xs.len() > 1)
+        .then(|| (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt());
+    (m, sd, xs.len())
 }
 
 /// What a caption says after the number of points an inset or a legend covers, where they cover any.
@@ -65,25 +76,55 @@ impl Builder {
         let sign = if neg { -1.0 } else { 1.0 };
         let mut points = Vec::new();
         let mut spread = Vec::new();
-        for r in pt.rows {
-            let xv = match cx {
-                None => Some(r.gamma),
-                Some(c) => r.mean[c],
+        for (j, r) in pt.rows.iter().enumerate() {
+            // x and y are means over the same networks: where some network has y but not x
+            // there (K needs both neighbouring strains), both are taken over the networks
+            // that have both.
+            let same = match cx {
+                Some(c) if r.count[c] != r.count[cy] && !pt.networks.is_empty() => {
+                    let both: Vec<(f64, f64)> = pt
+                        .networks
+                        .iter()
+                        .filter_map(|n| {
+                            let row = n.rows.get(j)?;
+                            Some((row.values[c]?, row.values[cy]?))
+                        })
+                        .collect();
+                    if both.is_empty() {
+                        continue;
+                    }
+                    let xs: Vec<f64> = both.iter().map(|b| b.0).collect();
+                    let ys: Vec<f64> = both.iter().map(|b| b.1).collect();
+                    let (y, sd, n) = stats(&ys);
+                    Some((stats(&xs).0, y, sd, n))
+                }
+                _ => None,
             };
-            let (Some(xv), Some(yv)) = (xv, r.mean[cy]) else {
-                continue;
+            let (xv, yv, sd, n) = match same {
+                Some(v) => v,
+                None => {
+                    let xv = match cx {
+                        None => Some(r.gamma),
+                        Some(c) => r.mean[c],
+                    };
+                    let (Some(xv), Some(yv)) = (xv, r.mean[cy]) else {
+                        continue;
+                    };
+                    (xv, yv, r.std[cy], r.count[cy])
+                }
             };
             let yv = sign * yv;
             if (logs.0 && xv <= 0.0) || (logs.1 && yv <= 0.0) {
                 self.dropped += 1;
+                self.csv.not_drawn(panel, label, xv, yv, sd, n);
                 continue;
             }
-            let (n, lost) = (r.count[cy], r.n < r.n_runs);
+            let lost = r.n < r.n_runs;
             self.point(
                 panel,
                 label,
                 (xv, yv),
-                (r.std[cy], n, lost),
+                (sd, n, lost),
                 &mut points,
                 &mut spread,
             );
@@ -159,7 +200,7 @@ impl Builder {
         let svg = draw(panels, cols, size)?;
         let mut caption = if self.dropped > 0 {
             format!(
-                "{caption}\n\n{} converged values are not drawn because a log axis cannot show them (zero or of the other sign).",
+                "{caption}\n\n{} converged values are not drawn because a log axis cannot show them (zero or of the other sign); the CSV keeps them, with drawn = false.",
                 self.dropped
             )
         } else {

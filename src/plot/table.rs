@@ -1,7 +1,8 @@
-//! The data file beside each figure: every point drawn, one row each, as CSV with the
-//! columns `panel,curve,x,y,y_std,n`: y is the mean over the n networks that have the point,
+//! The data file beside each figure: every point, one row each, as CSV with the columns
+//! `panel,curve,x,y,y_std,n,drawn`: y is the mean over the n networks that have the point,
 //! y_std their sample standard deviation (empty for one network); the bars drawn are the
-//! standard error y_std / sqrt(n). Written through the csv crate, so a curve label with a
+//! standard error y_std / sqrt(n); `drawn` is false for a value its log axis cannot show
+//! (zero or of the other sign), kept here rather than dropped. Written through the csv crate, so a curve label with a
 //! comma (`sigma_S, kappa = 1e-3`) is quoted and every row has the header's six fields.
 
 /// The rows of one figure's CSV.
@@ -10,7 +11,7 @@ pub struct FigureTable {
 }
 
 /// The columns of a figure's CSV.
-pub const HEADER: [&str; 6] = ["panel", "curve", "x", "y", "y_std", "n"];
+pub const HEADER: [&str; 7] = ["panel", "curve", "x", "y", "y_std", "n", "drawn"];
 
 impl Default for FigureTable {
     fn default() -> Self {
@@ -24,6 +25,31 @@ impl FigureTable {
     /// One point: the panel, the curve's label, x, y, the sample standard deviation of y over
     /// the networks (None for one) and their number.
     pub fn row(&mut self, panel: &str, curve: &str, x: f64, y: f64, y_std: Option<f64>, n: usize) {
+        self.record(panel, curve, (x, y), y_std, n, true);
+    }
+
+    /// A point its panel cannot draw (a value of the wrong sign on a log axis).
+    pub fn not_drawn(
+        &mut self,
+        panel: &str,
+        curve: &str,
+        x: f64,
+        y: f64,
+        y_std: Option<f64>,
+        n: usize,
+    ) {
+        self.record(panel, curve, (x, y), y_std, n, false);
+    }
+
+    fn record(
+        &mut self,
+        panel: &str,
+        curve: &str,
+        (x, y): (f64, f64),
+        y_std: Option<f64>,
+        n: usize,
+        drawn: bool,
+    ) {
         self.w
             .write_record([
                 panel,
@@ -32,6 +58,7 @@ impl FigureTable {
                 &format!("{y:e}"),
                 &y_std.map_or(String::new(), |s| format!("{s:e}")),
                 &n.to_string(),
+                &drawn.to_string(),
             ])
             .expect("writing to memory");
     }

@@ -4,8 +4,8 @@
 
 use super::check::{density, has_repeats, length, positives, refuse};
 use super::{
-    canonical, load_series, Context, Input, Need, Point, Refusal, Rendered, Scene, SceneError,
-    Seeds, What, Window,
+    canonical, load_series, Context, Direction, Input, Need, Point, Refusal, Rendered, Scene,
+    SceneError, Seeds, What, Window,
 };
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
@@ -74,7 +74,11 @@ fn pair(
             density,
             kappa,
             window: w,
-            negative,
+            direction: if negative {
+                Direction::Minus
+            } else {
+                Direction::Plus
+            },
             seeds: Seeds::These(seeds.to_vec()),
         }),
     })
@@ -128,6 +132,7 @@ impl Scene for Claims {
                 key,
                 meta: &l.meta,
                 rows: &l.rows,
+                networks: &l.networks,
             })
             .collect();
         let claims = verify::evaluate(&series);
@@ -138,6 +143,7 @@ impl Scene for Claims {
                 verify::claims_csv(&claims).map_err(err)?,
             ),
             ("mirror.csv".to_string(), verify::mirror_csv(&series)),
+            ("networks.csv".to_string(), networks_csv(&loaded)?),
         ];
         let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
         Ok(Rendered {
@@ -152,6 +158,19 @@ impl Scene for Claims {
             ),
         })
     }
+}
+
+/// Every network's own steps, each run once (`collapse::networks::tidy_csv`).
+fn networks_csv(loaded: &[(Source, &str, crate::scene::Loaded)]) -> Result<String, SceneError> {
+    let points: Vec<_> = loaded
+        .iter()
+        .map(|(_, _, l)| {
+            let m = &l.meta;
+            let at = (m.width, m.length, m.target_density, m.kappa, m.midpoints);
+            (at, l.runs.as_slice())
+        })
+        .collect();
+    crate::collapse::networks::tidy_csv(&points).map_err(err)
 }
 
 fn err(e: impl std::fmt::Display) -> SceneError {

@@ -1,7 +1,8 @@
 //! Reading a scene's inputs from their artifact directories.
 
 use super::{Input, SceneError};
-use crate::collapse::build::{read_point, BuildError};
+use crate::collapse::build::{read_point, read_point_networks, BuildError};
+use crate::collapse::networks::{NetworkRows, RunStep};
 use crate::collapse::{SeriesMeta, SeriesRow};
 use std::path::Path;
 
@@ -9,12 +10,21 @@ use std::path::Path;
 pub struct Loaded {
     pub meta: SeriesMeta,
     pub rows: Vec<SeriesRow>,
+    /// Each network's observables and its runs' steps.
+    pub networks: Vec<NetworkRows>,
+    pub runs: Vec<RunStep>,
 }
 
 /// The point of a collapse artifact's directory.
 pub fn load_series(dir: &Path) -> Result<Loaded, BuildError> {
     let (meta, rows) = read_point(dir)?;
-    Ok(Loaded { meta, rows })
+    let (networks, runs) = read_point_networks(dir)?;
+    Ok(Loaded {
+        meta,
+        rows,
+        networks,
+        runs,
+    })
 }
 
 /// The points of `inputs`, in order.
@@ -32,6 +42,7 @@ pub(crate) fn points(loaded: &[Loaded]) -> Vec<crate::plot::figures::Point<'_>> 
         .map(|l| crate::plot::figures::Point {
             meta: &l.meta,
             rows: &l.rows,
+            networks: &l.networks,
         })
         .collect()
 }

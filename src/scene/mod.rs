@@ -54,6 +54,32 @@ pub enum Seeds {
     These(Vec<u64>),
 }
 
+/// Which way a point's networks are sheared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// By +gamma alone.
+    Plus,
+    /// By -gamma alone.
+    Minus,
+    /// By +gamma and by -gamma, each network's two runs combined into the part of each
+    /// observable of its parity (`shear::observe::symmetrize`: sigma_S odd, sigma_N and the
+    /// energies even). A network sheared by -gamma is its mirror image sheared by +gamma, an
+    /// equally likely sample, so the pair is an unbiased (antithetic) estimator whose odd
+    /// finite-size terms cancel exactly.
+    Pair,
+}
+
+impl Direction {
+    /// The signs of its runs: false for +gamma, true for -gamma.
+    pub fn runs(self) -> &'static [bool] {
+        match self {
+            Direction::Plus => &[false],
+            Direction::Minus => &[true],
+            Direction::Pair => &[false, true],
+        }
+    }
+}
+
 /// One ensemble point: a density and kappa, over networks, sheared on a schedule.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
@@ -61,8 +87,7 @@ pub struct Point {
     pub density: f64,
     pub kappa: f64,
     pub window: Window,
-    /// Sheared by -gamma.
-    pub negative: bool,
+    pub direction: Direction,
     pub seeds: Seeds,
 }
 
@@ -116,7 +141,8 @@ pub enum What {
 }
 
 impl Need {
-    /// The ensemble series of a +gamma point over the profile's seeds.
+    /// The ensemble series of a point over the profile's seeds, each network sheared by
+    /// +gamma and by -gamma (a [`Direction::Pair`]).
     pub fn series(role: &'static str, length: f64, density: f64, kappa: f64, w: Window) -> Need {
         Need {
             role,
@@ -128,7 +154,7 @@ impl Need {
                 density,
                 kappa,
                 window: w,
-                negative: false,
+                direction: Direction::Pair,
                 seeds: Seeds::Profile,
             }),
         }

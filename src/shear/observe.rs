@@ -76,6 +76,52 @@ pub fn derivative(steps: &[Step], i: usize, f: impl Fn(&Step) -> f64) -> Option<
     )
 }
 
+/// One network sheared by +gamma (`plus`) and by -gamma (`minus`, the same strains negated)
+/// as one run at |gamma| of the parts of each observable with its parity under
+/// gamma -> -gamma: sigma_S odd, (sigma_S(+) - sigma_S(-))/2; sigma_N and the energies even,
+/// (f(+) + f(-))/2. The network sheared by -gamma is its mirror image (x -> -x) sheared by
+/// +gamma, an equally likely network, so the pair's mean is unbiased while its odd
+/// finite-size terms (sigma_N's linear term, sigma_S's quadratic one) cancel exactly. A step
+/// is converged where both are; its cost is the sum of the two.
+pub fn symmetrize(plus: &[Step], minus: &[Step]) -> Result<Vec<Step>, String> {
+    if plus.len() != minus.len() {
+        return Err(format!(
+            "the +gamma run has {} strains and the -gamma run {}",
+            plus.len(),
+            minus.len()
+        ));
+    }
+    plus.iter()
+        .zip(minus)
+        .map(|(p, m)| {
+            if (p.gamma + m.gamma).abs() > 1e-12 * p.gamma.abs() || p.gamma <= 0.0 {
+                return Err(format!(
+                    "strain {:e} of the +gamma run has no mirror in the -gamma run ({:e})",
+                    p.gamma, m.gamma
+                ));
+            }
+            let even = |f: fn(&Step) -> f64| 0.5 * (f(p) + f(m));
+            let worse = if p.converged { m } else { p };
+            Ok(Step {
+                gamma: p.gamma,
+                sigma_s: 0.5 * (p.sigma_s - m.sigma_s),
+                sigma_n: even(|s| s.sigma_n),
+                energy: even(|s| s.energy),
+                e_stretch: even(|s| s.e_stretch),
+                e_bend: even(|s| s.e_bend),
+                e_compress: even(|s| s.e_compress),
+                residual: p.residual.max(m.residual),
+                iterations: p.iterations + m.iterations,
+                seconds: p.seconds + m.seconds,
+                converged: p.converged && m.converged,
+                termination: worse.termination,
+                retries: p.retries + m.retries,
+                snap: p.snap || m.snap,
+            })
+        })
+        .collect()
+}
+
 /// The CSV rows of a run: k = d sigma_s / d gamma; b = (dE_C/dgamma)/(dE/dgamma) normalized by
 /// its value at the smallest strain (paper p. 3).
 pub fn rows(steps: &[Step]) -> Vec<Row> {
@@ -144,4 +190,69 @@ fn affine_second_difference(
     let u = vec![0.0; e.n_dof()];
     let w = e.net.width;
     (f(&e.parts(h, &u)) + f(&e.parts(-h, &u))) / (h * h * w * w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::minimize::Termination;
+
+    /// A step at `gamma` with sigma_S, sigma_N and the energy given as functions of it.
+    fn step(gamma: f64, f: &dyn Fn(f64) -> (f64, f64, f64), converged: bool) -> Step {
+        let (s, n, e) = f(gamma);
+        Step {
+            gamma,
+            sigma_s: s,
+            sigma_n: n,
+            energy: e,
+            e_stretch: e,
+            e_bend: 0.0,
+            e_compress: 0.0,
+            residual: 0.0,
+            iterations: 1,
+            seconds: 0.5,
+            converged,
+            termination: if converged {
+                Termination::Converged
+            } else {
+                Termination::MaxIter
+            },
+            retries: 0,
+            snap: false,
+        }
+    }
+
+    #[test]
+    fn a_pair_keeps_the_part_of_each_observable_of_its_parity() {
+        // sigma_S = 2 g + 0.3 g^2, sigma_N = 0.7 g - 5 g^2, E = g^2 + 0.1 g^3: the pair keeps
+        // 2 g, -5 g^2 and g^2, whatever the odd (or even) terms of one direction.
+        let f = |g: f64| {
+            (
+                2.0 * g + 0.3 * g * g,
+                0.7 * g - 5.0 * g * g,
+                g * g + 0.1 * g.powi(3),
+            )
+        };
+        let gs = [1e-3, 1e-2, 1e-1];
+        let plus: Vec<Step> = gs.iter().map(|&g| step(g, &f, true)).collect();
+        let mut minus: Vec<Step> = gs.iter().map(|&g| step(-g, &f, true)).collect();
+        minus[2].converged = false;
+        let s = symmetrize(&plus, &minus).unwrap();
+        for (p, g) in s.iter().zip(gs) {
+            assert!((p.sigma_s - 2.0 * g).abs() < 1e-15, "{p:?}");
+            assert!((p.sigma_n + 5.0 * g * g).abs() < 1e-15, "{p:?}");
+            assert!((p.energy - g * g).abs() < 1e-15, "{p:?}");
+            assert_eq!(p.gamma, g);
+        }
+        // A step is converged where both are; its cost is both runs'.
+        assert!(s[0].converged && !s[2].converged);
+        assert_eq!((s[0].iterations, s[0].seconds), (2, 1.0));
+        // The derived columns follow: G = K = 2 exactly (sigma_S linear), ratio 2.5 g.
+        let rows = rows(&s[..2]);
+        assert!((rows[0].k.unwrap() - 2.0).abs() < 1e-12);
+        assert!((rows[1].neg_ratio - 2.5e-2).abs() < 1e-15);
+        // Runs that are not mirror images of each other's strains are refused.
+        assert!(symmetrize(&plus, &plus).is_err());
+        assert!(symmetrize(&plus, &minus[..2]).is_err());
+    }
 }

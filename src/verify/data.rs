@@ -8,6 +8,8 @@ pub(crate) struct Data<'a> {
     pub(crate) all: &'a [Series<'a>],
     /// The spread pairs' linear odd coefficients (see [`Data::spreads`]), computed once.
     pub(crate) spread: Vec<(f64, Vec<f64>, f64)>,
+    /// The thresholds of this judgement.
+    pub(crate) t: Thresholds,
 }
 
 /// The series of `set` with each point (length, density, kappa, networks) once, the
@@ -34,10 +36,11 @@ pub(crate) fn once_per_point<'a>(set: Vec<&'a Series<'a>>) -> Vec<&'a Series<'a>
 }
 
 impl<'a> Data<'a> {
-    pub(crate) fn new(all: &'a [Series<'a>]) -> Self {
+    pub(crate) fn new(all: &'a [Series<'a>], t: Thresholds) -> Self {
         let mut d = Data {
             all,
             spread: Vec::new(),
+            t,
         };
         d.spread = d.spreads();
         d
@@ -106,7 +109,7 @@ impl<'a> Data<'a> {
             .find(|s| s.0 == m.kappa)
             .map(|s| s.1)
             .or_else(|| spreads.iter().map(|s| s.1).reduce(f64::max));
-        FINITE_SIZE_SIGMAS * measured.unwrap_or_else(|| 1.0 / filaments(m).sqrt())
+        self.t.finite_size_sigmas * measured.unwrap_or_else(|| 1.0 / filaments(m).sqrt())
     }
 
     /// How the finite-size scale was set, for the measured column.
@@ -171,14 +174,36 @@ pub(crate) struct Judge {
     pub(crate) sources: &'static str,
 }
 
-impl Judge {
+/// A revised reading of a claim: why it was revised (the row says when, [`REVISED_ON`]).
+pub(crate) struct Revised {
+    pub(crate) judge: Judge,
+    pub(crate) why: &'static str,
+}
+
+impl Revised {
     pub(crate) fn claim(self, measured: String, verdict: Verdict) -> Claim {
         Claim {
+            reading: format!("revised on {REVISED_ON}: {}", self.why),
+            ..self.judge.claim(measured, verdict)
+        }
+    }
+    pub(crate) fn no_data(self, why: &str) -> Claim {
+        self.claim(format!("no data: {why}"), Verdict::NotTested)
+    }
+}
+
+impl Judge {
+    pub(crate) fn claim(self, measured: String, verdict: Verdict) -> Claim {
+        let (sentence, place) = super::sentences::of(self.id);
+        Claim {
             id: self.id,
+            reading: "registered".into(),
             claim: self.claim.into(),
+            paper: format!("{sentence} ({place})"),
             measured,
             threshold: self.threshold,
             verdict,
+            robustness: String::new(),
             sources: self.sources.into(),
         }
     }

@@ -59,16 +59,41 @@ pub(crate) enum Outcome {
     Holds,
     Opposite,
     /// Within RESOLVE_SE standard errors; `needed`: networks per point that would resolve the
-    /// measured difference at the measured spread (standard errors fall as 1/sqrt(n)).
+    /// measured difference at the measured spread (standard errors fall as 1/sqrt(n));
+    /// `rel`: the difference relative to the larger of the two values.
     Unresolved {
         needed: usize,
+        rel: f64,
     },
+}
+
+/// Networks per point beyond which a relation is called not resolvable at this precision.
+pub const RESOLVABLE_NETWORKS: usize = 10_000;
+
+/// The networks per point that resolve a difference `d` at RESOLVE_SE standard errors when
+/// one network contributes variance `var` to it, at `z` standard errors: z^2 var / d^2.
+fn needed_for(var: f64, d: f64, z: f64) -> usize {
+    let needed = (z * z * var / (d * d)).ceil();
+    if needed.is_finite() && needed < 1e9 {
+        needed.max(1.0) as usize
+    } else {
+        usize::MAX
+    }
+}
+
+fn relative(d: f64, a: f64, b: f64) -> f64 {
+    let scale = a.abs().max(b.abs());
+    if scale > 0.0 {
+        d.abs() / scale
+    } else {
+        0.0
+    }
 }
 
 /// Whether `a < b`. Where only one side has a standard error (the other rests on a single
 /// network), the missing one is estimated from the other side's per-network spread; where
 /// neither has one (one network per point), the point values decide.
-pub(crate) fn below(a: Estimate, b: Estimate) -> Outcome {
+pub(crate) fn below(a: Estimate, b: Estimate, z: f64) -> Outcome {
     let d = b.mean - a.mean;
     // Per-network standard deviations.
     let sd = |e: Estimate| e.se.map(|s| s * (e.n as f64).sqrt());
@@ -83,24 +108,74 @@ pub(crate) fn below(a: Estimate, b: Estimate) -> Outcome {
         (x, y) => (x.or(y).unwrap_or(0.0), y.or(x).unwrap_or(0.0)),
     };
     let s = (sa * sa / a.n as f64 + sb * sb / b.n as f64).sqrt();
-    if d > RESOLVE_SE * s {
+    if d > z * s {
         Outcome::Holds
-    } else if d < -RESOLVE_SE * s {
+    } else if d < -z * s {
         Outcome::Opposite
     } else {
         // With n networks on each side the standard error of d is
         // sqrt((sa^2 + sb^2) / n): |d| = RESOLVE_SE of it at n = RESOLVE_SE^2 (sa^2 + sb^2) / d^2.
-        // The points are treated as independent: where they share networks (claim 3 compares
-        // kappa on the same networks) their errors correlate and this is conservative.
-        let needed = (RESOLVE_SE * RESOLVE_SE * (sa * sa + sb * sb) / (d * d)).ceil();
+        // For independent networks (another density); points on the same networks are
+        // compared by `below_paired`.
         Outcome::Unresolved {
-            needed: if needed.is_finite() && needed < 1e9 {
-                needed.max(1.0) as usize
-            } else {
-                usize::MAX
-            },
+            needed: needed_for(sa * sa + sb * sb, d, z),
+            rel: relative(d, a.mean, b.mean),
         }
     }
+}
+
+/// One value per network, by seed.
+pub(crate) type PerNetwork = Vec<(u64, f64)>;
+
+/// Whether `a < b` for two points measured on the same networks (one network at two kappa,
+/// or sheared two ways): judged on the per-network differences b_i - a_i over the seeds both
+/// have, whose mean is the difference of the means and whose standard error leaves out the
+/// network-to-network spread the two points share. One shared network: its difference
+/// decides. No shared network: as independent points ([`below`] on `means`).
+pub(crate) fn below_paired(
+    a: &PerNetwork,
+    b: &PerNetwork,
+    means: (Estimate, Estimate),
+    z: f64,
+) -> Outcome {
+    let diffs: Vec<(f64, f64, f64)> = a
+        .iter()
+        .filter_map(|&(seed, x)| b.iter().find(|p| p.0 == seed).map(|p| (p.1 - x, x, p.1)))
+        .collect();
+    if diffs.is_empty() {
+        return below(means.0, means.1, z);
+    }
+    let n = diffs.len() as f64;
+    let d = diffs.iter().map(|t| t.0).sum::<f64>() / n;
+    if diffs.len() == 1 {
+        return if d > 0.0 {
+            Outcome::Holds
+        } else {
+            Outcome::Opposite
+        };
+    }
+    let var = diffs.iter().map(|t| (t.0 - d) * (t.0 - d)).sum::<f64>() / (n - 1.0);
+    let se = (var / n).sqrt();
+    if d > z * se {
+        Outcome::Holds
+    } else if d < -z * se {
+        Outcome::Opposite
+    } else {
+        let ma = diffs.iter().map(|t| t.1).sum::<f64>() / n;
+        let mb = diffs.iter().map(|t| t.2).sum::<f64>() / n;
+        Outcome::Unresolved {
+            needed: needed_for(var, d, z),
+            rel: relative(d, ma, mb),
+        }
+    }
+}
+
+/// Observable `c` of each network of a series at row `i` (the networks that have it there).
+pub(crate) fn per_network(s: &Series, i: usize, c: usize) -> PerNetwork {
+    s.networks
+        .iter()
+        .filter_map(|n| Some((n.seed, n.rows.get(i)?.values[c]?)))
+        .collect()
 }
 
 /// The outcomes of the relations a claim part consists of.
@@ -109,8 +184,10 @@ pub(crate) struct Tally {
     pub(crate) holds: usize,
     pub(crate) opposite: usize,
     pub(crate) unresolved: usize,
-    /// The largest ensemble an unresolved relation needs.
+    /// The smallest ensemble that resolves an unresolved relation (the easiest of them).
     pub(crate) needed: usize,
+    /// The largest relative difference among the unresolved relations.
+    pub(crate) rel: f64,
 }
 
 impl Tally {
@@ -118,9 +195,14 @@ impl Tally {
         match o {
             Outcome::Holds => self.holds += 1,
             Outcome::Opposite => self.opposite += 1,
-            Outcome::Unresolved { needed } => {
+            Outcome::Unresolved { needed, rel } => {
+                self.needed = if self.unresolved == 0 {
+                    needed
+                } else {
+                    self.needed.min(needed)
+                };
                 self.unresolved += 1;
-                self.needed = self.needed.max(needed);
+                self.rel = self.rel.max(rel);
             }
         }
     }
@@ -146,7 +228,7 @@ impl Tally {
             s.push_str(&format!(
                 ", {} within {RESOLVE_SE} standard errors ({})",
                 self.unresolved,
-                needed_text(self.needed)
+                needed_text(self.needed, self.rel)
             ));
         }
         s
@@ -176,12 +258,76 @@ pub(crate) fn networks_per_point(series: &[&Series]) -> String {
     }
 }
 
-pub(crate) fn needed_text(n: usize) -> String {
-    if n == usize::MAX {
-        "no measured difference to resolve".into()
+/// The ensemble that would resolve the easiest unresolved relation, or, beyond
+/// [`RESOLVABLE_NETWORKS`], that none is resolvable at this precision: every unresolved
+/// difference is below `rel` of the values compared.
+pub(crate) fn needed_text(n: usize, rel: f64) -> String {
+    if n > RESOLVABLE_NETWORKS {
+        format!(
+            "not resolvable at this precision: every such difference is below {} of the values compared",
+            percent(rel)
+        )
     } else {
-        format!("about {n} networks per point would resolve them at the measured spread")
+        format!(
+            "about {n} networks per point would resolve the easiest of them at the measured spread"
+        )
     }
+}
+
+/// "0.3 %", "1.2e-3 %".
+fn percent(x: f64) -> String {
+    let p = 100.0 * x;
+    if p >= 0.1 {
+        format!("{p:.1} %")
+    } else {
+        format!("{p:.1e} %")
+    }
+}
+
+/// Each network's first strain where `value` (of the network and a row, None where it has
+/// none) reaches `level`, from below when `upward` (as `first_crossing`), in ln gamma, by
+/// seed; a network that never reaches it is left out.
+pub(crate) fn network_crossings(
+    s: &Series,
+    value: &dyn Fn(
+        &crate::collapse::networks::NetworkRows,
+        &crate::collapse::ObsRow,
+    ) -> Option<f64>,
+    level: f64,
+    upward: bool,
+) -> PerNetwork {
+    s.networks
+        .iter()
+        .filter_map(|n| {
+            let pts: Vec<(f64, f64)> = n
+                .rows
+                .iter()
+                .filter_map(|r| Some((r.gamma, value(n, r)?)))
+                .collect();
+            Some((n.seed, first_crossing(&pts, level, upward)?.ln()))
+        })
+        .collect()
+}
+
+/// The mean of per-network values with its standard error (None below two networks).
+pub(crate) fn estimate_of(v: &PerNetwork) -> Option<Estimate> {
+    let n = v.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = v.iter().map(|p| p.1).sum::<f64>() / n as f64;
+    let se = (n > 1).then(|| {
+        let var = v.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+        (var / n as f64).sqrt()
+    });
+    Some(Estimate { mean, se, n })
+}
+
+/// The per-network differences b_i - a_i over the seeds both have.
+pub(crate) fn differences(a: &PerNetwork, b: &PerNetwork) -> PerNetwork {
+    a.iter()
+        .filter_map(|&(seed, x)| b.iter().find(|p| p.0 == seed).map(|p| (seed, p.1 - x)))
+        .collect()
 }
 
 /// The strain where a curve first reaches `level` from below (as `first_crossing`), in
@@ -238,6 +384,8 @@ pub(crate) fn crossing(
 mod tests {
     use super::*;
 
+    const Z: f64 = RESOLVE_SE;
+
     fn est(mean: f64, se: f64, n: usize) -> Estimate {
         Estimate {
             mean,
@@ -249,16 +397,22 @@ mod tests {
     #[test]
     fn an_order_holds_fails_or_is_unresolved_at_two_standard_errors() {
         // Difference 1, combined standard error 0.3 (0.3 = hypot(0.18, 0.24)).
-        assert_eq!(below(est(0.0, 0.18, 4), est(1.0, 0.24, 4)), Outcome::Holds);
         assert_eq!(
-            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4)),
+            below(est(0.0, 0.18, 4), est(1.0, 0.24, 4), Z),
+            Outcome::Holds
+        );
+        assert_eq!(
+            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4), Z),
             Outcome::Opposite
         );
         // Difference 0.3 against 2 x 0.3: per-network spreads 0.36 and 0.48, so resolving
         // needs 4 (0.36^2 + 0.48^2) / 0.3^2 = 16 networks per point.
         assert_eq!(
-            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4)),
-            Outcome::Unresolved { needed: 16 }
+            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4), Z),
+            Outcome::Unresolved {
+                needed: 16,
+                rel: 0.3 / 0.3
+            }
         );
         // One side on a single network takes the other side's per-network spread (0.48):
         // the difference 1 is within 2 x sqrt(0.48^2 + 0.48^2 / 4) = 1.07.
@@ -268,7 +422,7 @@ mod tests {
             n: 1,
         };
         assert!(matches!(
-            below(est(0.0, 0.24, 4), single),
+            below(est(0.0, 0.24, 4), single, Z),
             Outcome::Unresolved { .. }
         ));
         // One network: the point values decide.
@@ -277,8 +431,38 @@ mod tests {
             se: None,
             n: 1,
         };
-        assert_eq!(below(one(0.0), one(1e-9)), Outcome::Holds);
-        assert_eq!(below(one(0.1), one(0.0)), Outcome::Opposite);
+        assert_eq!(below(one(0.0), one(1e-9), Z), Outcome::Holds);
+        assert_eq!(below(one(0.1), one(0.0), Z), Outcome::Opposite);
+    }
+
+    #[test]
+    fn shared_networks_are_compared_by_their_differences() {
+        // Two points on the same three networks: a large spread between networks (1, 5, 9)
+        // that both share, and a per-network difference of 0.1 +/- 0.01. Unpaired, the
+        // difference is far inside the spread; paired, it holds.
+        let a: PerNetwork = vec![(1, 1.0), (2, 5.0), (3, 9.0)];
+        let b: PerNetwork = vec![(1, 1.09), (2, 5.1), (3, 9.11)];
+        let m = |v: &PerNetwork| {
+            let n = v.len() as f64;
+            let mean = v.iter().map(|p| p.1).sum::<f64>() / n;
+            let var = v.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (n - 1.0);
+            est(mean, (var / n).sqrt(), v.len())
+        };
+        assert!(matches!(below(m(&a), m(&b), Z), Outcome::Unresolved { .. }));
+        assert_eq!(below_paired(&a, &b, (m(&a), m(&b)), Z), Outcome::Holds);
+        assert_eq!(below_paired(&b, &a, (m(&b), m(&a)), Z), Outcome::Opposite);
+        // Networks are matched by seed, not by position: b's seeds reversed is another pairing.
+        let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)];
+        assert!(matches!(
+            below_paired(&a, &shuffled, (m(&a), m(&shuffled)), Z),
+            Outcome::Unresolved { .. }
+        ));
+        // No network in common: the points are independent.
+        let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)];
+        assert_eq!(
+            below_paired(&a, &other, (m(&a), m(&other)), Z),
+            below(m(&a), m(&other), Z)
+        );
     }
 
     #[test]
@@ -287,10 +471,30 @@ mod tests {
         assert_eq!(t.verdict(), Verdict::Fail, "nothing held");
         t.add(Outcome::Holds);
         assert_eq!(t.verdict(), Verdict::Pass);
-        t.add(Outcome::Unresolved { needed: 9 });
+        t.add(Outcome::Unresolved {
+            needed: 9,
+            rel: 0.1,
+        });
         assert_eq!(t.verdict(), Verdict::NotResolved);
+        t.add(Outcome::Unresolved {
+            needed: 400,
+            rel: 0.01,
+        });
         t.add(Outcome::Opposite);
         assert_eq!(t.verdict(), Verdict::Fail);
+        // The easiest unresolved relation is the one that sets the ensemble to quote.
         assert_eq!(t.needed, 9);
+        assert!(
+            t.describe().contains("about 9 networks"),
+            "{}",
+            t.describe()
+        );
+        let mut hard = Tally::default();
+        hard.add(Outcome::Unresolved {
+            needed: usize::MAX,
+            rel: 2e-3,
+        });
+        assert!(hard.describe().contains("not resolvable at this precision"));
+        assert!(hard.describe().contains("0.2 %"), "{}", hard.describe());
     }
 }

@@ -16,6 +16,7 @@ mod claims;
 mod data;
 mod ensemble;
 mod output;
+pub mod sentences;
 mod stats;
 
 use claims::*;
@@ -72,6 +73,9 @@ pub struct Series<'a> {
     pub key: &'a str,
     pub meta: &'a SeriesMeta,
     pub rows: &'a [SeriesRow],
+    /// Each network's observables (empty where the point's networks are not at hand: its
+    /// comparisons are then those of independent points).
+    pub networks: &'a [crate::collapse::networks::NetworkRows],
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,13 +111,24 @@ impl Verdict {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Claim {
     pub id: u32,
+    /// `registered` (the formalization set before the data) or `revised on DATE: why`, a
+    /// reading added beside the registered one, never replacing it.
+    pub reading: String,
     pub claim: String,
+    /// The sentence of the paper the claim tests, and where it stands.
+    pub paper: String,
     pub measured: String,
     pub threshold: String,
     pub verdict: Verdict,
+    /// `robust`: the same verdict with each threshold in turn scaled by 0.8 and by 1.2;
+    /// else `marginal:` and the scalings that change it.
+    pub robustness: String,
     /// Files (beside `claims.md`) the verdict was computed from, space separated.
     pub sources: String,
 }
+
+/// When the revised readings were added (each row says why).
+pub const REVISED_ON: &str = "2026-12-18";
 
 /// Orderings and signs on an ensemble (claims 3, 4, 10): a relation holds, or its opposite
 /// does, beyond this many standard errors of the difference of the means (about 95% for
@@ -160,23 +175,120 @@ pub const NNS_LEVEL: f64 = 0.1;
 /// For the ensemble mean of n networks the scale is divided by sqrt(n).
 pub const FINITE_SIZE_SIGMAS: f64 = 3.0;
 
-/// Judge every claim on the profile's series.
-pub fn evaluate(all: &[Series]) -> Vec<Claim> {
-    let d = Data::new(all);
+/// The thresholds the claims are judged by: the registered values above, or one of them
+/// scaled (the robustness of each verdict, [`evaluate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Thresholds {
+    pub(crate) resolve_se: f64,
+    pub(crate) wide_range: f64,
+    pub(crate) order_of: f64,
+    pub(crate) exponent_tolerance: f64,
+    pub(crate) linear_tolerance: f64,
+    pub(crate) saturated_exponent: f64,
+    pub(crate) near_affine: f64,
+    pub(crate) weak_exponent: f64,
+    pub(crate) onset_change: f64,
+    pub(crate) coincide_decades: f64,
+    pub(crate) collapse_factor: f64,
+    pub(crate) nns_level: f64,
+    pub(crate) finite_size_sigmas: f64,
+}
+
+/// A verdict is `robust` when it is the same with each threshold in turn scaled by these.
+pub const ROBUSTNESS_FACTORS: [f64; 2] = [0.8, 1.2];
+
+impl Thresholds {
+    pub(crate) const REGISTERED: Thresholds = Thresholds {
+        resolve_se: RESOLVE_SE,
+        wide_range: WIDE_RANGE,
+        order_of: ORDER_OF,
+        exponent_tolerance: EXPONENT_TOLERANCE,
+        linear_tolerance: LINEAR_TOLERANCE,
+        saturated_exponent: SATURATED_EXPONENT,
+        near_affine: NEAR_AFFINE,
+        weak_exponent: WEAK_EXPONENT,
+        onset_change: ONSET_CHANGE,
+        coincide_decades: COINCIDE_DECADES,
+        collapse_factor: COLLAPSE_FACTOR,
+        nns_level: NNS_LEVEL,
+        finite_size_sigmas: FINITE_SIZE_SIGMAS,
+    };
+
+    /// The registered thresholds with one of them scaled by each robustness factor in turn:
+    /// (its name, the factor, the thresholds).
+    pub(crate) fn perturbed() -> Vec<(&'static str, f64, Thresholds)> {
+        let mut out = Vec::new();
+        for f in ROBUSTNESS_FACTORS {
+            for i in 0..13 {
+                let mut t = Thresholds::REGISTERED;
+                let (name, x) = match i {
+                    0 => ("RESOLVE_SE", &mut t.resolve_se),
+                    1 => ("WIDE_RANGE", &mut t.wide_range),
+                    2 => ("ORDER_OF", &mut t.order_of),
+                    3 => ("EXPONENT_TOLERANCE", &mut t.exponent_tolerance),
+                    4 => ("LINEAR_TOLERANCE", &mut t.linear_tolerance),
+                    5 => ("SATURATED_EXPONENT", &mut t.saturated_exponent),
+                    6 => ("NEAR_AFFINE", &mut t.near_affine),
+                    7 => ("WEAK_EXPONENT", &mut t.weak_exponent),
+                    8 => ("ONSET_CHANGE", &mut t.onset_change),
+                    9 => ("COINCIDE_DECADES", &mut t.coincide_decades),
+                    10 => ("COLLAPSE_FACTOR", &mut t.collapse_factor),
+                    11 => ("NNS_LEVEL", &mut t.nns_level),
+                    _ => ("FINITE_SIZE_SIGMAS", &mut t.finite_size_sigmas),
+                };
+                *x *= f;
+                out.push((name, f, t));
+            }
+        }
+        out
+    }
+}
+
+/// Every claim judged with thresholds `t`: each registered reading, followed by its revised
+/// readings.
+fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
+    let d = Data::new(all, t);
     vec![
         claim1(&d),
         claim2(&d),
         claim3(&d),
+        claim3_revised(&d),
         claim4(&d),
         claim5(&d),
         claim6(&d),
         claim7(&d),
         claim8(&d),
+        claim8_revised(&d),
         claim9(&d),
+        claim9_revised(&d),
         claim10(&d),
+        claim10_revised(&d),
         claim11(&d),
         claim12(&d),
     ]
+}
+
+/// Judge every claim on the profile's series, and mark each verdict `robust` or `marginal`
+/// by judging it again with each threshold in turn scaled by [`ROBUSTNESS_FACTORS`].
+pub fn evaluate(all: &[Series]) -> Vec<Claim> {
+    let mut claims = judge(all, Thresholds::REGISTERED);
+    let others: Vec<(&str, f64, Vec<Claim>)> = Thresholds::perturbed()
+        .into_iter()
+        .map(|(name, f, t)| (name, f, judge(all, t)))
+        .collect();
+    for (i, c) in claims.iter_mut().enumerate() {
+        let flips: Vec<String> = others
+            .iter()
+            .filter(|o| o.2[i].verdict != c.verdict)
+            .map(|o| format!("{} with {} x {}", o.2[i].verdict.label(), o.0, o.1))
+            .collect();
+        c.robustness = if flips.is_empty() {
+            "robust".into()
+        } else {
+            format!("marginal: {}", flips.join(", "))
+        };
+    }
+    claims
 }
 
 #[cfg(test)]

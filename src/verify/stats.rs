@@ -59,11 +59,11 @@ pub(crate) fn exponents(p: &[(f64, f64)]) -> Vec<(f64, f64)> {
 }
 
 /// The largest strain up to which every local exponent from the start is within
-/// `EXPONENT_TOLERANCE * expected` of `expected` (None if the first one is not).
-pub(crate) fn power_law_range(p: &[(f64, f64)], expected: f64) -> Option<f64> {
+/// `tolerance * expected` of `expected` (None if the first one is not).
+pub(crate) fn power_law_range(p: &[(f64, f64)], expected: f64, tolerance: f64) -> Option<f64> {
     let mut end = None;
     for (x, e) in exponents(p) {
-        if (e - expected).abs() > EXPONENT_TOLERANCE * expected {
+        if (e - expected).abs() > tolerance * expected {
             break;
         }
         end = Some(x);

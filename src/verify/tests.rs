@@ -11,6 +11,7 @@ fn meta(density: f64, kappa: f64) -> SeriesMeta {
         length: 1.0,
         width: 3.0,
         target_density: density,
+        midpoints: 1,
         seeds: vec![1],
         measured_density: density,
         l_c: 1.0 / density,
@@ -53,6 +54,14 @@ fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> 
         .collect()
 }
 
+/// The registered reading of claim `id`.
+fn registered(claims: &[Claim], id: u32) -> &Claim {
+    claims
+        .iter()
+        .find(|c| c.id == id && c.reading == "registered")
+        .expect("every claim has its registered reading")
+}
+
 fn series<'a>(
     source: Source,
     key: &'a str,
@@ -64,6 +73,7 @@ fn series<'a>(
         key,
         meta,
         rows,
+        networks: &[],
     }
 }
 
@@ -105,7 +115,7 @@ fn crossings_power_laws_and_onsets_on_exact_curves() {
         .iter()
         .map(|&g| (g, g * g * (1.0 + (g / gc).powi(2))))
         .collect();
-    let end = power_law_range(&q, 2.0).unwrap();
+    let end = power_law_range(&q, 2.0, EXPONENT_TOLERANCE).unwrap();
     let ratio = gs[1] / gs[0];
     assert!(
         end <= gc / 3.0 * ratio && end >= gc / 3.0 / ratio,
@@ -148,8 +158,18 @@ fn an_even_normal_stress_passes_claims_1_and_11_and_a_large_odd_term_fails_them(
         ];
         let claims = evaluate(&all);
         let expect = Verdict::of(ok);
-        assert_eq!(claims[10].verdict, expect, "b {b}: {}", claims[10].measured);
-        assert_eq!(claims[0].verdict, expect, "b {b}: {}", claims[0].measured);
+        assert_eq!(
+            registered(&claims, 11).verdict,
+            expect,
+            "b {b}: {}",
+            registered(&claims, 11).measured
+        );
+        assert_eq!(
+            registered(&claims, 1).verdict,
+            expect,
+            "b {b}: {}",
+            registered(&claims, 1).measured
+        );
         let parts = mirror_parts(&all[0], &all[1]);
         assert!(parts.iter().all(|r| (r[4] - b * r[0]).abs() < 1e-15));
     }
@@ -178,7 +198,8 @@ fn peaks_that_grow_and_move_to_smaller_strain_pass_claim_6_and_reversed_ones_fai
         let all: Vec<Series> = (0..3)
             .map(|i| series(Source::Ratio, keys[i], &metas[i], &data[i]))
             .collect();
-        let c = &evaluate(&all)[5];
+        let claims = evaluate(&all);
+        let c = registered(&claims, 6);
         assert_eq!(c.verdict, expect, "{}", c.measured);
     }
 }
@@ -238,19 +259,20 @@ fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() 
         series(Source::Plus, "p", &m, &plus),
         series(Source::Minus, "m", &m, &minus),
     ];
-    assert_eq!(evaluate(&all)[10].verdict, Verdict::Fail);
+    assert_eq!(registered(&evaluate(&all), 11).verdict, Verdict::Fail);
     let keys = ["a", "b", "c", "d", "e", "f", "g", "h"];
     for (i, (p, n)) in pairs.iter().enumerate() {
         all.push(series(Source::SpreadPlus, keys[2 * i], &metas[i], p));
         all.push(series(Source::SpreadMinus, keys[2 * i + 1], &metas[i], n));
     }
-    let d = Data::new(&all);
+    let d = Data::new(&all, Thresholds::REGISTERED);
     assert!(
         (d.finite_size(&m) - 0.9).abs() < 1e-12,
         "{}",
         d.finite_size(&m)
     );
-    let c = &evaluate(&all)[10];
+    let claims = evaluate(&all);
+    let c = registered(&claims, 11);
     assert_eq!(c.verdict, Verdict::Pass, "{}", c.measured);
     assert!(c.measured.contains("rms over 4 seeds"), "{}", c.measured);
 }
@@ -322,7 +344,7 @@ fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
         series(Source::RatioDensity, "a", &metas[0], &series_rows[0]),
         series(Source::RatioDensity, "b", &metas[1], &series_rows[1]),
     ];
-    evaluate(&all).remove(9)
+    registered(&evaluate(&all), 10).clone()
 }
 
 #[test]
@@ -346,7 +368,7 @@ fn an_ordering_on_an_ensemble_passes_fails_or_is_unresolved_by_its_standard_erro
 #[test]
 fn the_finite_size_scale_of_an_ensemble_mean_shrinks_as_one_over_sqrt_n() {
     let all: Vec<Series> = Vec::new();
-    let d = Data::new(&all);
+    let d = Data::new(&all, Thresholds::REGISTERED);
     let one = meta(13.0, 1e-3);
     let four = SeriesMeta {
         seeds: vec![1, 2, 3, 4],
@@ -448,11 +470,11 @@ fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
         series(Source::Buckling, "panel-d-11", &metas[0], &short),
         series(Source::Buckling, "panel-d-20", &metas[1], &later),
     ];
-    let c = evaluate(&all).remove(9);
+    let c = registered(&evaluate(&all), 10).clone();
     assert_eq!(c.measured.matches("L/l_c 11").count(), 1, "{}", c.measured);
     assert!(c.measured.contains("1 hold"), "{}", c.measured);
     // And once among the +gamma series of claim 1 (the longer of the two).
-    let d = Data::new(&all);
+    let d = Data::new(&all, Thresholds::REGISTERED);
     let full = d.full();
     assert_eq!(full.len(), 2);
     assert!(full.iter().any(|s| s.key == "inset-11"));

@@ -3,6 +3,7 @@
 mod normal_stress;
 mod onset;
 mod ratio;
+mod revised;
 mod small_strain;
 
 pub(crate) use normal_stress::{claim1, claim11, claim2, claim3};
@@ -10,4 +11,5 @@ pub(crate) use onset::{claim10, claim12, claim8, claim9};
 pub(crate) use ratio::{claim6, claim7};
 #[cfg(test)]
 pub(crate) use ratio::{log_slope, log_slope_se};
+pub(crate) use revised::{claim10_revised, claim3_revised, claim8_revised, claim9_revised};
 pub(crate) use small_strain::{claim4, claim5};

@@ -117,7 +117,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
             in_range = false;
             continue;
         };
-        in_range &= (1.0 / ORDER_OF..=ORDER_OF).contains(&peak);
+        in_range &= (1.0 / d.t.order_of..=d.t.order_of).contains(&peak);
         parts.push(format!(
             "kappa {}: {} at gamma {}",
             k(s.meta.kappa),
@@ -154,7 +154,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
 
 pub(crate) fn claim3(d: &Data) -> Claim {
     let text = "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa";
-    let threshold = format!("each order between neighbouring kappa at every strain, beyond {RESOLVE_SE} standard errors of the ensemble means (|sigma_N|: where the mean sigma_N < 0 at every kappa; positive values are the finite-size term of claims 1 and 11)");
+    let threshold = format!("each order between neighbouring kappa at every strain, beyond {RESOLVE_SE} standard errors of the ensemble means (|sigma_N|: where the mean sigma_N < 0 at every kappa; positive values are the finite-size term of claims 1 and 11); the kappa of one density are the same networks, so the standard error is that of the per-network differences");
     let j = Judge {
         id: 3,
         claim: text,
@@ -165,40 +165,24 @@ pub(crate) fn claim3(d: &Data) -> Claim {
     if curves.len() < 2 {
         return j.no_data("fig2 has fewer than two kappa");
     }
-    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
-    let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
+    let orders = kappa_orders(d, &curves);
     let (mut ts, mut tn) = (Tally::default(), Tally::default());
     let (mut s_strains, mut n_strains) = (0, 0);
     let mut n_fail: Vec<f64> = Vec::new();
     let mut s_fail: Vec<f64> = Vec::new();
-    for i in 0..n {
-        let gamma = curves[0].rows[i].gamma;
-        let ss: Option<Vec<Estimate>> = curves
-            .iter()
-            .map(|s| Estimate::of(&s.rows[i], cs))
-            .collect();
-        let sn: Option<Vec<Estimate>> = curves
-            .iter()
-            .map(|s| Estimate::of(&s.rows[i], cn))
-            .collect();
-        if let Some(ss) = ss {
+    for o in &orders {
+        if let Some(v) = &o.shear {
             s_strains += 1;
-            let before = ts.opposite;
-            for w in ss.windows(2) {
-                ts.add(below(w[0], w[1]));
-            }
-            if ts.opposite > before {
-                s_fail.push(gamma);
+            v.iter().for_each(|&x| ts.add(x));
+            if v.contains(&Outcome::Opposite) {
+                s_fail.push(o.gamma);
             }
         }
-        if let Some(sn) = sn.filter(|v| v.iter().all(|x| x.mean < 0.0)) {
+        if let Some(v) = &o.normal {
             n_strains += 1;
-            let before = tn.opposite;
-            for w in sn.windows(2) {
-                tn.add(below(w[1].abs(), w[0].abs()));
-            }
-            if tn.opposite > before {
-                n_fail.push(gamma);
+            v.iter().for_each(|&x| tn.add(x));
+            if v.contains(&Outcome::Opposite) {
+                n_fail.push(o.gamma);
             }
         }
     }
@@ -232,6 +216,63 @@ pub(crate) fn claim3(d: &Data) -> Claim {
             ("|sigma_N| decreasing with kappa", part(&tn, n_strains)),
         ],
     )
+}
+
+/// The orders of claim 3 at one strain, between neighbouring kappa (in the order of the
+/// curves): sigma_S increasing with kappa, and |sigma_N| decreasing where the mean sigma_N
+/// is negative at every kappa (None where a curve has no value, or sigma_N is not negative).
+pub(crate) struct KappaOrders {
+    pub(crate) gamma: f64,
+    pub(crate) shear: Option<Vec<Outcome>>,
+    pub(crate) normal: Option<Vec<Outcome>>,
+}
+
+/// Claim 3's orders at every strain of the curves. The kappa of one density are the same
+/// networks: compared network by network (`below_paired`).
+pub(crate) fn kappa_orders(d: &Data, curves: &[&Series]) -> Vec<KappaOrders> {
+    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
+    let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
+    let z = d.t.resolve_se;
+    (0..n)
+        .map(|i| {
+            let means = |c: usize| -> Option<Vec<Estimate>> {
+                curves.iter().map(|s| Estimate::of(&s.rows[i], c)).collect()
+            };
+            let each = |c: usize, f: fn(f64) -> f64| -> Vec<PerNetwork> {
+                curves
+                    .iter()
+                    .map(|s| {
+                        per_network(s, i, c)
+                            .into_iter()
+                            .map(|(n, x)| (n, f(x)))
+                            .collect()
+                    })
+                    .collect()
+            };
+            let shear = means(cs).map(|m| {
+                let per = each(cs, |x| x);
+                (1..m.len())
+                    .map(|j| below_paired(&per[j - 1], &per[j], (m[j - 1], m[j]), z))
+                    .collect()
+            });
+            let normal = means(cn)
+                .filter(|v| v.iter().all(|x| x.mean < 0.0))
+                .map(|m| {
+                    let per = each(cn, f64::abs);
+                    (1..m.len())
+                        .map(|j| {
+                            let pair = (m[j].abs(), m[j - 1].abs());
+                            below_paired(&per[j], &per[j - 1], pair, z)
+                        })
+                        .collect()
+                });
+            KappaOrders {
+                gamma: curves[0].rows[i].gamma,
+                shear,
+                normal,
+            }
+        })
+        .collect()
 }
 
 pub(crate) fn claim11(d: &Data) -> Claim {

@@ -7,8 +7,8 @@ pub(crate) fn claim8(d: &Data) -> Claim {
     let text = "B starts at 1 and falls where K/G_AFF starts to rise: the onset of nonlinearity coincides with buckling";
     let threshold = format!(
         "B = 1 at the first strain (its normalization); the strain where B has fallen by {:.0} % within {COINCIDE_DECADES} decade of the strain where K has left G0 by {:.0} %, for every kappa",
-        100.0 * ONSET_CHANGE,
-        100.0 * ONSET_CHANGE
+        100.0 * d.t.onset_change,
+        100.0 * d.t.onset_change
     );
     let j = Judge {
         id: 8,
@@ -27,48 +27,24 @@ pub(crate) fn claim8(d: &Data) -> Claim {
         let kk = points(s, "k");
         let b_first = b.first().map(|p| p.1);
         ok &= b_first.is_some_and(|v| (v - 1.0).abs() < 1e-9);
-        let gb = first_crossing(&b, 1.0 - ONSET_CHANGE, false);
+        let gb = first_crossing(&b, 1.0 - d.t.onset_change, false);
         let gk = s.meta.g0_mean.and_then(|g0| {
             let dev: Vec<(f64, f64)> = kk.iter().map(|&(x, y)| (x, (y / g0 - 1.0).abs())).collect();
-            first_crossing(&dev, ONSET_CHANGE, true)
+            first_crossing(&dev, d.t.onset_change, true)
         });
         let sep = match (gb, gk) {
             (Some(a), Some(b)) => Some((a / b).log10()),
             _ => None,
         };
-        ok &= sep.is_some_and(|x| x.abs() <= COINCIDE_DECADES);
-        // The separation's standard error, in decades, from those of the two onsets (in
-        // ln gamma, as claim 10's), added in quadrature as if independent: B and K come from
-        // the same networks, so this is a rough scale. K's deviation |K/G0 - 1| takes the
-        // error of K alone, se(K)/G0.
-        let rows = |name: &str, scale: f64, f: &dyn Fn(f64) -> f64| -> Vec<(f64, Estimate)> {
-            let c = col(name);
-            s.rows
-                .iter()
-                .filter_map(|r| {
-                    let e = Estimate::of(r, c)?;
-                    let se = e.se.map(|x| x * scale);
-                    Some((
-                        r.gamma,
-                        Estimate {
-                            mean: f(e.mean),
-                            se,
-                            ..e
-                        },
-                    ))
-                })
-                .collect()
-        };
-        let se_b =
-            crossing(&rows("b", 1.0, &|v| v), 1.0 - ONSET_CHANGE, false).and_then(|c| c.0.se);
-        let se_k = s.meta.g0_mean.and_then(|g0| {
-            let dev = rows("k", 1.0 / g0, &|v| (v / g0 - 1.0).abs());
-            crossing(&dev, ONSET_CHANGE, true).and_then(|c| c.0.se)
-        });
-        let se = match (se_b, se_k) {
-            (Some(a), Some(b)) => Some(a.hypot(b) / std::f64::consts::LN_10),
-            _ => None,
-        };
+        ok &= sep.is_some_and(|x| x.abs() <= d.t.coincide_decades);
+        // The separation's standard error, in decades: that of the mean of the per-network
+        // separations (B and K are measured on the same networks).
+        let se = estimate_of(&differences(
+            &k_onsets(s, d.t.onset_change),
+            &b_onsets(s, d.t.onset_change),
+        ))
+        .and_then(|e| e.se)
+        .map(|e| e / std::f64::consts::LN_10);
         parts.push(format!(
             "kappa {}: B at {}, K at {}{}",
             k(s.meta.kappa),
@@ -91,6 +67,86 @@ pub(crate) fn claim8(d: &Data) -> Claim {
     )
 }
 
+/// One of claim 9's collapses as judged: its verdict and "name: spread x before, y after".
+pub(crate) struct Collapse {
+    pub(crate) pass: bool,
+    pub(crate) text: String,
+}
+
+/// Claim 9's three collapses (`kap`: one density's kappa; `dens`: one kappa's densities).
+pub(crate) fn collapses(d: &Data, kap: &[&Series], dens: &[&Series]) -> Vec<Collapse> {
+    let curves = |set: &[&Series], x: &str, y: &str| -> Vec<Vec<(f64, f64)>> {
+        set.iter().map(|s| xy(s, x, y)).collect()
+    };
+    let cases = [
+        (
+            "-sigma_N/sigma_S vs sigma_S/kappa",
+            kap,
+            "sigma_s_over_kappa",
+            "neg_ratio",
+        ),
+        ("B vs sigma_S/kappa", kap, "sigma_s_over_kappa", "b"),
+        ("B vs sigma_S l_c^3", dens, "sigma_s_lc3", "b"),
+    ];
+    cases
+        .into_iter()
+        .map(|(name, set, x, y)| {
+            let before = spread(&curves(set, "sigma_s", y));
+            let after = spread(&curves(set, x, y));
+            let pass = match (before, after) {
+                (Some(b), Some(a)) => a <= d.t.collapse_factor * b,
+                // No common range of sigma_S at all: any overlap after rescaling with a small
+                // spread is a collapse; judge the spread after alone against the factor.
+                (None, Some(a)) => a <= d.t.collapse_factor,
+                _ => false,
+            };
+            let text = format!(
+                "{name}: spread {} before, {} after",
+                before.map_or("no overlap".into(), |b| format!("{b:.3}")),
+                after.map_or("no overlap".into(), |a| format!("{a:.3}"))
+            );
+            Collapse { pass, text }
+        })
+        .collect()
+}
+
+/// Each network's onset of buckling: B has fallen by `change` (ln gamma, by seed).
+pub(crate) fn b_onsets(s: &Series, change: f64) -> PerNetwork {
+    let c = col("b");
+    network_crossings(s, &|_, r| r.values[c], 1.0 - change, false)
+}
+
+/// Each network's onset of nonlinearity: K has left that network's G0 (its G at the first
+/// strain) by `change`.
+pub(crate) fn k_onsets(s: &Series, change: f64) -> PerNetwork {
+    let (ck, cg) = (col("k"), col("g"));
+    let dev = |n: &crate::collapse::networks::NetworkRows, r: &crate::collapse::ObsRow| {
+        let g0 = n.rows.first()?.values[cg]?;
+        Some((r.values[ck]? / g0 - 1.0).abs())
+    };
+    network_crossings(s, &dev, change, true)
+}
+
+/// The onset of negative normal stress of a point: where the ensemble mean of
+/// -sigma_N/sigma_S first reaches `level` (ln gamma; `true`: at the first strain, censored),
+/// with the standard error of the mean of the per-network onsets.
+pub(crate) fn ratio_onset(s: &Series, level: f64) -> Option<(Estimate, bool)> {
+    let (mean, censored) = crossing_estimate(s, "neg_ratio", level)?;
+    let c = col("neg_ratio");
+    let per = network_crossings(s, &|_, r| r.values[c], level, true);
+    Some(match estimate_of(&per) {
+        Some(e) => (
+            Estimate {
+                se: e.se,
+                n: e.n,
+                ..mean
+            },
+            censored,
+        ),
+        None => (mean, censored),
+    })
+}
+
 pub(crate) fn claim9(d: &Data) -> Claim {
     let text = "-sigma_N/sigma_S and B collapse against sigma_S/kappa across kappa; B collapses against sigma_S l_c^3 across densities";
     let threshold = format!(
@@ -107,53 +163,19 @@ pub(crate) fn claim9(d: &Data) -> Claim {
     if kap.len() < 2 || dens.len() < 2 {
         return j.no_data("fig3 not declared");
     }
-    let curves = |set: &[&Series], x: &str, y: &str| -> Vec<Vec<(f64, f64)>> {
-        set.iter().map(|s| xy(s, x, y)).collect()
-    };
-    let cases = [
-        (
-            "-sigma_N/sigma_S vs sigma_S/kappa",
-            &kap,
-            "sigma_s_over_kappa",
-            "neg_ratio",
-        ),
-        ("B vs sigma_S/kappa", &kap, "sigma_s_over_kappa", "b"),
-        ("B vs sigma_S l_c^3", &dens, "sigma_s_lc3", "b"),
-    ];
     let mut ok = true;
     let mut parts = Vec::new();
-    for (name, set, x, y) in cases {
-        let before = spread(&curves(set, "sigma_s", y));
-        let after = spread(&curves(set, x, y));
-        let pass = match (before, after) {
-            (Some(b), Some(a)) => a <= COLLAPSE_FACTOR * b,
-            // No common range of sigma_S at all: any overlap after rescaling with a small
-            // spread is a collapse; judge the spread after alone against the factor.
-            (None, Some(a)) => a <= COLLAPSE_FACTOR,
-            _ => false,
-        };
-        ok &= pass;
-        parts.push(format!(
-            "{name}: spread {} before, {} after",
-            before.map_or("no overlap".into(), |b| format!("{b:.3}")),
-            after.map_or("no overlap".into(), |a| format!("{a:.3}"))
-        ));
+    for c in collapses(d, &kap, &dens) {
+        ok &= c.pass;
+        parts.push(c.text);
     }
     let n = networks_per_point(&[kap.as_slice(), dens.as_slice()].concat());
     j.verdict(format!("{n}: {}", parts.join("; ")), ok)
 }
 
-pub(crate) fn claim10(d: &Data) -> Claim {
-    let text = "The strain at which negative normal stress sets in increases with density";
-    let threshold = format!(
-        "the strain where -sigma_N/sigma_S first reaches {NNS_LEVEL} (of the ensemble mean; its standard error from those of the two bracketing values through the slope) increases from each density to the next, at one kappa, beyond {RESOLVE_SE} standard errors"
-    );
-    let j = Judge {
-        id: 10,
-        claim: text,
-        threshold,
-        sources: "fig5.svg fig5.csv fig3.csv",
-    };
+/// The points of claim 10: one kappa's densities (Fig. 5's inset and Fig. 3 d), each once,
+/// by density.
+pub(crate) fn onset_densities<'a>(d: &Data<'a>) -> Vec<&'a Series<'a>> {
     let mut set: Vec<&Series> = d.of(Source::RatioDensity);
     set.extend(d.of(Source::Buckling));
     let kappa = set.first().map(|s| s.meta.kappa);
@@ -161,22 +183,33 @@ pub(crate) fn claim10(d: &Data) -> Claim {
     // A density in both figures is one point (its networks), however far each draws it.
     let mut set = once_per_point(set);
     set.sort_by(|a, b| a.meta.target_density.total_cmp(&b.meta.target_density));
+    set
+}
+
+pub(crate) fn claim10(d: &Data) -> Claim {
+    let text = "The strain at which negative normal stress sets in increases with density";
+    let threshold = format!(
+        "the strain where -sigma_N/sigma_S first reaches {NNS_LEVEL} (of the ensemble mean; its standard error that of the mean of the per-network onsets) increases from each density to the next, at one kappa, beyond {RESOLVE_SE} standard errors (the densities are independent networks)"
+    );
+    let j = Judge {
+        id: 10,
+        claim: text,
+        threshold,
+        sources: "fig5.svg fig5.csv fig3.csv",
+    };
+    let set = onset_densities(d);
+    let kappa = set.first().map(|s| s.meta.kappa);
     if set.len() < 2 {
         return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
     }
     let onsets: Vec<(f64, Option<(Estimate, bool)>)> = set
         .iter()
-        .map(|s| {
-            (
-                s.meta.target_density,
-                crossing_estimate(s, "neg_ratio", NNS_LEVEL),
-            )
-        })
+        .map(|s| (s.meta.target_density, ratio_onset(s, d.t.nns_level)))
         .collect();
     let mut order = Tally::default();
     for w in onsets.windows(2) {
         match (w[0].1, w[1].1) {
-            (Some((a, _)), Some((b, _))) => order.add(below(a, b)),
+            (Some((a, _)), Some((b, _))) => order.add(below(a, b, d.t.resolve_se)),
             // A density that never reaches the level cannot show the order.
             _ => order.add(Outcome::Opposite),
         }
@@ -255,6 +288,6 @@ pub(crate) fn claim12(d: &Data) -> Claim {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    let ok = matches!((before, after), (Some(b), Some(a)) if a <= COLLAPSE_FACTOR * b);
+    let ok = matches!((before, after), (Some(b), Some(a)) if a <= d.t.collapse_factor * b);
     j.verdict(measured, ok)
 }

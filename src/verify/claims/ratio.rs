@@ -140,6 +140,6 @@ pub(crate) fn claim7(d: &Data) -> Claim {
                 g(gp)
             ))
         ),
-        slope.abs() < WEAK_EXPONENT,
+        slope.abs() < d.t.weak_exponent,
     )
 }

@@ -63,7 +63,7 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             .windows(2)
             .all(|w| matches!((w[0], w[1]), (Some(a), Some(b)) if a > b));
         let top = point(dens, kappas[kappas.len() - 1]);
-        saturated &= top.is_some_and(|(r, f)| f < SATURATED_EXPONENT && r >= NEAR_AFFINE);
+        saturated &= top.is_some_and(|(r, f)| f < d.t.saturated_exponent && r >= d.t.near_affine);
         per_density.push(format!(
             "L/l_c {dens}: {} to {} (G0/G_AFF {})",
             f[0].map_or("-".into(), |x| format!("{x:.3}")),
@@ -71,8 +71,8 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             top.map_or("-".into(), |(r, _)| format!("{r:.3}"))
         ));
     }
-    let linear =
-        point(densities[0], kappas[0]).is_some_and(|(_, f)| (f - 1.0).abs() <= LINEAR_TOLERANCE);
+    let linear = point(densities[0], kappas[0])
+        .is_some_and(|(_, f)| (f - 1.0).abs() <= d.t.linear_tolerance);
     let mut by_density = Tally::default();
     for &kap in &kappas {
         let r: Vec<Option<Estimate>> = densities
@@ -81,7 +81,7 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             .collect();
         for w in r.windows(2) {
             match (w[0], w[1]) {
-                (Some(a), Some(b)) => by_density.add(below(a, b)),
+                (Some(a), Some(b)) => by_density.add(below(a, b, d.t.resolve_se)),
                 // A point without G0 cannot show the order.
                 _ => by_density.add(Outcome::Opposite),
             }
@@ -119,8 +119,8 @@ pub(crate) fn claim5(d: &Data) -> Claim {
     let text = "For stiff filaments sigma_N ~ gamma^2 (so ~ sigma_S^2) over a wide initial range while sigma_S ~ gamma; the quadratic range shrinks as kappa decreases";
     let threshold = format!(
         "local exponent of the even part of sigma_N within 2 +/- {} and of sigma_S within 1 +/- {} from the first strain; for the stiffest kappa both over at least a decade of strain ({WIDE_RANGE}x); the end of the quadratic range non-increasing as kappa decreases (ranges of fewer than {RESOLVED_POINTS} strains count as unresolved, equal), and lower at the softest than at the stiffest",
-        2.0 * EXPONENT_TOLERANCE,
-        EXPONENT_TOLERANCE
+        2.0 * d.t.exponent_tolerance,
+        d.t.exponent_tolerance
     );
     let j = Judge {
         id: 5,
@@ -141,13 +141,13 @@ pub(crate) fn claim5(d: &Data) -> Claim {
         ends.push((
             *kap,
             start,
-            power_law_range(&even, 2.0),
-            power_law_range(&odd_s, 1.0),
+            power_law_range(&even, 2.0, d.t.exponent_tolerance),
+            power_law_range(&odd_s, 1.0, d.t.exponent_tolerance),
         ));
     }
     // Stiffest last (mirrors sorted by kappa ascending).
     let (_, start, q_stiff, l_stiff) = ends[ends.len() - 1];
-    let wide = |e: Option<f64>| e.is_some_and(|e| e >= WIDE_RANGE * start);
+    let wide = |e: Option<f64>| e.is_some_and(|e| e >= d.t.wide_range * start);
     // A range of fewer than RESOLVED_POINTS strains is not resolved: such ends compare as equal
     // (the floor), so the trend is judged on resolved ranges, not on grid noise.
     let floor = ms[0]
