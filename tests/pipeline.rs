@@ -325,6 +325,14 @@ fn bad_configurations_are_refused_naming_the_key() {
     );
     let e = refused(&TINY.replace("width = 2.0", "width = \"wide\""));
     assert!(e.contains("width"), "{e}");
+    // A scene's window must end on the profile's grid (here 1e-3 to 0.1).
+    for bad in ["5.0", "1e-6"] {
+        let e = refused(&buckling_to(&format!("buckling_gamma_max = {bad}\n")));
+        assert!(
+            e.contains("fig3.buckling_gamma_max") && e.contains("gamma_max = 1e-1"),
+            "{e}"
+        );
+    }
     let e = refused(&TINY.replace("gamma = 0.1", "gamma = 0.05"));
     assert!(e.contains("fig1.gamma") && e.contains("save_states"), "{e}");
     let e = refused(&TINY.replace("solver = \"newton\"", "solver = \"magic\""));

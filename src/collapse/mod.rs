@@ -330,8 +330,11 @@ pub(crate) fn obs_row(
     };
     let mut values = [None; OBSERVABLES.len()];
     for (c, slot) in values.iter_mut().enumerate() {
-        *slot = parse_opt(&rec[at + 2 + c], &format!("line {line}, {}", OBSERVABLES[c]))
-            .map_err(|m| table_err(path, m))?;
+        *slot = parse_opt(
+            &rec[at + 2 + c],
+            &format!("line {line}, {}", OBSERVABLES[c]),
+        )
+        .map_err(|m| table_err(path, m))?;
     }
     Ok(ObsRow {
         gamma,

@@ -189,6 +189,7 @@ impl Profile {
             length: self.length,
             seeds: self.seeds.clone(),
             save_states: self.shear.save_states.clone(),
+            grid: (self.shear.gamma_min, self.shear.gamma_max),
         }
     }
 

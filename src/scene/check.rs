@@ -15,6 +15,19 @@ pub fn positive(key: String, v: f64) -> Result<(), Refusal> {
     }
 }
 
+/// The last strain of a window: on the profile's grid, from its first strain to its last.
+pub fn window_end(key: String, v: f64, (lo, hi): (f64, f64)) -> Result<(), Refusal> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(refuse(
+            key,
+            &format!("a strain on the profile's grid, from shear.gamma_min = {lo:e} to shear.gamma_max = {hi:e}"),
+            v,
+        ))
+    }
+}
+
 pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
     if v.is_empty() {
         return Err(refuse(key, "a non-empty list", v));

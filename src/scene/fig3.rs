@@ -2,7 +2,7 @@
 //! kappa; inset of (a) G0/G_AFF against kappa for several densities; (d) B at one kappa for
 //! several densities.
 
-use super::check::{densities, density, length, positive, positives};
+use super::check::{densities, density, length, positive, positives, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -34,7 +34,7 @@ pub struct Fig3 {
     pub buckling_gamma_max: Option<f64>,
 }
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig3 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
     positives(format!("{at}.kappas"), &x.kappas)?;
@@ -45,7 +45,7 @@ fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refus
     densities(format!("{at}.buckling_densities"), &x.buckling_densities)?;
     length(format!("{at}.buckling_length"), x.buckling_length)?;
     if let Some(g) = x.buckling_gamma_max {
-        positive(format!("{at}.buckling_gamma_max"), g)?;
+        window_end(format!("{at}.buckling_gamma_max"), g, ctx.grid)?;
     }
     Ok(Box::new(x))
 }

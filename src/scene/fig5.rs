@@ -1,7 +1,7 @@
 //! Fig. 5: -sigma_N/sigma_S against gamma, one density, several kappa; inset at one kappa for
 //! several densities.
 
-use super::check::{densities, density, length, positive, positives};
+use super::check::{densities, density, length, positive, positives, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -30,7 +30,7 @@ pub struct Fig5 {
     pub inset_gamma_max: Option<f64>,
 }
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig5 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
     positives(format!("{at}.kappas"), &x.kappas)?;
@@ -39,7 +39,7 @@ fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refus
     densities(format!("{at}.inset_densities"), &x.inset_densities)?;
     length(format!("{at}.inset_length"), x.inset_length)?;
     if let Some(g) = x.inset_gamma_max {
-        positive(format!("{at}.inset_gamma_max"), g)?;
+        window_end(format!("{at}.inset_gamma_max"), g, ctx.grid)?;
     }
     Ok(Box::new(x))
 }

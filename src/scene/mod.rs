@@ -178,6 +178,8 @@ pub struct Context {
     pub seeds: Vec<u64>,
     /// Strains at which the full runs keep node positions.
     pub save_states: Vec<f64>,
+    /// The first and last strain of the profile's grid (a window must end within them).
+    pub grid: (f64, f64),
 }
 
 /// One built input of a scene, in the order of its needs.
