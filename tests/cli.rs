@@ -115,7 +115,8 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         manifests: vec![None; plan.tasks.len()],
         seconds: 0.0,
     };
-    let m = mikado::pipeline::audit::AuditManifest::new("quick", profile, &plan, &outcome);
+    let store = mikado::pipeline::store::Store::new(dir.join("no-cache"));
+    let m = mikado::pipeline::audit::AuditManifest::new("quick", profile, &plan, &outcome, &store);
     let path = dir.join("audit.toml");
     std::fs::write(&path, toml::to_string(&m).unwrap()).unwrap();
     let p = path.to_str().unwrap();

@@ -205,6 +205,30 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     for l in &lines {
         assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
     }
+    // An auditor without the original cache (a fresh clone): the runs, whose files record
+    // wall-clock seconds, are judged by the manifest's timing-free hashes and pass.
+    let fresh = Store::new(scratch("audit-fresh"));
+    let lines = audit(&manifest, Some("fig2"), None, &fresh, None, 2, &quiet).unwrap();
+    assert!(lines.iter().any(|l| l.stage == "shear"), "{lines:?}");
+    for l in &lines {
+        assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
+    }
+    // ... and a run whose timing-free content the manifest does not have fails.
+    let mut edited = manifest.clone();
+    let run = edited
+        .artifacts
+        .iter_mut()
+        .find(|e| e.stage == "shear")
+        .unwrap();
+    run.content.insert("run.csv".into(), "0".repeat(64));
+    let lines = audit(&edited, Some("fig2"), None, &fresh, None, 2, &quiet).unwrap();
+    assert!(
+        lines
+            .iter()
+            .any(|l| !l.matched && l.detail.contains("beyond its timing fields")),
+        "{lines:?}"
+    );
+    let _ = std::fs::remove_dir_all(&fresh.root);
     // A manifest whose recorded hash is wrong is reported, not passed.
     let mut forged = manifest.clone();
     let e = forged

@@ -20,6 +20,11 @@ pub struct AuditEntry {
     pub params: String,
     pub summary: String,
     pub outputs: BTreeMap<String, String>,
+    /// For each output that records wall-clock times: the sha256 of its content with those
+    /// fields blanked (`timing_free_sha256`), so that an auditor without the original cache
+    /// can tell a recomputation that differs in its timings alone.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub content: BTreeMap<String, String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -34,13 +39,29 @@ pub struct AuditManifest {
 }
 
 impl AuditManifest {
-    pub fn new(name: &str, profile: &Profile, plan: &Plan, outcome: &Outcome) -> Self {
+    /// The manifest of `outcome`, whose artifacts are in `store`.
+    pub fn new(
+        name: &str,
+        profile: &Profile,
+        plan: &Plan,
+        outcome: &Outcome,
+        store: &Store,
+    ) -> Self {
         let artifacts = plan
             .tasks
             .iter()
             .zip(&outcome.manifests)
             .filter_map(|(t, m)| {
                 let m = m.as_ref()?;
+                let dir = store.dir(t.stage.name(), &m.key);
+                let content = m
+                    .outputs
+                    .keys()
+                    .filter_map(|f| {
+                        let text = std::fs::read_to_string(dir.join(f)).ok()?;
+                        Some((f.clone(), timing_free_sha256(f, &text)?))
+                    })
+                    .collect();
                 Some(AuditEntry {
                     stage: t.stage.name().to_string(),
                     key: t.key.clone(),
@@ -49,6 +70,7 @@ impl AuditManifest {
                     params: t.params.clone(),
                     summary: m.summary.clone(),
                     outputs: m.outputs.clone(),
+                    content,
                 })
             })
             .collect();
@@ -136,6 +158,64 @@ pub struct AuditLine {
 /// columns and TOML keys of these names (`seconds` of a run's steps in run.csv, of the
 /// benchmark rows in bench.csv and fig6_seconds.csv, and their sums in run.toml).
 pub const TIMING_FIELDS: [&str; 1] = ["seconds"];
+
+/// The sha256 of a CSV or TOML file's content with its wall-clock fields (`TIMING_FIELDS`)
+/// blanked: CSV cells of those columns emptied, TOML keys of those names removed at any
+/// depth. None where the file has no such field (its own sha256 then says everything).
+pub fn timing_free_sha256(name: &str, text: &str) -> Option<String> {
+    let canonical = if name.ends_with(".csv") {
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(text.as_bytes());
+        let mut records = r.records();
+        let header = records.next()?.ok()?;
+        let timing: Vec<usize> = (0..header.len())
+            .filter(|&i| is_timing_column(&header[i]))
+            .collect();
+        if timing.is_empty() {
+            return None;
+        }
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(&header).ok()?;
+        for rec in records {
+            let rec = rec.ok()?;
+            let cells: Vec<&str> = (0..rec.len())
+                .map(|i| if timing.contains(&i) { "" } else { &rec[i] })
+                .collect();
+            w.write_record(&cells).ok()?;
+        }
+        w.into_inner().ok()?
+    } else if name.ends_with(".toml") {
+        fn strip(v: &mut toml::Value) -> bool {
+            let mut any = false;
+            match v {
+                toml::Value::Table(t) => {
+                    let before = t.len();
+                    t.retain(|k, _| !is_timing_column(k));
+                    any |= t.len() != before;
+                    for (_, x) in t.iter_mut() {
+                        any |= strip(x);
+                    }
+                }
+                toml::Value::Array(a) => {
+                    for x in a {
+                        any |= strip(x);
+                    }
+                }
+                _ => {}
+            }
+            any
+        }
+        let mut v: toml::Value = toml::from_str(text).ok()?;
+        if !strip(&mut v) {
+            return None;
+        }
+        toml::to_string(&v).ok()?.into_bytes()
+    } else {
+        return None;
+    };
+    Some(crate::hash::sha256_hex(&canonical))
+}
 
 /// Whether a CSV column or TOML key holds a wall-clock time (`TIMING_FIELDS`).
 pub fn is_timing_column(name: &str) -> bool {
@@ -357,6 +437,20 @@ pub fn audit(
                                     only_timing = false;
                                     diffs.push(format!("{file}: differs ({e})"));
                                 }
+                            }
+                        }
+                        // No cached copy to compare field by field (an auditor's fresh
+                        // clone): the manifest's timing-free hash decides.
+                        (None, Some(b), _) if entry.content.contains_key(file) => {
+                            if timing_free_sha256(file, &b).as_ref() == entry.content.get(file) {
+                                diffs.push(format!(
+                                    "{file}: only timing fields differ (the content without them has the manifest's hash)"
+                                ));
+                            } else {
+                                only_timing = false;
+                                diffs.push(format!(
+                                    "{file}: differs from the manifest beyond its timing fields"
+                                ));
                             }
                         }
                         _ => {

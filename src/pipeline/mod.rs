@@ -385,7 +385,7 @@ pub fn publish(
     for (tmp, dest) in &staged {
         std::fs::rename(tmp, dest).map_err(ctx(&dest.display().to_string()))?;
     }
-    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome);
+    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
     let path = out.join("audit.toml");
     write_toml(&path, &manifest).map_err(|e| e.to_string())?;
     Ok(path)
