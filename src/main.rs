@@ -296,6 +296,12 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     let work = check_work(args, &plan)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    mikado::pipeline::check_publish(&args.profile, &profile, &plan, &out)
+        .map_err(anyhow::Error::msg)?;
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     eprintln!(
@@ -316,10 +322,6 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
             eprintln!("{m}");
         }
     });
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
     for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
         if let Fate::Failed(e) = f {
             eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);

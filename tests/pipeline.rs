@@ -842,3 +842,56 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
     assert!(close(status.total_seconds(), shear_total + others));
     let _ = std::fs::remove_dir_all(&store.root);
 }
+
+#[test]
+fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_refused() {
+    let dir = scratch("merge");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let (cache, out) = (dir.join("cache"), dir.join("figures"));
+    for fig in ["fig2", "fig1"] {
+        let o = mikado_run(&config, &cache, &out, &["--figure", fig])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // Both figures stay audited, each artifact listed once.
+    let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    assert!(m.figures.contains(&"fig1".to_string()) && m.figures.contains(&"fig2".to_string()));
+    let mut keys: Vec<&str> = m.artifacts.iter().map(|a| a.key.as_str()).collect();
+    let n = keys.len();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), n);
+    let published = check_published(&m, &out, None);
+    for fig in ["fig1", "fig2"] {
+        assert!(
+            published.iter().any(|l| l.label == fig && l.matched),
+            "{published:?}"
+        );
+    }
+    // A one-figure artifact is the whole profile's: the full run finds fig2's cached.
+    let (_, whole) = plan_of(TINY, &[]);
+    let (_, part) = plan_of(TINY, &["fig2"]);
+    assert!(part
+        .tasks
+        .iter()
+        .all(|t| whole.tasks.iter().any(|w| w.key == t.key)));
+    // Another configuration of the profile, one figure: refused before computing, naming
+    // the figures it would leave unaudited.
+    std::fs::write(
+        &config,
+        TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]"),
+    )
+    .unwrap();
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("fig1") && e.contains("--out"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -86,6 +86,35 @@ impl AuditManifest {
     pub fn load(path: &Path) -> Result<Self, crate::hash::FileError> {
         crate::hash::read_toml(path)
     }
+
+    /// This manifest with `new` published over it: where both describe the same profile and
+    /// configuration, the figures of both (each artifact once, `new`'s entry where both have
+    /// it); otherwise `new` alone (`check_publish` refuses a run that would so leave
+    /// figures unaudited).
+    pub fn merged(self, new: AuditManifest) -> AuditManifest {
+        if self.profile != new.profile || self.config != new.config {
+            return new;
+        }
+        let mut figures = self.figures;
+        for f in &new.figures {
+            if !figures.contains(f) {
+                figures.push(f.clone());
+            }
+        }
+        let fresh: std::collections::BTreeSet<&str> =
+            new.artifacts.iter().map(|a| a.key.as_str()).collect();
+        let mut artifacts: Vec<AuditEntry> = self
+            .artifacts
+            .into_iter()
+            .filter(|a| !fresh.contains(a.key.as_str()))
+            .collect();
+        artifacts.extend(new.artifacts);
+        AuditManifest {
+            figures,
+            artifacts,
+            ..new
+        }
+    }
 }
 
 /// The largest difference between two CSV files of the same shape: per column name, the

@@ -387,6 +387,45 @@ pub fn publish(
     }
     let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
     let path = out.join("audit.toml");
+    let manifest = match audit::AuditManifest::load(&path) {
+        // The figures published before (by another run of the same profile) stay audited.
+        Ok(old) => old.merged(manifest),
+        Err(_) => manifest,
+    };
     write_toml(&path, &manifest).map_err(|e| e.to_string())?;
     Ok(path)
+}
+
+/// Whether publishing `plan` into `out` would leave figures there unaudited: an audit
+/// manifest of the same profile with another configuration (or another profile) lists
+/// figures this plan does not redraw. Checked before computing anything.
+pub fn check_publish(
+    profile_name: &str,
+    profile: &Profile,
+    plan: &Plan,
+    out: &Path,
+) -> Result<(), String> {
+    let path = out.join("audit.toml");
+    let Ok(old) = audit::AuditManifest::load(&path) else {
+        return Ok(());
+    };
+    if old.profile == profile_name && &old.config == profile {
+        return Ok(());
+    }
+    let left: Vec<&str> = old
+        .figures
+        .iter()
+        .filter(|f| !plan.figures.contains(f))
+        .map(|f| f.as_str())
+        .collect();
+    if left.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{}: its figures {} were computed with another configuration of profile `{}`; publishing {} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)",
+        path.display(),
+        left.join(", "),
+        old.profile,
+        plan.figures.join(", ")
+    ))
 }

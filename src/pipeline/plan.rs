@@ -352,7 +352,32 @@ impl Plan {
                 }
             }
         }
-        Ok(Plan::of_scenes(p, &selected, claims))
+        // Some figures: their part of the whole profile's plan, so that each artifact is the
+        // one `make figures` computes (a run as far as the longest window any declared scene
+        // asks of it), whichever figures a run selects; manifests of partial runs then merge.
+        let whole = Plan::of_scenes(p, &declared, true);
+        if selected.len() == declared.len() && claims {
+            return Ok(whole);
+        }
+        let names: Vec<String> = selected.iter().map(|s| s.name().to_string()).collect();
+        let mut wanted = names.clone();
+        if claims {
+            wanted.push(CLAIMS.to_string());
+        }
+        let keep: Vec<usize> = (0..whole.tasks.len())
+            .filter(|&i| {
+                let t = &whole.tasks[i];
+                // The figures' own artifacts and the claims' (its `verify` artifact and its
+                // own +/- gamma runs), not the other figures that share their runs.
+                match &t.work {
+                    Work::Scene(spec) => wanted.iter().any(|w| w == spec.scene.name()),
+                    _ => t.figures.iter().any(|f| wanted.contains(f)),
+                }
+            })
+            .collect();
+        let mut part = whole.restricted(&keep);
+        part.figures = wanted;
+        Ok(part)
     }
 
     /// The plan of the given scenes of profile `p` (registered or not), and of the claims
