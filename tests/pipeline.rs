@@ -476,12 +476,30 @@ fn two_runs_started_together_on_one_cache_both_finish_with_the_same_complete_out
     let cache = dir.join("cache");
     let run = |out: &str| {
         mikado_run(&config, &cache, &dir.join(out), &["-j", "2"])
+            .stderr(std::process::Stdio::piped())
             .spawn()
             .unwrap()
     };
-    let (mut a, mut b) = (run("a"), run("b"));
-    let (ra, rb) = (a.wait().unwrap(), b.wait().unwrap());
-    assert!(ra.success() && rb.success(), "{ra:?} {rb:?}");
+    let (a, b) = (run("a"), run("b"));
+    let (oa, ob) = (a.wait_with_output().unwrap(), b.wait_with_output().unwrap());
+    let (ea, eb) = (
+        String::from_utf8_lossy(&oa.stderr),
+        String::from_utf8_lossy(&ob.stderr),
+    );
+    assert!(oa.status.success() && ob.status.success(), "{ea}\n{eb}");
+    // Each artifact is built once and counted once: by the process that built it; the
+    // other says it found it built meanwhile (or cached, had it looked later).
+    let computed = |e: &str| -> usize {
+        let line = e.lines().find(|l| l.contains(" computed, ")).expect(e);
+        line.split(" computed")
+            .next()
+            .unwrap()
+            .trim()
+            .parse()
+            .unwrap()
+    };
+    let (_, all) = plan_of(TINY, &[]);
+    assert_eq!(computed(&ea) + computed(&eb), all.tasks.len(), "{ea}\n{eb}");
     let files = |d: &str| -> Vec<(String, Vec<u8>)> {
         let mut v: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir.join(d))
             .unwrap()

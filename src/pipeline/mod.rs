@@ -39,6 +39,8 @@ pub enum Fate {
     Failed(String),
     /// Not attempted: an input failed.
     Skipped,
+    /// Built by another process on the same cache while this one waited for it.
+    BuiltByAnother,
 }
 
 /// The result of executing a plan.
@@ -57,9 +59,13 @@ impl Outcome {
     }
     pub fn summary(&self) -> String {
         format!(
-            "{} computed, {} cached, {} failed, {} skipped; {:.1} s",
+            "{} computed, {} cached{}, {} failed, {} skipped; {:.1} s",
             self.count(|f| matches!(f, Fate::Computed { .. })),
             self.count(|f| *f == Fate::Cached),
+            match self.count(|f| *f == Fate::BuiltByAnother) {
+                0 => String::new(),
+                n => format!(", {n} built meanwhile by another process on this cache"),
+            },
             self.count(|f| matches!(f, Fate::Failed(_))),
             self.count(|f| *f == Fate::Skipped),
             self.seconds
@@ -130,7 +136,8 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         let done = Mutex::new((0usize, 0.0f64, 0.0f64));
         let workers = jobs.max(1).min(todo.len().max(1));
         let stage_cost: f64 = todo.iter().map(|&i| plan.tasks[i].cost).sum();
-        let results: Mutex<Vec<(usize, Result<Manifest, String>, f64)>> = Mutex::new(Vec::new());
+        let results: Mutex<Vec<(usize, Result<(Manifest, bool), String>, f64)>> =
+            Mutex::new(Vec::new());
         let inputs_of = |t: &Task| -> Vec<(PathBuf, Manifest)> {
             t.inputs
                 .iter()
@@ -167,7 +174,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                         / done_cost.max(f64::MIN_POSITIVE)
                         / workers as f64;
                     match &r {
-                        Ok(m) => log(&format!(
+                        Ok((m, _)) => log(&format!(
                             "[{} {finished}/{}] {}: {} in {secs:.1} s{}",
                             stage.name(),
                             prepared.len(),
@@ -195,10 +202,14 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         });
         for (i, r, secs) in results.into_inner().expect("threads joined") {
             match r {
-                Ok(m) => {
-                    fates[i] = Some(Fate::Computed {
-                        seconds: secs,
-                        replaced: replaced[i],
+                Ok((m, here)) => {
+                    fates[i] = Some(if here {
+                        Fate::Computed {
+                            seconds: secs,
+                            replaced: replaced[i],
+                        }
+                    } else {
+                        Fate::BuiltByAnother
                     });
                     manifests[i] = Some(m);
                 }
@@ -220,20 +231,21 @@ fn ctx<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> String + '_ {
     move |e| format!("{what}: {e}")
 }
 
-/// Build one artifact into its partial directory and commit it.
+/// Build one artifact into its partial directory and commit it; `false` beside its manifest
+/// when another process built it while this one waited for its lock.
 fn build_task(
     t: &Task,
     inputs: &[(PathBuf, Manifest)],
     store: &Store,
     log: &(dyn Fn(&str) + Sync),
-) -> Result<Manifest, String> {
+) -> Result<(Manifest, bool), String> {
     let stage = t.stage.name();
     // One builder per artifact across processes: a second run on the same cache waits here,
     // then finds the artifact built (or resumes what a killed builder left).
     let lock_path = format!("{}/{stage}/.{}.lock", store.root.display(), t.key);
     let _lock = store.lock(stage, &t.key).map_err(ctx(&lock_path))?;
     if let Lookup::Cached(m) = store.lookup(stage, &t.key) {
-        return Ok(m);
+        return Ok((m, false));
     }
     let partial = store.partial_dir(stage, &t.key);
     // Only a shear run resumes from a partial directory; anything else starts clean.
@@ -317,7 +329,7 @@ fn build_task(
             .record_lineage(stage, &spec.lineage, points, &m.key)
             .map_err(ctx(&format!("{stage}/.lineage/{}", spec.lineage)))?;
     }
-    Ok(m)
+    Ok((m, true))
 }
 
 /// Draw a figure or judge the claims (`plot` and `verify` stages): the scene's files.
