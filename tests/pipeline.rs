@@ -889,6 +889,25 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             "{published:?}"
         );
     }
+    // An entry of fig2 the plan no longer has (a stage version changed since) goes when fig2
+    // is published again; fig1's entries stay.
+    let mut stale = m.clone();
+    let mut gone = stale
+        .artifacts
+        .iter()
+        .find(|a| a.figures == ["fig2"])
+        .unwrap()
+        .clone();
+    gone.key = "0".repeat(64);
+    stale.artifacts.push(gone);
+    std::fs::write(out.join("audit.toml"), toml::to_string(&stale).unwrap()).unwrap();
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let again = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    assert!(again.artifacts.iter().all(|a| a.key != "0".repeat(64)));
+    assert_eq!(again.artifacts.len(), m.artifacts.len());
     // A one-figure artifact is the whole profile's: the full run finds fig2's cached.
     let (_, whole) = plan_of(TINY, &[]);
     let (_, part) = plan_of(TINY, &["fig2"]);

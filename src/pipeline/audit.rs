@@ -103,10 +103,13 @@ impl AuditManifest {
         }
         let fresh: std::collections::BTreeSet<&str> =
             new.artifacts.iter().map(|a| a.key.as_str()).collect();
+        // The old entries of the figures not redrawn now; an old entry of a redrawn figure
+        // that the new plan no longer has (another stage version) is gone with its files.
         let mut artifacts: Vec<AuditEntry> = self
             .artifacts
             .into_iter()
             .filter(|a| !fresh.contains(a.key.as_str()))
+            .filter(|a| !a.figures.iter().any(|f| new.figures.contains(f)))
             .collect();
         artifacts.extend(new.artifacts);
         AuditManifest {
