@@ -932,3 +932,36 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
+    let dir = scratch("publish");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let (cache, out) = (dir.join("cache"), dir.join("figures"));
+    let o = mikado_run(&config, &cache, &out, &[]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let before = |name: &str| std::fs::read(out.join(name)).unwrap();
+    let (fig2, manifest) = (before("fig2.csv"), before("audit.toml"));
+    // Another kappa (fig2 and fig4 change), and a directory where claims.md goes.
+    std::fs::write(
+        &config,
+        TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]"),
+    )
+    .unwrap();
+    std::fs::remove_file(out.join("claims.md")).unwrap();
+    std::fs::create_dir(out.join("claims.md")).unwrap();
+    let o = mikado_run(&config, &cache, &out, &[]).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("claims.md"), "{e}");
+    assert_eq!(before("fig2.csv"), fig2, "fig2.csv replaced");
+    assert_eq!(before("audit.toml"), manifest, "audit.toml replaced");
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -380,7 +380,12 @@ pub fn publish(
         ));
     }
     std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
-    let mut staged = Vec::new();
+    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let unstage = |staged: &[(PathBuf, PathBuf)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         if !matches!(t.stage, Stage::Plot | Stage::Verify) {
             continue;
@@ -388,14 +393,73 @@ pub fn publish(
         let Some(m) = m else { continue };
         let dir = store.dir(t.stage.name(), &m.key);
         for file in m.outputs.keys() {
-            let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
+            let dest = out.join(file);
             let tmp = out.join(format!(".{file}.publish.{}", std::process::id()));
-            write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))?;
-            staged.push((tmp, out.join(file)));
+            let staged_one = (|| {
+                if dest.is_dir() {
+                    return Err(format!(
+                        "{}: a directory where the figure file goes; nothing published",
+                        dest.display()
+                    ));
+                }
+                let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
+                write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))
+            })();
+            if let Err(e) = staged_one {
+                unstage(&staged);
+                let _ = std::fs::remove_file(&tmp);
+                return Err(e);
+            }
+            staged.push((tmp, dest));
         }
     }
-    for (tmp, dest) in &staged {
-        std::fs::rename(tmp, dest).map_err(ctx(&dest.display().to_string()))?;
+    // Into place, each old file kept aside until every new one is in: a failure puts the
+    // old set back.
+    let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
+    for (i, (tmp, dest)) in staged.iter().enumerate() {
+        let aside = dest.with_file_name(format!(
+            ".{}.old.{}",
+            dest.file_name()
+                .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
+            std::process::id()
+        ));
+        let moved = if dest.exists() {
+            std::fs::rename(dest, &aside).map(|_| Some(aside))
+        } else {
+            Ok(None)
+        };
+        let r = moved.and_then(|old| {
+            std::fs::rename(tmp, dest)
+                .map(|_| old.clone())
+                .map_err(|e| {
+                    if let Some(o) = &old {
+                        let _ = std::fs::rename(o, dest);
+                    }
+                    e
+                })
+        });
+        match r {
+            Ok(old) => placed.push((dest.clone(), old)),
+            Err(e) => {
+                for (d, old) in placed.iter().rev() {
+                    let _ = std::fs::remove_file(d);
+                    if let Some(o) = old {
+                        let _ = std::fs::rename(o, d);
+                    }
+                }
+                unstage(&staged[i..]);
+                return Err(format!(
+                    "{}: {e}; nothing published, {} left as it was",
+                    dest.display(),
+                    out.display()
+                ));
+            }
+        }
+    }
+    for (_, old) in &placed {
+        if let Some(o) = old {
+            let _ = std::fs::remove_file(o);
+        }
     }
     let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
     let path = out.join("audit.toml");
