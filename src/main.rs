@@ -173,6 +173,10 @@ struct ShearArgs {
     /// The run CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it.
     #[arg(long)]
     out: PathBuf,
+    /// Go ahead even when the run's work (degrees of freedom x steps) is above the bound
+    /// `run` has (5e8).
+    #[arg(long)]
+    yes: bool,
 }
 
 /// The flags of `mikado draw`.
@@ -610,6 +614,7 @@ fn shear(a: ShearArgs) -> Result<()> {
         save_states,
         resume,
         out,
+        yes,
     } = a;
     let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
@@ -625,8 +630,24 @@ fn shear(a: ShearArgs) -> Result<()> {
             e.got
         )
     })?;
+    for &g in &save_states {
+        anyhow::ensure!(
+            g.is_finite() && g >= params.gamma_min && g <= params.gamma_max,
+            "--save-states {g}: expected strains of the schedule, from --gamma-min {} to --gamma-max {} (a state is saved at the step nearest each)",
+            params.gamma_min,
+            params.gamma_max
+        );
+    }
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    let steps = params.window.unwrap_or(params.steps);
+    let work = 2.0 * stored.net.nodes.len() as f64 * steps as f64;
+    anyhow::ensure!(
+        yes || work <= mikado::pipeline::plan::WORK_BOUND,
+        "--steps {}: {work:.2e} degree-of-freedom steps on this network, above the bound of {:.0e} that `run` also has (the paper profile's whole ensemble is about 4e8); add --yes to go ahead",
+        params.steps,
+        mikado::pipeline::plan::WORK_BOUND
+    );
     run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
         println!("{m}")
     })?;

@@ -82,6 +82,32 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         ],
         &["--size"],
     );
+    // shear: bad strains to save, a kappa double precision cannot minimize, a strain where
+    // the model means nothing, and a run above the work bound without --yes; none writes.
+    let run = dir.join("run.csv");
+    let shear = |extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["shear", "--network", out_s, "--out", run.to_str().unwrap()]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        if !extra.contains(&"--kappa") {
+            v.extend(["--kappa".to_string(), "1e-3".to_string()]);
+        }
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let call = |extra: &[&str], words: &[&str]| {
+        let v = shear(extra);
+        let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+        refused(&args, words);
+    };
+    call(&["--save-states", "5"], &["--save-states 5", "--gamma-max"]);
+    call(&["--save-states", "-0.1"], &["--save-states -0.1"]);
+    call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
+    call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
+    call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
+    call(&["--steps", "100000000"], &["--steps", "--yes"]);
+    assert!(!run.exists(), "nothing written");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

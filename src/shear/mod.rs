@@ -120,6 +120,8 @@ pub struct InvalidParam {
 
 impl ShearParams {
     pub fn validate(&self) -> Result<(), InvalidParam> {
+        const KAPPA_OVER_MU: (f64, f64) = (1e-12, 1e2);
+        const GAMMA_LIMIT: f64 = 10.0;
         let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if !pos(self.kappa) {
@@ -128,11 +130,30 @@ impl ShearParams {
         if !pos(self.mu) {
             return bad("mu", "a finite number > 0", self.mu.to_string());
         }
+        // Double precision resolves the softer of the two energies (paper Eqs. 1-2) only while
+        // it stays far above the round-off (1e-16) of the stiffer: kappa/mu within
+        // KAPPA_OVER_MU (segments of 1e-4 to 1 filament length). At 1e300 the energies
+        // overflow; at 1e-300 bending is below the round-off of stretching.
+        let ratio = self.kappa / self.mu;
+        if !(KAPPA_OVER_MU.0..=KAPPA_OVER_MU.1).contains(&ratio) {
+            return bad(
+                "kappa",
+                "kappa/mu from 1e-12 to 1e2 (beyond, one of the two energies is below the round-off of the other and the minimization cannot converge)",
+                self.kappa.to_string(),
+            );
+        }
         if !pos(self.gamma_min) {
             return bad(
                 "gamma_min",
                 "a finite number > 0",
                 self.gamma_min.to_string(),
+            );
+        }
+        if self.gamma_max > GAMMA_LIMIT {
+            return bad(
+                "gamma_max",
+                "at most 10 (the plate displaced by 10 W: every filament stretched far beyond the harmonic regime of paper Eq. 1, where the model means nothing; the paper goes to 2)",
+                self.gamma_max.to_string(),
             );
         }
         if !(pos(self.gamma_max) && self.gamma_max >= self.gamma_min) {
