@@ -349,6 +349,21 @@ fn bad_configurations_are_refused_naming_the_key() {
     );
     let e = refused(&TINY.replace("width = 2.0", "width = \"wide\""));
     assert!(e.contains("width"), "{e}");
+    // A profile that extends another: the other's keys under its own.
+    let derived = format!("{TINY}\n[profiles.more]\nextends = \"tiny\"\nseeds = [1, 2, 3]\n");
+    let file = PipelineFile::parse(&derived, Path::new("x.toml")).unwrap();
+    let (tiny, more) = (&file.profiles["tiny"], &file.profiles["more"]);
+    assert_eq!(more.seeds, vec![1, 2, 3]);
+    assert_eq!((&more.shear, &more.figures), (&tiny.shear, &tiny.figures));
+    let e = refused(&format!("{TINY}\n[profiles.more]\nextends = \"nope\"\n"));
+    assert!(e.contains("profiles.more.extends"), "{e}");
+    let e = refused(&format!(
+        "{TINY}\n[profiles.a]\nextends = \"b\"\n[profiles.b]\nextends = \"a\"\n"
+    ));
+    assert!(e.contains("cycle"), "{e}");
+    // An inherited figure section refused in the derived profile names its line.
+    let e = refused(&format!("{TINY}\n[profiles.more]\nextends = \"tiny\"\nwidth = 2.0\n[profiles.more.figures.fig2]\nkappas = [-1.0]\n"));
+    assert!(e.contains("profiles.more.figures.fig2"), "{e}");
     // A scene's window must end on the profile's grid (here 1e-3 to 0.1).
     for bad in ["5.0", "1e-6"] {
         let e = refused(&buckling_to(&format!("buckling_gamma_max = {bad}\n")));

@@ -41,8 +41,7 @@ pub struct Profile {
     pub merge_tolerance: Option<f64>,
     pub shear: ShearSection,
     /// The figures, by name: each section is parsed by its scene (`crate::scene::REGISTRY`).
-    /// (Spanned: where each section begins in the file, for errors.)
-    pub figures: BTreeMap<String, toml::Spanned<toml::Value>>,
+    pub figures: BTreeMap<String, toml::Value>,
     /// What `mikado verify` needs beyond the figures' data (the +/- gamma runs).
     #[serde(default)]
     pub verify: Option<VerifySection>,
@@ -137,13 +136,24 @@ impl PipelineFile {
         Self::parse(&text, path)
     }
 
-    /// Parse and validate every profile; `path` names the file in errors.
+    /// Parse and validate every profile; `path` names the file in errors. A profile with
+    /// `extends = "P"` is profile P with its own keys over P's (tables merged key by key,
+    /// anything else replaced): e.g. a cluster profile that is the paper's with more seeds.
     pub fn parse(text: &str, path: &Path) -> Result<Self, ConfigError> {
-        let file: PipelineFile = toml::from_str(text).map_err(|e| ConfigError::Parse {
+        let parse_err = |message: String| ConfigError::Parse {
             path: path.to_path_buf(),
-            // toml's message names the line, the column and the key.
-            message: e.to_string().trim_end().to_string(),
-        })?;
+            message,
+        };
+        // toml's message names the line, the column and the key.
+        let mut raw: toml::Table =
+            toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().to_string()))?;
+        let file: PipelineFile = if resolve_extends(&mut raw).map_err(parse_err)? {
+            toml::Value::Table(raw)
+                .try_into()
+                .map_err(|e: toml::de::Error| parse_err(e.to_string().trim_end().to_string()))?
+        } else {
+            toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().to_string()))?
+        };
         for (name, p) in &file.profiles {
             p.validate(&format!("profiles.{name}"))
                 .map_err(|(key, expected, got)| {
@@ -151,8 +161,7 @@ impl PipelineFile {
                     let at = format!("profiles.{name}.figures.");
                     let line = key
                         .strip_prefix(&at)
-                        .and_then(|rest| p.figures.get(rest.split('.').next()?))
-                        .map(|v| 1 + text[..v.span().start].matches('\n').count());
+                        .and_then(|rest| section_line(text, &file, name, rest.split('.').next()?));
                     let key = match line {
                         Some(l) => format!("line {l}: {key}"),
                         None => key,
@@ -179,6 +188,77 @@ impl PipelineFile {
             got: format!("no profile `{name}` in the file"),
         })
     }
+}
+
+/// Resolve every `extends` of `raw`'s profiles in place; whether there was any.
+fn resolve_extends(raw: &mut toml::Table) -> Result<bool, String> {
+    let Some(toml::Value::Table(profiles)) = raw.get("profiles").cloned() else {
+        return Ok(false);
+    };
+    fn resolved(profiles: &toml::Table, name: &str, depth: usize) -> Result<toml::Table, String> {
+        let Some(toml::Value::Table(own)) = profiles.get(name) else {
+            return Err(format!("profiles.{name}: expected a profile (a table)"));
+        };
+        let mut own = own.clone();
+        let Some(parent) = own.remove("extends") else {
+            return Ok(own);
+        };
+        let toml::Value::String(parent) = parent else {
+            return Err(format!(
+                "profiles.{name}.extends: expected the name of a profile"
+            ));
+        };
+        if depth > profiles.len() || !profiles.contains_key(&parent) {
+            return Err(format!(
+                "profiles.{name}.extends: expected a declared profile, not part of a cycle, got {parent:?}"
+            ));
+        }
+        let mut base = resolved(profiles, &parent, depth + 1)?;
+        merge(&mut base, own);
+        Ok(base)
+    }
+    fn merge(base: &mut toml::Table, over: toml::Table) {
+        for (k, v) in over {
+            match (base.get_mut(&k), v) {
+                (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+                (_, v) => {
+                    base.insert(k, v);
+                }
+            }
+        }
+    }
+    let mut any = false;
+    let mut out = toml::Table::new();
+    for name in profiles.keys() {
+        if let Some(toml::Value::Table(t)) = profiles.get(name) {
+            any |= t.contains_key("extends");
+        }
+        out.insert(
+            name.clone(),
+            toml::Value::Table(resolved(&profiles, name, 0)?),
+        );
+    }
+    raw.insert("profiles".into(), toml::Value::Table(out));
+    Ok(any)
+}
+
+/// The line where the section of figure `fig` of profile `name` begins (in the profile it
+/// extends, if it inherits the section).
+fn section_line(text: &str, file: &PipelineFile, name: &str, fig: &str) -> Option<usize> {
+    let header = |p: &str| format!("[profiles.{p}.figures.{fig}]");
+    let find = |p: &str| {
+        text.lines()
+            .position(|l| l.trim() == header(p))
+            .map(|i| i + 1)
+    };
+    find(name).or_else(|| {
+        // An inherited section: the first other profile that declares it with these values.
+        let mine = file.profiles.get(name)?.figures.get(fig)?;
+        file.profiles
+            .iter()
+            .filter(|(n, p)| n.as_str() != name && p.figures.get(fig) == Some(mine))
+            .find_map(|(n, _)| find(n))
+    })
 }
 
 impl Profile {
@@ -210,7 +290,7 @@ impl Profile {
         for kind in scene::REGISTRY {
             if let Some(v) = self.figures.get(kind.name) {
                 let key = format!("{at}.figures.{}", kind.name);
-                out.push((kind.parse)(v.get_ref(), &ctx, &key)?.into());
+                out.push((kind.parse)(v, &ctx, &key)?.into());
             }
         }
         Ok(out)
