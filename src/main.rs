@@ -359,6 +359,8 @@ fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    mikado::pipeline::check_publish(&args.profile, &profile, &plan, &out)
+        .map_err(anyhow::Error::msg)?;
     cli::slurm::submit(args, &plan, &out, sbatch_args)
 }
 
@@ -396,9 +398,24 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
     let path = out.join("claims.csv");
     let claims = read_claims(&path).map_err(anyhow::Error::msg)?;
     for c in &claims {
-        println!("claim {:>2} {:<10} {}", c.id, c.verdict.label(), c.claim);
+        let reading = if c.reading == "registered" {
+            "registered"
+        } else {
+            "revised"
+        };
+        println!(
+            "claim {:>2} {reading:<10} {:<12} {}",
+            c.id,
+            c.verdict.label(),
+            c.claim
+        );
     }
-    let failed: Vec<String> = claims
+    // The exit status follows the registered readings; a revised one is reported beside.
+    let registered: Vec<&mikado::verify::Claim> = claims
+        .iter()
+        .filter(|c| c.reading == "registered")
+        .collect();
+    let failed: Vec<String> = registered
         .iter()
         .filter(|c| c.verdict == Verdict::Fail)
         .map(|c| c.id.to_string())
@@ -409,9 +426,9 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
     );
     anyhow::ensure!(
         failed.is_empty(),
-        "{} of {} claims fail: {}",
+        "{} of {} claims fail (registered readings): {}",
         failed.len(),
-        claims.len(),
+        registered.len(),
         failed.join(", ")
     );
     Ok(())

@@ -165,7 +165,7 @@ fn quick_profile_observables() {
         }
         let dir = store.dir("verify", &m.as_ref().unwrap().key);
         // A referee recomputes claims 2 and 10 from the published files alone.
-        let agreed = referee::recompute(&dir, 15.0, 1e-5);
+        let agreed = referee::recompute(&dir, profile.length, 15.0, 1e-5);
         assert!(agreed >= 9, "only {agreed} numbers recomputed");
         for c in read_claims(&dir.join("claims.csv")).unwrap() {
             claims.push_str(&format!(

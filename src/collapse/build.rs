@@ -134,8 +134,8 @@ pub fn build_observe(
 
 /// The collapse artifact of a point over the observe artifacts in `observed` (one per
 /// network, in seed order, each observed to the point's strains): `series.csv` and
-/// `series.toml` in `out`, and the per-network tables (`collapse::networks`): `networks.csv`
-/// and `runs.csv`.
+/// `series.toml` in `out`, and the per-network tables (`collapse::networks`):
+/// `network_observables.csv` and `runs.csv`.
 pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<String, BuildError> {
     let mut runs = Vec::new();
     let mut consts = Vec::new();
@@ -157,7 +157,7 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
             rows: rows.clone(),
         })
         .collect();
-    write_networks(&out.join("networks.csv"), &nets)?;
+    write_networks(&out.join("network_observables.csv"), &nets)?;
     write_steps(&out.join("runs.csv"), &steps)?;
     let series = ensemble(&runs).map_err(BuildError::Ensemble)?;
     let avg = |f: fn(&RunConstants) -> f64| consts.iter().map(f).sum::<f64>() / consts.len() as f64;
@@ -169,6 +169,7 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
         width: spec.width,
         target_density: spec.density,
         midpoints: spec.midpoints,
+        pair: spec.pair,
         seeds: spec.seeds.clone(),
         measured_density: avg(|c| c.measured_density),
         l_c: avg(|c| c.l_c),
@@ -198,11 +199,11 @@ pub fn read_point(dir: &Path) -> Result<(SeriesMeta, Vec<super::SeriesRow>), Bui
     Ok((meta, rows))
 }
 
-/// A collapse artifact's per-network tables: each network's observables (`networks.csv`) and
-/// its runs' steps (`runs.csv`).
+/// A collapse artifact's per-network tables: each network's observables
+/// (`network_observables.csv`) and its runs' steps (`runs.csv`).
 pub fn read_point_networks(dir: &Path) -> Result<(Vec<NetworkRows>, Vec<RunStep>), BuildError> {
     Ok((
-        read_networks(&dir.join("networks.csv"))?,
+        read_networks(&dir.join("network_observables.csv"))?,
         read_steps(&dir.join("runs.csv"))?,
     ))
 }

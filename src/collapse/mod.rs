@@ -141,6 +141,9 @@ pub struct SeriesMeta {
     pub target_density: f64,
     /// Midpoints between consecutive crosslinks (the networks' discretization).
     pub midpoints: u32,
+    /// Each network sheared by +gamma and by -gamma, symmetrized (no odd part).
+    #[serde(default)]
+    pub pair: bool,
     pub seeds: Vec<u64>,
     /// Mean over the networks of the measured L/l_c, l_c and G_AFF.
     pub measured_density: f64,

@@ -1,6 +1,6 @@
 //! The per-network tables of a point: each network's own steps (`runs.csv`, both directions
-//! of a +/- gamma pair, as the shear runs wrote them) and its observables (`networks.csv`,
-//! symmetrized for a pair), so that a statistic over the networks (paired differences,
+//! of a +/- gamma pair, as the shear runs wrote them) and its observables
+//! (`network_observables.csv`, symmetrized for a pair), so that a statistic over the networks (paired differences,
 //! per-network onsets) and a referee's own recomputation need nothing but these files.
 
 use super::{obs_row, table_err, ObsRow, TableError, OBSERVABLES};
@@ -100,7 +100,7 @@ pub fn write_networks(path: &Path, nets: &[NetworkRows]) -> Result<(), TableErro
     crate::hash::write_atomic(path, &bytes).map_err(|x| e(x.to_string()))
 }
 
-/// The networks of `networks.csv`, in the order of their first row.
+/// The networks of a `network_observables.csv`, in the order of their first row.
 pub fn read_networks(path: &Path) -> Result<Vec<NetworkRows>, TableError> {
     let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
     let mut expected = vec!["seed".to_string(), "gamma".into(), "converged".into()];

@@ -103,13 +103,14 @@ impl AuditManifest {
         }
         let fresh: std::collections::BTreeSet<&str> =
             new.artifacts.iter().map(|a| a.key.as_str()).collect();
-        // The old entries of the figures not redrawn now; an old entry of a redrawn figure
-        // that the new plan no longer has (another stage version) is gone with its files.
+        // The old entries that a figure not redrawn now still needs; an old entry of redrawn
+        // figures only, that the new plan no longer has (another stage version), is gone with
+        // their files.
         let mut artifacts: Vec<AuditEntry> = self
             .artifacts
             .into_iter()
             .filter(|a| !fresh.contains(a.key.as_str()))
-            .filter(|a| !a.figures.iter().any(|f| new.figures.contains(f)))
+            .filter(|a| a.figures.iter().any(|f| !new.figures.contains(f)))
             .collect();
         artifacts.extend(new.artifacts);
         AuditManifest {

@@ -379,6 +379,8 @@ pub fn publish(
             out.display()
         ));
     }
+    // Checked again here: another run may have published into `out` meanwhile.
+    check_publish(profile_name, profile, plan, out)?;
     std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let unstage = |staged: &[(PathBuf, PathBuf)]| {
@@ -413,6 +415,20 @@ pub fn publish(
             staged.push((tmp, dest));
         }
     }
+    // The manifest, staged last: merged with the one there (the figures published before by
+    // another run of the same profile stay audited).
+    let path = out.join("audit.toml");
+    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
+    let manifest = match audit::AuditManifest::load(&path) {
+        Ok(old) => old.merged(manifest),
+        Err(_) => manifest,
+    };
+    let tmp = out.join(format!(".audit.toml.publish.{}", std::process::id()));
+    if let Err(e) = write_toml(&tmp, &manifest) {
+        unstage(&staged);
+        return Err(e.to_string());
+    }
+    staged.push((tmp, path.clone()));
     // Into place, each old file kept aside until every new one is in: a failure puts the
     // old set back.
     let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
@@ -461,14 +477,6 @@ pub fn publish(
             let _ = std::fs::remove_file(o);
         }
     }
-    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
-    let path = out.join("audit.toml");
-    let manifest = match audit::AuditManifest::load(&path) {
-        // The figures published before (by another run of the same profile) stay audited.
-        Ok(old) => old.merged(manifest),
-        Err(_) => manifest,
-    };
-    write_toml(&path, &manifest).map_err(|e| e.to_string())?;
     Ok(path)
 }
 

@@ -77,11 +77,11 @@ impl Builder {
         let mut points = Vec::new();
         let mut spread = Vec::new();
         for (j, r) in pt.rows.iter().enumerate() {
-            // x and y are means over the same networks: where some network has y but not x
-            // there (K needs both neighbouring strains), both are taken over the networks
-            // that have both.
+            // x and y are means over the same networks: both over the networks that have
+            // both there (K needs both neighbouring strains, so it can lack where sigma_S
+            // has a value).
             let same = match cx {
-                Some(c) if r.count[c] != r.count[cy] && !pt.networks.is_empty() => {
+                Some(c) if !pt.networks.is_empty() => {
                     let both: Vec<(f64, f64)> = pt
                         .networks
                         .iter()

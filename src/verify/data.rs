@@ -12,8 +12,8 @@ pub(crate) struct Data<'a> {
     pub(crate) t: Thresholds,
 }
 
-/// The series of `set` with each point (length, density, kappa, networks) once, the
-/// longest kept, in the order of their first appearance.
+/// The series of `set` with each point (length, density, kappa, networks, whether
+/// symmetrized) once, the longest kept, in the order of their first appearance.
 pub(crate) fn once_per_point<'a>(set: Vec<&'a Series<'a>>) -> Vec<&'a Series<'a>> {
     let point = |s: &Series| {
         let m = s.meta;
@@ -22,6 +22,7 @@ pub(crate) fn once_per_point<'a>(set: Vec<&'a Series<'a>>) -> Vec<&'a Series<'a>
             m.target_density.to_bits(),
             m.kappa.to_bits(),
             m.seeds.clone(),
+            m.pair,
         )
     };
     let mut out: Vec<&Series> = Vec::new();
@@ -93,6 +94,10 @@ impl<'a> Data<'a> {
     /// [`FINITE_SIZE_SIGMAS`]): of one network, over sqrt(n) for the mean of n networks,
     /// whose odd terms are independent with mean zero.
     pub(crate) fn finite_size(&self, m: &SeriesMeta) -> f64 {
+        // A symmetrized +/- gamma pair has no odd part at all.
+        if m.pair {
+            return 0.0;
+        }
         self.finite_size_one(m) / (m.seeds.len().max(1) as f64).sqrt()
     }
 

@@ -130,8 +130,8 @@ pub(crate) type PerNetwork = Vec<(u64, f64)>;
 /// Whether `a < b` for two points measured on the same networks (one network at two kappa,
 /// or sheared two ways): judged on the per-network differences b_i - a_i over the seeds both
 /// have, whose mean is the difference of the means and whose standard error leaves out the
-/// network-to-network spread the two points share. One shared network: its difference
-/// decides. No shared network: as independent points ([`below`] on `means`).
+/// network-to-network spread the two points share. Fewer than two shared networks: as
+/// independent points ([`below`] on `means`).
 pub(crate) fn below_paired(
     a: &PerNetwork,
     b: &PerNetwork,
@@ -142,18 +142,13 @@ pub(crate) fn below_paired(
         .iter()
         .filter_map(|&(seed, x)| b.iter().find(|p| p.0 == seed).map(|p| (p.1 - x, x, p.1)))
         .collect();
-    if diffs.is_empty() {
+    // Fewer than two shared networks give no spread of the differences: as independent
+    // points (with one network each, the point values decide).
+    if diffs.len() < 2 {
         return below(means.0, means.1, z);
     }
     let n = diffs.len() as f64;
     let d = diffs.iter().map(|t| t.0).sum::<f64>() / n;
-    if diffs.len() == 1 {
-        return if d > 0.0 {
-            Outcome::Holds
-        } else {
-            Outcome::Opposite
-        };
-    }
     let var = diffs.iter().map(|t| (t.0 - d) * (t.0 - d)).sum::<f64>() / (n - 1.0);
     let se = (var / n).sqrt();
     if d > z * se {
@@ -286,7 +281,9 @@ fn percent(x: f64) -> String {
 
 /// Each network's first strain where `value` (of the network and a row, None where it has
 /// none) reaches `level`, from below when `upward` (as `first_crossing`), in ln gamma, by
-/// seed; a network that never reaches it is left out.
+/// seed. A network that never reaches it within its strains is counted at its last strain (a
+/// lower bound on its onset, so that the spread is not that of the early networks alone);
+/// the second number is how many did not.
 pub(crate) fn network_crossings(
     s: &Series,
     value: &dyn Fn(
@@ -295,8 +292,10 @@ pub(crate) fn network_crossings(
     ) -> Option<f64>,
     level: f64,
     upward: bool,
-) -> PerNetwork {
-    s.networks
+) -> (PerNetwork, usize) {
+    let mut never = 0;
+    let per = s
+        .networks
         .iter()
         .filter_map(|n| {
             let pts: Vec<(f64, f64)> = n
@@ -304,9 +303,16 @@ pub(crate) fn network_crossings(
                 .iter()
                 .filter_map(|r| Some((r.gamma, value(n, r)?)))
                 .collect();
-            Some((n.seed, first_crossing(&pts, level, upward)?.ln()))
+            match first_crossing(&pts, level, upward) {
+                Some(g) => Some((n.seed, g.ln())),
+                None => {
+                    never += 1;
+                    Some((n.seed, pts.last()?.0.ln()))
+                }
+            }
         })
-        .collect()
+        .collect();
+    (per, never)
 }
 
 /// The mean of per-network values with its standard error (None below two networks).

@@ -282,7 +282,9 @@ pub fn evaluate(all: &[Series]) -> Vec<Claim> {
             .filter(|o| o.2[i].verdict != c.verdict)
             .map(|o| format!("{} with {} x {}", o.2[i].verdict.label(), o.0, o.1))
             .collect();
-        c.robustness = if flips.is_empty() {
+        c.robustness = if c.verdict == Verdict::NotTested {
+            "n/a".into()
+        } else if flips.is_empty() {
             "robust".into()
         } else {
             format!("marginal: {}", flips.join(", "))

@@ -12,6 +12,7 @@ fn meta(density: f64, kappa: f64) -> SeriesMeta {
         width: 3.0,
         target_density: density,
         midpoints: 1,
+        pair: false,
         seeds: vec![1],
         measured_density: density,
         l_c: 1.0 / density,

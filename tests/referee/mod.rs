@@ -31,12 +31,21 @@ struct Row {
 
 /// -sigma_N/sigma_S of each network of (density, kappa), symmetrized: by |gamma|, the even
 /// part of sigma_N over the odd part of sigma_S, where both runs converged.
+/// Only the networks whose runs go furthest: a point drawn to the end, not the 3-strain runs
+/// of the same density and kappa that other seeds have for the small-strain figures.
 fn ratios(rows: &[Row], density: f64, kappa: f64) -> BTreeMap<u64, Vec<(f64, f64)>> {
+    let at = |r: &&Row| r.density == density && r.kappa == kappa;
+    let mut length: BTreeMap<u64, usize> = BTreeMap::new();
+    for r in rows.iter().filter(at) {
+        *length.entry(r.seed).or_default() += 1;
+    }
+    let longest = length.values().copied().max().unwrap_or(0);
     let mut plus: BTreeMap<(u64, u64), &Row> = BTreeMap::new();
     let mut minus: BTreeMap<(u64, u64), &Row> = BTreeMap::new();
     for r in rows
         .iter()
-        .filter(|r| r.density == density && r.kappa == kappa)
+        .filter(at)
+        .filter(|r| length[&r.seed] == longest)
     {
         let key = (r.seed, r.gamma.abs().to_bits());
         match r.direction.as_str() {
@@ -97,13 +106,17 @@ fn printed_as_fixed(x: f64, printed: f64) -> bool {
     (x - printed).abs() <= 5.001e-4
 }
 
-/// Claims 2 and 10 recomputed from `dir`'s `networks.csv` and compared with its
-/// `claims.csv`: the peak of -sigma_N/sigma_S (value and strain) of each kappa at
-/// `peak_density`, and the strain where the mean first reaches 0.1 of each density at
+/// Claims 2 and 10 recomputed from `dir`'s `networks.csv` (its filaments of `length`) and
+/// compared with its `claims.csv`: the peak of -sigma_N/sigma_S (value and strain) of each
+/// kappa at `peak_density`, and the strain where the mean first reaches 0.1 of each density at
 /// `onset_kappa`. Returns how many numbers agreed; panics at the first that does not.
-pub fn recompute(dir: &Path, peak_density: f64, onset_kappa: f64) -> usize {
+pub fn recompute(dir: &Path, length: f64, peak_density: f64, onset_kappa: f64) -> usize {
     let mut r = csv::Reader::from_path(dir.join("networks.csv")).unwrap();
-    let rows: Vec<Row> = r.deserialize().map(|x| x.unwrap()).collect();
+    let rows: Vec<Row> = r
+        .deserialize()
+        .map(|x: Result<Row, _>| x.unwrap())
+        .filter(|r| r.length == length)
+        .collect();
     let mut c = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
     let header = c.headers().unwrap().clone();
     let field = |name: &str| header.iter().position(|h| h == name).unwrap();
@@ -137,14 +150,17 @@ pub fn recompute(dir: &Path, peak_density: f64, onset_kappa: f64) -> usize {
                 (0.0, f64::NEG_INFINITY),
                 |a, p| if p.1 > a.1 { p } else { a },
             );
+        // "kappa 1e-7: 2.026 +/- 0.082 (8 networks) at gamma 2.818e-2".
         let printed = numbers_after(&m2, &label);
+        let from = &m2[m2.find(&label).unwrap()..];
+        let strain = numbers_after(from, "at gamma")[0];
         assert!(
             printed_as_fixed(y, printed[0]),
             "claim 2 {label} peak {y} against {printed:?}"
         );
         assert!(
-            printed_as(g, printed[2]),
-            "claim 2 {label} strain {g} against {printed:?}"
+            printed_as(g, strain),
+            "claim 2 {label} strain {g} against {strain}"
         );
         agreed += 2;
     }

@@ -5,7 +5,7 @@ use super::super::*;
 pub(crate) fn claim1(d: &Data) -> Claim {
     let text = "sigma_N < 0 for every network at all but the smallest strains";
     let threshold = format!(
-        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11, over sqrt(n) for a mean of n networks); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
+        "every positive sigma_N no larger than the finite-size odd term can make it, sigma_N <= b sigma_S (b = {FINITE_SIZE_SIGMAS} x the seed-to-seed spread of that term, as in claim 11, over sqrt(n) for a mean of n networks; b = 0 for a symmetrized +/- gamma pair, which has no odd term); sigma_N < 0 at each network's last strain; the even part (sigma_N(+gamma) + sigma_N(-gamma))/2 of the mirrored networks negative at every strain"
     );
     let j = Judge {
         id: 1,
@@ -154,7 +154,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
 
 pub(crate) fn claim3(d: &Data) -> Claim {
     let text = "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa";
-    let threshold = format!("each order between neighbouring kappa at every strain, beyond {RESOLVE_SE} standard errors of the ensemble means (|sigma_N|: where the mean sigma_N < 0 at every kappa; positive values are the finite-size term of claims 1 and 11); the kappa of one density are the same networks, so the standard error is that of the per-network differences");
+    let threshold = format!("each order between neighbouring kappa at every strain, beyond {RESOLVE_SE} standard errors of the ensemble means (|sigma_N|: where the mean sigma_N < 0 at every kappa); the kappa of one density are the same networks, so the standard error is that of the per-network differences");
     let j = Judge {
         id: 3,
         claim: text,
@@ -255,10 +255,12 @@ pub(crate) fn kappa_orders(d: &Data, curves: &[&Series]) -> Vec<KappaOrders> {
                     .map(|j| below_paired(&per[j - 1], &per[j], (m[j - 1], m[j]), z))
                     .collect()
             });
+            // |sigma_N| where every mean is negative is -sigma_N: each network's -sigma_N
+            // (not its |sigma_N|, which a network with sigma_N > 0 would flip).
             let normal = means(cn)
                 .filter(|v| v.iter().all(|x| x.mean < 0.0))
                 .map(|m| {
-                    let per = each(cn, f64::abs);
+                    let per = each(cn, |x| -x);
                     (1..m.len())
                         .map(|j| {
                             let pair = (m[j].abs(), m[j - 1].abs());

@@ -113,7 +113,7 @@ pub(crate) fn collapses(d: &Data, kap: &[&Series], dens: &[&Series]) -> Vec<Coll
 /// Each network's onset of buckling: B has fallen by `change` (ln gamma, by seed).
 pub(crate) fn b_onsets(s: &Series, change: f64) -> PerNetwork {
     let c = col("b");
-    network_crossings(s, &|_, r| r.values[c], 1.0 - change, false)
+    network_crossings(s, &|_, r| r.values[c], 1.0 - change, false).0
 }
 
 /// Each network's onset of nonlinearity: K has left that network's G0 (its G at the first
@@ -124,7 +124,7 @@ pub(crate) fn k_onsets(s: &Series, change: f64) -> PerNetwork {
         let g0 = n.rows.first()?.values[cg]?;
         Some((r.values[ck]? / g0 - 1.0).abs())
     };
-    network_crossings(s, &dev, change, true)
+    network_crossings(s, &dev, change, true).0
 }
 
 /// The onset of negative normal stress of a point: where the ensemble mean of
@@ -133,7 +133,7 @@ pub(crate) fn k_onsets(s: &Series, change: f64) -> PerNetwork {
 pub(crate) fn ratio_onset(s: &Series, level: f64) -> Option<(Estimate, bool)> {
     let (mean, censored) = crossing_estimate(s, "neg_ratio", level)?;
     let c = col("neg_ratio");
-    let per = network_crossings(s, &|_, r| r.values[c], level, true);
+    let (per, _) = network_crossings(s, &|_, r| r.values[c], level, true);
     Some(match estimate_of(&per) {
         Some(e) => (
             Estimate {
@@ -145,6 +145,21 @@ pub(crate) fn ratio_onset(s: &Series, level: f64) -> Option<(Estimate, bool)> {
         ),
         None => (mean, censored),
     })
+}
+
+/// How many of a point's networks never reach `level` of -sigma_N/sigma_S: "; 2 of 8
+/// networks never reach it, counted at their last strain", or "".
+pub(crate) fn never_reached(s: &Series, level: f64) -> String {
+    let c = col("neg_ratio");
+    let (per, never) = network_crossings(s, &|_, r| r.values[c], level, true);
+    if never == 0 {
+        String::new()
+    } else {
+        format!(
+            "; {never} of {} networks never reach it, counted at their last strain",
+            per.len()
+        )
+    }
 }
 
 pub(crate) fn claim9(d: &Data) -> Claim {
@@ -232,7 +247,12 @@ pub(crate) fn claim10(d: &Data) -> Claim {
             networks,
             onsets
                 .iter()
-                .map(|(dd, o)| format!("L/l_c {dd}: {}", o.as_ref().map_or("never".into(), shown)))
+                .zip(&set)
+                .map(|((dd, o), s)| format!(
+                    "L/l_c {dd}: {}{}",
+                    o.as_ref().map_or("never".into(), shown),
+                    never_reached(s, d.t.nns_level)
+                ))
                 .collect::<Vec<_>>()
                 .join(", "),
             order.describe()

@@ -133,17 +133,18 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
         ok &= sep.is_some_and(|x| x.abs() <= d.t.coincide_decades);
         // Per network: B's onset against the earlier of its K and ratio onsets.
         let c = col("neg_ratio");
-        let gr_net = network_crossings(s, &|_, row| row.values[c], d.t.nns_level, true);
+        let (gr_net, _) = network_crossings(s, &|_, row| row.values[c], d.t.nns_level, true);
         let k_net = k_onsets(s, d.t.onset_change);
-        let first_net: PerNetwork = k_net
+        // Each network's first onset: the earlier of its two, or the one it has.
+        let mut first_net: PerNetwork = k_net
             .iter()
-            .filter_map(|&(seed, x)| {
-                gr_net
-                    .iter()
-                    .find(|p| p.0 == seed)
-                    .map(|p| (seed, x.min(p.1)))
+            .map(|&(seed, x)| match gr_net.iter().find(|p| p.0 == seed) {
+                Some(p) => (seed, x.min(p.1)),
+                None => (seed, x),
             })
             .collect();
+        first_net.extend(gr_net.iter().filter(|p| !k_net.iter().any(|q| q.0 == p.0)));
+        first_net.sort_by_key(|p| p.0);
         let se = estimate_of(&differences(&first_net, &b_onsets(s, d.t.onset_change)))
             .and_then(|e| e.se)
             .map(|e| e / std::f64::consts::LN_10);
@@ -237,18 +238,29 @@ pub(crate) fn claim10_revised(d: &Data) -> Claim {
         judge: Judge {
             id: 10,
             claim: "The strain at which negative normal stress sets in increases with density: the trend over all densities",
-            threshold: format!("the slope of a least-squares fit of ln(onset) on ln(L/l_c), each density weighted by 1/se^2 of its onset (claim 10's), positive beyond {RESOLVE_SE} of its standard errors; negative beyond them: FAIL"),
+            threshold: format!("the slope of a least-squares fit of ln(onset) on ln(L/l_c), each density weighted by 1/se^2 of its onset (claim 10's; the slope's error widened by sqrt(chi^2/dof) where the densities scatter beyond their errors), positive beyond {RESOLVE_SE} of its standard errors; negative beyond them: FAIL; a density whose onset is not measured: not tested"),
             sources: "fig5.svg fig5.csv fig3.csv networks.csv",
         },
         why: "a trend with density is a statement about the whole range; the registered reading asks it of every neighbouring pair, which at 1.15x to 1.3x steps in density asks for differences below the ensemble's resolution",
     };
     let set = onset_densities(d);
-    let pts: Vec<(f64, Estimate)> = set
-        .iter()
-        .filter_map(|s| Some((s.meta.target_density.ln(), ratio_onset(s, d.t.nns_level)?.0)))
-        .collect();
+    let mut pts: Vec<(f64, Estimate)> = Vec::new();
+    let mut censored = Vec::new();
+    for s in &set {
+        let dens = s.meta.target_density;
+        let Some((e, c)) = ratio_onset(s, d.t.nns_level) else {
+            return r.no_data(&format!(
+                "the mean -sigma_N/sigma_S at L/l_c = {dens} never reaches {}",
+                d.t.nns_level
+            ));
+        };
+        if c {
+            censored.push(dens);
+        }
+        pts.push((dens.ln(), e));
+    }
     if pts.len() < 3 {
-        return r.no_data("fewer than three densities with an onset at one kappa");
+        return r.no_data("fewer than three densities at one kappa");
     }
     let Some((slope, se)) = weighted_slope(&pts) else {
         return r.no_data("no spread of the densities' onsets to fit");
@@ -261,9 +273,16 @@ pub(crate) fn claim10_revised(d: &Data) -> Claim {
     } else {
         Verdict::NotResolved
     };
+    let cens = if censored.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; at the first strain already (an upper bound, fitted as it is): L/l_c {censored:?}"
+        )
+    };
     r.claim(
         format!(
-            "kappa = {}, {} densities (L/l_c {} to {}), {}: d ln(onset) / d ln(L/l_c) = {slope:.3} +/- {se:.3}",
+            "kappa = {}, {} densities (L/l_c {} to {}), {}: d ln(onset) / d ln(L/l_c) = {slope:.3} +/- {se:.3}{cens}",
             k(set[0].meta.kappa),
             pts.len(),
             set[0].meta.target_density,
@@ -298,7 +317,18 @@ pub(crate) fn weighted_slope(pts: &[(f64, Estimate)]) -> Option<(f64, f64)> {
         .zip(&w)
         .map(|(p, w)| w * (p.0 - xm) * (p.1.mean - ym))
         .sum();
-    (sxx > 0.0).then(|| (sxy / sxx, (1.0 / sxx).sqrt()))
+    if sxx <= 0.0 {
+        return None;
+    }
+    let slope = sxy / sxx;
+    // Points scattered beyond their errors widen the slope's error by sqrt(chi^2 / dof).
+    let chi2: f64 = pts
+        .iter()
+        .zip(&w)
+        .map(|(p, w)| w * (p.1.mean - ym - slope * (p.0 - xm)).powi(2))
+        .sum();
+    let dof = pts.len().saturating_sub(2).max(1) as f64;
+    Some((slope, (chi2 / dof).max(1.0).sqrt() / sxx.sqrt()))
 }
 
 /// The unweighted least-squares slope and its standard error from the residuals.
