@@ -188,3 +188,13 @@ fn quick_profile_observables() {
         insta::assert_snapshot!("quick_claims", claims);
     });
 }
+
+/// The committed paper profile's claims 2 and 10, recomputed from `figures/paper/` alone
+/// (its `networks.csv` and `claims.csv`): every peak and onset the table prints.
+#[test]
+fn published_paper_claims_recompute_from_the_published_files() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/paper");
+    let agreed = referee::recompute(&dir, 2.0, 15.0, 1e-5);
+    // Five kappa (peak and strain each) and eight densities.
+    assert_eq!(agreed, 2 * 5 + 8);
+}
