@@ -390,8 +390,6 @@ pub(crate) fn crossing(
 mod tests {
     use super::*;
 
-    const Z: f64 = RESOLVE_SE;
-
     fn est(mean: f64, se: f64, n: usize) -> Estimate {
         Estimate {
             mean,
@@ -404,17 +402,17 @@ mod tests {
     fn an_order_holds_fails_or_is_unresolved_at_two_standard_errors() {
         // Difference 1, combined standard error 0.3 (0.3 = hypot(0.18, 0.24)).
         assert_eq!(
-            below(est(0.0, 0.18, 4), est(1.0, 0.24, 4), Z),
+            below(est(0.0, 0.18, 4), est(1.0, 0.24, 4), RESOLVE_SE),
             Outcome::Holds
         );
         assert_eq!(
-            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4), Z),
+            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4), RESOLVE_SE),
             Outcome::Opposite
         );
         // Difference 0.3 against 2 x 0.3: per-network spreads 0.36 and 0.48, so resolving
         // needs 4 (0.36^2 + 0.48^2) / 0.3^2 = 16 networks per point.
         assert_eq!(
-            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4), Z),
+            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4), RESOLVE_SE),
             Outcome::Unresolved {
                 needed: 16,
                 rel: 0.3 / 0.3
@@ -428,7 +426,7 @@ mod tests {
             n: 1,
         };
         assert!(matches!(
-            below(est(0.0, 0.24, 4), single, Z),
+            below(est(0.0, 0.24, 4), single, RESOLVE_SE),
             Outcome::Unresolved { .. }
         ));
         // One network: the point values decide.
@@ -437,8 +435,8 @@ mod tests {
             se: None,
             n: 1,
         };
-        assert_eq!(below(one(0.0), one(1e-9), Z), Outcome::Holds);
-        assert_eq!(below(one(0.1), one(0.0), Z), Outcome::Opposite);
+        assert_eq!(below(one(0.0), one(1e-9), RESOLVE_SE), Outcome::Holds);
+        assert_eq!(below(one(0.1), one(0.0), RESOLVE_SE), Outcome::Opposite);
     }
 
     #[test]
@@ -454,20 +452,29 @@ mod tests {
             let var = v.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (n - 1.0);
             est(mean, (var / n).sqrt(), v.len())
         };
-        assert!(matches!(below(m(&a), m(&b), Z), Outcome::Unresolved { .. }));
-        assert_eq!(below_paired(&a, &b, (m(&a), m(&b)), Z), Outcome::Holds);
-        assert_eq!(below_paired(&b, &a, (m(&b), m(&a)), Z), Outcome::Opposite);
+        assert!(matches!(
+            below(m(&a), m(&b), RESOLVE_SE),
+            Outcome::Unresolved { .. }
+        ));
+        assert_eq!(
+            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE),
+            Outcome::Holds
+        );
+        assert_eq!(
+            below_paired(&b, &a, (m(&b), m(&a)), RESOLVE_SE),
+            Outcome::Opposite
+        );
         // Networks are matched by seed, not by position: b's seeds reversed is another pairing.
         let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)];
         assert!(matches!(
-            below_paired(&a, &shuffled, (m(&a), m(&shuffled)), Z),
+            below_paired(&a, &shuffled, (m(&a), m(&shuffled)), RESOLVE_SE),
             Outcome::Unresolved { .. }
         ));
         // No network in common: the points are independent.
         let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)];
         assert_eq!(
-            below_paired(&a, &other, (m(&a), m(&other)), Z),
-            below(m(&a), m(&other), Z)
+            below_paired(&a, &other, (m(&a), m(&other)), RESOLVE_SE),
+            below(m(&a), m(&other), RESOLVE_SE)
         );
     }
 
