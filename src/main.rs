@@ -300,12 +300,7 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     let work = check_work(args, &plan)?;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
-    mikado::pipeline::check_publish(&args.profile, &profile, &plan, &out)
-        .map_err(anyhow::Error::msg)?;
+    let out = checked_out(args, &profile, &plan)?;
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     eprintln!(
@@ -351,16 +346,23 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
 }
 
 /// `mikado run --executor slurm`: check the plan as a local run would, then submit it.
-fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
-    let (_, profile) = load_profile(args)?;
-    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
-    check_work(args, &plan)?;
+/// Where a run publishes (`--out`, default `figures/<profile>`), refused when publishing
+/// the plan there would leave figures unaudited (`pipeline::check_publish`).
+fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -> Result<PathBuf> {
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
-    mikado::pipeline::check_publish(&args.profile, &profile, &plan, &out)
+    mikado::pipeline::check_publish(&args.profile, profile, plan, &out)
         .map_err(anyhow::Error::msg)?;
+    Ok(out)
+}
+
+fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    check_work(args, &plan)?;
+    let out = checked_out(args, &profile, &plan)?;
     cli::slurm::submit(args, &plan, &out, sbatch_args)
 }
 

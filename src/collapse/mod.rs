@@ -286,21 +286,7 @@ pub fn write_observations(path: &Path, rows: &[ObsRow]) -> std::io::Result<()> {
 }
 
 pub fn read_observations(path: &Path) -> Result<Vec<ObsRow>, TableError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
-    let mut expected = vec!["gamma".to_string(), "converged".to_string()];
-    expected.extend(OBSERVABLES.iter().map(|s| s.to_string()));
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| table_err(path, e.to_string()))?
-        .iter()
-        .map(String::from)
-        .collect();
-    if header != expected {
-        return Err(table_err(
-            path,
-            format!("line 1: expected the header {}", expected.join(",")),
-        ));
-    }
+    let mut r = observation_reader(path, &["gamma", "converged"])?;
     let mut out = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let line = i + 2;
@@ -308,6 +294,24 @@ pub fn read_observations(path: &Path) -> Result<Vec<ObsRow>, TableError> {
         out.push(obs_row(path, &rec, 0, line)?);
     }
     Ok(out)
+}
+
+/// A reader of an observation table whose header is `leading` then the observables, refusing
+/// any other header.
+pub(crate) fn observation_reader(
+    path: &Path,
+    leading: &[&str],
+) -> Result<csv::Reader<std::fs::File>, TableError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
+    let expected: Vec<&str> = leading.iter().copied().chain(OBSERVABLES).collect();
+    let header = r.headers().map_err(|e| table_err(path, e.to_string()))?;
+    if !header.iter().eq(expected.iter().copied()) {
+        return Err(table_err(
+            path,
+            format!("line 1: expected the header {}", expected.join(",")),
+        ));
+    }
+    Ok(r)
 }
 
 /// The observation row of a record whose `gamma` column is `at` (then `converged` and the

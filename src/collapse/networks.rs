@@ -3,7 +3,7 @@
 //! (`network_observables.csv`, symmetrized for a pair), so that a statistic over the networks (paired differences,
 //! per-network onsets) and a referee's own recomputation need nothing but these files.
 
-use super::{obs_row, table_err, ObsRow, TableError, OBSERVABLES};
+use super::{obs_row, observation_reader, table_err, ObsRow, TableError, OBSERVABLES};
 use crate::shear::Step;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -102,21 +102,7 @@ pub fn write_networks(path: &Path, nets: &[NetworkRows]) -> Result<(), TableErro
 
 /// The networks of a `network_observables.csv`, in the order of their first row.
 pub fn read_networks(path: &Path) -> Result<Vec<NetworkRows>, TableError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| table_err(path, e.to_string()))?;
-    let mut expected = vec!["seed".to_string(), "gamma".into(), "converged".into()];
-    expected.extend(OBSERVABLES.iter().map(|s| s.to_string()));
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| table_err(path, e.to_string()))?
-        .iter()
-        .map(String::from)
-        .collect();
-    if header != expected {
-        return Err(table_err(
-            path,
-            format!("line 1: expected the header {}", expected.join(",")),
-        ));
-    }
+    let mut r = observation_reader(path, &["seed", "gamma", "converged"])?;
     let mut out: Vec<NetworkRows> = Vec::new();
     for (i, rec) in r.records().enumerate() {
         let line = i + 2;

@@ -23,15 +23,9 @@ pub(crate) fn claim8(d: &Data) -> Claim {
     let mut ok = true;
     let mut parts = Vec::new();
     for s in &curves {
-        let b = points(s, "b");
-        let kk = points(s, "k");
-        let b_first = b.first().map(|p| p.1);
+        let b_first = points(s, "b").first().map(|p| p.1);
         ok &= b_first.is_some_and(|v| (v - 1.0).abs() < 1e-9);
-        let gb = first_crossing(&b, 1.0 - d.t.onset_change, false);
-        let gk = s.meta.g0_mean.and_then(|g0| {
-            let dev: Vec<(f64, f64)> = kk.iter().map(|&(x, y)| (x, (y / g0 - 1.0).abs())).collect();
-            first_crossing(&dev, d.t.onset_change, true)
-        });
+        let (gb, gk) = mean_onsets(s, d.t.onset_change);
         let sep = match (gb, gk) {
             (Some(a), Some(b)) => Some((a / b).log10()),
             _ => None,
@@ -108,6 +102,20 @@ pub(crate) fn collapses(d: &Data, kap: &[&Series], dens: &[&Series]) -> Vec<Coll
             Collapse { pass, text }
         })
         .collect()
+}
+
+/// The onsets of the ensemble means: where B has fallen by `change`, and where K has left
+/// the mean G0 by `change`.
+pub(crate) fn mean_onsets(s: &Series, change: f64) -> (Option<f64>, Option<f64>) {
+    let gb = first_crossing(&points(s, "b"), 1.0 - change, false);
+    let gk = s.meta.g0_mean.and_then(|g0| {
+        let dev: Vec<(f64, f64)> = points(s, "k")
+            .iter()
+            .map(|&(x, y)| (x, (y / g0 - 1.0).abs()))
+            .collect();
+        first_crossing(&dev, change, true)
+    });
+    (gb, gk)
 }
 
 /// Each network's onset of buckling: B has fallen by `change` (ln gamma, by seed).

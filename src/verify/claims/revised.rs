@@ -3,7 +3,7 @@
 
 use super::super::*;
 use super::normal_stress::{kappa_orders, KappaOrders};
-use super::onset::{b_onsets, collapses, k_onsets, onset_densities, ratio_onset};
+use super::onset::{b_onsets, collapses, k_onsets, mean_onsets, onset_densities, ratio_onset};
 
 /// One of claim 3's two orders at a strain.
 type Pick = fn(&KappaOrders) -> &Option<Vec<Outcome>>;
@@ -112,15 +112,7 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
     let mut ok = true;
     let mut parts = Vec::new();
     for s in &curves {
-        let b = points(s, "b");
-        let gb = first_crossing(&b, 1.0 - d.t.onset_change, false);
-        let gk = s.meta.g0_mean.and_then(|g0| {
-            let dev: Vec<(f64, f64)> = points(s, "k")
-                .iter()
-                .map(|&(x, y)| (x, (y / g0 - 1.0).abs()))
-                .collect();
-            first_crossing(&dev, d.t.onset_change, true)
-        });
+        let (gb, gk) = mean_onsets(s, d.t.onset_change);
         let gr = ratio_onset(s, d.t.nns_level).map(|(e, _)| e.mean.exp());
         let first = match (gk, gr) {
             (Some(a), Some(b)) => Some(a.min(b)),
