@@ -923,6 +923,37 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     let again = AuditManifest::load(&out.join("audit.toml")).unwrap();
     assert!(again.artifacts.iter().all(|a| a.key != "0".repeat(64)));
     assert_eq!(again.artifacts.len(), m.artifacts.len());
+    // An old entry that published fig2's files, listed under a figure not redrawn: two
+    // entries for one file are reported, and republishing fig2 leaves one.
+    let mut twice = again.clone();
+    let mut old_plot = twice
+        .artifacts
+        .iter()
+        .find(|a| a.stage == "plot" && a.figures == ["fig2"])
+        .unwrap()
+        .clone();
+    old_plot.key = "1".repeat(64);
+    old_plot.figures = vec!["fig1".into()];
+    old_plot
+        .outputs
+        .values_mut()
+        .for_each(|h| *h = "2".repeat(64));
+    twice.artifacts.push(old_plot);
+    let lines = check_published(&twice, &out, None);
+    assert!(
+        lines
+            .iter()
+            .any(|l| !l.matched && l.detail.contains("2 entries of the manifest publish it")),
+        "{lines:?}"
+    );
+    std::fs::write(out.join("audit.toml"), toml::to_string(&twice).unwrap()).unwrap();
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let once = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    assert!(once.artifacts.iter().all(|a| a.key != "1".repeat(64)));
+    assert!(check_published(&once, &out, None).iter().all(|l| l.matched));
     // A one-figure artifact is the whole profile's: the full run finds fig2's cached.
     let (_, whole) = plan_of(TINY, &[]);
     let (_, part) = plan_of(TINY, &["fig2"]);

@@ -106,11 +106,22 @@ impl AuditManifest {
         // The old entries that a figure not redrawn now still needs; an old entry of redrawn
         // figures only, that the new plan no longer has (another stage version), is gone with
         // their files.
+        // A published file has one entry: an old one that published a file this run
+        // publishes again describes a file that is no longer there.
+        let republished: std::collections::BTreeSet<&str> = new
+            .artifacts
+            .iter()
+            .filter(|a| publishes(a))
+            .flat_map(|a| a.outputs.keys().map(String::as_str))
+            .collect();
         let mut artifacts: Vec<AuditEntry> = self
             .artifacts
             .into_iter()
             .filter(|a| !fresh.contains(a.key.as_str()))
             .filter(|a| a.figures.iter().any(|f| !new.figures.contains(f)))
+            .filter(|a| {
+                !publishes(a) || a.outputs.keys().all(|f| !republished.contains(f.as_str()))
+            })
             .collect();
         artifacts.extend(new.artifacts);
         AuditManifest {
@@ -299,13 +310,17 @@ pub fn check_published(
     manifest
         .artifacts
         .iter()
-        .filter(|a| a.stage == "plot" || a.stage == "verify")
+        .filter(|a| publishes(a))
         .filter(|a| figure.is_none_or(|f| a.figures.iter().any(|g| g == f)))
         .map(|a| {
             let diffs: Vec<String> = a
                 .outputs
                 .iter()
                 .filter_map(|(file, sha)| match std::fs::read(dir.join(file)) {
+                    _ if publishers(manifest, file) > 1 => Some(format!(
+                        "{file}: {} entries of the manifest publish it (one is stale)",
+                        publishers(manifest, file)
+                    )),
                     Err(e) => Some(format!("{file}: cannot be read ({e})")),
                     Ok(bytes) if &crate::hash::sha256_hex(&bytes) != sha => Some(format!(
                         "{file}: sha256 differs from the manifest (the published file was changed)"
@@ -325,6 +340,21 @@ pub fn check_published(
             }
         })
         .collect()
+}
+
+/// Whether the outputs of `a` are copied into the published folder (the figures, their data
+/// and captions, the claims).
+fn publishes(a: &AuditEntry) -> bool {
+    a.stage == "plot" || a.stage == "verify"
+}
+
+/// How many entries of `manifest` publish `file`.
+fn publishers(manifest: &AuditManifest, file: &str) -> usize {
+    manifest
+        .artifacts
+        .iter()
+        .filter(|a| publishes(a) && a.outputs.contains_key(file))
+        .count()
 }
 
 /// A random sample of the artifacts to recompute (with their inputs): `count` of them,
