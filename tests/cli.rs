@@ -135,7 +135,9 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     let file_text = std::fs::read_to_string(config).unwrap();
     let pf = mikado::pipeline::config::PipelineFile::parse(&file_text, config.as_ref()).unwrap();
     let profile = &pf.profiles["quick"];
-    let plan = mikado::pipeline::plan::Plan::new("quick", profile, &[]).unwrap();
+    // Of Fig. 2 alone, so that another figure of the profile is not in it.
+    let fig2 = ["fig2".to_string()];
+    let plan = mikado::pipeline::plan::Plan::new("quick", profile, &fig2).unwrap();
     let outcome = mikado::pipeline::Outcome {
         fates: vec![],
         manifests: vec![None; plan.tasks.len()],
@@ -151,8 +153,8 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["--sample 0", "at least 1"],
     );
     refused(
-        &["audit", p, "--files-only", "--figure", "fig9"],
-        &["--figure fig9", "fig8"],
+        &["audit", p, "--files-only", "--figure", "fig3"],
+        &["--figure fig3", "fig2"],
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -11,6 +11,7 @@ use std::path::Path;
 
 pub mod build;
 pub mod networks;
+pub mod resolution;
 pub use build::PointSpec;
 
 /// The columns of an observation table, after `gamma` and `converged`.

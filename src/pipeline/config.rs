@@ -290,7 +290,22 @@ impl Profile {
         for kind in scene::REGISTRY {
             if let Some(v) = self.figures.get(kind.name) {
                 let key = format!("{at}.figures.{}", kind.name);
-                out.push((kind.parse)(v, &ctx, &key)?.into());
+                let (v, m) = if kind.resolved {
+                    scene::resolution::split(v, &key)?
+                } else {
+                    (v.clone(), None)
+                };
+                let parsed = (kind.parse)(&v, &ctx, &key)?;
+                let resolved: std::sync::Arc<dyn Scene> = match m {
+                    Some(midpoints) if midpoints != self.midpoints => {
+                        std::sync::Arc::new(scene::resolution::AtMidpoints {
+                            inner: parsed,
+                            midpoints,
+                        })
+                    }
+                    _ => parsed.into(),
+                };
+                out.push(resolved);
             }
         }
         Ok(out)

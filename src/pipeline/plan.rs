@@ -175,8 +175,39 @@ pub struct SceneCost {
 }
 
 /// A shear run of one network at one kappa and direction: (length, density, kappa) as
-/// bits, the seed, -gamma.
-type RunId = (u64, u64, u64, u64, bool);
+/// bits, the midpoints, the seed, -gamma.
+type RunId = (u64, u64, u64, u32, u64, bool);
+
+/// Where a run or point is: filament length, target L/l_c, kappa and the midpoints per
+/// inter-crosslink segment of its networks.
+#[derive(Clone, Copy, Debug)]
+struct At {
+    length: f64,
+    density: f64,
+    kappa: f64,
+    midpoints: u32,
+}
+
+impl At {
+    /// At the profile's resolution.
+    fn profile(p: &Profile, length: f64, density: f64, kappa: f64) -> At {
+        At {
+            length,
+            density,
+            kappa,
+            midpoints: p.midpoints,
+        }
+    }
+
+    fn of(p: &Profile, pt: &Point) -> At {
+        At {
+            length: pt.length,
+            density: pt.density,
+            kappa: pt.kappa,
+            midpoints: pt.midpoints.unwrap_or(p.midpoints),
+        }
+    }
+}
 
 /// The estimated work of a run of `points` strains on the network of `g`: degrees of
 /// freedom (2 per node, `generate::estimated_size`) times strains.
@@ -185,14 +216,25 @@ fn run_work(g: &GenerateParams, points: usize) -> f64 {
     2.0 * nodes * points as f64
 }
 
-fn run_id((length, density, kappa): (f64, f64, f64), seed: u64, negative: bool) -> RunId {
+fn run_id(at: At, seed: u64, negative: bool) -> RunId {
     (
-        length.to_bits(),
-        density.to_bits(),
-        kappa.to_bits(),
+        at.length.to_bits(),
+        at.density.to_bits(),
+        at.kappa.to_bits(),
+        at.midpoints,
         seed,
         negative,
     )
+}
+
+/// The labels' note of a resolution other than the profile's (the profile's keeps its
+/// labels as they were before resolutions could differ).
+fn midpoints_label(p: &Profile, at: At) -> String {
+    if at.midpoints == p.midpoints {
+        String::new()
+    } else {
+        format!(" m={}", at.midpoints)
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -472,9 +514,8 @@ impl Plan {
         match &need.what {
             What::Series(pt) => {
                 let seeds = Self::seeds_of(p, pt);
-                let at = (pt.length, pt.density, pt.kappa);
                 let points = Self::points(p, pt.window);
-                self.point(p, at, points, pt.direction, &seeds, fig)
+                self.point(p, At::of(p, pt), points, pt.direction, &seeds, fig)
             }
             What::Network {
                 width,
@@ -482,14 +523,15 @@ impl Plan {
                 density,
             } => {
                 let width = width.unwrap_or(p.width);
-                self.network(p, *length, *density, p.seeds[0], width, fig)
+                let at = At::profile(p, *length, *density, 0.0);
+                self.network(p, at, p.seeds[0], width, fig)
             }
             What::Run {
                 length,
                 density,
                 kappa,
             } => {
-                let at = (*length, *density, *kappa);
+                let at = At::profile(p, *length, *density, *kappa);
                 self.run(p, at, p.seeds[0], false, fig).1
             }
             What::Bench {
@@ -498,7 +540,8 @@ impl Plan {
                 density,
                 spec,
             } => {
-                let net = self.network(p, *length, *density, p.seeds[0], *width, fig);
+                let at = At::profile(p, *length, *density, 0.0);
+                let net = self.network(p, at, p.seeds[0], *width, fig);
                 let names: Vec<&str> = spec.solvers.iter().map(|s| s.as_str()).collect();
                 let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
                 let work = Work::Bench(spec.clone());
@@ -513,7 +556,8 @@ impl Plan {
                 work_limit,
                 costs,
             } => {
-                let net = self.network(p, *length, *density, p.seeds[0], p.width, fig);
+                let at = At::profile(p, *length, *density, 0.0);
+                let net = self.network(p, at, p.seeds[0], p.width, fig);
                 let spec = StabilitySpec {
                     kappas: kappas.clone(),
                     solvers: solvers.clone(),
@@ -540,22 +584,16 @@ impl Plan {
         }
     }
 
-    fn generate_params(
-        p: &Profile,
-        length: f64,
-        density: f64,
-        seed: u64,
-        width: f64,
-    ) -> GenerateParams {
+    fn generate_params(p: &Profile, at: At, seed: u64, width: f64) -> GenerateParams {
         GenerateParams {
             width,
-            length,
-            density,
+            length: at.length,
+            density: at.density,
             seed,
-            midpoints: p.midpoints,
+            midpoints: at.midpoints,
             merge_tolerance: p
                 .merge_tolerance
-                .unwrap_or_else(|| GenerateParams::default_merge_tolerance(length)),
+                .unwrap_or_else(|| GenerateParams::default_merge_tolerance(at.length)),
         }
     }
 
@@ -573,9 +611,14 @@ impl Plan {
                 let runs = Self::union(p, &s.needs(&ctx));
                 let work = runs
                     .iter()
-                    .map(|(&(length, density, _, seed, _), &points)| {
-                        let (l, d) = (f64::from_bits(length), f64::from_bits(density));
-                        run_work(&Self::generate_params(p, l, d, seed, p.width), points)
+                    .map(|(&(length, density, _, midpoints, seed, _), &points)| {
+                        let at = At {
+                            length: f64::from_bits(length),
+                            density: f64::from_bits(density),
+                            kappa: 0.0,
+                            midpoints,
+                        };
+                        run_work(&Self::generate_params(p, at, seed, p.width), points)
                     })
                     .fold(0.0, |a, b| a + b);
                 SceneCost {
@@ -590,17 +633,13 @@ impl Plan {
             .collect()
     }
 
-    fn network(
-        &mut self,
-        p: &Profile,
-        length: f64,
-        density: f64,
-        seed: u64,
-        width: f64,
-        fig: &str,
-    ) -> usize {
-        let g = Self::generate_params(p, length, density, seed, width);
-        let label = format!("W={width} L={length} L/lc={density} seed={seed}");
+    fn network(&mut self, p: &Profile, at: At, seed: u64, width: f64, fig: &str) -> usize {
+        let g = Self::generate_params(p, at, seed, width);
+        let (length, density) = (at.length, at.density);
+        let label = format!(
+            "W={width} L={length} L/lc={density}{} seed={seed}",
+            midpoints_label(p, at)
+        );
         self.add(
             Stage::Generate,
             label,
@@ -654,7 +693,7 @@ impl Plan {
         match &n.what {
             What::Series(pt) => {
                 let points = Self::points(p, pt.window);
-                let at = (pt.length, pt.density, pt.kappa);
+                let at = At::of(p, pt);
                 let mut v = Vec::new();
                 for seed in Self::seeds_of(p, pt) {
                     for &negative in pt.direction.runs() {
@@ -668,7 +707,7 @@ impl Plan {
                 density,
                 kappa,
             } => {
-                let id = run_id((*length, *density, *kappa), p.seeds[0], false);
+                let id = run_id(At::profile(p, *length, *density, *kappa), p.seeds[0], false);
                 vec![(id, p.shear.steps)]
             }
             _ => Vec::new(),
@@ -677,16 +716,10 @@ impl Plan {
 
     /// The shear run of one network (with the network beneath it): (network, run). With
     /// `negative`, the strains of the schedule are negated.
-    fn run(
-        &mut self,
-        p: &Profile,
-        (length, density, kappa): (f64, f64, f64),
-        seed: u64,
-        negative: bool,
-        fig: &str,
-    ) -> (usize, usize) {
-        let net = self.network(p, length, density, seed, p.width, fig);
-        let id = run_id((length, density, kappa), seed, negative);
+    fn run(&mut self, p: &Profile, at: At, seed: u64, negative: bool, fig: &str) -> (usize, usize) {
+        let kappa = at.kappa;
+        let net = self.network(p, at, seed, p.width, fig);
+        let id = run_id(at, seed, negative);
         let points = *self
             .windows
             .get(&id)
@@ -752,21 +785,21 @@ impl Plan {
         (net, run)
     }
 
-    /// The collapse artifact of one point (length, density, kappa) over `seeds`, sheared in
-    /// `direction`, with the runs and networks beneath it.
+    /// The collapse artifact of one point over `seeds`, sheared in `direction`, with the
+    /// runs and networks beneath it.
     fn point(
         &mut self,
         p: &Profile,
-        (length, density, kappa): (f64, f64, f64),
+        at: At,
         points: usize,
         direction: Direction,
         seeds: &[u64],
         fig: &str,
     ) -> usize {
         let pair = direction == Direction::Pair;
+        let (length, density, kappa) = (at.length, at.density, at.kappa);
         let mut observed = Vec::new();
         for &seed in seeds {
-            let at = (length, density, kappa);
             let mut deps = Vec::new();
             for &negative in direction.runs() {
                 let (net, run) = self.run(p, at, seed, negative, fig);
@@ -804,7 +837,7 @@ impl Plan {
             length,
             density,
             kappa,
-            midpoints: p.midpoints,
+            midpoints: at.midpoints,
             points,
             seeds: seeds.to_vec(),
             negative: direction == Direction::Minus,
@@ -816,8 +849,9 @@ impl Plan {
             Direction::Pair => " +/-gamma",
         };
         let label = format!(
-            "W={} L={length} L/lc={density} kappa={kappa:e} {points} strains{sense} seeds={seeds:?}",
-            p.width
+            "W={} L={length} L/lc={density}{} kappa={kappa:e} {points} strains{sense} seeds={seeds:?}",
+            p.width,
+            midpoints_label(p, at)
         );
         self.add(
             Stage::Collapse,

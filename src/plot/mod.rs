@@ -4,6 +4,7 @@ pub mod chart;
 pub mod fig6;
 pub mod fig7;
 pub mod fig8;
+pub mod fig9;
 pub mod figures;
 pub mod network;
 pub mod table;

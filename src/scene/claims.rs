@@ -80,6 +80,7 @@ fn pair(
                 Direction::Plus
             },
             seeds: Seeds::These(seeds.to_vec()),
+            midpoints: None,
         }),
     })
 }

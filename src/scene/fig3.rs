@@ -15,6 +15,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig3",
     parse,
+    resolved: true,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -11,6 +11,7 @@ pub type Fig4 = ByKappaSettings;
 pub const KIND: Kind = Kind {
     name: "fig4",
     parse,
+    resolved: true,
 };
 
 fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {

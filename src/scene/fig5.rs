@@ -14,6 +14,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig5",
     parse,
+    resolved: true,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

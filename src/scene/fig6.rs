@@ -16,6 +16,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig6",
     parse,
+    resolved: true,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -18,6 +18,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig8",
     parse,
+    resolved: true,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

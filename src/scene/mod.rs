@@ -18,7 +18,9 @@ pub mod fig5;
 pub mod fig6;
 pub mod fig7;
 pub mod fig8;
+pub mod fig9;
 mod load;
+pub mod resolution;
 
 use crate::bench::BenchSpec;
 use crate::verify::Source;
@@ -89,6 +91,10 @@ pub struct Point {
     pub window: Window,
     pub direction: Direction,
     pub seeds: Seeds,
+    /// Midpoints between consecutive crosslinks of its networks (the discretization of a
+    /// filament; `None`: the profile's). The same seed gives the same filaments and
+    /// crosslinks at every resolution.
+    pub midpoints: Option<u32>,
 }
 
 /// What a scene needs, one artifact each. `role`, `density` and `kappa` name the part of the
@@ -156,8 +162,18 @@ impl Need {
                 window: w,
                 direction: Direction::Pair,
                 seeds: Seeds::Profile,
+                midpoints: None,
             }),
         }
+    }
+
+    /// The same need on networks of `m` midpoints per inter-crosslink segment (a series;
+    /// other needs keep the profile's networks).
+    pub fn at_midpoints(mut self, m: u32) -> Need {
+        if let What::Series(pt) = &mut self.what {
+            pt.midpoints = Some(m);
+        }
+        self
     }
 
     /// The same need, read by the claims as `s`.
@@ -251,6 +267,9 @@ pub struct Kind {
     pub name: &'static str,
     /// Parse and validate the section (`at`: its key, for errors).
     pub parse: fn(&toml::Value, &Context, &str) -> Result<Box<dyn Scene>, Refusal>,
+    /// Whether its section takes `midpoints = m`, the resolution of its series' networks
+    /// ([`resolution::AtMidpoints`]); a scene that sets its own resolutions does not.
+    pub resolved: bool,
 }
 
 /// Every figure, in drawing order. The claims table is `claims::Claims`, built from the
@@ -264,6 +283,7 @@ pub const REGISTRY: &[Kind] = &[
     fig6::KIND,
     fig7::KIND,
     fig8::KIND,
+    fig9::KIND,
 ];
 
 /// The name of the claims table, selectable like a figure.

@@ -1,0 +1,326 @@
+//! Convergence in the discretization (Fig. 9): one point's observables on the same networks
+//! at several resolutions m (midpoints per inter-crosslink segment), the measured order of
+//! convergence, a Richardson estimate of the continuous filament's value, and the error of
+//! each m against it.
+//!
+//! A segment between two crosslinks refined by m midpoints is m + 1 straight pieces of
+//! length h = l/(m + 1); the bending energy of Eq. 2 at the joints approximates that of a
+//! continuous rod with an error that falls as a power of h once the pieces resolve the
+//! segment's bent shape, so with f(h) = f_0 + C h^p the three finest resolutions give p and
+//! f_0. Networks are the same at every m (the same seed gives the same filaments and
+//! crosslinks), so every difference between resolutions is taken network by network.
+
+use super::networks::NetworkRows;
+use super::{col, SeriesRow};
+
+/// The regimes at which Fig. 9 compares resolutions, each a strain of the point's grid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Regime {
+    /// The first strain: linear response (G0).
+    Linear,
+    /// The first strain where the mean -sigma_N/sigma_S reaches [`ONSET_RATIO`].
+    Onset,
+    /// The strain of the largest mean -sigma_N/sigma_S.
+    Peak,
+    /// The last strain of the window.
+    Large,
+}
+
+impl Regime {
+    pub const ALL: [Regime; 4] = [Regime::Linear, Regime::Onset, Regime::Peak, Regime::Large];
+    pub fn name(self) -> &'static str {
+        match self {
+            Regime::Linear => "linear",
+            Regime::Onset => "onset",
+            Regime::Peak => "peak",
+            Regime::Large => "large strain",
+        }
+    }
+}
+
+/// The level of -sigma_N/sigma_S that marks the onset of negative normal stress (claim 10's).
+pub const ONSET_RATIO: f64 = 0.1;
+
+/// A resolution is converged where its ensemble mean is within this many standard errors of
+/// the ensemble mean (at the profile's number of networks) of the continuum estimate: then
+/// the discretization moves a number by less than half the noise it is read with.
+pub const TOLERANCE_SE: f64 = 0.5;
+
+/// The strain index of each regime on the mean curve `rows` (the paper's model, m = 1),
+/// in [`Regime::ALL`] order; a regime the curve does not reach is left out.
+pub fn regime_strains(rows: &[SeriesRow]) -> Vec<(Regime, usize)> {
+    let ratio = col("neg_ratio");
+    let mut out = Vec::new();
+    if rows.is_empty() {
+        return out;
+    }
+    out.push((Regime::Linear, 0));
+    if let Some(j) = rows
+        .iter()
+        .position(|r| r.mean[ratio].is_some_and(|x| x >= ONSET_RATIO))
+    {
+        out.push((Regime::Onset, j));
+    }
+    let peak = rows
+        .iter()
+        .enumerate()
+        .filter_map(|(j, r)| Some((j, r.mean[ratio]?)))
+        .fold(None, |best: Option<(usize, f64)>, (j, x)| match best {
+            Some((_, b)) if b >= x => best,
+            _ => Some((j, x)),
+        });
+    if let Some((j, _)) = peak {
+        out.push((Regime::Peak, j));
+    }
+    out.push((Regime::Large, rows.len() - 1));
+    out
+}
+
+/// The order p and weight w of a Richardson extrapolation from three resolutions of piece
+/// lengths h1 > h2 > h3 with values f: f(h) = f_0 + C h^p gives
+/// (f1 - f2)/(f2 - f3) = (h1^p - h2^p)/(h2^p - h3^p), solved for p by bisection on
+/// [0.05, 12], and f_0 = f3 + w (f3 - f2) with w = h3^p/(h2^p - h3^p). None where the
+/// differences change sign or are zero (not in the asymptotic range) or p is outside the
+/// bracket.
+pub fn richardson(h: [f64; 3], f: [f64; 3]) -> Option<(f64, f64)> {
+    let (d1, d2) = (f[0] - f[1], f[1] - f[2]);
+    if d1 == 0.0 || d2 == 0.0 || (d1 > 0.0) != (d2 > 0.0) {
+        return None;
+    }
+    let target = d1 / d2;
+    let ratio = |p: f64| (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p));
+    // The ratio increases with p (h1 > h2 > h3).
+    let (mut lo, mut hi) = (0.05, 12.0);
+    if !(ratio(lo)..=ratio(hi)).contains(&target) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ratio(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let p = 0.5 * (lo + hi);
+    Some((p, h[2].powf(p) / (h[1].powf(p) - h[2].powf(p))))
+}
+
+/// One observable at one strain of one point, across resolutions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Convergence {
+    /// The resolutions, ascending, and the mean and standard error (of the mean over the
+    /// networks every resolution has) at each.
+    pub midpoints: Vec<u32>,
+    pub means: Vec<f64>,
+    pub standard_errors: Vec<Option<f64>>,
+    /// The networks compared (those with a value at every resolution).
+    pub networks: usize,
+    /// The measured order in h = 1/(m + 1), from the three finest resolutions.
+    pub order: Option<f64>,
+    /// The continuum estimate and its standard error (from the per-network extrapolations).
+    pub continuum: Option<(f64, Option<f64>)>,
+    /// Each resolution's relative error against the continuum estimate (or, without one,
+    /// against the finest resolution), with its standard error from the per-network values.
+    pub errors: Vec<(f64, Option<f64>)>,
+    /// Whether `errors` are against the continuum estimate (else against the finest m).
+    pub against_continuum: bool,
+    /// The smallest resolution whose error is within [`TOLERANCE_SE`] standard errors of
+    /// the ensemble mean at `profile_networks` networks (None: none of them).
+    pub converged: Option<u32>,
+}
+
+/// Mean and standard error of the mean (two values or more), in the given order.
+fn mean_se(xs: &[f64]) -> (f64, Option<f64>) {
+    let n = xs.len() as f64;
+    let m = xs.iter().sum::<f64>() / n;
+    let se = (xs.len() > 1)
+        .then(|| (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt() / n.sqrt());
+    (m, se)
+}
+
+/// The convergence of observable `name` at strain `j` over `points`, each a resolution and
+/// its networks' observables (any order). `profile_networks`: the networks a figure of the
+/// profile averages over, for the tolerance.
+pub fn convergence(
+    points: &[(u32, &[NetworkRows])],
+    j: usize,
+    name: &str,
+    profile_networks: usize,
+) -> Option<Convergence> {
+    let c = col(name);
+    let mut points: Vec<(u32, &[NetworkRows])> = points.to_vec();
+    points.sort_by_key(|p| p.0);
+    let value = |nets: &[NetworkRows], seed: u64| -> Option<f64> {
+        nets.iter().find(|n| n.seed == seed)?.rows.get(j)?.values[c]
+    };
+    // The networks every resolution has a value for, in the first resolution's order.
+    let seeds: Vec<u64> = points
+        .first()?
+        .1
+        .iter()
+        .map(|n| n.seed)
+        .filter(|&s| points.iter().all(|(_, nets)| value(nets, s).is_some()))
+        .collect();
+    if seeds.is_empty() {
+        return None;
+    }
+    // per[i][k]: network k at resolution i.
+    let per: Vec<Vec<f64>> = points
+        .iter()
+        .map(|(_, nets)| seeds.iter().filter_map(|&s| value(nets, s)).collect())
+        .collect();
+    let stats: Vec<(f64, Option<f64>)> = per.iter().map(|v| mean_se(v)).collect();
+    let means: Vec<f64> = stats.iter().map(|s| s.0).collect();
+    let k = points.len();
+    let extrapolated = (k >= 3)
+        .then(|| {
+            let h = |i: usize| 1.0 / (f64::from(points[i].0) + 1.0);
+            richardson(
+                [h(k - 3), h(k - 2), h(k - 1)],
+                [means[k - 3], means[k - 2], means[k - 1]],
+            )
+        })
+        .flatten();
+    // The reference, network by network: the same linear combination of its values.
+    let reference: Vec<f64> = match extrapolated {
+        Some((_, w)) => (0..seeds.len())
+            .map(|s| per[k - 1][s] + w * (per[k - 1][s] - per[k - 2][s]))
+            .collect(),
+        None => per[k - 1].clone(),
+    };
+    let (r, r_se) = mean_se(&reference);
+    if r == 0.0 {
+        return None;
+    }
+    // Relative error of resolution i: mean f_i / mean ref - 1, its standard error that of
+    // the per-network f_i - (1 + e) ref (the delta method, paired).
+    let errors: Vec<(f64, Option<f64>)> = per
+        .iter()
+        .map(|v| {
+            let e = mean_se(v).0 / r - 1.0;
+            let d: Vec<f64> = v
+                .iter()
+                .zip(&reference)
+                .map(|(x, y)| x - (1.0 + e) * y)
+                .collect();
+            (e, mean_se(&d).1.map(|s| s / r.abs()))
+        })
+        .collect();
+    // The noise a figure reads this number with: the reference's spread over networks, as a
+    // standard error of a mean over the profile's networks, relative to it.
+    let spread = r_se.map(|se| se * (seeds.len() as f64).sqrt());
+    let converged = spread.and_then(|sd| {
+        let tol = TOLERANCE_SE * sd / (profile_networks.max(1) as f64).sqrt() / r.abs();
+        points
+            .iter()
+            .zip(&errors)
+            .find(|(_, e)| e.0.abs() <= tol)
+            .map(|(p, _)| p.0)
+    });
+    Some(Convergence {
+        midpoints: points.iter().map(|p| p.0).collect(),
+        means,
+        standard_errors: stats.iter().map(|s| s.1).collect(),
+        networks: seeds.len(),
+        order: extrapolated.map(|e| e.0),
+        continuum: extrapolated.map(|_| (r, r_se)),
+        errors,
+        against_continuum: extrapolated.is_some(),
+        converged,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collapse::{ObsRow, OBSERVABLES};
+
+    #[test]
+    fn richardson_recovers_the_order_and_limit_of_a_power_law() {
+        // f = 2 + 3 h^1.5 at h = 1/2, 1/4, 1/5 (m = 1, 3, 4).
+        let h = [0.5, 0.25, 0.2];
+        let f = h.map(|x: f64| 2.0 + 3.0 * x.powf(1.5));
+        let (p, w) = richardson(h, f).unwrap();
+        assert!((p - 1.5).abs() < 1e-9, "{p}");
+        let limit = f[2] + w * (f[2] - f[1]);
+        assert!((limit - 2.0).abs() < 1e-9, "{limit}");
+        // Differences of both signs: not in the asymptotic range.
+        assert!(richardson(h, [1.0, 1.2, 1.1]).is_none());
+        assert!(richardson(h, [1.0, 1.0, 1.0]).is_none());
+    }
+
+    fn nets(m: u32, values: &[f64]) -> Vec<NetworkRows> {
+        let g = col("g");
+        values
+            .iter()
+            .enumerate()
+            .map(|(s, &v)| {
+                let mut row = ObsRow {
+                    gamma: 1e-5,
+                    converged: true,
+                    values: [None; OBSERVABLES.len()],
+                };
+                // Each network its own continuum value, the same discretization law.
+                row.values[g] = Some(v * (1.0 - 0.4 / f64::from(m + 1).powi(2)));
+                NetworkRows {
+                    seed: s as u64 + 1,
+                    rows: vec![row],
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn convergence_measures_order_two_and_the_error_of_one_midpoint() {
+        let continuum = [1.0, 1.1, 0.9, 1.05];
+        let at: Vec<(u32, Vec<NetworkRows>)> =
+            [1, 2, 3, 4].map(|m| (m, nets(m, &continuum))).into();
+        let points: Vec<(u32, &[NetworkRows])> =
+            at.iter().map(|(m, n)| (*m, n.as_slice())).collect();
+        let c = convergence(&points, 0, "g", 8).unwrap();
+        assert!((c.order.unwrap() - 2.0).abs() < 1e-9);
+        let mean = continuum.iter().sum::<f64>() / 4.0;
+        assert!((c.continuum.unwrap().0 - mean).abs() < 1e-9);
+        // m = 1: 0.4/4 = 10% too soft, exactly, network by network (no spread of the error).
+        assert!((c.errors[0].0 + 0.1).abs() < 1e-9, "{:?}", c.errors);
+        assert!(c.errors[0].1.unwrap() < 1e-9);
+        // The spread of the networks is 8%, its standard error at 8 networks 2.8%, half of
+        // it 1.4%: m = 4 (1.6%) is not within it, so no resolution of these is converged.
+        assert_eq!(c.converged, None);
+        let c = convergence(&points, 0, "g", 2).unwrap();
+        // At 2 networks the tolerance is 2.9%: m = 3 (2.5%) meets it.
+        assert_eq!(c.converged, Some(3));
+    }
+
+    #[test]
+    fn regimes_follow_the_mean_ratio() {
+        let ratio = col("neg_ratio");
+        let rows: Vec<SeriesRow> = [0.01, 0.05, 0.2, 0.8, 0.5]
+            .iter()
+            .enumerate()
+            .map(|(j, &x)| {
+                let mut mean = [None; OBSERVABLES.len()];
+                mean[ratio] = Some(x);
+                SeriesRow {
+                    gamma: j as f64,
+                    n: 1,
+                    n_runs: 1,
+                    mean,
+                    std: [None; OBSERVABLES.len()],
+                    count: [1; OBSERVABLES.len()],
+                }
+            })
+            .collect();
+        let r = regime_strains(&rows);
+        assert_eq!(
+            r,
+            vec![
+                (Regime::Linear, 0),
+                (Regime::Onset, 2),
+                (Regime::Peak, 3),
+                (Regime::Large, 4)
+            ]
+        );
+    }
+}

@@ -1,0 +1,183 @@
+//! The resolution axis: a figure's own `midpoints`, Fig. 9 across resolutions, and the
+//! sharing of networks and runs between scenes at one resolution.
+
+use mikado::pipeline::config::PipelineFile;
+use mikado::pipeline::plan::{Plan, Work};
+use mikado::pipeline::store::Store;
+use mikado::pipeline::{execute, publish};
+use std::path::Path;
+
+const TINY: &str = r#"
+[profiles.tiny]
+width = 2.0
+length = 1.0
+seeds = [1, 2]
+
+[profiles.tiny.shear]
+mu = 1.0
+gamma_min = 1e-3
+gamma_max = 0.1
+steps = 5
+solver = "newton"
+ftol = 1e-8
+max_halvings = 4
+max_iter = 0
+predictor = "affine"
+save_states = []
+
+[profiles.tiny.figures.fig2]
+density = 8.0
+kappas = [1e-3, 1e-5]
+"#;
+
+const FIG9: &str = r#"
+[profiles.tiny.figures.fig9]
+density = 8.0
+kappas = [1e-3, 1e-5]
+midpoints = [1, 2, 3]
+"#;
+
+fn plan(text: &str) -> Result<Plan, String> {
+    let file = PipelineFile::parse(text, Path::new("test.toml")).map_err(|e| e.to_string())?;
+    let p = file.profiles["tiny"].clone();
+    Plan::new("tiny", &p, &[]).map_err(|e| e.to_string())
+}
+
+/// The midpoints of each collapse artifact, by figure.
+fn point_midpoints(plan: &Plan, figure: &str) -> Vec<u32> {
+    plan.tasks
+        .iter()
+        .filter(|t| t.figures.iter().any(|f| f == figure))
+        .filter_map(|t| match &t.work {
+            Work::Collapse(spec) => Some(spec.midpoints),
+            _ => None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_figure_at_its_own_resolution_runs_its_networks_there_and_leaves_the_others_alone() {
+    let base = plan(TINY).unwrap();
+    let with_fig4 =
+        format!("{TINY}\n[profiles.tiny.figures.fig4]\ndensity = 8.0\nkappas = [1e-3, 1e-5]\n");
+    let at_one = plan(&with_fig4).unwrap();
+    let fine = plan(&format!("{with_fig4}midpoints = 2\n")).unwrap();
+    // Fig. 4 at m = 2, Fig. 2 still at the profile's m = 1.
+    assert!(point_midpoints(&fine, "fig4").iter().all(|&m| m == 2));
+    assert!(!point_midpoints(&fine, "fig4").is_empty());
+    assert!(point_midpoints(&fine, "fig2").iter().all(|&m| m == 1));
+    let nets = |p: &Plan| -> Vec<u32> {
+        p.tasks
+            .iter()
+            .filter_map(|t| match &t.work {
+                Work::Generate(g) => Some(g.midpoints),
+                _ => None,
+            })
+            .collect()
+    };
+    assert!(nets(&fine).contains(&2) && nets(&fine).contains(&1));
+    // The profile's resolution named explicitly is the same plan, key for key; Fig. 2's
+    // artifacts keep their keys whatever Fig. 4's resolution.
+    let explicit = plan(&format!("{with_fig4}midpoints = 1\n")).unwrap();
+    let keys = |p: &Plan| p.tasks.iter().map(|t| t.key.clone()).collect::<Vec<_>>();
+    assert_eq!(keys(&explicit), keys(&at_one));
+    for t in base.tasks.iter().filter(|t| t.figures == ["fig2"]) {
+        assert!(fine.tasks.iter().any(|f| f.key == t.key), "{}", t.label);
+    }
+    // Bad values name the key.
+    for bad in ["0", "17", "1.5", "\"two\""] {
+        let e = plan(&format!("{with_fig4}midpoints = {bad}\n")).unwrap_err();
+        assert!(e.contains("figures.fig4.midpoints"), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn fig9_shares_the_runs_of_a_figure_at_each_resolution_and_refuses_bad_lists() {
+    // Fig. 9's m = 2 points are Fig. 2's when Fig. 2 runs at m = 2 (same networks, runs,
+    // window): one artifact each.
+    let text = format!("{TINY}midpoints = 2\n{FIG9}");
+    let p = plan(&text).unwrap();
+    let fig2: Vec<&str> = p
+        .tasks
+        .iter()
+        .filter(|t| matches!(t.work, Work::Collapse(_)) && t.figures.iter().any(|f| f == "fig2"))
+        .map(|t| t.key.as_str())
+        .collect();
+    assert_eq!(fig2.len(), 2);
+    for k in &fig2 {
+        let t = p.tasks.iter().find(|t| t.key == *k).unwrap();
+        assert!(t.figures.iter().any(|f| f == "fig9"), "{}", t.label);
+    }
+    for (bad, why) in [
+        ("[1, 2]", "three"),
+        ("[2, 3, 4]", "from 1"),
+        ("[1, 3, 2]", "ascending"),
+        ("[1, 2, 40]", "at most"),
+        ("2", "fig9"),
+    ] {
+        let e = plan(&format!("{TINY}{}", FIG9.replace("[1, 2, 3]", bad))).unwrap_err();
+        assert!(e.contains("figures.fig9") && e.contains(why), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn fig9_measures_each_resolution_against_the_continuum_on_the_same_networks() {
+    let text = format!("{TINY}{FIG9}");
+    let file = PipelineFile::parse(&text, Path::new("test.toml")).unwrap();
+    let profile = file.profiles["tiny"].clone();
+    let plan = Plan::new("tiny", &profile, &["fig9".to_string()]).unwrap();
+    let dir = std::env::temp_dir().join(format!("mikado-resolution-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let store = Store::new(&dir.join("cache"));
+    let outcome = execute(&plan, &store, 2, &|_| {});
+    assert_eq!(outcome.failed(), 0, "{:?}", outcome.fates);
+    let out = dir.join("figures");
+    publish("tiny", &profile, &plan, &outcome, &store, &out).unwrap();
+    for f in ["fig9.svg", "fig9.csv", "fig9.md", "fig9_convergence.csv"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let mut r = csv::Reader::from_path(out.join("fig9_convergence.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let at = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    assert!(!rows.is_empty());
+    let mut resolved = 0;
+    for row in &rows {
+        let m: u32 = row[at("midpoints")].parse().unwrap();
+        assert!((1..=3).contains(&m));
+        let n: usize = row[at("networks")].parse().unwrap();
+        assert_eq!(n, 2, "both networks at every resolution");
+        let err: f64 = row[at("relative_error")].parse().unwrap();
+        assert!(err.is_finite());
+        // The finest resolution is its own reference where no extrapolation exists.
+        if &row[at("against")] == "finest" && m == 3 {
+            assert_eq!(err, 0.0);
+        }
+        // An extrapolation's order is within the bracket it was solved on.
+        if let Ok(p) = row[at("order")].parse::<f64>() {
+            assert!((0.05..=12.0).contains(&p), "{p}");
+            resolved += 1;
+        }
+    }
+    assert!(resolved > 0, "no observable has a continuum estimate");
+    // G at the first strain differs between m = 1 and m = 3 at kappa = 1e-5: the
+    // resolution reached the networks the runs sheared.
+    let g = |m: &str| -> f64 {
+        rows.iter()
+            .find(|r| {
+                &r[at("observable")] == "g"
+                    && &r[at("regime")] == "linear"
+                    && r[at("kappa")].parse::<f64>().unwrap() == 1e-5
+                    && &r[at("midpoints")] == m
+            })
+            .map(|r| r[at("mean")].parse().unwrap())
+            .unwrap()
+    };
+    assert!(
+        (g("1") / g("3") - 1.0).abs() > 1e-6,
+        "{} {}",
+        g("1"),
+        g("3")
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
