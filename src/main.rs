@@ -71,13 +71,18 @@ enum Cmd {
     BuildArtifact(cli::slurm::BuildArgs),
     /// Judge the paper's claims on the profile's data: run the pipeline of every figure the
     /// claims need (cached artifacts are reused), write claims.md, claims.csv and mirror.csv
-    /// beside the figures, and exit non-zero when a claim fails.
+    /// beside the figures (a failed claim is a result: exit 0 unless --strict).
     Verify {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
         #[arg(short, long)]
         jobs: Option<usize>,
+        /// Exit with status 1 when a registered reading on the paper's model fails (for CI
+        /// that gates on the verdicts). Without it a failed claim is a result, reported with
+        /// status 0; only an error exits non-zero.
+        #[arg(long)]
+        strict: bool,
     },
     /// List the artifacts of a profile's figures: cached, stale, corrupt or missing, and a
     /// summary line (only the summary with --quiet; --out is where the last run's audit
@@ -219,21 +224,16 @@ struct PipelineArgs {
     /// degree-of-freedom steps (about 2 times the paper profile).
     #[arg(long)]
     yes: bool,
-    /// Only the summary (for run and verify the default when stderr is not a terminal or CI
-    /// is set; status lists every artifact unless given).
+    /// Only the summary. Without it, run and verify write a progress line per artifact
+    /// built, and a line a minute naming what is still being built, to stderr (a terminal or
+    /// a log file alike); status lists every artifact.
     #[arg(long, short)]
     quiet: bool,
-    /// Progress lines even when stderr is not a terminal.
-    #[arg(long, conflicts_with = "quiet")]
-    verbose: bool,
 }
 
 impl PipelineArgs {
     fn quiet(&self) -> bool {
-        use std::io::IsTerminal;
         self.quiet
-            || (!self.verbose
-                && (!std::io::stderr().is_terminal() || std::env::var_os("CI").is_some()))
     }
 }
 
@@ -265,14 +265,9 @@ fn default_jobs() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// The progress of a recomputation: told when stderr is a terminal (and CI is not set),
-/// failures and corrupt copies always, as for `run`.
+/// The progress of a recomputation, as for `run`.
 fn log_line(m: &str) {
-    use std::io::IsTerminal;
-    let interactive = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
-    if interactive || m.contains("FAILED") || m.contains("corrupt") {
-        eprintln!("{m}");
-    }
+    eprintln!("{m}");
 }
 
 fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
@@ -380,7 +375,7 @@ fn try_main() -> Result<()> {
             args, sbatch_args, ..
         } => submit_slurm(&args, &sbatch_args)?,
         Cmd::BuildArtifact(b) => cli::slurm::build(b)?,
-        Cmd::Verify { args, jobs } => verify(args, jobs)?,
+        Cmd::Verify { args, jobs, strict } => verify(args, jobs, strict)?,
         Cmd::Status { args } => status(args)?,
         Cmd::Audit(a) => audit_cmd(a)?,
         Cmd::Generate(a) => generate_cmd(a)?,
@@ -392,7 +387,7 @@ fn try_main() -> Result<()> {
 }
 
 /// `mikado verify`.
-fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
+fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) -> Result<()> {
     if !args.figures.is_empty() && !args.figures.iter().any(|f| f == CLAIMS) {
         args.figures.push(CLAIMS.to_string());
     }
@@ -406,16 +401,19 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
             "revised"
         };
         println!(
-            "claim {:>2} {reading:<10} {:<12} {}",
+            "claim {:>2} {reading:<10} m={:<2} {:<12} {}",
             c.id,
+            c.midpoints,
             c.verdict.label(),
             c.claim
         );
     }
-    // The exit status follows the registered readings; a revised one is reported beside.
+    // The verdict of record: the registered readings on the paper's model (the first
+    // resolution); revised readings and a converged resolution are reported beside.
+    let model = claims.first().map_or(1, |c| c.midpoints);
     let registered: Vec<&mikado::verify::Claim> = claims
         .iter()
-        .filter(|c| c.reading == "registered")
+        .filter(|c| c.reading == "registered" && c.midpoints == model)
         .collect();
     let failed: Vec<String> = registered
         .iter()
@@ -426,9 +424,17 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
         "table with the numbers: {}",
         out.join("claims.md").display()
     );
+    if !failed.is_empty() {
+        println!(
+            "{} of {} claims fail (registered readings, m = {model}): {}",
+            failed.len(),
+            registered.len(),
+            failed.join(", ")
+        );
+    }
     anyhow::ensure!(
-        failed.is_empty(),
-        "{} of {} claims fail (registered readings): {}",
+        !strict || failed.is_empty(),
+        "--strict: {} of {} claims fail (registered readings, m = {model}): {}",
         failed.len(),
         registered.len(),
         failed.join(", ")

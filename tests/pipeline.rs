@@ -284,38 +284,62 @@ fn refused(text: &str) -> String {
 }
 
 #[test]
-fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_verdicts() {
+fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gates_on_them() {
     let dir = scratch("verify");
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("pipeline.toml");
     let with_mirror = format!(
-        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3, 1e-5]\n"
+        "{TINY}\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3, 1e-5]\nconverged_midpoints = 2\n"
     );
     std::fs::write(&config, with_mirror).unwrap();
     let out = dir.join("figures");
-    let status = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
-        .args(["verify", "--profile", "tiny", "-q", "-j", "2"])
-        .arg("--config")
-        .arg(&config)
-        .arg("--cache")
-        .arg(dir.join("cache"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
+    let verify = |extra: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+            .args(["verify", "--profile", "tiny", "-q", "-j", "2"])
+            .args(extra)
+            .arg("--config")
+            .arg(&config)
+            .arg("--cache")
+            .arg(dir.join("cache"))
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap()
+    };
+    // A failed claim is a result: status 0.
+    let plain = verify(&[]);
+    assert!(
+        plain.status.success(),
+        "{}",
+        String::from_utf8_lossy(&plain.stderr)
+    );
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
     // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper), each with
-    // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them.
-    let registered = claims.iter().filter(|c| c.reading == "registered").count();
-    assert_eq!((registered, claims.len()), (12, 16));
-    let failed = claims
-        .iter()
-        .any(|c| c.verdict == mikado::verify::Verdict::Fail);
+    // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them,
+    // on the paper's model (m = 1) and again at m = 2, each row followed by its m = 2 one.
+    let at = |m: u32| claims.iter().filter(move |c| c.midpoints == m);
+    let registered = at(1).filter(|c| c.reading == "registered").count();
+    assert_eq!((registered, at(1).count(), at(2).count()), (12, 16, 16));
+    for pair in claims.chunks(2) {
+        assert_eq!(
+            (pair[0].id, pair[0].midpoints, pair[1].midpoints),
+            (pair[1].id, 1, 2)
+        );
+        assert_eq!(pair[0].reading, pair[1].reading);
+        let changes = pair[0].verdict != pair[1].verdict;
+        for c in pair {
+            assert_eq!(c.resolution.contains("VERDICT CHANGES"), changes, "{c:?}");
+        }
+    }
+    // --strict exits 1 exactly when a registered reading fails on the paper's model.
+    let failed =
+        at(1).any(|c| c.reading == "registered" && c.verdict == mikado::verify::Verdict::Fail);
+    let strict = verify(&["--strict"]);
     assert_eq!(
-        status.status.success(),
+        strict.status.success(),
         !failed,
         "{}",
-        String::from_utf8_lossy(&status.stderr)
+        String::from_utf8_lossy(&strict.stderr)
     );
     // This profile draws Figs. 1, 2 and 4 only: the claims on Figs. 3, 5 and 7 cannot be
     // judged.
@@ -325,12 +349,14 @@ fn verify_writes_the_claims_beside_the_figures_and_its_exit_status_follows_the_v
             assert_eq!(c.verdict, mikado::verify::Verdict::NotTested, "claim {id}");
         }
     }
-    // The mirrored runs judge claims 5 and 11, with their data beside the table.
+    // The mirrored runs judge claims 5 and 11, with their data beside the table (the
+    // paper's model's).
     assert!(of(11).all(|c| c.verdict != mikado::verify::Verdict::NotTested));
     let mirror = std::fs::read_to_string(out.join("mirror.csv")).unwrap();
     assert_eq!(mirror.lines().count(), 1 + 2 * 5, "{mirror}");
     let md = std::fs::read_to_string(out.join("claims.md")).unwrap();
     assert!(md.contains("[mirror.csv](mirror.csv)"), "{md}");
+    assert!(md.contains("at m = 2:"), "{md}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -413,10 +439,10 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{e}"
     );
     let e = refused(&format!(
-        "{TINY}\n[profiles.tiny.figures.fig9]\ndensity = 8.0\n"
+        "{TINY}\n[profiles.tiny.figures.fig10]\ndensity = 8.0\n"
     ));
     assert!(
-        e.contains("profiles.tiny.figures.fig9") && e.contains("fig8"),
+        e.contains("profiles.tiny.figures.fig10") && e.contains("fig9"),
         "{e}"
     );
     // A figure the profile does not declare, and one that does not exist.
@@ -426,10 +452,10 @@ fn bad_configurations_are_refused_naming_the_key() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("profiles.tiny.figures.fig3"), "{e}");
-    let e = Plan::new("tiny", p, &["fig9".to_string()])
+    let e = Plan::new("tiny", p, &["fig10".to_string()])
         .unwrap_err()
         .to_string();
-    assert!(e.contains("fig9"), "{e}");
+    assert!(e.contains("fig10"), "{e}");
     let e = file
         .profile("huge", Path::new("p.toml"))
         .unwrap_err()
@@ -1009,5 +1035,38 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(left.is_empty(), "{left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn progress_lines_reach_a_log_that_is_not_a_terminal_unless_quiet() {
+    let dir = scratch("progress");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let run = |quiet: bool| {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"));
+        c.args(["run", "--profile", "tiny", "--figure", "fig2"]);
+        if quiet {
+            c.arg("-q");
+        }
+        let cache = dir.join(if quiet { "cache-q" } else { "cache" });
+        c.arg("--config")
+            .arg(&config)
+            .arg("--cache")
+            .arg(cache)
+            .arg("--out")
+            .arg(dir.join(if quiet { "out-q" } else { "out" }));
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    // stderr is a pipe here, as in `make quick > log 2>&1`.
+    let log = run(false);
+    for stage in ["generate", "shear", "observe", "collapse", "plot"] {
+        assert!(log.contains(&format!("[{stage} 1/")), "{stage}: {log}");
+    }
+    let quiet = run(true);
+    assert!(!quiet.contains("[shear 1/"), "{quiet}");
     let _ = std::fs::remove_dir_all(&dir);
 }

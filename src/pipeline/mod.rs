@@ -21,6 +21,7 @@ use crate::scene::Input;
 use crate::shear::run_files::{build_run, continue_from};
 use config::Profile;
 use plan::{Plan, Stage, Task, Work};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -74,6 +75,9 @@ impl Outcome {
 }
 
 /// Execute `plan` against `store` with `jobs` threads; `log` hears about every artifact.
+/// How often a stage names what it is still building (a line in the log).
+pub const HEARTBEAT_SECONDS: u64 = 60;
+
 pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sync)) -> Outcome {
     let t0 = Instant::now();
     let n = plan.tasks.len();
@@ -151,52 +155,105 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             .iter()
             .map(|&i| (i, inputs_of(&plan.tasks[i])))
             .collect();
+        // What each job is building and since when, for the heartbeat; the jobs that ended.
+        let running: Mutex<BTreeMap<usize, Instant>> = Mutex::new(BTreeMap::new());
+        let ended = (Mutex::new(0usize), std::sync::Condvar::new());
         std::thread::scope(|s| {
-            for _ in 0..workers {
-                s.spawn(|| loop {
-                    let k = next.fetch_add(1, Ordering::SeqCst);
-                    let Some((i, inputs)) = prepared.get(k) else {
-                        break;
-                    };
-                    let t = &plan.tasks[*i];
-                    let started = Instant::now();
-                    let r = build_task(t, inputs, store, log);
-                    let secs = started.elapsed().as_secs_f64();
-                    let (finished, done_cost, done_secs) = {
-                        let mut d = done.lock().expect("no panics while held");
-                        d.0 += 1;
-                        d.1 += t.cost;
-                        d.2 += secs;
-                        *d
-                    };
-                    let left = prepared.len() - finished;
-                    let eta = (stage_cost - done_cost).max(0.0) * done_secs
-                        / done_cost.max(f64::MIN_POSITIVE)
-                        / workers as f64;
-                    match &r {
-                        Ok((m, _)) => log(&format!(
-                            "[{} {finished}/{}] {}: {} in {secs:.1} s{}",
-                            stage.name(),
-                            prepared.len(),
-                            t.label,
-                            m.summary,
-                            if left > 0 {
-                                format!(" (stage ETA {eta:.0} s)")
-                            } else {
-                                String::new()
-                            }
-                        )),
-                        Err(e) => log(&format!(
-                            "[{} {finished}/{}] {}: FAILED: {e}",
-                            stage.name(),
-                            prepared.len(),
-                            t.label
-                        )),
+            // A line every HEARTBEAT_SECONDS naming what is still being built, so that a log
+            // shows that a long artifact (a benchmark, a dense network's run) is worked on.
+            s.spawn(|| {
+                let period = std::time::Duration::from_secs(HEARTBEAT_SECONDS);
+                let mut count = ended.0.lock().expect("no panics while held");
+                while *count < workers {
+                    let (c, wait) = ended
+                        .1
+                        .wait_timeout(count, period)
+                        .expect("no panics while held");
+                    count = c;
+                    if !wait.timed_out() {
+                        continue;
                     }
-                    results
+                    let now: Vec<String> = running
                         .lock()
                         .expect("no panics while held")
-                        .push((*i, r, secs));
+                        .iter()
+                        .map(|(&i, t0)| {
+                            let secs = t0.elapsed().as_secs();
+                            let label = &plan.tasks[i].label;
+                            format!("{label} (for {} min {} s)", secs / 60, secs % 60)
+                        })
+                        .collect();
+                    if !now.is_empty() {
+                        log(&format!(
+                            "[{}] still building: {}",
+                            stage.name(),
+                            now.join("; ")
+                        ));
+                    }
+                }
+            });
+            /// Counts a job as ended when it returns or unwinds, so the heartbeat never waits
+            /// on a job that is gone.
+            struct Ended<'a>(&'a (Mutex<usize>, std::sync::Condvar));
+            impl Drop for Ended<'_> {
+                fn drop(&mut self) {
+                    *self.0 .0.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+                    self.0 .1.notify_all();
+                }
+            }
+            for _ in 0..workers {
+                s.spawn(|| {
+                    let _ended = Ended(&ended);
+                    loop {
+                        let k = next.fetch_add(1, Ordering::SeqCst);
+                        let Some((i, inputs)) = prepared.get(k) else {
+                            break;
+                        };
+                        let t = &plan.tasks[*i];
+                        let started = Instant::now();
+                        running
+                            .lock()
+                            .expect("no panics while held")
+                            .insert(*i, started);
+                        let r = build_task(t, inputs, store, log);
+                        running.lock().expect("no panics while held").remove(i);
+                        let secs = started.elapsed().as_secs_f64();
+                        let (finished, done_cost, done_secs) = {
+                            let mut d = done.lock().expect("no panics while held");
+                            d.0 += 1;
+                            d.1 += t.cost;
+                            d.2 += secs;
+                            *d
+                        };
+                        let left = prepared.len() - finished;
+                        let eta = (stage_cost - done_cost).max(0.0) * done_secs
+                            / done_cost.max(f64::MIN_POSITIVE)
+                            / workers as f64;
+                        match &r {
+                            Ok((m, _)) => log(&format!(
+                                "[{} {finished}/{}] {}: {} in {secs:.1} s{}",
+                                stage.name(),
+                                prepared.len(),
+                                t.label,
+                                m.summary,
+                                if left > 0 {
+                                    format!(" (stage ETA {eta:.0} s)")
+                                } else {
+                                    String::new()
+                                }
+                            )),
+                            Err(e) => log(&format!(
+                                "[{} {finished}/{}] {}: FAILED: {e}",
+                                stage.name(),
+                                prepared.len(),
+                                t.label
+                            )),
+                        }
+                        results
+                            .lock()
+                            .expect("no panics while held")
+                            .push((*i, r, secs));
+                    }
                 });
             }
         });

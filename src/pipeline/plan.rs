@@ -28,7 +28,7 @@ pub const OBSERVE_VERSION: u32 = 4;
 pub const COLLAPSE_VERSION: u32 = 8;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 23;
-pub const VERIFY_VERSION: u32 = 10;
+pub const VERIFY_VERSION: u32 = 11;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -427,7 +427,19 @@ impl Plan {
     pub fn of_scenes(p: &Profile, selected: &[Arc<dyn Scene>], claims: bool) -> Plan {
         let ctx = p.context();
         let mut all: Vec<Need> = selected.iter().flat_map(|s| s.needs(&ctx)).collect();
+        // The claims at a converged resolution judge the same series on finer networks.
+        let finer = claims
+            .then(|| p.verify.as_ref().and_then(|v| v.converged_midpoints))
+            .flatten();
         if claims {
+            if let Some(m) = finer {
+                let judged: Vec<Need> = all
+                    .iter()
+                    .filter(|n| n.source.is_some())
+                    .map(|n| n.clone().at_midpoints(m))
+                    .collect();
+                all.extend(judged);
+            }
             all.extend(p.claims().needs(&ctx));
         }
         let mut plan = Plan {
@@ -450,6 +462,19 @@ impl Plan {
                 .filter(|i| i.need.source.is_some())
                 .cloned()
                 .collect();
+            let mut judged_both = judged.clone();
+            if let Some(m) = finer {
+                for i in &judged {
+                    let need = i.need.clone().at_midpoints(m);
+                    let task = plan.need(p, &need, CLAIMS);
+                    judged_both.push(SceneInput {
+                        scene: i.scene,
+                        need,
+                        task,
+                    });
+                }
+            }
+            let judged = judged_both;
             plan.add_scene(p, Arc::new(p.claims()), &judged);
             plan.figures.push(CLAIMS.to_string());
         }

@@ -25,6 +25,11 @@ pub struct VerifySection {
     /// odd part of sigma_N (the finite-size scale of claims 1 and 11); none: an estimate.
     #[serde(default)]
     pub spread_seeds: Vec<u64>,
+    /// Judge every claim again on networks of this many midpoints per inter-crosslink
+    /// segment, where the judged quantities have converged (Fig. 9 says where): the same
+    /// networks, the same points, a finer model. None: the profile's model alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub converged_midpoints: Option<u32>,
 }
 
 impl VerifySection {
@@ -39,6 +44,18 @@ impl VerifySection {
                 "distinct seeds (a repeated seed is the same network counted twice)",
                 &self.spread_seeds,
             ));
+        }
+        if let Some(m) = self.converged_midpoints {
+            if !(1..=crate::scene::fig9::MAX_MIDPOINTS).contains(&m) {
+                return Err(refuse(
+                    format!("{at}.converged_midpoints"),
+                    &format!(
+                        "an integer from 1 to {}: the midpoints per segment of the converged model",
+                        crate::scene::fig9::MAX_MIDPOINTS
+                    ),
+                    m,
+                ));
+            }
         }
         if !self.spread_seeds.is_empty() && self.spread_seeds.len() < 3 {
             return Err(refuse(
@@ -112,6 +129,10 @@ impl Scene for Claims {
                 out.extend(pair(SPREAD, length, d, k, Window::Small, &[seed]));
             }
         }
+        if let Some(m) = v.converged_midpoints {
+            let finer: Vec<Need> = out.iter().map(|n| n.clone().at_midpoints(m)).collect();
+            out.extend(finer);
+        }
         out
     }
     fn judges(&self) -> bool {
@@ -136,14 +157,25 @@ impl Scene for Claims {
                 networks: &l.networks,
             })
             .collect();
-        let claims = verify::evaluate(&series);
+        // The inputs at the profile's resolution come first (the judged series of the other
+        // scenes lead); with `converged_midpoints`, the same series at that resolution follow.
+        let model = series.first().map_or(1, |s| s.meta.midpoints);
+        let (at_model, finer): (Vec<verify::Series>, Vec<verify::Series>) = series
+            .iter()
+            .cloned()
+            .partition(|s| s.meta.midpoints == model);
+        let claims = if finer.is_empty() {
+            verify::evaluate(&at_model)
+        } else {
+            verify::at_two_resolutions(verify::evaluate(&at_model), verify::evaluate(&finer))
+        };
         let files = vec![
             ("claims.md".to_string(), verify::claims_md(&claims)),
             (
                 "claims.csv".to_string(),
                 verify::claims_csv(&claims).map_err(err)?,
             ),
-            ("mirror.csv".to_string(), verify::mirror_csv(&series)),
+            ("mirror.csv".to_string(), verify::mirror_csv(&at_model)),
             ("networks.csv".to_string(), networks_csv(&loaded)?),
         ];
         let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();

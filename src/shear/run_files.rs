@@ -502,9 +502,13 @@ pub fn build_run(
     })?;
     let csv = out.join("run.csv");
     let resume = RunPaths::new(&csv).meta.exists();
+    // A step line at most once a minute (the pipeline's log names the run on each).
+    let last = std::cell::Cell::new(std::time::Instant::now());
     let attempt = |resume: bool| {
         run_to_files(&stored, params, save_states, resume, &csv, None, |m| {
-            if m.starts_with("resuming") {
+            let due = last.get().elapsed() >= std::time::Duration::from_secs(60);
+            if m.starts_with("resuming") || (due && m.starts_with("step")) {
+                last.set(std::time::Instant::now());
                 log(m);
             }
         })

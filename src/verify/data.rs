@@ -210,6 +210,8 @@ impl Judge {
             verdict,
             robustness: String::new(),
             sources: self.sources.into(),
+            midpoints: 1,
+            resolution: String::new(),
         }
     }
     pub(crate) fn verdict(self, measured: String, ok: bool) -> Claim {

@@ -67,6 +67,7 @@ impl Source {
 }
 
 /// One series of the profile: where it comes from and its data.
+#[derive(Clone, Copy)]
 pub struct Series<'a> {
     pub source: Source,
     /// The collapse artifact's key: the same point drawn in two figures is one network.
@@ -125,6 +126,18 @@ pub struct Claim {
     pub robustness: String,
     /// Files (beside `claims.md`) the verdict was computed from, space separated.
     pub sources: String,
+    /// The resolution of the networks it was judged on: midpoints per inter-crosslink
+    /// segment (1: the paper's model).
+    #[serde(default = "paper_midpoints")]
+    pub midpoints: u32,
+    /// Where the claims are judged at two resolutions: this row's, and whether the verdict
+    /// is the same at the other (`at_two_resolutions`); empty otherwise.
+    #[serde(default)]
+    pub resolution: String,
+}
+
+fn paper_midpoints() -> u32 {
+    1
 }
 
 /// When the revised readings were added (each row says why).
@@ -272,6 +285,7 @@ fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
 /// by judging it again with each threshold in turn scaled by [`ROBUSTNESS_FACTORS`].
 pub fn evaluate(all: &[Series]) -> Vec<Claim> {
     let mut claims = judge(all, Thresholds::REGISTERED);
+    let midpoints = all.first().map_or(1, |s| s.meta.midpoints);
     let others: Vec<(&str, f64, Vec<Claim>)> = Thresholds::perturbed()
         .into_iter()
         .map(|(name, f, t)| (name, f, judge(all, t)))
@@ -289,8 +303,35 @@ pub fn evaluate(all: &[Series]) -> Vec<Claim> {
         } else {
             format!("marginal: {}", flips.join(", "))
         };
+        c.midpoints = midpoints;
     }
     claims
+}
+
+/// The claims judged on the paper's model (`model`) and again at a resolution where the
+/// judged quantities have converged (`converged`, the same rows in the same order): each
+/// model row followed by its converged one, both saying whether the verdict changes.
+pub fn at_two_resolutions(model: Vec<Claim>, converged: Vec<Claim>) -> Vec<Claim> {
+    let mut out = Vec::with_capacity(model.len() + converged.len());
+    for (mut a, mut b) in model.into_iter().zip(converged) {
+        let (ma, mb) = (a.midpoints, b.midpoints);
+        if a.verdict == b.verdict {
+            a.resolution = format!("m = {ma}, the paper's model; the same verdict at m = {mb}");
+            b.resolution = format!("m = {mb}; the same verdict as at m = {ma}");
+        } else {
+            a.resolution = format!(
+                "m = {ma}, the paper's model; VERDICT CHANGES: {} at m = {mb}",
+                b.verdict.label()
+            );
+            b.resolution = format!(
+                "m = {mb}; VERDICT CHANGES: {} at m = {ma}",
+                a.verdict.label()
+            );
+        }
+        out.push(a);
+        out.push(b);
+    }
+    out
 }
 
 #[cfg(test)]

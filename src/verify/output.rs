@@ -23,7 +23,7 @@ pub fn mirror_csv(all: &[Series]) -> String {
 pub fn claims_md(claims: &[Claim]) -> String {
     let cell = |s: &str| s.replace('|', "\\|");
     let mut out = String::from(
-        "# The paper's claims, judged on this profile's data\n\nEach row: the claim, the sentence of the paper (Conti & MacKintosh 2009) it tests, what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), the verdict, and whether the verdict is `robust` (the same with each threshold in turn scaled by 0.8 and by 1.2) or `marginal` (and which scaling changes it). Every ensemble point is each network sheared by +gamma and by -gamma, symmetrized (sigma_S odd, sigma_N and the energies even): the finite-size odd terms cancel exactly. Orderings (claims 3, 4, 10) are judged on the ensemble means: a relation holds, or fails, where it does so beyond 2 standard errors; in between it is `not resolved`, which is never a pass, and the row says how many networks per point would resolve the easiest such relation at the measured spread. Points on the same networks (the kappa of one density, B's and K's onsets) are compared by their per-network differences; other densities are independent networks. With one network per point there is no error estimate and the point values decide. `registered` rows are the formalizations set before the data: the 2 standard errors on 2026-12-15, before any ensemble was computed, every other threshold before that, on single networks (the README's Verify section lists the three reformulated after the quick profile and the finite-size scale measured after the paper profile). A `revised` row is a reading added beside its registered one, dated, with its reason; it never replaces it. `not tested`: the profile does not compute the data the claim needs. `networks.csv` holds every network's own steps, from which each number here can be recomputed.\n\n| # | reading | claim | the paper's sentence | measured | threshold | verdict | robustness | data |\n|---|---|---|---|---|---|---|---|---|\n"
+        "# The paper's claims, judged on this profile's data\n\nEach row: the claim, the sentence of the paper (Conti & MacKintosh 2009) it tests, what we measured on this profile's networks, the threshold it is judged by (set in `src/verify/mod.rs` from physics, not tuned to the verdicts; the finite-size scale of claims 1 and 11 is itself measured, on the seed-spread runs), the verdict, and whether the verdict is `robust` (the same with each threshold in turn scaled by 0.8 and by 1.2) or `marginal` (and which scaling changes it). Every ensemble point is each network sheared by +gamma and by -gamma, symmetrized (sigma_S odd, sigma_N and the energies even): the finite-size odd terms cancel exactly. Orderings (claims 3, 4, 10) are judged on the ensemble means: a relation holds, or fails, where it does so beyond 2 standard errors; in between it is `not resolved`, which is never a pass, and the row says how many networks per point would resolve the easiest such relation at the measured spread. Points on the same networks (the kappa of one density, B's and K's onsets) are compared by their per-network differences; other densities are independent networks. With one network per point there is no error estimate and the point values decide. `registered` rows are the formalizations set before the data: the 2 standard errors on 2026-12-15, before any ensemble was computed, every other threshold before that, on single networks (the README's Verify section lists the three reformulated after the quick profile and the finite-size scale measured after the paper profile). A `revised` row is a reading added beside its registered one, dated, with its reason; it never replaces it. `not tested`: the profile does not compute the data the claim needs. `networks.csv` holds every network's own steps, from which each number here can be recomputed. `m`: the midpoints per inter-crosslink segment of the networks judged (1: the paper's model); where the profile also judges the claims at a converged resolution (`verify.converged_midpoints`, chosen from Fig. 9), each row is followed by the same claim at that resolution and both say whether the verdict changes.\n\n| # | reading | m | claim | the paper's sentence | measured | threshold | verdict | robustness | data |\n|---|---|---|---|---|---|---|---|---|---|\n"
     );
     for c in claims {
         let links = c
@@ -32,10 +32,16 @@ pub fn claims_md(claims: &[Claim]) -> String {
             .map(|f| format!("[{f}]({f})"))
             .collect::<Vec<_>>()
             .join(" ");
+        let m = if c.resolution.is_empty() {
+            c.midpoints.to_string()
+        } else {
+            c.resolution.clone()
+        };
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | **{}** | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | **{}** | {} | {} |\n",
             c.id,
             cell(&c.reading),
+            cell(&m),
             cell(&c.claim),
             cell(&c.paper),
             cell(&c.measured),
@@ -46,20 +52,48 @@ pub fn claims_md(claims: &[Claim]) -> String {
         ));
     }
     out.push('\n');
-    for (name, registered) in [("Registered readings", true), ("Revised readings", false)] {
-        let set: Vec<&Claim> = claims
-            .iter()
-            .filter(|c| (c.reading == "registered") == registered)
-            .collect();
-        let count = |v: Verdict| set.iter().filter(|c| c.verdict == v).count();
-        let marginal = set.iter().filter(|c| c.robustness != "robust").count();
-        out.push_str(&format!(
-            "{name}: {} pass, {} fail, {} not resolved, {} not tested; {marginal} marginal.\n",
-            count(Verdict::Pass),
-            count(Verdict::Fail),
-            count(Verdict::NotResolved),
-            count(Verdict::NotTested)
-        ));
+    let mut resolutions: Vec<u32> = Vec::new();
+    for c in claims {
+        if !resolutions.contains(&c.midpoints) {
+            resolutions.push(c.midpoints);
+        }
+    }
+    for &m in &resolutions {
+        let at = if resolutions.len() > 1 {
+            format!(" at m = {m}")
+        } else {
+            String::new()
+        };
+        for (name, registered) in [("Registered readings", true), ("Revised readings", false)] {
+            let set: Vec<&Claim> = claims
+                .iter()
+                .filter(|c| c.midpoints == m && (c.reading == "registered") == registered)
+                .collect();
+            let count = |v: Verdict| set.iter().filter(|c| c.verdict == v).count();
+            let marginal = set.iter().filter(|c| c.robustness != "robust").count();
+            out.push_str(&format!(
+                "{name}{at}: {} pass, {} fail, {} not resolved, {} not tested; {marginal} marginal.\n",
+                count(Verdict::Pass),
+                count(Verdict::Fail),
+                count(Verdict::NotResolved),
+                count(Verdict::NotTested)
+            ));
+        }
+    }
+    let changed: Vec<String> = claims
+        .iter()
+        .filter(|c| c.resolution.contains("VERDICT CHANGES") && c.midpoints == claims[0].midpoints)
+        .map(|c| format!("{} ({})", c.id, c.reading.split(':').next().unwrap_or("")))
+        .collect();
+    if resolutions.len() > 1 {
+        out.push_str(&if changed.is_empty() {
+            "No verdict changes with the resolution.\n".to_string()
+        } else {
+            format!(
+                "Verdicts that change with the resolution: {}.\n",
+                changed.join(", ")
+            )
+        });
     }
     out
 }
