@@ -128,7 +128,13 @@ pub struct Convergence {
     /// The smallest resolution whose error is within [`TOLERANCE_SE`] standard errors of
     /// the ensemble mean at `profile_networks` networks (None: none of them).
     pub converged: Option<u32>,
+    /// Where none is: the smallest m the fitted law f_0 + C h^p puts within that tolerance
+    /// (None without an extrapolation; capped at [`MAX_NEEDED`]).
+    pub needed: Option<u32>,
 }
+
+/// The largest resolution [`Convergence::needed`] reports.
+pub const MAX_NEEDED: u32 = 1000;
 
 /// Mean and standard error of the mean (two values or more), in the given order.
 fn mean_se(xs: &[f64]) -> (f64, Option<f64>) {
@@ -210,14 +216,25 @@ pub fn convergence(
     // The noise a figure reads this number with: the reference's spread over networks, as a
     // standard error of a mean over the profile's networks, relative to it.
     let spread = r_se.map(|se| se * (seeds.len() as f64).sqrt());
-    let converged = spread.and_then(|sd| {
-        let tol = TOLERANCE_SE * sd / (profile_networks.max(1) as f64).sqrt() / r.abs();
+    let tolerance =
+        spread.map(|sd| TOLERANCE_SE * sd / (profile_networks.max(1) as f64).sqrt() / r.abs());
+    let converged = tolerance.and_then(|tol| {
         points
             .iter()
             .zip(&errors)
             .find(|(_, e)| e.0.abs() <= tol)
             .map(|(p, _)| p.0)
     });
+    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p.
+    let needed = match (converged, extrapolated, tolerance) {
+        (None, Some((p, _)), Some(tol)) if tol > 0.0 => {
+            let e = errors[k - 1].0.abs();
+            let n_finest = f64::from(points[k - 1].0) + 1.0;
+            let n = n_finest * (e / tol).powf(1.0 / p);
+            Some((n.ceil() - 1.0).clamp(1.0, f64::from(MAX_NEEDED)) as u32)
+        }
+        _ => None,
+    };
     Some(Convergence {
         midpoints: points.iter().map(|p| p.0).collect(),
         means,
@@ -228,6 +245,7 @@ pub fn convergence(
         errors,
         against_continuum: extrapolated.is_some(),
         converged,
+        needed,
     })
 }
 
@@ -286,8 +304,10 @@ mod tests {
         assert!((c.errors[0].0 + 0.1).abs() < 1e-9, "{:?}", c.errors);
         assert!(c.errors[0].1.unwrap() < 1e-9);
         // The spread of the networks is 8%, its standard error at 8 networks 2.8%, half of
-        // it 1.4%: m = 4 (1.6%) is not within it, so no resolution of these is converged.
+        // it 1.4%: m = 4 (1.6%) is not within it, so no resolution of these is converged;
+        // the law 0.4/(m + 1)^2 is within 1.4% from m + 1 = 5.3 on: m = 5.
         assert_eq!(c.converged, None);
+        assert_eq!(c.needed, Some(5));
         let c = convergence(&points, 0, "g", 2).unwrap();
         // At 2 networks the tolerance is 2.9%: m = 3 (2.5%) meets it.
         assert_eq!(c.converged, Some(3));

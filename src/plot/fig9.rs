@@ -35,6 +35,8 @@ struct Row<'a> {
     relative_error_se: Option<f64>,
     against: &'a str,
     converged_midpoints: Option<u32>,
+    /// Where no computed m is converged: the m the fitted law puts within the tolerance.
+    needed_midpoints: Option<u32>,
 }
 
 /// Fig. 9 from the points of each kappa at each resolution (any order); `reference`: the
@@ -85,6 +87,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
                             "finest"
                         },
                         converged_midpoints: c.converged,
+                        needed_midpoints: c.needed,
                     });
                 }
                 found.push((name, kappa, regime, c));
@@ -149,7 +152,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
         .map_err(|e| DrawError(e.to_string()))?;
     let refs: Vec<&Point> = points.iter().collect();
     let caption = format!(
-        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured; where the three do not approach monotonically the finest m is the reference instead. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate. Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
+        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured; where the three do not approach monotonically the finest m is the reference instead. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate; where no computed m is, the fitted law f_0 + C h^p says from which m on it would be. Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
         networks(&refs),
         summary(&found, reference)
     );
@@ -184,10 +187,11 @@ fn summary(found: &[(&str, f64, Regime, Convergence)], reference: u32) -> String
                     "| {label} | {} | {kappa:.0e} | {err}{vs} | {} | {} |\n",
                     regime.name(),
                     c.order.map_or("-".into(), |p| format!("{p:.2}")),
-                    c.converged.map_or(
-                        format!("> {}", c.midpoints.last().copied().unwrap_or(0)),
-                        |m| m.to_string()
-                    ),
+                    match (c.converged, c.needed) {
+                        (Some(m), _) => m.to_string(),
+                        (None, Some(n)) => format!("about {n} (fitted law)"),
+                        (None, None) => format!("> {}", c.midpoints.last().copied().unwrap_or(0)),
+                    },
                 ));
             }
         }
