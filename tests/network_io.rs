@@ -206,6 +206,13 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
         "{},{},{},{},{},{},{},{}",
         bend[0], bend[1], bend[2], bend[1], bend[4], 1, bend[6], bend[7]
     );
+    let with = |i: usize, v: String| {
+        let mut b = bend.clone();
+        b[i] = v;
+        b.join(",")
+    };
+    let bend_long = with(6, format!("{}", 10.0 * bend[6].parse::<f64>().unwrap()));
+    let bend_kinked = with(7, "1.0".into());
     let cases = [
         (
             "segments.csv",
@@ -229,6 +236,21 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
             "already on line 2",
         ),
         ("bends.csv", 2, stray_bend, "bends.csv:2", "no segment"),
+        // Derived columns against the geometry they come from.
+        (
+            "bends.csv",
+            2,
+            bend_long,
+            "bends.csv:2",
+            "mean of its two segments",
+        ),
+        (
+            "bends.csv",
+            2,
+            bend_kinked,
+            "bends.csv:2",
+            "free of bending stress",
+        ),
     ];
     for (file, n, text, at, what) in cases {
         let d = corrupt(

@@ -298,7 +298,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let mut segments: Vec<Segment> = Vec::new();
     // Each segment by its nodes (the lower id first, the shift from it), with its filament
     // and line: duplicates are refused, and every bend must run along two of them.
-    let mut by_nodes: BTreeMap<(u32, u32, i8), (u32, usize)> = BTreeMap::new();
+    let mut by_nodes: BTreeMap<(u32, u32, i8), (u32, usize, f64)> = BTreeMap::new();
     for_rows(&path, &text, SEGMENTS_HEADER, |row| {
         let s = Segment {
             filament: row.int(0, "filament")?,
@@ -322,9 +322,10 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             ));
         }
         let line = segments.len() + 2;
-        if let Some((_, first)) =
-            by_nodes.insert(segment_key(s.a, s.b, s.shift), (s.filament, line))
-        {
+        if let Some((_, first, _)) = by_nodes.insert(
+            segment_key(s.a, s.b, s.shift),
+            (s.filament, line, s.rest_length),
+        ) {
             return Err(format!(
                 "the segment {} -> {} (shift {}) is already on line {first}",
                 s.a, s.b, s.shift
@@ -348,9 +349,13 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             rest_length: row.positive(6, "rest_length")?,
             rest_angle: row.float(7, "rest_angle")?,
         };
-        for (x, y, shift) in [(b.a, b.b, b.shift_ab), (b.b, b.c, b.shift_bc)] {
+        let mut lengths = [0.0; 2];
+        for (k, (x, y, shift)) in [(b.a, b.b, b.shift_ab), (b.b, b.c, b.shift_bc)]
+            .into_iter()
+            .enumerate()
+        {
             match by_nodes.get(&segment_key(x, y, shift)) {
-                Some(&(f, _)) if f == b.filament => {}
+                Some(&(f, _, l)) if f == b.filament => lengths[k] = l,
                 _ => {
                     return Err(format!(
                         "no segment {x} -> {y} (shift {shift}) of filament {} in segments.csv: a bend joins two consecutive segments of its filament",
@@ -358,6 +363,27 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
                     ))
                 }
             }
+        }
+        // Derived columns: the bend's length is the mean of its segments' (the length Eq. 2
+        // divides by), its rest angle the reference angle between them (0 on a straight
+        // filament, the kink at a merged crosslink).
+        let mean = 0.5 * (lengths[0] + lengths[1]);
+        if (b.rest_length / mean - 1.0).abs() > REST_TOLERANCE {
+            return Err(format!(
+                "rest_length = {} but its segments' rest lengths average {mean}: a bend's rest length is the mean of its two segments' (within {REST_TOLERANCE:e})",
+                b.rest_length
+            ));
+        }
+        let v = |x: u32, y: u32, shift: i8| {
+            let (px, py) = (nodes[x as usize].pos, nodes[y as usize].pos);
+            Vec2::new(py.x + f64::from(shift) * w - px.x, py.y - px.y)
+        };
+        let angle = crate::geom::signed_angle(v(b.a, b.b, b.shift_ab), v(b.b, b.c, b.shift_bc));
+        if (b.rest_angle - angle).abs() > ANGLE_TOLERANCE {
+            return Err(format!(
+                "rest_angle = {} but its segments meet at {angle} rad in the reference state: the reference state must be free of bending stress (within {ANGLE_TOLERANCE:e} rad)",
+                b.rest_angle
+            ));
         }
         bends.push(b);
         Ok(())
@@ -396,6 +422,11 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
 /// nodes: the rest lengths are the reference geometry (a stress-free reference state); the
 /// shortest round-trip floats of the positions agree with them to ~1e-11.
 const REST_TOLERANCE: f64 = 1e-6;
+
+/// Largest difference (rad) between a bend's rest angle and the reference angle between its
+/// segments: a straight filament's joints are collinear to round-off (~1e-12 rad for
+/// segments down to 1e-4 L), and a merged crosslink's kink is stored as its angle.
+const ANGLE_TOLERANCE: f64 = 1e-6;
 
 /// A segment's nodes in a fixed order: the lower id first, the shift measured from it.
 fn segment_key(a: u32, b: u32, shift: i8) -> (u32, u32, i8) {
