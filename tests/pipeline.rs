@@ -915,6 +915,15 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
+    // The gallery shows both, in drawing order, each with its caption.
+    let gallery = std::fs::read_to_string(out.join("README.md")).unwrap();
+    let (one, two) = (
+        gallery.find("![fig1](fig1.svg)").unwrap(),
+        gallery.find("![fig2](fig2.svg)").unwrap(),
+    );
+    assert!(one < two, "{gallery}");
+    let caption = std::fs::read_to_string(out.join("fig2.md")).unwrap();
+    assert!(gallery.contains(caption.trim_end()), "{gallery}");
     // Both figures stay audited, each artifact listed once.
     let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
     assert!(m.figures.contains(&"fig1".to_string()) && m.figures.contains(&"fig2".to_string()));

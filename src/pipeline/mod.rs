@@ -9,6 +9,7 @@
 
 pub mod audit;
 pub mod config;
+pub mod gallery;
 pub mod plan;
 pub mod status;
 pub mod store;
@@ -480,6 +481,29 @@ pub fn publish(
         Ok(old) => old.merged(manifest),
         Err(_) => manifest,
     };
+    // The gallery of the folder's figures after this publish: a caption from the files
+    // staged now, else from the folder.
+    let caption = |f: &str| -> Option<String> {
+        let name = if f == crate::scene::CLAIMS {
+            "claims.md".to_string()
+        } else {
+            format!("{f}.md")
+        };
+        let dest = out.join(&name);
+        let from = staged
+            .iter()
+            .find(|(_, d)| *d == dest)
+            .map_or(dest.clone(), |(tmp, _)| tmp.clone());
+        std::fs::read_to_string(from).ok()
+    };
+    let description = (!profile.description.is_empty()).then_some(profile.description.as_str());
+    let text = gallery::gallery(profile_name, description, &manifest.figures, &caption);
+    let tmp = out.join(format!(".README.md.publish.{}", std::process::id()));
+    if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
+        unstage(&staged);
+        return Err(format!("{}: {e}", tmp.display()));
+    }
+    staged.push((tmp, out.join("README.md")));
     let tmp = out.join(format!(".audit.toml.publish.{}", std::process::id()));
     if let Err(e) = write_toml(&tmp, &manifest) {
         unstage(&staged);

@@ -1,0 +1,54 @@
+//! The gallery of a published folder: `README.md` beside the figures, which a repository
+//! browser renders: every figure (its SVG, which the browser draws, and links to its data),
+//! its caption, and the claims table. Written by `publish` with the figures, from
+//! the same files, so it always shows the folder's set.
+
+/// The gallery's Markdown. `figures`: the published figures in drawing order (the claims
+/// table among them); `caption`: the text of a figure's `NAME.md` (the claims table for
+/// `claims`), None where the folder has none.
+pub fn gallery(
+    profile: &str,
+    description: Option<&str>,
+    figures: &[String],
+    caption: &dyn Fn(&str) -> Option<String>,
+) -> String {
+    let mut s = format!("# Figures of the `{profile}` profile\n\n");
+    if let Some(d) = description {
+        s.push_str(&format!("{d}\n\n"));
+    }
+    s.push_str(
+        "Written by `mikado run` with the figures (do not edit: the next run replaces it). \
+         Each figure's numbers are in its CSV beside it, its caption in its `.md`, and \
+         `audit.toml` lists the seeds, parameters and hashes to recompute and check every \
+         file (`mikado audit`).\n\n",
+    );
+    // In drawing order, whatever order the runs that published them came in.
+    let names = crate::scene::names();
+    let mut drawn: Vec<&String> = figures
+        .iter()
+        .filter(|f| f.as_str() != crate::scene::CLAIMS)
+        .collect();
+    drawn.sort_by_key(|f| names.iter().position(|n| n == f));
+    for f in drawn {
+        s.push_str(&format!(
+            "## {f}\n\n![{f}]({f}.svg)\n\n[SVG]({f}.svg) · [data]({f}.csv) · [caption]({f}.md)\n\n"
+        ));
+        if let Some(c) = caption(f) {
+            s.push_str(c.trim_end());
+            s.push_str("\n\n");
+        }
+    }
+    if figures.iter().any(|f| f == crate::scene::CLAIMS) {
+        if let Some(c) = caption(crate::scene::CLAIMS) {
+            // The claims table's own heading becomes a section of the gallery.
+            let body = c
+                .trim_start()
+                .strip_prefix("# ")
+                .map_or(c.as_str(), |rest| rest);
+            s.push_str("## ");
+            s.push_str(body.trim_end());
+            s.push('\n');
+        }
+    }
+    s
+}
