@@ -924,6 +924,11 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     assert!(one < two, "{gallery}");
     let caption = std::fs::read_to_string(out.join("fig2.md")).unwrap();
     assert!(gallery.contains(caption.trim_end()), "{gallery}");
+    // Each figure as PDF beside its SVG, in the manifest with it.
+    for fig in ["fig1", "fig2"] {
+        let pdf = std::fs::read(out.join(format!("{fig}.pdf"))).unwrap();
+        assert!(pdf.starts_with(b"%PDF-"), "{fig}");
+    }
     // Both figures stay audited, each artifact listed once.
     let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
     assert!(m.figures.contains(&"fig1".to_string()) && m.figures.contains(&"fig2".to_string()));
@@ -932,6 +937,10 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     keys.sort();
     keys.dedup();
     assert_eq!(keys.len(), n);
+    assert!(m
+        .artifacts
+        .iter()
+        .any(|a| a.stage == "plot" && a.outputs.contains_key("fig2.pdf")));
     let published = check_published(&m, &out, None);
     for fig in ["fig1", "fig2"] {
         assert!(

@@ -1,6 +1,6 @@
 //! The gallery of a published folder: `README.md` beside the figures, which a repository
-//! browser renders: every figure (its SVG, which the browser draws, and links to its data),
-//! its caption, and the claims table. Written by `publish` with the figures, from
+//! browser renders: every figure (its SVG, which the browser draws, and links to its PDF
+//! and data), its caption, and the claims table. Written by `publish` with the figures, from
 //! the same files, so it always shows the folder's set.
 
 /// The gallery's Markdown. `figures`: the published figures in drawing order (the claims
@@ -31,7 +31,7 @@ pub fn gallery(
     drawn.sort_by_key(|f| names.iter().position(|n| n == f));
     for f in drawn {
         s.push_str(&format!(
-            "## {f}\n\n![{f}]({f}.svg)\n\n[SVG]({f}.svg) · [data]({f}.csv) · [caption]({f}.md)\n\n"
+            "## {f}\n\n![{f}]({f}.svg)\n\n[SVG]({f}.svg) · [PDF]({f}.pdf) · [data]({f}.csv) · [caption]({f}.md)\n\n"
         ));
         if let Some(c) = caption(f) {
             s.push_str(c.trim_end());

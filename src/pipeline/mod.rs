@@ -415,6 +415,20 @@ fn scene_task(
         let p = partial.join(name);
         write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
     }
+    // Every figure as PDF beside its SVG (published and audited with it), those the scene
+    // drew into the directory itself included, in name order.
+    let mut svgs: Vec<PathBuf> = std::fs::read_dir(partial)
+        .map_err(ctx(&partial.display().to_string()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    svgs.sort();
+    for svg in svgs {
+        let text = std::fs::read_to_string(&svg).map_err(ctx(&svg.display().to_string()))?;
+        let pdf = crate::plot::pdf::pdf(&text).map_err(|e| format!("{}: {e}", svg.display()))?;
+        let p = svg.with_extension("pdf");
+        write_atomic(&p, &pdf).map_err(ctx(&p.display().to_string()))?;
+    }
     Ok(r.summary)
 }
 

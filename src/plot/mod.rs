@@ -7,6 +7,7 @@ pub mod fig8;
 pub mod fig9;
 pub mod figures;
 pub mod network;
+pub mod pdf;
 pub mod table;
 
 /// An error writing a figure.
