@@ -313,7 +313,7 @@ impl Profile {
 
     /// The claims table of the profile.
     pub fn claims(&self) -> Claims {
-        Claims(self.verify.clone())
+        Claims(self.verify.clone(), self.midpoints)
     }
     /// Check every value; on failure (key, expected, got).
     pub fn validate(&self, at: &str) -> Result<(), Refusal> {

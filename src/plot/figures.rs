@@ -252,8 +252,14 @@ pub(crate) fn networks(points: &[&Point]) -> String {
     let mut seen: Vec<String> = Vec::new();
     for p in points {
         let m = p.meta;
+        // The discretization where it is not the paper's (one midpoint per segment).
+        let resolution = if m.midpoints == 1 {
+            String::new()
+        } else {
+            format!(", {} midpoints per inter-crosslink segment", m.midpoints)
+        };
         let s = format!(
-            "W = {}, L = {}, L/l_c = {} (measured {:.2}), seeds {:?}",
+            "W = {}, L = {}, L/l_c = {} (measured {:.2}), seeds {:?}{resolution}",
             m.width, m.length, m.target_density, m.measured_density, m.seeds
         );
         if !seen.contains(&s) {

@@ -70,7 +70,11 @@ impl VerifySection {
 
 /// The claims table; without a `verify` section it judges the figures' series alone.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Claims(pub Option<VerifySection>);
+pub struct Claims(
+    pub Option<VerifySection>,
+    /// The profile's midpoints per segment: the model the registered verdicts are of.
+    pub u32,
+);
 
 /// The +gamma and -gamma points of one network over `seeds`, with the claims' roles.
 fn pair(
@@ -159,7 +163,17 @@ impl Scene for Claims {
             .collect();
         // The inputs at the profile's resolution come first (the judged series of the other
         // scenes lead); with `converged_midpoints`, the same series at that resolution follow.
-        let model = series.first().map_or(1, |s| s.meta.midpoints);
+        let model = self.1;
+        let converged = self.0.as_ref().and_then(|v| v.converged_midpoints);
+        if let Some(s) = series
+            .iter()
+            .find(|s| s.meta.midpoints != model && Some(s.meta.midpoints) != converged)
+        {
+            return Err(err(format!(
+                "a judged series is at {} midpoints per segment (a figure at its own `midpoints`), neither the profile's {model} nor verify.converged_midpoints: the claims judge one model and, beside it, one converged resolution",
+                s.meta.midpoints
+            )));
+        }
         let (at_model, finer): (Vec<verify::Series>, Vec<verify::Series>) = series
             .iter()
             .cloned()
