@@ -179,7 +179,7 @@ struct ShearArgs {
     #[arg(long)]
     out: PathBuf,
     /// Go ahead even when the run's work (degrees of freedom x steps) is above the bound
-    /// `run` has (5e8).
+    /// `run` has (1e9).
     #[arg(long)]
     yes: bool,
 }
@@ -220,7 +220,7 @@ struct PipelineArgs {
     /// Where the figures and the audit manifest go (default: figures/<profile>).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// run and verify: go ahead even when the estimated work of a cold run is above 5e8
+    /// run and verify: go ahead even when the estimated work of a cold run is above 1e9
     /// degree-of-freedom steps (about 2 times the paper profile).
     #[arg(long)]
     yes: bool,

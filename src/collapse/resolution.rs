@@ -129,9 +129,13 @@ pub struct Convergence {
     /// the ensemble mean at `profile_networks` networks (None: none of them).
     pub converged: Option<u32>,
     /// Where none is: the smallest m the fitted law f_0 + C h^p puts within that tolerance
-    /// (None without an extrapolation; capped at [`MAX_NEEDED`]).
+    /// (None without an extrapolation or with an order below [`MIN_ORDER`]; capped at
+    /// [`MAX_NEEDED`]).
     pub needed: Option<u32>,
 }
+
+/// The smallest measured order from which the fitted law is extrapolated to a needed m.
+pub const MIN_ORDER: f64 = 1.0;
 
 /// The largest resolution [`Convergence::needed`] reports.
 pub const MAX_NEEDED: u32 = 1000;
@@ -225,9 +229,11 @@ pub fn convergence(
             .find(|(_, e)| e.0.abs() <= tol)
             .map(|(p, _)| p.0)
     });
-    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p.
+    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p. Only for an order
+    // of 1 or more: a smooth bent segment's joint energy converges as h^2, so a smaller
+    // measured order says the three finest are not yet in the asymptotic range.
     let needed = match (converged, extrapolated, tolerance) {
-        (None, Some((p, _)), Some(tol)) if tol > 0.0 => {
+        (None, Some((p, _)), Some(tol)) if tol > 0.0 && p >= MIN_ORDER => {
             let e = errors[k - 1].0.abs();
             let n_finest = f64::from(points[k - 1].0) + 1.0;
             let n = n_finest * (e / tol).powf(1.0 / p);

@@ -16,10 +16,10 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 /// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
-/// `mikado run` and `verify` ask for `--yes`: about 2 times the paper profile (2.5e8 for its
-/// ensemble on the shared grid, 8 networks per point and 4 beyond linear response from
-/// L/l_c = 30 to 60), so most of a day on a 2-core machine.
-pub const WORK_BOUND: f64 = 5e8;
+/// `mikado run` and `verify` ask for `--yes`: about 2 times the paper profile (5.4e8 for its
+/// +/- gamma ensemble on the shared grid with Fig. 9's resolutions), so most of a day on a
+/// 2-core machine; the cluster profiles (1.7e9 and more) need `--yes`.
+pub const WORK_BOUND: f64 = 1e9;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
@@ -27,7 +27,7 @@ pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 4;
 pub const COLLAPSE_VERSION: u32 = 8;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 25;
+pub const PLOT_VERSION: u32 = 26;
 pub const VERIFY_VERSION: u32 = 11;
 
 /// The pipeline's stages, in the order they run.
