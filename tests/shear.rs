@@ -237,6 +237,19 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             without_seconds(&read(&c)),
             "{solver} {predictor:?}"
         );
+        // Resuming a complete run changes nothing and reports its own record.
+        let before = read(&c);
+        let mut said = Vec::new();
+        let again = run_to_files(&s, &params, &[], true, &c, None, |m: &str| {
+            said.push(m.to_string())
+        })
+        .unwrap();
+        assert_eq!(read(&c), before);
+        assert_eq!((again.g0, again.seconds), (done.g0, done.seconds));
+        assert!(
+            said.iter().any(|m| m.contains("nothing to resume")),
+            "{said:?}"
+        );
         // A resume from a changed state file is refused, naming it.
         let partial = run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
         assert_eq!(partial.steps_done, 4);
@@ -254,6 +267,19 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("c.state.csv") && err.contains("changed"),
             "{err}"
         );
+        run_to_files(&s, &params, &[], false, &c, None, quiet).unwrap();
+        // A resume whose record (run.toml) is gone is refused, not started over the steps.
+        let record = dir.join("c.toml");
+        std::fs::remove_file(&record).unwrap();
+        let steps = read(&c);
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.toml") && err.contains("cannot be resumed"),
+            "{err}"
+        );
+        assert_eq!(read(&c), steps);
         run_to_files(&s, &params, &[], false, &c, None, quiet).unwrap();
         // A resume with other parameters is refused, naming the file.
         let other = ShearParams {

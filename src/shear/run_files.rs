@@ -398,8 +398,33 @@ pub fn run_to_files(
     let mut shear = super::Shear::new(&stored.net, params.clone());
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
+    if resume && !paths.meta.exists() && paths.csv.exists() {
+        // The steps are there but not the record they are resumed from: refused rather
+        // than started again over them.
+        return Err(RunFileError::Format {
+            path: paths.meta.clone(),
+            msg: format!(
+                "missing, but {} is there: the run's record is gone, so it cannot be resumed; remove {} to start again",
+                paths.csv.display(),
+                paths.csv.display()
+            ),
+        });
+    }
     if resume && paths.meta.exists() {
         let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
+        if r.steps.len() == meta.schedule.len() {
+            log(&format!(
+                "the run is complete ({} of {} steps): nothing to resume; G0 {}",
+                r.steps.len(),
+                meta.schedule.len(),
+                r.meta
+                    .g0
+                    .map_or("n/a (first step not converged)".to_string(), |g| format!(
+                        "{g:.4e}"
+                    ))
+            ));
+            return Ok(r.meta);
+        }
         log(&format!(
             "resuming after {} of {} steps",
             r.steps.len(),
