@@ -18,7 +18,8 @@ figures: build
 	$(MIKADO) run --profile paper
 
 # The paper's claims judged on the paper profile's data: figures/paper/claims.md (with
-# claims.csv and mirror.csv); computes what is missing, fails when a claim fails.
+# claims.csv and mirror.csv); computes what is missing. A failed claim is a result (exit
+# 0); `mikado verify --strict` exits 1 when a registered reading fails.
 verify: build
 	$(MIKADO) verify --profile paper
 
