@@ -924,6 +924,23 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     assert!(one < two, "{gallery}");
     let caption = std::fs::read_to_string(out.join("fig2.md")).unwrap();
     assert!(gallery.contains(caption.trim_end()), "{gallery}");
+    // A README.md of the user's in --out is not replaced: nothing is published there.
+    let mine = dir.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("README.md"), "my notes\n").unwrap();
+    let o = mikado_run(&config, &cache, &mine, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("README.md") && e.contains("gallery"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(mine.join("README.md")).unwrap(),
+        "my notes\n"
+    );
+    assert!(!mine.join("fig2.svg").exists());
     // Each figure as PDF beside its SVG, in the manifest with it.
     for fig in ["fig1", "fig2"] {
         let pdf = std::fs::read(out.join(format!("{fig}.pdf"))).unwrap();

@@ -149,9 +149,11 @@ fn fig9_measures_each_resolution_against_the_continuum_on_the_same_networks() {
         assert_eq!(n, 2, "both networks at every resolution");
         let err: f64 = row[at("relative_error")].parse().unwrap();
         assert!(err.is_finite());
-        // The finest resolution is its own reference where no extrapolation exists.
-        if &row[at("against")] == "finest" && m == 3 {
-            assert_eq!(err, 0.0);
+        // Against the finest m alone (no extrapolation) no resolution is called converged:
+        // the approach is not measured.
+        if &row[at("against")] == "finest" {
+            assert!(row[at("converged_midpoints")].is_empty(), "{row:?}");
+            assert!(row[at("continuum")].is_empty(), "{row:?}");
         }
         // An extrapolation's order is within the bracket it was solved on.
         if let Ok(p) = row[at("order")].parse::<f64>() {
@@ -180,4 +182,41 @@ fn fig9_measures_each_resolution_against_the_continuum_on_the_same_networks() {
         g("3")
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_claims_judge_the_profiles_model_whatever_resolution_a_figure_draws_at() {
+    let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\n";
+    // The midpoints of the collapse artifacts the verify artifact reads.
+    let judged = |p: &Plan| -> Vec<u32> {
+        let v = p
+            .tasks
+            .iter()
+            .find(|t| t.stage == mikado::pipeline::plan::Stage::Verify)
+            .unwrap();
+        let mut m: Vec<u32> = v
+            .inputs
+            .iter()
+            .filter_map(|&i| match &p.tasks[i].work {
+                Work::Collapse(spec) => Some(spec.midpoints),
+                _ => None,
+            })
+            .collect();
+        m.sort();
+        m.dedup();
+        m
+    };
+    // Fig. 2 drawn at m = 2: the claims still judge m = 1 (planned for them).
+    let fine = plan(&format!("{TINY}midpoints = 2\n{verify}")).unwrap();
+    assert_eq!(judged(&fine), vec![1]);
+    assert!(point_midpoints(&fine, "fig2").contains(&2));
+    // With a converged resolution, m = 1 and that one.
+    let both = plan(&format!(
+        "{TINY}midpoints = 2\n{verify}converged_midpoints = 3\n"
+    ))
+    .unwrap();
+    assert_eq!(judged(&both), vec![1, 3]);
+    // The profile's own resolution is not a second one.
+    let e = plan(&format!("{TINY}{verify}converged_midpoints = 1\n")).unwrap_err();
+    assert!(e.contains("verify.converged_midpoints"), "{e}");
 }

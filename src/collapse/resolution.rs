@@ -116,7 +116,8 @@ pub struct Convergence {
     pub standard_errors: Vec<Option<f64>>,
     /// The networks compared (those with a value at every resolution).
     pub networks: usize,
-    /// The measured order in h = 1/(m + 1), from the three finest resolutions.
+    /// The measured order in h = 1/(m + 1), from the three finest resolutions (reported
+    /// also where it is outside [`MIN_ORDER`, `MAX_ORDER`] and not extrapolated from).
     pub order: Option<f64>,
     /// The continuum estimate and its standard error (from the per-network extrapolations).
     pub continuum: Option<(f64, Option<f64>)>,
@@ -126,7 +127,8 @@ pub struct Convergence {
     /// Whether `errors` are against the continuum estimate (else against the finest m).
     pub against_continuum: bool,
     /// The smallest resolution whose error is within [`TOLERANCE_SE`] standard errors of
-    /// the ensemble mean at `profile_networks` networks (None: none of them).
+    /// the ensemble mean at `profile_networks` networks (None: none of them, or no
+    /// continuum estimate to judge against).
     pub converged: Option<u32>,
     /// Where none is: the smallest m the fitted law f_0 + C h^p puts within that tolerance
     /// (None without an extrapolation or with an order below [`MIN_ORDER`]; capped at
@@ -134,8 +136,10 @@ pub struct Convergence {
     pub needed: Option<u32>,
 }
 
-/// The smallest measured order from which the fitted law is extrapolated to a needed m.
+/// The range of measured orders from which the continuum is extrapolated (and a needed m
+/// read off the fitted law): around the h^2 of a smooth bent piece.
 pub const MIN_ORDER: f64 = 1.0;
+pub const MAX_ORDER: f64 = 4.0;
 
 /// The largest resolution [`Convergence::needed`] reports.
 pub const MAX_NEEDED: u32 = 1000;
@@ -192,6 +196,12 @@ pub fn convergence(
             )
         })
         .flatten();
+    let measured_order = extrapolated.map(|e| e.0);
+    // Extrapolated only from an order a discretized bending energy can have: a smooth bent
+    // piece converges as h^2, and an order outside [MIN_ORDER, MAX_ORDER] says the three
+    // finest are not yet in the asymptotic range (there the weight w = h3^p/(h2^p - h3^p)
+    // grows without bound and the "continuum" is mostly the last difference, magnified).
+    let extrapolated = extrapolated.filter(|e| (MIN_ORDER..=MAX_ORDER).contains(&e.0));
     // The reference, network by network: the same linear combination of its values.
     let reference: Vec<f64> = match extrapolated {
         Some((_, w)) => (0..seeds.len())
@@ -222,6 +232,9 @@ pub fn convergence(
     let spread = r_se.map(|se| se * (seeds.len() as f64).sqrt());
     let tolerance =
         spread.map(|sd| TOLERANCE_SE * sd / (profile_networks.max(1) as f64).sqrt() / r.abs());
+    // Against the finest m alone nothing is shown converged: its own error is 0 by
+    // construction and the approach is not measured.
+    let tolerance = tolerance.filter(|_| extrapolated.is_some());
     let converged = tolerance.and_then(|tol| {
         points
             .iter()
@@ -233,7 +246,7 @@ pub fn convergence(
     // of 1 or more: a smooth bent segment's joint energy converges as h^2, so a smaller
     // measured order says the three finest are not yet in the asymptotic range.
     let needed = match (converged, extrapolated, tolerance) {
-        (None, Some((p, _)), Some(tol)) if tol > 0.0 && p >= MIN_ORDER => {
+        (None, Some((p, _)), Some(tol)) if tol > 0.0 => {
             let e = errors[k - 1].0.abs();
             let n_finest = f64::from(points[k - 1].0) + 1.0;
             let n = n_finest * (e / tol).powf(1.0 / p);
@@ -246,7 +259,7 @@ pub fn convergence(
         means,
         standard_errors: stats.iter().map(|s| s.1).collect(),
         networks: seeds.len(),
-        order: extrapolated.map(|e| e.0),
+        order: measured_order,
         continuum: extrapolated.map(|_| (r, r_se)),
         errors,
         against_continuum: extrapolated.is_some(),

@@ -383,6 +383,16 @@ impl Profile {
         self.scenes(at)?;
         if let Some(v) = &self.verify {
             v.validate(&format!("{at}.verify"))?;
+            if v.converged_midpoints == Some(self.midpoints) {
+                return Err(refuse(
+                    format!("{at}.verify.converged_midpoints"),
+                    &format!(
+                        "a resolution other than the profile's midpoints = {} (the claims are judged there already)",
+                        self.midpoints
+                    ),
+                    self.midpoints,
+                ));
+            }
         }
         Ok(())
     }

@@ -3,6 +3,9 @@
 //! and data), its caption, and the claims table. Written by `publish` with the figures, from
 //! the same files, so it always shows the folder's set.
 
+/// How a gallery begins: a `README.md` that does not is someone's own and is not replaced.
+pub const HEADING: &str = "# Figures of the `";
+
 /// The gallery's Markdown. `figures`: the published figures in drawing order (the claims
 /// table among them); `caption`: the text of a figure's `NAME.md` (the claims table for
 /// `claims`), None where the folder has none.
@@ -12,7 +15,7 @@ pub fn gallery(
     figures: &[String],
     caption: &dyn Fn(&str) -> Option<String>,
 ) -> String {
-    let mut s = format!("# Figures of the `{profile}` profile\n\n");
+    let mut s = format!("{HEADING}{profile}` profile\n\n");
     if let Some(d) = description {
         s.push_str(&format!("{d}\n\n"));
     }

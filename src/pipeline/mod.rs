@@ -160,39 +160,6 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         let running: Mutex<BTreeMap<usize, Instant>> = Mutex::new(BTreeMap::new());
         let ended = (Mutex::new(0usize), std::sync::Condvar::new());
         std::thread::scope(|s| {
-            // A line every HEARTBEAT_SECONDS naming what is still being built, so that a log
-            // shows that a long artifact (a benchmark, a dense network's run) is worked on.
-            s.spawn(|| {
-                let period = std::time::Duration::from_secs(HEARTBEAT_SECONDS);
-                let mut count = ended.0.lock().expect("no panics while held");
-                while *count < workers {
-                    let (c, wait) = ended
-                        .1
-                        .wait_timeout(count, period)
-                        .expect("no panics while held");
-                    count = c;
-                    if !wait.timed_out() {
-                        continue;
-                    }
-                    let now: Vec<String> = running
-                        .lock()
-                        .expect("no panics while held")
-                        .iter()
-                        .map(|(&i, t0)| {
-                            let secs = t0.elapsed().as_secs();
-                            let label = &plan.tasks[i].label;
-                            format!("{label} (for {} min {} s)", secs / 60, secs % 60)
-                        })
-                        .collect();
-                    if !now.is_empty() {
-                        log(&format!(
-                            "[{}] still building: {}",
-                            stage.name(),
-                            now.join("; ")
-                        ));
-                    }
-                }
-            });
             /// Counts a job as ended when it returns or unwinds, so the heartbeat never waits
             /// on a job that is gone.
             struct Ended<'a>(&'a (Mutex<usize>, std::sync::Condvar));
@@ -257,6 +224,41 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                     }
                 });
             }
+            // Spawned after the jobs, so that it never waits on a job that could not be
+            // spawned.
+            // A line every HEARTBEAT_SECONDS naming what is still being built, so that a log
+            // shows that a long artifact (a benchmark, a dense network's run) is worked on.
+            s.spawn(|| {
+                let period = std::time::Duration::from_secs(HEARTBEAT_SECONDS);
+                let mut count = ended.0.lock().expect("no panics while held");
+                while *count < workers {
+                    let (c, wait) = ended
+                        .1
+                        .wait_timeout(count, period)
+                        .expect("no panics while held");
+                    count = c;
+                    if !wait.timed_out() {
+                        continue;
+                    }
+                    let now: Vec<String> = running
+                        .lock()
+                        .expect("no panics while held")
+                        .iter()
+                        .map(|(&i, t0)| {
+                            let secs = t0.elapsed().as_secs();
+                            let label = &plan.tasks[i].label;
+                            format!("{label} (for {} min {} s)", secs / 60, secs % 60)
+                        })
+                        .collect();
+                    if !now.is_empty() {
+                        log(&format!(
+                            "[{}] still building: {}",
+                            stage.name(),
+                            now.join("; ")
+                        ));
+                    }
+                }
+            });
         });
         for (i, r, secs) in results.into_inner().expect("threads joined") {
             match r {
@@ -496,7 +498,17 @@ pub fn publish(
         Err(_) => manifest,
     };
     // The gallery of the folder's figures after this publish: a caption from the files
-    // staged now, else from the folder.
+    // staged now, else from the folder. A README.md that is not a gallery is the user's.
+    let readme = out.join("README.md");
+    if let Ok(text) = std::fs::read_to_string(&readme) {
+        if !text.starts_with(gallery::HEADING) {
+            unstage(&staged);
+            return Err(format!(
+                "{}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)",
+                readme.display()
+            ));
+        }
+    }
     let caption = |f: &str| -> Option<String> {
         let name = if f == crate::scene::CLAIMS {
             "claims.md".to_string()

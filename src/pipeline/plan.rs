@@ -27,8 +27,8 @@ pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 4;
 pub const COLLAPSE_VERSION: u32 = 8;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 27;
-pub const VERIFY_VERSION: u32 = 11;
+pub const PLOT_VERSION: u32 = 29;
+pub const VERIFY_VERSION: u32 = 12;
 
 /// The pipeline's stages, in the order they run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
@@ -432,14 +432,18 @@ impl Plan {
             .then(|| p.verify.as_ref().and_then(|v| v.converged_midpoints))
             .flatten();
         if claims {
-            if let Some(m) = finer {
-                let judged: Vec<Need> = all
-                    .iter()
-                    .filter(|n| n.source.is_some())
-                    .map(|n| n.clone().at_midpoints(m))
-                    .collect();
-                all.extend(judged);
-            }
+            // The claims judge the paper's model at the profile's resolution, whatever
+            // resolution a figure draws its own series at, and the finer copies beside.
+            let judged: Vec<Need> = all
+                .iter()
+                .filter(|n| n.source.is_some())
+                .flat_map(|n| {
+                    let mut v = vec![n.clone().at_midpoints(p.midpoints)];
+                    v.extend(finer.map(|m| n.clone().at_midpoints(m)));
+                    v
+                })
+                .collect();
+            all.extend(judged);
             all.extend(p.claims().needs(&ctx));
         }
         let mut plan = Plan {
@@ -462,7 +466,23 @@ impl Plan {
                 .filter(|i| i.need.source.is_some())
                 .cloned()
                 .collect();
-            let mut judged_both = judged.clone();
+            // At the profile's resolution: the figure's own series where it draws them there
+            // (the same artifacts), else planned for the claims.
+            let mut judged_both: Vec<SceneInput> = judged
+                .iter()
+                .map(|i| match &i.need.what {
+                    What::Series(pt) if pt.midpoints.is_some_and(|m| m != p.midpoints) => {
+                        let need = i.need.clone().at_midpoints(p.midpoints);
+                        let task = plan.need(p, &need, CLAIMS);
+                        SceneInput {
+                            scene: i.scene,
+                            need,
+                            task,
+                        }
+                    }
+                    _ => i.clone(),
+                })
+                .collect();
             if let Some(m) = finer {
                 for i in &judged {
                     let need = i.need.clone().at_midpoints(m);

@@ -152,7 +152,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
         .map_err(|e| DrawError(e.to_string()))?;
     let refs: Vec<&Point> = points.iter().collect();
     let caption = format!(
-        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured; where the three do not approach monotonically the finest m is the reference instead. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate; where no computed m is, the fitted law f_0 + C h^p says from which m on it would be (only for a measured order of 1 or more: below, the three finest are not yet in the asymptotic range, and the table says > the finest m). Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
+        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate; where no computed m is, the fitted law f_0 + C h^p says from which m on it would be. Only an order between 1 and 4 (about the h^2 of a smooth bent piece) is extrapolated from; outside it, or where the three do not approach monotonically, the three finest are not yet in the asymptotic range: the errors are then against the finest m and the convergence is `not measured`. Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
         networks(&refs),
         summary(&found, reference)
     );
@@ -190,6 +190,10 @@ fn summary(found: &[(&str, f64, Regime, Convergence)], reference: u32) -> String
                     match (c.converged, c.needed) {
                         (Some(m), _) => m.to_string(),
                         (None, Some(n)) => format!("about {n} (fitted law)"),
+                        (None, None) if !c.against_continuum => "not measured".to_string(),
+                        (None, None) if c.standard_errors.iter().all(Option::is_none) => {
+                            "no error estimate (one network)".to_string()
+                        }
                         (None, None) => format!("> {}", c.midpoints.last().copied().unwrap_or(0)),
                     },
                 ));

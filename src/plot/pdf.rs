@@ -1,7 +1,7 @@
 //! Every figure as PDF too: the SVG converted by `svg2pdf` (through `usvg`), vector graphics
-//! with the text turned into outlines of a font that ships with the tool (DejaVu Sans,
-//! `assets/fonts/`, its licence beside it), so a PDF needs no font on the machine that writes
-//! it or the one that reads it.
+//! with the text set in a font that ships with the tool (DejaVu Sans, `assets/fonts/`, its
+//! licence beside it) and embedded in the PDF as a subset, so a PDF needs no font on the
+//! machine that writes it or the one that reads it, and its text stays selectable.
 
 use super::DrawError;
 
@@ -84,7 +84,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_pdf_keeps_the_text_as_outlines_and_is_the_same_bytes_each_time() {
+    fn a_pdf_embeds_its_font_for_the_text_and_is_the_same_bytes_each_time() {
         let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="200" height="100"><text x="10" y="50" font-family="sans-serif" font-size="20">sigma_S</text><line x1="0" y1="0" x2="200" y2="100" stroke="black"/></svg>"#;
         let a = pdf(svg).unwrap();
         assert!(a.starts_with(b"%PDF-"));
@@ -108,13 +108,10 @@ mod tests {
             });
             assert_eq!(other.join().unwrap(), first);
         }
-        // Without the text the page holds less: the glyphs were drawn (as outlines).
-        let bare = pdf(&svg.replace("sigma_S", "")).unwrap();
-        assert!(
-            a.len() > bare.len() + 200,
-            "{} against {}",
-            a.len(),
-            bare.len()
-        );
+        // The text's font is embedded (a TrueType subset), not looked up on the reader's
+        // machine; without text there is none.
+        let has_font = |p: &[u8]| p.windows(10).any(|w| w == b"/FontFile2");
+        assert!(has_font(&a));
+        assert!(!has_font(&pdf(&svg.replace("sigma_S", "")).unwrap()));
     }
 }

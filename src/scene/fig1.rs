@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 pub const KIND: Kind = Kind {
     name: "fig1",
     parse,
-    resolved: true,
+    resolved: false,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -16,7 +16,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig6",
     parse,
-    resolved: true,
+    resolved: false,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -18,7 +18,7 @@ use std::path::Path;
 pub const KIND: Kind = Kind {
     name: "fig8",
     parse,
-    resolved: true,
+    resolved: false,
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

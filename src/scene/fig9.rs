@@ -47,6 +47,15 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     positives(format!("{at}.kappas"), &x.kappas)?;
     length(format!("{at}.length"), x.length)?;
     midpoints_list(format!("{at}.midpoints"), &x.midpoints)?;
+    // The tolerance is a standard error: two networks at least.
+    let networks = x.seeds.as_ref().map_or(ctx.seeds.len(), Vec::len);
+    if networks < 2 {
+        return Err(refuse(
+            format!("{at}.seeds"),
+            "at least 2 networks (the profile's seeds, or this key): the convergence is judged against their standard error",
+            networks,
+        ));
+    }
     if let Some(s) = &x.seeds {
         if s.is_empty() || has_repeats(s) {
             return Err(refuse(

@@ -268,7 +268,8 @@ pub struct Kind {
     /// Parse and validate the section (`at`: its key, for errors).
     pub parse: fn(&toml::Value, &Context, &str) -> Result<Box<dyn Scene>, Refusal>,
     /// Whether its section takes `midpoints = m`, the resolution of its series' networks
-    /// ([`resolution::AtMidpoints`]); a scene that sets its own resolutions does not.
+    /// ([`resolution::AtMidpoints`]); a scene that sets its own resolutions (Fig. 9) or
+    /// reads no ensemble series (the network picture, the benchmarks) does not.
     pub resolved: bool,
 }
 

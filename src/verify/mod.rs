@@ -328,6 +328,9 @@ pub fn at_two_resolutions(model: Vec<Claim>, converged: Vec<Claim>) -> Vec<Claim
                 a.verdict.label()
             );
         }
+        // Its numbers are the finer networks' own: in networks.csv, by midpoints (the
+        // figure files beside the table are the paper's model).
+        b.sources = "networks.csv".into();
         out.push(a);
         out.push(b);
     }
