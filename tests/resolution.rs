@@ -216,6 +216,37 @@ fn the_claims_judge_the_profiles_model_whatever_resolution_a_figure_draws_at() {
     ))
     .unwrap();
     assert_eq!(judged(&both), vec![1, 3]);
+    // Their cost alone counts the converged copies (mikado status's per-scene table).
+    let cost = |text: &str| {
+        let file = PipelineFile::parse(text, Path::new("test.toml")).unwrap();
+        let p = file.profiles["tiny"].clone();
+        let plan = Plan::new("tiny", &p, &[]).unwrap();
+        let c = plan.scene_costs(&p);
+        c.iter().find(|c| c.scene == "claims").unwrap().work
+    };
+    let one = cost(&format!("{TINY}{verify}"));
+    let two = cost(&format!("{TINY}{verify}converged_midpoints = 3\n"));
+    assert!(two > 2.0 * one, "{one} {two}");
+    // ... Fig. 2's kappa = 1e-5 among them, which the claims' own runs (kappa 1e-3) lack.
+    let text = format!("{TINY}{verify}converged_midpoints = 3\n");
+    let file = PipelineFile::parse(&text, Path::new("test.toml")).unwrap();
+    let p = file.profiles["tiny"].clone();
+    let whole = Plan::new("tiny", &p, &[]).unwrap();
+    let costs = whole.scene_costs(&p);
+    let claims = costs.iter().find(|c| c.scene == "claims").unwrap();
+    let label = |i: usize| whole.tasks[i].label.as_str();
+    assert!(
+        claims
+            .runs
+            .iter()
+            .any(|&(i, _)| label(i).contains("m=3") && label(i).contains("kappa=1e-5")),
+        "{:?}",
+        claims
+            .runs
+            .iter()
+            .map(|&(i, _)| label(i))
+            .collect::<Vec<_>>()
+    );
     // The profile's own resolution is not a second one.
     let e = plan(&format!("{TINY}{verify}converged_midpoints = 1\n")).unwrap_err();
     assert!(e.contains("verify.converged_midpoints"), "{e}");

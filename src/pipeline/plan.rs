@@ -653,7 +653,22 @@ impl Plan {
             .iter()
             .filter_map(|name| scenes.iter().find(|s| s.name() == name))
             .map(|s| {
-                let runs = Self::union(p, &s.needs(&ctx));
+                let mut needs = s.needs(&ctx);
+                // The claims at a converged resolution: the judged series of every declared
+                // scene again on finer networks, theirs alone.
+                let finer = p.verify.as_ref().and_then(|v| v.converged_midpoints);
+                if let (true, Some(m)) = (s.judges(), finer) {
+                    for other in scenes.iter().filter(|o| !o.judges()) {
+                        needs.extend(
+                            other
+                                .needs(&ctx)
+                                .into_iter()
+                                .filter(|n| n.source.is_some())
+                                .map(|n| n.at_midpoints(m)),
+                        );
+                    }
+                }
+                let runs = Self::union(p, &needs);
                 let work = runs
                     .iter()
                     .map(|(&(length, density, _, midpoints, seed, _), &points)| {
