@@ -242,9 +242,8 @@ pub fn convergence(
             .find(|(_, e)| e.0.abs() <= tol)
             .map(|(p, _)| p.0)
     });
-    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p. Only for an order
-    // of 1 or more: a smooth bent segment's joint energy converges as h^2, so a smaller
-    // measured order says the three finest are not yet in the asymptotic range.
+    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p (only where the
+    // order was accepted above).
     let needed = match (converged, extrapolated, tolerance) {
         (None, Some((p, _)), Some(tol)) if tol > 0.0 => {
             let e = errors[k - 1].0.abs();
