@@ -119,7 +119,8 @@ pub struct Convergence {
     /// The measured order in h = 1/(m + 1), from the three finest resolutions (reported
     /// also where it is outside [`MIN_ORDER`, `MAX_ORDER`] and not extrapolated from).
     pub order: Option<f64>,
-    /// The continuum estimate and its standard error (from the per-network extrapolations).
+    /// The continuum estimate and its standard error (the jackknife over networks, with the
+    /// order refitted each time; the per-network spread where that fails).
     pub continuum: Option<(f64, Option<f64>)>,
     /// Each resolution's relative error against the continuum estimate (or, without one,
     /// against the finest resolution), with its standard error from the per-network values.
@@ -227,9 +228,28 @@ pub fn convergence(
             (e, mean_se(&d).1.map(|s| s / r.abs()))
         })
         .collect();
+    // With an extrapolation, the standard errors by the jackknife over networks: each
+    // network left out in turn, the order, weight and continuum recomputed from the others,
+    // so that the noise of the fitted weight is in them (the delta method above holds the
+    // weight fixed). Kept where every leave-one-out extrapolation is accepted.
+    let (r_se, errors) = match extrapolated {
+        Some(_) if seeds.len() >= 3 => {
+            jackknife(&per, &points, k).map_or((r_se, errors.clone()), |(c_se, e_se)| {
+                let errors = errors
+                    .iter()
+                    .zip(e_se)
+                    .map(|(e, se)| (e.0, Some(se)))
+                    .collect();
+                (Some(c_se), errors)
+            })
+        }
+        _ => (r_se, errors),
+    };
     // The noise a figure reads this number with: the reference's spread over networks, as a
     // standard error of a mean over the profile's networks, relative to it.
-    let spread = r_se.map(|se| se * (seeds.len() as f64).sqrt());
+    let spread = mean_se(&reference)
+        .1
+        .map(|se| se * (seeds.len() as f64).sqrt());
     let tolerance =
         spread.map(|sd| TOLERANCE_SE * sd / (profile_networks.max(1) as f64).sqrt() / r.abs());
     // Against the finest m alone nothing is shown converged: its own error is 0 by
@@ -265,6 +285,47 @@ pub fn convergence(
         converged,
         needed,
     })
+}
+
+/// Jackknife standard errors of the continuum estimate and of each resolution's relative
+/// error against it (`per[i][k]`: network k at resolution i); None where a leave-one-out
+/// extrapolation is not accepted.
+fn jackknife(
+    per: &[Vec<f64>],
+    points: &[(u32, &[NetworkRows])],
+    k: usize,
+) -> Option<(f64, Vec<f64>)> {
+    let n = per[0].len();
+    let h = |i: usize| 1.0 / (f64::from(points[i].0) + 1.0);
+    let mut continua = Vec::with_capacity(n);
+    let mut errors: Vec<Vec<f64>> = vec![Vec::with_capacity(n); per.len()];
+    for out in 0..n {
+        let mean = |v: &[f64]| {
+            let kept: Vec<f64> = (0..n).filter(|&s| s != out).map(|s| v[s]).collect();
+            kept.iter().sum::<f64>() / kept.len() as f64
+        };
+        let means: Vec<f64> = per.iter().map(|v| mean(v)).collect();
+        let (p, w) = richardson(
+            [h(k - 3), h(k - 2), h(k - 1)],
+            [means[k - 3], means[k - 2], means[k - 1]],
+        )?;
+        if !(MIN_ORDER..=MAX_ORDER).contains(&p) {
+            return None;
+        }
+        let f0 = means[k - 1] + w * (means[k - 1] - means[k - 2]);
+        if f0 == 0.0 {
+            return None;
+        }
+        continua.push(f0);
+        for (i, m) in means.iter().enumerate() {
+            errors[i].push(m / f0 - 1.0);
+        }
+    }
+    let se = |xs: &[f64]| {
+        let m = xs.iter().sum::<f64>() / n as f64;
+        ((n as f64 - 1.0) / n as f64 * xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>()).sqrt()
+    };
+    Some((se(&continua), errors.iter().map(|e| se(e)).collect()))
 }
 
 #[cfg(test)]
@@ -318,6 +379,11 @@ mod tests {
         assert!((c.order.unwrap() - 2.0).abs() < 1e-9);
         let mean = continuum.iter().sum::<f64>() / 4.0;
         assert!((c.continuum.unwrap().0 - mean).abs() < 1e-9);
+        // Every network on the same law: the jackknife of the extrapolated mean is the
+        // standard error of the mean of their continuum values.
+        let sd = (continuum.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 3.0).sqrt();
+        let se = c.continuum.unwrap().1.unwrap();
+        assert!((se - sd / 2.0).abs() < 1e-9, "{se} against {}", sd / 2.0);
         // m = 1: 0.4/4 = 10% too soft, exactly, network by network (no spread of the error).
         assert!((c.errors[0].0 + 0.1).abs() < 1e-9, "{:?}", c.errors);
         assert!(c.errors[0].1.unwrap() < 1e-9);

@@ -27,7 +27,7 @@ pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 4;
 pub const COLLAPSE_VERSION: u32 = 8;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 29;
+pub const PLOT_VERSION: u32 = 30;
 pub const VERIFY_VERSION: u32 = 12;
 
 /// The pipeline's stages, in the order they run.
