@@ -16,6 +16,23 @@ use mikado::shear::run_files::{read_state, run_to_files};
 use mikado::verify::{read_claims, Verdict};
 use std::path::PathBuf;
 
+/// A line to stderr that a closed pipe (`2>&1 | head`) cannot turn into a panic: the
+/// remaining lines are dropped and the work goes on.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
+/// A line to stdout, likewise.
+macro_rules! tell {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 mod cli;
 
 #[derive(Parser)]
@@ -178,6 +195,9 @@ struct ShearArgs {
     /// The run CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it.
     #[arg(long)]
     out: PathBuf,
+    /// Replace a run already at --out (its saved states included) instead of refusing.
+    #[arg(long, conflicts_with = "resume")]
+    force: bool,
     /// Go ahead even when the run's work (degrees of freedom x steps) is above the bound
     /// `run` has (1e9).
     #[arg(long)]
@@ -239,7 +259,7 @@ impl PipelineArgs {
 
 fn main() {
     if let Err(e) = try_main() {
-        eprintln!("error: {e:#}");
+        say!("error: {e:#}");
         std::process::exit(1);
     }
 }
@@ -248,7 +268,7 @@ fn main() {
 fn report_audit(lines: &[AuditLine]) -> Result<()> {
     let bad = lines.iter().filter(|l| !l.matched).count();
     for l in lines {
-        println!(
+        tell!(
             "{:<9} {:<70} {} {}",
             l.stage,
             l.label,
@@ -256,7 +276,7 @@ fn report_audit(lines: &[AuditLine]) -> Result<()> {
             l.detail
         );
     }
-    println!("{} checked, {bad} differ", lines.len());
+    tell!("{} checked, {bad} differ", lines.len());
     anyhow::ensure!(bad == 0, "{bad} do not match the manifest");
     Ok(())
 }
@@ -267,7 +287,7 @@ fn default_jobs() -> usize {
 
 /// The progress of a recomputation, as for `run`.
 fn log_line(m: &str) {
-    eprintln!("{m}");
+    say!("{m}");
 }
 
 fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
@@ -292,13 +312,18 @@ fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
 /// `mikado run`: execute the plan of the selected figures, publish them and their audit
 /// manifest; returns the output directory.
 fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
+    anyhow::ensure!(
+        !args.cache.exists() || args.cache.is_dir(),
+        "--cache {}: expected a cache directory (or none yet), got a file",
+        args.cache.display()
+    );
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     let work = check_work(args, &plan)?;
     let out = checked_out(args, &profile, &plan)?;
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
-    eprintln!(
+    say!(
         "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated work {work:.2e} dof-steps",
         args.profile,
         plan.tasks.len(),
@@ -313,21 +338,21 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     let outcome = execute(&plan, &store, jobs, &|m: &str| {
         // Failures and corrupt copies are always told.
         if !quiet || m.contains("FAILED") || m.contains("corrupt") {
-            eprintln!("{m}");
+            say!("{m}");
         }
     });
     for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
         if let Fate::Failed(e) = f {
-            eprintln!("failed: {} {}: {e}", t.stage.name(), t.label);
+            say!("failed: {} {}: {e}", t.stage.name(), t.label);
         }
     }
     let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
         .map_err(anyhow::Error::msg)?;
     if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
-        eprintln!("nothing to recompute: every artifact was cached");
+        say!("nothing to recompute: every artifact was cached");
     }
-    eprintln!("{}", outcome.summary());
-    eprintln!(
+    say!("{}", outcome.summary());
+    say!(
         "figures in {}, audit manifest {}",
         out.display(),
         manifest.display()
@@ -400,7 +425,7 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) -> Result<(
         } else {
             "revised"
         };
-        println!(
+        tell!(
             "claim {:>2} {reading:<10} m={:<2} {:<12} {}",
             c.id,
             c.midpoints,
@@ -420,12 +445,12 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) -> Result<(
         .filter(|c| c.verdict == Verdict::Fail)
         .map(|c| c.id.to_string())
         .collect();
-    println!(
+    tell!(
         "table with the numbers: {}",
         out.join("claims.md").display()
     );
     if !failed.is_empty() {
-        println!(
+        tell!(
             "{} of {} claims fail (registered readings, m = {model}): {}",
             failed.len(),
             registered.len(),
@@ -607,7 +632,7 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
     let meta = NetworkMeta::new(&params, &report, &net);
     write_dir(&out, &net, &meta)?;
     let (free, bottom, top) = net.role_counts();
-    println!(
+    tell!(
             "network: L/l_c = {:.4} (target {}), l_c = {:.6}; {} filaments deposited, {} kept \
              ({} removed as dangling, {} not connected to both plates); {} crossings, {} crosslinks, \
              {} merged; nodes {} (free {free}, bottom {bottom}, top {top}), segments {}, bends {}; \
@@ -627,7 +652,7 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
             net.bends.len(),
             report.shortest_segment
         );
-    println!("written to {}", out.display());
+    tell!("written to {}", out.display());
     Ok(())
 }
 
@@ -639,8 +664,23 @@ fn shear(a: ShearArgs) -> Result<()> {
         save_states,
         resume,
         out,
+        force,
         yes,
     } = a;
+    // A run already there is kept unless replaced on purpose (or resumed).
+    let paths = mikado::shear::run_files::RunPaths::new(&out);
+    let existing = [&paths.csv, &paths.meta, &paths.states_dir]
+        .into_iter()
+        .any(|p| p.exists());
+    anyhow::ensure!(
+        !existing || resume || force,
+        "--out {}: expected a path without a run (a run is there: --resume continues it, --force replaces it)",
+        out.display()
+    );
+    if force && paths.states_dir.exists() {
+        std::fs::remove_dir_all(&paths.states_dir)
+            .with_context(|| format!("removing {}", paths.states_dir.display()))?;
+    }
     let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
@@ -674,7 +714,7 @@ fn shear(a: ShearArgs) -> Result<()> {
         mikado::pipeline::plan::WORK_BOUND
     );
     run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
-        println!("{m}")
+        tell!("{m}")
     })?;
     Ok(())
 }
@@ -709,7 +749,7 @@ fn draw(a: DrawArgs) -> Result<()> {
         &out,
         size,
     )?;
-    println!("drawn to {}", out.display());
+    tell!("drawn to {}", out.display());
     Ok(())
 }
 

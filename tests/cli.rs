@@ -108,6 +108,38 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
     call(&["--steps", "100000000"], &["--steps", "--yes"]);
     assert!(!run.exists(), "nothing written");
+    // A run already at --out is kept: refused without --resume or --force; --force
+    // replaces it and its saved states.
+    let small = [
+        "--steps",
+        "3",
+        "--gamma-max",
+        "0.01",
+        "--save-states",
+        "0.01",
+    ];
+    let v = shear(&small);
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    let (ok, err) = mikado(&args);
+    assert!(ok, "{err}");
+    let before = std::fs::read(&run).unwrap();
+    let other = [&small[..], &["--kappa", "1e-4"]].concat();
+    call(&other, &["--out", "--resume", "--force"]);
+    assert_eq!(std::fs::read(&run).unwrap(), before);
+    let v = shear(
+        &[
+            &["--steps", "3", "--gamma-max", "0.01", "--kappa", "1e-4"][..],
+            &["--force"],
+        ]
+        .concat(),
+    );
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    let (ok, err) = mikado(&args);
+    assert!(ok, "{err}");
+    assert!(
+        !dir.join("run.states").exists(),
+        "the old run's saved states are gone"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

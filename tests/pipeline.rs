@@ -362,6 +362,8 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
 
 #[test]
 fn bad_configurations_are_refused_naming_the_key() {
+    let e = refused(&TINY.replace("save_states = [0.1]", "save_states = [0.1, 5.0]"));
+    assert!(e.contains("save_states[1]") && e.contains("gamma_max"), "{e}");
     let e = refused(&TINY.replace("steps = 5", "steps = 5\nstpes = 3"));
     assert!(e.contains("pipeline.toml") && e.contains("stpes"), "{e}");
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, -1e-5]"));

@@ -117,13 +117,19 @@ fn generation() -> Result<()> {
     let scratch = std::env::temp_dir().join(format!("mikado-bench-{}", std::process::id()));
     let timings = bench_generate(&GENERATE_SIZES, &scratch)
         .map_err(|e| anyhow::anyhow!("generate benchmark: {e}"))?;
-    println!("generate (L = 1, seed 1; peak memory is the process's so far):");
-    println!(
+    tell!("generate (L = 1, seed 1; peak memory is the process's so far):");
+    tell!(
         "{:>5} {:>6} {:>9} {:>9} {:>10} {:>8} {:>9}",
-        "W", "L/l_c", "filaments", "nodes", "generate_s", "write_s", "peak_MB"
+        "W",
+        "L/l_c",
+        "filaments",
+        "nodes",
+        "generate_s",
+        "write_s",
+        "peak_MB"
     );
     for t in &timings {
-        println!(
+        tell!(
             "{:>5} {:>6} {:>9} {:>9} {:>10.3} {:>8.3} {:>9.0}",
             t.width,
             t.density,
@@ -151,7 +157,7 @@ fn network(width: f64, length: f64, density: f64, seed: u64) -> Result<(Network,
     let t = std::time::Instant::now();
     let (net, report) = generate(&params)?;
     let (free, _, _) = net.role_counts();
-    println!(
+    tell!(
         "network W={width} L={length} L/l_c={:.3} seed={seed}: {} nodes, {} dofs, \
          shortest segment {:.2e}, generated in {:.2} s",
         report.measured_density,
@@ -192,9 +198,9 @@ fn minimize(a: &BenchArgs) -> Result<()> {
         time_limit: a.time_limit.map(std::time::Duration::from_secs_f64),
         ..defaults
     };
-    let (rows, refs) = run_bench(&net, &bp, |msg| eprintln!("{msg}"));
+    let (rows, refs) = run_bench(&net, &bp, |msg| say!("{msg}"));
     for r in &refs {
-        println!(
+        tell!(
             "reference kappa {:e}: sigma_s {:.12e} (newton, residual {:.1e}, {:.2} s, {})",
             r.kappa,
             r.sigma_s,
@@ -207,7 +213,7 @@ fn minimize(a: &BenchArgs) -> Result<()> {
             }
         );
     }
-    println!(
+    tell!(
         "{:<9} {:>7} {:>9} {:>10} {:>9} {:>6} {:>7} {:>9} {:>11} {:>11} end",
         "solver",
         "kappa",
@@ -226,7 +232,7 @@ fn minimize(a: &BenchArgs) -> Result<()> {
             (RowMark::NrRule, Some(t)) => format!("nr {t:.0e}"),
             _ => "end".to_string(),
         };
-        println!(
+        tell!(
             "{:<9} {:>7.0e} {:>9} {:>10.0} {:>9.3} {:>6} {:>7} {:>9.2e} {:>11.2e} {:>11.2e} {}",
             r.solver.as_str(),
             r.kappa,
@@ -242,7 +248,7 @@ fn minimize(a: &BenchArgs) -> Result<()> {
         );
     }
     if let Some(mb) = peak_rss_bytes() {
-        println!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
+        tell!("peak resident memory: {:.0} MB", mb as f64 / 1e6);
     }
     write_csv(a.out.as_deref(), &rows)
 }
@@ -254,13 +260,19 @@ fn costs(a: &BenchArgs) -> Result<()> {
     } else {
         a.kappa.clone()
     };
-    println!(
+    tell!(
         "{:>7} {:>12} {:>8} {:>8} {:>13} {:>7} {:>8}",
-        "kappa", "gradient_ms", "energy", "hessian", "factorization", "solve", "product"
+        "kappa",
+        "gradient_ms",
+        "energy",
+        "hessian",
+        "factorization",
+        "solve",
+        "product"
     );
     for kappa in kappas {
         let (c, seconds) = measure_costs(&net, kappa, 0.0125, 0.3);
-        println!(
+        tell!(
             "{:>7.0e} {:>12.3} {:>8.2} {:>8.2} {:>13.1} {:>7.2} {:>8.2}",
             kappa,
             1e3 * seconds,
@@ -271,7 +283,7 @@ fn costs(a: &BenchArgs) -> Result<()> {
             c.product
         );
     }
-    println!("(costs in gradient evaluations; gradient_ms: one gradient evaluation)");
+    tell!("(costs in gradient evaluations; gradient_ms: one gradient evaluation)");
     Ok(())
 }
 
@@ -281,9 +293,17 @@ fn ordering(a: &BenchArgs) -> Result<()> {
     use mikado::minimize::newton::ordering_stats;
     use mikado::minimize::SparseHessian;
     let densities = a.density.map_or(vec![15.0, 20.0, 40.0, 60.0], |d| vec![d]);
-    println!(
+    tell!(
         "{:>6} {:>8} {:>10} {:>12} {:>12} {:>8} {:>10} {:>10} {:>7}",
-        "L/l_c", "dof", "nnz(H)", "nnz(L) amd", "nnz(L) nd", "ratio", "amd_s", "nd_s", "speedup"
+        "L/l_c",
+        "dof",
+        "nnz(H)",
+        "nnz(L) amd",
+        "nnz(L) nd",
+        "ratio",
+        "amd_s",
+        "nd_s",
+        "speedup"
     );
     for d in densities {
         let length = a.length.unwrap_or(2.0);
@@ -308,7 +328,7 @@ fn ordering(a: &BenchArgs) -> Result<()> {
         let amd = ordering_stats(pat, &h, None, 3).context("AMD factorization")?;
         let nd =
             ordering_stats(pat, &h, Some(&order), 3).context("nested-dissection factorization")?;
-        println!(
+        tell!(
             "{:>6} {:>8} {:>10} {:>12} {:>12} {:>8.3} {:>10.4} {:>10.4} {:>7.2}  (orderings: amd {:.3} s incl. symbolic, nd {:.3} s + {:.3} s symbolic)",
             d,
             e.n_dof(),
@@ -362,7 +382,7 @@ fn shear(a: &BenchArgs) -> Result<()> {
             a.orderings.clone()
         },
     };
-    println!(
+    tell!(
         "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8}",
         "solver",
         "ord",
@@ -376,7 +396,7 @@ fn shear(a: &BenchArgs) -> Result<()> {
         "peak_MiB"
     );
     let rows = run_shear_bench(&net, length, density, &p, |r| {
-        println!(
+        tell!(
             "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8}",
             r.solver.as_str(),
             format!("{:?}", r.ordering).to_lowercase(),
@@ -404,6 +424,6 @@ fn write_csv<T: Serialize>(out: Option<&Path>, rows: &[T]) -> Result<()> {
     let bytes = w.into_inner().context("CSV buffer")?;
     mikado::hash::write_atomic(out, &bytes)
         .with_context(|| format!("writing {}", out.display()))?;
-    println!("written to {}", out.display());
+    tell!("written to {}", out.display());
     Ok(())
 }

@@ -138,7 +138,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
         }
         sb.extend(sbatch_args.iter().cloned());
         let id = sbatch(&sb, &wrap)?;
-        println!(
+        tell!(
             "{}: {} artifacts, job array {id}",
             stage.name(),
             missing.len()
@@ -166,7 +166,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
     }
     sb.extend(sbatch_args.iter().cloned());
     let id = sbatch(&sb, &command_line(&exe, &publish))?;
-    println!(
+    tell!(
         "publish: job {id} (figures into {}); {submitted} artifacts submitted; job logs in {}",
         out.display(),
         dir.display()
@@ -202,8 +202,8 @@ pub fn build(b: BuildArgs) -> Result<()> {
         })?;
     let one = plan.restricted(&[i]);
     let store = Store::new(&b.args.cache);
-    let outcome = mikado::pipeline::execute(&one, &store, 1, &|m: &str| eprintln!("{m}"));
-    eprintln!("{}", outcome.summary());
+    let outcome = mikado::pipeline::execute(&one, &store, 1, &|m: &str| say!("{m}"));
+    say!("{}", outcome.summary());
     anyhow::ensure!(
         outcome.failed() == 0,
         "{} {}: failed",

@@ -379,6 +379,18 @@ impl Profile {
             .map_err(|e| (format!("{sh}.{}", e.key), e.expected.to_string(), e.got))?;
         for (i, &g) in s.save_states.iter().enumerate() {
             positive(format!("{sh}.save_states[{i}]"), g)?;
+            // As `shear --save-states`: a strain of the grid (a state is saved at the step
+            // nearest each).
+            if !(g >= s.gamma_min && g <= s.gamma_max) {
+                return Err(refuse(
+                    format!("{sh}.save_states[{i}]"),
+                    &format!(
+                        "a strain of the grid, from gamma_min = {:e} to gamma_max = {:e}",
+                        s.gamma_min, s.gamma_max
+                    ),
+                    g,
+                ));
+            }
         }
         self.scenes(at)?;
         if let Some(v) = &self.verify {

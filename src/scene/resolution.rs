@@ -53,6 +53,6 @@ pub fn split(v: &toml::Value, at: &str) -> Result<(toml::Value, Option<u32>), Re
     );
     match m.as_integer() {
         Some(m) if (1..=i64::from(MAX_MIDPOINTS)).contains(&m) => Ok((v, Some(m as u32))),
-        _ => Err(refuse(format!("{at}.midpoints"), &expected, m)),
+        _ => Err(refuse(format!("{at}.midpoints"), &expected, m.to_string())),
     }
 }

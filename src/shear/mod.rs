@@ -125,10 +125,10 @@ impl ShearParams {
         let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
         let pos = |x: f64| x.is_finite() && x > 0.0;
         if !pos(self.kappa) {
-            return bad("kappa", "a finite number > 0", self.kappa.to_string());
+            return bad("kappa", "a finite number > 0", format!("{:e}", self.kappa));
         }
         if !pos(self.mu) {
-            return bad("mu", "a finite number > 0", self.mu.to_string());
+            return bad("mu", "a finite number > 0", format!("{:e}", self.mu));
         }
         // Double precision resolves the softer of the two energies (paper Eqs. 1-2) only while
         // it stays far above the round-off (1e-16) of the stiffer: kappa/mu within
@@ -139,28 +139,28 @@ impl ShearParams {
             return bad(
                 "kappa",
                 "kappa/mu from 1e-12 to 1e2 (beyond, one of the two energies is below the round-off of the other and the minimization cannot converge)",
-                self.kappa.to_string(),
+                format!("{:e}", self.kappa),
             );
         }
         if !pos(self.gamma_min) {
             return bad(
                 "gamma_min",
                 "a finite number > 0",
-                self.gamma_min.to_string(),
+                format!("{:e}", self.gamma_min),
             );
         }
         if self.gamma_max > GAMMA_LIMIT {
             return bad(
                 "gamma_max",
                 "at most 10 (the plate displaced by 10 W: every filament stretched far beyond the harmonic regime of paper Eq. 1, where the model means nothing; the paper goes to 2)",
-                self.gamma_max.to_string(),
+                format!("{:e}", self.gamma_max),
             );
         }
         if !(pos(self.gamma_max) && self.gamma_max >= self.gamma_min) {
             return bad(
                 "gamma_max",
                 "a finite number >= gamma_min",
-                self.gamma_max.to_string(),
+                format!("{:e}", self.gamma_max),
             );
         }
         if self.steps == 0 || (self.steps == 1 && self.gamma_max != self.gamma_min) {
