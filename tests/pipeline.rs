@@ -363,7 +363,10 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
 #[test]
 fn bad_configurations_are_refused_naming_the_key() {
     let e = refused(&TINY.replace("save_states = [0.1]", "save_states = [0.1, 5.0]"));
-    assert!(e.contains("save_states[1]") && e.contains("gamma_max"), "{e}");
+    assert!(
+        e.contains("save_states[1]") && e.contains("gamma_max"),
+        "{e}"
+    );
     let e = refused(&TINY.replace("steps = 5", "steps = 5\nstpes = 3"));
     assert!(e.contains("pipeline.toml") && e.contains("stpes"), "{e}");
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, -1e-5]"));
@@ -926,6 +929,16 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     assert!(one < two, "{gallery}");
     let caption = std::fs::read_to_string(out.join("fig2.md")).unwrap();
     assert!(gallery.contains(caption.trim_end()), "{gallery}");
+    // The gallery is in the manifest: an edit of it is reported.
+    let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    assert!(check_published(&m, &out, None).iter().all(|l| l.matched));
+    std::fs::write(out.join("README.md"), format!("{gallery}edited\n")).unwrap();
+    let lines = check_published(&m, &out, None);
+    assert!(
+        lines.iter().any(|l| l.label == "gallery" && !l.matched),
+        "{lines:?}"
+    );
+    std::fs::write(out.join("README.md"), &gallery).unwrap();
     // A README.md of the user's in --out is not replaced: nothing is published there.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

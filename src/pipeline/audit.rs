@@ -36,6 +36,10 @@ pub struct AuditManifest {
     /// The profile the figures were computed with (seeds and every parameter).
     pub config: Profile,
     pub artifacts: Vec<AuditEntry>,
+    /// The sha256 of the folder's gallery, `README.md` (written with the figures, from their
+    /// captions and the claims table).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gallery: Option<String>,
 }
 
 impl AuditManifest {
@@ -80,6 +84,7 @@ impl AuditManifest {
             figures: plan.figures.clone(),
             config: profile.clone(),
             artifacts,
+            gallery: None,
         }
     }
 
@@ -339,6 +344,22 @@ pub fn check_published(
                 },
             }
         })
+        .chain(manifest.gallery.as_ref().map(|sha| {
+            let file = "README.md";
+            let detail = match std::fs::read(dir.join(file)) {
+                Err(e) => Some(format!("{file}: cannot be read ({e})")),
+                Ok(bytes) if &crate::hash::sha256_hex(&bytes) != sha => Some(format!(
+                    "{file}: sha256 differs from the manifest (the published file was changed)"
+                )),
+                Ok(_) => None,
+            };
+            AuditLine {
+                stage: "published".into(),
+                label: "gallery".into(),
+                matched: detail.is_none(),
+                detail: detail.unwrap_or_else(|| "1 file, hash matches".into()),
+            }
+        }))
         .collect()
 }
 

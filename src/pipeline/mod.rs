@@ -524,6 +524,10 @@ pub fn publish(
     };
     let description = (!profile.description.is_empty()).then_some(profile.description.as_str());
     let text = gallery::gallery(profile_name, description, &manifest.figures, &caption);
+    let manifest = audit::AuditManifest {
+        gallery: Some(crate::hash::sha256_hex(text.as_bytes())),
+        ..manifest
+    };
     let tmp = out.join(format!(".README.md.publish.{}", std::process::id()));
     if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
         unstage(&staged);
