@@ -609,10 +609,20 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
     assert!(run(&dir.join("cache")).status.success());
     let before = std::fs::read(out.join("audit.toml")).unwrap();
     assert!(!before.is_empty());
-    // A cache that is a plain file: every artifact fails.
+    // A cache that is itself a file is refused before planning.
     let not_a_dir = dir.join("afile");
     std::fs::write(&not_a_dir, "").unwrap();
-    let failed = run(&not_a_dir);
+    let refused = run(&not_a_dir);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && err.contains("expected a cache directory"),
+        "{err}"
+    );
+    // A cache whose stage directory is a plain file: every artifact fails.
+    let broken = dir.join("broken");
+    std::fs::create_dir_all(&broken).unwrap();
+    std::fs::write(broken.join("generate"), "").unwrap();
+    let failed = run(&broken);
     assert!(!failed.status.success());
     let err = String::from_utf8_lossy(&failed.stderr);
     assert!(err.contains("nothing published"), "{err}");
