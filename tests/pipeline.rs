@@ -2,6 +2,9 @@
 //! exactly what a change touches, corruption detection, results independent of -j, strict
 //! configuration errors, and an audit that reproduces the figures from their seeds.
 
+#[macro_use]
+mod common;
+
 use mikado::pipeline::audit::{
     audit, check_published, csv_difference, is_timing_column, toml_difference, AuditManifest,
     Sample,
@@ -12,23 +15,9 @@ use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate};
 use std::path::{Path, PathBuf};
 
-const TINY: &str = r#"
-[profiles.tiny]
-width = 2.0
-length = 1.0
-seeds = [1, 2]
-
-[profiles.tiny.shear]
-mu = 1.0
-gamma_min = 1e-3
-gamma_max = 0.1
-steps = 5
-solver = "newton"
-ftol = 1e-8
-max_halvings = 4
-max_iter = 0
-predictor = "affine"
-save_states = [0.1]
+const TINY: &str = concat!(
+    tiny_profile!(),
+    r#"save_states = [0.1]
 
 [profiles.tiny.figures.fig1]
 density = 8.0
@@ -48,7 +37,8 @@ density = 8.0
 kappas = [1e-3, 1e-4]
 solvers = ["newton", "cg"]
 work_limit = 300.0
-"#;
+"#
+);
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("mikado-pipeline-{name}-{}", std::process::id()));

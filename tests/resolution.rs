@@ -1,34 +1,24 @@
 //! The resolution axis: a figure's own `midpoints`, Fig. 9 across resolutions, and the
 //! sharing of networks and runs between scenes at one resolution.
 
+#[macro_use]
+mod common;
+
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Work};
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish};
 use std::path::Path;
 
-const TINY: &str = r#"
-[profiles.tiny]
-width = 2.0
-length = 1.0
-seeds = [1, 2]
-
-[profiles.tiny.shear]
-mu = 1.0
-gamma_min = 1e-3
-gamma_max = 0.1
-steps = 5
-solver = "newton"
-ftol = 1e-8
-max_halvings = 4
-max_iter = 0
-predictor = "affine"
-save_states = []
+const TINY: &str = concat!(
+    tiny_profile!(),
+    r#"save_states = []
 
 [profiles.tiny.figures.fig2]
 density = 8.0
 kappas = [1e-3, 1e-5]
-"#;
+"#
+);
 
 const FIG9: &str = r#"
 [profiles.tiny.figures.fig9]

@@ -3,6 +3,9 @@
 //! with the registered figures. (A figure of the tool adds one line to `scene::REGISTRY`
 //! besides its file, so that `pipeline.toml` can name it.)
 
+#[macro_use]
+mod common;
+
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::execute;
 use mikado::pipeline::plan::{Plan, Stage};
@@ -14,27 +17,14 @@ use serde::Serialize;
 use std::path::Path;
 use std::sync::Arc;
 
-const PROFILE: &str = r#"
-[profiles.tiny]
-width = 2.0
-length = 1.0
-seeds = [1, 2]
-
-[profiles.tiny.shear]
-mu = 1.0
-gamma_min = 1e-3
-gamma_max = 0.1
-steps = 5
-solver = "newton"
-ftol = 1e-8
-max_halvings = 4
-max_iter = 0
-predictor = "affine"
-
+const PROFILE: &str = concat!(
+    tiny_profile!(),
+    r#"
 [profiles.tiny.figures.fig2]
 density = 8.0
 kappas = [1e-3]
-"#;
+"#
+);
 
 /// The ensemble mean shear stress of one point to a strain, as a table.
 #[derive(Debug, Serialize)]

@@ -147,11 +147,8 @@ pub const MAX_NEEDED: u32 = 1000;
 
 /// Mean and standard error of the mean (two values or more), in the given order.
 fn mean_se(xs: &[f64]) -> (f64, Option<f64>) {
-    let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    let se = (xs.len() > 1)
-        .then(|| (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt() / n.sqrt());
-    (m, se)
+    let (m, sd) = super::mean_std(xs);
+    (m, sd.map(|s| s / (xs.len() as f64).sqrt()))
 }
 
 /// The convergence of observable `name` at strain `j` over `points`, each a resolution and

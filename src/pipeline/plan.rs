@@ -227,6 +227,15 @@ fn run_id(at: At, seed: u64, negative: bool) -> RunId {
     )
 }
 
+/// The needs of `needs` the claims judge, on networks of `m` midpoints per segment.
+fn judged_at(needs: &[Need], m: u32) -> Vec<Need> {
+    needs
+        .iter()
+        .filter(|n| n.source.is_some())
+        .map(|n| n.clone().at_midpoints(m))
+        .collect()
+}
+
 /// The labels' note of a resolution other than the profile's (the profile's keeps its
 /// labels as they were before resolutions could differ).
 fn midpoints_label(p: &Profile, at: At) -> String {
@@ -434,15 +443,10 @@ impl Plan {
         if claims {
             // The claims judge the paper's model at the profile's resolution, whatever
             // resolution a figure draws its own series at, and the finer copies beside.
-            let judged: Vec<Need> = all
-                .iter()
-                .filter(|n| n.source.is_some())
-                .flat_map(|n| {
-                    let mut v = vec![n.clone().at_midpoints(p.midpoints)];
-                    v.extend(finer.map(|m| n.clone().at_midpoints(m)));
-                    v
-                })
-                .collect();
+            let mut judged = judged_at(&all, p.midpoints);
+            if let Some(m) = finer {
+                judged.extend(judged_at(&all, m));
+            }
             all.extend(judged);
             all.extend(p.claims().needs(&ctx));
         }
@@ -659,13 +663,7 @@ impl Plan {
                 let finer = p.verify.as_ref().and_then(|v| v.converged_midpoints);
                 if let (true, Some(m)) = (s.judges(), finer) {
                     for other in scenes.iter().filter(|o| !o.judges()) {
-                        needs.extend(
-                            other
-                                .needs(&ctx)
-                                .into_iter()
-                                .filter(|n| n.source.is_some())
-                                .map(|n| n.at_midpoints(m)),
-                        );
+                        needs.extend(judged_at(&other.needs(&ctx), m));
                     }
                 }
                 let runs = Self::union(p, &needs);

@@ -1,6 +1,31 @@
 //! Small networks shared by the integration tests.
 #![allow(dead_code)]
 
+/// The profile and shear sections of the tests' tiny profile (W = 2, L = 1, seeds 1 and 2,
+/// 5 strains from 1e-3 to 0.1): each test file adds its `save_states` and figures, as in
+/// `concat!(tiny_profile!(), "...")`.
+macro_rules! tiny_profile {
+    () => {
+        r#"
+[profiles.tiny]
+width = 2.0
+length = 1.0
+seeds = [1, 2]
+
+[profiles.tiny.shear]
+mu = 1.0
+gamma_min = 1e-3
+gamma_max = 0.1
+steps = 5
+solver = "newton"
+ftol = 1e-8
+max_halvings = 4
+max_iter = 0
+predictor = "affine"
+"#
+    };
+}
+
 use mikado::geom::Planar;
 use mikado::geom::Vec2;
 use mikado::network::generate::{generate, GenerateParams};
