@@ -267,7 +267,32 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("c.state.csv") && err.contains("changed"),
             "{err}"
         );
-        run_to_files(&s, &params, &[], false, &c, None, quiet).unwrap();
+        // The same file edited with its sha256 updated is still refused: the state must be
+        // the one the run recorded (its energy in c.csv, its stress in c.toml). Both the
+        // state and the previous one (the secant predictor's) are checked, by a moved dof
+        // of 1e-3 (a thousandth of the filament length).
+        let sha = dir.join("c.state.sha256");
+        for column in [1, 2] {
+            let mut lines: Vec<String> = text.lines().map(String::from).collect();
+            let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
+            f[column] = format!("{:?}", f[column].parse::<f64>().unwrap() + 1e-3);
+            lines[1] = f.join(",");
+            let edited = lines.join("\n") + "\n";
+            std::fs::write(&state, &edited).unwrap();
+            std::fs::write(&sha, mikado::hash::sha256_hex(edited.as_bytes())).unwrap();
+            let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                err.contains("c.state.csv") && err.contains("edited after the run wrote it"),
+                "column {column}: {err}"
+            );
+        }
+        // Restored with its own hash, it resumes to the uninterrupted run's steps.
+        std::fs::write(&state, &text).unwrap();
+        std::fs::write(&sha, mikado::hash::sha256_hex(text.as_bytes())).unwrap();
+        run_to_files(&s, &params, &[], true, &c, None, quiet).unwrap();
+        assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&c)));
         // A resume whose record (run.toml) is gone is refused, not started over the steps.
         let record = dir.join("c.toml");
         std::fs::remove_file(&record).unwrap();

@@ -247,6 +247,65 @@ pub fn read_progress(
     })
 }
 
+/// The resumed state must be the one the run recorded, not only the one its `.state.sha256`
+/// names (a file anyone can update beside it). The run's own record says what the state is:
+/// run.toml its strain and shear stress, run.csv the energy of each converged step, and the
+/// reference state (gamma = 0, u = 0) has zero energy. The state is relaxed, so an edit
+/// shifts the energy by as little as its square; the recorded values are matched to the
+/// round-off of recomputing them (`STATE_MATCH`), which the same binary meets exactly.
+fn check_state(
+    paths: &RunPaths,
+    energy: &NetworkEnergy,
+    r: &Resumed,
+) -> Result<(), RunFileError> {
+    let edited = |what: String| RunFileError::Mismatch {
+        path: paths.state.clone(),
+        msg: format!("{what}: the state was edited after the run wrote it"),
+    };
+    let differs = |a: f64, b: f64| (a - b).abs() > STATE_MATCH * a.abs().max(b.abs());
+    let mut states = vec![("state", r.meta.state_gamma, &r.u)];
+    if let Some((g, u_prev)) = &r.previous {
+        states.push(("previous state", *g, u_prev));
+    }
+    for (name, gamma, u) in states {
+        if gamma == 0.0 {
+            if let Some(i) = u.iter().position(|v| *v != 0.0) {
+                return Err(edited(format!(
+                    "the {name} is the reference state (gamma 0), whose displacements are zero, but dof {i} has u = {:e}",
+                    u[i]
+                )));
+            }
+            continue;
+        }
+        if let Some(row) = r.steps.iter().find(|s| s.gamma == gamma && s.converged) {
+            let e = energy.parts(gamma, u).total();
+            if differs(e, row.energy) {
+                return Err(edited(format!(
+                    "the {name} at gamma {gamma:e} has energy {e:e}, but {} records {:e} for that step",
+                    paths.csv.display(),
+                    row.energy
+                )));
+            }
+        }
+    }
+    if let Some(recorded) = r.meta.state_sigma_s {
+        let s = energy.stresses(r.meta.state_gamma, &r.u).sigma_s;
+        if differs(s, recorded) {
+            return Err(edited(format!(
+                "the state at gamma {:e} has sigma_s {s:e}, but {} records {recorded:e}",
+                r.meta.state_gamma,
+                paths.meta.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Relative agreement asked of a resumed state's recomputed energy and stress with the
+/// values the run recorded for it: far below any edit's trace, far above the round-off of
+/// one evaluation (1e-16 per term).
+const STATE_MATCH: f64 = 1e-12;
+
 /// Indices of the schedule nearest each requested strain (by |log|, sign ignored).
 pub fn nearest_steps(schedule: &[f64], wanted: &[f64]) -> Vec<usize> {
     let mut out: Vec<usize> = wanted
@@ -412,6 +471,7 @@ pub fn run_to_files(
     }
     if resume && paths.meta.exists() {
         let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
+        check_state(&paths, &shear.energy, &r)?;
         if r.steps.len() == meta.schedule.len() {
             log(&format!(
                 "the run is complete ({} of {} steps): nothing to resume; G0 {}",
