@@ -28,7 +28,13 @@ fn write(p: &GenerateParams, dir: &Path) {
 }
 
 fn bytes(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    ["network.toml", "nodes.csv", "segments.csv", "bends.csv"]
+    [
+        "network.toml",
+        "network.sha256",
+        "nodes.csv",
+        "segments.csv",
+        "bends.csv",
+    ]
         .iter()
         .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
         .collect()
@@ -316,4 +322,44 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
         err.contains("nodes.csv") && err.contains("no free node"),
         "{err}"
     );
+}
+
+#[test]
+fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
+    let good = scratch("sealed");
+    write(&small(5), &good);
+    let copy = |name: &str| {
+        let d = scratch(name);
+        std::fs::create_dir_all(&d).unwrap();
+        for (n, b) in bytes(&good) {
+            std::fs::write(d.join(n), b).unwrap();
+        }
+        d
+    };
+    let meta = std::fs::read_to_string(good.join("network.toml")).unwrap();
+    assert!(meta.contains("seed = 5"), "{meta}");
+    // Provenance edited (every value still valid): refused by network.sha256.
+    let d = copy("sealed-seed");
+    std::fs::write(d.join("network.toml"), meta.replacen("seed = 5", "seed = 42", 1)).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains("network.toml") && err.contains("network.sha256") && err.contains("changed"),
+        "{err}"
+    );
+    // No hash at all: refused, saying what was expected.
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::remove_file(d.join("network.sha256")).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(err.contains("no hash covers it"), "{err}");
+    // In a cache, the artifact's manifest records network.toml's sha256 instead.
+    let sha = mikado::hash::sha256_hex(meta.as_bytes());
+    let manifest = |sha: &str| format!("stage = \"generate\"\n[outputs]\n\"network.toml\" = \"{sha}\"\n");
+    std::fs::write(d.join("manifest.toml"), manifest(&sha)).unwrap();
+    assert_eq!(read_dir(&d).unwrap(), read_dir(&good).unwrap());
+    std::fs::write(d.join("manifest.toml"), manifest(&"0".repeat(64))).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(err.contains("manifest.toml says"), "{err}");
+    std::fs::write(d.join("manifest.toml"), "stage = \"generate\"\n").unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(err.contains("manifest.toml") && err.contains("outputs"), "{err}");
 }

@@ -1,5 +1,6 @@
 //! The network's open on-disk format: a directory with `nodes.csv`, `segments.csv`,
-//! `bends.csv` and `network.toml` (metadata, with the sha256 of each CSV).
+//! `bends.csv`, `network.toml` (metadata, with the sha256 of each CSV) and `network.sha256`
+//! (the sha256 of `network.toml`; in the cache, the artifact's manifest records it instead).
 //!
 //! Floats are written with Rust's shortest round-trip representation, so reading and writing
 //! again gives identical bytes. Readers reject malformed input with the file, the line and
@@ -158,6 +159,18 @@ fn csv_texts(net: &Network) -> [(&'static str, String); 3] {
 
 /// Write the network directory (created if missing); every file atomically.
 pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), NetworkIoError> {
+    let text = write_files(dir, net, meta)?;
+    let path = dir.join(META_SHA256);
+    write_atomic(&path, sha256_hex(text.as_bytes()).as_bytes())
+        .map_err(|err| NetworkIoError::Io { path, err })
+}
+
+/// `network.sha256`: the sha256 of `network.toml`, which holds the hashes of the CSVs, so that
+/// every file of the directory is covered by a hash.
+pub const META_SHA256: &str = "network.sha256";
+
+/// The CSVs and `network.toml` (returned) of `write_dir`, without `network.sha256`.
+fn write_files(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<String, NetworkIoError> {
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |err| NetworkIoError::Io { path, err }
@@ -179,17 +192,63 @@ pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), Ne
         path: path.clone(),
         msg: e.to_string(),
     })?;
-    write_atomic(&path, text.as_bytes()).map_err(io(&path))
+    write_atomic(&path, text.as_bytes()).map_err(io(&path))?;
+    Ok(text)
+}
+
+/// `network.toml` must be covered by a hash, as the CSVs are by it: `network.sha256` beside
+/// it (what `write_dir` writes), or, in a cache, the artifact's `manifest.toml`, whose
+/// `outputs` table holds the sha256 of every file of the artifact.
+fn check_meta_hash(dir: &Path, meta_path: &Path, text: &str) -> Result<(), NetworkIoError> {
+    let found = sha256_hex(text.as_bytes());
+    let io = |path: PathBuf| move |err| NetworkIoError::Io { path, err };
+    let sealed = dir.join(META_SHA256);
+    let manifest = dir.join("manifest.toml");
+    let (expected, by) = if sealed.exists() {
+        let t = std::fs::read_to_string(&sealed).map_err(io(sealed.clone()))?;
+        (t.trim().to_string(), sealed)
+    } else if manifest.exists() {
+        let t = std::fs::read_to_string(&manifest).map_err(io(manifest.clone()))?;
+        let recorded = toml::from_str::<toml::Value>(&t)
+            .ok()
+            .and_then(|v| v.get("outputs")?.get("network.toml")?.as_str().map(String::from));
+        match recorded {
+            Some(sha) => (sha, manifest),
+            None => {
+                return Err(NetworkIoError::Meta {
+                    path: manifest,
+                    msg: "expected the cache manifest's `outputs` to record the sha256 of network.toml".into(),
+                })
+            }
+        }
+    } else {
+        return Err(NetworkIoError::Meta {
+            path: meta_path.to_path_buf(),
+            msg: format!(
+                "no hash covers it: expected {META_SHA256} beside it (written by `mikado generate`) or a cache manifest.toml; generate the network again (the same parameters give the same network)"
+            ),
+        });
+    };
+    if found != expected {
+        return Err(NetworkIoError::Meta {
+            path: meta_path.to_path_buf(),
+            msg: format!(
+                "sha256 is {found}, but {} says {expected}: the file was changed",
+                by.display()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Read a network directory written by `write_dir`, checking every value and hash.
 pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let meta_path = dir.join("network.toml");
-    let text = std::fs::read_to_string(&meta_path).map_err(|err| NetworkIoError::Io {
+    let meta_text = std::fs::read_to_string(&meta_path).map_err(|err| NetworkIoError::Io {
         path: meta_path.clone(),
         err,
     })?;
-    let meta: NetworkMeta = toml::from_str(&text).map_err(|e| NetworkIoError::Meta {
+    let meta: NetworkMeta = toml::from_str(&meta_text).map_err(|e| NetworkIoError::Meta {
         path: meta_path.clone(),
         msg: e.to_string(),
     })?;
@@ -415,6 +474,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             )));
         }
     }
+    check_meta_hash(dir, &meta_path, &meta_text)?;
     Ok(StoredNetwork { net, meta })
 }
 
@@ -572,7 +632,9 @@ pub enum BuildError {
 pub fn build(p: &GenerateParams, out: &Path) -> Result<String, BuildError> {
     let (net, report) = generate(p)?;
     let meta = NetworkMeta::new(p, &report, &net);
-    write_dir(out, &net, &meta)?;
+    // No network.sha256 in the cache: the artifact's manifest.toml covers network.toml, and
+    // the files stay those of every earlier build of the key.
+    write_files(out, &net, &meta)?;
     let (free, _, _) = net.role_counts();
     Ok(format!(
         "L/l_c {:.3}, {} nodes, {} dofs",
