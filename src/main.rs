@@ -709,7 +709,7 @@ fn shear(a: ShearArgs) -> Result<()> {
     let work = 2.0 * stored.net.nodes.len() as f64 * steps as f64;
     anyhow::ensure!(
         yes || work <= mikado::pipeline::plan::WORK_BOUND,
-        "--steps {}: {work:.2e} degree-of-freedom steps on this network, above the bound of {:.0e} that `run` also has (the paper profile's whole ensemble is about 4e8); add --yes to go ahead",
+        "--steps {}: {work:.2e} degree-of-freedom steps on this network, above the bound of {:.0e} that `run` also has (the paper profile's whole ensemble is about 5.4e8); add --yes to go ahead",
         params.steps,
         mikado::pipeline::plan::WORK_BOUND
     );

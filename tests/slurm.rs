@@ -2,7 +2,8 @@
 //! once in this process and once through `mikado run --executor slurm` on a running SLURM
 //! cluster (`.ci/slurm-up` makes a one-node one), each into its own cache. The published
 //! figures and claims must be the same bytes, and the audit manifests the same artifacts
-//! with the same outputs, where only wall-clock timings may differ.
+//! with the same outputs, where only wall-clock timings may differ. Then the local
+//! manifest is audited as on a fresh clone, with no original cache.
 //!
 //! Ignored by default (it needs SLURM and takes minutes): `.ci/run` runs it with
 //! `cargo test --release --test slurm -- --ignored`. The method benchmarks (Figs. 6 and 8)
@@ -172,6 +173,33 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
                 panic!("{} {file}: differs", x.label);
             }
         }
+    }
+
+    // An auditor on a fresh clone, as CI is: no cache/ beside the manifest (`--cache` names
+    // a directory that does not exist). The quick profile's files are checked against the
+    // manifest, then a sample of its artifacts recomputed from their seeds is judged against
+    // the manifest alone (the runs by their timing-free hashes): nothing may differ.
+    for args in [
+        vec!["--files-only"],
+        vec!["--sample", "3", "-j", "2"],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_mikado"))
+            .current_dir(&scratch)
+            .arg("audit")
+            .args(&args)
+            .arg("--cache")
+            .arg(scratch.join("no-cache"))
+            .arg(local_out.join("audit.toml"))
+            .output()
+            .unwrap();
+        let said = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(out.status.success(), "audit {args:?}: {said}");
+        assert!(said.contains(" checked, 0 differ"), "audit {args:?}: {said}");
+        assert!(!scratch.join("no-cache").exists(), "{said}");
     }
     let _ = std::fs::remove_dir_all(&scratch);
 }
