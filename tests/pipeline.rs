@@ -361,6 +361,22 @@ fn bad_configurations_are_refused_naming_the_key() {
     assert!(e.contains("pipeline.toml") && e.contains("stpes"), "{e}");
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, -1e-5]"));
     assert!(e.contains("profiles.tiny.figures.fig2.kappas[1]"), "{e}");
+    // A kappa no run can minimize against mu, refused by name as `shear --kappa` is (before,
+    // its series was planned, failed to converge at every strain and left the figure).
+    let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e300]"));
+    assert!(
+        e.contains("profiles.tiny.figures.fig2.kappas[1]")
+            && e.contains("kappa/mu from 1e-12 to 1e2")
+            && e.contains("shear.mu = 1e0"),
+        "{e}"
+    );
+    // A mu that leaves the figures' kappas out of range is named with them, not as a kappa
+    // of the shear section.
+    let e = refused(&TINY.replace("mu = 1.0", "mu = 1e10"));
+    assert!(
+        e.contains("fig2.kappas[0]") && !e.contains("shear.kappa"),
+        "{e}"
+    );
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = []"));
     assert!(e.contains("fig2.kappas") && e.contains("non-empty"), "{e}");
     let e = refused(&TINY.replace("seeds = [1, 2]", "seeds = [1, 1]"));

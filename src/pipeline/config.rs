@@ -270,6 +270,7 @@ impl Profile {
             seeds: self.seeds.clone(),
             save_states: self.shear.save_states.clone(),
             grid: (self.shear.gamma_min, self.shear.gamma_max),
+            mu: self.shear.mu,
         }
     }
 
@@ -374,7 +375,8 @@ impl Profile {
                 s.steps,
             ));
         }
-        s.params(1.0, false)
+        // (kappa = mu, the middle of the range: the figures' kappas are checked by them.)
+        s.params(s.mu, false)
             .validate()
             .map_err(|e| (format!("{sh}.{}", e.key), e.expected.to_string(), e.got))?;
         for (i, &g) in s.save_states.iter().enumerate() {
@@ -394,7 +396,7 @@ impl Profile {
         }
         self.scenes(at)?;
         if let Some(v) = &self.verify {
-            v.validate(&format!("{at}.verify"))?;
+            v.validate(&format!("{at}.verify"), &self.context())?;
             if v.converged_midpoints == Some(self.midpoints) {
                 return Err(refuse(
                     format!("{at}.verify.converged_midpoints"),

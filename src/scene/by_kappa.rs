@@ -1,7 +1,7 @@
 //! A figure of one density's series at several kappa (Figs. 2 and 4): its settings, needs and
 //! drawing, shared; each figure's file names it, its source for the claims and its drawing.
 
-use super::check::{density, length, positives};
+use super::check::{density, kappas, length};
 use super::{
     canonical, load, typed, Context, Input, Need, Refusal, Rendered, Scene, SceneError, Window,
 };
@@ -34,12 +34,13 @@ pub struct ByKappa {
 /// Parse and check the section `at` of a figure called `name`.
 pub fn parse(
     v: &toml::Value,
+    ctx: &super::Context,
     at: &str,
     (name, source, draw): (&'static str, Source, Draw),
 ) -> Result<Box<dyn Scene>, Refusal> {
     let x: ByKappaSettings = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
     Ok(Box::new(ByKappa {
         name,

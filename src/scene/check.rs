@@ -38,6 +38,22 @@ pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
     distinct(key, v)
 }
 
+/// Bending stiffnesses: positive, distinct, and each one a shear run can minimize against the
+/// profile's mu (the check `mikado shear --kappa` makes).
+pub fn kappas(key: String, v: &[f64], ctx: &super::Context) -> Result<(), Refusal> {
+    positives(key.clone(), v)?;
+    for (i, &k) in v.iter().enumerate() {
+        crate::shear::ShearParams::check_kappa(k, ctx.mu).map_err(|e| {
+            refuse(
+                format!("{key}[{i}]"),
+                &format!("{} (with the profile's shear.mu = {:e})", e.expected, ctx.mu),
+                k,
+            )
+        })?;
+    }
+    Ok(())
+}
+
 /// No value twice: a repeated kappa or density is the same point counted twice.
 fn distinct(key: String, v: &[f64]) -> Result<(), Refusal> {
     for (i, x) in v.iter().enumerate() {

@@ -2,7 +2,7 @@
 //! the series the figures draw (their needs with a `source`), and the +/- gamma runs of the
 //! profile's `verify` section.
 
-use super::check::{density, has_repeats, length, positives, refuse};
+use super::check::{density, has_repeats, kappas, length, refuse};
 use super::{
     canonical, load_series, Context, Direction, Input, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -34,9 +34,9 @@ pub struct VerifySection {
 
 impl VerifySection {
     /// Check every value; `at` is the section's key.
-    pub fn validate(&self, at: &str) -> Result<(), Refusal> {
+    pub fn validate(&self, at: &str, ctx: &super::Context) -> Result<(), Refusal> {
         density(format!("{at}.mirror_density"), self.mirror_density)?;
-        positives(format!("{at}.mirror_kappas"), &self.mirror_kappas)?;
+        kappas(format!("{at}.mirror_kappas"), &self.mirror_kappas, ctx)?;
         length(format!("{at}.mirror_length"), self.mirror_length)?;
         if has_repeats(&self.spread_seeds) {
             return Err(refuse(

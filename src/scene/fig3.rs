@@ -2,7 +2,7 @@
 //! kappa; inset of (a) G0/G_AFF against kappa for several densities; (d) B at one kappa for
 //! several densities.
 
-use super::check::{densities, density, length, positive, positives, window_end};
+use super::check::{densities, density, kappas, length, positive, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -38,10 +38,10 @@ pub struct Fig3 {
 fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig3 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
     densities(format!("{at}.g0_densities"), &x.g0_densities)?;
-    positives(format!("{at}.g0_kappas"), &x.g0_kappas)?;
+    kappas(format!("{at}.g0_kappas"), &x.g0_kappas, ctx)?;
     positive(format!("{at}.buckling_kappa"), x.buckling_kappa)?;
     densities(format!("{at}.buckling_densities"), &x.buckling_densities)?;
     length(format!("{at}.buckling_length"), x.buckling_length)?;

@@ -14,6 +14,6 @@ pub const KIND: Kind = Kind {
     resolved: true,
 };
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
-    by_kappa::parse(v, at, (KIND.name, Source::NormalVsShear, figures::fig4))
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+    by_kappa::parse(v, ctx, at, (KIND.name, Source::NormalVsShear, figures::fig4))
 }

@@ -1,7 +1,7 @@
 //! Fig. 5: -sigma_N/sigma_S against gamma, one density, several kappa; inset at one kappa for
 //! several densities.
 
-use super::check::{densities, density, length, positive, positives, window_end};
+use super::check::{densities, density, kappas, length, positive, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -34,7 +34,7 @@ pub struct Fig5 {
 fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig5 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
     positive(format!("{at}.inset_kappa"), x.inset_kappa)?;
     densities(format!("{at}.inset_densities"), &x.inset_densities)?;

@@ -1,7 +1,7 @@
 //! Fig. 6 (beyond the paper): wall time against the error of sigma_S and sigma_N per
 //! minimizer, on one strain step of the first seed's network.
 
-use super::check::{density, length, methods, positives};
+use super::check::{density, kappas, length, methods};
 use super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
 };
@@ -35,10 +35,10 @@ pub struct Fig6 {
     pub length: Option<f64>,
 }
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig6 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     methods(at, &x.solvers, x.work_limit, &x.costs)?;
     length(format!("{at}.length"), x.length)?;
     length(format!("{at}.width"), x.width)?;

@@ -1,7 +1,7 @@
 //! Fig. 7 (beyond the paper): G0/G_AFF against lambda/L (Head, Levine & MacKintosh 2003)
 //! for several densities and kappa, from the small-strain runs.
 
-use super::check::{densities, length, positives};
+use super::check::{densities, kappas, length};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -25,10 +25,10 @@ pub struct Fig7 {
     pub length: Option<f64>,
 }
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig7 = typed(v, at)?;
     densities(format!("{at}.densities"), &x.densities)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
     Ok(Box::new(x))
 }

@@ -2,7 +2,7 @@
 //! a shear run on the first seed's network under a work budget per step, and Newton's own
 //! steps at `newton_kappa` against density (the profile's shear runs).
 
-use super::check::{densities, density, length, methods, positive, positives};
+use super::check::{densities, density, kappas, length, methods, positive};
 use super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
 };
@@ -36,10 +36,10 @@ pub struct Fig8 {
     pub newton_densities: Vec<f64>,
 }
 
-fn parse(v: &toml::Value, _: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
+fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig8 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     methods(at, &x.solvers, x.work_limit, &x.costs)?;
     length(format!("{at}.length"), x.length)?;
     positive(format!("{at}.newton_kappa"), x.newton_kappa)?;

@@ -1,7 +1,7 @@
 //! Fig. 9 (beyond the paper): how far the paper's one-midpoint model is from a continuous
 //! filament. One density, a few kappa, the same networks at several resolutions.
 
-use super::check::{density, has_repeats, length, positives, refuse, window_end};
+use super::check::{density, has_repeats, kappas, length, refuse, window_end};
 use super::{
     canonical, load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -44,7 +44,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     let mut x: Fig9 = typed(v, at)?;
     x.profile_networks = ctx.seeds.len();
     density(format!("{at}.density"), x.density)?;
-    positives(format!("{at}.kappas"), &x.kappas)?;
+    kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
     midpoints_list(format!("{at}.midpoints"), &x.midpoints)?;
     // The tolerance is a standard error: two networks at least.

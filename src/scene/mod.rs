@@ -196,6 +196,8 @@ pub struct Context {
     pub save_states: Vec<f64>,
     /// The first and last strain of the profile's grid (a window must end within them).
     pub grid: (f64, f64),
+    /// The stretching stiffness, against which every kappa must be one a run can minimize.
+    pub mu: f64,
 }
 
 /// One built input of a scene, in the order of its needs.

@@ -119,29 +119,37 @@ pub struct InvalidParam {
 }
 
 impl ShearParams {
-    pub fn validate(&self) -> Result<(), InvalidParam> {
+    /// A bending stiffness double precision can minimize against the stretching one `mu`
+    /// (checked by `validate`, and by the profile for every kappa its figures name).
+    pub fn check_kappa(kappa: f64, mu: f64) -> Result<(), InvalidParam> {
         const KAPPA_OVER_MU: (f64, f64) = (1e-12, 1e2);
-        const GAMMA_LIMIT: f64 = 10.0;
         let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
         let pos = |x: f64| x.is_finite() && x > 0.0;
-        if !pos(self.kappa) {
-            return bad("kappa", "a finite number > 0", format!("{:e}", self.kappa));
+        if !pos(kappa) {
+            return bad("kappa", "a finite number > 0", format!("{kappa:e}"));
         }
-        if !pos(self.mu) {
-            return bad("mu", "a finite number > 0", format!("{:e}", self.mu));
+        if !pos(mu) {
+            return bad("mu", "a finite number > 0", format!("{mu:e}"));
         }
         // Double precision resolves the softer of the two energies (paper Eqs. 1-2) only while
         // it stays far above the round-off (1e-16) of the stiffer: kappa/mu within
         // KAPPA_OVER_MU (segments of 1e-4 to 1 filament length). At 1e300 the energies
         // overflow; at 1e-300 bending is below the round-off of stretching.
-        let ratio = self.kappa / self.mu;
-        if !(KAPPA_OVER_MU.0..=KAPPA_OVER_MU.1).contains(&ratio) {
+        if !(KAPPA_OVER_MU.0..=KAPPA_OVER_MU.1).contains(&(kappa / mu)) {
             return bad(
                 "kappa",
                 "kappa/mu from 1e-12 to 1e2 (beyond, one of the two energies is below the round-off of the other and the minimization cannot converge)",
-                format!("{:e}", self.kappa),
+                format!("{kappa:e}"),
             );
         }
+        Ok(())
+    }
+
+    pub fn validate(&self) -> Result<(), InvalidParam> {
+        const GAMMA_LIMIT: f64 = 10.0;
+        let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        Self::check_kappa(self.kappa, self.mu)?;
         if !pos(self.gamma_min) {
             return bad(
                 "gamma_min",
