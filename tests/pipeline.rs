@@ -261,6 +261,28 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     let bad: Vec<_> = published.iter().filter(|l| !l.matched).collect();
     assert_eq!(bad.len(), 1, "{published:?}");
     assert!(bad[0].detail.contains("fig2.csv"), "{}", bad[0].detail);
+    // The original cache holding a corrupt copy of a run (a value edited, as `status`
+    // reports it): that copy is no evidence, and the recomputed run is judged by the
+    // manifest alone, so the audit passes.
+    let run = manifest
+        .artifacts
+        .iter()
+        .find(|e| e.stage == "shear" && e.figures.iter().any(|f| f == "fig2"))
+        .unwrap();
+    let csv = one.dir("shear", &run.key).join("run.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut rows: Vec<String> = text.lines().map(String::from).collect();
+    let mut cells: Vec<String> = rows[1].split(',').map(String::from).collect();
+    cells[1] = "0.5".into();
+    rows[1] = cells.join(",");
+    std::fs::write(&csv, rows.join("\n") + "\n").unwrap();
+    let fresh = Store::new(scratch("audit-corrupt-original"));
+    let lines = audit(&manifest, Some("fig2"), None, &fresh, Some(&one), 2, &quiet).unwrap();
+    assert!(lines.iter().any(|l| l.label == run.label), "{lines:?}");
+    for l in &lines {
+        assert!(l.matched, "{} {}: {}", l.stage, l.label, l.detail);
+    }
+    let _ = std::fs::remove_dir_all(&fresh.root);
     for d in [&one.root, &two.root, &out, &audit_store.root] {
         let _ = std::fs::remove_dir_all(d);
     }

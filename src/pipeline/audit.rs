@@ -478,8 +478,13 @@ pub fn audit(
                 }
                 Some(_) => {
                     let new = scratch.dir(&stage, &t.key).join(file);
+                    // The cached copy is evidence only if it is the one the manifest was
+                    // made from (its hash): a corrupt or other copy is left out, and the
+                    // manifest alone decides, as on a fresh clone.
                     let old = original.map(|o| o.dir(&stage, &t.key).join(file));
-                    let old_text = old.and_then(|p| std::fs::read_to_string(p).ok());
+                    let old_text = old
+                        .and_then(|p| std::fs::read_to_string(p).ok())
+                        .filter(|a| &crate::hash::sha256_hex(a.as_bytes()) == sha);
                     let new_text = std::fs::read_to_string(&new).ok();
                     match (old_text, new_text, file.ends_with(".csv")) {
                         (Some(a), Some(b), true) => match csv_difference(&a, &b) {
@@ -488,7 +493,7 @@ pub fn audit(
                                 // hash: the manifest and the cache disagree.
                                 only_timing = false;
                                 diffs.push(format!(
-                                    "{file}: sha256 differs from the manifest (the cached copy has the recomputed content)"
+                                    "{file}: the values of the manifest's copy, in other bytes"
                                 ));
                             }
                             Ok(cols) => {
