@@ -1123,6 +1123,31 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
         .filter(|n| n.starts_with('.'))
         .collect();
     assert!(left.is_empty(), "{left:?}");
+    // What a publish killed part way leaves (pid 999999999 is above any Linux pid, so gone):
+    // staged and temporary files are removed by the next publish, an old file set aside is
+    // put back where its new one never arrived, and removed where it did.
+    std::fs::remove_dir(out.join("claims.md")).unwrap();
+    std::fs::write(&config, TINY).unwrap();
+    let dead = 999_999_999;
+    let fig1 = before("fig1.svg");
+    std::fs::rename(out.join("fig1.svg"), out.join(format!(".fig1.svg.old.{dead}"))).unwrap();
+    for name in [
+        format!(".fig2.svg.publish.{dead}"),
+        format!("..fig2.csv.publish.{dead}.tmp.{dead}"),
+        format!(".fig2.csv.old.{dead}"),
+    ] {
+        std::fs::write(out.join(name), "left by a killed publish").unwrap();
+    }
+    // The sweep must not wait for a figure to change: an unchanged run publishes too.
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(before("fig1.svg"), fig1, "the set-aside fig1.svg was not put back");
+    let left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

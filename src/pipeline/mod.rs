@@ -198,11 +198,16 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                             / done_cost.max(f64::MIN_POSITIVE)
                             / workers as f64;
                         match &r {
-                            Ok((m, _)) => log(&format!(
-                                "[{} {finished}/{}] {}: {} in {secs:.1} s{}",
+                            Ok((m, built)) => log(&format!(
+                                "[{} {finished}/{}] {}: {}{} in {secs:.1} s{}",
                                 stage.name(),
                                 prepared.len(),
                                 t.label,
+                                if *built {
+                                    ""
+                                } else {
+                                    "built meanwhile by another process (waited for it); "
+                                },
                                 m.summary,
                                 if left > 0 {
                                     format!(" (stage ETA {eta:.0} s)")
@@ -434,6 +439,36 @@ fn scene_task(
     Ok(r.summary)
 }
 
+/// What a publish killed part way (kill -9, a power cut) left in `out`: its staged and
+/// temporary files (`.NAME.publish.PID`, `.NAME.tmp.PID`) are removed, and an old file it had set aside (`.NAME.old.PID`) is
+/// put back where its new one never arrived, else removed. Only files of processes that are
+/// gone are touched (Linux: no /proc/PID), so a publish running beside this one keeps its.
+fn sweep_stale(out: &Path) {
+    let Ok(entries) = std::fs::read_dir(out) else { return };
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.strip_prefix('.') else { continue };
+        let Some((stem, pid)) = rest.rsplit_once('.') else { continue };
+        let Ok(pid) = pid.parse::<u32>() else { continue };
+        if pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists() {
+            continue;
+        }
+        if let Some(file) = stem.strip_suffix(".old") {
+            let dest = out.join(file);
+            if !dest.exists() {
+                let _ = std::fs::rename(e.path(), &dest);
+                continue;
+            }
+        } else if !(stem.ends_with(".publish") || stem.ends_with(".tmp")) {
+            continue;
+        }
+        let _ = std::fs::remove_file(e.path());
+    }
+}
+
 /// Copy the figures of an executed plan into `out` and write the audit manifest beside them.
 pub fn publish(
     profile_name: &str,
@@ -456,6 +491,7 @@ pub fn publish(
     // Checked again here: another run may have published into `out` meanwhile.
     check_publish(profile_name, profile, plan, out)?;
     std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
+    sweep_stale(out);
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let unstage = |staged: &[(PathBuf, PathBuf)]| {
         for (tmp, _) in staged {

@@ -209,8 +209,12 @@ impl Store {
         let text = toml::to_string(&manifest).map_err(std::io::Error::other)?;
         write_atomic(&partial.join(MANIFEST), text.as_bytes())?;
         let dir = self.dir(&manifest.stage, &manifest.key);
-        if dir.exists() {
-            std::fs::remove_dir_all(&dir)?;
+        // What was there is corrupt (it was looked up first): a directory, or a file or link
+        // in its place.
+        match std::fs::symlink_metadata(&dir) {
+            Ok(m) if m.is_dir() => std::fs::remove_dir_all(&dir)?,
+            Ok(_) => std::fs::remove_file(&dir)?,
+            Err(_) => {}
         }
         std::fs::rename(partial, &dir)?;
         Ok(manifest)
@@ -292,6 +296,14 @@ mod tests {
         // A garbled manifest.
         std::fs::write(store.dir("observe", key).join(MANIFEST), "stage = [").unwrap();
         assert!(matches!(store.lookup("observe", key), Lookup::Corrupt(_)));
+        // A file where the artifact's directory goes: corrupt, and replaced by a commit.
+        std::fs::remove_dir_all(store.dir("observe", key)).unwrap();
+        std::fs::write(store.dir("observe", key), "not an artifact").unwrap();
+        assert!(matches!(store.lookup("observe", key), Lookup::Corrupt(_)));
+        std::fs::create_dir_all(&partial).unwrap();
+        std::fs::write(partial.join("a.csv"), "x\n1\n").unwrap();
+        store.commit(&partial, manifest(key)).unwrap();
+        assert!(matches!(store.lookup("observe", key), Lookup::Cached(_)));
         let _ = std::fs::remove_dir_all(&store.root);
     }
 }
