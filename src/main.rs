@@ -667,20 +667,29 @@ fn shear(a: ShearArgs) -> Result<()> {
         force,
         yes,
     } = a;
-    // A run already there is kept unless replaced on purpose (or resumed).
     let paths = mikado::shear::run_files::RunPaths::new(&out);
-    let existing = [&paths.csv, &paths.meta, &paths.states_dir]
-        .into_iter()
-        .any(|p| p.exists());
-    anyhow::ensure!(
-        !existing || resume || force,
-        "--out {}: expected a path without a run (a run is there: --resume continues it, --force replaces it)",
-        out.display()
-    );
-    if force && paths.states_dir.exists() {
-        std::fs::remove_dir_all(&paths.states_dir)
-            .with_context(|| format!("removing {}", paths.states_dir.display()))?;
+    let folder = out.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(d) = folder.filter(|d| !d.is_dir()) {
+        anyhow::bail!(
+            "--out {}: expected a path in an existing folder, but {} is not one",
+            out.display(),
+            d.display()
+        );
     }
+    // One process per run, then a run already there is kept unless replaced on purpose (or
+    // resumed).
+    let _lock = paths.lock()?;
+    let existing = paths.existing();
+    anyhow::ensure!(
+        existing.is_empty() || resume || force,
+        "--out {}: expected a path without a run, but {} is there (--resume continues the run, --force replaces it)",
+        out.display(),
+        existing
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
@@ -713,6 +722,10 @@ fn shear(a: ShearArgs) -> Result<()> {
         params.steps,
         mikado::pipeline::plan::WORK_BOUND
     );
+    // Only now, with every input checked: a refused run removes nothing.
+    if force {
+        paths.remove_saved_states()?;
+    }
     run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
         tell!("{m}")
     })?;

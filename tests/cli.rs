@@ -140,6 +140,37 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         !dir.join("run.states").exists(),
         "the old run's saved states are gone"
     );
+    // --force removes saved states only: a file of the user's in run.states is refused, and
+    // kept, with the run.
+    std::fs::create_dir_all(dir.join("run.states")).unwrap();
+    std::fs::write(dir.join("run.states/mine.txt"), "notes").unwrap();
+    let before = std::fs::read(&run).unwrap();
+    call(&[&small[..], &["--force"]].concat(), &["mine.txt", "--force removes only"]);
+    assert!(dir.join("run.states/mine.txt").exists());
+    assert_eq!(std::fs::read(&run).unwrap(), before);
+    std::fs::remove_dir_all(dir.join("run.states")).unwrap();
+    // A run's state file alone (its run.csv gone) is not written over either.
+    let lone = dir.join("lone.csv");
+    std::fs::write(dir.join("lone.state.csv"), "dof,u,u_prev\n").unwrap();
+    let with_out = |out: &std::path::Path| -> Vec<String> {
+        let mut v = shear(&small);
+        let at = v.iter().position(|a| a == "--out").unwrap();
+        v[at + 1] = out.display().to_string();
+        v
+    };
+    let v = with_out(&lone);
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["lone.state.csv", "--force replaces it"]);
+    // One process per run: while another holds the run's lock, a second is refused.
+    let lock = std::fs::File::create(dir.join(".run.csv.lock")).unwrap();
+    lock.try_lock().unwrap();
+    call(&[&small[..], &["--force"]].concat(), &["another process is writing this run"]);
+    drop(lock);
+    assert_eq!(std::fs::read(&run).unwrap(), before);
+    // An --out in a folder that does not exist is named.
+    let v = with_out(&dir.join("no-such-folder/run.csv"));
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["no-such-folder", "existing folder"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

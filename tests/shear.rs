@@ -288,6 +288,13 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
                 "column {column}: {err}"
             );
         }
+        // Its hash file gone: refused as missing, not as a mismatch.
+        std::fs::write(&state, &text).unwrap();
+        std::fs::remove_file(&sha).unwrap();
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("c.state.sha256 is missing"), "{err}");
         // Restored with its own hash, it resumes to the uninterrupted run's steps.
         std::fs::write(&state, &text).unwrap();
         std::fs::write(&sha, mikado::hash::sha256_hex(text.as_bytes())).unwrap();
@@ -318,6 +325,15 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("c.toml") && err.contains("parameters differ"),
             "{err}"
         );
+        // ... each difference named, one the record leaves out (no window) included.
+        let windowed = ShearParams {
+            window: Some(3),
+            ..params.clone()
+        };
+        let err = run_to_files(&s, &windowed, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("window: run.toml has none, this run 3"), "{err}");
         for f in ["a", "b", "c"] {
             for ext in ["csv", "toml", "state.csv"] {
                 let _ = std::fs::remove_file(dir.join(format!("{f}.{ext}")));

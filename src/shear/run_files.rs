@@ -74,6 +74,75 @@ impl RunPaths {
             states_dir: with(".states"),
         }
     }
+
+    /// Every file of the run that a new run at this path would write over.
+    pub fn existing(&self) -> Vec<&Path> {
+        [
+            &self.csv,
+            &self.meta,
+            &self.state,
+            &self.state_sha256,
+            &self.states_dir,
+        ]
+        .into_iter()
+        .map(PathBuf::as_path)
+        .filter(|p| p.exists())
+        .collect()
+    }
+
+    /// Hold the run's lock (`.NAME.lock` beside run.csv, an exclusive OS lock) for as long as
+    /// the returned file lives: a second `mikado shear` on the same path is refused, rather
+    /// than writing its steps over the first's. The lock file stays, as the cache's do.
+    pub fn lock(&self) -> Result<std::fs::File, RunFileError> {
+        let name = self.csv.file_name().map_or("run".into(), |n| n.to_string_lossy());
+        let path = self.csv.with_file_name(format!(".{name}.lock"));
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&path)
+            .map_err(io_err(&path))?;
+        match file.try_lock() {
+            Ok(()) => Ok(file),
+            Err(std::fs::TryLockError::WouldBlock) => Err(RunFileError::Format {
+                path: self.csv.clone(),
+                msg: format!(
+                    "another process is writing this run (it holds {}): wait for it, or use another --out",
+                    path.display()
+                ),
+            }),
+            Err(std::fs::TryLockError::Error(err)) => Err(RunFileError::Io { path, err }),
+        }
+    }
+
+    /// Remove the saved states (`--force`): the states directory holds `state-NNN.csv` and
+    /// their `.toml`, and a file of any other name there is refused rather than deleted.
+    pub fn remove_saved_states(&self) -> Result<(), RunFileError> {
+        let dir = &self.states_dir;
+        if !dir.is_dir() {
+            return Ok(());
+        }
+        let mut ours = Vec::new();
+        for e in std::fs::read_dir(dir).map_err(io_err(dir))? {
+            let e = e.map_err(io_err(dir))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            let saved = name
+                .strip_prefix("state-")
+                .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
+                .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+            if !saved || !e.file_type().map_err(io_err(dir))?.is_file() {
+                return Err(RunFileError::Format {
+                    path: e.path(),
+                    msg: "not a state saved by `shear --save-states`: --force removes only those; move it first".into(),
+                });
+            }
+            ours.push(e.path());
+        }
+        for p in &ours {
+            std::fs::remove_file(p).map_err(io_err(p))?;
+        }
+        std::fs::remove_dir(dir).map_err(io_err(dir))
+    }
 }
 
 /// An error with a run's files.
@@ -201,7 +270,17 @@ pub fn read_progress(
     }
     let steps: Vec<Step> = rows.iter().map(Row::step).collect();
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
-    let recorded = std::fs::read_to_string(&paths.state_sha256).unwrap_or_default();
+    let recorded = std::fs::read_to_string(&paths.state_sha256).map_err(|err| {
+        if err.kind() == std::io::ErrorKind::NotFound {
+            mismatch(format!(
+                "{} is missing, so nothing says {} is the state the run wrote",
+                paths.state_sha256.display(),
+                paths.state.display()
+            ))
+        } else {
+            io_err(&paths.state_sha256)(err)
+        }
+    })?;
     if crate::hash::sha256_hex(text.as_bytes()) != recorded.trim() {
         return Err(mismatch(format!(
             "{} does not match the sha256 recorded in {}: the state was changed or truncated",
@@ -689,12 +768,18 @@ fn param_differences(saved: &ShearParams, now: &ShearParams) -> String {
         _ => toml::value::Table::new(),
     };
     let (a, b) = (table(saved), table(now));
-    let diffs: Vec<String> = a
-        .iter()
-        .filter(|(k, v)| b.get(*k) != Some(*v))
-        .map(|(k, v)| {
-            let now = b.get(k).map_or("none".to_string(), |x| x.to_string());
-            format!("{k}: run.toml has {v}, this run {now}")
+    // Keys of either side: a key one side leaves out (a window of None) differs too.
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    let show = |v: Option<&toml::Value>| v.map_or("none".to_string(), |x| x.to_string());
+    let diffs: Vec<String> = keys
+        .into_iter()
+        .filter(|k| a.get(*k) != b.get(*k))
+        .map(|k| {
+            format!(
+                "{k}: run.toml has {}, this run {}",
+                show(a.get(k)),
+                show(b.get(k))
+            )
         })
         .collect();
     diffs.join("; ")
