@@ -71,7 +71,7 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
-        #[arg(short, long)]
+        #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
         jobs: Option<usize>,
         /// Where the artifacts are built: here, or on a SLURM cluster (one job array per
         /// stage, a task per missing artifact, then a job that publishes; the command
@@ -93,7 +93,7 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
-        #[arg(short, long)]
+        #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
         jobs: Option<usize>,
         /// Exit with status 1 when a registered reading on the paper's model fails (for CI
         /// that gates on the verdicts). Without it a failed claim is a result, reported with
@@ -136,13 +136,13 @@ struct AuditArgs {
     #[arg(long)]
     files_only: bool,
     /// Recompute only K artifacts drawn at random (with what they need), instead of all.
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", conflicts_with = "files_only")]
     sample: Option<usize>,
     /// The seed of the sample's draw (the same seed draws the same artifacts).
     #[arg(long = "seed", default_value_t = 1, requires = "sample")]
     sample_seed: u64,
     /// Independent artifacts recomputed at once (default: all cores).
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
     jobs: Option<usize>,
 }
 
@@ -151,13 +151,13 @@ struct AuditArgs {
 #[command(allow_negative_numbers = true)]
 struct GenerateArgs {
     /// W: box width and plate separation (the same length unit as L).
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     width: f64,
     /// L: filament length.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 1.0)]
     length: f64,
     /// Target L/l_c.
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     density: f64,
     /// Seed of the random deposition (ChaCha20): the same seed and parameters give the
     /// same bytes.
@@ -167,7 +167,7 @@ struct GenerateArgs {
     #[arg(long, default_value_t = 1)]
     midpoints: u32,
     /// Merge anchors closer than this along a filament (absolute length) [default: 5e-5 L].
-    #[arg(long, value_name = "LENGTH")]
+    #[arg(allow_hyphen_values = true, long, value_name = "LENGTH")]
     merge_tolerance: Option<f64>,
     /// Output directory.
     #[arg(long)]
@@ -187,7 +187,7 @@ struct ShearArgs {
     #[command(flatten)]
     params: cli::flags::ShearFlags,
     /// Save node positions at the steps nearest these strains (comma separated).
-    #[arg(long, value_delimiter = ',')]
+    #[arg(allow_hyphen_values = true, long, value_delimiter = ',')]
     save_states: Vec<f64>,
     /// Continue an interrupted run with the same network and parameters.
     #[arg(long)]
@@ -481,6 +481,11 @@ fn status(args: PipelineArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "--out {}: expected the folder of the profile's figures (or none yet), got a file",
+        out.display()
+    );
     let locked = AuditManifest::load(&out.join("audit.toml")).ok();
     use std::io::Write;
     let mut stdout = std::io::stdout().lock();
@@ -498,12 +503,20 @@ fn status(args: PipelineArgs) -> Result<()> {
         .iter()
         .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
         .collect();
-    let _ = writeln!(
-        stdout,
-        "{:<10} {:>6} {:>24} {:>20}",
-        "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
-    );
-    for s in status.scenes(&plan, &profile) {
+    // The per-scene costs, unless --quiet (the summary line alone).
+    let scenes = if args.quiet {
+        Vec::new()
+    } else {
+        status.scenes(&plan, &profile)
+    };
+    if !args.quiet {
+        let _ = writeln!(
+            stdout,
+            "{:<10} {:>6} {:>24} {:>20}",
+            "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
+        );
+    }
+    for s in scenes {
         let (name, runs, work) = (&s.cost.scene, s.cost.runs.len(), s.cost.work);
         let secs = s.seconds;
         let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
@@ -517,12 +530,14 @@ fn status(args: PipelineArgs) -> Result<()> {
         );
     }
     let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
-    let _ = writeln!(
-        stdout,
-        "{:<10} {shear:>6} {:>24.3e} {measured_all:>20.0}",
-        "all",
-        plan.estimated_work()
-    );
+    if !args.quiet {
+        let _ = writeln!(
+            stdout,
+            "{:<10} {shear:>6} {:>24.3e} {measured_all:>20.0}",
+            "all",
+            plan.estimated_work()
+        );
+    }
     let _ = writeln!(
         stdout,
         "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps (each run once, as far as its longest window)",

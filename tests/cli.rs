@@ -103,6 +103,7 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     };
     call(&["--save-states", "5"], &["--save-states 5", "--gamma-max"]);
     call(&["--save-states", "-0.1"], &["--save-states -0.1"]);
+    call(&["--kappa", "-1e-5"], &["--kappa", "a finite number > 0", "-1e-5"]);
     call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
     call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
@@ -218,6 +219,24 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     refused(
         &["audit", p, "--files-only", "--figure", "fig3"],
         &["--figure fig3", "fig2"],
+    );
+    refused(
+        &["audit", p, "--files-only", "--sample", "3"],
+        &["--sample", "--files-only", "cannot be used with"],
+    );
+    refused(&["audit", p, "-j", "0"], &["--jobs", "0 is not in 1..=1024"]);
+    // status: -j has no meaning there, but --out must be the figures' folder, not a file.
+    refused(
+        &[
+            "status",
+            "--profile",
+            "quick",
+            "--config",
+            config,
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        &["--out", "got a file"],
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

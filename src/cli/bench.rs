@@ -39,29 +39,29 @@ pub struct BenchArgs {
     #[arg(long, value_enum)]
     only: Option<BenchPart>,
     /// Box width W, in the length unit of L [default: 7].
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     width: Option<f64>,
     /// Filament length L [default: 1; shear and ordering: 2].
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     length: Option<f64>,
     /// Target density L/l_c [default: 15; shear: 20; ordering: 15, 20, 40 and 60].
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     density: Option<f64>,
     /// Seed of the network.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Bending stiffnesses, comma separated [default: 1e-3,1e-5,1e-7; shear: 1e-5, one value;
     /// costs: 1e-5].
-    #[arg(long, value_delimiter = ',')]
+    #[arg(allow_hyphen_values = true, long, value_delimiter = ',')]
     kappa: Vec<f64>,
     /// Minimizers, comma separated [default: all; shear: newton-ls,newton].
     #[arg(long, value_delimiter = ',', value_parser = super::flags::choice::<Solver>())]
     solvers: Vec<Solver>,
     /// Work budget of each one-step run, in gradient-evaluation equivalents (minimize part).
-    #[arg(long, default_value_t = 1e5)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = 1e5)]
     work_limit: f64,
     /// Wall-clock cap on each one-step run, in seconds, besides the work budget (minimize part).
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     time_limit: Option<f64>,
     /// Shear part: run only the first N strains of the 40-step schedule.
     #[arg(long)]

@@ -25,16 +25,16 @@ fn defaults() -> ShearParams {
 #[command(allow_negative_numbers = true)]
 pub struct ShearFlags {
     /// Bending stiffness kappa (paper Eq. 2), in units of mu times length squared.
-    #[arg(long)]
+    #[arg(allow_hyphen_values = true, long)]
     kappa: f64,
     /// Stretching stiffness mu (paper Eq. 1).
-    #[arg(long, default_value_t = defaults().mu)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = defaults().mu)]
     mu: f64,
     /// The first (smallest) strain of the schedule.
-    #[arg(long, default_value_t = defaults().gamma_min)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = defaults().gamma_min)]
     gamma_min: f64,
     /// The last (largest) strain of the schedule.
-    #[arg(long, default_value_t = defaults().gamma_max)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = defaults().gamma_max)]
     gamma_max: f64,
     /// Number of strains, log-spaced from gamma-min to gamma-max, both included.
     #[arg(long, default_value_t = defaults().steps)]
@@ -44,7 +44,7 @@ pub struct ShearFlags {
     solver: Solver,
     /// Relative residual tolerance: the largest gradient component beyond its round-off
     /// floor, over the mean force on a plate node.
-    #[arg(long, default_value_t = defaults().ftol)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = defaults().ftol)]
     ftol: f64,
     /// Shear towards -x.
     #[arg(long)]
@@ -53,7 +53,7 @@ pub struct ShearFlags {
     #[arg(long, default_value_t = defaults().max_halvings)]
     max_halvings: u32,
     /// Cap on one minimization, in seconds (0: none).
-    #[arg(long, default_value_t = defaults().step_time_limit)]
+    #[arg(allow_hyphen_values = true, long, default_value_t = defaults().step_time_limit)]
     step_time_limit: f64,
     /// Iteration cap on one minimization (0: 500 for Newton, 1,000,000 for the others). A
     /// cap, unlike a time limit, gives the same result on every machine.
