@@ -334,6 +334,23 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             .unwrap_err()
             .to_string();
         assert!(err.contains("window: run.toml has none, this run 3"), "{err}");
+        // A stress edited into run.csv (its derived columns left) is refused on resume.
+        run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
+        let text = read(&c);
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let col = header.iter().position(|h| *h == "sigma_s").unwrap();
+        let mut cells: Vec<String> = lines[2].split(',').map(String::from).collect();
+        cells[col] = "999.0".into();
+        lines[2] = cells.join(",");
+        std::fs::write(&c, lines.join("\n") + "\n").unwrap();
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.csv line") && err.contains("edited after it was written"),
+            "{err}"
+        );
         for f in ["a", "b", "c"] {
             for ext in ["csv", "toml", "state.csv"] {
                 let _ = std::fs::remove_file(dir.join(format!("{f}.{ext}")));

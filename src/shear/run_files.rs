@@ -269,6 +269,27 @@ pub fn read_progress(
         )));
     }
     let steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    // The derived columns are what the steps give (the run writes them from the steps, in
+    // full precision): a stress edited into run.csv is refused, not carried on.
+    for (i, (read, derived)) in rows.iter().zip(super::observe::rows(&steps)).enumerate() {
+        let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+        let columns = [
+            ("g", Some(read.g), Some(derived.g)),
+            ("neg_ratio", Some(read.neg_ratio), Some(derived.neg_ratio)),
+            ("k", read.k, derived.k),
+            ("b", read.b, derived.b),
+        ];
+        if let Some((name, a, b)) = columns.into_iter().find(|(_, a, b)| !same(*a, *b)) {
+            let show = |v: Option<f64>| v.map_or("empty".to_string(), |v| format!("{v:e}"));
+            return Err(mismatch(format!(
+                "{} line {}: {name} is {}, but the steps give {}: the run was edited after it was written",
+                paths.csv.display(),
+                i + 2,
+                show(a),
+                show(b)
+            )));
+        }
+    }
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
     let recorded = std::fs::read_to_string(&paths.state_sha256).map_err(|err| {
         if err.kind() == std::io::ErrorKind::NotFound {
