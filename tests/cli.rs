@@ -182,18 +182,15 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     let file = dir.join("a-file");
     std::fs::write(&file, "x").unwrap();
     let config = concat!(env!("CARGO_MANIFEST_DIR"), "/pipeline.toml");
-    refused(
-        &[
-            "status",
-            "--profile",
-            "quick",
-            "--config",
-            config,
-            "--cache",
-            file.to_str().unwrap(),
-        ],
-        &["--cache", "a file"],
-    );
+    // status with --cache or --out naming a file.
+    let status_with = |flag: &str, words: &[&str]| {
+        let f = file.to_str().unwrap();
+        refused(
+            &["status", "--profile", "quick", "--config", config, flag, f],
+            words,
+        )
+    };
+    status_with("--cache", &["--cache", "a file"]);
     // An audit manifest of the quick profile, as `run` writes it (no artifacts needed to
     // refuse these).
     let file_text = std::fs::read_to_string(config).unwrap();
@@ -225,18 +222,6 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["--sample", "--files-only", "cannot be used with"],
     );
     refused(&["audit", p, "-j", "0"], &["--jobs", "0 is not in 1..=1024"]);
-    // status: -j has no meaning there, but --out must be the figures' folder, not a file.
-    refused(
-        &[
-            "status",
-            "--profile",
-            "quick",
-            "--config",
-            config,
-            "--out",
-            file.to_str().unwrap(),
-        ],
-        &["--out", "got a file"],
-    );
+    status_with("--out", &["--out", "got a file"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

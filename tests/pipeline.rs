@@ -1117,12 +1117,15 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
     assert!(!o.status.success() && e.contains("claims.md"), "{e}");
     assert_eq!(before("fig2.csv"), fig2, "fig2.csv replaced");
     assert_eq!(before("audit.toml"), manifest, "audit.toml replaced");
-    let left: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
-        .collect();
-    assert!(left.is_empty(), "{left:?}");
+    // Nothing staged or set aside is left in the folder.
+    let hidden = || -> Vec<String> {
+        std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with('.'))
+            .collect()
+    };
+    assert!(hidden().is_empty(), "{:?}", hidden());
     // What a publish killed part way leaves (pid 999999999 is above any Linux pid, so gone):
     // staged and temporary files are removed by the next publish, an old file set aside is
     // put back where its new one never arrived, and removed where it did.
@@ -1142,12 +1145,7 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
     let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(before("fig1.svg"), fig1, "the set-aside fig1.svg was not put back");
-    let left: Vec<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with('.'))
-        .collect();
-    assert!(left.is_empty(), "{left:?}");
+    assert!(hidden().is_empty(), "{:?}", hidden());
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -4,6 +4,7 @@
 /// The profile and shear sections of the tests' tiny profile (W = 2, L = 1, seeds 1 and 2,
 /// 5 strains from 1e-3 to 0.1): each test file adds its `save_states` and figures, as in
 /// `concat!(tiny_profile!(), "...")`.
+#[allow(unused_macros)] // (a test file that builds no profile includes this module too)
 macro_rules! tiny_profile {
     () => {
         r#"
