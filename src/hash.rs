@@ -32,6 +32,26 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written
 }
 
+/// An exclusive OS lock on `path` (created if missing and never removed: it holds nothing),
+/// held for as long as the returned file lives and released when the process dies. `wait`:
+/// block until it is free; otherwise `None` while another process holds it.
+pub fn lock_file(path: &Path, wait: bool) -> std::io::Result<Option<std::fs::File>> {
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(path)?;
+    if wait {
+        f.lock()?;
+        return Ok(Some(f));
+    }
+    match f.try_lock() {
+        Ok(()) => Ok(Some(f)),
+        Err(std::fs::TryLockError::WouldBlock) => Ok(None),
+        Err(std::fs::TryLockError::Error(e)) => Err(e),
+    }
+}
+
 /// A file (a CSV table, a TOML record) that could not be written or read: the file, the line
 /// (counted from 1, a CSV header included) where known, and what went wrong.
 #[derive(Debug, thiserror::Error)]

@@ -12,7 +12,7 @@ use mikado::pipeline::audit::{
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
 use mikado::pipeline::store::Store;
-use mikado::pipeline::{execute, publish, Fate};
+use mikado::pipeline::{execute, publish, Fate, PUBLISH_LOCK};
 use std::path::{Path, PathBuf};
 
 const TINY: &str = concat!(
@@ -658,7 +658,7 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
     let leftovers: Vec<String> = std::fs::read_dir(&out)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".publish."))
+        .filter(|n| n.contains(".publish.") && n != PUBLISH_LOCK)
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
     let _ = std::fs::remove_dir_all(&dir);
@@ -1110,6 +1110,7 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
         TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]"),
     )
     .unwrap();
+    let claims = before("claims.md");
     std::fs::remove_file(out.join("claims.md")).unwrap();
     std::fs::create_dir(out.join("claims.md")).unwrap();
     let o = mikado_run(&config, &cache, &out, &[]).output().unwrap();
@@ -1119,33 +1120,46 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
     assert_eq!(before("audit.toml"), manifest, "audit.toml replaced");
     // Nothing staged or set aside is left in the folder.
     let hidden = || -> Vec<String> {
-        std::fs::read_dir(&out)
+        let mut v: Vec<String> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .filter(|n| n.starts_with('.'))
-            .collect()
+            .collect();
+        v.sort();
+        v
     };
-    assert!(hidden().is_empty(), "{:?}", hidden());
-    // What a publish killed part way leaves (pid 999999999 is above any Linux pid, so gone):
-    // staged and temporary files are removed by the next publish, an old file set aside is
-    // put back where its new one never arrived, and removed where it did.
+    assert_eq!(hidden(), vec![PUBLISH_LOCK], "{:?}", hidden());
+    // What publishes killed part way leave (pids above any Linux pid), swept by the next
+    // under the folder's lock. One killed while renaming (its manifest still staged) had
+    // put a new fig2.csv in: the old one goes back. One killed after its manifest was in:
+    // its set-aside copy is removed, unless its file is missing (never lost). Staged files
+    // and their temporaries go; a user's hidden file is not touched.
     std::fs::remove_dir(out.join("claims.md")).unwrap();
+    std::fs::write(out.join("claims.md"), claims).unwrap();
     std::fs::write(&config, TINY).unwrap();
-    let dead = 999_999_999;
-    let fig1 = before("fig1.svg");
-    std::fs::rename(out.join("fig1.svg"), out.join(format!(".fig1.svg.old.{dead}"))).unwrap();
+    let (renaming, finished) = (999_999_998, 999_999_999);
+    let (fig1, fig2) = (before("fig1.svg"), before("fig2.csv"));
+    std::fs::rename(out.join("fig2.csv"), out.join(format!(".fig2.csv.old.{renaming}"))).unwrap();
+    std::fs::rename(out.join("fig1.svg"), out.join(format!(".fig1.svg.old.{finished}"))).unwrap();
     for name in [
-        format!(".fig2.svg.publish.{dead}"),
-        format!("..fig2.csv.publish.{dead}.tmp.{dead}"),
-        format!(".fig2.csv.old.{dead}"),
+        "fig2.csv".to_string(),
+        format!(".audit.toml.publish.{renaming}"),
+        format!(".fig4.svg.publish.{renaming}"),
+        format!("..fig4.csv.publish.{renaming}.tmp.{renaming}"),
+        format!(".fig4.csv.old.{finished}"),
+        ".notes.old.123".to_string(),
     ] {
         std::fs::write(out.join(name), "left by a killed publish").unwrap();
     }
-    // The sweep must not wait for a figure to change: an unchanged run publishes too.
+    // Fig. 4 alone: the sweep does not depend on what this publish writes.
     let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"]).output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(before("fig2.csv"), fig2, "the old fig2.csv was not put back");
     assert_eq!(before("fig1.svg"), fig1, "the set-aside fig1.svg was not put back");
-    assert!(hidden().is_empty(), "{:?}", hidden());
+    let left = hidden();
+    assert_eq!(left, vec![".notes.old.123", PUBLISH_LOCK], "{left:?}");
+    let files = check_published(&AuditManifest::load(&out.join("audit.toml")).unwrap(), &out, None);
+    assert!(files.iter().all(|l| l.matched), "{files:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -11,16 +11,16 @@ pub mod audit;
 pub mod config;
 pub mod gallery;
 pub mod plan;
+mod publish;
 pub mod status;
 pub mod store;
 
 use crate::bench::{build_bench, build_stability};
 use crate::collapse::build::{build_observe, build_point};
-use crate::hash::{write_atomic, write_toml};
+use crate::hash::write_atomic;
 use crate::network;
 use crate::scene::Input;
 use crate::shear::run_files::{build_run, continue_from};
-use config::Profile;
 use plan::{Plan, Stage, Task, Work};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -28,6 +28,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 use store::{Lookup, Manifest, Store};
+
+pub use publish::{check_publish, publish, PUBLISH_LOCK};
 
 /// How an artifact fared in one pipeline run.
 #[derive(Clone, Debug, PartialEq)]
@@ -437,226 +439,4 @@ fn scene_task(
         write_atomic(&p, &pdf).map_err(ctx(&p.display().to_string()))?;
     }
     Ok(r.summary)
-}
-
-/// What a publish killed part way (kill -9, a power cut) left in `out`: its staged and
-/// temporary files (`.NAME.publish.PID`, `.NAME.tmp.PID`) are removed, and an old file it had set aside (`.NAME.old.PID`) is
-/// put back where its new one never arrived, else removed. Only files of processes that are
-/// gone are touched (Linux: no /proc/PID), so a publish running beside this one keeps its.
-fn sweep_stale(out: &Path) {
-    let Ok(entries) = std::fs::read_dir(out) else { return };
-    if !Path::new("/proc/self").exists() {
-        return;
-    }
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        let Some(rest) = name.strip_prefix('.') else { continue };
-        let Some((stem, pid)) = rest.rsplit_once('.') else { continue };
-        let Ok(pid) = pid.parse::<u32>() else { continue };
-        if pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists() {
-            continue;
-        }
-        if let Some(file) = stem.strip_suffix(".old") {
-            let dest = out.join(file);
-            if !dest.exists() {
-                let _ = std::fs::rename(e.path(), &dest);
-                continue;
-            }
-        } else if !(stem.ends_with(".publish") || stem.ends_with(".tmp")) {
-            continue;
-        }
-        let _ = std::fs::remove_file(e.path());
-    }
-}
-
-/// Copy the figures of an executed plan into `out` and write the audit manifest beside them.
-pub fn publish(
-    profile_name: &str,
-    profile: &Profile,
-    plan: &Plan,
-    outcome: &Outcome,
-    store: &Store,
-    out: &Path,
-) -> Result<PathBuf, String> {
-    // All or nothing: a run with a failed artifact leaves the published outputs as they
-    // were, and the files of a good one are staged first, then renamed into place, the
-    // audit manifest last.
-    if outcome.failed() > 0 {
-        return Err(format!(
-            "{} artifacts failed or were skipped: nothing published, {} left as it was",
-            outcome.failed(),
-            out.display()
-        ));
-    }
-    // Checked again here: another run may have published into `out` meanwhile.
-    check_publish(profile_name, profile, plan, out)?;
-    std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
-    sweep_stale(out);
-    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
-    let unstage = |staged: &[(PathBuf, PathBuf)]| {
-        for (tmp, _) in staged {
-            let _ = std::fs::remove_file(tmp);
-        }
-    };
-    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
-            continue;
-        }
-        let Some(m) = m else { continue };
-        let dir = store.dir(t.stage.name(), &m.key);
-        for file in m.outputs.keys() {
-            let dest = out.join(file);
-            let tmp = out.join(format!(".{file}.publish.{}", std::process::id()));
-            let staged_one = (|| {
-                if dest.is_dir() {
-                    return Err(format!(
-                        "{}: a directory where the figure file goes; nothing published",
-                        dest.display()
-                    ));
-                }
-                let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
-                write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))
-            })();
-            if let Err(e) = staged_one {
-                unstage(&staged);
-                let _ = std::fs::remove_file(&tmp);
-                return Err(e);
-            }
-            staged.push((tmp, dest));
-        }
-    }
-    // The manifest, staged last: merged with the one there (the figures published before by
-    // another run of the same profile stay audited).
-    let path = out.join("audit.toml");
-    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
-    let manifest = match audit::AuditManifest::load(&path) {
-        Ok(old) => old.merged(manifest),
-        Err(_) => manifest,
-    };
-    // The gallery of the folder's figures after this publish: a caption from the files
-    // staged now, else from the folder. A README.md that is not a gallery is the user's.
-    let readme = out.join("README.md");
-    if let Ok(text) = std::fs::read_to_string(&readme) {
-        if !text.starts_with(gallery::HEADING) {
-            unstage(&staged);
-            return Err(format!(
-                "{}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)",
-                readme.display()
-            ));
-        }
-    }
-    let caption = |f: &str| -> Option<String> {
-        let name = if f == crate::scene::CLAIMS {
-            "claims.md".to_string()
-        } else {
-            format!("{f}.md")
-        };
-        let dest = out.join(&name);
-        let from = staged
-            .iter()
-            .find(|(_, d)| *d == dest)
-            .map_or(dest.clone(), |(tmp, _)| tmp.clone());
-        std::fs::read_to_string(from).ok()
-    };
-    let description = (!profile.description.is_empty()).then_some(profile.description.as_str());
-    let text = gallery::gallery(profile_name, description, &manifest.figures, &caption);
-    let manifest = audit::AuditManifest {
-        gallery: Some(crate::hash::sha256_hex(text.as_bytes())),
-        ..manifest
-    };
-    let tmp = out.join(format!(".README.md.publish.{}", std::process::id()));
-    if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
-        unstage(&staged);
-        return Err(format!("{}: {e}", tmp.display()));
-    }
-    staged.push((tmp, out.join("README.md")));
-    let tmp = out.join(format!(".audit.toml.publish.{}", std::process::id()));
-    if let Err(e) = write_toml(&tmp, &manifest) {
-        unstage(&staged);
-        return Err(e.to_string());
-    }
-    staged.push((tmp, path.clone()));
-    // Into place, each old file kept aside until every new one is in: a failure puts the
-    // old set back.
-    let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
-    for (i, (tmp, dest)) in staged.iter().enumerate() {
-        let aside = dest.with_file_name(format!(
-            ".{}.old.{}",
-            dest.file_name()
-                .map_or(String::new(), |n| n.to_string_lossy().into_owned()),
-            std::process::id()
-        ));
-        let moved = if dest.exists() {
-            std::fs::rename(dest, &aside).map(|_| Some(aside))
-        } else {
-            Ok(None)
-        };
-        let r = moved.and_then(|old| {
-            std::fs::rename(tmp, dest)
-                .map(|_| old.clone())
-                .map_err(|e| {
-                    if let Some(o) = &old {
-                        let _ = std::fs::rename(o, dest);
-                    }
-                    e
-                })
-        });
-        match r {
-            Ok(old) => placed.push((dest.clone(), old)),
-            Err(e) => {
-                for (d, old) in placed.iter().rev() {
-                    let _ = std::fs::remove_file(d);
-                    if let Some(o) = old {
-                        let _ = std::fs::rename(o, d);
-                    }
-                }
-                unstage(&staged[i..]);
-                return Err(format!(
-                    "{}: {e}; nothing published, {} left as it was",
-                    dest.display(),
-                    out.display()
-                ));
-            }
-        }
-    }
-    for (_, old) in &placed {
-        if let Some(o) = old {
-            let _ = std::fs::remove_file(o);
-        }
-    }
-    Ok(path)
-}
-
-/// Whether publishing `plan` into `out` would leave figures there unaudited: an audit
-/// manifest of the same profile with another configuration (or another profile) lists
-/// figures this plan does not redraw. Checked before computing anything.
-pub fn check_publish(
-    profile_name: &str,
-    profile: &Profile,
-    plan: &Plan,
-    out: &Path,
-) -> Result<(), String> {
-    let path = out.join("audit.toml");
-    let Ok(old) = audit::AuditManifest::load(&path) else {
-        return Ok(());
-    };
-    if old.profile == profile_name && &old.config == profile {
-        return Ok(());
-    }
-    let left: Vec<&str> = old
-        .figures
-        .iter()
-        .filter(|f| !plan.figures.contains(f))
-        .map(|f| f.as_str())
-        .collect();
-    if left.is_empty() {
-        return Ok(());
-    }
-    Err(format!(
-        "{}: its figures {} were computed with another configuration of profile `{}`; publishing {} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)",
-        path.display(),
-        left.join(", "),
-        old.profile,
-        plan.figures.join(", ")
-    ))
 }

@@ -153,13 +153,8 @@ impl Store {
     pub fn lock(&self, stage: &str, key: &str) -> std::io::Result<std::fs::File> {
         let dir = self.root.join(stage);
         std::fs::create_dir_all(&dir)?;
-        let f = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(dir.join(format!(".{key}.lock")))?;
-        f.lock()?;
-        Ok(f)
+        let f = crate::hash::lock_file(&dir.join(format!(".{key}.lock")), true)?;
+        Ok(f.expect("a waited-for lock is held"))
     }
 
     /// Record that the artifact `key` of `stage` is the beginning of `lineage` to `points`

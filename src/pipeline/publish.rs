@@ -1,0 +1,272 @@
+//! Publishing an executed plan into a figures folder: all or nothing. Every file is staged
+//! beside its place (`.NAME.publish.PID`), then each is renamed in with the old one kept
+//! aside (`.NAME.old.PID`) until all are in, the audit manifest last; a failure puts the old
+//! set back. One publish at a time per folder (an OS lock on `.publish.lock`), and under that
+//! lock what a killed publish left is swept first (`sweep_stale`).
+
+use super::plan::{Plan, Stage};
+use super::store::Store;
+use super::{audit, ctx, gallery, Outcome};
+use crate::hash::{write_atomic, write_toml};
+use super::config::Profile;
+use std::path::{Path, PathBuf};
+
+/// The folder's publish lock, beside the figures.
+pub const PUBLISH_LOCK: &str = ".publish.lock";
+
+/// Where `file` is staged by the publish of process `pid`.
+fn staged_name(file: &str, pid: u32) -> String {
+    format!(".{file}.publish.{pid}")
+}
+
+/// Where the old `file` is kept aside while the publish of process `pid` renames.
+fn aside_name(file: &str, pid: u32) -> String {
+    format!(".{file}.old.{pid}")
+}
+
+/// What a publish killed part way (kill -9, a power cut) left in `out`, swept while holding
+/// the folder's lock (so that no publish is running). Only names a publish makes, of files
+/// a publish writes (SVG, PDF, CSV, Markdown, TOML), are touched. A publish whose manifest
+/// is still staged had not finished: every file it had set aside goes back over its new
+/// one, so the old set and its manifest stand. One whose manifest was in place had: its
+/// set-aside files are removed. Staged files, and their temporaries, are removed.
+fn sweep_stale(out: &Path) {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return;
+    };
+    let published = |f: &str| {
+        [".svg", ".pdf", ".csv", ".md", ".toml"]
+            .iter()
+            .any(|x| f.len() > x.len() && f.ends_with(x))
+    };
+    let me = std::process::id();
+    let mut staged = Vec::new();
+    let mut aside: Vec<(u32, String)> = Vec::new();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        // A staged file's own temporary (`..NAME.publish.PID.tmp.PID`) is its staged name.
+        let base = name.split_once(".tmp.").map_or(name.as_str(), |(b, _)| b);
+        let Some((stem, pid)) = base.strip_prefix('.').and_then(|b| b.rsplit_once('.')) else {
+            continue;
+        };
+        let Ok(pid) = pid.parse::<u32>() else {
+            continue;
+        };
+        if pid == me {
+            continue;
+        }
+        if let Some(file) = stem.strip_suffix(".publish").filter(|f| published(f)) {
+            if base.len() == name.len() || base == staged_name(file, pid) {
+                staged.push((pid, file.to_string(), name.clone()));
+            }
+        } else if let Some(file) = stem.strip_suffix(".old").filter(|f| published(f)) {
+            if base.len() == name.len() {
+                aside.push((pid, file.to_string()));
+            }
+        }
+    }
+    let unfinished = |pid: u32| out.join(staged_name("audit.toml", pid)).exists();
+    for (pid, file) in &aside {
+        let from = out.join(aside_name(file, *pid));
+        // (A file is never lost: one whose new copy is not there goes back in any case.)
+        if unfinished(*pid) || !out.join(file).exists() {
+            let _ = std::fs::rename(&from, out.join(file));
+        } else {
+            let _ = std::fs::remove_file(&from);
+        }
+    }
+    for (_, _, name) in &staged {
+        let _ = std::fs::remove_file(out.join(name));
+    }
+}
+
+/// Copy the figures of an executed plan into `out` and write the audit manifest beside them.
+pub fn publish(
+    profile_name: &str,
+    profile: &Profile,
+    plan: &Plan,
+    outcome: &Outcome,
+    store: &Store,
+    out: &Path,
+) -> Result<PathBuf, String> {
+    // All or nothing: a run with a failed artifact leaves the published outputs as they
+    // were, and the files of a good one are staged first, then renamed into place, the
+    // audit manifest last.
+    if outcome.failed() > 0 {
+        return Err(format!(
+            "{} artifacts failed or were skipped: nothing published, {} left as it was",
+            outcome.failed(),
+            out.display()
+        ));
+    }
+    // One publish at a time into `out`; what a killed one left is swept first, then the
+    // folder is checked again (another run may have published into it meanwhile).
+    std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
+    let lock = out.join(PUBLISH_LOCK);
+    let _lock = crate::hash::lock_file(&lock, true).map_err(ctx(&lock.display().to_string()))?;
+    sweep_stale(out);
+    check_publish(profile_name, profile, plan, out)?;
+    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let unstage = |staged: &[(PathBuf, PathBuf)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
+    for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
+        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
+            continue;
+        }
+        let Some(m) = m else { continue };
+        let dir = store.dir(t.stage.name(), &m.key);
+        for file in m.outputs.keys() {
+            let dest = out.join(file);
+            let tmp = out.join(staged_name(file, std::process::id()));
+            let staged_one = (|| {
+                if dest.is_dir() {
+                    return Err(format!(
+                        "{}: a directory where the figure file goes; nothing published",
+                        dest.display()
+                    ));
+                }
+                let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
+                write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))
+            })();
+            if let Err(e) = staged_one {
+                unstage(&staged);
+                let _ = std::fs::remove_file(&tmp);
+                return Err(e);
+            }
+            staged.push((tmp, dest));
+        }
+    }
+    // The manifest, staged last: merged with the one there (the figures published before by
+    // another run of the same profile stay audited).
+    let path = out.join("audit.toml");
+    let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
+    let manifest = match audit::AuditManifest::load(&path) {
+        Ok(old) => old.merged(manifest),
+        Err(_) => manifest,
+    };
+    // The gallery of the folder's figures after this publish: a caption from the files
+    // staged now, else from the folder. A README.md that is not a gallery is the user's.
+    let readme = out.join("README.md");
+    if let Ok(text) = std::fs::read_to_string(&readme) {
+        if !text.starts_with(gallery::HEADING) {
+            unstage(&staged);
+            return Err(format!(
+                "{}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)",
+                readme.display()
+            ));
+        }
+    }
+    let caption = |f: &str| -> Option<String> {
+        let name = if f == crate::scene::CLAIMS {
+            "claims.md".to_string()
+        } else {
+            format!("{f}.md")
+        };
+        let dest = out.join(&name);
+        let from = staged
+            .iter()
+            .find(|(_, d)| *d == dest)
+            .map_or(dest.clone(), |(tmp, _)| tmp.clone());
+        std::fs::read_to_string(from).ok()
+    };
+    let description = (!profile.description.is_empty()).then_some(profile.description.as_str());
+    let text = gallery::gallery(profile_name, description, &manifest.figures, &caption);
+    let manifest = audit::AuditManifest {
+        gallery: Some(crate::hash::sha256_hex(text.as_bytes())),
+        ..manifest
+    };
+    let tmp = out.join(staged_name("README.md", std::process::id()));
+    if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
+        unstage(&staged);
+        return Err(format!("{}: {e}", tmp.display()));
+    }
+    staged.push((tmp, out.join("README.md")));
+    let tmp = out.join(staged_name("audit.toml", std::process::id()));
+    if let Err(e) = write_toml(&tmp, &manifest) {
+        unstage(&staged);
+        return Err(e.to_string());
+    }
+    staged.push((tmp, path.clone()));
+    // Into place, each old file kept aside until every new one is in: a failure puts the
+    // old set back.
+    let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
+    for (i, (tmp, dest)) in staged.iter().enumerate() {
+        let name = dest.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        let aside = dest.with_file_name(aside_name(&name, std::process::id()));
+        let moved = if dest.exists() {
+            std::fs::rename(dest, &aside).map(|_| Some(aside))
+        } else {
+            Ok(None)
+        };
+        let r = moved.and_then(|old| {
+            std::fs::rename(tmp, dest)
+                .map(|_| old.clone())
+                .map_err(|e| {
+                    if let Some(o) = &old {
+                        let _ = std::fs::rename(o, dest);
+                    }
+                    e
+                })
+        });
+        match r {
+            Ok(old) => placed.push((dest.clone(), old)),
+            Err(e) => {
+                for (d, old) in placed.iter().rev() {
+                    let _ = std::fs::remove_file(d);
+                    if let Some(o) = old {
+                        let _ = std::fs::rename(o, d);
+                    }
+                }
+                unstage(&staged[i..]);
+                return Err(format!(
+                    "{}: {e}; nothing published, {} left as it was",
+                    dest.display(),
+                    out.display()
+                ));
+            }
+        }
+    }
+    for (_, old) in &placed {
+        if let Some(o) = old {
+            let _ = std::fs::remove_file(o);
+        }
+    }
+    Ok(path)
+}
+
+/// Whether publishing `plan` into `out` would leave figures there unaudited: an audit
+/// manifest of the same profile with another configuration (or another profile) lists
+/// figures this plan does not redraw. Checked before computing anything.
+pub fn check_publish(
+    profile_name: &str,
+    profile: &Profile,
+    plan: &Plan,
+    out: &Path,
+) -> Result<(), String> {
+    let path = out.join("audit.toml");
+    let Ok(old) = audit::AuditManifest::load(&path) else {
+        return Ok(());
+    };
+    if old.profile == profile_name && &old.config == profile {
+        return Ok(());
+    }
+    let left: Vec<&str> = old
+        .figures
+        .iter()
+        .filter(|f| !plan.figures.contains(f))
+        .map(|f| f.as_str())
+        .collect();
+    if left.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{}: its figures {} were computed with another configuration of profile `{}`; publishing {} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)",
+        path.display(),
+        left.join(", "),
+        old.profile,
+        plan.figures.join(", ")
+    ))
+}
