@@ -163,7 +163,7 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
     refused(&args, &["lone.state.csv", "--force replaces it"]);
     // One process per run: while another holds the run's lock, a second is refused.
-    let lock = std::fs::File::create(dir.join(".run.csv.lock")).unwrap();
+    let lock = std::fs::File::create(dir.join(".run.lock")).unwrap();
     lock.try_lock().unwrap();
     call(&[&small[..], &["--force"]].concat(), &["another process is writing this run"]);
     drop(lock);

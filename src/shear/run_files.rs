@@ -90,28 +90,22 @@ impl RunPaths {
         .collect()
     }
 
-    /// Hold the run's lock (`.NAME.lock` beside run.csv, an exclusive OS lock) for as long as
-    /// the returned file lives: a second `mikado shear` on the same path is refused, rather
-    /// than writing its steps over the first's. The lock file stays, as the cache's do.
+    /// Hold the run's lock (`.RUN.lock` beside run.csv, named like the run's other files
+    /// from the CSV's stem, an exclusive OS lock) for as long as the returned file lives: a
+    /// second `mikado shear` on the same run is refused, rather than writing its steps over
+    /// the first's. The lock file stays, as the cache's do.
     pub fn lock(&self) -> Result<std::fs::File, RunFileError> {
-        let name = self.csv.file_name().map_or("run".into(), |n| n.to_string_lossy());
-        let path = self.csv.with_file_name(format!(".{name}.lock"));
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&path)
-            .map_err(io_err(&path))?;
-        match file.try_lock() {
-            Ok(()) => Ok(file),
-            Err(std::fs::TryLockError::WouldBlock) => Err(RunFileError::Format {
+        let stem = self.meta.file_stem().map_or("run".into(), |n| n.to_string_lossy());
+        let path = self.csv.with_file_name(format!(".{stem}.lock"));
+        match crate::hash::lock_file(&path, false).map_err(io_err(&path))? {
+            Some(file) => Ok(file),
+            None => Err(RunFileError::Format {
                 path: self.csv.clone(),
                 msg: format!(
                     "another process is writing this run (it holds {}): wait for it, or use another --out",
                     path.display()
                 ),
             }),
-            Err(std::fs::TryLockError::Error(err)) => Err(RunFileError::Io { path, err }),
         }
     }
 
@@ -126,7 +120,12 @@ impl RunPaths {
         for e in std::fs::read_dir(dir).map_err(io_err(dir))? {
             let e = e.map_err(io_err(dir))?;
             let name = e.file_name().to_string_lossy().into_owned();
-            let saved = name
+            // state-NNN.csv and .toml, and the temporary file of one whose write was killed.
+            let file = name
+                .strip_prefix('.')
+                .and_then(|n| n.split_once(".tmp.").map(|(f, _)| f))
+                .unwrap_or(&name);
+            let saved = file
                 .strip_prefix("state-")
                 .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
                 .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
@@ -246,12 +245,15 @@ pub struct Resumed {
     pub previous: Option<(f64, Vec<f64>)>,
 }
 
-/// Read a partial run back, checking that it is the same network and parameters.
+/// Read a partial run back, checking that it is the same network and parameters, that its
+/// derived columns are what its steps give, and that its state is the one it recorded
+/// (`check_state`).
 pub fn read_progress(
     paths: &RunPaths,
     expect: &RunMeta,
-    n_dof: usize,
+    energy: &NetworkEnergy,
 ) -> Result<Resumed, RunFileError> {
+    let n_dof = energy.n_dof();
     let (meta, rows) = read_run(&paths.csv)?;
     let mismatch = |msg: String| RunFileError::Mismatch {
         path: paths.meta.clone(),
@@ -272,7 +274,12 @@ pub fn read_progress(
     // The derived columns are what the steps give (the run writes them from the steps, in
     // full precision): a stress edited into run.csv is refused, not carried on.
     for (i, (read, derived)) in rows.iter().zip(super::observe::rows(&steps)).enumerate() {
-        let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+        // Bit for bit, but a NaN read back ("NaN") is any NaN computed (0/0 where a ratio's
+        // denominator is zero: B before any compression energy).
+        let same = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            (a, b) => a.is_none() && b.is_none(),
+        };
         let columns = [
             ("g", Some(read.g), Some(derived.g)),
             ("neg_ratio", Some(read.neg_ratio), Some(derived.neg_ratio)),
@@ -281,13 +288,15 @@ pub fn read_progress(
         ];
         if let Some((name, a, b)) = columns.into_iter().find(|(_, a, b)| !same(*a, *b)) {
             let show = |v: Option<f64>| v.map_or("empty".to_string(), |v| format!("{v:e}"));
-            return Err(mismatch(format!(
-                "{} line {}: {name} is {}, but the steps give {}: the run was edited after it was written",
-                paths.csv.display(),
-                i + 2,
-                show(a),
-                show(b)
-            )));
+            return Err(RunFileError::Mismatch {
+                path: paths.csv.clone(),
+                msg: format!(
+                    "line {}: {name} is {}, but the steps give {}: the run was edited after it was written",
+                    i + 2,
+                    show(a),
+                    show(b)
+                ),
+            });
         }
     }
     let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
@@ -339,20 +348,24 @@ pub fn read_progress(
         });
     }
     let previous = meta.state_prev_gamma.map(|g| (g, u_prev));
-    Ok(Resumed {
+    let r = Resumed {
         meta,
         steps,
         u,
         previous,
-    })
+    };
+    check_state(paths, energy, &r)?;
+    Ok(r)
 }
 
 /// The resumed state must be the one the run recorded, not only the one its `.state.sha256`
 /// names (a file anyone can update beside it). The run's own record says what the state is:
-/// run.toml its strain and shear stress, run.csv the energy of each converged step, and the
-/// reference state (gamma = 0, u = 0) has zero energy. The state is relaxed, so an edit
-/// shifts the energy by as little as its square; the recorded values are matched to the
-/// round-off of recomputing them (`STATE_MATCH`), which the same binary meets exactly.
+/// run.toml its strain and shear stress, run.csv the energy and shear stress of each
+/// converged step, and the reference state (gamma = 0) has u = 0. The recorded values are
+/// matched to the round-off of recomputing them (`STATE_MATCH`), which the same binary
+/// meets exactly. An edit shifts the energy of a relaxed state by its square only, the plate
+/// stress to first order only where it moves a node next to a plate: an edit of a free
+/// node's u below about 1e-6 can pass, and the minimizer relaxes it away.
 fn check_state(
     paths: &RunPaths,
     energy: &NetworkEnergy,
@@ -379,12 +392,14 @@ fn check_state(
         }
         if let Some(row) = r.steps.iter().find(|s| s.gamma == gamma && s.converged) {
             let e = energy.parts(gamma, u).total();
-            if differs(e, row.energy) {
-                return Err(edited(format!(
-                    "the {name} at gamma {gamma:e} has energy {e:e}, but {} records {:e} for that step",
-                    paths.csv.display(),
-                    row.energy
-                )));
+            let s = energy.stresses(gamma, u).sigma_s;
+            for (what, got, recorded) in [("energy", e, row.energy), ("sigma_s", s, row.sigma_s)] {
+                if differs(got, recorded) {
+                    return Err(edited(format!(
+                        "the {name} at gamma {gamma:e} has {what} {got:e}, but {} records {recorded:e} for that step",
+                        paths.csv.display()
+                    )));
+                }
             }
         }
     }
@@ -570,8 +585,7 @@ pub fn run_to_files(
         });
     }
     if resume && paths.meta.exists() {
-        let r = read_progress(&paths, &meta, shear.energy.n_dof())?;
-        check_state(&paths, &shear.energy, &r)?;
+        let r = read_progress(&paths, &meta, &shear.energy)?;
         if r.steps.len() == meta.schedule.len() {
             log(&format!(
                 "the run is complete ({} of {} steps): nothing to resume; G0 {}",
