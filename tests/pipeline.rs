@@ -396,7 +396,17 @@ fn bad_configurations_are_refused_naming_the_key() {
     // of the shear section.
     let e = refused(&TINY.replace("mu = 1.0", "mu = 1e10"));
     assert!(
-        e.contains("fig2.kappas[0]") && !e.contains("shear.kappa"),
+        e.contains("profiles.tiny.figures.fig1.kappa")
+            && e.contains("shear.mu = 1e10")
+            && !e.contains("shear.kappa"),
+        "{e}"
+    );
+    let e = refused(&TINY.replace("mu = 1.0", "mu = -1.0"));
+    assert!(e.contains("profiles.tiny.shear.mu"), "{e}");
+    // A kappa of one value (Fig. 1's run) is checked as a list's are.
+    let e = refused(&TINY.replace("kappa = 1e-3\ngamma", "kappa = 1e300\ngamma"));
+    assert!(
+        e.contains("profiles.tiny.figures.fig1.kappa") && e.contains("kappa/mu"),
         "{e}"
     );
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = []"));

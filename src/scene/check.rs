@@ -43,15 +43,20 @@ pub fn positives(key: String, v: &[f64]) -> Result<(), Refusal> {
 pub fn kappas(key: String, v: &[f64], ctx: &super::Context) -> Result<(), Refusal> {
     positives(key.clone(), v)?;
     for (i, &k) in v.iter().enumerate() {
-        crate::shear::ShearParams::check_kappa(k, ctx.mu).map_err(|e| {
-            refuse(
-                format!("{key}[{i}]"),
-                &format!("{} (with the profile's shear.mu = {:e})", e.expected, ctx.mu),
-                k,
-            )
-        })?;
+        kappa(format!("{key}[{i}]"), k, ctx)?;
     }
     Ok(())
+}
+
+/// One bending stiffness, as `kappas` checks each.
+pub fn kappa(key: String, k: f64, ctx: &super::Context) -> Result<(), Refusal> {
+    crate::shear::ShearParams::check_kappa(k, ctx.mu).map_err(|e| {
+        refuse(
+            key,
+            &format!("{} (with the profile's shear.mu = {:e})", e.expected, ctx.mu),
+            k,
+        )
+    })
 }
 
 /// No value twice: a repeated kappa or density is the same point counted twice.

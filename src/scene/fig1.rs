@@ -1,6 +1,6 @@
 //! Fig. 1: the strained network of the first seed, stretched segments red, compressed blue.
 
-use super::check::{density, length, positive, refuse};
+use super::check::{density, kappa, length, positive, refuse};
 use super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
 };
@@ -29,7 +29,7 @@ pub struct Fig1 {
 fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
     let x: Fig1 = typed(v, at)?;
     density(format!("{at}.density"), x.density)?;
-    positive(format!("{at}.kappa"), x.kappa)?;
+    kappa(format!("{at}.kappa"), x.kappa, ctx)?;
     positive(format!("{at}.gamma"), x.gamma)?;
     length(format!("{at}.length"), x.length)?;
     if !ctx

@@ -2,7 +2,7 @@
 //! kappa; inset of (a) G0/G_AFF against kappa for several densities; (d) B at one kappa for
 //! several densities.
 
-use super::check::{densities, density, kappas, length, positive, window_end};
+use super::check::{densities, density, kappa, kappas, length, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -42,7 +42,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     length(format!("{at}.length"), x.length)?;
     densities(format!("{at}.g0_densities"), &x.g0_densities)?;
     kappas(format!("{at}.g0_kappas"), &x.g0_kappas, ctx)?;
-    positive(format!("{at}.buckling_kappa"), x.buckling_kappa)?;
+    kappa(format!("{at}.buckling_kappa"), x.buckling_kappa, ctx)?;
     densities(format!("{at}.buckling_densities"), &x.buckling_densities)?;
     length(format!("{at}.buckling_length"), x.buckling_length)?;
     if let Some(g) = x.buckling_gamma_max {

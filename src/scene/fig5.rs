@@ -1,7 +1,7 @@
 //! Fig. 5: -sigma_N/sigma_S against gamma, one density, several kappa; inset at one kappa for
 //! several densities.
 
-use super::check::{densities, density, kappas, length, positive, window_end};
+use super::check::{densities, density, kappa, kappas, length, window_end};
 use super::{
     canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
     Window,
@@ -36,7 +36,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     density(format!("{at}.density"), x.density)?;
     kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     length(format!("{at}.length"), x.length)?;
-    positive(format!("{at}.inset_kappa"), x.inset_kappa)?;
+    kappa(format!("{at}.inset_kappa"), x.inset_kappa, ctx)?;
     densities(format!("{at}.inset_densities"), &x.inset_densities)?;
     length(format!("{at}.inset_length"), x.inset_length)?;
     if let Some(g) = x.inset_gamma_max {

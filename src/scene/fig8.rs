@@ -2,7 +2,7 @@
 //! a shear run on the first seed's network under a work budget per step, and Newton's own
 //! steps at `newton_kappa` against density (the profile's shear runs).
 
-use super::check::{densities, density, kappas, length, methods, positive};
+use super::check::{densities, density, kappa, kappas, length, methods};
 use super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
 };
@@ -42,7 +42,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     kappas(format!("{at}.kappas"), &x.kappas, ctx)?;
     methods(at, &x.solvers, x.work_limit, &x.costs)?;
     length(format!("{at}.length"), x.length)?;
-    positive(format!("{at}.newton_kappa"), x.newton_kappa)?;
+    kappa(format!("{at}.newton_kappa"), x.newton_kappa, ctx)?;
     densities(format!("{at}.newton_densities"), &x.newton_densities)?;
     Ok(Box::new(x))
 }

@@ -125,11 +125,11 @@ impl ShearParams {
         const KAPPA_OVER_MU: (f64, f64) = (1e-12, 1e2);
         let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
         let pos = |x: f64| x.is_finite() && x > 0.0;
-        if !pos(kappa) {
-            return bad("kappa", "a finite number > 0", format!("{kappa:e}"));
-        }
         if !pos(mu) {
             return bad("mu", "a finite number > 0", format!("{mu:e}"));
+        }
+        if !pos(kappa) {
+            return bad("kappa", "a finite number > 0", format!("{kappa:e}"));
         }
         // Double precision resolves the softer of the two energies (paper Eqs. 1-2) only while
         // it stays far above the round-off (1e-16) of the stiffer: kappa/mu within
