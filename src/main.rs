@@ -71,7 +71,7 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
-        #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
+        #[arg(short, long, value_parser = jobs_flag())]
         jobs: Option<usize>,
         /// Where the artifacts are built: here, or on a SLURM cluster (one job array per
         /// stage, a task per missing artifact, then a job that publishes; the command
@@ -93,7 +93,7 @@ enum Cmd {
         #[command(flatten)]
         args: PipelineArgs,
         /// Independent artifacts built at once (default: all cores).
-        #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
+        #[arg(short, long, value_parser = jobs_flag())]
         jobs: Option<usize>,
         /// Exit with status 1 when a registered reading on the paper's model fails (for CI
         /// that gates on the verdicts). Without it a failed claim is a result, reported with
@@ -142,7 +142,7 @@ struct AuditArgs {
     #[arg(long = "seed", default_value_t = 1, requires = "sample")]
     sample_seed: u64,
     /// Independent artifacts recomputed at once (default: all cores).
-    #[arg(short, long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024))]
+    #[arg(short, long, value_parser = jobs_flag())]
     jobs: Option<usize>,
 }
 
@@ -279,6 +279,11 @@ fn report_audit(lines: &[AuditLine]) -> Result<()> {
     tell!("{} checked, {bad} differ", lines.len());
     anyhow::ensure!(bad == 0, "{bad} do not match the manifest");
     Ok(())
+}
+
+/// `-j`: at least one job (and no absurd number of threads).
+fn jobs_flag() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=1024)
 }
 
 fn default_jobs() -> usize {
@@ -522,7 +527,7 @@ fn status(args: PipelineArgs) -> Result<()> {
         let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
     }
     let measured_all = status.total_seconds();
-    if status.unreadable > 0 {
+    if status.unreadable > 0 && !args.quiet {
         let _ = writeln!(
             stdout,
             "({} cached shear runs have a run.csv that cannot be read: their seconds are left out)",

@@ -208,10 +208,17 @@ fn check_meta_hash(dir: &Path, meta_path: &Path, text: &str) -> Result<(), Netwo
         let t = std::fs::read_to_string(&sealed).map_err(io(sealed.clone()))?;
         (t.trim().to_string(), sealed)
     } else if manifest.exists() {
+        // The one thing this module knows of the cache: an artifact's manifest.toml has an
+        // `outputs` table of the sha256 of each file (pipeline::store::Manifest; its other
+        // keys are left to it).
+        #[derive(Deserialize)]
+        struct Outputs {
+            outputs: BTreeMap<String, String>,
+        }
         let t = std::fs::read_to_string(&manifest).map_err(io(manifest.clone()))?;
-        let recorded = toml::from_str::<toml::Value>(&t)
+        let recorded = toml::from_str::<Outputs>(&t)
             .ok()
-            .and_then(|v| v.get("outputs")?.get("network.toml")?.as_str().map(String::from));
+            .and_then(|m| m.outputs.get("network.toml").cloned());
         match recorded {
             Some(sha) => (sha, manifest),
             None => {

@@ -493,7 +493,9 @@ pub fn audit(
                                 // hash: the manifest and the cache disagree.
                                 only_timing = false;
                                 diffs.push(format!(
-                                    "{file}: the values of the manifest's copy, in other bytes"
+                                    "{file}: the values of the manifest's copy in other bytes (sha256 {}, the manifest's {})",
+                                    &crate::hash::sha256_hex(b.as_bytes())[..12],
+                                    &sha[..12]
                                 ));
                             }
                             Ok(cols) => {
