@@ -348,7 +348,7 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("c.csv line") && err.contains("edited after it was written"),
+            err.contains("c.csv: cannot resume: line") && err.contains("edited after it was written"),
             "{err}"
         );
         for f in ["a", "b", "c"] {
