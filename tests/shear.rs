@@ -535,3 +535,84 @@ fn failed_steps_are_flagged_and_never_feed_the_derived_columns_or_the_next_step(
     let r = rows(&mixed);
     assert!(r[0].k.is_some() && r[1].k.is_none() && r[4].k.is_none());
 }
+
+#[test]
+fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run() {
+    // The files after 4 and after 5 steps, combined as a kill at each point of writing step
+    // 5 leaves them (write_progress: run.csv, the next state and its sha256, run.toml, then
+    // the sha256 and the state renamed in). Every combination resumes to the run done in
+    // one go.
+    let s = stored(3.0, 10.0, 2);
+    let dir = std::env::temp_dir().join(format!("mikado-kill-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 8,
+        gamma_max: 0.5,
+        ..ShearParams::default()
+    };
+    let quiet = |_: &str| {};
+    let whole = dir.join("whole.csv");
+    run_to_files(&s, &params, &[], false, &whole, None, quiet).unwrap();
+    let (four, five) = (dir.join("four.csv"), dir.join("five.csv"));
+    run_to_files(&s, &params, &[], false, &four, Some(4), quiet).unwrap();
+    run_to_files(&s, &params, &[], false, &five, Some(5), quiet).unwrap();
+    let file = |run: &str, ext: &str| dir.join(format!("{run}.{ext}"));
+    // (file of the killed run, taken from the run after 4 or after 5 steps)
+    let windows: [&[(&str, &str)]; 4] = [
+        // run.csv written, nothing else
+        &[("csv", "five"), ("toml", "four"), ("state.csv", "four"), ("state.sha256", "four")],
+        // ... and the next state with its sha256
+        &[
+            ("csv", "five"),
+            ("toml", "four"),
+            ("state.csv", "four"),
+            ("state.sha256", "four"),
+            ("state.next.csv", "five"),
+            ("state.next.sha256", "five"),
+        ],
+        // ... and run.toml: the step is committed, the renames are not done
+        &[
+            ("csv", "five"),
+            ("toml", "five"),
+            ("state.csv", "four"),
+            ("state.sha256", "four"),
+            ("state.next.csv", "five"),
+            ("state.next.sha256", "five"),
+        ],
+        // ... and the sha256 renamed, not the state
+        &[
+            ("csv", "five"),
+            ("toml", "five"),
+            ("state.csv", "four"),
+            ("state.sha256", "five"),
+            ("state.next.csv", "five"),
+        ],
+    ];
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    for (w, files) in windows.iter().enumerate() {
+        let killed = format!("killed{w}");
+        for (ext, from) in files.iter() {
+            let src = match *ext {
+                "state.next.csv" => file(from, "state.csv"),
+                "state.next.sha256" => file(from, "state.sha256"),
+                e => file(from, e),
+            };
+            std::fs::copy(src, file(&killed, ext)).unwrap();
+        }
+        let csv = file(&killed, "csv");
+        let done = run_to_files(&s, &params, &[], true, &csv, None, quiet)
+            .unwrap_or_else(|e| panic!("window {w}: {e}"));
+        assert!(done.complete, "window {w}");
+        assert_eq!(
+            without_seconds(&read(&whole)),
+            without_seconds(&read(&csv)),
+            "window {w}"
+        );
+        for ext in ["state.next.csv", "state.next.sha256"] {
+            assert!(!file(&killed, ext).exists(), "window {w}: {ext} left");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -56,6 +56,10 @@ pub struct RunPaths {
     pub state: PathBuf,
     /// The sha256 of `state`, written with it and checked on `--resume`.
     pub state_sha256: PathBuf,
+    /// The state of a step being written and its sha256, renamed over `state` and
+    /// `state_sha256` once run.toml records the step (`write_progress`).
+    pub state_next: PathBuf,
+    pub state_next_sha256: PathBuf,
     pub states_dir: PathBuf,
 }
 
@@ -71,6 +75,8 @@ impl RunPaths {
             meta: with(".toml"),
             state: with(".state.csv"),
             state_sha256: with(".state.sha256"),
+            state_next: with(".state.next.csv"),
+            state_next_sha256: with(".state.next.sha256"),
             states_dir: with(".states"),
         }
     }
@@ -82,6 +88,8 @@ impl RunPaths {
             &self.meta,
             &self.state,
             &self.state_sha256,
+            &self.state_next,
+            &self.state_next_sha256,
             &self.states_dir,
         ]
         .into_iter()
@@ -217,9 +225,14 @@ pub fn write_progress(
         state.push_str(&format!("{i},{v:?},{p:?}\n"));
     }
     meta.state_prev_gamma = previous.map(|(g, _)| g);
-    write_atomic(&paths.state, state.as_bytes()).map_err(io_err(&paths.state))?;
+    // A kill at any point leaves a run that resumes: run.csv first (rows beyond run.toml's
+    // count are dropped on resume), the state beside the current one, run.toml (the
+    // commit), then the state renamed over the current one, its sha256 first (a resume
+    // finishes the renames when run.toml records the next state, else discards it).
+    let (next, next_sha) = (&paths.state_next, &paths.state_next_sha256);
+    write_atomic(next, state.as_bytes()).map_err(io_err(next))?;
     let sha = crate::hash::sha256_hex(state.as_bytes());
-    write_atomic(&paths.state_sha256, sha.as_bytes()).map_err(io_err(&paths.state_sha256))?;
+    write_atomic(next_sha, sha.as_bytes()).map_err(io_err(next_sha))?;
     meta.steps_done = steps.len();
     meta.complete = steps.len() == meta.schedule.len();
     meta.seconds = steps.iter().map(|s| s.seconds).sum();
@@ -234,7 +247,18 @@ pub fn write_progress(
         path: paths.meta.clone(),
         msg: e.to_string(),
     })?;
-    write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))
+    write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))?;
+    promote_next_state(paths)
+}
+
+/// The committed next state over the current one: its sha256 first, so that a kill between
+/// the two renames leaves the next state to be found and finished by a resume.
+fn promote_next_state(paths: &RunPaths) -> Result<(), RunFileError> {
+    let (next, next_sha) = (&paths.state_next, &paths.state_next_sha256);
+    if next_sha.exists() {
+        std::fs::rename(next_sha, &paths.state_sha256).map_err(io_err(next_sha))?;
+    }
+    std::fs::rename(next, &paths.state).map_err(io_err(next))
 }
 
 /// What a resume starts from.
@@ -253,8 +277,7 @@ pub fn read_progress(
     expect: &RunMeta,
     energy: &NetworkEnergy,
 ) -> Result<Resumed, RunFileError> {
-    let n_dof = energy.n_dof();
-    let (meta, rows) = read_run(&paths.csv)?;
+    let (meta, mut rows) = read_rows(paths)?;
     let mismatch = |msg: String| RunFileError::Mismatch {
         path: paths.meta.clone(),
         msg,
@@ -299,30 +322,87 @@ pub fn read_progress(
             });
         }
     }
-    let text = std::fs::read_to_string(&paths.state).map_err(io_err(&paths.state))?;
-    let recorded = std::fs::read_to_string(&paths.state_sha256).map_err(|err| {
+    // Rows beyond run.toml's count are a step whose record a kill interrupted (run.csv is
+    // written first): dropped, and the step is computed again.
+    if rows.len() < meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!(
+                "{} rows but {} says {} steps are done",
+                rows.len(),
+                paths.meta.display(),
+                meta.steps_done
+            ),
+        });
+    }
+    rows.truncate(meta.steps_done);
+    let steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    // The state run.toml records: a next state it records is finished (renamed in), one it
+    // does not record (a kill before run.toml was written) discarded.
+    if paths.state_next.exists() {
+        let sha = if paths.state_next_sha256.exists() {
+            &paths.state_next_sha256
+        } else {
+            &paths.state_sha256
+        };
+        let next = read_state_file(&paths.state_next, sha, energy.n_dof())
+            .map(|(u, u_prev)| resumed(&meta, &steps, u, u_prev))
+            .and_then(|r| check_state(paths, energy, &r).map(|_| r));
+        if let Ok(r) = next {
+            promote_next_state(paths)?;
+            return Ok(r);
+        }
+        for p in [&paths.state_next, &paths.state_next_sha256] {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    let (u, u_prev) = read_state_file(&paths.state, &paths.state_sha256, energy.n_dof())?;
+    let r = resumed(&meta, &steps, u, u_prev);
+    check_state(paths, energy, &r)?;
+    Ok(r)
+}
+
+fn resumed(meta: &RunMeta, steps: &[Step], u: Vec<f64>, u_prev: Vec<f64>) -> Resumed {
+    Resumed {
+        meta: meta.clone(),
+        steps: steps.to_vec(),
+        u,
+        previous: meta.state_prev_gamma.map(|g| (g, u_prev)),
+    }
+}
+
+/// A run's state file (`dof,u,u_prev`), checked against the sha256 in `sha_path`.
+fn read_state_file(
+    path: &Path,
+    sha_path: &Path,
+    n_dof: usize,
+) -> Result<(Vec<f64>, Vec<f64>), RunFileError> {
+    let mismatch = |msg: String| RunFileError::Mismatch {
+        path: path.to_path_buf(),
+        msg,
+    };
+    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+    let recorded = std::fs::read_to_string(sha_path).map_err(|err| {
         if err.kind() == std::io::ErrorKind::NotFound {
             mismatch(format!(
-                "{} is missing, so nothing says {} is the state the run wrote",
-                paths.state_sha256.display(),
-                paths.state.display()
+                "{} is missing, so nothing says it is the state the run wrote",
+                sha_path.display()
             ))
         } else {
-            io_err(&paths.state_sha256)(err)
+            io_err(sha_path)(err)
         }
     })?;
     if crate::hash::sha256_hex(text.as_bytes()) != recorded.trim() {
         return Err(mismatch(format!(
-            "{} does not match the sha256 recorded in {}: the state was changed or truncated",
-            paths.state.display(),
-            paths.state_sha256.display()
+            "does not match the sha256 recorded in {}: the state was changed or truncated",
+            sha_path.display()
         )));
     }
     let mut u = Vec::with_capacity(n_dof);
     let mut u_prev = Vec::with_capacity(n_dof);
     for (i, line) in text.lines().enumerate().skip(1) {
         let bad = |msg: String| RunFileError::Format {
-            path: paths.state.clone(),
+            path: path.to_path_buf(),
             msg: format!("line {}: {msg}", i + 1),
         };
         let f: Vec<&str> = line.split(',').collect();
@@ -343,19 +423,11 @@ pub fn read_progress(
     }
     if u.len() != n_dof {
         return Err(RunFileError::Format {
-            path: paths.state.clone(),
+            path: path.to_path_buf(),
             msg: format!("{} dofs, the network has {n_dof}", u.len()),
         });
     }
-    let previous = meta.state_prev_gamma.map(|g| (g, u_prev));
-    let r = Resumed {
-        meta,
-        steps,
-        u,
-        previous,
-    };
-    check_state(paths, energy, &r)?;
-    Ok(r)
+    Ok((u, u_prev))
 }
 
 /// The resumed state must be the one the run recorded, not only the one its `.state.sha256`
@@ -823,6 +895,22 @@ fn param_differences(saved: &ShearParams, now: &ShearParams) -> String {
 /// Read a finished or partial run: its metadata and CSV rows (every float finite or empty).
 pub fn read_run(csv: &Path) -> Result<(RunMeta, Vec<Row>), RunFileError> {
     let paths = RunPaths::new(csv);
+    let (meta, rows) = read_rows(&paths)?;
+    if rows.len() != meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!(
+                "{} rows but the metadata says {} steps are done",
+                rows.len(),
+                meta.steps_done
+            ),
+        });
+    }
+    Ok((meta, rows))
+}
+
+/// run.toml and the rows of run.csv, however many.
+fn read_rows(paths: &RunPaths) -> Result<(RunMeta, Vec<Row>), RunFileError> {
     let text = std::fs::read_to_string(&paths.meta).map_err(io_err(&paths.meta))?;
     let meta: RunMeta = toml::from_str(&text).map_err(|e| RunFileError::Format {
         path: paths.meta.clone(),
@@ -857,16 +945,6 @@ pub fn read_run(csv: &Path) -> Result<(RunMeta, Vec<Row>), RunFileError> {
             return Err(bad("a converged row with a value that is not finite".into()));
         }
         rows.push(row);
-    }
-    if rows.len() != meta.steps_done {
-        return Err(RunFileError::Format {
-            path: paths.csv.clone(),
-            msg: format!(
-                "{} rows but the metadata says {} steps are done",
-                rows.len(),
-                meta.steps_done
-            ),
-        });
     }
     Ok((meta, rows))
 }
