@@ -687,6 +687,13 @@ fn shear(a: ShearArgs) -> Result<()> {
         force,
         yes,
     } = a;
+    // The run's CSV: its other files (RUN.toml, RUN.state.csv, RUN.states/) are named from
+    // it, so another extension could name one of them (--out run.toml) or a network's file.
+    anyhow::ensure!(
+        out.extension().is_some_and(|x| x == "csv"),
+        "--out {}: expected a path ending in .csv (the run's CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it)",
+        out.display()
+    );
     let paths = mikado::shear::run_files::RunPaths::new(&out);
     let folder = out.parent().filter(|d| !d.as_os_str().is_empty());
     if let Some(d) = folder.filter(|d| !d.is_dir()) {
@@ -702,14 +709,25 @@ fn shear(a: ShearArgs) -> Result<()> {
     let existing = paths.existing();
     anyhow::ensure!(
         existing.is_empty() || resume || force,
-        "--out {}: expected a path without a run, but {} is there (--resume continues the run, --force replaces it)",
+        "--out {}: expected a path without a run, but {} {} there (--resume continues the run, --force replaces it)",
         out.display(),
         existing
             .iter()
             .map(|p| p.display().to_string())
             .collect::<Vec<_>>()
-            .join(", ")
+            .join(", "),
+        if existing.len() == 1 { "is" } else { "are" }
     );
+    // --force replaces a run, nothing else: the record at RUN.toml must be one (a network
+    // directory's network.toml beside --out network.csv is not).
+    if force && paths.meta.exists() {
+        let record = std::fs::read_to_string(&paths.meta).unwrap_or_default();
+        anyhow::ensure!(
+            toml::from_str::<mikado::shear::run_files::RunMeta>(&record).is_ok(),
+            "--force: {} is not the record of a run, and is kept",
+            paths.meta.display()
+        );
+    }
     let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
@@ -760,6 +778,21 @@ fn draw(a: DrawArgs) -> Result<()> {
         out,
         size,
     } = a;
+    // An SVG, and never over a file that is not one (a network's nodes.csv, a run).
+    anyhow::ensure!(
+        out.extension().is_some_and(|x| x == "svg"),
+        "--out {}: expected a path ending in .svg",
+        out.display()
+    );
+    if out.exists() {
+        let head = std::fs::read(&out).unwrap_or_default();
+        let text = String::from_utf8_lossy(&head[..head.len().min(256)]).into_owned();
+        anyhow::ensure!(
+            out.is_file() && (text.trim_start().starts_with("<svg") || text.trim_start().starts_with("<?xml")),
+            "--out {}: expected a new path or an SVG to replace, found a file that is not an SVG",
+            out.display()
+        );
+    }
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
     let loaded = match &state {

@@ -168,6 +168,46 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     call(&[&small[..], &["--force"]].concat(), &["another process is writing this run"]);
     drop(lock);
     assert_eq!(std::fs::read(&run).unwrap(), before);
+    // --out names the run's CSV: another extension would make RUN.toml the CSV itself.
+    let v = with_out(&dir.join("run.toml"));
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["run.toml", "ending in .csv"]);
+    // --force replaces a run only: beside a network, network.csv's record would be the
+    // network's network.toml, which is kept.
+    let net_toml = std::fs::read(out.join("network.toml")).unwrap();
+    let mut v = with_out(&out.join("network.csv"));
+    v.push("--force".into());
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["network.toml", "not the record of a run"]);
+    assert_eq!(std::fs::read(out.join("network.toml")).unwrap(), net_toml);
+    // ... and does not follow a link where the saved states go.
+    let theirs = dir.join("theirs");
+    std::fs::create_dir_all(&theirs).unwrap();
+    std::fs::write(theirs.join("state-001.csv"), "another run's").unwrap();
+    std::os::unix::fs::symlink(&theirs, dir.join("run.states")).unwrap();
+    call(&[&small[..], &["--force"]].concat(), &["run.states", "a link or a file"]);
+    assert!(theirs.join("state-001.csv").exists());
+    std::fs::remove_file(dir.join("run.states")).unwrap();
+    // A lone state is not a run to resume.
+    let v = with_out(&lone);
+    let mut args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    args.push("--resume");
+    refused(&args, &["lone.toml", "lone.state.csv is there"]);
+    // A first strain below round-off.
+    let mut v = with_out(&dir.join("fresh.csv"));
+    v.extend(["--gamma-min".to_string(), "1e-20".to_string()]);
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["--gamma-min", "at least 1e-10"]);
+    // draw writes an SVG, and never over another file.
+    for target in [out.join("nodes.csv"), dir.join("run.svg")] {
+        let before = std::fs::read(&run).unwrap();
+        if target.extension().is_some_and(|x| x == "svg") {
+            std::fs::copy(&run, &target).unwrap();
+        }
+        let t = target.to_str().unwrap();
+        refused(&["draw", "--network", out_s, "--out", t], &["--out", t]);
+        assert_eq!(std::fs::read(&run).unwrap(), before);
+    }
     // An --out in a folder that does not exist is named.
     let v = with_out(&dir.join("no-such-folder/run.csv"));
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();

@@ -363,3 +363,26 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(err.contains("manifest.toml") && err.contains("outputs"), "{err}");
 }
+
+#[test]
+fn a_free_node_on_no_segment_is_refused_with_its_line() {
+    // Every hash updated, so that only the geometry can refuse it: a free node no segment
+    // touches has no stiffness (it panicked Newton's Hessian assembly before).
+    let d = scratch("isolated");
+    write(&small(5), &d);
+    let nodes = std::fs::read_to_string(d.join("nodes.csv")).unwrap();
+    let n = nodes.lines().count() - 1;
+    let edited = format!("{nodes}{n},0.5,0.5,free\n");
+    std::fs::write(d.join("nodes.csv"), &edited).unwrap();
+    let sha = |t: &str| mikado::hash::sha256_hex(t.as_bytes());
+    let meta = std::fs::read_to_string(d.join("network.toml"))
+        .unwrap()
+        .replace(&sha(&nodes), &sha(&edited));
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::write(d.join("network.sha256"), sha(&meta)).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("nodes.csv:{}", n + 2)) && err.contains("on no segment"),
+        "{err}"
+    );
+}

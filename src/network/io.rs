@@ -455,6 +455,20 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         Ok(())
     })?;
     check_hash(&path, "bends.csv", &text)?;
+    // Every free node is on a segment: one on none has no stiffness at all, a singular
+    // direction no minimizer can fix (its unknowns have no entry in the Hessian).
+    let mut touched = vec![false; nodes.len()];
+    for s in &segments {
+        touched[s.a as usize] = true;
+        touched[s.b as usize] = true;
+    }
+    if let Some(i) = (0..nodes.len()).find(|&i| nodes[i].role == Role::Free && !touched[i]) {
+        return Err(NetworkIoError::Malformed {
+            path: dir.join("nodes.csv"),
+            line: i as u64 + 2,
+            msg: format!("free node {i} is on no segment of segments.csv: it has nothing to hold it"),
+        });
+    }
     if !nodes.iter().any(|n| n.role == Role::Free) {
         return Err(NetworkIoError::Meta {
             path: dir.join("nodes.csv"),

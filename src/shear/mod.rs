@@ -150,10 +150,15 @@ impl ShearParams {
         let bad = |key, expected, got: String| Err(InvalidParam { key, expected, got });
         let pos = |x: f64| x.is_finite() && x > 0.0;
         Self::check_kappa(self.kappa, self.mu)?;
-        if !pos(self.gamma_min) {
+        // The strain moves segment vectors of order 1 by gamma: below GAMMA_FLOOR the move is
+        // within a million round-offs (1e-16) of them. Measured on W = 2, L/l_c = 8, kappa =
+        // 1e-5: G0 at 1e-10 is within 2e-5 of its value at 1e-8, at 1e-12 the step fails
+        // (line search) and at 1e-20 it "converges" to zero stress.
+        const GAMMA_FLOOR: f64 = 1e-10;
+        if !(self.gamma_min.is_finite() && self.gamma_min >= GAMMA_FLOOR) {
             return bad(
                 "gamma_min",
-                "a finite number > 0",
+                "a strain of at least 1e-10 (below, the affine move of a segment is within round-off of its length and the stresses are noise)",
                 format!("{:e}", self.gamma_min),
             );
         }

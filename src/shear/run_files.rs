@@ -121,8 +121,16 @@ impl RunPaths {
     /// their `.toml`, and a file of any other name there is refused rather than deleted.
     pub fn remove_saved_states(&self) -> Result<(), RunFileError> {
         let dir = &self.states_dir;
-        if !dir.is_dir() {
-            return Ok(());
+        match std::fs::symlink_metadata(dir) {
+            Err(_) => return Ok(()),
+            Ok(m) if !m.is_dir() => {
+                // A link (to another run's states, say) or a file: not followed, not removed.
+                return Err(RunFileError::Format {
+                    path: dir.clone(),
+                    msg: "not a directory of saved states (a link or a file): --force removes only those; move it first".into(),
+                });
+            }
+            Ok(_) => {}
         }
         let mut ours = Vec::new();
         for e in std::fs::read_dir(dir).map_err(io_err(dir))? {
@@ -644,15 +652,16 @@ pub fn run_to_files(
     let mut shear = super::Shear::new(&stored.net, params.clone());
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
-    if resume && !paths.meta.exists() && paths.csv.exists() {
-        // The steps are there but not the record they are resumed from: refused rather
-        // than started again over them.
+    let orphan = [&paths.csv, &paths.state].into_iter().find(|p| p.exists());
+    if let Some(found) = orphan.filter(|_| resume && !paths.meta.exists()) {
+        // The steps (or a state) are there but not the record they are resumed from:
+        // refused rather than started again over them.
         return Err(RunFileError::Format {
             path: paths.meta.clone(),
             msg: format!(
                 "missing, but {} is there: the run's record is gone, so it cannot be resumed; remove {} to start again",
-                paths.csv.display(),
-                paths.csv.display()
+                found.display(),
+                found.display()
             ),
         });
     }
