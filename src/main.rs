@@ -378,6 +378,11 @@ fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -> Result<Pa
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "--out {}: expected a folder for the figures (or none yet), got a file",
+        out.display()
+    );
     mikado::pipeline::check_publish(&args.profile, profile, plan, &out)
         .map_err(anyhow::Error::msg)?;
     Ok(out)
@@ -584,6 +589,17 @@ fn audit_cmd(a: AuditArgs) -> Result<()> {
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     if files_only {
         return report_audit(&lines);
+    }
+    // The recomputation goes into an empty cache: a scratch that already holds artifacts
+    // would pass them unrecomputed.
+    if let Some(d) = &scratch {
+        let empty = std::fs::read_dir(d).map(|mut e| e.next().is_none());
+        anyhow::ensure!(
+            !d.exists() || matches!(empty, Ok(true)),
+            "--scratch {}: expected a new or empty directory to recompute into, found {}",
+            d.display(),
+            if d.is_dir() { "one that holds files" } else { "a file" }
+        );
     }
     let temp = scratch.is_none();
     let scratch = scratch.unwrap_or_else(|| {

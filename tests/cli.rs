@@ -263,5 +263,16 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     );
     refused(&["audit", p, "-j", "0"], &["--jobs", "0 is not in 1..=1024"]);
     status_with("--out", &["--out", "got a file"]);
+    // run refuses an --out that is a file before computing anything; audit a scratch that
+    // already holds a cache (it would pass unrecomputed) or is a file.
+    let f = file.to_str().unwrap();
+    let args = ["run", "--profile", "quick", "--config", config, "--cache"];
+    let cache = dir.join("run-cache");
+    let cache = cache.to_str().unwrap();
+    refused(&[&args[..], &[cache, "--out", f]].concat(), &["--out", "got a file"]);
+    assert!(!std::path::Path::new(cache).exists(), "nothing computed");
+    let full = dir.to_str().unwrap();
+    refused(&["audit", p, "--scratch", full], &["--scratch", "holds files"]);
+    refused(&["audit", p, "--scratch", f], &["--scratch", "a file"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

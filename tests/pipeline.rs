@@ -409,6 +409,16 @@ fn bad_configurations_are_refused_naming_the_key() {
         e.contains("profiles.tiny.figures.fig1.kappa") && e.contains("kappa/mu"),
         "{e}"
     );
+    // A network generate cannot make (L above W) is refused when planned, not in its stage.
+    let long = PipelineFile::parse(&TINY.replace("length = 1.0", "length = 3.0"), Path::new("x"))
+        .unwrap();
+    let e = Plan::new("tiny", &long.profiles["tiny"], &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("profiles.tiny.length") && e.contains("below the width"),
+        "{e}"
+    );
     let e = refused(&TINY.replace("kappas = [1e-3, 1e-5]", "kappas = []"));
     assert!(e.contains("fig2.kappas") && e.contains("non-empty"), "{e}");
     let e = refused(&TINY.replace("seeds = [1, 2]", "seeds = [1, 1]"));

@@ -295,9 +295,14 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             .unwrap_err()
             .to_string();
         assert!(err.contains("c.state.sha256 is missing"), "{err}");
-        // Restored with its own hash, it resumes to the uninterrupted run's steps.
+        // Restored with its own hash (here as `sha256sum` writes it, upper case), it resumes
+        // to the uninterrupted run's steps.
         std::fs::write(&state, &text).unwrap();
-        std::fs::write(&sha, mikado::hash::sha256_hex(text.as_bytes())).unwrap();
+        let line = format!(
+            "{}  c.state.csv\n",
+            mikado::hash::sha256_hex(text.as_bytes()).to_uppercase()
+        );
+        std::fs::write(&sha, line).unwrap();
         run_to_files(&s, &params, &[], true, &c, None, quiet).unwrap();
         assert_eq!(without_seconds(&read(&a)), without_seconds(&read(&c)));
         // A resume whose record (run.toml) is gone is refused, not started over the steps.

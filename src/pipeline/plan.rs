@@ -407,6 +407,23 @@ impl Plan {
         // one `make figures` computes (a run as far as the longest window any declared scene
         // asks of it), whichever figures a run selects; manifests of partial runs then merge.
         let whole = Plan::of_scenes(p, &declared, true);
+        // Every network it plans must be one `generate` can make (L below W, a merge
+        // tolerance below L, a size that fits in memory): refused now, not in its stage.
+        for t in &whole.tasks {
+            if let Work::Generate(g) = &t.work {
+                use crate::network::generate::{check_params, GenerateError};
+                check_params(g).map_err(|e| match e {
+                    GenerateError::Invalid { key, expected, got } => PlanError {
+                        key: format!("{at}.{key} (network {})", t.label),
+                        expected: format!("{expected}, got {got}"),
+                    },
+                    other => PlanError {
+                        key: format!("{at} (network {})", t.label),
+                        expected: format!("a network generate can build: {other}"),
+                    },
+                })?;
+            }
+        }
         if selected.len() == declared.len() && claims {
             return Ok(whole);
         }

@@ -400,7 +400,9 @@ fn read_state_file(
             io_err(sha_path)(err)
         }
     })?;
-    if crate::hash::sha256_hex(text.as_bytes()) != recorded.trim() {
+    // The hash alone, or `sha256sum`'s line (the hash, then the file's name).
+    let recorded = recorded.split_whitespace().next().unwrap_or("");
+    if crate::hash::sha256_hex(text.as_bytes()) != recorded.to_ascii_lowercase() {
         return Err(mismatch(format!(
             "does not match the sha256 recorded in {}: the state was changed or truncated",
             sha_path.display()
