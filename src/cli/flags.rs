@@ -63,7 +63,8 @@ pub struct ShearFlags {
     #[arg(long, value_parser = choice::<Predictor>(), default_value = defaults().predictor.name())]
     predictor: Predictor,
     /// Run only the first N strains of the schedule (the grid stays that of --steps, so a
-    /// shorter window is the beginning of a longer one and can be continued). Default: all.
+    /// shorter window is the beginning of a longer one: the pipeline continues it; --resume
+    /// needs the same --window). Default: all.
     #[arg(long, value_name = "N")]
     window: Option<usize>,
 }
