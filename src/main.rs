@@ -598,7 +598,11 @@ fn audit_cmd(a: AuditArgs) -> Result<()> {
             !d.exists() || matches!(empty, Ok(true)),
             "--scratch {}: expected a new or empty directory to recompute into, found {}",
             d.display(),
-            if d.is_dir() { "one that holds files" } else { "a file" }
+            if d.is_dir() {
+                "one that holds files"
+            } else {
+                "a file"
+            }
         );
     }
     let temp = scratch.is_none();
@@ -804,7 +808,9 @@ fn draw(a: DrawArgs) -> Result<()> {
         let head = std::fs::read(&out).unwrap_or_default();
         let text = String::from_utf8_lossy(&head[..head.len().min(256)]).into_owned();
         anyhow::ensure!(
-            out.is_file() && (text.trim_start().starts_with("<svg") || text.trim_start().starts_with("<?xml")),
+            out.is_file()
+                && (text.trim_start().starts_with("<svg")
+                    || text.trim_start().starts_with("<?xml")),
             "--out {}: expected a new path or an SVG to replace, found a file that is not an SVG",
             out.display()
         );

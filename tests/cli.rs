@@ -103,7 +103,10 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     };
     call(&["--save-states", "5"], &["--save-states 5", "--gamma-max"]);
     call(&["--save-states", "-0.1"], &["--save-states -0.1"]);
-    call(&["--kappa", "-1e-5"], &["--kappa", "a finite number > 0", "-1e-5"]);
+    call(
+        &["--kappa", "-1e-5"],
+        &["--kappa", "a finite number > 0", "-1e-5"],
+    );
     call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
     call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
@@ -146,7 +149,10 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     std::fs::create_dir_all(dir.join("run.states")).unwrap();
     std::fs::write(dir.join("run.states/mine.txt"), "notes").unwrap();
     let before = std::fs::read(&run).unwrap();
-    call(&[&small[..], &["--force"]].concat(), &["mine.txt", "--force removes only"]);
+    call(
+        &[&small[..], &["--force"]].concat(),
+        &["mine.txt", "--force removes only"],
+    );
     assert!(dir.join("run.states/mine.txt").exists());
     assert_eq!(std::fs::read(&run).unwrap(), before);
     std::fs::remove_dir_all(dir.join("run.states")).unwrap();
@@ -165,7 +171,10 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     // One process per run: while another holds the run's lock, a second is refused.
     let lock = std::fs::File::create(dir.join(".run.lock")).unwrap();
     lock.try_lock().unwrap();
-    call(&[&small[..], &["--force"]].concat(), &["another process is writing this run"]);
+    call(
+        &[&small[..], &["--force"]].concat(),
+        &["another process is writing this run"],
+    );
     drop(lock);
     assert_eq!(std::fs::read(&run).unwrap(), before);
     // --out names the run's CSV: another extension would make RUN.toml the CSV itself.
@@ -185,7 +194,10 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     std::fs::create_dir_all(&theirs).unwrap();
     std::fs::write(theirs.join("state-001.csv"), "another run's").unwrap();
     std::os::unix::fs::symlink(&theirs, dir.join("run.states")).unwrap();
-    call(&[&small[..], &["--force"]].concat(), &["run.states", "a link or a file"]);
+    call(
+        &[&small[..], &["--force"]].concat(),
+        &["run.states", "a link or a file"],
+    );
     assert!(theirs.join("state-001.csv").exists());
     std::fs::remove_file(dir.join("run.states")).unwrap();
     // A lone state is not a run to resume.
@@ -261,7 +273,10 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["audit", p, "--files-only", "--sample", "3"],
         &["--sample", "--files-only", "cannot be used with"],
     );
-    refused(&["audit", p, "-j", "0"], &["--jobs", "0 is not in 1..=1024"]);
+    refused(
+        &["audit", p, "-j", "0"],
+        &["--jobs", "0 is not in 1..=1024"],
+    );
     status_with("--out", &["--out", "got a file"]);
     // run refuses an --out that is a file before computing anything; audit a scratch that
     // already holds a cache (it would pass unrecomputed) or is a file.
@@ -269,10 +284,16 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     let args = ["run", "--profile", "quick", "--config", config, "--cache"];
     let cache = dir.join("run-cache");
     let cache = cache.to_str().unwrap();
-    refused(&[&args[..], &[cache, "--out", f]].concat(), &["--out", "got a file"]);
+    refused(
+        &[&args[..], &[cache, "--out", f]].concat(),
+        &["--out", "got a file"],
+    );
     assert!(!std::path::Path::new(cache).exists(), "nothing computed");
     let full = dir.to_str().unwrap();
-    refused(&["audit", p, "--scratch", full], &["--scratch", "holds files"]);
+    refused(
+        &["audit", p, "--scratch", full],
+        &["--scratch", "holds files"],
+    );
     refused(&["audit", p, "--scratch", f], &["--scratch", "a file"]);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -35,9 +35,9 @@ fn bytes(dir: &Path) -> Vec<(String, Vec<u8>)> {
         "segments.csv",
         "bends.csv",
     ]
-        .iter()
-        .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
-        .collect()
+    .iter()
+    .map(|n| (n.to_string(), std::fs::read(dir.join(n)).unwrap()))
+    .collect()
 }
 
 #[test]
@@ -340,7 +340,11 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
     assert!(meta.contains("seed = 5"), "{meta}");
     // Provenance edited (every value still valid): refused by network.sha256.
     let d = copy("sealed-seed");
-    std::fs::write(d.join("network.toml"), meta.replacen("seed = 5", "seed = 42", 1)).unwrap();
+    std::fs::write(
+        d.join("network.toml"),
+        meta.replacen("seed = 5", "seed = 42", 1),
+    )
+    .unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(
         err.contains("network.toml") && err.contains("network.sha256") && err.contains("changed"),
@@ -353,7 +357,8 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
     assert!(err.contains("no hash covers it"), "{err}");
     // In a cache, the artifact's manifest records network.toml's sha256 instead.
     let sha = mikado::hash::sha256_hex(meta.as_bytes());
-    let manifest = |sha: &str| format!("stage = \"generate\"\n[outputs]\n\"network.toml\" = \"{sha}\"\n");
+    let manifest =
+        |sha: &str| format!("stage = \"generate\"\n[outputs]\n\"network.toml\" = \"{sha}\"\n");
     std::fs::write(d.join("manifest.toml"), manifest(&sha)).unwrap();
     assert_eq!(read_dir(&d).unwrap(), read_dir(&good).unwrap());
     std::fs::write(d.join("manifest.toml"), manifest(&"0".repeat(64))).unwrap();
@@ -361,7 +366,10 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
     assert!(err.contains("manifest.toml says"), "{err}");
     std::fs::write(d.join("manifest.toml"), "stage = \"generate\"\n").unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
-    assert!(err.contains("manifest.toml") && err.contains("outputs"), "{err}");
+    assert!(
+        err.contains("manifest.toml") && err.contains("outputs"),
+        "{err}"
+    );
 }
 
 #[test]

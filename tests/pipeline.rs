@@ -410,8 +410,11 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{e}"
     );
     // A network generate cannot make (L above W) is refused when planned, not in its stage.
-    let long = PipelineFile::parse(&TINY.replace("length = 1.0", "length = 3.0"), Path::new("x"))
-        .unwrap();
+    let long = PipelineFile::parse(
+        &TINY.replace("length = 1.0", "length = 3.0"),
+        Path::new("x"),
+    )
+    .unwrap();
     let e = Plan::new("tiny", &long.profiles["tiny"], &[])
         .unwrap_err()
         .to_string();
@@ -1159,8 +1162,16 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
     std::fs::write(&config, TINY).unwrap();
     let (renaming, finished) = (999_999_998, 999_999_999);
     let (fig1, fig2) = (before("fig1.svg"), before("fig2.csv"));
-    std::fs::rename(out.join("fig2.csv"), out.join(format!(".fig2.csv.old.{renaming}"))).unwrap();
-    std::fs::rename(out.join("fig1.svg"), out.join(format!(".fig1.svg.old.{finished}"))).unwrap();
+    std::fs::rename(
+        out.join("fig2.csv"),
+        out.join(format!(".fig2.csv.old.{renaming}")),
+    )
+    .unwrap();
+    std::fs::rename(
+        out.join("fig1.svg"),
+        out.join(format!(".fig1.svg.old.{finished}")),
+    )
+    .unwrap();
     for name in [
         "fig2.csv".to_string(),
         format!(".audit.toml.publish.{renaming}"),
@@ -1172,13 +1183,27 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
         std::fs::write(out.join(name), "left by a killed publish").unwrap();
     }
     // Fig. 4 alone: the sweep does not depend on what this publish writes.
-    let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"]).output().unwrap();
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(before("fig2.csv"), fig2, "the old fig2.csv was not put back");
-    assert_eq!(before("fig1.svg"), fig1, "the set-aside fig1.svg was not put back");
+    assert_eq!(
+        before("fig2.csv"),
+        fig2,
+        "the old fig2.csv was not put back"
+    );
+    assert_eq!(
+        before("fig1.svg"),
+        fig1,
+        "the set-aside fig1.svg was not put back"
+    );
     let left = hidden();
     assert_eq!(left, vec![".notes.old.123", PUBLISH_LOCK], "{left:?}");
-    let files = check_published(&AuditManifest::load(&out.join("audit.toml")).unwrap(), &out, None);
+    let files = check_published(
+        &AuditManifest::load(&out.join("audit.toml")).unwrap(),
+        &out,
+        None,
+    );
     assert!(files.iter().all(|l| l.matched), "{files:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -338,7 +338,10 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
         let err = run_to_files(&s, &windowed, &[], true, &c, None, quiet)
             .unwrap_err()
             .to_string();
-        assert!(err.contains("window: run.toml has none, this run 3"), "{err}");
+        assert!(
+            err.contains("window: run.toml has none, this run 3"),
+            "{err}"
+        );
         // A stress edited into run.csv (its derived columns left) is refused on resume.
         run_to_files(&s, &params, &[], false, &c, Some(4), quiet).unwrap();
         let text = read(&c);
@@ -353,7 +356,8 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("c.csv: cannot resume: line") && err.contains("edited after it was written"),
+            err.contains("c.csv: cannot resume: line")
+                && err.contains("edited after it was written"),
             "{err}"
         );
         for f in ["a", "b", "c"] {
@@ -567,7 +571,12 @@ fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run(
     // (file of the killed run, taken from the run after 4 or after 5 steps)
     let windows: [&[(&str, &str)]; 4] = [
         // run.csv written, nothing else
-        &[("csv", "five"), ("toml", "four"), ("state.csv", "four"), ("state.sha256", "four")],
+        &[
+            ("csv", "five"),
+            ("toml", "four"),
+            ("state.csv", "four"),
+            ("state.sha256", "four"),
+        ],
         // ... and the next state with its sha256
         &[
             ("csv", "five"),

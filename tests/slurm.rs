@@ -179,10 +179,7 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
     // a directory that does not exist). The quick profile's files are checked against the
     // manifest, then a sample of its artifacts recomputed from their seeds is judged against
     // the manifest alone (the runs by their timing-free hashes): nothing may differ.
-    for args in [
-        vec!["--files-only"],
-        vec!["--sample", "3", "-j", "2"],
-    ] {
+    for args in [vec!["--files-only"], vec!["--sample", "3", "-j", "2"]] {
         let out = Command::new(env!("CARGO_BIN_EXE_mikado"))
             .current_dir(&scratch)
             .arg("audit")
@@ -198,7 +195,10 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
             String::from_utf8_lossy(&out.stderr)
         );
         assert!(out.status.success(), "audit {args:?}: {said}");
-        assert!(said.contains(" checked, 0 differ"), "audit {args:?}: {said}");
+        assert!(
+            said.contains(" checked, 0 differ"),
+            "audit {args:?}: {said}"
+        );
         assert!(!scratch.join("no-cache").exists(), "{said}");
     }
     let _ = std::fs::remove_dir_all(&scratch);

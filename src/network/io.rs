@@ -221,12 +221,11 @@ fn check_meta_hash(dir: &Path, meta_path: &Path, text: &str) -> Result<(), Netwo
             .and_then(|m| m.outputs.get("network.toml").cloned());
         match recorded {
             Some(sha) => (sha, manifest),
-            None => {
-                return Err(NetworkIoError::Meta {
-                    path: manifest,
-                    msg: "expected the cache manifest's `outputs` to record the sha256 of network.toml".into(),
-                })
-            }
+            None => return Err(NetworkIoError::Meta {
+                path: manifest,
+                msg: "expected the cache manifest's `outputs` to record the sha256 of network.toml"
+                    .into(),
+            }),
         }
     } else {
         return Err(NetworkIoError::Meta {
@@ -466,7 +465,9 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         return Err(NetworkIoError::Malformed {
             path: dir.join("nodes.csv"),
             line: i as u64 + 2,
-            msg: format!("free node {i} is on no segment of segments.csv: it has nothing to hold it"),
+            msg: format!(
+                "free node {i} is on no segment of segments.csv: it has nothing to hold it"
+            ),
         });
     }
     if !nodes.iter().any(|n| n.role == Role::Free) {

@@ -4,11 +4,11 @@
 //! set back. One publish at a time per folder (an OS lock on `.publish.lock`), and under that
 //! lock what a killed publish left is swept first (`sweep_stale`).
 
+use super::config::Profile;
 use super::plan::{Plan, Stage};
 use super::store::Store;
 use super::{audit, ctx, gallery, Outcome};
 use crate::hash::{write_atomic, write_toml};
-use super::config::Profile;
 use std::path::{Path, PathBuf};
 
 /// The folder's publish lock, beside the figures.
@@ -194,7 +194,9 @@ pub fn publish(
     // old set back.
     let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
     for (i, (tmp, dest)) in staged.iter().enumerate() {
-        let name = dest.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+        let name = dest
+            .file_name()
+            .map_or(String::new(), |n| n.to_string_lossy().into_owned());
         let aside = dest.with_file_name(aside_name(&name, std::process::id()));
         let moved = if dest.exists() {
             std::fs::rename(dest, &aside).map(|_| Some(aside))

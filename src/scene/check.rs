@@ -53,7 +53,10 @@ pub fn kappa(key: String, k: f64, ctx: &super::Context) -> Result<(), Refusal> {
     crate::shear::ShearParams::check_kappa(k, ctx.mu).map_err(|e| {
         refuse(
             key,
-            &format!("{} (with the profile's shear.mu = {:e})", e.expected, ctx.mu),
+            &format!(
+                "{} (with the profile's shear.mu = {:e})",
+                e.expected, ctx.mu
+            ),
             k,
         )
     })

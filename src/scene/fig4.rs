@@ -15,5 +15,10 @@ pub const KIND: Kind = Kind {
 };
 
 fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {
-    by_kappa::parse(v, ctx, at, (KIND.name, Source::NormalVsShear, figures::fig4))
+    by_kappa::parse(
+        v,
+        ctx,
+        at,
+        (KIND.name, Source::NormalVsShear, figures::fig4),
+    )
 }

@@ -103,7 +103,10 @@ impl RunPaths {
     /// second `mikado shear` on the same run is refused, rather than writing its steps over
     /// the first's. The lock file stays, as the cache's do.
     pub fn lock(&self) -> Result<std::fs::File, RunFileError> {
-        let stem = self.meta.file_stem().map_or("run".into(), |n| n.to_string_lossy());
+        let stem = self
+            .meta
+            .file_stem()
+            .map_or("run".into(), |n| n.to_string_lossy());
         let path = self.csv.with_file_name(format!(".{stem}.lock"));
         match crate::hash::lock_file(&path, false).map_err(io_err(&path))? {
             Some(file) => Ok(file),
@@ -448,11 +451,7 @@ fn read_state_file(
 /// meets exactly. An edit shifts the energy of a relaxed state by its square only, the plate
 /// stress to first order only where it moves a node next to a plate: an edit of a free
 /// node's u below about 1e-6 can pass, and the minimizer relaxes it away.
-fn check_state(
-    paths: &RunPaths,
-    energy: &NetworkEnergy,
-    r: &Resumed,
-) -> Result<(), RunFileError> {
+fn check_state(paths: &RunPaths, energy: &NetworkEnergy, r: &Resumed) -> Result<(), RunFileError> {
     let edited = |what: String| RunFileError::Mismatch {
         path: paths.state.clone(),
         msg: format!("{what}: the state was edited after the run wrote it"),
