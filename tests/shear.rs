@@ -568,51 +568,31 @@ fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run(
     run_to_files(&s, &params, &[], false, &four, Some(4), quiet).unwrap();
     run_to_files(&s, &params, &[], false, &five, Some(5), quiet).unwrap();
     let file = |run: &str, ext: &str| dir.join(format!("{run}.{ext}"));
-    // (file of the killed run, taken from the run after 4 or after 5 steps)
-    let windows: [&[(&str, &str)]; 4] = [
-        // run.csv written, nothing else
-        &[
-            ("csv", "five"),
-            ("toml", "four"),
-            ("state.csv", "four"),
-            ("state.sha256", "four"),
-        ],
-        // ... and the next state with its sha256
-        &[
-            ("csv", "five"),
-            ("toml", "four"),
-            ("state.csv", "four"),
-            ("state.sha256", "four"),
-            ("state.next.csv", "five"),
-            ("state.next.sha256", "five"),
-        ],
-        // ... and run.toml: the step is committed, the renames are not done
-        &[
-            ("csv", "five"),
-            ("toml", "five"),
-            ("state.csv", "four"),
-            ("state.sha256", "four"),
-            ("state.next.csv", "five"),
-            ("state.next.sha256", "five"),
-        ],
-        // ... and the sha256 renamed, not the state
-        &[
-            ("csv", "five"),
-            ("toml", "five"),
-            ("state.csv", "four"),
-            ("state.sha256", "five"),
-            ("state.next.csv", "five"),
-        ],
+    // Each window: run.toml and run.state.sha256 from the run after 4 or after 5 steps, and
+    // whether the next state and its sha256 are there (as the run after 5 wrote them);
+    // run.csv is always the one after 5, run.state.csv the one after 4.
+    let windows = [
+        ("four", "four", false, false), // run.csv written, nothing else
+        ("four", "four", true, true),   // ... and the next state with its sha256
+        ("five", "four", true, true),   // ... and run.toml: committed, not renamed
+        ("five", "five", true, false),  // ... and the sha256 renamed, not the state
     ];
     let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
-    for (w, files) in windows.iter().enumerate() {
+    for (w, &(toml, sha, next, next_sha)) in windows.iter().enumerate() {
         let killed = format!("killed{w}");
-        for (ext, from) in files.iter() {
-            let src = match *ext {
-                "state.next.csv" => file(from, "state.csv"),
-                "state.next.sha256" => file(from, "state.sha256"),
-                e => file(from, e),
-            };
+        let mut files = vec![
+            ("csv", file("five", "csv")),
+            ("toml", file(toml, "toml")),
+            ("state.csv", file("four", "state.csv")),
+            ("state.sha256", file(sha, "state.sha256")),
+        ];
+        if next {
+            files.push(("state.next.csv", file("five", "state.csv")));
+        }
+        if next_sha {
+            files.push(("state.next.sha256", file("five", "state.sha256")));
+        }
+        for (ext, src) in files {
             std::fs::copy(src, file(&killed, ext)).unwrap();
         }
         let csv = file(&killed, "csv");
