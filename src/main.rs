@@ -696,17 +696,15 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
     Ok(())
 }
 
-/// `mikado shear`.
-fn shear(a: ShearArgs) -> Result<()> {
-    let ShearArgs {
-        network,
-        params,
-        save_states,
-        resume,
-        out,
-        force,
-        yes,
-    } = a;
+/// `shear --out`: the run's paths, and its lock, held while the run is written. Refused: a
+/// path that is not a CSV or not in a folder, a run another process writes, a run already
+/// there without --resume or --force, and under --force a record that is not a run's.
+fn run_out(
+    out: &std::path::Path,
+    resume: bool,
+    force: bool,
+) -> Result<(mikado::shear::run_files::RunPaths, std::fs::File)> {
+    use mikado::shear::run_files::RunPaths;
     // The run's CSV: its other files (RUN.toml, RUN.state.csv, RUN.states/) are named from
     // it, so another extension could name one of them (--out run.toml) or a network's file.
     anyhow::ensure!(
@@ -714,7 +712,7 @@ fn shear(a: ShearArgs) -> Result<()> {
         "--out {}: expected a path ending in .csv (the run's CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it)",
         out.display()
     );
-    let paths = mikado::shear::run_files::RunPaths::new(&out);
+    let paths = RunPaths::new(out);
     let folder = out.parent().filter(|d| !d.as_os_str().is_empty());
     if let Some(d) = folder.filter(|d| !d.is_dir()) {
         anyhow::bail!(
@@ -725,7 +723,7 @@ fn shear(a: ShearArgs) -> Result<()> {
     }
     // One process per run, then a run already there is kept unless replaced on purpose (or
     // resumed).
-    let _lock = paths.lock()?;
+    let lock = paths.lock()?;
     let existing = paths.existing();
     anyhow::ensure!(
         existing.is_empty() || resume || force,
@@ -748,6 +746,21 @@ fn shear(a: ShearArgs) -> Result<()> {
             paths.meta.display()
         );
     }
+    Ok((paths, lock))
+}
+
+/// `mikado shear`.
+fn shear(a: ShearArgs) -> Result<()> {
+    let ShearArgs {
+        network,
+        params,
+        save_states,
+        resume,
+        out,
+        force,
+        yes,
+    } = a;
+    let (paths, _lock) = run_out(&out, resume, force)?;
     let params = params.params();
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
