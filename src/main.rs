@@ -737,7 +737,8 @@ fn run_out(
         if existing.len() == 1 { "is" } else { "are" }
     );
     // --force replaces a run, nothing else: the record at RUN.toml must be one (a network
-    // directory's network.toml beside --out network.csv is not).
+    // directory's network.toml beside --out network.csv is not), and the CSVs a run's (not a
+    // network's nodes.csv, nor a table of the user's).
     if force && paths.meta.exists() {
         let record = std::fs::read_to_string(&paths.meta).unwrap_or_default();
         anyhow::ensure!(
@@ -745,6 +746,21 @@ fn run_out(
             "--force: {} is not the record of a run, and is kept",
             paths.meta.display()
         );
+    }
+    if force {
+        for (file, header) in [
+            (&paths.csv, "gamma,sigma_s,"),
+            (&paths.state, "dof,u,u_prev"),
+        ] {
+            let first = std::fs::read_to_string(file)
+                .ok()
+                .and_then(|t| t.lines().next().map(String::from));
+            anyhow::ensure!(
+                !file.exists() || first.map_or(true, |l| l.starts_with(header)),
+                "--force: {} is not a run's file (its first line is not `{header}...`), and is kept",
+                file.display()
+            );
+        }
     }
     Ok((paths, lock))
 }

@@ -189,6 +189,18 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
     refused(&args, &["network.toml", "not the record of a run"]);
     assert_eq!(std::fs::read(out.join("network.toml")).unwrap(), net_toml);
+    // ... nor a network's CSV or a table of the user's at --out.
+    for table in [out.join("nodes.csv"), dir.join("data.csv")] {
+        if !table.exists() {
+            std::fs::write(&table, "x,y\n1,2\n").unwrap();
+        }
+        let before = std::fs::read(&table).unwrap();
+        let mut v = with_out(&table);
+        v.push("--force".into());
+        let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+        refused(&args, &["is not a run's file", "kept"]);
+        assert_eq!(std::fs::read(&table).unwrap(), before);
+    }
     // ... and does not follow a link where the saved states go.
     let theirs = dir.join("theirs");
     std::fs::create_dir_all(&theirs).unwrap();

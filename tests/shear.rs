@@ -571,6 +571,16 @@ fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run(
     // Each window: run.toml and run.state.sha256 from the run after 4 or after 5 steps, and
     // whether the next state and its sha256 are there (as the run after 5 wrote them);
     // run.csv is always the one after 5, run.state.csv the one after 4.
+    // A kill before the first run.toml leaves an empty run.csv (and perhaps a next
+    // state): nothing was computed, and a resume starts the run.
+    let first = file("first", "csv");
+    std::fs::write(&first, "").unwrap();
+    std::fs::copy(file("four", "state.csv"), file("first", "state.next.csv")).unwrap();
+    run_to_files(&s, &params, &[], true, &first, None, quiet).unwrap();
+    assert_eq!(
+        without_seconds(&std::fs::read_to_string(&whole).unwrap()),
+        without_seconds(&std::fs::read_to_string(&first).unwrap())
+    );
     let windows = [
         ("four", "four", false, false), // run.csv written, nothing else
         ("four", "four", true, true),   // ... and the next state with its sha256

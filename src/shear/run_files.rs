@@ -653,7 +653,14 @@ pub fn run_to_files(
     let mut shear = super::Shear::new(&stored.net, params.clone());
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
-    let orphan = [&paths.csv, &paths.state].into_iter().find(|p| p.exists());
+    // A run.csv of no step (its header alone) is what a kill before the first run.toml
+    // leaves: nothing was computed, and the run starts.
+    let has_steps = |p: &Path| {
+        std::fs::read_to_string(p).map_or(true, |t| t.lines().skip(1).any(|l| !l.is_empty()))
+    };
+    let orphan = [&paths.csv, &paths.state]
+        .into_iter()
+        .find(|p| p.exists() && (*p != &paths.csv || has_steps(p)));
     if let Some(found) = orphan.filter(|_| resume && !paths.meta.exists()) {
         // The steps (or a state) are there but not the record they are resumed from:
         // refused rather than started again over them.
