@@ -373,7 +373,7 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
 }
 
 #[test]
-fn a_free_node_on_no_segment_is_refused_with_its_line() {
+fn a_free_node_on_no_segment_and_a_network_no_plate_holds_are_refused() {
     // Every hash updated, so that only the geometry can refuse it: a free node no segment
     // touches has no stiffness (it panicked Newton's Hessian assembly before).
     let d = scratch("isolated");
@@ -393,4 +393,12 @@ fn a_free_node_on_no_segment_is_refused_with_its_line() {
         err.contains(&format!("nodes.csv:{}", n + 2)) && err.contains("on no segment"),
         "{err}"
     );
+    // Every top-plate node relabelled free: nothing holds the network at the top.
+    let unheld = nodes.replace(",top", ",free");
+    std::fs::write(d.join("nodes.csv"), &unheld).unwrap();
+    let meta = meta.replace(&sha(&edited), &sha(&unheld));
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::write(d.join("network.sha256"), sha(&meta)).unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(err.contains("no top-plate node"), "{err}");
 }
