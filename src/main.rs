@@ -514,33 +514,26 @@ fn status(args: PipelineArgs) -> Result<()> {
         .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
         .collect();
     // The per-scene costs, unless --quiet (the summary line alone).
-    let scenes = if args.quiet {
-        Vec::new()
-    } else {
-        status.scenes(&plan, &profile)
-    };
     if !args.quiet {
         let _ = writeln!(
             stdout,
             "{:<10} {:>6} {:>24} {:>20}",
             "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
         );
-    }
-    for s in scenes {
-        let (name, runs, work) = (&s.cost.scene, s.cost.runs.len(), s.cost.work);
-        let secs = s.seconds;
-        let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
-    }
-    let measured_all = status.total_seconds();
-    if status.unreadable > 0 && !args.quiet {
-        let _ = writeln!(
-            stdout,
-            "({} cached shear runs have a run.csv that cannot be read: their seconds are left out)",
-            status.unreadable
-        );
-    }
-    let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
-    if !args.quiet {
+        for s in status.scenes(&plan, &profile) {
+            let (name, runs, work) = (&s.cost.scene, s.cost.runs.len(), s.cost.work);
+            let secs = s.seconds;
+            let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
+        }
+        if status.unreadable > 0 {
+            let _ = writeln!(
+                stdout,
+                "({} cached shear runs have a run.csv that cannot be read: their seconds are left out)",
+                status.unreadable
+            );
+        }
+        let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
+        let measured_all = status.total_seconds();
         let _ = writeln!(
             stdout,
             "{:<10} {shear:>6} {:>24.3e} {measured_all:>20.0}",
@@ -736,31 +729,10 @@ fn run_out(
             .join(", "),
         if existing.len() == 1 { "is" } else { "are" }
     );
-    // --force replaces a run, nothing else: the record at RUN.toml must be one (a network
-    // directory's network.toml beside --out network.csv is not), and the CSVs a run's (not a
-    // network's nodes.csv, nor a table of the user's).
-    if force && paths.meta.exists() {
-        let record = std::fs::read_to_string(&paths.meta).unwrap_or_default();
-        anyhow::ensure!(
-            toml::from_str::<mikado::shear::run_files::RunMeta>(&record).is_ok(),
-            "--force: {} is not the record of a run, and is kept",
-            paths.meta.display()
-        );
-    }
-    if force {
-        for (file, header) in [
-            (&paths.csv, "gamma,sigma_s,"),
-            (&paths.state, "dof,u,u_prev"),
-        ] {
-            let first = std::fs::read_to_string(file)
-                .ok()
-                .and_then(|t| t.lines().next().map(String::from));
-            anyhow::ensure!(
-                !file.exists() || first.map_or(true, |l| l.starts_with(header)),
-                "--force: {} is not a run's file (its first line is not `{header}...`), and is kept",
-                file.display()
-            );
-        }
+    // --force replaces a run, nothing else (not a network's network.toml or nodes.csv, nor a
+    // table of the user's).
+    if let Some(why) = force.then(|| paths.not_a_run()).flatten() {
+        anyhow::bail!("--force: {why}, and is kept");
     }
     Ok((paths, lock))
 }

@@ -470,12 +470,13 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             ),
         });
     }
-    for (role, plate) in [(Role::Bottom, "bottom"), (Role::Top, "top")] {
+    for role in [Role::Bottom, Role::Top] {
         if !nodes.iter().any(|n| n.role == role) {
             return Err(NetworkIoError::Meta {
                 path: dir.join("nodes.csv"),
                 msg: format!(
-                    "no {plate}-plate node: no filament is held by that plate, so the shear cannot reach the network"
+                    "no {}-plate node: no filament is held by that plate, so the shear cannot reach the network",
+                    role.as_str()
                 ),
             });
         }

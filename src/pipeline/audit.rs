@@ -321,16 +321,11 @@ pub fn check_published(
             let diffs: Vec<String> = a
                 .outputs
                 .iter()
-                .filter_map(|(file, sha)| match std::fs::read(dir.join(file)) {
-                    _ if publishers(manifest, file) > 1 => Some(format!(
-                        "{file}: {} entries of the manifest publish it (one is stale)",
-                        publishers(manifest, file)
+                .filter_map(|(file, sha)| match publishers(manifest, file) {
+                    n if n > 1 => Some(format!(
+                        "{file}: {n} entries of the manifest publish it (one is stale)"
                     )),
-                    Err(e) => Some(format!("{file}: cannot be read ({e})")),
-                    Ok(bytes) if &crate::hash::sha256_hex(&bytes) != sha => Some(format!(
-                        "{file}: sha256 differs from the manifest (the published file was changed)"
-                    )),
-                    Ok(_) => None,
+                    _ => published_difference(dir, file, sha),
                 })
                 .collect();
             AuditLine {
@@ -345,14 +340,7 @@ pub fn check_published(
             }
         })
         .chain(manifest.gallery.as_ref().map(|sha| {
-            let file = "README.md";
-            let detail = match std::fs::read(dir.join(file)) {
-                Err(e) => Some(format!("{file}: cannot be read ({e})")),
-                Ok(bytes) if &crate::hash::sha256_hex(&bytes) != sha => Some(format!(
-                    "{file}: sha256 differs from the manifest (the published file was changed)"
-                )),
-                Ok(_) => None,
-            };
+            let detail = published_difference(dir, "README.md", sha);
             AuditLine {
                 stage: "published".into(),
                 label: "gallery".into(),
@@ -365,6 +353,17 @@ pub fn check_published(
 
 /// Whether the outputs of `a` are copied into the published folder (the figures, their data
 /// and captions, the claims).
+/// How a published file differs from the manifest's hash of it, if it does.
+fn published_difference(dir: &Path, file: &str, sha: &str) -> Option<String> {
+    match std::fs::read(dir.join(file)) {
+        Err(e) => Some(format!("{file}: cannot be read ({e})")),
+        Ok(bytes) if crate::hash::sha256_hex(&bytes) != sha => Some(format!(
+            "{file}: sha256 differs from the manifest (the published file was changed)"
+        )),
+        Ok(_) => None,
+    }
+}
+
 fn publishes(a: &AuditEntry) -> bool {
     a.stage == "plot" || a.stage == "verify"
 }

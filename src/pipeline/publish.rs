@@ -40,7 +40,7 @@ fn sweep_stale(out: &Path) {
             .any(|x| f.len() > x.len() && f.ends_with(x))
     };
     let me = std::process::id();
-    let mut staged = Vec::new();
+    let mut staged: Vec<String> = Vec::new();
     let mut aside: Vec<(u32, String)> = Vec::new();
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
@@ -57,7 +57,7 @@ fn sweep_stale(out: &Path) {
         }
         if let Some(file) = stem.strip_suffix(".publish").filter(|f| published(f)) {
             if base.len() == name.len() || base == staged_name(file, pid) {
-                staged.push((pid, file.to_string(), name.clone()));
+                staged.push(name.clone());
             }
         } else if let Some(file) = stem.strip_suffix(".old").filter(|f| published(f)) {
             if base.len() == name.len() {
@@ -75,7 +75,7 @@ fn sweep_stale(out: &Path) {
             let _ = std::fs::remove_file(&from);
         }
     }
-    for (_, _, name) in &staged {
+    for name in &staged {
         let _ = std::fs::remove_file(out.join(name));
     }
 }

@@ -120,6 +120,32 @@ impl RunPaths {
         }
     }
 
+    /// Why a file at these paths is not a run's, if one is not: a RUN.toml that is not a
+    /// run's record, a RUN.csv or RUN.state.csv whose first line is not a run's header (a
+    /// network's nodes.csv, a table of the user's). An empty file is a run killed before
+    /// its first step.
+    pub fn not_a_run(&self) -> Option<String> {
+        let read = |p: &Path| std::fs::read_to_string(p).ok();
+        if let Some(record) = read(&self.meta) {
+            if toml::from_str::<RunMeta>(&record).is_err() {
+                return Some(format!(
+                    "{} is not the record of a run",
+                    self.meta.display()
+                ));
+            }
+        }
+        for (file, header) in [(&self.csv, "gamma,sigma_s,"), (&self.state, "dof,u,u_prev")] {
+            let first = read(file).map(|t| t.lines().next().unwrap_or("").to_string());
+            if first.is_some_and(|l| !l.is_empty() && !l.starts_with(header)) {
+                return Some(format!(
+                    "{} is not a run's file (its first line is not `{header}...`)",
+                    file.display()
+                ));
+            }
+        }
+        None
+    }
+
     /// Remove the saved states (`--force`): the states directory holds `state-NNN.csv` and
     /// their `.toml`, and a file of any other name there is refused rather than deleted.
     pub fn remove_saved_states(&self) -> Result<(), RunFileError> {
@@ -288,7 +314,7 @@ pub fn read_progress(
     expect: &RunMeta,
     energy: &NetworkEnergy,
 ) -> Result<Resumed, RunFileError> {
-    let (meta, mut rows) = read_rows(paths)?;
+    let (meta, rows) = read_rows(paths)?;
     let mismatch = |msg: String| RunFileError::Mismatch {
         path: paths.meta.clone(),
         msg,
@@ -304,7 +330,7 @@ pub fn read_progress(
             param_differences(&meta.params, &expect.params)
         )));
     }
-    let steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
     // The derived columns are what the steps give (the run writes them from the steps, in
     // full precision): a stress edited into run.csv is refused, not carried on.
     for (i, (read, derived)) in rows.iter().zip(super::observe::rows(&steps)).enumerate() {
@@ -346,8 +372,7 @@ pub fn read_progress(
             ),
         });
     }
-    rows.truncate(meta.steps_done);
-    let steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    steps.truncate(meta.steps_done);
     // The state run.toml records: a next state it records is finished (renamed in), one it
     // does not record (a kill before run.toml was written) discarded.
     if paths.state_next.exists() {
