@@ -190,7 +190,10 @@ impl Scene for Claims {
                 verify::claims_csv(&claims).map_err(err)?,
             ),
             ("mirror.csv".to_string(), verify::mirror_csv(&at_model)),
-            ("networks.csv".to_string(), networks_csv(&loaded)?),
+            (
+                "networks.csv".to_string(),
+                networks_csv(loaded.iter().map(|(_, _, l)| l))?,
+            ),
         ];
         let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
         Ok(Rendered {
@@ -208,10 +211,12 @@ impl Scene for Claims {
 }
 
 /// Every network's own steps, each run once (`collapse::networks::tidy_csv`).
-fn networks_csv(loaded: &[(Source, &str, crate::scene::Loaded)]) -> Result<String, SceneError> {
+pub(super) fn networks_csv<'a>(
+    loaded: impl IntoIterator<Item = &'a crate::scene::Loaded>,
+) -> Result<String, SceneError> {
     let points: Vec<_> = loaded
-        .iter()
-        .map(|(_, _, l)| {
+        .into_iter()
+        .map(|l| {
             let m = &l.meta;
             let at = (m.width, m.length, m.target_density, m.kappa, m.midpoints);
             (at, l.runs.as_slice())

@@ -20,6 +20,7 @@ pub mod fig7;
 pub mod fig8;
 pub mod fig9;
 mod load;
+pub mod out_of_sample;
 pub mod resolution;
 
 use crate::bench::BenchSpec;
@@ -287,6 +288,7 @@ pub const REGISTRY: &[Kind] = &[
     fig7::KIND,
     fig8::KIND,
     fig9::KIND,
+    out_of_sample::KIND,
 ];
 
 /// The name of the claims table, selectable like a figure.

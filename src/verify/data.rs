@@ -179,16 +179,18 @@ pub(crate) struct Judge {
     pub(crate) sources: &'static str,
 }
 
-/// A revised reading of a claim: why it was revised (the row says when, [`REVISED_ON`]).
+/// A revised reading of a claim: why it was revised, and when.
 pub(crate) struct Revised {
     pub(crate) judge: Judge,
     pub(crate) why: &'static str,
+    /// When the reading was written ([`REVISED_ON`] for the first revisions).
+    pub(crate) on: &'static str,
 }
 
 impl Revised {
     pub(crate) fn claim(self, measured: String, verdict: Verdict) -> Claim {
         Claim {
-            reading: format!("revised on {REVISED_ON}: {}", self.why),
+            reading: format!("revised on {}: {}", self.on, self.why),
             ..self.judge.claim(measured, verdict)
         }
     }

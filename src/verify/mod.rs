@@ -18,12 +18,13 @@ mod ensemble;
 mod output;
 pub mod sentences;
 mod stats;
+pub mod student;
 
 use claims::*;
 pub use data::mirror_parts;
 use data::*;
 use ensemble::*;
-pub use output::{claims_csv, claims_md, mirror_csv, read_claims};
+pub use output::{claims_csv, claims_md, mirror_csv, read_claims, table_md};
 pub(crate) use stats::*;
 pub use stats::{filaments, negative_onset, spread};
 
@@ -142,6 +143,11 @@ fn paper_midpoints() -> u32 {
 
 /// When the revised readings were added (each row says why).
 pub const REVISED_ON: &str = "2026-12-18";
+
+/// When the per-network readings (`claims/per_network.rs`: one onset definition, small-sample
+/// statistics) were written, before the out-of-sample networks they are judged on were
+/// computed (`pipeline.toml`'s `out_of_sample` sections).
+pub const PER_NETWORK_ON: &str = "2026-12-21";
 
 /// Orderings and signs on an ensemble (claims 3, 4, 10): a relation holds, or its opposite
 /// does, beyond this many standard errors of the difference of the means (about 95% for
@@ -272,10 +278,12 @@ fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
         claim7(&d),
         claim8(&d),
         claim8_revised(&d),
+        claim8_onset_law(&d),
         claim9(&d),
         claim9_revised(&d),
         claim10(&d),
         claim10_revised(&d),
+        claim10_density_trend(&d),
         claim11(&d),
         claim12(&d),
     ]

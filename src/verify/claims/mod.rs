@@ -2,12 +2,14 @@
 
 mod normal_stress;
 mod onset;
+mod per_network;
 mod ratio;
 mod revised;
 mod small_strain;
 
 pub(crate) use normal_stress::{claim1, claim11, claim2, claim3};
 pub(crate) use onset::{claim10, claim12, claim8, claim9};
+pub(crate) use per_network::{claim10_density_trend, claim8_onset_law};
 pub(crate) use ratio::{claim6, claim7};
 #[cfg(test)]
 pub(crate) use ratio::{log_slope, log_slope_se};

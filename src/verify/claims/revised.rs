@@ -18,6 +18,7 @@ pub(crate) fn claim3_revised(d: &Data) -> Claim {
             sources: "fig2.svg fig2.csv networks.csv",
         },
         why: "the sentence reads the orders off Fig. 2's curves, where they separate; the registered reading asks them at every strain, including small strains where the kappa differ by less than their errors or, for |sigma_N|, the order reverses",
+        on: REVISED_ON,
     };
     let curves = d.of(Source::Stresses);
     if curves.len() < 2 {
@@ -104,6 +105,7 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
             sources: "fig3.svg fig3.csv networks.csv",
         },
         why: "the sentence speaks of the onset of nonlinearities in the rheology, and the caption reads the coincidence from the insets of (b) and (c), -sigma_N/sigma_S and B; the registered reading takes K's onset alone",
+        on: REVISED_ON,
     };
     let curves = d.of(Source::Response);
     if curves.is_empty() {
@@ -178,6 +180,7 @@ pub(crate) fn claim9_revised(d: &Data) -> Claim {
             sources: "fig3.svg fig3.csv",
         },
         why: "the paper itself says the peak of -sigma_N/sigma_S grows as kappa falls (Fig. 5), so its curves cannot collapse at the peak; the registered reading's spread is dominated by the peak heights, while the sentence's collapse is of the rise that buckling controls",
+        on: REVISED_ON,
     };
     let kap = d.of(Source::Response);
     let dens = d.of(Source::Buckling);
@@ -234,6 +237,7 @@ pub(crate) fn claim10_revised(d: &Data) -> Claim {
             sources: "fig5.svg fig5.csv fig3.csv networks.csv",
         },
         why: "a trend with density is a statement about the whole range; the registered reading asks it of every neighbouring pair, which at 1.15x to 1.3x steps in density asks for differences below the ensemble's resolution",
+        on: REVISED_ON,
     };
     let set = onset_densities(d);
     let mut pts: Vec<(f64, Estimate)> = Vec::new();
