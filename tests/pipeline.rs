@@ -327,11 +327,12 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
     );
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
     // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper), each with
-    // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them,
-    // on the paper's model (m = 1) and again at m = 2, each row followed by its m = 2 one.
+    // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them
+    // (8 and 10 twice: 2026-12-18 and 2026-12-21), on the paper's model (m = 1) and again at
+    // m = 2, each row followed by its m = 2 one.
     let at = |m: u32| claims.iter().filter(move |c| c.midpoints == m);
     let registered = at(1).filter(|c| c.reading == "registered").count();
-    assert_eq!((registered, at(1).count(), at(2).count()), (12, 16, 16));
+    assert_eq!((registered, at(1).count(), at(2).count()), (12, 18, 18));
     for pair in claims.chunks(2) {
         assert_eq!(
             (pair[0].id, pair[0].midpoints, pair[1].midpoints),

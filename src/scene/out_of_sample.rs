@@ -207,7 +207,7 @@ impl Scene for OutOfSample {
         }
         let networks = networks_csv(loaded.iter().map(|(_, _, l)| l))?;
         let intro = format!(
-            "# Claims {} judged out of sample\n\nEvery reading of these claims, registered and revised, judged on networks that no other figure or claim of this profile uses: seeds {}, declared in `pipeline.toml` on {} before any of them was computed, with the readings of {} ({}). kappa = {:e}, L/l_c {}, each network sheared by +gamma and by -gamma to gamma = {} and symmetrized{}. The thresholds are those of `claims.md`; a reading whose data these networks do not hold (another kappa, a density not run) is judged on what they hold and says so in its row. `{sources}` holds every network's own steps.",
+            "# Claims {} judged out of sample\n\nEvery reading of these claims, registered and revised, judged on networks that no other figure or claim of this profile uses: seeds {}, declared in `pipeline.toml` on {} before any of them was computed, with the readings revised on {} and on {}. kappa = {:e}, L/l_c {}, each network sheared by +gamma and by -gamma to gamma = {} and symmetrized{}. The thresholds are those of `claims.md`; a reading whose data these networks do not hold (another kappa, a density not run) is judged on what they hold and says so in its row. `{sources}` holds every network's own steps.",
             CLAIMS.map(|c| c.to_string()).join(" and "),
             seed_range(&self.seeds),
             self.declared,

@@ -186,12 +186,12 @@ mod tests {
             assert!((q - t).abs() < 1e-4, "dof {dof}: {q} against {t}");
         }
         // dof = 1 is the Cauchy law: P(T <= t) = 1/2 + atan(t)/pi, exactly.
-        for t in [0.3, 1.0, 4.0, 40.0] {
+        for t in [0.3f64, 1.0, 4.0, 40.0] {
             let exact = 0.5 + t.atan() / std::f64::consts::PI;
             assert!((t_cdf(t, 1.0) - exact).abs() < 1e-13);
         }
         // dof = 2: P(T <= t) = 1/2 + t / (2 sqrt(2 + t^2)).
-        for t in [0.5, 2.0, 9.0] {
+        for t in [0.5f64, 2.0, 9.0] {
             let exact = 0.5 + t / (2.0 * (2.0 + t * t).sqrt());
             assert!((t_cdf(t, 2.0) - exact).abs() < 1e-13);
         }

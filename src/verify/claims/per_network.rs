@@ -50,6 +50,18 @@ pub(crate) fn n_onsets(s: &Series, change: f64) -> PerNetwork {
     network_crossings(s, &dev, change, true).0
 }
 
+/// How many of `per`'s networks have their value at the first (`first`) or the last strain
+/// of their own rows: an onset at or before the window's start, or never within it.
+pub(crate) fn at_window_end(s: &Series, per: &PerNetwork, first: bool) -> usize {
+    per.iter()
+        .filter(|p| {
+            let rows = s.networks.iter().find(|n| n.seed == p.0).map(|n| &n.rows);
+            let end = rows.and_then(|r| if first { r.first() } else { r.last() });
+            end.map(|r| r.gamma.ln()) == Some(p.1)
+        })
+        .count()
+}
+
 /// A mean of per-network values judged against a bound on its size: within `bound` beyond
 /// the critical value (pass), outside it beyond (FAIL), else not resolved; one network: its
 /// value decides.
@@ -110,8 +122,22 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
         };
         let (v, c) = within(e, d.t.coincide_decades, d.t.resolve_se);
         let mean_of = |p: &PerNetwork| estimate_of(p).map_or("never".into(), |e| g(e.mean.exp()));
+        let never = [("B", &b), ("K", &kk), ("sigma_N", &n)]
+            .iter()
+            .map(|(name, p)| (name, at_window_end(s, p, false)))
+            .filter(|p| p.1 > 0)
+            .map(|(name, c)| format!("{name} {c}"))
+            .collect::<Vec<_>>();
+        let never = if never.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; never departing within the window (counted at its end): {}",
+                never.join(", ")
+            )
+        };
         parts.push(format!(
-            "{label}: B at {}, K at {}, sigma_N/gamma^2 at {} (geometric means over networks); separation {:+.2}{} decades ({} networks{}; K first in {k_first}, sigma_N in {n_first}): {}",
+            "{label}: B at {}, K at {}, sigma_N/gamma^2 at {} (geometric means over networks); separation {:+.2}{} decades ({} networks{}; K first in {k_first}, sigma_N in {n_first}{never}): {}",
             mean_of(&b),
             mean_of(&kk),
             mean_of(&n),
@@ -191,10 +217,12 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     }
     let c = col("neg_ratio");
     let mut per_density = Vec::new();
-    let mut never_total = 0;
+    let (mut never_total, mut at_first) = (0, 0);
     for s in &set {
         let (per, never) = network_crossings(s, &|_, row| row.values[c], d.t.nns_level, true);
         never_total += never;
+        // A network at the level from its first strain: its onset is there or before.
+        at_first += at_window_end(s, &per, true);
         let Some(e) = estimate_of(&per) else {
             return r.no_data(&format!(
                 "no network's onset at L/l_c = {}",
@@ -261,6 +289,11 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     } else {
         format!("; {never_total} networks never reach the level, counted at their last strain")
     };
+    let never = if at_first == 0 {
+        never
+    } else {
+        format!("{never}; {at_first} networks at the level from their first strain (counted there, an upper bound)")
+    };
     r.claim(
         format!(
             "kappa = {}, {} densities (L/l_c {} to {}), {}: d ln(onset) / d ln(L/l_c) {}; {}; neighbouring pairs: {}; going the wrong way: {}{never}",
@@ -309,7 +342,12 @@ mod tests {
         assert_eq!(v, Verdict::NotResolved);
         assert!(c.unwrap() > 3.0);
         // The same at 100 networks passes, and far outside fails.
-        assert_eq!(within(Estimate { n: 100, ..e }, 0.5, 2.0).0, Verdict::Pass);
+        let many = Estimate {
+            n: 100,
+            se: Some(0.05),
+            ..e
+        };
+        assert_eq!(within(many, 0.5, 2.0).0, Verdict::Pass);
         let far = Estimate { mean: -1.0, ..e };
         assert_eq!(within(far, 0.5, 2.0).0, Verdict::Fail);
         // One network: its value decides.
@@ -330,3 +368,7 @@ mod tests {
         assert_eq!(sign_of(1.0, 0.1, 0.0, 2.0).0, Verdict::NotResolved);
     }
 }
+
+#[cfg(test)]
+#[path = "per_network_tests.rs"]
+mod known_answers;

@@ -1,0 +1,234 @@
+//! Known answers for the readings of 2026-12-21: synthetic networks whose onsets are set
+//! exactly, so that each verdict (pass, FAIL, not resolved, not tested) is the one built in.
+
+use super::*;
+use crate::collapse::networks::NetworkRows;
+use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
+
+fn meta(density: f64, kappa: f64, seeds: usize, pair: bool) -> SeriesMeta {
+    SeriesMeta {
+        kappa,
+        mu: 1.0,
+        length: 1.0,
+        width: 3.0,
+        target_density: density,
+        midpoints: 1,
+        pair,
+        seeds: (1..=seeds as u64).collect(),
+        measured_density: density,
+        l_c: 1.0 / density,
+        g_aff: 1.0,
+        g_affine_measured: 1.2,
+        g_affine_stretch: 1.1,
+        g0_mean: Some(0.5),
+        g0_std: None,
+        g0_count: seeds,
+        g0_over_affine_max: None,
+    }
+}
+
+fn grid() -> Vec<f64> {
+    (0..81)
+        .map(|i| 1e-5 * 10f64.powf(i as f64 / 20.0))
+        .collect()
+}
+
+/// One network whose observables at strain gamma are `f(gamma)` by name.
+fn network(seed: u64, f: impl Fn(f64, &str) -> Option<f64>) -> NetworkRows {
+    let rows = grid()
+        .into_iter()
+        .map(|g| {
+            let mut values = [None; OBSERVABLES.len()];
+            for (c, name) in OBSERVABLES.iter().enumerate() {
+                values[c] = f(g, name);
+            }
+            ObsRow {
+                gamma: g,
+                converged: true,
+                values,
+            }
+        })
+        .collect();
+    NetworkRows { seed, rows }
+}
+
+/// The mean rows (these readings read the networks; the means only need to exist).
+fn mean_rows() -> Vec<SeriesRow> {
+    grid()
+        .into_iter()
+        .map(|g| SeriesRow {
+            gamma: g,
+            n: 1,
+            n_runs: 1,
+            mean: [Some(0.0); OBSERVABLES.len()],
+            std: [None; OBSERVABLES.len()],
+            count: [1; OBSERVABLES.len()],
+        })
+        .collect()
+}
+
+/// A deterministic zero-mean scatter of unit spread over n networks.
+fn scatter(i: usize) -> f64 {
+    [1.0, -1.0, 0.5, -0.5, 1.5, -1.5, 0.0, 0.0][i % 8]
+}
+
+/// -sigma_N/sigma_S rising linearly in ln gamma through NNS_LEVEL at `onset`, exactly.
+fn ratio_network(seed: u64, onset: f64) -> NetworkRows {
+    network(seed, move |g, name| {
+        (name == "neg_ratio").then(|| NNS_LEVEL * (1.0 + (g / onset).ln() / 5.0))
+    })
+}
+
+/// Claim 10's trend reading on four densities, n networks each, with per-network onsets
+/// exp(a + slope ln(L/l_c) + sd x scatter), and `shift` added to the ln onset of L/l_c 15.
+fn claim10_on(slope: f64, sd: f64, n: usize, shift: f64) -> Claim {
+    let densities = [11.0, 13.0, 15.0, 20.0];
+    let metas: Vec<SeriesMeta> = densities.iter().map(|&d| meta(d, 1e-5, n, true)).collect();
+    let rows = mean_rows();
+    let nets: Vec<Vec<NetworkRows>> = densities
+        .iter()
+        .map(|&d| {
+            (0..n)
+                .map(|i| {
+                    let extra = if d == 15.0 { shift } else { 0.0 };
+                    // Centred on an onset of 1e-3 at L/l_c = 14, inside the grid's 1e-5 to 0.1.
+                    let ln_onset =
+                        f64::ln(1e-3) + slope * f64::ln(d / 14.0) + sd * scatter(i) + extra;
+                    ratio_network(i as u64 + 1, ln_onset.exp())
+                })
+                .collect()
+        })
+        .collect();
+    let all: Vec<Series> = metas
+        .iter()
+        .zip(&nets)
+        .map(|(m, n)| Series {
+            source: Source::RatioDensity,
+            key: "k",
+            meta: m,
+            rows: &rows,
+            networks: n,
+        })
+        .collect();
+    claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED))
+}
+
+#[test]
+fn claim10_trend_passes_fails_or_is_unresolved_as_built() {
+    let rising = claim10_on(1.3, 0.1, 8, 0.0);
+    assert_eq!(rising.verdict, Verdict::Pass, "{}", rising.measured);
+    assert!(rising.measured.contains("going the wrong way: none"));
+    assert!(rising.reading.starts_with("revised on 2026-12-21"));
+    let falling = claim10_on(-1.3, 0.1, 8, 0.0);
+    assert_eq!(falling.verdict, Verdict::Fail, "{}", falling.measured);
+    assert!(
+        !falling.measured.contains("first strain"),
+        "{}",
+        falling.measured
+    );
+    let flat = claim10_on(0.0, 0.4, 8, 0.0);
+    assert_eq!(flat.verdict, Verdict::NotResolved, "{}", flat.measured);
+}
+
+#[test]
+fn claim10_names_the_pair_that_goes_the_wrong_way() {
+    // L/l_c = 15 half a unit of ln gamma early: 13 -> 15 goes the wrong way, beyond Welch's
+    // critical value at this spread, while the trend over four densities still rises.
+    let c = claim10_on(1.3, 0.05, 8, -0.4);
+    assert!(
+        c.measured.contains("going the wrong way: 1"),
+        "{}",
+        c.measured
+    );
+    assert!(c.measured.contains("13 -> 15: -0.2"), "{}", c.measured);
+    assert!(c.measured.contains("opposite"), "{}", c.measured);
+}
+
+#[test]
+fn claim10_fits_that_disagree_are_not_resolved() {
+    // Two networks per density at a large spread: the unweighted fit over 8 networks has
+    // 6 degrees of freedom, the weighted one over the 4 means 2 (critical about 4.5), so a
+    // moderate trend passes the first and not the second.
+    let c = claim10_on(1.0, 0.15, 2, 0.0);
+    assert!(c.measured.contains("(pass)"), "{}", c.measured);
+    assert!(c.measured.contains("(not resolved)"), "{}", c.measured);
+    assert_eq!(c.verdict, Verdict::NotResolved);
+}
+
+#[test]
+fn claim10_needs_three_densities() {
+    let metas = [meta(11.0, 1e-5, 2, true), meta(13.0, 1e-5, 2, true)];
+    let rows = mean_rows();
+    let nets = vec![ratio_network(1, 1e-3), ratio_network(2, 2e-3)];
+    let all: Vec<Series> = metas
+        .iter()
+        .map(|m| Series {
+            source: Source::RatioDensity,
+            key: "k",
+            meta: m,
+            rows: &rows,
+            networks: &nets,
+        })
+        .collect();
+    let c = claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED));
+    assert_eq!(c.verdict, Verdict::NotTested);
+}
+
+/// A network of a +/- gamma pair whose B, K and sigma_N/gamma^2 leave their small-strain
+/// laws by ONSET_CHANGE exactly at `gb`, `gk` and `gn` (each departure linear in gamma).
+fn response_network(seed: u64, gb: f64, gk: f64, gn: f64) -> NetworkRows {
+    let g0 = 0.3;
+    network(seed, move |g, name| match name {
+        "b" => Some(1.0 - ONSET_CHANGE * g / gb),
+        "g" => Some(g0),
+        "k" => Some(g0 * (1.0 + ONSET_CHANGE * g / gk)),
+        "sigma_n" => Some(-0.2 * g * g * (1.0 + ONSET_CHANGE * (g - 1e-5) / gn)),
+        _ => None,
+    })
+}
+
+/// Claim 8's onset-law reading at one kappa: n networks whose B onset is `sep` decades
+/// (plus `sd` x scatter) from the earlier of K's and sigma_N's.
+fn claim8_on(sep: f64, sd: f64, n: usize, pair: bool) -> Claim {
+    let m = meta(15.0, 1e-5, n, pair);
+    let rows = mean_rows();
+    let nets: Vec<NetworkRows> = (0..n)
+        .map(|i| {
+            let gk = 1e-3;
+            let gn = 3e-3;
+            let gb = gk * 10f64.powf(sep + sd * scatter(i));
+            response_network(i as u64 + 1, gb, gk, gn)
+        })
+        .collect();
+    let all = [Series {
+        source: Source::Response,
+        key: "k",
+        meta: &m,
+        rows: &rows,
+        networks: &nets,
+    }];
+    claim8_onset_law(&Data::new(&all, Thresholds::REGISTERED))
+}
+
+#[test]
+fn claim8_onsets_coincide_or_not_as_built() {
+    let near = claim8_on(-0.2, 0.05, 8, true);
+    assert_eq!(near.verdict, Verdict::Pass, "{}", near.measured);
+    assert!(
+        near.measured.contains("separation -0.20"),
+        "{}",
+        near.measured
+    );
+    assert!(near.measured.contains("K first in 8"), "{}", near.measured);
+    let far = claim8_on(-1.5, 0.05, 8, true);
+    assert_eq!(far.verdict, Verdict::Fail, "{}", far.measured);
+    // At the bound, with a spread: neither inside nor outside beyond Student's value.
+    let edge = claim8_on(-0.45, 0.3, 4, true);
+    assert_eq!(edge.verdict, Verdict::NotResolved, "{}", edge.measured);
+}
+
+#[test]
+fn claim8_reads_sigma_n_only_from_a_symmetrized_pair() {
+    let single = claim8_on(-0.2, 0.05, 8, false);
+    assert_eq!(single.verdict, Verdict::NotTested, "{}", single.measured);
+}

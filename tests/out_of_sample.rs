@@ -1,0 +1,126 @@
+//! The out-of-sample scene on a tiny profile: every reading of claims 8 and 10 judged on
+//! networks no other scene runs, its table and per-network file published, and a seed set
+//! that overlaps the judged one refused naming the key.
+
+#[macro_use]
+mod common;
+
+use mikado::pipeline::config::PipelineFile;
+use mikado::verify::{read_claims, Verdict};
+use std::path::Path;
+
+const SECTION: &str = r#"
+[profiles.tiny.figures.out_of_sample]
+declared = "2026-12-21"
+seeds = [11, 12, 13]
+kappa = 1e-5
+densities = [8.0, 10.0, 12.0]
+gamma_max = 0.1
+response_density = 10.0
+response_kappas = [{ kappa = 1e-3, gamma_max = 0.1 }]
+response_seeds = 3
+"#;
+
+fn profile() -> String {
+    format!("{}{SECTION}", tiny_profile!())
+}
+
+fn refused(text: &str) -> String {
+    match PipelineFile::parse(text, Path::new("pipeline.toml")) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
+    let dir = std::env::temp_dir().join(format!("mikado-oos-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, profile()).unwrap();
+    let out = dir.join("figures");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(["run", "--profile", "tiny", "-q", "-j", "2", "--config"])
+        .arg(&config)
+        .arg("--cache")
+        .arg(dir.join("cache"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let claims = read_claims(&out.join("out_of_sample.csv")).unwrap();
+    // Claims 8 and 10, each registered, revised on 2026-12-18 and on 2026-12-21.
+    let ids: Vec<(u32, &str)> = claims
+        .iter()
+        .map(|c| (c.id, c.reading.split(':').next().unwrap()))
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            (8, "registered"),
+            (8, "revised on 2026-12-18"),
+            (8, "revised on 2026-12-21"),
+            (10, "registered"),
+            (10, "revised on 2026-12-18"),
+            (10, "revised on 2026-12-21"),
+        ]
+    );
+    // Three densities at kappa = 1e-5 and the response density at two kappa: claim 10 has
+    // its densities, claim 8 its kappa (each row judged, never passed without its data).
+    for c in &claims {
+        assert_ne!(c.verdict, Verdict::NotTested, "{c:?}");
+        assert_eq!(c.sources, "out_of_sample_networks.csv");
+    }
+    let c8 = &claims[2];
+    assert!(
+        c8.measured.contains("kappa 1e-3") && c8.measured.contains("kappa 1e-5"),
+        "{}",
+        c8.measured
+    );
+    let md = std::fs::read_to_string(out.join("out_of_sample.md")).unwrap();
+    assert!(
+        md.contains("seeds 11 to 13") && md.contains("2026-12-21"),
+        "{md}"
+    );
+    // The per-network file holds each network's own steps: 3 seeds x 3 densities at
+    // kappa = 1e-5 and 3 at 1e-3, each sheared both ways.
+    let nets = std::fs::read_to_string(out.join("out_of_sample_networks.csv")).unwrap();
+    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
+    let seed = header.iter().position(|h| *h == "seed").unwrap();
+    let mut seeds: Vec<&str> = nets
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(seed).unwrap())
+        .collect();
+    seeds.sort();
+    seeds.dedup();
+    assert_eq!(seeds, ["11", "12", "13"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_out_of_sample_set_must_be_out_of_sample() {
+    // The profile's seeds are 1 and 2.
+    let e = refused(&profile().replace("seeds = [11, 12, 13]", "seeds = [2, 12, 13]"));
+    assert!(
+        e.contains("profiles.tiny.figures.out_of_sample.seeds") && e.contains("[2] in both"),
+        "{e}"
+    );
+    let e = refused(&profile().replace("seeds = [11, 12, 13]", "seeds = [11, 12, 12]"));
+    assert!(
+        e.contains("out_of_sample.seeds") && e.contains("distinct"),
+        "{e}"
+    );
+    let e = refused(&profile().replace("response_density = 10.0", "response_density = 9.0"));
+    assert!(e.contains("out_of_sample.response_density"), "{e}");
+    let e = refused(&profile().replace("response_seeds = 3", "response_seeds = 4"));
+    assert!(e.contains("out_of_sample.response_seeds"), "{e}");
+    let e = refused(&profile().replace("{ kappa = 1e-3,", "{ kappa = 1e-5,"));
+    assert!(e.contains("out_of_sample.response_kappas[0].kappa"), "{e}");
+}
