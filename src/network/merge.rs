@@ -17,7 +17,7 @@
 //! Placing merged nodes at the mean of their crossings instead (the first version) left kinks
 //! of 0.6 rad next to segments of 3e-5 that raised the measured affine modulus of a W = 3
 //! network by 2,500 kappa; on the paper's networks (W = 7, L = 2, L/l_c = 7 to 40, 8 seeds)
-//! it now stays within 0.4% of its stretch part up to kappa = 0.1 (README, "Merged
+//! it now stays within 0.4% of its stretch part up to kappa = 0.1 (docs/network.md, "Merged
 //! crosslinks").
 
 use super::rod::Rod;
