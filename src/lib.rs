@@ -1,11 +1,11 @@
 //! mikado: 2D crosslinked stiff-filament (Mikado) networks under simple shear, after
 //! Conti & MacKintosh, PRL 2009.
 //!
-//! Stages, bottom to top (dependencies point one way):
-//! `geom` -> `network` (generate, prune, refine, CSV) -> `energy` (paper Eqs. 1-2) ->
-//! `minimize` (CG, FIRE, L-BFGS, Newton) -> `shear` (strain schedule) -> `observe`
-//! (stresses, moduli, B) -> `collapse` -> `plot` (SVG) and `verify` (the paper's claims).
-//! `hash` holds content hashes and atomic writes, `choice` the named values of settings.
+//! Layers, bottom to top: `geom`, `hash`, `choice`, `minimize`, `network`, `energy`,
+//! `shear`, `bench`, `collapse`, `plot`, `verify`, `scene`, `pipeline` (no module imports
+//! one after it; `tests/layers.rs` checks it, and that this list is ARCHITECTURE.md's).
+//! The pipeline's stages: generate (`network`) -> shear (`energy`, `minimize`, `shear`) ->
+//! observe and collapse (`collapse`) -> plot (`plot`, `scene`) -> verify (`verify`).
 //! See ARCHITECTURE.md for the map and its invariants.
 
 pub mod bench;

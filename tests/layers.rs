@@ -1,21 +1,32 @@
-//! The library's modules form layers: ARCHITECTURE.md lists them bottom to top, and no
-//! module imports one listed above it; no two sibling files import each other. Read from the
-//! `crate::` and `super::` paths of the sources (test code excluded).
+//! The library's modules form layers: ARCHITECTURE.md lists them bottom to top (and lib.rs
+//! gives the same list), no module imports one listed above it, and no two sibling files
+//! import each other. Read from the `crate::` and `super::` paths of every source file,
+//! whole: test modules and test files included (a test module may import what its parent
+//! may), comments and string literals left out. A parent and its child may use each other
+//! (the parent's types are the folder's vocabulary, its re-exports the children's); such
+//! circles are counted, and the count ARCHITECTURE.md declares is a bound. The checks are
+//! functions of a source tree, and the last tests prove they can fail: an upward import
+//! injected into a copy of `src/`, at the top of a file or after its test module.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
 const LAYERS_LINE: &str = "Layers, bottom to top:";
+const CIRCLES_LINE: &str = "Parent/child circles:";
 
-/// The layer list of ARCHITECTURE.md: the backticked names on its `Layers` line.
-fn layers() -> Vec<String> {
-    let text = std::fs::read_to_string("ARCHITECTURE.md").unwrap();
-    let line = text
+/// The backticked names after `marker` in `text`, to the first parenthesis (the list may
+/// run over several lines, of a doc comment too).
+fn listed_after(text: &str, marker: &str, file: &str) -> Vec<String> {
+    let joined: String = text
         .lines()
-        .find(|l| l.starts_with(LAYERS_LINE))
-        .unwrap_or_else(|| panic!("ARCHITECTURE.md has no line starting {LAYERS_LINE:?}"));
-    // The list ends at the first parenthesis.
-    let list = &line[..line.find(" (").unwrap_or(line.len())];
+        .map(|l| l.trim_start_matches("//!").trim())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let start = joined
+        .find(marker)
+        .unwrap_or_else(|| panic!("{file} has no {marker:?}"));
+    let list = &joined[start..];
+    let list = &list[..list.find(" (").unwrap_or(list.len())];
     list.split('`')
         .skip(1)
         .step_by(2)
@@ -23,9 +34,19 @@ fn layers() -> Vec<String> {
         .collect()
 }
 
+/// The layer list of ARCHITECTURE.md.
+fn layers() -> Vec<String> {
+    let text = std::fs::read_to_string("ARCHITECTURE.md").unwrap();
+    listed_after(&text, LAYERS_LINE, "ARCHITECTURE.md")
+}
+
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for e in std::fs::read_dir(dir).unwrap() {
-        let p = e.unwrap().path();
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
         if p.is_dir() {
             rust_files(&p, out);
         } else if p.extension().is_some_and(|x| x == "rs") {
@@ -34,9 +55,11 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// A file's module path: src/network/generate.rs -> ["network", "generate"], mod.rs -> its folder.
-fn module_of(p: &Path) -> Vec<String> {
-    let rel = p.strip_prefix("src").unwrap();
+/// A file's module path under `root`: network/generate.rs -> ["network", "generate"],
+/// mod.rs -> its folder; a test file `X_tests.rs` beside `X.rs` is the test module of X
+/// (X declares it by `#[path]`): ["network", "generate", "tests"].
+fn module_of(root: &Path, p: &Path) -> Vec<String> {
+    let rel = p.strip_prefix(root).unwrap();
     let mut parts: Vec<String> = rel
         .iter()
         .map(|c| c.to_string_lossy().trim_end_matches(".rs").to_string())
@@ -44,24 +67,103 @@ fn module_of(p: &Path) -> Vec<String> {
     if parts.last().is_some_and(|l| l == "mod" || l == "lib") {
         parts.pop();
     }
+    if let Some(owner) = parts.last().and_then(|l| l.strip_suffix("_tests")) {
+        if p.with_file_name(format!("{owner}.rs")).exists() {
+            let owner = owner.to_string();
+            parts.pop();
+            parts.push(owner);
+            parts.push("tests".into());
+        }
+    }
     parts
 }
 
-/// The source without its test code (files of tests, everything from `#[cfg(test)]` on)
-/// and without comment lines.
-fn library_code(p: &Path) -> Option<String> {
-    let name = p.file_name()?.to_string_lossy();
-    if name.ends_with("tests.rs") {
-        return None;
+/// The source with comments and the contents of string and character literals blanked
+/// (doc links and messages name modules too, and are not imports).
+fn code_only(text: &str) -> String {
+    let b = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if c == b'/' && b.get(i + 1) == Some(&b'/') {
+            while i < b.len() && b[i] != b'\n' {
+                i += 1;
+            }
+        } else if c == b'/' && b.get(i + 1) == Some(&b'*') {
+            let mut depth = 0;
+            while i < b.len() {
+                if b[i] == b'/' && b.get(i + 1) == Some(&b'*') {
+                    depth += 1;
+                    i += 2;
+                } else if b[i] == b'*' && b.get(i + 1) == Some(&b'/') {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+            out.push(' ');
+        } else if c == b'r' && matches!(b.get(i + 1), Some(b'#') | Some(b'"')) {
+            // A raw string r#"..."#: skip to the quote and as many hashes.
+            let mut j = i + 1;
+            while b.get(j) == Some(&b'#') {
+                j += 1;
+            }
+            if b.get(j) != Some(&b'"') {
+                out.push('r');
+                i += 1;
+                continue;
+            }
+            let hashes = j - i - 1;
+            let close: Vec<u8> = std::iter::once(b'"')
+                .chain(std::iter::repeat_n(b'#', hashes))
+                .collect();
+            let start = j + 1;
+            let end = b[start..]
+                .windows(close.len())
+                .position(|w| w == close.as_slice())
+                .map_or(b.len(), |k| start + k + close.len());
+            out.push_str("\"\"");
+            i = end;
+        } else if c == b'"' {
+            i += 1;
+            while i < b.len() && b[i] != b'"' {
+                i += if b[i] == b'\\' { 2 } else { 1 };
+            }
+            i += 1;
+            out.push_str("\"\"");
+        } else if c == b'\'' {
+            // A character literal ('x', '\n', '\''), else a lifetime.
+            let lit = if b.get(i + 1) == Some(&b'\\') {
+                b[i + 2..]
+                    .iter()
+                    .position(|&x| x == b'\'')
+                    .map(|k| i + 2 + k + 1)
+            } else {
+                let ch_len = text[i + 1..].chars().next().map_or(1, char::len_utf8);
+                (b.get(i + 1 + ch_len) == Some(&b'\'')).then_some(i + 2 + ch_len)
+            };
+            match lit {
+                Some(end) => {
+                    out.push_str("' '");
+                    i = end;
+                }
+                None => {
+                    out.push('\'');
+                    i += 1;
+                }
+            }
+        } else {
+            let ch = text[i..].chars().next().unwrap();
+            out.push(ch);
+            i += ch.len_utf8();
+        }
     }
-    let text = std::fs::read_to_string(p).ok()?;
-    let code = match text.find("#[cfg(test)]") {
-        Some(i) => &text[..i],
-        None => &text,
-    };
-    // Comments (doc links name modules too) are not imports.
-    let lines = code.lines().filter(|l| !l.trim_start().starts_with("//"));
-    Some(lines.collect::<Vec<_>>().join("\n"))
+    out
 }
 
 /// The paths a file names: `crate::a::b` and `super::x` (resolved against its module).
@@ -106,93 +208,171 @@ fn named_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
     out
 }
 
-#[test]
-fn no_module_imports_one_above_it_in_the_architecture_list() {
-    let layers = layers();
-    assert!(layers.len() >= 8, "layers: {layers:?}");
+/// One source file: its module and the paths it names.
+struct Source {
+    file: PathBuf,
+    module: Vec<String>,
+    paths: Vec<Vec<String>>,
+    /// The code, comments and literals blanked.
+    code: String,
+}
+
+/// Whether `code` names `name::` as a path of its own (not the tail of another path).
+fn names_child(code: &str, name: &str) -> bool {
+    let pat = format!("{name}::");
+    code.match_indices(&pat).any(|(i, _)| {
+        let before = code[..i].chars().last();
+        !before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':')
+    })
+}
+
+fn sources(root: &Path) -> Vec<Source> {
+    let mut files = Vec::new();
+    rust_files(root, &mut files);
+    files
+        .into_iter()
+        .map(|f| {
+            let module = module_of(root, &f);
+            let code = code_only(&std::fs::read_to_string(&f).unwrap());
+            let paths = named_paths(&code, &module);
+            Source {
+                file: f,
+                module,
+                paths,
+                code,
+            }
+        })
+        .collect()
+}
+
+/// Every import of a module listed above the importing one, and the layers that are no
+/// module of `root`.
+fn upward_imports(root: &Path, layers: &[String]) -> (Vec<String>, Vec<String>) {
     let rank: BTreeMap<&str, usize> = layers
         .iter()
         .enumerate()
         .map(|(i, l)| (l.as_str(), i))
         .collect();
-    let mut files = Vec::new();
-    rust_files(Path::new("src"), &mut files);
     let mut listed = BTreeSet::new();
     let mut wrong = Vec::new();
-    for f in &files {
-        let module = module_of(f);
-        let Some(top) = module.first() else { continue };
+    for s in sources(root) {
+        let Some(top) = s.module.first() else {
+            continue;
+        };
         let Some(&own) = rank.get(top.as_str()) else {
             // The binary (main.rs, cli/) sits above the library.
             assert!(
                 top == "main" || top == "cli",
                 "{} is in no layer",
-                f.display()
+                s.file.display()
             );
             continue;
         };
         listed.insert(top.clone());
-        let Some(code) = library_code(f) else {
-            continue;
-        };
-        for path in named_paths(&code, &module) {
+        for path in &s.paths {
             let Some(target) = path.first() else { continue };
             if let Some(&r) = rank.get(target.as_str()) {
                 if r > own {
-                    wrong.push(format!("{} uses {}", f.display(), path.join("::")));
+                    wrong.push(format!("{} uses {}", s.file.display(), path.join("::")));
                 }
             }
         }
     }
-    assert!(
-        wrong.is_empty(),
-        "imports against the layers:\n{}",
-        wrong.join("\n")
-    );
-    // Every layer listed is a module, so the list cannot drift from the tree.
-    for l in &layers {
-        assert!(
-            listed.contains(l),
-            "ARCHITECTURE.md lists `{l}`, no such module"
-        );
-    }
+    let missing = layers
+        .iter()
+        .filter(|l| !listed.contains(*l))
+        .cloned()
+        .collect();
+    (wrong, missing)
 }
 
-#[test]
-fn no_two_sibling_files_import_each_other() {
-    let mut files = Vec::new();
-    rust_files(Path::new("src"), &mut files);
-    let modules: BTreeSet<Vec<String>> = files.iter().map(|f| module_of(f)).collect();
+/// Pairs of files that import each other: (siblings, parent and child).
+fn circles(root: &Path) -> (Vec<String>, Vec<String>) {
+    let all = sources(root);
+    let modules: BTreeSet<Vec<String>> = all.iter().map(|s| s.module.clone()).collect();
     let mut edges: BTreeSet<(Vec<String>, Vec<String>)> = BTreeSet::new();
-    for f in &files {
-        let module = module_of(f);
-        let Some(code) = library_code(f) else {
-            continue;
-        };
-        for path in named_paths(&code, &module) {
+    for s in &all {
+        for path in &s.paths {
             // The longest prefix that is a file of its own.
             let target = (1..=path.len())
                 .rev()
                 .map(|n| path[..n].to_vec())
                 .find(|p| modules.contains(p));
             if let Some(t) = target {
-                if t != module {
-                    edges.insert((module.clone(), t));
+                if t != s.module {
+                    edges.insert((s.module.clone(), t));
                 }
+            }
+        }
+        // A parent names its children by their own names (`use data::*`, `claims::x`).
+        for m in &modules {
+            let child = m.len() == s.module.len() + 1 && m.starts_with(&s.module);
+            if child && names_child(&s.code, m.last().unwrap()) {
+                edges.insert((s.module.clone(), m.clone()));
             }
         }
     }
     let parent = |a: &Vec<String>, b: &Vec<String>| b.len() > a.len() && b.starts_with(a);
-    let cycles: Vec<String> = edges
-        .iter()
-        .filter(|(a, b)| a < b && edges.contains(&(b.clone(), a.clone())))
-        .filter(|(a, b)| !parent(a, b) && !parent(b, a))
-        .map(|(a, b)| format!("{} <-> {}", a.join("::"), b.join("::")))
-        .collect();
+    let (mut siblings, mut family) = (Vec::new(), Vec::new());
+    for (a, b) in &edges {
+        if a < b && edges.contains(&(b.clone(), a.clone())) {
+            let pair = format!("{} <-> {}", a.join("::"), b.join("::"));
+            if parent(a, b) || parent(b, a) {
+                family.push(pair);
+            } else {
+                siblings.push(pair);
+            }
+        }
+    }
+    (siblings, family)
+}
+
+#[test]
+fn no_module_imports_one_above_it_in_the_architecture_list() {
+    let layers = layers();
+    assert!(layers.len() >= 8, "layers: {layers:?}");
+    let (wrong, missing) = upward_imports(Path::new("src"), &layers);
     assert!(
-        cycles.is_empty(),
+        wrong.is_empty(),
+        "imports against the layers:\n{}",
+        wrong.join("\n")
+    );
+    // Every layer listed is a module, so the list cannot drift from the tree.
+    assert!(
+        missing.is_empty(),
+        "ARCHITECTURE.md lists {missing:?}: no such module"
+    );
+}
+
+#[test]
+fn lib_rs_gives_the_layers_of_architecture_md() {
+    let lib = std::fs::read_to_string("src/lib.rs").unwrap();
+    assert_eq!(listed_after(&lib, LAYERS_LINE, "src/lib.rs"), layers());
+}
+
+#[test]
+fn no_two_sibling_files_import_each_other_and_parent_child_circles_are_bounded() {
+    let (siblings, family) = circles(Path::new("src"));
+    assert!(
+        siblings.is_empty(),
         "files that import each other:\n{}",
-        cycles.join("\n")
+        siblings.join("\n")
+    );
+    let text = std::fs::read_to_string("ARCHITECTURE.md").unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(CIRCLES_LINE))
+        .expect("ARCHITECTURE.md declares its parent/child circles");
+    let declared: usize = line[CIRCLES_LINE.len()..]
+        .split_whitespace()
+        .next()
+        .and_then(|n| n.parse().ok())
+        .expect("a count after the marker");
+    assert!(
+        family.len() <= declared,
+        "{} parent/child circles, ARCHITECTURE.md declares at most {declared}:\n{}",
+        family.len(),
+        family.join("\n")
     );
 }
 
@@ -200,17 +380,15 @@ fn no_two_sibling_files_import_each_other() {
 fn the_library_knows_nothing_of_the_command_line() {
     // clap and anyhow live in the binary (main.rs, cli/) only; the library's errors are
     // typed.
+    let mut found = Vec::new();
     let mut files = Vec::new();
     rust_files(Path::new("src"), &mut files);
-    let mut found = Vec::new();
     for f in &files {
-        let top = module_of(f);
+        let top = module_of(Path::new("src"), f);
         if top.first().is_some_and(|t| t == "main" || t == "cli") {
             continue;
         }
-        let Some(code) = library_code(f) else {
-            continue;
-        };
+        let code = code_only(&std::fs::read_to_string(f).unwrap());
         for word in ["clap::", "anyhow"] {
             if code.contains(word) {
                 found.push(format!("{} uses {word}", f.display()));
@@ -218,4 +396,76 @@ fn the_library_knows_nothing_of_the_command_line() {
         }
     }
     assert!(found.is_empty(), "{}", found.join("\n"));
+}
+
+/// A copy of `src/` in a scratch directory, with `edit` applied to one file.
+fn tree_with(name: &str, file: &str, edit: impl Fn(&str) -> String) -> PathBuf {
+    let root = std::env::temp_dir().join(format!("mikado-layers-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let mut files = Vec::new();
+    rust_files(Path::new("src"), &mut files);
+    for f in files {
+        let to = root.join(f.strip_prefix("src").unwrap());
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        let text = std::fs::read_to_string(&f).unwrap();
+        let text = if f == Path::new("src").join(file) {
+            edit(&text)
+        } else {
+            text
+        };
+        std::fs::write(&to, text).unwrap();
+    }
+    root
+}
+
+#[test]
+fn an_upward_import_anywhere_in_a_lower_file_fails_the_check() {
+    let layers = layers();
+    // At the top of the lowest layer.
+    let top = tree_with("top", "geom.rs", |t| {
+        format!("use crate::pipeline::plan::Plan;\n{t}")
+    });
+    // After the test module of a file whose test module comes before its last items.
+    let late = tree_with("late", "network/generate.rs", |t| {
+        format!("{t}\nfn late() {{ let _ = crate::scene::names(); }}\n")
+    });
+    // Inside a test file.
+    let test = tree_with("test", "network/generate_tests.rs", |t| {
+        format!("{t}\nuse crate::verify::Verdict;\n")
+    });
+    for (root, file, path) in [
+        (&top, "geom.rs", "pipeline::plan::Plan"),
+        (&late, "generate.rs", "scene::names"),
+        (&test, "generate_tests.rs", "verify::Verdict"),
+    ] {
+        let (wrong, _) = upward_imports(root, &layers);
+        let _ = std::fs::remove_dir_all(root);
+        let expected = format!("{file} uses {path}");
+        assert!(
+            wrong.iter().any(|w| w.ends_with(&expected)),
+            "{expected} not found: {wrong:?}"
+        );
+    }
+    // A comment or a string naming a higher module is no import.
+    let quiet = tree_with("quiet", "geom.rs", |t| {
+        format!("// crate::pipeline::plan\nconst _S: &str = \"crate::pipeline\";\n{t}")
+    });
+    assert!(upward_imports(&quiet, &layers).0.is_empty());
+    let _ = std::fs::remove_dir_all(&quiet);
+}
+
+#[test]
+fn two_siblings_importing_each_other_fail_the_check() {
+    // verify::claims::revised imports verify::claims::onset; make onset import revised.
+    let root = tree_with("siblings", "verify/claims/onset.rs", |t| {
+        format!("{t}\nuse super::revised::weighted_slope;\n")
+    });
+    let (siblings, _) = circles(&root);
+    let _ = std::fs::remove_dir_all(&root);
+    assert!(
+        siblings
+            .iter()
+            .any(|c| c == "verify::claims::onset <-> verify::claims::revised"),
+        "{siblings:?}"
+    );
 }

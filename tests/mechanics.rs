@@ -593,3 +593,48 @@ fn the_automatic_ordering_keeps_the_sparser_factor_of_amd_and_nested_dissection(
     // 0.85 at W = 7, L = 2, L/l_c = 40).
     assert!(picked_nd);
 }
+
+#[test]
+fn merged_crosslinks_leave_the_affine_modulus_independent_of_kappa() {
+    // (A test of the generator that needs the energy: here, above both layers.)
+    // The affine shear stretches filaments (mu) and bends only the kinks that merges leave
+    // (kappa), so d2E/dgamma2 of the affine shear at kappa = 0.1 against its stretch part
+    // measures the kinks. Before merges were placed by their cost and double bonds merged,
+    // single near-triple points raised it by factors up to 90 on W = 3 networks and by 4-13%
+    // at kappa = 0.1 on these (the paper profile's size).
+    use mikado::network::generate::{generate, GenerateParams};
+    use mikado::shear::observe::{g_affine_measured, g_affine_stretch};
+    let mut merged_networks = 0;
+    for (density, seed) in [(20.0, 1), (30.0, 3), (40.0, 2), (40.0, 3)] {
+        let p = GenerateParams {
+            width: 7.0,
+            length: 2.0,
+            density,
+            seed,
+            midpoints: 1,
+            merge_tolerance: GenerateParams::default_merge_tolerance(2.0),
+        };
+        let (net, r) = generate(&p).unwrap();
+        merged_networks += usize::from(r.merges > 0);
+        // A merged node projected past a neighbour would fold its filament back (a rest angle
+        // near pi, where the bend angle's branch cut lies); measured: at most 0.90 rad on the
+        // 80 networks W = 7, L = 2, L/l_c 7 to 60, seeds 1 to 8.
+        let kink = net
+            .bends
+            .iter()
+            .map(|b| b.rest_angle.abs())
+            .fold(0.0, f64::max);
+        assert!(
+            kink < 0.5 * std::f64::consts::PI,
+            "seed {seed}: a rest angle of {kink}"
+        );
+        let stretch = g_affine_stretch(&NetworkEnergy::new(&net, 1.0, 1e-7));
+        let stiff = g_affine_measured(&NetworkEnergy::new(&net, 1.0, 0.1));
+        assert!(
+            stiff / stretch - 1.0 < 0.01,
+            "seed {seed} ({} merges): affine modulus {stiff} at kappa = 0.1, stretch part {stretch}",
+            r.merges
+        );
+    }
+    assert!(merged_networks >= 4, "the test needs merged crosslinks");
+}
