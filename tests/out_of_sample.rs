@@ -124,3 +124,25 @@ fn an_out_of_sample_set_must_be_out_of_sample() {
     let e = refused(&profile().replace("{ kappa = 1e-3,", "{ kappa = 1e-5,"));
     assert!(e.contains("out_of_sample.response_kappas[0].kappa"), "{e}");
 }
+
+#[test]
+fn a_finite_size_scale_must_come_from_networks_that_are_not_judged() {
+    let verify = |seeds: &str| {
+        format!(
+            "{}\n[profiles.tiny.figures.fig2]\ndensity = 8.0\nkappas = [1e-3]\n\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nscale_seeds = {seeds}\n",
+            tiny_profile!()
+        )
+    };
+    assert!(PipelineFile::parse(&verify("[5, 6, 7]"), Path::new("p.toml")).is_ok());
+    // The profile's seeds are 1 and 2: the scale would be measured on judged networks.
+    let e = refused(&verify("[2, 6, 7]"));
+    assert!(
+        e.contains("profiles.tiny.verify.scale_seeds") && e.contains("[2] in both"),
+        "{e}"
+    );
+    let e = refused(&verify("[5, 6]"));
+    assert!(
+        e.contains("verify.scale_seeds") && e.contains("at least 3"),
+        "{e}"
+    );
+}

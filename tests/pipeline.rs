@@ -328,11 +328,12 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
     // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper), each with
     // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them
-    // (8 and 10 twice: 2026-12-18 and 2026-12-21), on the paper's model (m = 1) and again at
-    // m = 2, each row followed by its m = 2 one.
+    // (8 and 10 twice: 2026-12-18 and 2026-12-21), and of claims 1 and 11 with the
+    // finite-size scale from seeds that are not judged (not tested here: no scale seeds), on
+    // the paper's model (m = 1) and again at m = 2, each row followed by its m = 2 one.
     let at = |m: u32| claims.iter().filter(move |c| c.midpoints == m);
     let registered = at(1).filter(|c| c.reading == "registered").count();
-    assert_eq!((registered, at(1).count(), at(2).count()), (12, 18, 18));
+    assert_eq!((registered, at(1).count(), at(2).count()), (12, 20, 20));
     for pair in claims.chunks(2) {
         assert_eq!(
             (pair[0].id, pair[0].midpoints, pair[1].midpoints),
@@ -364,7 +365,13 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
     }
     // The mirrored runs judge claims 5 and 11, with their data beside the table (the
     // paper's model's).
-    assert!(of(11).all(|c| c.verdict != mikado::verify::Verdict::NotTested));
+    assert!(of(11)
+        .filter(|c| c.reading == "registered")
+        .all(|c| c.verdict != mikado::verify::Verdict::NotTested));
+    // Without scale seeds, the finite-size scale from unjudged networks is not measured.
+    assert!(of(11)
+        .filter(|c| c.reading != "registered")
+        .all(|c| c.verdict == mikado::verify::Verdict::NotTested));
     let mirror = std::fs::read_to_string(out.join("mirror.csv")).unwrap();
     assert_eq!(mirror.lines().count(), 1 + 2 * 5, "{mirror}");
     let md = std::fs::read_to_string(out.join("claims.md")).unwrap();

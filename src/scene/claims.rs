@@ -25,6 +25,11 @@ pub struct VerifySection {
     /// odd part of sigma_N (the finite-size scale of claims 1 and 11); none: an estimate.
     #[serde(default)]
     pub spread_seeds: Vec<u64>,
+    /// Seeds of the same small-strain pairs, disjoint from the profile's seeds: the
+    /// finite-size scale measured on networks that are not judged (claims 1 and 11, the
+    /// readings of 2026-12-21).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub scale_seeds: Vec<u64>,
     /// Judge every claim again on networks of this many midpoints per inter-crosslink
     /// segment, where the judged quantities have converged (Fig. 9 says where): the same
     /// networks, the same points, a finer model. None: the profile's model alone.
@@ -43,6 +48,28 @@ impl VerifySection {
                 format!("{at}.spread_seeds"),
                 "distinct seeds (a repeated seed is the same network counted twice)",
                 &self.spread_seeds,
+            ));
+        }
+        if has_repeats(&self.scale_seeds)
+            || (!self.scale_seeds.is_empty() && self.scale_seeds.len() < 3)
+        {
+            return Err(refuse(
+                format!("{at}.scale_seeds"),
+                "at least 3 distinct seeds, or none",
+                &self.scale_seeds,
+            ));
+        }
+        let judged: Vec<u64> = self
+            .scale_seeds
+            .iter()
+            .copied()
+            .filter(|s| ctx.seeds.contains(s))
+            .collect();
+        if !judged.is_empty() {
+            return Err(refuse(
+                format!("{at}.scale_seeds"),
+                "seeds disjoint from the profile's `seeds` (the finite-size scale from networks that are not judged)",
+                format!("{judged:?} in both"),
             ));
         }
         if let Some(m) = self.converged_midpoints {
@@ -112,6 +139,10 @@ const SPREAD: [(&str, Source); 2] = [
     ("spread_plus", Source::SpreadPlus),
     ("spread_minus", Source::SpreadMinus),
 ];
+const SCALE: [(&str, Source); 2] = [
+    ("scale_plus", Source::ScalePlus),
+    ("scale_minus", Source::ScaleMinus),
+];
 
 impl Scene for Claims {
     fn name(&self) -> &'static str {
@@ -131,6 +162,9 @@ impl Scene for Claims {
             // pair of small-strain runs per seed.
             for &seed in &v.spread_seeds {
                 out.extend(pair(SPREAD, length, d, k, Window::Small, &[seed]));
+            }
+            for &seed in &v.scale_seeds {
+                out.extend(pair(SCALE, length, d, k, Window::Small, &[seed]));
             }
         }
         if let Some(m) = v.converged_midpoints {

@@ -8,6 +8,8 @@ pub(crate) struct Data<'a> {
     pub(crate) all: &'a [Series<'a>],
     /// The spread pairs' linear odd coefficients (see [`Data::spreads`]), computed once.
     pub(crate) spread: Vec<(f64, Vec<f64>, f64)>,
+    /// The same over the scale seeds, disjoint from the judged networks (empty without).
+    pub(crate) scale: Vec<(f64, Vec<f64>, f64)>,
     /// The thresholds of this judgement.
     pub(crate) t: Thresholds,
 }
@@ -41,10 +43,23 @@ impl<'a> Data<'a> {
         let mut d = Data {
             all,
             spread: Vec::new(),
+            scale: Vec::new(),
             t,
         };
-        d.spread = d.spreads();
+        d.spread = d.spreads(Source::SpreadPlus, Source::SpreadMinus);
+        d.scale = d.spreads(Source::ScalePlus, Source::ScaleMinus);
         d
+    }
+
+    /// The same data with the finite-size scale measured on the scale seeds instead of the
+    /// spread seeds; None without scale seeds.
+    pub(crate) fn with_disjoint_scale(&self) -> Option<Data<'a>> {
+        (!self.scale.is_empty()).then(|| Data {
+            all: self.all,
+            spread: self.scale.clone(),
+            scale: self.scale.clone(),
+            t: self.t,
+        })
     }
 
     /// The series of one source, sorted by kappa then density.
@@ -65,11 +80,12 @@ impl<'a> Data<'a> {
         once_per_point(self.all.iter().filter(|s| s.source.full_plus()).collect())
     }
 
-    /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the spread
-    /// pairs, by kappa: (kappa, coefficients over seeds, N_f of those networks).
-    pub(crate) fn spreads(&self) -> Vec<(f64, Vec<f64>, f64)> {
-        let plus = self.of(Source::SpreadPlus);
-        let minus = self.of(Source::SpreadMinus);
+    /// The linear odd coefficients sigma_N(odd)/sigma_S at the first strain of the
+    /// small-strain pairs of `plus` and `minus` (the spread or the scale seeds), by kappa:
+    /// (kappa, coefficients over seeds, N_f of those networks).
+    pub(crate) fn spreads(&self, plus: Source, minus: Source) -> Vec<(f64, Vec<f64>, f64)> {
+        let plus = self.of(plus);
+        let minus = self.of(minus);
         let mut out: Vec<(f64, Vec<f64>, f64)> = Vec::new();
         for p in &plus {
             let Some(m) = minus

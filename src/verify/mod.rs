@@ -54,6 +54,9 @@ pub enum Source {
     /// The small-strain +/- gamma pairs of the spread seeds.
     SpreadPlus,
     SpreadMinus,
+    /// The same pairs over the scale seeds, disjoint from the judged networks.
+    ScalePlus,
+    ScaleMinus,
 }
 
 impl Source {
@@ -269,6 +272,7 @@ fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
     let d = Data::new(all, t);
     vec![
         claim1(&d),
+        claim1_disjoint_scale(&d),
         claim2(&d),
         claim3(&d),
         claim3_revised(&d),
@@ -285,6 +289,7 @@ fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
         claim10_revised(&d),
         claim10_density_trend(&d),
         claim11(&d),
+        claim11_disjoint_scale(&d),
         claim12(&d),
     ]
 }

@@ -1,5 +1,6 @@
 //! One unit per claim family; each claim is a function of the `Data`, returning its `Claim`.
 
+mod finite_size;
 mod normal_stress;
 mod onset;
 mod per_network;
@@ -7,6 +8,7 @@ mod ratio;
 mod revised;
 mod small_strain;
 
+pub(crate) use finite_size::{claim11_disjoint_scale, claim1_disjoint_scale};
 pub(crate) use normal_stress::{claim1, claim11, claim2, claim3};
 pub(crate) use onset::{claim10, claim12, claim8, claim9};
 pub(crate) use per_network::{claim10_density_trend, claim8_onset_law};

@@ -84,6 +84,11 @@ pub(crate) fn claim1(d: &Data) -> Claim {
         measured.push_str("; no mirrored runs (even part not tested)");
     }
     let within = worst.is_none_or(|(r, b, _)| r <= b);
+    if even_n == 0 {
+        // Without mirrored runs the even part is not measured: the claim is not tested,
+        // whatever its other parts say (never FAIL or pass for missing data).
+        return j.claim(measured, Verdict::NotTested);
+    }
     j.parts(
         measured,
         &[
