@@ -1,14 +1,14 @@
 //! The gallery of a published folder: `README.md` beside the figures, which a repository
 //! browser renders: every figure (its SVG, which the browser draws, and links to its PDF
-//! and data), its caption, and the claims table. Written by `publish` with the figures, from
+//! and data), its caption, and the tables (the claims, the out-of-sample readings). Written by `publish` with the figures, from
 //! the same files, so it always shows the folder's set.
 
 /// How a gallery begins: a `README.md` that does not is someone's own and is not replaced.
 pub const HEADING: &str = "# Figures of the `";
 
-/// The gallery's Markdown. `figures`: the published figures in drawing order (the claims
-/// table among them); `caption`: the text of a figure's `NAME.md` (the claims table for
-/// `claims`), None where the folder has none.
+/// The gallery's Markdown. `figures`: the published figures in drawing order (the tables,
+/// `crate::scene::TABLES`, among them); `caption`: the text of a figure's `NAME.md` (the
+/// claims table for `claims`), None where the folder has none.
 pub fn gallery(
     profile: &str,
     description: Option<&str>,
@@ -27,9 +27,10 @@ pub fn gallery(
     );
     // In drawing order, whatever order the runs that published them came in.
     let names = crate::scene::names();
+    let tables = crate::scene::TABLES;
     let mut drawn: Vec<&String> = figures
         .iter()
-        .filter(|f| f.as_str() != crate::scene::CLAIMS)
+        .filter(|f| !tables.contains(&f.as_str()))
         .collect();
     drawn.sort_by_key(|f| names.iter().position(|n| n == f));
     for f in drawn {
@@ -41,9 +42,12 @@ pub fn gallery(
             s.push_str("\n\n");
         }
     }
-    if figures.iter().any(|f| f == crate::scene::CLAIMS) {
-        if let Some(c) = caption(crate::scene::CLAIMS) {
-            // The claims table's own heading becomes a section of the gallery.
+    for table in tables {
+        if !figures.iter().any(|f| f == table) {
+            continue;
+        }
+        if let Some(c) = caption(table) {
+            // A table's own heading becomes a section of the gallery.
             let body = c
                 .trim_start()
                 .strip_prefix("# ")

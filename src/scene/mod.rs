@@ -294,6 +294,9 @@ pub const REGISTRY: &[Kind] = &[
 /// The name of the claims table, selectable like a figure.
 pub const CLAIMS: &str = claims::NAME;
 
+/// The scenes that write a table (`NAME.md` with its own heading) and no drawing.
+pub const TABLES: &[&str] = &[CLAIMS, out_of_sample::KIND.name];
+
 /// The names of the registered figures.
 pub fn names() -> Vec<&'static str> {
     REGISTRY.iter().map(|k| k.name).collect()
