@@ -88,6 +88,13 @@ fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
         md.contains("seeds 11 to 13") && md.contains("2026-12-21"),
         "{md}"
     );
+    // The gallery shows the table as a table, with no drawing to link.
+    let gallery = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(
+        gallery.contains("## Claims 8 and 10 judged out of sample")
+            && !gallery.contains("out_of_sample.svg"),
+        "{gallery}"
+    );
     // The per-network file holds each network's own steps: 3 seeds x 3 densities at
     // kappa = 1e-5 and 3 at 1e-3, each sheared both ways.
     let nets = std::fs::read_to_string(out.join("out_of_sample_networks.csv")).unwrap();
