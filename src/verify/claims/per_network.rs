@@ -137,13 +137,13 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
             )
         };
         parts.push(format!(
-            "{label}: B at {}, K at {}, sigma_N/gamma^2 at {} (geometric means over networks); separation {:+.2}{} decades ({} networks{}; K first in {k_first}, sigma_N in {n_first}{never}): {}",
+            "{label}: B at {}, K at {}, sigma_N/gamma^2 at {} (geometric means over networks); separation {:+.2}{} decades ({}{}; K first in {k_first}, sigma_N in {n_first}{never}): {}",
             mean_of(&b),
             mean_of(&kk),
             mean_of(&n),
             e.mean,
             e.se.map_or(String::new(), |se| format!(" +/- {se:.2}")),
-            e.n,
+            networks(e.n),
             c.map_or(String::new(), |c| format!(", critical {c:.2}")),
             v.label()
         ));
