@@ -1,7 +1,8 @@
 //! The gallery of a published folder: `README.md` beside the figures, which a repository
 //! browser renders: every figure (its SVG, which the browser draws, and links to its PDF
-//! and data), its caption, and the tables (the claims, the out-of-sample readings). Written by `publish` with the figures, from
-//! the same files, so it always shows the folder's set.
+//! and data), its caption, and the tables (the claims, the out-of-sample readings).
+//! Written by `publish` with the figures, from the same files, so it always shows the
+//! folder's set.
 
 /// How a gallery begins: a `README.md` that does not is someone's own and is not replaced.
 pub const HEADING: &str = "# Figures of the `";
