@@ -351,4 +351,6 @@ pub fn at_two_resolutions(model: Vec<Claim>, converged: Vec<Claim>) -> Vec<Claim
 }
 
 #[cfg(test)]
+mod known_answers;
+#[cfg(test)]
 mod tests;

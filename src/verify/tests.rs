@@ -4,7 +4,7 @@
 use super::*;
 use crate::collapse::OBSERVABLES;
 
-fn meta(density: f64, kappa: f64) -> SeriesMeta {
+pub(super) fn meta(density: f64, kappa: f64) -> SeriesMeta {
     SeriesMeta {
         kappa,
         mu: 1.0,
@@ -26,14 +26,14 @@ fn meta(density: f64, kappa: f64) -> SeriesMeta {
     }
 }
 
-fn grid(n: usize, lo: f64, hi: f64) -> Vec<f64> {
+pub(super) fn grid(n: usize, lo: f64, hi: f64) -> Vec<f64> {
     (0..n)
         .map(|i| (lo.ln() + (hi.ln() - lo.ln()) * i as f64 / (n - 1) as f64).exp())
         .collect()
 }
 
 /// A series whose observables at strain gamma are `f(gamma)` by name (None: no value).
-fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> {
+pub(super) fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> {
     gammas
         .iter()
         .map(|&g| {
@@ -56,14 +56,14 @@ fn rows(gammas: &[f64], f: impl Fn(f64, &str) -> Option<f64>) -> Vec<SeriesRow> 
 }
 
 /// The registered reading of claim `id`.
-fn registered(claims: &[Claim], id: u32) -> &Claim {
+pub(super) fn registered(claims: &[Claim], id: u32) -> &Claim {
     claims
         .iter()
         .find(|c| c.id == id && c.reading == "registered")
         .expect("every claim has its registered reading")
 }
 
-fn series<'a>(
+pub(super) fn series<'a>(
     source: Source,
     key: &'a str,
     meta: &'a SeriesMeta,
@@ -133,7 +133,7 @@ fn crossings_power_laws_and_onsets_on_exact_curves() {
 }
 
 /// The +gamma and -gamma runs of one kappa with sigma_N = -a gamma^2 + b gamma, sigma_S = g.
-fn mirrored(b: f64) -> (Vec<SeriesRow>, Vec<SeriesRow>) {
+pub(super) fn mirrored(b: f64) -> (Vec<SeriesRow>, Vec<SeriesRow>) {
     let gs = grid(16, 1e-3, 1.0);
     let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
     let model = |g: f64, name: &str| match name {
@@ -479,94 +479,4 @@ fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
     let full = d.full();
     assert_eq!(full.len(), 2);
     assert!(full.iter().any(|s| s.key == "inset-11"));
-}
-
-/// The revised reading of `id` dated `on`.
-fn revised_on<'a>(claims: &'a [Claim], id: u32, on: &str) -> &'a Claim {
-    let prefix = format!("revised on {on}");
-    claims
-        .iter()
-        .find(|c| c.id == id && c.reading.starts_with(&prefix))
-        .expect("the reading is in the table")
-}
-
-#[test]
-fn the_disjoint_scale_judges_claims_1_and_11_by_networks_that_are_not_judged() {
-    // The mirrored network's odd coefficient is 0.5. Spread seeds of rms 0.3 (b = 0.9) pass
-    // it; scale seeds of rms 0.05 (b = 0.15) do not: the same rule, another scale.
-    let m = meta(13.0, 1e-3);
-    let (plus, minus) = mirrored(0.5);
-    let gs = grid(3, 1e-5, 1e-3);
-    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
-    let small_pair = |c: f64| {
-        let model = move |g: f64, name: &str| match name {
-            "sigma_s" => Some(g),
-            "sigma_n" => Some(c * g),
-            _ => None,
-        };
-        (rows(&gs, model), rows(&neg, model))
-    };
-    let metas: Vec<SeriesMeta> = (0..8)
-        .map(|i| SeriesMeta {
-            seeds: vec![i as u64 + 1],
-            ..meta(13.0, 1e-3)
-        })
-        .collect();
-    let spread: Vec<_> = [0.3, -0.3, 0.3, -0.3].map(small_pair).into();
-    let scale: Vec<_> = [0.05, -0.05, 0.05, -0.05].map(small_pair).into();
-    let keys: Vec<String> = (0..16).map(|i| format!("k{i}")).collect();
-    let mut all = vec![
-        series(Source::Plus, "p", &m, &plus),
-        series(Source::Minus, "m", &m, &minus),
-    ];
-    for (i, (p, n)) in spread.iter().enumerate() {
-        all.push(series(Source::SpreadPlus, &keys[2 * i], &metas[i], p));
-        all.push(series(Source::SpreadMinus, &keys[2 * i + 1], &metas[i], n));
-    }
-    let without = evaluate(&all);
-    assert_eq!(registered(&without, 11).verdict, Verdict::Pass);
-    for id in [1, 11] {
-        let c = revised_on(&without, id, PER_NETWORK_ON);
-        assert_eq!(c.verdict, Verdict::NotTested, "{}", c.measured);
-    }
-    for (i, (p, n)) in scale.iter().enumerate() {
-        all.push(series(
-            Source::ScalePlus,
-            &keys[8 + 2 * i],
-            &metas[4 + i],
-            p,
-        ));
-        all.push(series(
-            Source::ScaleMinus,
-            &keys[9 + 2 * i],
-            &metas[4 + i],
-            n,
-        ));
-    }
-    let with = evaluate(&all);
-    assert_eq!(registered(&with, 11).verdict, Verdict::Pass);
-    let c = revised_on(&with, 11, PER_NETWORK_ON);
-    assert_eq!(c.verdict, Verdict::Fail, "{}", c.measured);
-    // Claim 1 (which this sigma_N, zero at the last strain, fails either way) reads the same
-    // scale.
-    for id in [1, 11] {
-        let c = revised_on(&with, id, PER_NETWORK_ON);
-        assert!(c.measured.contains("kappa 1e-3: 0.0500"), "{}", c.measured);
-    }
-}
-
-#[test]
-fn claim1_without_mirrored_runs_is_not_tested() {
-    // A full-strain series whose sigma_N is negative throughout, and no mirrored runs: the
-    // even part is not measured, so the claim is not tested (it was FAIL).
-    let m = meta(13.0, 1e-3);
-    let gs = grid(16, 1e-3, 1.0);
-    let r = rows(&gs, |g, name| match name {
-        "sigma_s" => Some(g),
-        "sigma_n" => Some(-0.5 * g * g),
-        _ => None,
-    });
-    let claims = evaluate(&[series(Source::Stresses, "s", &m, &r)]);
-    let c = registered(&claims, 1);
-    assert_eq!(c.verdict, Verdict::NotTested, "{}", c.measured);
 }
