@@ -161,3 +161,43 @@ pub(crate) fn g(x: f64) -> String {
 pub(crate) fn k(x: f64) -> String {
     format!("{x:e}")
 }
+
+/// The least-squares slope of y on x over every point, with its standard error from the
+/// residuals (None below three points or without spread in x).
+pub(crate) fn ols_slope(p: &[(f64, f64)]) -> Option<(f64, f64)> {
+    let n = p.len();
+    if n < 3 {
+        return None;
+    }
+    let xm = p.iter().map(|q| q.0).sum::<f64>() / n as f64;
+    let ym = p.iter().map(|q| q.1).sum::<f64>() / n as f64;
+    let sxx: f64 = p.iter().map(|q| (q.0 - xm).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let slope = p.iter().map(|q| (q.0 - xm) * (q.1 - ym)).sum::<f64>() / sxx;
+    let ssr: f64 = p
+        .iter()
+        .map(|q| (q.1 - ym - slope * (q.0 - xm)).powi(2))
+        .sum();
+    Some((slope, (ssr / (n - 2) as f64 / sxx).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ols_slope_of_a_line_and_of_noise() {
+        let line: Vec<(f64, f64)> = (0..6).map(|i| (i as f64, 1.5 * i as f64 - 2.0)).collect();
+        let (s, se) = ols_slope(&line).unwrap();
+        assert!((s - 1.5).abs() < 1e-12 && se < 1e-12);
+        // Symmetric residuals about a flat line: slope 0, se from the residuals.
+        let p = [(0.0, 1.0), (0.0, -1.0), (1.0, 1.0), (1.0, -1.0)];
+        let (s, se) = ols_slope(&p).unwrap();
+        assert!(s.abs() < 1e-15);
+        // SSR = 4, N - 2 = 2, Sxx = 1: se = sqrt(2).
+        assert!((se - 2f64.sqrt()).abs() < 1e-12);
+        assert_eq!(ols_slope(&p[..2]), None);
+    }
+}

@@ -329,23 +329,8 @@ pub(crate) fn weighted_slope(pts: &[(f64, Estimate)]) -> Option<(f64, f64)> {
 
 /// The unweighted least-squares slope and its standard error from the residuals.
 fn ordinary_slope(pts: &[(f64, Estimate)]) -> Option<(f64, f64)> {
-    let n = pts.len() as f64;
-    if pts.len() < 3 {
-        return None;
-    }
-    let xm = pts.iter().map(|p| p.0).sum::<f64>() / n;
-    let ym = pts.iter().map(|p| p.1.mean).sum::<f64>() / n;
-    let sxx: f64 = pts.iter().map(|p| (p.0 - xm).powi(2)).sum();
-    let sxy: f64 = pts.iter().map(|p| (p.0 - xm) * (p.1.mean - ym)).sum();
-    if sxx <= 0.0 {
-        return None;
-    }
-    let slope = sxy / sxx;
-    let rss: f64 = pts
-        .iter()
-        .map(|p| (p.1.mean - ym - slope * (p.0 - xm)).powi(2))
-        .sum();
-    Some((slope, (rss / (n - 2.0) / sxx).sqrt()))
+    let means: Vec<(f64, f64)> = pts.iter().map(|p| (p.0, p.1.mean)).collect();
+    ols_slope(&means)
 }
 
 #[cfg(test)]
