@@ -108,6 +108,43 @@ pub fn has_repeats(seeds: &[u64]) -> bool {
     s.windows(2).any(|w| w[0] == w[1])
 }
 
+/// Seeds of networks that no point of the profile judges: distinct, at least `min` of them
+/// (or none, where `may_be_empty`), and none of the profile's `seeds`; `why` says what they
+/// are for.
+pub fn unjudged_seeds(
+    key: String,
+    seeds: &[u64],
+    min: usize,
+    may_be_empty: bool,
+    ctx: &super::Context,
+    why: &str,
+) -> Result<(), Refusal> {
+    if may_be_empty && seeds.is_empty() {
+        return Ok(());
+    }
+    if has_repeats(seeds) || seeds.len() < min {
+        let none = if may_be_empty { ", or none" } else { "" };
+        return Err(refuse(
+            key,
+            &format!("at least {min} distinct seeds{none}"),
+            seeds,
+        ));
+    }
+    let judged: Vec<u64> = seeds
+        .iter()
+        .copied()
+        .filter(|s| ctx.seeds.contains(s))
+        .collect();
+    if !judged.is_empty() {
+        return Err(refuse(
+            key,
+            &format!("seeds disjoint from the profile's `seeds` ({why})"),
+            format!("{judged:?} in both"),
+        ));
+    }
+    Ok(())
+}
+
 /// The minimizers of a benchmark figure, their work budget and its weights.
 pub fn methods(
     at: &str,

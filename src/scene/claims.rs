@@ -2,7 +2,7 @@
 //! the series the figures draw (their needs with a `source`), and the +/- gamma runs of the
 //! profile's `verify` section.
 
-use super::check::{density, has_repeats, kappas, length, refuse};
+use super::check::{density, has_repeats, kappas, length, refuse, unjudged_seeds};
 use super::{
     canonical, load_series, Context, Direction, Input, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -50,28 +50,14 @@ impl VerifySection {
                 &self.spread_seeds,
             ));
         }
-        if has_repeats(&self.scale_seeds)
-            || (!self.scale_seeds.is_empty() && self.scale_seeds.len() < 3)
-        {
-            return Err(refuse(
-                format!("{at}.scale_seeds"),
-                "at least 3 distinct seeds, or none",
-                &self.scale_seeds,
-            ));
-        }
-        let judged: Vec<u64> = self
-            .scale_seeds
-            .iter()
-            .copied()
-            .filter(|s| ctx.seeds.contains(s))
-            .collect();
-        if !judged.is_empty() {
-            return Err(refuse(
-                format!("{at}.scale_seeds"),
-                "seeds disjoint from the profile's `seeds` (the finite-size scale from networks that are not judged)",
-                format!("{judged:?} in both"),
-            ));
-        }
+        unjudged_seeds(
+            format!("{at}.scale_seeds"),
+            &self.scale_seeds,
+            3,
+            true,
+            ctx,
+            "the finite-size scale from networks that are not judged",
+        )?;
         if let Some(m) = self.converged_midpoints {
             if !(1..=crate::scene::fig9::MAX_MIDPOINTS).contains(&m) {
                 return Err(refuse(

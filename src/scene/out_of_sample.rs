@@ -5,7 +5,7 @@
 //! revised, is judged on these networks alone (`out_of_sample.md`, `out_of_sample.csv`), with
 //! each network's own steps (`out_of_sample_networks.csv`) for a referee.
 
-use super::check::{densities, has_repeats, kappa, length, refuse, window_end};
+use super::check::{densities, kappa, length, refuse, unjudged_seeds, window_end};
 use super::claims::networks_csv;
 use super::{
     canonical, load_series, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered,
@@ -65,26 +65,14 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
     densities(format!("{at}.densities"), &x.densities)?;
     length(format!("{at}.length"), x.length)?;
     window_end(format!("{at}.gamma_max"), x.gamma_max, ctx.grid)?;
-    if has_repeats(&x.seeds) || x.seeds.len() < MIN_SEEDS {
-        return Err(refuse(
-            format!("{at}.seeds"),
-            &format!("at least {MIN_SEEDS} distinct seeds"),
-            &x.seeds,
-        ));
-    }
-    let judged: Vec<u64> = x
-        .seeds
-        .iter()
-        .copied()
-        .filter(|s| ctx.seeds.contains(s))
-        .collect();
-    if !judged.is_empty() {
-        return Err(refuse(
-            format!("{at}.seeds"),
-            "seeds disjoint from the profile's `seeds` (networks out of sample are networks no other scene judges)",
-            format!("{judged:?} in both"),
-        ));
-    }
+    unjudged_seeds(
+        format!("{at}.seeds"),
+        &x.seeds,
+        MIN_SEEDS,
+        false,
+        ctx,
+        "networks out of sample are networks no other scene judges",
+    )?;
     if !x.densities.contains(&x.response_density) {
         return Err(refuse(
             format!("{at}.response_density"),
