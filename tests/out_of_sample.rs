@@ -5,6 +5,7 @@
 #[macro_use]
 mod common;
 
+use common::refused;
 use mikado::pipeline::config::PipelineFile;
 use mikado::verify::{read_claims, Verdict};
 use std::path::Path;
@@ -23,13 +24,6 @@ response_seeds = 3
 
 fn profile() -> String {
     format!("{}{SECTION}", tiny_profile!())
-}
-
-fn refused(text: &str) -> String {
-    match PipelineFile::parse(text, Path::new("pipeline.toml")) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
-    }
 }
 
 #[test]

@@ -5,6 +5,7 @@
 #[macro_use]
 mod common;
 
+use common::refused;
 use mikado::pipeline::audit::{
     audit, check_published, csv_difference, is_timing_column, toml_difference, AuditManifest,
     Sample,
@@ -285,13 +286,6 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     let _ = std::fs::remove_dir_all(&fresh.root);
     for d in [&one.root, &two.root, &out, &audit_store.root] {
         let _ = std::fs::remove_dir_all(d);
-    }
-}
-
-fn refused(text: &str) -> String {
-    match PipelineFile::parse(text, Path::new("pipeline.toml")) {
-        Ok(_) => panic!("accepted:\n{text}"),
-        Err(e) => e.to_string(),
     }
 }
 

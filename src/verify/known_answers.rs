@@ -2,7 +2,9 @@
 //! registered) and for the readings of 2026-12-21 on the finite-size scale (claims 1 and 11),
 //! on synthetic series: each verdict must be able to go both ways.
 
-use super::tests::{grid, meta, mirrored, registered, rows, series};
+use super::tests::{
+    grid, meta, mirrored, one_seed_metas, registered, registered_on_ratio, rows, series, small_pair,
+};
 use super::*;
 
 /// The revised reading of `id` dated `on`.
@@ -20,22 +22,7 @@ fn the_disjoint_scale_judges_claims_1_and_11_by_networks_that_are_not_judged() {
     // it; scale seeds of rms 0.05 (b = 0.15) do not: the same rule, another scale.
     let m = meta(13.0, 1e-3);
     let (plus, minus) = mirrored(0.5);
-    let gs = grid(3, 1e-5, 1e-3);
-    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
-    let small_pair = |c: f64| {
-        let model = move |g: f64, name: &str| match name {
-            "sigma_s" => Some(g),
-            "sigma_n" => Some(c * g),
-            _ => None,
-        };
-        (rows(&gs, model), rows(&neg, model))
-    };
-    let metas: Vec<SeriesMeta> = (0..8)
-        .map(|i| SeriesMeta {
-            seeds: vec![i as u64 + 1],
-            ..meta(13.0, 1e-3)
-        })
-        .collect();
+    let metas = one_seed_metas(8);
     let spread: Vec<_> = [0.3, -0.3, 0.3, -0.3].map(small_pair).into();
     let scale: Vec<_> = [0.05, -0.05, 0.05, -0.05].map(small_pair).into();
     let keys: Vec<String> = (0..16).map(|i| format!("k{i}")).collect();
@@ -114,12 +101,7 @@ fn claim7_passes_curves_that_meet_at_large_strain_and_fails_ones_that_stay_apart
                 })
             })
             .collect();
-        let keys = ["a", "b", "c"];
-        let all: Vec<Series> = (0..3)
-            .map(|i| series(Source::Ratio, keys[i], &metas[i], &data[i]))
-            .collect();
-        let claims = evaluate(&all);
-        let c = registered(&claims, 7);
+        let c = registered_on_ratio(7, &metas, &data);
         assert_eq!(c.verdict, expect, "a = {a}: {}", c.measured);
     }
 }

@@ -195,12 +195,7 @@ fn peaks_that_grow_and_move_to_smaller_strain_pass_claim_6_and_reversed_ones_fai
                 rows(&gs, bump(1.5 - 0.5 * j as f64, 0.01 * 5f64.powi(j as i32)))
             })
             .collect();
-        let keys = ["a", "b", "c"];
-        let all: Vec<Series> = (0..3)
-            .map(|i| series(Source::Ratio, keys[i], &metas[i], &data[i]))
-            .collect();
-        let claims = evaluate(&all);
-        let c = registered(&claims, 6);
+        let c = registered_on_ratio(6, &metas, &data);
         assert_eq!(c.verdict, expect, "{}", c.measured);
     }
 }
@@ -230,32 +225,46 @@ fn claims_without_their_data_are_not_tested_never_passed() {
     assert_eq!(back, claims);
 }
 
+/// A small-strain +/- gamma pair (3 strains from 1e-5) whose sigma_N is `c` sigma_S: a
+/// linear odd coefficient of exactly `c`.
+pub(super) fn small_pair(c: f64) -> (Vec<SeriesRow>, Vec<SeriesRow>) {
+    let gs = grid(3, 1e-5, 1e-3);
+    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
+    let model = move |g: f64, name: &str| match name {
+        "sigma_s" => Some(g),
+        "sigma_n" => Some(c * g),
+        _ => None,
+    };
+    (rows(&gs, model), rows(&neg, model))
+}
+
+/// `n` points at L/l_c = 13, kappa = 1e-3, of one network each (seeds 1 to n).
+pub(super) fn one_seed_metas(n: usize) -> Vec<SeriesMeta> {
+    (0..n)
+        .map(|i| SeriesMeta {
+            seeds: vec![i as u64 + 1],
+            ..meta(13.0, 1e-3)
+        })
+        .collect()
+}
+
+/// The registered reading of claim `id` judged on Fig. 5 curves, one per meta.
+pub(super) fn registered_on_ratio(id: u32, metas: &[SeriesMeta], data: &[Vec<SeriesRow>]) -> Claim {
+    let keys: Vec<String> = (0..data.len()).map(|i| format!("r{i}")).collect();
+    let all: Vec<Series> = (0..data.len())
+        .map(|i| series(Source::Ratio, &keys[i], &metas[i], &data[i]))
+        .collect();
+    registered(&evaluate(&all), id).clone()
+}
+
 #[test]
 fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() {
     // A mirrored network whose odd coefficient is 0.5: beyond the orientation estimate
     // 3/sqrt(184) = 0.22, within 3 x an rms spread of 0.3 measured on four seeds.
     let m = meta(13.0, 1e-3);
     let (plus, minus) = mirrored(0.5);
-    let gs = grid(3, 1e-5, 1e-3);
-    let neg: Vec<f64> = gs.iter().map(|g| -g).collect();
-    let coefficients = [0.3, -0.3, 0.3, -0.3];
-    let metas: Vec<SeriesMeta> = (0..4)
-        .map(|i| SeriesMeta {
-            seeds: vec![i as u64 + 1],
-            ..meta(13.0, 1e-3)
-        })
-        .collect();
-    let pairs: Vec<(Vec<SeriesRow>, Vec<SeriesRow>)> = coefficients
-        .iter()
-        .map(|&c| {
-            let model = move |g: f64, name: &str| match name {
-                "sigma_s" => Some(g),
-                "sigma_n" => Some(c * g),
-                _ => None,
-            };
-            (rows(&gs, model), rows(&neg, model))
-        })
-        .collect();
+    let metas = one_seed_metas(4);
+    let pairs: Vec<_> = [0.3, -0.3, 0.3, -0.3].map(small_pair).into();
     let mut all = vec![
         series(Source::Plus, "p", &m, &plus),
         series(Source::Minus, "m", &m, &minus),

@@ -27,6 +27,15 @@ predictor = "affine"
     };
 }
 
+/// The error `pipeline.toml` text `text` is refused with (panics if it is accepted).
+pub fn refused(text: &str) -> String {
+    match mikado::pipeline::config::PipelineFile::parse(text, std::path::Path::new("pipeline.toml"))
+    {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
 use mikado::geom::Planar;
 use mikado::geom::Vec2;
 use mikado::network::generate::{generate, GenerateParams};

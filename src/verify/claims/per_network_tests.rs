@@ -5,25 +5,13 @@ use super::*;
 use crate::collapse::networks::NetworkRows;
 use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
 
+/// The shared test point (`verify::tests::meta`) over `seeds` networks, symmetrized or not.
 fn meta(density: f64, kappa: f64, seeds: usize, pair: bool) -> SeriesMeta {
     SeriesMeta {
-        kappa,
-        mu: 1.0,
-        length: 1.0,
-        width: 3.0,
-        target_density: density,
-        midpoints: 1,
         pair,
         seeds: (1..=seeds as u64).collect(),
-        measured_density: density,
-        l_c: 1.0 / density,
-        g_aff: 1.0,
-        g_affine_measured: 1.2,
-        g_affine_stretch: 1.1,
-        g0_mean: Some(0.5),
-        g0_std: None,
         g0_count: seeds,
-        g0_over_affine_max: None,
+        ..crate::verify::tests::meta(density, kappa)
     }
 }
 
