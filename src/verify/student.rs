@@ -29,11 +29,14 @@ fn incomplete_beta(x: f64, a: f64, b: f64) -> f64 {
 
 /// The continued fraction of I_x(a, b) (each term d_m as in Abramowitz & Stegun 26.5.8).
 fn beta_fraction(x: f64, a: f64, b: f64) -> f64 {
-    const TINY: f64 = 1e-300;
+    // Lentz's floor: a denominator that vanishes is replaced by this, so that the fraction
+    // steps over it (a numerical device of the algorithm, near the smallest double; no claim
+    // reads it, and no verdict depends on its value).
+    const LENTZ_FLOOR: f64 = 1e-300;
     let mut c = 1.0;
     let mut d = 1.0 - (a + b) * x / (a + 1.0);
-    if d.abs() < TINY {
-        d = TINY;
+    if d.abs() < LENTZ_FLOOR {
+        d = LENTZ_FLOOR;
     }
     d = 1.0 / d;
     let mut h = d;
@@ -43,17 +46,33 @@ fn beta_fraction(x: f64, a: f64, b: f64) -> f64 {
         // The even step.
         let num = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
         d = 1.0 + num * d;
-        d = if d.abs() < TINY { TINY } else { d };
+        d = if d.abs() < LENTZ_FLOOR {
+            LENTZ_FLOOR
+        } else {
+            d
+        };
         c = 1.0 + num / c;
-        c = if c.abs() < TINY { TINY } else { c };
+        c = if c.abs() < LENTZ_FLOOR {
+            LENTZ_FLOOR
+        } else {
+            c
+        };
         d = 1.0 / d;
         h *= d * c;
         // The odd step.
         let num = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
         d = 1.0 + num * d;
-        d = if d.abs() < TINY { TINY } else { d };
+        d = if d.abs() < LENTZ_FLOOR {
+            LENTZ_FLOOR
+        } else {
+            d
+        };
         c = 1.0 + num / c;
-        c = if c.abs() < TINY { TINY } else { c };
+        c = if c.abs() < LENTZ_FLOOR {
+            LENTZ_FLOOR
+        } else {
+            c
+        };
         d = 1.0 / d;
         let step = d * c;
         h *= step;
