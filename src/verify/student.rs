@@ -33,50 +33,30 @@ fn beta_fraction(x: f64, a: f64, b: f64) -> f64 {
     // steps over it (a numerical device of the algorithm, near the smallest double; no claim
     // reads it, and no verdict depends on its value).
     const LENTZ_FLOOR: f64 = 1e-300;
+    let floored = |v: f64| {
+        if v.abs() < LENTZ_FLOOR {
+            LENTZ_FLOOR
+        } else {
+            v
+        }
+    };
     let mut c = 1.0;
-    let mut d = 1.0 - (a + b) * x / (a + 1.0);
-    if d.abs() < LENTZ_FLOOR {
-        d = LENTZ_FLOOR;
-    }
-    d = 1.0 / d;
+    let mut d = 1.0 / floored(1.0 - (a + b) * x / (a + 1.0));
     let mut h = d;
+    // One step of the fraction with numerator `num`: the factor it multiplies h by.
+    let mut step = |num: f64| {
+        d = 1.0 / floored(1.0 + num * d);
+        c = floored(1.0 + num / c);
+        d * c
+    };
     for m in 1..=300 {
         let m = m as f64;
         let m2 = 2.0 * m;
-        // The even step.
-        let num = m * (b - m) * x / ((a + m2 - 1.0) * (a + m2));
-        d = 1.0 + num * d;
-        d = if d.abs() < LENTZ_FLOOR {
-            LENTZ_FLOOR
-        } else {
-            d
-        };
-        c = 1.0 + num / c;
-        c = if c.abs() < LENTZ_FLOOR {
-            LENTZ_FLOOR
-        } else {
-            c
-        };
-        d = 1.0 / d;
-        h *= d * c;
-        // The odd step.
-        let num = -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
-        d = 1.0 + num * d;
-        d = if d.abs() < LENTZ_FLOOR {
-            LENTZ_FLOOR
-        } else {
-            d
-        };
-        c = 1.0 + num / c;
-        c = if c.abs() < LENTZ_FLOOR {
-            LENTZ_FLOOR
-        } else {
-            c
-        };
-        d = 1.0 / d;
-        let step = d * c;
-        h *= step;
-        if (step - 1.0).abs() < 1e-16 {
+        // The even step, then the odd one.
+        h *= step(m * (b - m) * x / ((a + m2 - 1.0) * (a + m2)));
+        let last = step(-(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0)));
+        h *= last;
+        if (last - 1.0).abs() < 1e-16 {
             break;
         }
     }
