@@ -209,6 +209,19 @@ pub(crate) fn onset_densities<'a>(d: &Data<'a>) -> Vec<&'a Series<'a>> {
     set
 }
 
+/// "kappa = 1e-5, 4 densities (L/l_c 11 to 20), 8 networks per point": a set of
+/// `onset_densities`, at least one.
+pub(crate) fn describe_densities(set: &[&Series]) -> String {
+    format!(
+        "kappa = {}, {} densities (L/l_c {} to {}), {}",
+        k(set[0].meta.kappa),
+        set.len(),
+        set[0].meta.target_density,
+        set[set.len() - 1].meta.target_density,
+        networks_per_point(set)
+    )
+}
+
 pub(crate) fn claim10(d: &Data) -> Claim {
     let text = "The strain at which negative normal stress sets in increases with density";
     let threshold = format!(

@@ -13,7 +13,7 @@
 
 use super::super::student::{critical, welch_dof};
 use super::super::*;
-use super::onset::{b_onsets, k_onsets, onset_densities};
+use super::onset::{b_onsets, describe_densities, k_onsets, onset_densities};
 use super::revised::weighted_slope;
 
 /// A reading of this file.
@@ -275,12 +275,8 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     };
     r.claim(
         format!(
-            "kappa = {}, {} densities (L/l_c {} to {}), {}: d ln(onset) / d ln(L/l_c) {}; {}; neighbouring pairs: {}; going the wrong way: {}{never}",
-            k(set[0].meta.kappa),
-            set.len(),
-            set[0].meta.target_density,
-            set[set.len() - 1].meta.target_density,
-            networks_per_point(&set),
+            "{}: d ln(onset) / d ln(L/l_c) {}; {}; neighbouring pairs: {}; going the wrong way: {}{never}",
+            describe_densities(&set),
             fit("unweighted over the networks", unweighted),
             fit("weighted over the densities", weighted),
             pairs.join(", "),

@@ -3,7 +3,9 @@
 
 use super::super::*;
 use super::normal_stress::{kappa_orders, KappaOrders};
-use super::onset::{b_onsets, collapses, k_onsets, mean_onsets, onset_densities, ratio_onset};
+use super::onset::{
+    b_onsets, collapses, describe_densities, k_onsets, mean_onsets, onset_densities, ratio_onset,
+};
 
 /// One of claim 3's two orders at a strain.
 type Pick = fn(&KappaOrders) -> &Option<Vec<Outcome>>;
@@ -278,12 +280,8 @@ pub(crate) fn claim10_revised(d: &Data) -> Claim {
     };
     r.claim(
         format!(
-            "kappa = {}, {} densities (L/l_c {} to {}), {}: d ln(onset) / d ln(L/l_c) = {slope:.3} +/- {se:.3}{cens}",
-            k(set[0].meta.kappa),
-            pts.len(),
-            set[0].meta.target_density,
-            set[set.len() - 1].meta.target_density,
-            networks_per_point(&set)
+            "{}: d ln(onset) / d ln(L/l_c) = {slope:.3} +/- {se:.3}{cens}",
+            describe_densities(&set)
         ),
         verdict,
     )
