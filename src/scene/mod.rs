@@ -289,13 +289,18 @@ pub const REGISTRY: &[Kind] = &[
     fig8::KIND,
     fig9::KIND,
     out_of_sample::KIND,
+    out_of_sample::curves::KIND,
 ];
 
 /// The name of the claims table, selectable like a figure.
 pub const CLAIMS: &str = claims::NAME;
 
 /// The scenes that write a table (`NAME.md` with its own heading) and no drawing.
-pub const TABLES: &[&str] = &[CLAIMS, out_of_sample::KIND.name];
+pub const TABLES: &[&str] = &[
+    CLAIMS,
+    out_of_sample::KIND.name,
+    out_of_sample::curves::KIND.name,
+];
 
 /// The names of the registered figures.
 pub fn names() -> Vec<&'static str> {

@@ -127,16 +127,37 @@ pub(crate) fn below(a: Estimate, b: Estimate, z: f64) -> Outcome {
 /// One value per network, by seed.
 pub(crate) type PerNetwork = Vec<(u64, f64)>;
 
+/// The law "beyond `z` standard errors" is read by, for a mean of `n` per-network values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Law {
+    /// `z` itself (the registered readings and those of 2026-12-18).
+    Normal,
+    /// Student's critical value at the normal law's coverage of `z` for `n - 1` degrees of
+    /// freedom ([`super::student::critical`]).
+    Student,
+}
+
+impl Law {
+    pub(crate) fn critical(self, z: f64, n: usize) -> f64 {
+        match self {
+            Law::Normal => z,
+            Law::Student => super::student::critical(z, n as f64 - 1.0).unwrap_or(f64::INFINITY),
+        }
+    }
+}
+
 /// Whether `a < b` for two points measured on the same networks (one network at two kappa,
 /// or sheared two ways): judged on the per-network differences b_i - a_i over the seeds both
 /// have, whose mean is the difference of the means and whose standard error leaves out the
 /// network-to-network spread the two points share. Fewer than two shared networks: as
 /// independent points ([`below`] on `means`).
+/// "Beyond `z` standard errors" is read by `law` for the number of shared networks.
 pub(crate) fn below_paired(
     a: &PerNetwork,
     b: &PerNetwork,
     means: (Estimate, Estimate),
     z: f64,
+    law: Law,
 ) -> Outcome {
     let diffs: Vec<(f64, f64, f64)> = a
         .iter()
@@ -151,9 +172,10 @@ pub(crate) fn below_paired(
     let d = diffs.iter().map(|t| t.0).sum::<f64>() / n;
     let var = diffs.iter().map(|t| (t.0 - d) * (t.0 - d)).sum::<f64>() / (n - 1.0);
     let se = (var / n).sqrt();
-    if d > z * se {
+    let c = law.critical(z, diffs.len());
+    if d > c * se {
         Outcome::Holds
-    } else if d < -z * se {
+    } else if d < -c * se {
         Outcome::Opposite
     } else {
         let ma = diffs.iter().map(|t| t.1).sum::<f64>() / n;
@@ -457,23 +479,29 @@ mod tests {
             Outcome::Unresolved { .. }
         ));
         assert_eq!(
-            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE),
+            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
             Outcome::Holds
         );
         assert_eq!(
-            below_paired(&b, &a, (m(&b), m(&a)), RESOLVE_SE),
+            below_paired(&b, &a, (m(&b), m(&a)), RESOLVE_SE, Law::Normal),
             Outcome::Opposite
         );
         // Networks are matched by seed, not by position: b's seeds reversed is another pairing.
         let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)];
         assert!(matches!(
-            below_paired(&a, &shuffled, (m(&a), m(&shuffled)), RESOLVE_SE),
+            below_paired(
+                &a,
+                &shuffled,
+                (m(&a), m(&shuffled)),
+                RESOLVE_SE,
+                Law::Normal
+            ),
             Outcome::Unresolved { .. }
         ));
         // No network in common: the points are independent.
         let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)];
         assert_eq!(
-            below_paired(&a, &other, (m(&a), m(&other)), RESOLVE_SE),
+            below_paired(&a, &other, (m(&a), m(&other)), RESOLVE_SE, Law::Normal),
             below(m(&a), m(&other), RESOLVE_SE)
         );
     }

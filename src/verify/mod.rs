@@ -152,6 +152,11 @@ pub const REVISED_ON: &str = "2026-12-18";
 /// computed (`pipeline.toml`'s `out_of_sample` sections).
 pub const PER_NETWORK_ON: &str = "2026-12-21";
 
+/// When the small-sample reading of claim 3 (`claims/small_sample.rs`) was written, before
+/// the out-of-sample networks it is judged on were computed (`pipeline.toml`'s
+/// `out_of_sample_curves`).
+pub const SMALL_SAMPLE_ON: &str = "2026-12-23";
+
 /// Orderings and signs on an ensemble (claims 3, 4, 10): a relation holds, or its opposite
 /// does, beyond this many standard errors of the difference of the means (about 95% for
 /// Gaussian errors); in between it is not resolved. Set on 2026-12-15, before any ensemble
@@ -276,6 +281,7 @@ fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
         claim2(&d),
         claim3(&d),
         claim3_revised(&d),
+        claim3_small_sample(&d),
         claim4(&d),
         claim5(&d),
         claim6(&d),

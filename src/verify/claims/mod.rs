@@ -6,6 +6,7 @@ mod onset;
 mod per_network;
 mod ratio;
 mod revised;
+mod small_sample;
 mod small_strain;
 
 pub(crate) use finite_size::{claim11_disjoint_scale, claim1_disjoint_scale};
@@ -16,4 +17,5 @@ pub(crate) use ratio::{claim6, claim7};
 #[cfg(test)]
 pub(crate) use ratio::{log_slope, log_slope_se};
 pub(crate) use revised::{claim10_revised, claim3_revised, claim8_revised, claim9_revised};
+pub(crate) use small_sample::claim3_small_sample;
 pub(crate) use small_strain::{claim4, claim5};

@@ -170,7 +170,7 @@ pub(crate) fn claim3(d: &Data) -> Claim {
     if curves.len() < 2 {
         return j.no_data("fig2 has fewer than two kappa");
     }
-    let orders = kappa_orders(d, &curves);
+    let orders = kappa_orders(d, &curves, Law::Normal);
     let (mut ts, mut tn) = (Tally::default(), Tally::default());
     let (mut s_strains, mut n_strains) = (0, 0);
     let mut n_fail: Vec<f64> = Vec::new();
@@ -233,8 +233,9 @@ pub(crate) struct KappaOrders {
 }
 
 /// Claim 3's orders at every strain of the curves. The kappa of one density are the same
-/// networks: compared network by network (`below_paired`).
-pub(crate) fn kappa_orders(d: &Data, curves: &[&Series]) -> Vec<KappaOrders> {
+/// networks: compared network by network (`below_paired`, beyond `z` standard errors
+/// read by `law`).
+pub(crate) fn kappa_orders(d: &Data, curves: &[&Series], law: Law) -> Vec<KappaOrders> {
     let (cs, cn) = (col("sigma_s"), col("sigma_n"));
     let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
     let z = d.t.resolve_se;
@@ -257,7 +258,7 @@ pub(crate) fn kappa_orders(d: &Data, curves: &[&Series]) -> Vec<KappaOrders> {
             let shear = means(cs).map(|m| {
                 let per = each(cs, |x| x);
                 (1..m.len())
-                    .map(|j| below_paired(&per[j - 1], &per[j], (m[j - 1], m[j]), z))
+                    .map(|j| below_paired(&per[j - 1], &per[j], (m[j - 1], m[j]), z, law))
                     .collect()
             });
             // |sigma_N| where every mean is negative is -sigma_N: each network's -sigma_N
@@ -269,7 +270,7 @@ pub(crate) fn kappa_orders(d: &Data, curves: &[&Series]) -> Vec<KappaOrders> {
                     (1..m.len())
                         .map(|j| {
                             let pair = (m[j].abs(), m[j - 1].abs());
-                            below_paired(&per[j], &per[j - 1], pair, z)
+                            below_paired(&per[j], &per[j - 1], pair, z, law)
                         })
                         .collect()
                 });

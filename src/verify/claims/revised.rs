@@ -22,11 +22,18 @@ pub(crate) fn claim3_revised(d: &Data) -> Claim {
         why: "the sentence reads the orders off Fig. 2's curves, where they separate; the registered reading asks them at every strain, including small strains where the kappa differ by less than their errors or, for |sigma_N|, the order reverses",
         on: REVISED_ON,
     };
+    order_regimes(d, r, Law::Normal)
+}
+
+/// Claim 3's two orders, each with the strain regime (ending at the largest strain) where
+/// every neighbouring pair of kappa holds beyond `RESOLVE_SE` standard errors read by `law`:
+/// a pass where both span at least `WIDE_RANGE`x in strain.
+pub(crate) fn order_regimes(d: &Data, r: Revised, law: Law) -> Claim {
     let curves = d.of(Source::Stresses);
     if curves.len() < 2 {
         return r.no_data("fig2 has fewer than two kappa");
     }
-    let orders = kappa_orders(d, &curves);
+    let orders = kappa_orders(d, &curves, law);
     let all_hold = |v: &Option<Vec<Outcome>>| {
         v.as_ref()
             .is_some_and(|v| v.iter().all(|o| *o == Outcome::Holds))
@@ -74,8 +81,18 @@ pub(crate) fn claim3_revised(d: &Data) -> Claim {
         texts.push(format!("{name}: {shown}{rev}"));
         parts.push((name, Verdict::of(wide)));
     }
+    let law_text = match law {
+        Law::Normal => String::new(),
+        Law::Student => {
+            let n = curves.iter().map(|s| s.networks.len()).min().unwrap_or(0);
+            format!(
+                " (Student's paired critical value {:.2} at {n} networks)",
+                law.critical(d.t.resolve_se, n)
+            )
+        }
+    };
     let measured = format!(
-        "L/l_c = {}, {}: {}",
+        "L/l_c = {}, {}{law_text}: {}",
         curves[0].meta.target_density,
         networks_per_point(&curves),
         texts.join("; ")
