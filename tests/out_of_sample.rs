@@ -1,6 +1,6 @@
-//! The out-of-sample scene on a tiny profile: every reading of claims 8 and 10 judged on
-//! networks no other scene runs, its table and per-network file published, and a seed set
-//! that overlaps the judged one refused naming the key.
+//! The out-of-sample scenes on a tiny profile: every reading of claims 8 and 10, and of
+//! claims 3 and 9, judged on networks no other scene runs, each table and per-network file
+//! published, and a seed set that overlaps the judged one refused naming the key.
 
 #[macro_use]
 mod common;
@@ -22,17 +22,29 @@ response_kappas = [{ kappa = 1e-3, gamma_max = 0.1 }]
 response_seeds = 3
 "#;
 
+const CURVES: &str = r#"
+[profiles.tiny.figures.out_of_sample_curves]
+declared = "2026-12-23"
+seeds = [21, 22, 23]
+kappas = [1e-3, 1e-5]
+stresses_density = 8.0
+response_density = 10.0
+buckling_kappa = 1e-5
+buckling_densities = [8.0, 10.0]
+buckling_gamma_max = 0.05
+"#;
+
 fn profile() -> String {
     format!("{}{SECTION}", tiny_profile!())
 }
 
-#[test]
-fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
-    let dir = std::env::temp_dir().join(format!("mikado-oos-{}", std::process::id()));
+/// Run profile `text` into a fresh directory; the directory of its figures.
+fn run(text: &str, tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("mikado-oos-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("pipeline.toml");
-    std::fs::write(&config, profile()).unwrap();
+    std::fs::write(&config, text).unwrap();
     let out = dir.join("figures");
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
         .args(["run", "--profile", "tiny", "-q", "-j", "2", "--config"])
@@ -48,6 +60,76 @@ fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
+    out
+}
+
+#[test]
+fn the_curve_readings_are_judged_on_the_out_of_sample_networks_alone() {
+    let out = run(&format!("{}{CURVES}", tiny_profile!()), "curves");
+    let claims = read_claims(&out.join("out_of_sample_curves.csv")).unwrap();
+    let ids: Vec<(u32, &str)> = claims
+        .iter()
+        .map(|c| (c.id, c.reading.split(':').next().unwrap()))
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            (3, "registered"),
+            (3, "revised on 2026-12-18"),
+            (3, "revised on 2026-12-23"),
+            (9, "registered"),
+            (9, "revised on 2026-12-18"),
+        ]
+    );
+    // Both kappa at both densities, and B at two densities: every row judged.
+    for c in &claims {
+        assert_ne!(c.verdict, Verdict::NotTested, "{c:?}");
+        assert_eq!(c.sources, "out_of_sample_curves_networks.csv");
+    }
+    assert!(
+        claims[0].measured.starts_with("L/l_c = 8"),
+        "{}",
+        claims[0].measured
+    );
+    let md = std::fs::read_to_string(out.join("out_of_sample_curves.md")).unwrap();
+    assert!(
+        md.contains("seeds 21 to 23") && md.contains("declared in `pipeline.toml` on 2026-12-23"),
+        "{md}"
+    );
+    let nets = std::fs::read_to_string(out.join("out_of_sample_curves_networks.csv")).unwrap();
+    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
+    let seed = header.iter().position(|h| *h == "seed").unwrap();
+    let mut seeds: Vec<&str> = nets
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(seed).unwrap())
+        .collect();
+    seeds.sort();
+    seeds.dedup();
+    assert_eq!(seeds, ["21", "22", "23"]);
+    let _ = std::fs::remove_dir_all(out.parent().unwrap());
+}
+
+#[test]
+fn a_curve_set_must_be_out_of_sample_and_dated() {
+    let curves = format!("{}{CURVES}", tiny_profile!());
+    let e = refused(&curves.replace("seeds = [21, 22, 23]", "seeds = [1, 22, 23]"));
+    assert!(
+        e.contains("profiles.tiny.figures.out_of_sample_curves.seeds") && e.contains("[1] in both"),
+        "{e}"
+    );
+    let e = refused(&curves.replace("\"2026-12-23\"", "\"before the data\""));
+    assert!(
+        e.contains("out_of_sample_curves.declared") && e.contains("YYYY-MM-DD"),
+        "{e}"
+    );
+    let e = refused(&curves.replace("buckling_gamma_max = 0.05", "buckling_gamma_max = 5.0"));
+    assert!(e.contains("out_of_sample_curves.buckling_gamma_max"), "{e}");
+}
+
+#[test]
+fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
+    let out = run(&profile(), "onsets");
     let claims = read_claims(&out.join("out_of_sample.csv")).unwrap();
     // Claims 8 and 10, each registered, revised on 2026-12-18 and on 2026-12-21.
     let ids: Vec<(u32, &str)> = claims
@@ -102,7 +184,7 @@ fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
     seeds.sort();
     seeds.dedup();
     assert_eq!(seeds, ["11", "12", "13"]);
-    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(out.parent().unwrap());
 }
 
 #[test]

@@ -85,10 +85,16 @@ pub(crate) fn order_regimes(d: &Data, r: Revised, law: Law) -> Claim {
         Law::Normal => String::new(),
         Law::Student => {
             let n = curves.iter().map(|s| s.networks.len()).min().unwrap_or(0);
-            format!(
-                " (Student's paired critical value {:.2} at {n} networks)",
-                law.critical(d.t.resolve_se, n)
-            )
+            if n < 2 {
+                // `below_paired` compares the means as independent points.
+                " (no Student's value below 2 networks: the means compared by their own errors)"
+                    .to_string()
+            } else {
+                format!(
+                    " (Student's paired critical value {:.2} at {n} networks)",
+                    law.critical(d.t.resolve_se, n)
+                )
+            }
         }
     };
     let measured = format!(

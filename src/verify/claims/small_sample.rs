@@ -23,3 +23,7 @@ pub(crate) fn claim3_small_sample(d: &Data) -> Claim {
     };
     order_regimes(d, r, Law::Student)
 }
+
+#[cfg(test)]
+#[path = "small_sample_tests.rs"]
+mod known_answers;
