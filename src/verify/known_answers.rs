@@ -1,6 +1,7 @@
-//! Known answers for the claims the first test file leaves without one (claims 5 and 7,
-//! registered) and for the readings of 2026-12-21 on the finite-size scale (claims 1 and 11),
-//! on synthetic series: each verdict must be able to go both ways.
+//! Known answers for the claims the first test file leaves without one (claims 5, 7 and 9,
+//! registered, and claim 9's revised reading) and for the readings of 2026-12-21 on the
+//! finite-size scale (claims 1 and 11), on synthetic series: each verdict must be able to go
+//! both ways.
 
 use super::tests::{
     grid, meta, mirrored, one_seed_metas, registered, registered_on_ratio, rows, series, small_pair,
@@ -138,4 +139,90 @@ fn claim5_passes_a_quadratic_range_that_shrinks_with_kappa_and_fails_one_that_gr
         let c = registered(&claims, 5);
         assert_eq!(c.verdict, expect, "{gcs:?}: {}", c.measured);
     }
+}
+
+/// Fig. 3's series for claim 9: at each kappa sigma_S = 1e5 kappa^e gamma, B and
+/// -sigma_N/sigma_S functions of `x` (sigma_S/kappa, or sigma_S alone), with
+/// -sigma_N/sigma_S's peak scaled by `peak(kappa)`; by density at kappa = 1e-5, B a function
+/// of sigma_S l_c^3 (l_c = 1/density).
+fn claim9_on(e: f64, by_kappa: bool, peak: fn(f64) -> f64) -> (Claim, Claim) {
+    let gs = grid(40, 1e-5, 2.0);
+    // Kappa a factor 2 apart: the curves against sigma_S lie a factor 2 apart.
+    let kappas = [1e-5, 2e-5, 4e-5];
+    let densities = [11.0, 15.0, 20.0];
+    let k_metas: Vec<SeriesMeta> = kappas.iter().map(|&k| meta(15.0, k)).collect();
+    let d_metas: Vec<SeriesMeta> = densities.iter().map(|&d| meta(d, 1e-5)).collect();
+    // B falls from 1 as its argument grows; -sigma_N/sigma_S rises through 0.1, 0.2 and 0.4
+    // to its peak and falls beyond.
+    // (x = 1e5 gamma at sigma_S = 1e5 kappa gamma: the flank's levels at x near 100 to 400,
+    // the peak, about top/2, at x = 1000 top: a higher peak is a longer rise.)
+    let b = |x: f64| 1.0 / (1.0 + x / 1e3);
+    let ratio = |x: f64, top: f64| (x / 1e3) / (1.0 + (x / (1e3 * top)).powi(2));
+    let k_rows: Vec<Vec<SeriesRow>> = kappas
+        .iter()
+        .map(|&k| {
+            rows(&gs, move |g, name| {
+                let s = 1e5 * k.powf(e) * g;
+                let x = if by_kappa { s / k } else { s / 1e-5 };
+                match name {
+                    "sigma_s" => Some(s),
+                    "sigma_s_over_kappa" => Some(s / k),
+                    "b" => Some(b(x)),
+                    "neg_ratio" => Some(ratio(x, peak(k))),
+                    _ => None,
+                }
+            })
+        })
+        .collect();
+    let d_rows: Vec<Vec<SeriesRow>> = densities
+        .iter()
+        .map(|&d| {
+            rows(&gs, move |g, name| {
+                let lc3 = d.powi(-3);
+                let s = 1e5 * g / lc3 * 1e-4;
+                match name {
+                    "sigma_s" => Some(s),
+                    "sigma_s_lc3" => Some(s * lc3),
+                    "b" => Some(b(s * lc3 * 1e4)),
+                    _ => None,
+                }
+            })
+        })
+        .collect();
+    let keys = ["a", "b", "c", "d", "e", "f"];
+    let mut all: Vec<Series> = Vec::new();
+    for i in 0..3 {
+        all.push(series(Source::Response, keys[i], &k_metas[i], &k_rows[i]));
+        all.push(series(
+            Source::Buckling,
+            keys[3 + i],
+            &d_metas[i],
+            &d_rows[i],
+        ));
+    }
+    let claims = evaluate(&all);
+    (
+        registered(&claims, 9).clone(),
+        revised_on(&claims, 9, REVISED_ON).clone(),
+    )
+}
+
+#[test]
+fn claim9_passes_curves_that_are_functions_of_sigma_s_over_kappa_and_fails_others() {
+    // sigma_S = 1e5 kappa gamma: the curves lie apart against sigma_S, and on one another
+    // against sigma_S/kappa; the peaks equal. Both readings pass.
+    let (reg, rev) = claim9_on(1.0, true, |_| 1.0);
+    assert_eq!(reg.verdict, Verdict::Pass, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Pass, "{}", rev.measured);
+    // The peak of -sigma_N/sigma_S grows as kappa falls (claim 6): the whole curves no longer
+    // collapse, their rising flank still does. The registered reading fails, the revised
+    // one passes.
+    let (reg, rev) = claim9_on(1.0, true, |k| (4e-5 / k).powi(2));
+    assert_eq!(reg.verdict, Verdict::Fail, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Pass, "{}", rev.measured);
+    // B and -sigma_N/sigma_S functions of sigma_S alone: rescaling by kappa pulls apart
+    // curves that were one. Both readings fail.
+    let (reg, rev) = claim9_on(1.0, false, |_| 1.0);
+    assert_eq!(reg.verdict, Verdict::Fail, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Fail, "{}", rev.measured);
 }
