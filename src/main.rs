@@ -6,7 +6,8 @@ use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest, Sample};
 use mikado::pipeline::config::{PipelineFile, Profile};
-use mikado::pipeline::plan::{Plan, WORK_BOUND};
+use mikado::pipeline::cost::CostModel;
+use mikado::pipeline::plan::{Plan, WORK_BOUND_CORE_HOURS};
 use mikado::pipeline::status::Status;
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate};
@@ -107,6 +108,9 @@ enum Cmd {
     Status {
         #[command(flatten)]
         args: PipelineArgs,
+        /// The jobs the wall-time estimate assumes (default: all cores).
+        #[arg(short, long, value_parser = jobs_flag())]
+        jobs: Option<usize>,
     },
     /// Check the published files beside an audit manifest against its hashes, then recompute
     /// the artifacts it lists (all, one figure's, or a random sample) from their seeds in a
@@ -115,6 +119,9 @@ enum Cmd {
     /// Draw a network as SVG: the reference state, or a saved strained state coloured by
     /// segment strain (red stretched, blue compressed).
     Draw(DrawArgs),
+    /// The cost model of `status`: its calibration against the shear runs of a cache, or
+    /// refitted to them (--fit).
+    Cost(cli::cost::CostArgs),
 }
 
 /// The flags of `mikado audit`.
@@ -301,17 +308,19 @@ fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
     Ok((file, profile))
 }
 
-/// The plan's estimated work, refused above `WORK_BOUND` unless --yes was given.
+/// The plan's estimated core-seconds (the cost model), refused above
+/// `WORK_BOUND_CORE_HOURS` unless --yes was given.
 fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
-    let work = plan.estimated_work();
+    let seconds = plan.estimated_seconds(&CostModel::builtin());
+    let hours = seconds / 3600.0;
     anyhow::ensure!(
-        work <= WORK_BOUND || args.yes,
-        "profile {}: the estimated work, {work:.2e} degrees of freedom x strain steps, is above \
-         the bound of {WORK_BOUND:.0e} (about 2 times the paper profile); check the profile, \
-         or pass --yes to run it",
+        hours <= WORK_BOUND_CORE_HOURS || args.yes,
+        "profile {}: the estimated work, {hours:.1} core-hours of shear runs, is above the \
+         bound of {WORK_BOUND_CORE_HOURS} core-hours (about 2 times the paper profile); check \
+         the profile, or pass --yes to run it",
         args.profile
     );
-    Ok(work)
+    Ok(seconds)
 }
 
 /// `mikado run`: execute the plan of the selected figures, publish them and their audit
@@ -329,7 +338,7 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     say!(
-        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated work {work:.2e} dof-steps",
+        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated cold cost {:.1} core-hours of shear runs",
         args.profile,
         plan.tasks.len(),
         if args.figures.is_empty() {
@@ -337,7 +346,8 @@ fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
         } else {
             args.figures.join(", ")
         },
-        args.cache.display()
+        args.cache.display(),
+        work / 3600.0
     );
     let quiet = args.quiet();
     let outcome = execute(&plan, &store, jobs, &|m: &str| {
@@ -411,12 +421,13 @@ fn try_main() -> Result<()> {
         } => submit_slurm(&args, &sbatch_args)?,
         Cmd::BuildArtifact(b) => cli::slurm::build(b)?,
         Cmd::Verify { args, jobs, strict } => verify(args, jobs, strict)?,
-        Cmd::Status { args } => status(args)?,
+        Cmd::Status { args, jobs } => status(args, jobs)?,
         Cmd::Audit(a) => audit_cmd(a)?,
         Cmd::Generate(a) => generate_cmd(a)?,
         Cmd::Bench(args) => cli::bench::run(args)?,
         Cmd::Shear(a) => shear(a)?,
         Cmd::Draw(a) => draw(a)?,
+        Cmd::Cost(a) => cli::cost::run(a)?,
     }
     Ok(())
 }
@@ -478,7 +489,7 @@ fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) -> Result<(
 }
 
 /// `mikado status`.
-fn status(args: PipelineArgs) -> Result<()> {
+fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
     let (_, profile) = load_profile(&args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     anyhow::ensure!(
@@ -514,16 +525,11 @@ fn status(args: PipelineArgs) -> Result<()> {
         .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
         .collect();
     // The per-scene costs, unless --quiet (the summary line alone).
+    let model = CostModel::builtin();
+    let table = status.cost_table(&plan, &profile, &model, jobs.unwrap_or_else(default_jobs));
     if !args.quiet {
-        let _ = writeln!(
-            stdout,
-            "{:<10} {:>6} {:>24} {:>20}",
-            "scene", "runs", "cold, alone (dof-steps)", "cached (core-s)"
-        );
-        for s in status.scenes(&plan, &profile) {
-            let (name, runs, work) = (&s.cost.scene, s.cost.runs.len(), s.cost.work);
-            let secs = s.seconds;
-            let _ = writeln!(stdout, "{name:<10} {runs:>6} {work:>24.3e} {secs:>20.0}");
+        for line in &table[..table.len() - 2] {
+            let _ = writeln!(stdout, "{line}");
         }
         if status.unreadable > 0 {
             let _ = writeln!(
@@ -532,22 +538,15 @@ fn status(args: PipelineArgs) -> Result<()> {
                 status.unreadable
             );
         }
-        let shear = plan.stage_tasks(mikado::pipeline::plan::Stage::Shear).len();
-        let measured_all = status.total_seconds();
-        let _ = writeln!(
-            stdout,
-            "{:<10} {shear:>6} {:>24.3e} {measured_all:>20.0}",
-            "all",
-            plan.estimated_work()
-        );
+        let _ = writeln!(stdout, "{}", table[table.len() - 1]);
     }
     let _ = writeln!(
         stdout,
-        "{} artifacts of profile {}: {}; estimated work of a cold run {:.2e} dof-steps (each run once, as far as its longest window)",
+        "{} artifacts of profile {}: {}; {}",
         plan.tasks.len(),
         args.profile,
         summary.join(", "),
-        plan.estimated_work()
+        table[table.len() - 2]
     );
     Ok(())
 }
@@ -773,13 +772,16 @@ fn shear(a: ShearArgs) -> Result<()> {
     }
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
-    let steps = params.window.unwrap_or(params.steps);
-    let work = 2.0 * stored.net.nodes.len() as f64 * steps as f64;
+    let seconds = CostModel::builtin().run_seconds(
+        2.0 * stored.net.nodes.len() as f64,
+        params.kappa / params.mu,
+        &params.schedule(),
+    );
+    let hours = seconds / 3600.0;
     anyhow::ensure!(
-        yes || work <= mikado::pipeline::plan::WORK_BOUND,
-        "--steps {}: {work:.2e} degree-of-freedom steps on this network, above the bound of {:.0e} that `run` also has (the paper profile's whole ensemble is about 5.4e8); add --yes to go ahead",
+        yes || hours <= WORK_BOUND_CORE_HOURS,
+        "--steps {}: an estimated {hours:.1} core-hours on this network (the cost model), above the bound of {WORK_BOUND_CORE_HOURS} that `run` also has; add --yes to go ahead",
         params.steps,
-        mikado::pipeline::plan::WORK_BOUND
     );
     // Only now, with every input checked: a refused run removes nothing.
     if force {

@@ -83,7 +83,8 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &["--size"],
     );
     // shear: bad strains to save, a kappa double precision cannot minimize, a strain where
-    // the model means nothing, and a run above the work bound without --yes; none writes.
+    // the model means nothing, more strains than a run may have and more halvings than double
+    // precision resolves; none writes.
     let run = dir.join("run.csv");
     let shear = |extra: &[&str]| -> Vec<String> {
         let mut v: Vec<String> = ["shear", "--network", out_s, "--out", run.to_str().unwrap()]
@@ -110,7 +111,11 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
     call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
-    call(&["--steps", "100000000"], &["--steps", "--yes"]);
+    call(&["--steps", "100000000"], &["--steps", "at most 100000"]);
+    call(
+        &["--max-halvings", "4000000000"],
+        &["--max-halvings", "at most 52"],
+    );
     assert!(!run.exists(), "nothing written");
     // A run already at --out is kept: refused without --resume or --force; --force
     // replaces it and its saved states.
@@ -267,6 +272,7 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         fates: vec![],
         manifests: vec![None; plan.tasks.len()],
         seconds: 0.0,
+        jobs: 1,
     };
     let store = mikado::pipeline::store::Store::new(dir.join("no-cache"));
     let m = mikado::pipeline::audit::AuditManifest::new("quick", profile, &plan, &outcome, &store);

@@ -322,12 +322,13 @@ fn verify_writes_the_claims_beside_the_figures_at_two_resolutions_and_strict_gat
     let claims = mikado::verify::read_claims(&out.join("claims.csv")).unwrap();
     // The paper's 11 and claim 12 (Head, Levine & MacKintosh, beyond the paper), each with
     // its registered reading, and the revised readings of claims 3, 8, 9 and 10 beside them
-    // (8 and 10 twice: 2026-12-18 and 2026-12-21), and of claims 1 and 11 with the
+    // (3 twice: 2026-12-18 and 2026-12-23; 8 and 10 twice: 2026-12-18 and 2026-12-21), and
+    // of claims 1 and 11 with the
     // finite-size scale from seeds that are not judged (not tested here: no scale seeds), on
     // the paper's model (m = 1) and again at m = 2, each row followed by its m = 2 one.
     let at = |m: u32| claims.iter().filter(move |c| c.midpoints == m);
     let registered = at(1).filter(|c| c.reading == "registered").count();
-    assert_eq!((registered, at(1).count(), at(2).count()), (12, 20, 20));
+    assert_eq!((registered, at(1).count(), at(2).count()), (12, 21, 21));
     for pair in claims.chunks(2) {
         assert_eq!(
             (pair[0].id, pair[0].midpoints, pair[1].midpoints),
@@ -694,17 +695,30 @@ fn a_run_far_beyond_the_work_bound_needs_yes() {
     let dir = scratch("work-bound");
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("pipeline.toml");
-    std::fs::write(&config, TINY.replace("steps = 5", "steps = 100000000")).unwrap();
+    // A box 200 times wider: 40,000 times the degrees of freedom, and iterations that cost
+    // far more than that each (the cost model), so days of shear runs.
+    std::fs::write(&config, TINY.replace("width = 2.0", "width = 400.0")).unwrap();
     let out = mikado_run(&config, &dir.join("cache"), &dir.join("figures"), &[])
         .output()
         .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("estimated work") && err.contains("--yes"),
+        err.contains("estimated work") && err.contains("core-hours") && err.contains("--yes"),
         "{err}"
     );
     // Nothing was computed.
+    assert!(!dir.join("cache").exists());
+    // A hundred million strains is refused by the profile's check, before any estimate.
+    std::fs::write(&config, TINY.replace("steps = 5", "steps = 100000000")).unwrap();
+    let out = mikado_run(&config, &dir.join("cache"), &dir.join("figures"), &[])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("steps") && err.contains("at most 100000"),
+        "{err}"
+    );
     assert!(!dir.join("cache").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -894,10 +908,11 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
     let store = Store::new(scratch("status-cache"));
     let before = mikado::pipeline::status::Status::of(&plan, &store);
     assert_eq!(before.total_seconds(), 0.0);
+    let model = mikado::pipeline::cost::CostModel::builtin();
     assert!(before
-        .scenes(&plan, &profile)
+        .scenes(&plan, &profile, &model)
         .iter()
-        .all(|s| s.seconds == 0.0));
+        .all(|s| s.seconds == 0.0 && s.cached_measured == 0.0 && s.estimated > 0.0));
     let outcome = execute(&plan, &store, 2, &quiet);
     assert_eq!(outcome.failed(), 0);
     let status = mikado::pipeline::status::Status::of(&plan, &store);
@@ -937,7 +952,37 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
             .map(|(_, m)| m.as_ref().unwrap().seconds)
             .sum()
     };
-    let scenes = status.scenes(&plan, &profile);
+    let scenes = status.scenes(&plan, &profile, &model);
+    // The cost model prices each scene's runs to its own strains, cached or not: Fig. 3's
+    // kappa = 1e-4 runs to 3 strains cost less than Fig. 5's to 5; once cached, the
+    // estimate of what is cached is the whole estimate, and the measured the runs' seconds.
+    let priced = |name: &str| -> f64 {
+        let s = scenes.iter().find(|s| s.cost.scene == name).unwrap();
+        s.cost
+            .runs
+            .iter()
+            .map(|&(i, points)| plan.run_seconds(&model, i, points).unwrap())
+            .sum()
+    };
+    for s in &scenes {
+        let close = (s.estimated - priced(&s.cost.scene)).abs() <= 1e-9 * s.estimated;
+        assert!(
+            close && s.cached_estimated == s.estimated,
+            "{}",
+            s.cost.scene
+        );
+        assert!(s.cached_measured > 0.0, "{}", s.cost.scene);
+    }
+    let fig3_1e4 = |name: &str| -> f64 {
+        let s = scenes.iter().find(|s| s.cost.scene == name).unwrap();
+        s.cost
+            .runs
+            .iter()
+            .filter(|&&(i, _)| plan.tasks[i].label.contains("kappa=1e-4"))
+            .map(|&(i, points)| plan.run_seconds(&model, i, points).unwrap())
+            .sum()
+    };
+    assert!(fig3_1e4("fig3") < fig3_1e4("fig5"));
     let of = |name: &str| {
         scenes
             .iter()

@@ -212,7 +212,11 @@ fn the_claims_judge_the_profiles_model_whatever_resolution_a_figure_draws_at() {
         let p = file.profiles["tiny"].clone();
         let plan = Plan::new("tiny", &p, &[]).unwrap();
         let c = plan.scene_costs(&p);
-        c.iter().find(|c| c.scene == "claims").unwrap().work
+        let model = mikado::pipeline::cost::CostModel::builtin();
+        let runs = &c.iter().find(|c| c.scene == "claims").unwrap().runs;
+        runs.iter()
+            .map(|&(i, points)| plan.run_seconds(&model, i, points).unwrap())
+            .sum::<f64>()
     };
     let one = cost(&format!("{TINY}{verify}"));
     let two = cost(&format!("{TINY}{verify}converged_midpoints = 3\n"));

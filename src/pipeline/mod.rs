@@ -9,6 +9,7 @@
 
 pub mod audit;
 pub mod config;
+pub mod cost;
 pub mod gallery;
 pub mod plan;
 mod publish;
@@ -51,7 +52,10 @@ pub enum Fate {
 pub struct Outcome {
     pub fates: Vec<Fate>,
     pub manifests: Vec<Option<Manifest>>,
+    /// Wall time.
     pub seconds: f64,
+    /// The jobs it ran with.
+    pub jobs: usize,
 }
 
 impl Outcome {
@@ -61,9 +65,23 @@ impl Outcome {
     pub fn failed(&self) -> usize {
         self.count(|f| matches!(f, Fate::Failed(_) | Fate::Skipped))
     }
+    /// The core-seconds of what was computed, over the wall time times the jobs: how busy
+    /// the jobs were (None when nothing was computed).
+    pub fn efficiency(&self) -> Option<(f64, f64)> {
+        let core: f64 = self
+            .fates
+            .iter()
+            .filter_map(|f| match f {
+                Fate::Computed { seconds, .. } => Some(*seconds),
+                _ => None,
+            })
+            .fold(0.0, |a, b| a + b);
+        (core > 0.0 && self.seconds > 0.0)
+            .then(|| (core, core / (self.seconds * self.jobs.max(1) as f64)))
+    }
     pub fn summary(&self) -> String {
         format!(
-            "{} computed, {} cached{}, {} failed, {} skipped; {:.1} s",
+            "{} computed, {} cached{}, {} failed, {} skipped; {:.1} s{}",
             self.count(|f| matches!(f, Fate::Computed { .. })),
             self.count(|f| *f == Fate::Cached),
             match self.count(|f| *f == Fate::BuiltByAnother) {
@@ -72,7 +90,15 @@ impl Outcome {
             },
             self.count(|f| matches!(f, Fate::Failed(_))),
             self.count(|f| *f == Fate::Skipped),
-            self.seconds
+            self.seconds,
+            match self.efficiency() {
+                Some((core, e)) => format!(
+                    " of wall time, {core:.1} core-seconds built: parallel efficiency {:.0} % with -j {}",
+                    100.0 * e,
+                    self.jobs
+                ),
+                None => String::new(),
+            }
         )
     }
 }
@@ -291,6 +317,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             .collect(),
         manifests,
         seconds: t0.elapsed().as_secs_f64(),
+        jobs,
     }
 }
 

@@ -3,6 +3,7 @@
 //! artifact two figures need appears once.
 
 use super::config::Profile;
+use super::cost::{self, CostModel};
 use super::store::artifact_key;
 use crate::bench::stability::StabilitySpec;
 use crate::bench::BenchSpec;
@@ -15,11 +16,10 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// Estimated work (degrees of freedom x strain steps, `Plan::estimated_work`) above which
-/// `mikado run` and `verify` ask for `--yes`: about 2 times the paper profile (5.4e8 for its
-/// +/- gamma ensemble on the shared grid with Fig. 9's resolutions), so most of a day on a
-/// 2-core machine; the cluster profiles (1.7e9 and more) need `--yes`.
-pub const WORK_BOUND: f64 = 1e9;
+/// Estimated core-hours of shear runs (`Plan::estimated_seconds`, the cost model) above
+/// which `mikado run`, `verify` and `shear` ask for `--yes`: about 2 times the paper
+/// profile, so most of a day on a 2-core machine; the cluster profiles need `--yes`.
+pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
@@ -145,9 +145,9 @@ pub struct Task {
     pub work: Work,
     /// Figures that need this artifact.
     pub figures: Vec<String>,
-    /// Rough relative cost, for the order of the work and the progress lines' ETA only:
-    /// degrees of freedom ~ (W/L)^2 (L/l_c)^2 of the network, times the strain steps for a
-    /// shear run and the artifacts built from it (a benchmark keeps its network's).
+    /// Relative cost, for the order of the work and the progress lines' ETA only: a shear
+    /// run's estimated core-seconds (the cost model), inherited by the artifacts built from
+    /// it (a benchmark keeps its network's); a network's (W/L)^2 (L/l_c)^2.
     pub cost: f64,
 }
 
@@ -165,13 +165,11 @@ pub struct Plan {
 }
 
 /// What one scene costs alone: its runs (the plan's shear task and the strains the scene
-/// needs of it) and their estimated work.
+/// needs of it), which the cost model prices (`Plan::run_seconds`).
 #[derive(Clone, Debug)]
 pub struct SceneCost {
     pub scene: String,
     pub runs: Vec<(usize, usize)>,
-    /// Degrees of freedom x strains, each run as far as this scene needs it.
-    pub work: f64,
 }
 
 /// A shear run of one network at one kappa and direction: (length, density, kappa) as
@@ -207,13 +205,6 @@ impl At {
             midpoints: pt.midpoints.unwrap_or(p.midpoints),
         }
     }
-}
-
-/// The estimated work of a run of `points` strains on the network of `g`: degrees of
-/// freedom (2 per node, `generate::estimated_size`) times strains.
-fn run_work(g: &GenerateParams, points: usize) -> f64 {
-    let (_, nodes) = crate::network::generate::estimated_size(g);
-    2.0 * nodes * points as f64
 }
 
 fn run_id(at: At, seed: u64, negative: bool) -> RunId {
@@ -298,24 +289,38 @@ impl Plan {
         self.tasks.len() - 1
     }
 
-    /// Estimated work of the plan's shear runs: the sum over runs of degrees of freedom
-    /// (2 per node, `generate::estimated_size`) times strain steps. Cached runs count too:
-    /// this is what a cold run costs.
-    pub fn estimated_work(&self) -> f64 {
+    /// The estimated core-seconds of shear task `i` over its first `points` strains (the
+    /// cost model); None for a task that is not a shear run.
+    pub fn run_seconds(&self, model: &CostModel, i: usize, points: usize) -> Option<f64> {
+        let t = &self.tasks[i];
+        let Work::Shear(spec) = &t.work else {
+            return None;
+        };
+        let net = t.inputs.iter().find_map(|&j| match &self.tasks[j].work {
+            Work::Generate(g) => Some(g),
+            _ => None,
+        })?;
+        let mut gammas = spec.params.schedule();
+        gammas.truncate(points);
+        let k = spec.params.kappa / spec.params.mu;
+        Some(model.run_seconds(cost::dof(net), k, &gammas))
+    }
+
+    /// The estimated core-seconds of the plan's shear runs, each to its last strain (cached
+    /// runs too: what a cold run costs).
+    pub fn estimated_seconds(&self, model: &CostModel) -> f64 {
+        (0..self.tasks.len())
+            .filter_map(|i| self.run_seconds(model, i, usize::MAX))
+            .fold(0.0, |a, b| a + b)
+    }
+
+    /// The tasks the cost model does not estimate: the benchmarks and the stability map
+    /// (Figs. 6 and 8), whose minimizations run under a work budget, not to convergence.
+    pub fn unestimated(&self) -> usize {
         self.tasks
             .iter()
-            .filter_map(|t| match &t.work {
-                Work::Shear(spec) => {
-                    let net = t.inputs.iter().find_map(|&i| match &self.tasks[i].work {
-                        Work::Generate(g) => Some(g),
-                        _ => None,
-                    })?;
-                    Some(run_work(net, spec.params.schedule().len()))
-                }
-                _ => None,
-            })
-            // From +0: an empty sum of f64 is -0, printed "-0.00e0".
-            .fold(0.0, |a, b| a + b)
+            .filter(|t| matches!(t.work, Work::Bench(_) | Work::Stability(_)))
+            .count()
     }
 
     /// The plan cut down to the tasks `keep` and everything they need (their inputs,
@@ -519,7 +524,27 @@ impl Plan {
             plan.add_scene(p, Arc::new(p.claims()), &judged);
             plan.figures.push(CLAIMS.to_string());
         }
+        plan.price(&CostModel::builtin());
         plan
+    }
+
+    /// Each shear run's `cost` in the cost model's core-seconds (the longest first, the
+    /// progress lines' ETA), and the artifacts built from one inherit it; the tasks are in
+    /// an order where inputs come first.
+    fn price(&mut self, model: &CostModel) {
+        for i in 0..self.tasks.len() {
+            if let Some(s) = self.run_seconds(model, i, usize::MAX) {
+                self.tasks[i].cost = s;
+            } else if !matches!(self.tasks[i].work, Work::Generate(_)) {
+                let t = &self.tasks[i];
+                let inherited = t
+                    .inputs
+                    .iter()
+                    .map(|&j| self.tasks[j].cost)
+                    .fold(0.0, f64::max);
+                self.tasks[i].cost = inherited;
+            }
+        }
     }
 
     /// A scene's artifact and everything beneath it; `judged` (the claims' only) are inputs
@@ -684,25 +709,12 @@ impl Plan {
                     }
                 }
                 let runs = Self::union(p, &needs);
-                let work = runs
-                    .iter()
-                    .map(|(&(length, density, _, midpoints, seed, _), &points)| {
-                        let at = At {
-                            length: f64::from_bits(length),
-                            density: f64::from_bits(density),
-                            kappa: 0.0,
-                            midpoints,
-                        };
-                        run_work(&Self::generate_params(p, at, seed, p.width), points)
-                    })
-                    .fold(0.0, |a, b| a + b);
                 SceneCost {
                     scene: s.name().to_string(),
                     runs: runs
                         .iter()
                         .filter_map(|(id, &points)| Some((*self.runs.get(id)?, points)))
                         .collect(),
-                    work,
                 }
             })
             .collect()

@@ -3,6 +3,7 @@
 
 use super::audit::AuditManifest;
 use super::config::Profile;
+use super::cost::CostModel;
 use super::plan::{Plan, SceneCost, Stage, Task};
 use super::store::{Lookup, Store};
 use std::collections::BTreeMap;
@@ -20,6 +21,12 @@ pub struct Status {
 /// One scene's cost: the estimate, and the measured core-seconds of what is cached for it.
 pub struct SceneSeconds {
     pub cost: SceneCost,
+    /// The cost model's core-seconds of its runs, cold, each as far as this scene needs it.
+    pub estimated: f64,
+    /// Of its cached runs: the estimated and the measured core-seconds (their ratio is the
+    /// model's error on them).
+    pub cached_estimated: f64,
+    pub cached_measured: f64,
     /// Its runs' minimization seconds up to its own strains (a run may go further for
     /// another scene), and the build seconds of its other artifacts; an artifact two scenes
     /// share counts for each.
@@ -75,10 +82,19 @@ impl Status {
     }
 
     /// Each selected scene's estimated and measured cost.
-    pub fn scenes(&self, plan: &Plan, p: &Profile) -> Vec<SceneSeconds> {
+    pub fn scenes(&self, plan: &Plan, p: &Profile, model: &CostModel) -> Vec<SceneSeconds> {
         plan.scene_costs(p)
             .into_iter()
             .map(|cost| {
+                let est = |&(i, points): &(usize, usize)| plan.run_seconds(model, i, points);
+                let estimated = cost.runs.iter().filter_map(est).fold(0.0, |a, b| a + b);
+                let (mut cached_estimated, mut cached_measured) = (0.0, 0.0);
+                for r in &cost.runs {
+                    if let (Some(steps), Some(e)) = (self.steps.get(&r.0), est(r)) {
+                        cached_estimated += e;
+                        cached_measured += steps.iter().take(r.1).fold(0.0, |a, b| a + b);
+                    }
+                }
                 let runs: f64 = cost
                     .runs
                     .iter()
@@ -101,10 +117,88 @@ impl Status {
                     .fold(0.0, |a, b| a + b);
                 SceneSeconds {
                     seconds: runs + others,
+                    estimated,
+                    cached_estimated,
+                    cached_measured,
                     cost,
                 }
             })
             .collect()
+    }
+
+    /// The cost table of `mikado status`: per scene its runs, the cost model's estimate cold
+    /// (core-hours), and for what is cached the measured core-seconds with the estimate's
+    /// ratio to them; then the total, and the wall time at `jobs` if every job is busy to
+    /// the end.
+    pub fn cost_table(
+        &self,
+        plan: &Plan,
+        p: &Profile,
+        model: &CostModel,
+        jobs: usize,
+    ) -> Vec<String> {
+        let mut out = vec![format!(
+            "{:<22} {:>6} {:>14} {:>16} {:>10}",
+            "scene", "runs", "cold (core-h)", "cached (core-s)", "est/meas"
+        )];
+        let ratio = |e: f64, m: f64| {
+            if m > 0.0 {
+                format!("{:.2}", e / m)
+            } else {
+                "-".to_string()
+            }
+        };
+        for s in self.scenes(plan, p, model) {
+            out.push(format!(
+                "{:<22} {:>6} {:>14.2} {:>16.0} {:>10}",
+                s.cost.scene,
+                s.cost.runs.len(),
+                s.estimated / 3600.0,
+                s.seconds,
+                ratio(s.cached_estimated, s.cached_measured)
+            ));
+        }
+        let shear: Vec<usize> = plan.stage_tasks(Stage::Shear);
+        let total = plan.estimated_seconds(model);
+        let (mut ce, mut cm) = (0.0, 0.0);
+        let mut longest: f64 = 0.0;
+        for &i in &shear {
+            let e = plan.run_seconds(model, i, usize::MAX).unwrap_or(0.0);
+            longest = longest.max(e);
+            if let Some(steps) = self.steps.get(&i) {
+                ce += e;
+                cm += steps.iter().fold(0.0, |a, b| a + b);
+            }
+        }
+        out.push(format!(
+            "{:<22} {:>6} {:>14.2} {:>16.0} {:>10}",
+            "all",
+            shear.len(),
+            total / 3600.0,
+            self.total_seconds(),
+            ratio(ce, cm)
+        ));
+        let wall = (total / jobs.max(1) as f64).max(longest);
+        let todo: Vec<f64> = shear
+            .iter()
+            .filter(|i| !self.steps.contains_key(i))
+            .filter_map(|&i| plan.run_seconds(model, i, usize::MAX))
+            .collect();
+        let missing = todo.iter().fold(0.0, |a, b| a + b);
+        let left = (missing / jobs.max(1) as f64).max(todo.iter().fold(0.0, |a: f64, &b| a.max(b)));
+        out.push(format!(
+            "estimated cost of the shear runs: {:.1} core-hours cold, {:.1} core-hours still to compute; wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing{}",
+            total / 3600.0,
+            missing / 3600.0,
+            hours(wall),
+            hours(left),
+            match plan.unestimated() {
+                0 => String::new(),
+                n => format!(" ({n} benchmark and stability-map tasks of Figs. 6 and 8 are not in the model: their minimizations run under a work budget)"),
+            }
+        ));
+        out.push(format!("cost model: {}", model.fitted));
+        out
     }
 
     /// Artifact `i`'s line and its state in one word (`cached`, `corrupt`, `stale` or
@@ -142,5 +236,17 @@ impl Status {
             state
         );
         (line, word)
+    }
+}
+
+/// "3 h 12 min", "4 min", "12 s".
+fn hours(seconds: f64) -> String {
+    if seconds >= 3600.0 {
+        let m = (seconds / 60.0).round() as u64;
+        format!("{} h {:02} min", m / 60, m % 60)
+    } else if seconds >= 60.0 {
+        format!("{} min", (seconds / 60.0).round() as u64)
+    } else {
+        format!("{} s", seconds.round() as u64)
     }
 }

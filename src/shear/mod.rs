@@ -12,6 +12,13 @@ use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
 
+/// The most strains a run may have (`ShearParams::steps`).
+pub const MAX_STEPS: usize = 100_000;
+
+/// The most halvings of a step's increment (`ShearParams::max_halvings`): 2^-52 of an
+/// increment is below double precision's resolution of the strain it is added to.
+pub const MAX_HALVINGS: u32 = 52;
+
 /// Parameters of one shear run (the binary's `mikado shear` flags set them).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -181,6 +188,20 @@ impl ShearParams {
                 "steps",
                 "at least 2 (1 only when gamma_min = gamma_max)",
                 self.steps.to_string(),
+            );
+        }
+        if self.steps > MAX_STEPS {
+            return bad(
+                "steps",
+                "at most 100000 (the paper's grid has 64 strains from 1e-5 to 2; finer steps add rounding, not resolution)",
+                self.steps.to_string(),
+            );
+        }
+        if self.max_halvings > MAX_HALVINGS {
+            return bad(
+                "max_halvings",
+                "at most 52 (an increment halved 52 times is below double precision's resolution of the strain)",
+                self.max_halvings.to_string(),
             );
         }
         if self.steps > 1 && self.gamma_max == self.gamma_min {

@@ -1,0 +1,104 @@
+//! `mikado cost`: the cost model's calibration (`assets/cost.toml`), refitted from the shear
+//! runs of a cache, and how well it predicts each of them.
+
+use anyhow::{Context, Result};
+use mikado::pipeline::cost::{measured_runs, CostModel, MeasuredRun};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct CostArgs {
+    /// The cache whose complete shear runs are read (one per network, kappa and direction).
+    #[arg(long, default_value = "cache")]
+    pub cache: PathBuf,
+    /// Fit the model to the cache's runs and write it to --out (otherwise the shipped
+    /// calibration is compared with them).
+    #[arg(long)]
+    pub fit: bool,
+    /// Where --fit writes the calibration (the tool ships assets/cost.toml; rebuild to use it).
+    #[arg(long, default_value = "assets/cost.toml")]
+    pub out: PathBuf,
+    /// The date written into the fitted calibration (YYYY-MM-DD).
+    #[arg(long, requires = "fit")]
+    pub date: Option<String>,
+}
+
+pub fn run(a: CostArgs) -> Result<()> {
+    let runs = measured_runs(&a.cache);
+    anyhow::ensure!(
+        !runs.is_empty(),
+        "--cache {}: expected a cache with complete shear runs, found none",
+        a.cache.display()
+    );
+    let model = if a.fit {
+        let date = a.date.clone().unwrap_or_else(|| "undated".into());
+        let iterations: u64 = runs.iter().flat_map(|r| &r.iterations).sum();
+        let m = CostModel::fit(
+            &runs,
+            &format!(
+                "{date}: {} runs, {iterations} Newton iterations, of cache {}",
+                runs.len(),
+                a.cache.display()
+            ),
+        )
+        .map_err(|e| anyhow::anyhow!("--cache {}: {e}", a.cache.display()))?;
+        let text = toml::to_string(&m).context("writing the calibration")?;
+        let header = "# The cost model's calibration (src/pipeline/cost.rs), written by `mikado cost --fit`;\n# refit from a cache with `mikado cost --fit --cache CACHE --date YYYY-MM-DD`.\n";
+        std::fs::write(&a.out, format!("{header}{text}"))
+            .with_context(|| format!("--out {}", a.out.display()))?;
+        println!("wrote {}", a.out.display());
+        m
+    } else {
+        CostModel::builtin()
+    };
+    report(&model, &runs);
+    Ok(())
+}
+
+/// The model against each run, and in total.
+fn report(m: &CostModel, runs: &[MeasuredRun]) {
+    println!(
+        "calibration: {}; {:.4} s per Newton iteration at 1e4 degrees of freedom, x (dof/1e4)^{:.3}",
+        m.fitted, m.seconds_per_iteration, m.dof_exponent
+    );
+    println!(
+        "{:>9} {:>8} {:>6} {:>10} {:>10} {:>9} {:>9} {:>6}  run",
+        "dof", "kappa/mu", "steps", "iter est", "iter meas", "s est", "s meas", "ratio"
+    );
+    let (mut est, mut meas) = (0.0, 0.0);
+    let mut ratios = Vec::new();
+    for r in runs {
+        let it_est = m.run_iterations(r.kappa_over_mu, &r.gammas);
+        let s_est = m.run_seconds(r.dof, r.kappa_over_mu, &r.gammas);
+        let it: u64 = r.iterations.iter().sum();
+        let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
+        est += s_est;
+        meas += s;
+        if s > 0.0 {
+            ratios.push(s_est / s);
+        }
+        println!(
+            "{:>9.0} {:>8.0e} {:>6} {:>10.0} {:>10} {:>9.1} {:>9.1} {:>6.2}  {}",
+            r.dof,
+            r.kappa_over_mu,
+            r.gammas.len(),
+            it_est,
+            it,
+            s_est,
+            s,
+            s_est / s,
+            r.label
+        );
+    }
+    ratios.sort_by(f64::total_cmp);
+    let q = |f: f64| ratios[((ratios.len() - 1) as f64 * f).round() as usize];
+    if !ratios.is_empty() {
+        println!(
+            "{} runs: estimated {est:.0} core-s against measured {meas:.0} (ratio {:.2}); per run, estimated/measured: median {:.2}, 10% {:.2}, 90% {:.2}",
+            runs.len(),
+            est / meas,
+            q(0.5),
+            q(0.1),
+            q(0.9)
+        );
+    }
+}

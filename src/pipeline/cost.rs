@@ -1,0 +1,426 @@
+//! The cost model: the core-seconds a shear run takes, from its network's degrees of freedom,
+//! kappa/mu and its strains. A run's cost is its Newton iterations times the seconds of one
+//! iteration; both are measured, not assumed:
+//!
+//! - the seconds of one iteration (a Hessian assembly, its sparse Cholesky factorization and
+//!   solve, the line search) grow as a power of the degrees of freedom, `s0 (dof/1e4)^p`, fitted
+//!   over runs by least squares in logs;
+//! - the iterations of one strain step depend on kappa/mu and on the strain (3-4 a step in
+//!   linear response, tens to a hundred where filaments buckle and realign): a table of the
+//!   mean iterations per step by decade of kappa/mu and half-decade of |gamma|, interpolated
+//!   in log kappa, and scaled by the step's size against the calibration's as
+//!   `(dln gamma / dln gamma_cal)^STEP_EXPONENT`.
+//!
+//! The calibration is `assets/cost.toml`, fitted from the shear runs of a cache by
+//! `mikado cost --fit` (which also prints how well it predicts each run it was fitted on).
+
+use crate::network::generate::{estimated_size, GenerateParams};
+use crate::shear::run_files::read_run;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The calibration the tool ships with.
+const BUILTIN: &str = include_str!("../../assets/cost.toml");
+
+/// Degrees of freedom the iteration time is quoted at.
+const DOF_UNIT: f64 = 1e4;
+
+/// How the iterations of a step grow with its size in ln gamma: halving the strain
+/// increment of a run (W = 7, L = 2, L/l_c = 13, seed 1, kappa = 1e-7, 64 -> 127 strains from
+/// 1e-5 to 2) takes its iterations from 3,631 to 4,634, so the iterations of a step scale as
+/// 0.5^0.65 of its halved size ((4634/127) / (3631/64) = 0.64).
+pub const STEP_EXPONENT: f64 = 0.65;
+
+/// The first half-decade bin of |gamma|: its lower edge, log10.
+const GAMMA_FROM: f64 = -6.0;
+/// Bins per decade of |gamma|.
+const GAMMA_BINS_PER_DECADE: f64 = 2.0;
+/// Number of bins: |gamma| from 1e-6 to 10.
+const GAMMA_BINS: usize = 14;
+
+/// The fitted model (`assets/cost.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CostModel {
+    /// What it was fitted on: the date, the cache's runs and their iterations.
+    pub fitted: String,
+    pub runs: usize,
+    pub iterations: u64,
+    /// Seconds of one Newton iteration at 1e4 degrees of freedom, and the exponent of the
+    /// degrees of freedom.
+    pub seconds_per_iteration: f64,
+    pub dof_exponent: f64,
+    /// The calibration runs' median step in ln gamma.
+    pub step: f64,
+    /// Mean iterations per step, by decade of kappa/mu.
+    pub kappa: Vec<KappaRow>,
+}
+
+/// The mean iterations per step at one decade of kappa/mu, by half-decade of |gamma| from
+/// 1e-6 (NaN: no step of the calibration there).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KappaRow {
+    pub log10_kappa: i32,
+    pub per_step: Vec<f64>,
+}
+
+/// One measured run: what the model reads, and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeasuredRun {
+    pub label: String,
+    pub dof: f64,
+    pub kappa_over_mu: f64,
+    pub gammas: Vec<f64>,
+    pub iterations: Vec<u64>,
+    pub seconds: Vec<f64>,
+}
+
+/// The degrees of freedom the model reads for a network: two per node of its estimated
+/// size (the planner's, before the network exists).
+pub fn dof(g: &GenerateParams) -> f64 {
+    2.0 * estimated_size(g).1
+}
+
+fn gamma_bin(g: f64) -> Option<usize> {
+    let x = (g.abs().log10() - GAMMA_FROM) * GAMMA_BINS_PER_DECADE;
+    (x.is_finite()).then(|| (x.max(0.0) as usize).min(GAMMA_BINS - 1))
+}
+
+/// The size in ln |gamma| of each step of `gammas` (the first: that of the second).
+fn steps_of(gammas: &[f64]) -> Vec<f64> {
+    let mut d: Vec<f64> = gammas
+        .windows(2)
+        .map(|w| (w[1].abs() / w[0].abs()).ln().abs())
+        .collect();
+    if let Some(&first) = d.first() {
+        d.insert(0, first);
+    } else if !gammas.is_empty() {
+        d.push(0.0);
+    }
+    d
+}
+
+impl CostModel {
+    /// The calibration the tool ships with.
+    pub fn builtin() -> CostModel {
+        toml::from_str(BUILTIN).expect("assets/cost.toml is a cost model")
+    }
+
+    /// Seconds of one Newton iteration on `dof` degrees of freedom.
+    pub fn iteration_seconds(&self, dof: f64) -> f64 {
+        self.seconds_per_iteration * (dof / DOF_UNIT).powf(self.dof_exponent)
+    }
+
+    /// Mean iterations of a step at strain `gamma` and kappa/mu `k`, at the calibration's step:
+    /// the table's bin, interpolated linearly in log10 kappa between the nearest decades that
+    /// have it (the nearest one beyond the table's range); a bin no decade has takes the
+    /// nearest bin one has.
+    pub fn step_iterations(&self, k: f64, gamma: f64) -> f64 {
+        let Some(bin) = gamma_bin(gamma) else {
+            return 0.0;
+        };
+        let lk = k.log10();
+        let at = |b: usize| -> Option<f64> {
+            let rows: Vec<(f64, f64)> = self
+                .kappa
+                .iter()
+                .filter_map(|r| {
+                    let v = *r.per_step.get(b)?;
+                    v.is_finite().then_some((f64::from(r.log10_kappa), v))
+                })
+                .collect();
+            let below = rows.iter().filter(|r| r.0 <= lk).last();
+            let above = rows.iter().find(|r| r.0 >= lk);
+            match (below, above) {
+                (Some(a), Some(b)) if b.0 > a.0 => {
+                    Some(a.1 + (b.1 - a.1) * (lk - a.0) / (b.0 - a.0))
+                }
+                (Some(a), _) => Some(a.1),
+                (None, Some(b)) => Some(b.1),
+                (None, None) => None,
+            }
+        };
+        (0..GAMMA_BINS)
+            .flat_map(|d| [bin.checked_sub(d), Some(bin + d)])
+            .flatten()
+            .filter(|&b| b < GAMMA_BINS)
+            .find_map(at)
+            .unwrap_or(0.0)
+    }
+
+    /// The estimated Newton iterations of a run at kappa/mu `k` over the strains `gammas`.
+    pub fn run_iterations(&self, k: f64, gammas: &[f64]) -> f64 {
+        gammas
+            .iter()
+            .zip(steps_of(gammas))
+            .map(|(&g, d)| {
+                let scale = if self.step > 0.0 && d > 0.0 {
+                    (d / self.step).powf(STEP_EXPONENT)
+                } else {
+                    1.0
+                };
+                // Every step takes at least one iteration (a gradient and a factorization).
+                (self.step_iterations(k, g) * scale).max(1.0)
+            })
+            .fold(0.0, |a, b| a + b)
+    }
+
+    /// The estimated core-seconds of a run on `dof` degrees of freedom at kappa/mu `k` over
+    /// the strains `gammas`.
+    pub fn run_seconds(&self, dof: f64, k: f64, gammas: &[f64]) -> f64 {
+        self.run_iterations(k, gammas) * self.iteration_seconds(dof)
+    }
+
+    /// Fit the model to `runs` (at least two network sizes).
+    pub fn fit(runs: &[MeasuredRun], fitted: &str) -> Result<CostModel, String> {
+        // The iteration time: ln(seconds / iterations) on ln(dof / 1e4), over runs.
+        let pts: Vec<(f64, f64)> = runs
+            .iter()
+            .filter_map(|r| {
+                let it: u64 = r.iterations.iter().sum();
+                let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
+                (it > 0 && s > 0.0).then(|| ((r.dof / DOF_UNIT).ln(), (s / it as f64).ln()))
+            })
+            .collect();
+        let n = pts.len() as f64;
+        let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
+        let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
+        let sxx = pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+        if pts.len() < 2 || !(sxx > 1e-6) {
+            return Err(format!(
+                "{} runs with iterations, on {} network size(s): the fit needs runs on at least two sizes",
+                pts.len(),
+                if sxx > 1e-6 { "several" } else { "one" }
+            ));
+        }
+        let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>() / sxx;
+        let s0 = (my - p * mx).exp();
+        // The iterations per step, by decade of kappa/mu and bin of |gamma|.
+        let mut cells: std::collections::BTreeMap<i32, Vec<(u64, usize)>> = Default::default();
+        let mut steps: Vec<f64> = Vec::new();
+        for r in runs {
+            let row = cells
+                .entry(r.kappa_over_mu.log10().round() as i32)
+                .or_insert_with(|| vec![(0, 0); GAMMA_BINS]);
+            for (&g, &it) in r.gammas.iter().zip(&r.iterations) {
+                if let Some(b) = gamma_bin(g) {
+                    row[b].0 += it;
+                    row[b].1 += 1;
+                }
+            }
+            steps.extend(steps_of(&r.gammas).into_iter().skip(1));
+        }
+        steps.sort_by(f64::total_cmp);
+        let step = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+        Ok(CostModel {
+            fitted: fitted.to_string(),
+            runs: runs.len(),
+            iterations: runs.iter().flat_map(|r| &r.iterations).sum(),
+            seconds_per_iteration: s0,
+            dof_exponent: p,
+            step,
+            kappa: cells
+                .into_iter()
+                .map(|(log10_kappa, row)| KappaRow {
+                    log10_kappa,
+                    per_step: row
+                        .into_iter()
+                        .map(|(it, n)| {
+                            if n > 0 {
+                                it as f64 / n as f64
+                            } else {
+                                f64::NAN
+                            }
+                        })
+                        .collect(),
+                })
+                .collect(),
+        })
+    }
+}
+
+/// Every complete shear run of the cache at `root` that can be read, one per lineage (the
+/// longest of the runs of one network, kappa and direction: a longer run holds the steps of
+/// the shorter it continued), in the order of their keys.
+pub fn measured_runs(root: &Path) -> Vec<MeasuredRun> {
+    let store = super::store::Store::new(root);
+    let mut keys: Vec<String> = std::fs::read_dir(root.join("shear"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| e.file_name().into_string().ok())
+        .collect();
+    keys.sort();
+    let mut best: std::collections::BTreeMap<(String, u64, bool), MeasuredRun> = Default::default();
+    for key in keys {
+        let super::store::Lookup::Cached(m) = store.lookup("shear", &key) else {
+            continue;
+        };
+        let Some(net) = m.inputs.first() else {
+            continue;
+        };
+        let Ok((meta, rows)) = read_run(&store.dir("shear", &key).join("run.csv")) else {
+            continue;
+        };
+        let Some(g) = std::fs::read_to_string(store.dir("generate", net).join("network.toml"))
+            .ok()
+            .and_then(|t| toml::from_str::<NetworkSize>(&t).ok())
+        else {
+            continue;
+        };
+        let params = &meta.params;
+        let run = MeasuredRun {
+            label: m.label.clone(),
+            dof: dof(&GenerateParams {
+                width: g.width,
+                length: g.length,
+                density: g.target_density,
+                seed: 0,
+                midpoints: g.midpoints,
+                merge_tolerance: 0.0,
+            }),
+            kappa_over_mu: params.kappa / params.mu,
+            gammas: rows.iter().map(|r| r.gamma).collect(),
+            iterations: rows.iter().map(|r| r.iterations).collect(),
+            seconds: rows.iter().map(|r| r.seconds).collect(),
+        };
+        let id = (net.clone(), params.kappa.to_bits(), params.negative);
+        if best
+            .get(&id)
+            .is_none_or(|b| b.gammas.len() < run.gammas.len())
+        {
+            best.insert(id, run);
+        }
+    }
+    best.into_values().collect()
+}
+
+/// What the model reads of a network's `network.toml`.
+#[derive(Deserialize)]
+struct NetworkSize {
+    width: f64,
+    length: f64,
+    target_density: f64,
+    midpoints: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 20 strains log-spaced from 1e-5 to 1 (a step of ln(1e5)/19).
+    fn strains() -> Vec<f64> {
+        (0..20)
+            .map(|i| 1e-5 * 1e5f64.powf(i as f64 / 19.0))
+            .collect()
+    }
+
+    /// A run whose iterations per step are `it(gamma)` and whose iteration takes
+    /// s0 (dof/1e4)^p seconds, exactly.
+    fn run(dof: f64, k: f64, it: impl Fn(f64) -> u64, s0: f64, p: f64) -> MeasuredRun {
+        let gammas = strains();
+        let iterations: Vec<u64> = gammas.iter().map(|&g| it(g)).collect();
+        let per = s0 * (dof / DOF_UNIT).powf(p);
+        MeasuredRun {
+            label: format!("dof {dof} kappa {k:e}"),
+            dof,
+            kappa_over_mu: k,
+            seconds: iterations.iter().map(|&i| i as f64 * per).collect(),
+            gammas,
+            iterations,
+        }
+    }
+
+    fn buckling(g: f64) -> u64 {
+        if g < 1e-3 {
+            3
+        } else {
+            40
+        }
+    }
+
+    #[test]
+    fn the_fit_recovers_the_iteration_time_and_the_iterations_it_was_built_with() {
+        let runs = [
+            run(1e4, 1e-5, buckling, 0.02, 1.4),
+            run(4e4, 1e-5, buckling, 0.02, 1.4),
+            run(1.6e5, 1e-5, buckling, 0.02, 1.4),
+            run(1e4, 1e-3, |_| 2, 0.02, 1.4),
+        ];
+        let m = CostModel::fit(&runs, "test").unwrap();
+        assert!((m.seconds_per_iteration - 0.02).abs() < 1e-12, "{m:?}");
+        assert!((m.dof_exponent - 1.4).abs() < 1e-12, "{m:?}");
+        // Every run, predicted on the strains it was measured on, costs what it cost.
+        for r in &runs {
+            let measured: f64 = r.seconds.iter().sum();
+            let est = m.run_seconds(r.dof, r.kappa_over_mu, &r.gammas);
+            assert!(
+                (est / measured - 1.0).abs() < 1e-9,
+                "{}: {est} {measured}",
+                r.label
+            );
+        }
+        // Between the two decades of kappa, in the buckling regime: the mean in log kappa.
+        let mid = m.step_iterations(1e-4, 0.1);
+        assert!((mid - 21.0).abs() < 1e-9, "{mid}");
+        // Beyond the table's decades: the nearest.
+        assert_eq!(m.step_iterations(1e-8, 0.1), 40.0);
+        assert_eq!(m.step_iterations(1.0, 0.1), 2.0);
+        // A strain bin no run reached takes the nearest one that has steps.
+        assert_eq!(m.step_iterations(1e-5, 5.0), 40.0);
+    }
+
+    #[test]
+    fn a_finer_grid_costs_more_steps_of_fewer_iterations_each() {
+        let runs = [
+            run(1e4, 1e-5, |_| 40, 0.02, 1.0),
+            run(2e4, 1e-5, |_| 40, 0.02, 1.0),
+        ];
+        let m = CostModel::fit(&runs, "test").unwrap();
+        let coarse = strains();
+        // The same range in twice the steps: each step half as large in ln gamma.
+        let fine: Vec<f64> = (0..39)
+            .map(|i| 1e-5 * 1e5f64.powf(i as f64 / 38.0))
+            .collect();
+        let (c, f) = (
+            m.run_iterations(1e-5, &coarse),
+            m.run_iterations(1e-5, &fine),
+        );
+        let expected = (39.0 / 20.0) * 0.5f64.powf(STEP_EXPONENT);
+        assert!(
+            (f / c - expected).abs() < 0.01,
+            "{} against {expected}",
+            f / c
+        );
+        // No step is free: a grid a million times finer still costs an iteration a step.
+        let tiny: Vec<f64> = (0..1000).map(|i| 1e-5 * (1.0 + 1e-9 * i as f64)).collect();
+        assert!(m.run_iterations(1e-5, &tiny) >= 1000.0);
+    }
+
+    #[test]
+    fn one_network_size_cannot_fit_the_iteration_time() {
+        let runs = [
+            run(1e4, 1e-5, buckling, 0.02, 1.4),
+            run(1e4, 1e-3, |_| 2, 0.02, 1.4),
+        ];
+        let e = CostModel::fit(&runs, "test").unwrap_err();
+        assert!(e.contains("at least two sizes"), "{e}");
+    }
+
+    #[test]
+    fn the_shipped_calibration_is_a_model_fitted_on_runs() {
+        let m = CostModel::builtin();
+        assert!(m.runs > 0 && m.iterations > 0, "{m:?}");
+        assert!(
+            m.seconds_per_iteration > 0.0 && m.dof_exponent > 0.5,
+            "{m:?}"
+        );
+        // Softer filaments take more iterations where they buckle (the calibration's own
+        // measurement, not a number of this test).
+        assert!(
+            m.step_iterations(1e-7, 0.5) > m.step_iterations(1e-3, 0.5),
+            "{m:?}"
+        );
+    }
+}
