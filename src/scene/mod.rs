@@ -288,7 +288,7 @@ pub const REGISTRY: &[Kind] = &[
     fig7::KIND,
     fig8::KIND,
     fig9::KIND,
-    out_of_sample::KIND,
+    out_of_sample::onsets::KIND,
     out_of_sample::curves::KIND,
 ];
 
@@ -298,7 +298,7 @@ pub const CLAIMS: &str = claims::NAME;
 /// The scenes that write a table (`NAME.md` with its own heading) and no drawing.
 pub const TABLES: &[&str] = &[
     CLAIMS,
-    out_of_sample::KIND.name,
+    out_of_sample::onsets::KIND.name,
     out_of_sample::curves::KIND.name,
 ];
 

@@ -8,7 +8,7 @@ use super::super::check::{densities, kappa, length, refuse, unjudged_seeds, wind
 use super::super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
 };
-use super::{declared, judged_table, seed_range, SetPoint, MIN_SEEDS};
+use super::set::{declared, judged_table, seed_range, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

@@ -1,0 +1,133 @@
+//! What the out-of-sample sets share: a point of a set, the `declared` check, the table
+//! writer and the seed range of the table's intro.
+
+use super::super::check::refuse;
+use super::super::claims::networks_csv;
+use super::super::{
+    load_series, Direction, Input, Need, Point, Refusal, Rendered, SceneError, Seeds, What, Window,
+};
+use crate::verify::{self, Source};
+
+/// The fewest networks per point: a standard error from fewer means little.
+pub const MIN_SEEDS: usize = 3;
+
+/// One point of a set: a +/- gamma series and where the claims read it.
+pub(crate) struct SetPoint {
+    pub density: f64,
+    pub kappa: f64,
+    /// The window's last strain (None: the whole grid).
+    pub until: Option<f64>,
+    pub seeds: Vec<u64>,
+    pub sources: Vec<Source>,
+}
+
+impl SetPoint {
+    /// Its series. No `source`: the profile's claims table never reads these networks.
+    pub fn need(&self, role: &'static str, length: f64) -> Need {
+        Need {
+            role,
+            density: self.density,
+            kappa: self.kappa,
+            source: None,
+            what: What::Series(Point {
+                length,
+                density: self.density,
+                kappa: self.kappa,
+                window: self.until.map_or(Window::Full, Window::Until),
+                direction: Direction::Pair,
+                seeds: Seeds::These(self.seeds.clone()),
+                midpoints: None,
+            }),
+        }
+    }
+}
+
+/// The `declared` key: the date the set was declared, before it was computed.
+pub(crate) fn declared(at: &str, date: &str) -> Result<(), Refusal> {
+    let digits = date.len() == 10
+        && date.char_indices().all(|(i, c)| {
+            if i == 4 || i == 7 {
+                c == '-'
+            } else {
+                c.is_ascii_digit()
+            }
+        });
+    if !digits {
+        return Err(refuse(
+            format!("{at}.declared"),
+            "the date the set was declared, before it was computed (YYYY-MM-DD)",
+            date,
+        ));
+    }
+    Ok(())
+}
+
+/// Judge `claims` on the set's series alone and write its table: `intro` is given the name
+/// of the per-network file.
+pub(crate) fn judged_table(
+    name: &'static str,
+    claims: &[u32],
+    intro: impl Fn(&str) -> String,
+    points: &[SetPoint],
+    inputs: &[Input],
+) -> Result<Rendered, SceneError> {
+    let err = |e: String| SceneError::new(name, e);
+    let mut loaded = Vec::new();
+    for (i, p) in inputs.iter().zip(points) {
+        let l = load_series(i.dir).map_err(|e| err(e.to_string()))?;
+        loaded.push((&p.sources, i.key, l));
+    }
+    let series: Vec<verify::Series> = loaded
+        .iter()
+        .flat_map(|(sources, key, l)| {
+            sources.iter().map(move |&source| verify::Series {
+                source,
+                key,
+                meta: &l.meta,
+                rows: &l.rows,
+                networks: &l.networks,
+            })
+        })
+        .collect();
+    let mut judged: Vec<verify::Claim> = verify::evaluate(&series)
+        .into_iter()
+        .filter(|c| claims.contains(&c.id))
+        .collect();
+    let sources = format!("{name}_networks.csv");
+    for c in &mut judged {
+        c.sources = sources.clone();
+    }
+    let networks = networks_csv(loaded.iter().map(|(_, _, l)| l))?;
+    let files = vec![
+        (
+            format!("{name}.md"),
+            verify::table_md(&intro(&sources), &judged),
+        ),
+        (
+            format!("{name}.csv"),
+            verify::claims_csv(&judged).map_err(|e| err(e.to_string()))?,
+        ),
+        (sources, networks),
+    ];
+    let count = |v: verify::Verdict| judged.iter().filter(|c| c.verdict == v).count();
+    Ok(Rendered {
+        files,
+        summary: format!(
+            "{} readings out of sample: {} pass, {} fail, {} not resolved, {} not tested",
+            judged.len(),
+            count(verify::Verdict::Pass),
+            count(verify::Verdict::Fail),
+            count(verify::Verdict::NotResolved),
+            count(verify::Verdict::NotTested)
+        ),
+    })
+}
+
+/// "101 to 164" for consecutive seeds, else the list.
+pub(crate) fn seed_range(seeds: &[u64]) -> String {
+    let consecutive = seeds.windows(2).all(|w| w[1] == w[0] + 1);
+    match (seeds.first(), seeds.last()) {
+        (Some(a), Some(b)) if consecutive && seeds.len() > 2 => format!("{a} to {b}"),
+        _ => format!("{seeds:?}"),
+    }
+}
