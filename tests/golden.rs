@@ -167,6 +167,8 @@ fn quick_profile_observables() {
         // A referee recomputes claims 2 and 10 from the published files alone.
         let agreed = referee::recompute(&dir, profile.length, 15.0, 1e-5);
         assert!(agreed >= 9, "only {agreed} numbers recomputed");
+        // ... and claim 4's exact bound, network by network.
+        assert_eq!(referee::claim4_bound(&dir), Some(2));
         for c in read_claims(&dir.join("claims.csv")).unwrap() {
             claims.push_str(&format!(
                 "\nclaim {} ({}) {}, {}\n  {}\n",

@@ -18,6 +18,10 @@ pub struct RunStep {
     /// G_AFF = (pi/16)(mu/L)(L/l_c + 2 l_c/L - 3).
     pub l_c: f64,
     pub g_aff: f64,
+    /// The modulus of this network's purely affine shear (an exact upper bound on G0), and
+    /// its stretch part alone (what G_AFF approximates).
+    pub g_affine: f64,
+    pub g_stretch: f64,
     /// `plus` or `minus`: the sense of the shear.
     pub direction: String,
     pub gamma: f64,
@@ -36,6 +40,8 @@ impl RunStep {
             seed,
             l_c: run.l_c,
             g_aff: run.g_aff,
+            g_affine: run.g_affine_measured,
+            g_stretch: run.g_affine_stretch,
             direction: if s.gamma < 0.0 { "minus" } else { "plus" }.into(),
             gamma: s.gamma,
             sigma_s: s.sigma_s,
@@ -136,6 +142,9 @@ struct TidyRow<'a> {
     seed: u64,
     l_c: f64,
     g_aff: f64,
+    /// The network's affine shear modulus (the exact bound on G0) and its stretch part.
+    g_affine: f64,
+    g_stretch: f64,
     direction: &'a str,
     gamma: f64,
     sigma_s: f64,
@@ -193,6 +202,8 @@ pub fn tidy_csv(points: &[(PointAt, &[RunStep])]) -> Result<String, String> {
                 seed: step.seed,
                 l_c: step.l_c,
                 g_aff: step.g_aff,
+                g_affine: step.g_affine,
+                g_stretch: step.g_stretch,
                 direction: &step.direction,
                 gamma: step.gamma,
                 sigma_s: step.sigma_s,
@@ -219,6 +230,8 @@ mod tests {
             seed,
             l_c: 0.1,
             g_aff: 1.0,
+            g_affine: 1.2,
+            g_stretch: 1.1,
             direction: if gamma < 0.0 { "minus" } else { "plus" }.into(),
             gamma,
             sigma_s: gamma,

@@ -24,8 +24,8 @@ pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
 pub const SHEAR_VERSION: u32 = 5;
-pub const OBSERVE_VERSION: u32 = 4;
-pub const COLLAPSE_VERSION: u32 = 8;
+pub const OBSERVE_VERSION: u32 = 5;
+pub const COLLAPSE_VERSION: u32 = 9;
 pub const BENCH_VERSION: u32 = 3;
 pub const PLOT_VERSION: u32 = 30;
 pub const VERIFY_VERSION: u32 = 14;

@@ -1,4 +1,4 @@
-//! A referee's recomputation of two claims from the published files alone (`networks.csv`,
+//! A referee's recomputation of claims from the published files alone (`networks.csv`,
 //! `claims.csv` of a profile's figure folder), with code that shares nothing with
 //! `mikado::verify`: the csv crate, the +/- gamma symmetrization written out here, means
 //! over networks and a linear interpolation in ln gamma.
@@ -18,6 +18,12 @@ struct Row {
     seed: u64,
     l_c: f64,
     g_aff: f64,
+    /// The network's affine modulus and its stretch part (absent from files written before
+    /// `networks.csv` carried them).
+    #[serde(default)]
+    g_affine: Option<f64>,
+    #[serde(default)]
+    g_stretch: Option<f64>,
     direction: String,
     gamma: f64,
     sigma_s: f64,
@@ -198,4 +204,84 @@ pub fn recompute(dir: &Path, length: f64, peak_density: f64, onset_kappa: f64) -
         agreed += 1;
     }
     agreed
+}
+
+/// Claim 4's exact bound recomputed from `dir`'s `networks.csv`: every network's G0 (sigma_S
+/// / gamma at its first strain, where it converged) over its own affine modulus, at most
+/// 1 + that strain (the bound is exact, network by network); and the row's "max
+/// G0/G_affine" and "max |G_stretch/G_AFF - 1|" (over the G0 points, which the file does not
+/// mark) each attained by a published network, to the printed digits. None where the file
+/// has no affine moduli.
+pub fn claim4_bound(dir: &Path) -> Option<usize> {
+    let mut r = csv::Reader::from_path(dir.join("networks.csv")).unwrap();
+    let rows: Vec<Row> = r
+        .deserialize()
+        .map(|x: Result<Row, _>| x.unwrap())
+        .collect();
+    if rows.iter().any(|r| r.g_affine.is_none()) {
+        return None;
+    }
+    let mut first: BTreeMap<(u64, u64, u64, u64, u64, String), &Row> = BTreeMap::new();
+    for r in &rows {
+        let key = (
+            r.width.to_bits(),
+            r.length.to_bits(),
+            r.density.to_bits(),
+            r.kappa.to_bits(),
+            r.seed * 16 + u64::from(r.midpoints),
+            r.direction.clone(),
+        );
+        first
+            .entry(key)
+            .and_modify(|f| {
+                if r.gamma.abs() < f.gamma.abs() {
+                    *f = r
+                }
+            })
+            .or_insert(r);
+    }
+    let ratios: Vec<f64> = first
+        .values()
+        .filter(|r| r.converged)
+        .map(|r| {
+            let g0 = r.sigma_s / r.gamma;
+            let ratio = g0 / r.g_affine.unwrap();
+            assert!(
+                ratio <= 1.0 + r.gamma.abs(),
+                "claim 4: G0/G_affine = {ratio} above the exact bound ({} seed {} L/l_c {} kappa {})",
+                r.direction,
+                r.seed,
+                r.density,
+                r.kappa
+            );
+            ratio
+        })
+        .collect();
+    let stretch: Vec<f64> = first
+        .values()
+        .map(|r| (r.g_stretch.unwrap() / r.g_aff - 1.0).abs())
+        .collect();
+    let mut c = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
+    let header = c.headers().unwrap().clone();
+    let field = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (id, reading, meas) = (field("id"), field("reading"), field("measured"));
+    let m4 = c
+        .records()
+        .map(|x| x.unwrap())
+        .find(|r| &r[id] == "4" && &r[reading] == "registered")
+        .expect("claim 4")[meas]
+        .to_string();
+    let mut agreed = 0;
+    for (label, values) in [
+        ("max G0/G_affine =", &ratios),
+        ("max |G_stretch/G_AFF - 1| =", &stretch),
+    ] {
+        let printed = numbers_after(&m4, label)[0];
+        assert!(
+            values.iter().any(|&v| printed_as_fixed(v, printed)),
+            "claim 4 {label} {printed}: no published network has it"
+        );
+        agreed += 1;
+    }
+    Some(agreed)
 }
