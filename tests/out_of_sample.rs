@@ -38,6 +38,21 @@ fn profile() -> String {
     format!("{}{SECTION}", tiny_profile!())
 }
 
+/// The distinct seeds of a per-network file's rows.
+fn seeds_in(path: &Path) -> Vec<String> {
+    let nets = std::fs::read_to_string(path).unwrap();
+    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
+    let seed = header.iter().position(|h| *h == "seed").unwrap();
+    let mut seeds: Vec<String> = nets
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(seed).unwrap().to_string())
+        .collect();
+    seeds.sort();
+    seeds.dedup();
+    seeds
+}
+
 /// Run profile `text` into a fresh directory; the directory of its figures.
 fn run(text: &str, tag: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("mikado-oos-{tag}-{}", std::process::id()));
@@ -96,17 +111,10 @@ fn the_curve_readings_are_judged_on_the_out_of_sample_networks_alone() {
         md.contains("seeds 21 to 23") && md.contains("declared in `pipeline.toml` on 2026-12-23"),
         "{md}"
     );
-    let nets = std::fs::read_to_string(out.join("out_of_sample_curves_networks.csv")).unwrap();
-    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
-    let seed = header.iter().position(|h| *h == "seed").unwrap();
-    let mut seeds: Vec<&str> = nets
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(seed).unwrap())
-        .collect();
-    seeds.sort();
-    seeds.dedup();
-    assert_eq!(seeds, ["21", "22", "23"]);
+    assert_eq!(
+        seeds_in(&out.join("out_of_sample_curves_networks.csv")),
+        ["21", "22", "23"]
+    );
     let _ = std::fs::remove_dir_all(out.parent().unwrap());
 }
 
@@ -173,17 +181,10 @@ fn the_onset_readings_are_judged_on_the_out_of_sample_networks_alone() {
     );
     // The per-network file holds each network's own steps: 3 seeds x 3 densities at
     // kappa = 1e-5 and 3 at 1e-3, each sheared both ways.
-    let nets = std::fs::read_to_string(out.join("out_of_sample_networks.csv")).unwrap();
-    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
-    let seed = header.iter().position(|h| *h == "seed").unwrap();
-    let mut seeds: Vec<&str> = nets
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(seed).unwrap())
-        .collect();
-    seeds.sort();
-    seeds.dedup();
-    assert_eq!(seeds, ["11", "12", "13"]);
+    assert_eq!(
+        seeds_in(&out.join("out_of_sample_networks.csv")),
+        ["11", "12", "13"]
+    );
     let _ = std::fs::remove_dir_all(out.parent().unwrap());
 }
 
