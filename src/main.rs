@@ -643,13 +643,18 @@ fn generate_cmd(a: GenerateArgs) -> Result<()> {
         "--midpoints 0: expected at least 1 (without a midpoint a segment between two crosslinks \
          cannot buckle; the paper adds midpoints between consecutive crosslinks)"
     );
-    let existing = out.join("network.toml");
+    // Any file the network would replace (a user's own nodes.csv as much as a network's).
+    let existing: Vec<String> = mikado::network::io::NETWORK_FILES
+        .iter()
+        .filter(|f| out.join(f).exists())
+        .map(|f| f.to_string())
+        .collect();
     anyhow::ensure!(
-        force || !existing.exists(),
-        "--out {}: expected a directory without a network, got one with a network ({}); \
-         --force replaces its network files (other files stay)",
+        force || existing.is_empty(),
+        "--out {}: expected a directory without the files a network is written to, got one \
+         with {}; --force replaces them (other files stay)",
         out.display(),
-        existing.display()
+        existing.join(", ")
     );
     let params = GenerateParams {
         width,

@@ -70,6 +70,19 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         before,
         "replaced"
     );
+    // A user's own nodes.csv, with no network beside it, is kept too.
+    let mine = dir.join("mine");
+    std::fs::create_dir_all(&mine).unwrap();
+    std::fs::write(mine.join("nodes.csv"), "id,x,y,role\nmine\n").unwrap();
+    let other = ["generate", "--width", "3", "--density", "8", "--out"];
+    refused(
+        &[&other[..], &[mine.to_str().unwrap()]].concat(),
+        &["nodes.csv", "--force"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(mine.join("nodes.csv")).unwrap(),
+        "id,x,y,role\nmine\n"
+    );
     refused(
         &[
             "draw",

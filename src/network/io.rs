@@ -169,6 +169,15 @@ pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), Ne
 /// every file of the directory is covered by a hash.
 pub const META_SHA256: &str = "network.sha256";
 
+/// Every file [`write_dir`] writes into a network directory.
+pub const NETWORK_FILES: [&str; 5] = [
+    "nodes.csv",
+    "segments.csv",
+    "bends.csv",
+    "network.toml",
+    META_SHA256,
+];
+
 /// The CSVs and `network.toml` (returned) of `write_dir`, without `network.sha256`.
 fn write_files(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<String, NetworkIoError> {
     let io = |path: &Path| {
