@@ -119,7 +119,10 @@ impl Builder {
                 self.csv.not_drawn(panel, label, xv, yv, sd, n);
                 continue;
             }
-            let lost = r.n < r.n_runs;
+            // Fewer networks than the ensemble's in this point's mean: a run that did not
+            // converge at this strain, or (K, B, and x and y over the same networks) at a
+            // strain the value needs.
+            let lost = n < r.n_runs;
             self.point(
                 panel,
                 label,
@@ -213,7 +216,7 @@ impl Builder {
         }
         if self.short > 0 {
             caption.push_str(&format!(
-                " At {} points a network did not converge and is left out.",
+                " At {} points a network is left out: its run did not converge there, or at a strain the value needs (K and B are differences over neighbouring strains).",
                 self.short
             ));
         }
@@ -606,4 +609,112 @@ pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
         networks(&inset)
     );
     b.finish(&[panel], 1, caption)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collapse::networks::NetworkRows;
+    use crate::collapse::{ObsRow, OBSERVABLES};
+
+    fn meta() -> SeriesMeta {
+        SeriesMeta {
+            kappa: 1e-5,
+            mu: 1.0,
+            length: 1.0,
+            width: 3.0,
+            target_density: 10.0,
+            midpoints: 1,
+            pair: true,
+            seeds: vec![1, 2, 3],
+            measured_density: 10.0,
+            l_c: 0.1,
+            g_aff: 1.0,
+            g_affine_measured: 1.2,
+            g_affine_stretch: 1.1,
+            g0_mean: Some(0.5),
+            g0_std: None,
+            g0_count: 3,
+            g0_over_affine_max: None,
+        }
+    }
+
+    /// Three networks at three strains, every step converged; network 3 has no K at the
+    /// middle strain (a neighbouring strain of its run did not converge).
+    fn networks() -> Vec<NetworkRows> {
+        let (cs, ck) = (col("sigma_s"), col("k"));
+        (1..=3u64)
+            .map(|seed| NetworkRows {
+                seed,
+                rows: [1e-3, 2e-3, 4e-3]
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &g)| {
+                        let mut values = [None; OBSERVABLES.len()];
+                        values[cs] = Some(g);
+                        values[ck] = (seed != 3 || j != 1).then_some(1.0 + seed as f64);
+                        ObsRow {
+                            gamma: g,
+                            converged: true,
+                            values,
+                        }
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+
+    fn rows(nets: &[NetworkRows]) -> Vec<SeriesRow> {
+        (0..3)
+            .map(|j| {
+                let mut mean = [None; OBSERVABLES.len()];
+                let mut count = [0; OBSERVABLES.len()];
+                for c in 0..OBSERVABLES.len() {
+                    let v: Vec<f64> = nets.iter().filter_map(|n| n.rows[j].values[c]).collect();
+                    if !v.is_empty() {
+                        mean[c] = Some(v.iter().sum::<f64>() / v.len() as f64);
+                        count[c] = v.len();
+                    }
+                }
+                SeriesRow {
+                    gamma: nets[0].rows[j].gamma,
+                    n: 3,
+                    n_runs: 3,
+                    mean,
+                    std: [None; OBSERVABLES.len()],
+                    count,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_point_whose_mean_lacks_a_network_is_counted_in_the_caption() {
+        let (m, nets) = (meta(), networks());
+        let r = rows(&nets);
+        let pt = Point {
+            meta: &m,
+            rows: &r,
+            networks: &nets,
+        };
+        // sigma_S against gamma: every network at every strain.
+        let mut b = Builder::new();
+        b.curve(
+            "a",
+            "c",
+            &pt,
+            "gamma",
+            "sigma_s",
+            false,
+            (true, true),
+            0,
+            false,
+        );
+        assert_eq!(b.short, 0);
+        // K against sigma_S: the middle point is over 2 of the 3 networks, though every
+        // step of every run converged.
+        let mut b = Builder::new();
+        b.curve("a", "c", &pt, "sigma_s", "k", false, (true, true), 0, false);
+        assert_eq!(b.short, 1);
+    }
 }
