@@ -20,14 +20,31 @@ pub struct CostArgs {
     /// The date written into the fitted calibration (YYYY-MM-DD).
     #[arg(long, requires = "fit")]
     pub date: Option<String>,
+    /// Only the runs of networks of this box width W and filament length L (e.g. 7,2: the
+    /// paper's size), whose iterations the calibration is to price.
+    #[arg(long, value_name = "W,L", value_delimiter = ',')]
+    pub size: Option<Vec<f64>>,
 }
 
 pub fn run(a: CostArgs) -> Result<()> {
-    let runs = measured_runs(&a.cache);
+    if let Some(size) = &a.size {
+        anyhow::ensure!(
+            size.len() == 2,
+            "--size: expected W,L (two numbers), got {} values",
+            size.len()
+        );
+    }
+    let mut runs = measured_runs(&a.cache);
+    if let Some(size) = &a.size {
+        runs.retain(|r| r.size == (size[0], size[1]));
+    }
     anyhow::ensure!(
         !runs.is_empty(),
-        "--cache {}: expected a cache with complete shear runs, found none",
-        a.cache.display()
+        "--cache {}: expected a cache with complete shear runs{}, found none",
+        a.cache.display(),
+        a.size
+            .as_ref()
+            .map_or(String::new(), |s| format!(" of W = {}, L = {}", s[0], s[1]))
     );
     let model = if a.fit {
         let date = a.date.clone().unwrap_or_else(|| "undated".into());
@@ -35,14 +52,17 @@ pub fn run(a: CostArgs) -> Result<()> {
         let m = CostModel::fit(
             &runs,
             &format!(
-                "{date}: {} runs, {iterations} Newton iterations, of cache {}",
+                "{date}: {} runs{}, {iterations} Newton iterations, of cache {}",
                 runs.len(),
+                a.size
+                    .as_ref()
+                    .map_or(String::new(), |s| format!(" of W = {}, L = {}", s[0], s[1])),
                 a.cache.display()
             ),
         )
         .map_err(|e| anyhow::anyhow!("--cache {}: {e}", a.cache.display()))?;
         let text = toml::to_string(&m).context("writing the calibration")?;
-        let header = "# The cost model's calibration (src/pipeline/cost.rs), written by `mikado cost --fit`;\n# refit from a cache with `mikado cost --fit --cache CACHE --date YYYY-MM-DD`.\n";
+        let header = "# The cost model's calibration (src/pipeline/cost.rs), written by `mikado cost --fit`;\n# refit from a cache with `mikado cost --fit --cache CACHE --size 7,2 --date YYYY-MM-DD`.\n";
         std::fs::write(&a.out, format!("{header}{text}"))
             .with_context(|| format!("--out {}", a.out.display()))?;
         println!("wrote {}", a.out.display());

@@ -9,7 +9,7 @@
 //!   linear response, tens to a hundred where filaments buckle and realign): a table of the
 //!   mean iterations per step by decade of kappa/mu and half-decade of |gamma|, interpolated
 //!   in log kappa, and scaled by the step's size against the calibration's as
-//!   `(dln gamma / dln gamma_cal)^STEP_EXPONENT`.
+//!   `(dln gamma / dln gamma_cal)^q`, with q fitted to the calibration's grids.
 //!
 //! The calibration is `assets/cost.toml`, fitted from the shear runs of a cache by
 //! `mikado cost --fit` (which also prints how well it predicts each run it was fitted on).
@@ -25,11 +25,12 @@ const BUILTIN: &str = include_str!("../../assets/cost.toml");
 /// Degrees of freedom the iteration time is quoted at.
 const DOF_UNIT: f64 = 1e4;
 
-/// How the iterations of a step grow with its size in ln gamma: halving the strain
-/// increment of a run (W = 7, L = 2, L/l_c = 13, seed 1, kappa = 1e-7, 64 -> 127 strains from
-/// 1e-5 to 2) takes its iterations from 3,631 to 4,634, so the iterations of a step scale as
-/// 0.5^0.65 of its halved size ((4634/127) / (3631/64) = 0.64).
-pub const STEP_EXPONENT: f64 = 0.65;
+/// The exponents the fit tries for how a step's iterations grow with its size in ln gamma,
+/// `(d / step)^q`: q from 0 to 1.5 in steps of 0.05 (q = 0: a step costs the same
+/// iterations however large; q = 1: the iterations follow the strain traversed). A larger
+/// step never takes fewer iterations: where the calibration's grids belong to different
+/// networks, a fit below 0 would be theirs, not the step's.
+const STEP_EXPONENTS: std::ops::RangeInclusive<i32> = 0..=30;
 
 /// The first half-decade bin of |gamma|: its lower edge, log10.
 const GAMMA_FROM: f64 = -6.0;
@@ -50,8 +51,10 @@ pub struct CostModel {
     /// degrees of freedom.
     pub seconds_per_iteration: f64,
     pub dof_exponent: f64,
-    /// The calibration runs' median step in ln gamma.
+    /// The calibration runs' median step in ln gamma, and the exponent of a step's size in
+    /// its iterations (fitted where the calibration has several grids).
     pub step: f64,
+    pub step_exponent: f64,
     /// Mean iterations per step, by decade of kappa/mu.
     pub kappa: Vec<KappaRow>,
 }
@@ -69,6 +72,8 @@ pub struct KappaRow {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeasuredRun {
     pub label: String,
+    /// The network's box width W and filament length L.
+    pub size: (f64, f64),
     pub dof: f64,
     pub kappa_over_mu: f64,
     pub gammas: Vec<f64>,
@@ -156,7 +161,7 @@ impl CostModel {
             .zip(steps_of(gammas))
             .map(|(&g, d)| {
                 let scale = if self.step > 0.0 && d > 0.0 {
-                    (d / self.step).powf(STEP_EXPONENT)
+                    (d / self.step).powf(self.step_exponent)
                 } else {
                     1.0
                 };
@@ -196,48 +201,76 @@ impl CostModel {
         }
         let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>() / sxx;
         let s0 = (my - p * mx).exp();
-        // The iterations per step, by decade of kappa/mu and bin of |gamma|.
-        let mut cells: std::collections::BTreeMap<i32, Vec<(u64, usize)>> = Default::default();
-        let mut steps: Vec<f64> = Vec::new();
-        for r in runs {
-            let row = cells
-                .entry(r.kappa_over_mu.log10().round() as i32)
-                .or_insert_with(|| vec![(0, 0); GAMMA_BINS]);
-            for (&g, &it) in r.gammas.iter().zip(&r.iterations) {
-                if let Some(b) = gamma_bin(g) {
-                    row[b].0 += it;
-                    row[b].1 += 1;
-                }
-            }
-            steps.extend(steps_of(&r.gammas).into_iter().skip(1));
-        }
+        let mut steps: Vec<f64> = runs
+            .iter()
+            .flat_map(|r| steps_of(&r.gammas).into_iter().skip(1))
+            .collect();
         steps.sort_by(f64::total_cmp);
         let step = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
-        Ok(CostModel {
-            fitted: fitted.to_string(),
-            runs: runs.len(),
-            iterations: runs.iter().flat_map(|r| &r.iterations).sum(),
-            seconds_per_iteration: s0,
-            dof_exponent: p,
-            step,
-            kappa: cells
-                .into_iter()
-                .map(|(log10_kappa, row)| KappaRow {
-                    log10_kappa,
-                    per_step: row
-                        .into_iter()
-                        .map(|(it, n)| {
-                            if n > 0 {
-                                it as f64 / n as f64
-                            } else {
-                                f64::NAN
-                            }
-                        })
-                        .collect(),
+        // The table at each trial exponent (each step's iterations brought to the median
+        // step), and the exponent whose model best predicts the runs' iterations (least
+        // squares in logs); ties to the smallest |q|.
+        let mut best: Option<(f64, CostModel)> = None;
+        for q in STEP_EXPONENTS.map(|i| f64::from(i) * 0.05) {
+            let m = CostModel {
+                fitted: fitted.to_string(),
+                runs: runs.len(),
+                iterations: runs.iter().flat_map(|r| &r.iterations).sum(),
+                seconds_per_iteration: s0,
+                dof_exponent: p,
+                step,
+                step_exponent: q,
+                kappa: table(runs, step, q),
+            };
+            let err: f64 = runs
+                .iter()
+                .filter_map(|r| {
+                    let it: u64 = r.iterations.iter().sum();
+                    let est = m.run_iterations(r.kappa_over_mu, &r.gammas);
+                    (it > 0 && est > 0.0).then(|| (est / it as f64).ln().powi(2))
                 })
+                .fold(0.0, |a, b| a + b);
+            let better = best.as_ref().is_none_or(|(e, b)| {
+                err < *e - 1e-12 || (err <= *e + 1e-12 && q.abs() < b.step_exponent.abs())
+            });
+            if better {
+                best = Some((err, m));
+            }
+        }
+        Ok(best.expect("at least one exponent").1)
+    }
+}
+
+/// The mean iterations per step by decade of kappa/mu and bin of |gamma|, each step's
+/// brought to the size `step` by `(step / d)^q`.
+fn table(runs: &[MeasuredRun], step: f64, q: f64) -> Vec<KappaRow> {
+    let mut cells: std::collections::BTreeMap<i32, Vec<(f64, usize)>> = Default::default();
+    for r in runs {
+        let row = cells
+            .entry(r.kappa_over_mu.log10().round() as i32)
+            .or_insert_with(|| vec![(0.0, 0); GAMMA_BINS]);
+        for ((&g, &it), d) in r.gammas.iter().zip(&r.iterations).zip(steps_of(&r.gammas)) {
+            if let Some(b) = gamma_bin(g) {
+                let scale = if step > 0.0 && d > 0.0 {
+                    (step / d).powf(q)
+                } else {
+                    1.0
+                };
+                row[b].0 += it as f64 * scale;
+                row[b].1 += 1;
+            }
+        }
+    }
+    cells
+        .into_iter()
+        .map(|(log10_kappa, row)| KappaRow {
+            log10_kappa,
+            per_step: row
+                .into_iter()
+                .map(|(it, n)| if n > 0 { it / n as f64 } else { f64::NAN })
                 .collect(),
         })
-    }
+        .collect()
 }
 
 /// Every complete shear run of the cache at `root` that can be read, one per lineage (the
@@ -272,6 +305,7 @@ pub fn measured_runs(root: &Path) -> Vec<MeasuredRun> {
         let params = &meta.params;
         let run = MeasuredRun {
             label: m.label.clone(),
+            size: (g.width, g.length),
             dof: dof(&GenerateParams {
                 width: g.width,
                 length: g.length,
@@ -324,6 +358,7 @@ mod tests {
         let per = s0 * (dof / DOF_UNIT).powf(p);
         MeasuredRun {
             label: format!("dof {dof} kappa {k:e}"),
+            size: (7.0, 2.0),
             dof,
             kappa_over_mu: k,
             seconds: iterations.iter().map(|&i| i as f64 * per).collect(),
@@ -372,27 +407,36 @@ mod tests {
     }
 
     #[test]
-    fn a_finer_grid_costs_more_steps_of_fewer_iterations_each() {
-        let runs = [
-            run(1e4, 1e-5, |_| 40, 0.02, 1.0),
-            run(2e4, 1e-5, |_| 40, 0.02, 1.0),
-        ];
-        let m = CostModel::fit(&runs, "test").unwrap();
-        let coarse = strains();
-        // The same range in twice the steps: each step half as large in ln gamma.
+    fn the_step_exponent_is_fitted_from_runs_on_two_grids() {
+        // 40 iterations a step on the coarse grid, 40 x 0.5^0.5 on one of half the step:
+        // the fit finds q = 0.5 and prices each grid as measured.
         let fine: Vec<f64> = (0..39)
             .map(|i| 1e-5 * 1e5f64.powf(i as f64 / 38.0))
             .collect();
-        let (c, f) = (
-            m.run_iterations(1e-5, &coarse),
-            m.run_iterations(1e-5, &fine),
-        );
-        let expected = (39.0 / 20.0) * 0.5f64.powf(STEP_EXPONENT);
-        assert!(
-            (f / c - expected).abs() < 0.01,
-            "{} against {expected}",
-            f / c
-        );
+        let on_fine = |dof: f64| {
+            let mut r = run(dof, 1e-5, |_| 0, 0.02, 1.0);
+            r.gammas = fine.clone();
+            r.iterations = vec![28; fine.len()];
+            r.seconds = vec![28.0 * 0.02 * dof / DOF_UNIT; fine.len()];
+            r
+        };
+        let runs = [
+            run(1e4, 1e-5, |_| 40, 0.02, 1.0),
+            run(2e4, 1e-5, |_| 40, 0.02, 1.0),
+            on_fine(1e4),
+            on_fine(2e4),
+        ];
+        let m = CostModel::fit(&runs, "test").unwrap();
+        assert!((m.step_exponent - 0.5).abs() < 0.051, "{}", m.step_exponent);
+        for r in &runs {
+            let it: u64 = r.iterations.iter().sum();
+            let est = m.run_iterations(1e-5, &r.gammas);
+            assert!(
+                (est / it as f64 - 1.0).abs() < 0.05,
+                "{}: {est} {it}",
+                r.label
+            );
+        }
         // No step is free: a grid a million times finer still costs an iteration a step.
         let tiny: Vec<f64> = (0..1000).map(|i| 1e-5 * (1.0 + 1e-9 * i as f64)).collect();
         assert!(m.run_iterations(1e-5, &tiny) >= 1000.0);
