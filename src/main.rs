@@ -205,8 +205,8 @@ struct ShearArgs {
     /// Replace a run already at --out (its saved states included) instead of refusing.
     #[arg(long, conflicts_with = "resume")]
     force: bool,
-    /// Go ahead even when the run's work (degrees of freedom x steps) is above the bound
-    /// `run` has (1e9).
+    /// Go ahead even when the run's estimated cost (the cost model) is above the bound `run`
+    /// has (24 core-hours).
     #[arg(long)]
     yes: bool,
 }
@@ -247,8 +247,8 @@ struct PipelineArgs {
     /// Where the figures and the audit manifest go (default: figures/<profile>).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// run and verify: go ahead even when the estimated work of a cold run is above 1e9
-    /// degree-of-freedom steps (about 2 times the paper profile).
+    /// run and verify: go ahead even when the estimated cost of a cold run's shear runs is
+    /// above 24 core-hours (the cost model; about 2 times the paper profile).
     #[arg(long)]
     yes: bool,
     /// Only the summary. Without it, run and verify write a progress line per artifact
