@@ -1,5 +1,5 @@
-//! Known answers for the claims the first test file leaves without one (claims 5, 7 and 9,
-//! registered, and claim 9's revised reading) and for the readings of 2026-12-21 on the
+//! Known answers for the claims the first test file leaves without one (claims 4, 5, 7 and
+//! 9, registered, and claim 9's revised reading) and for the readings of 2026-12-21 on the
 //! finite-size scale (claims 1 and 11), on synthetic series: each verdict must be able to go
 //! both ways.
 
@@ -225,4 +225,72 @@ fn claim9_passes_curves_that_are_functions_of_sigma_s_over_kappa_and_fails_other
     let (reg, rev) = claim9_on(1.0, false, |_| 1.0);
     assert_eq!(reg.verdict, Verdict::Fail, "{}", reg.measured);
     assert_eq!(rev.verdict, Verdict::Fail, "{}", rev.measured);
+}
+
+/// Fig. 3's G0 inset for claim 4: L/l_c 9 and 13 at kappa 1e-7, 1e-5 and 1e-3, 8 networks
+/// a point, G0/G_AFF = base(density) x s(kappa) (a spread of 1 % over networks), the bending
+/// share of the energy `bend(kappa)` at the first strains; G_AFF = 1, the affine modulus 1.2
+/// and its stretch part 1 (so G0/G_AFF <= 1 is the G_AFF bound). `bound`: the largest
+/// network's G0/G_affine at the first point.
+fn claim4_on(base: [f64; 2], bend: [f64; 3], bound: Option<f64>) -> Claim {
+    let densities = [9.0, 13.0];
+    let kappas = [1e-7, 1e-5, 1e-3];
+    let s = [0.01, 0.5, 1.0];
+    let gs = grid(3, 1e-5, 1.47e-5);
+    let mut metas = Vec::new();
+    let mut data = Vec::new();
+    for (i, &d) in densities.iter().enumerate() {
+        for (j, &k) in kappas.iter().enumerate() {
+            let g0 = base[i] * s[j];
+            metas.push(SeriesMeta {
+                g0_mean: Some(g0),
+                g0_std: Some(0.01 * g0),
+                g0_count: 8,
+                seeds: (1..=8).collect(),
+                g_affine_measured: 1.2,
+                g_affine_stretch: 1.0,
+                g0_over_affine_max: if i == 0 && j == 0 { bound } else { None },
+                ..meta(d, k)
+            });
+            let f = bend[j];
+            data.push(rows(&gs, move |_, name| {
+                (name == "bend_fraction").then_some(f)
+            }));
+        }
+    }
+    let keys: Vec<String> = (0..6).map(|i| format!("g{i}")).collect();
+    let all: Vec<Series> = (0..6)
+        .map(|i| series(Source::G0, &keys[i], &metas[i], &data[i]))
+        .collect();
+    registered(&evaluate(&all), 4).clone()
+}
+
+#[test]
+fn claim4_passes_a_bounded_saturating_modulus_rising_with_density_and_fails_each_part_alone() {
+    let good = claim4_on([0.6, 0.9], [1.0, 0.5, 0.05], None);
+    assert_eq!(good.verdict, Verdict::Pass, "{}", good.measured);
+    let cases = [
+        (
+            claim4_on([0.6, 0.9], [1.0, 0.5, 0.05], Some(1.1)),
+            "exact affine bound",
+        ),
+        (
+            claim4_on([0.6, 0.9], [1.0, 0.5, 0.2], None),
+            "saturated at the stiffest kappa",
+        ),
+        (
+            claim4_on([0.6, 0.9], [1.0, 0.02, 0.05], None),
+            "exponent rising as kappa falls",
+        ),
+        (
+            claim4_on([0.9, 0.6], [1.0, 0.5, 0.05], None),
+            "increasing with density",
+        ),
+        (claim4_on([0.6, 1.1], [1.0, 0.5, 0.05], None), "G_AFF bound"),
+    ];
+    for (c, part) in cases {
+        assert_eq!(c.verdict, Verdict::Fail, "{part}: {}", c.measured);
+        let unmet = c.measured.split("not met: ").nth(1).unwrap_or("");
+        assert_eq!(unmet, part, "{}", c.measured);
+    }
 }
