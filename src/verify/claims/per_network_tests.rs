@@ -1,5 +1,6 @@
-//! Known answers for the readings of 2026-12-21: synthetic networks whose onsets are set
-//! exactly, so that each verdict (pass, FAIL, not resolved, not tested) is the one built in.
+//! Known answers for the readings of 2026-12-21, and for claim 10's registered reading and
+//! that of 2026-12-18 on the same networks: synthetic networks whose onsets are set exactly,
+//! so that each verdict (pass, FAIL, not resolved, not tested) is the one built in.
 
 use super::*;
 use crate::collapse::networks::NetworkRows;
@@ -219,4 +220,91 @@ fn claim8_onsets_coincide_or_not_as_built() {
 fn claim8_reads_sigma_n_only_from_a_symmetrized_pair() {
     let single = claim8_on(-0.2, 0.05, 8, false);
     assert_eq!(single.verdict, Verdict::NotTested, "{}", single.measured);
+}
+
+/// The mean rows of `nets` (each observable over the networks that have it), for the
+/// readings that read the ensemble means.
+fn means_of(nets: &[NetworkRows]) -> Vec<SeriesRow> {
+    (0..nets[0].rows.len())
+        .map(|j| {
+            let mut mean = [None; OBSERVABLES.len()];
+            let mut std = [None; OBSERVABLES.len()];
+            let mut count = [0; OBSERVABLES.len()];
+            for c in 0..OBSERVABLES.len() {
+                let v: Vec<f64> = nets.iter().filter_map(|n| n.rows[j].values[c]).collect();
+                if v.is_empty() {
+                    continue;
+                }
+                let n = v.len() as f64;
+                let m = v.iter().sum::<f64>() / n;
+                mean[c] = Some(m);
+                count[c] = v.len();
+                if v.len() > 1 {
+                    std[c] =
+                        Some((v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt());
+                }
+            }
+            SeriesRow {
+                gamma: nets[0].rows[j].gamma,
+                n: nets.len(),
+                n_runs: nets.len(),
+                mean,
+                std,
+                count,
+            }
+        })
+        .collect()
+}
+
+/// Claim 10's three readings (registered, revised on 2026-12-18 and on 2026-12-21) on four
+/// densities, n networks each, onsets built as in [`claim10_on`] (no shift), with the means
+/// computed from the networks.
+fn claim10_readings(slope: f64, sd: f64, n: usize) -> [Claim; 3] {
+    let densities = [11.0, 13.0, 15.0, 20.0];
+    let metas: Vec<SeriesMeta> = densities.iter().map(|&d| meta(d, 1e-5, n, true)).collect();
+    let nets: Vec<Vec<NetworkRows>> = densities
+        .iter()
+        .map(|&d| {
+            (0..n)
+                .map(|i| {
+                    let ln_onset = f64::ln(1e-3) + slope * f64::ln(d / 14.0) + sd * scatter(i);
+                    ratio_network(i as u64 + 1, ln_onset.exp())
+                })
+                .collect()
+        })
+        .collect();
+    let rows: Vec<Vec<SeriesRow>> = nets.iter().map(|n| means_of(n)).collect();
+    let all: Vec<Series> = (0..densities.len())
+        .map(|i| Series {
+            source: Source::RatioDensity,
+            key: "k",
+            meta: &metas[i],
+            rows: &rows[i],
+            networks: &nets[i],
+        })
+        .collect();
+    let d = Data::new(&all, Thresholds::REGISTERED);
+    [claim10(&d), claim10_revised(&d), claim10_density_trend(&d)]
+}
+
+#[test]
+fn claim10_every_reading_follows_the_trend_it_was_built_with() {
+    // A steep rise with little scatter: every pair and every fit rises.
+    for c in claim10_readings(1.3, 0.1, 8) {
+        assert_eq!(c.verdict, Verdict::Pass, "{}: {}", c.reading, c.measured);
+    }
+    // A steep fall: every reading fails.
+    for c in claim10_readings(-1.3, 0.1, 8) {
+        assert_eq!(c.verdict, Verdict::Fail, "{}: {}", c.reading, c.measured);
+    }
+    // No trend, much scatter: none can decide.
+    for c in claim10_readings(0.0, 0.4, 8) {
+        assert_eq!(
+            c.verdict,
+            Verdict::NotResolved,
+            "{}: {}",
+            c.reading,
+            c.measured
+        );
+    }
 }
