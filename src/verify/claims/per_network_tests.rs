@@ -1,5 +1,5 @@
-//! Known answers for the readings of 2026-12-21, and for claim 10's registered reading and
-//! that of 2026-12-18 on the same networks: synthetic networks whose onsets are set exactly,
+//! Known answers for the readings of 2026-12-21, and for claims 8's and 10's registered
+//! readings and those of 2026-12-18 on the same kind of networks: synthetic networks whose onsets are set exactly,
 //! so that each verdict (pass, FAIL, not resolved, not tested) is the one built in.
 
 use super::*;
@@ -307,4 +307,67 @@ fn claim10_every_reading_follows_the_trend_it_was_built_with() {
             c.measured
         );
     }
+}
+
+/// Claim 8's registered reading and that of 2026-12-18 at one kappa, 8 networks: B (1 at
+/// the first strain) leaves 1 by ONSET_CHANGE at `gb`, K leaves G0 = 0.3 by it at `gk`, and -sigma_N/sigma_S reaches
+/// NNS_LEVEL at `gr` (each linear in gamma), every network alike but for a small scatter.
+fn claim8_early_readings(gb: f64, gk: f64, gr: f64) -> [Claim; 2] {
+    let m = SeriesMeta {
+        g0_mean: Some(0.3),
+        ..meta(15.0, 1e-5, 8, true)
+    };
+    let nets: Vec<NetworkRows> = (0..8)
+        .map(|i| {
+            let f = 10f64.powf(0.02 * scatter(i));
+            let base = response_network(i as u64 + 1, gb * f, gk * f, 1.0);
+            // B normalized to 1 at the first strain (1e-5), as the runs' B is.
+            let extra = network(0, |g, name| match name {
+                "neg_ratio" => Some(NNS_LEVEL * g / (gr * f)),
+                "b" => Some(1.0 - ONSET_CHANGE * (g - 1e-5) / (gb * f - 1e-5)),
+                _ => None,
+            });
+            let (c, cb) = (col("neg_ratio"), col("b"));
+            NetworkRows {
+                seed: base.seed,
+                rows: base
+                    .rows
+                    .into_iter()
+                    .zip(extra.rows)
+                    .map(|(mut r, q)| {
+                        r.values[c] = q.values[c];
+                        r.values[cb] = q.values[cb];
+                        r
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    let rows = means_of(&nets);
+    let all = [Series {
+        source: Source::Response,
+        key: "k",
+        meta: &m,
+        rows: &rows,
+        networks: &nets,
+    }];
+    let d = Data::new(&all, Thresholds::REGISTERED);
+    [claim8(&d), claim8_revised(&d)]
+}
+
+#[test]
+fn claim8_registered_and_revised_readings_as_built() {
+    // B with K (0.08 decade apart): both pass.
+    let [reg, rev] = claim8_early_readings(1e-3, 1.2e-3, 5e-3);
+    assert_eq!(reg.verdict, Verdict::Pass, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Pass, "{}", rev.measured);
+    // K two decades after B, -sigma_N/sigma_S with it: the registered reading fails, the
+    // revised one (the earlier of the two) passes.
+    let [reg, rev] = claim8_early_readings(1e-3, 0.1, 1.5e-3);
+    assert_eq!(reg.verdict, Verdict::Fail, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Pass, "{}", rev.measured);
+    // Both two decades after B: both fail.
+    let [reg, rev] = claim8_early_readings(1e-3, 0.1, 0.1);
+    assert_eq!(reg.verdict, Verdict::Fail, "{}", reg.measured);
+    assert_eq!(rev.verdict, Verdict::Fail, "{}", rev.measured);
 }
