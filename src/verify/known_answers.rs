@@ -1,5 +1,5 @@
-//! Known answers for the claims the first test file leaves without one (claims 4, 5, 7 and
-//! 9, registered, and claim 9's revised reading) and for the readings of 2026-12-21 on the
+//! Known answers for the claims the first test file leaves without one (claims 2, 4, 5, 7
+//! and 9, registered, and claim 9's revised reading) and for the readings of 2026-12-21 on the
 //! finite-size scale (claims 1 and 11), on synthetic series: each verdict must be able to go
 //! both ways.
 
@@ -292,5 +292,41 @@ fn claim4_passes_a_bounded_saturating_modulus_rising_with_density_and_fails_each
         assert_eq!(c.verdict, Verdict::Fail, "{part}: {}", c.measured);
         let unmet = c.measured.split("not met: ").nth(1).unwrap_or("");
         assert_eq!(unmet, part, "{}", c.measured);
+    }
+}
+
+#[test]
+fn claim2_passes_peaks_of_order_one_with_the_softest_above_one_and_fails_each_departure() {
+    // -sigma_N/sigma_S = top x a bump in ln gamma peaking at gamma = 0.02 (1 at its top),
+    // or rising to the last strain.
+    let gs = grid(30, 1e-5, 2.0);
+    let kappas = [1e-7, 1e-5, 1e-3];
+    let metas: Vec<SeriesMeta> = kappas.iter().map(|&k| meta(15.0, k)).collect();
+    let bump = |g: f64| (-(g / 0.02f64).ln().powi(2) / 8.0).exp();
+    let on = |tops: [f64; 3], rising: bool| {
+        let data: Vec<Vec<SeriesRow>> = tops
+            .iter()
+            .enumerate()
+            .map(|(i, &top)| {
+                let up = rising && i == 0;
+                rows(&gs, move |g, name| {
+                    (name == "neg_ratio").then(|| top * if up { g / 2.0 } else { bump(g) })
+                })
+            })
+            .collect();
+        registered_on_ratio(2, &metas, &data)
+    };
+    let good = on([2.0, 0.8, 0.5], false);
+    assert_eq!(good.verdict, Verdict::Pass, "{}", good.measured);
+    for (c, why) in [
+        (on([0.8, 0.6, 0.5], false), "the softest never above 1"),
+        (
+            on([2.0, 0.8, 0.5], true),
+            "the softest's maximum at the last strain",
+        ),
+        (on([20.0, 0.8, 0.5], false), "a peak beyond 10"),
+        (on([2.0, 0.8, 0.05], false), "a peak below 1/10"),
+    ] {
+        assert_eq!(c.verdict, Verdict::Fail, "{why}: {}", c.measured);
     }
 }
