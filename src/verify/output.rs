@@ -79,7 +79,11 @@ pub fn table_md(intro: &str, claims: &[Claim]) -> String {
                 .filter(|c| c.midpoints == m && (c.reading == "registered") == registered)
                 .collect();
             let count = |v: Verdict| set.iter().filter(|c| c.verdict == v).count();
-            let marginal = set.iter().filter(|c| c.robustness != "robust").count();
+            // Only a judged row can be marginal (a row not tested has robustness `n/a`).
+            let marginal = set
+                .iter()
+                .filter(|c| c.robustness.starts_with("marginal"))
+                .count();
             out.push_str(&format!(
                 "{name}{at}: {} pass, {} fail, {} not resolved, {} not tested; {marginal} marginal.\n",
                 count(Verdict::Pass),

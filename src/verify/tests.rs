@@ -489,3 +489,16 @@ fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
     assert_eq!(full.len(), 2);
     assert!(full.iter().any(|s| s.key == "inset-11"));
 }
+
+#[test]
+fn a_row_not_tested_is_not_counted_marginal() {
+    // No data at all: every reading is not tested, with robustness n/a.
+    let claims = evaluate(&[]);
+    assert!(claims.iter().all(|c| c.verdict == Verdict::NotTested));
+    let md = table_md("# t", &claims);
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("Registered readings"))
+        .expect("the summary line");
+    assert!(line.ends_with("12 not tested; 0 marginal."), "{line}");
+}
