@@ -502,3 +502,37 @@ fn a_row_not_tested_is_not_counted_marginal() {
         .expect("the summary line");
     assert!(line.ends_with("12 not tested; 0 marginal."), "{line}");
 }
+
+/// The mean rows of `nets` (each observable over the networks that have it), for the
+/// readings that read the ensemble means.
+pub(super) fn means_of(nets: &[crate::collapse::networks::NetworkRows]) -> Vec<SeriesRow> {
+    (0..nets[0].rows.len())
+        .map(|j| {
+            let mut mean = [None; OBSERVABLES.len()];
+            let mut std = [None; OBSERVABLES.len()];
+            let mut count = [0; OBSERVABLES.len()];
+            for c in 0..OBSERVABLES.len() {
+                let v: Vec<f64> = nets.iter().filter_map(|n| n.rows[j].values[c]).collect();
+                if v.is_empty() {
+                    continue;
+                }
+                let n = v.len() as f64;
+                let m = v.iter().sum::<f64>() / n;
+                mean[c] = Some(m);
+                count[c] = v.len();
+                if v.len() > 1 {
+                    std[c] =
+                        Some((v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt());
+                }
+            }
+            SeriesRow {
+                gamma: nets[0].rows[j].gamma,
+                n: nets.len(),
+                n_runs: nets.len(),
+                mean,
+                std,
+                count,
+            }
+        })
+        .collect()
+}

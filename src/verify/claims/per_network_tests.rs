@@ -5,6 +5,7 @@
 use super::*;
 use crate::collapse::networks::NetworkRows;
 use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
+use crate::verify::tests::means_of;
 
 /// The shared test point (`verify::tests::meta`) over `seeds` networks, symmetrized or not.
 fn meta(density: f64, kappa: f64, seeds: usize, pair: bool) -> SeriesMeta {
@@ -220,40 +221,6 @@ fn claim8_onsets_coincide_or_not_as_built() {
 fn claim8_reads_sigma_n_only_from_a_symmetrized_pair() {
     let single = claim8_on(-0.2, 0.05, 8, false);
     assert_eq!(single.verdict, Verdict::NotTested, "{}", single.measured);
-}
-
-/// The mean rows of `nets` (each observable over the networks that have it), for the
-/// readings that read the ensemble means.
-fn means_of(nets: &[NetworkRows]) -> Vec<SeriesRow> {
-    (0..nets[0].rows.len())
-        .map(|j| {
-            let mut mean = [None; OBSERVABLES.len()];
-            let mut std = [None; OBSERVABLES.len()];
-            let mut count = [0; OBSERVABLES.len()];
-            for c in 0..OBSERVABLES.len() {
-                let v: Vec<f64> = nets.iter().filter_map(|n| n.rows[j].values[c]).collect();
-                if v.is_empty() {
-                    continue;
-                }
-                let n = v.len() as f64;
-                let m = v.iter().sum::<f64>() / n;
-                mean[c] = Some(m);
-                count[c] = v.len();
-                if v.len() > 1 {
-                    std[c] =
-                        Some((v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt());
-                }
-            }
-            SeriesRow {
-                gamma: nets[0].rows[j].gamma,
-                n: nets.len(),
-                n_runs: nets.len(),
-                mean,
-                std,
-                count,
-            }
-        })
-        .collect()
 }
 
 /// Claim 10's three readings (registered, revised on 2026-12-18 and on 2026-12-21) on four

@@ -7,6 +7,7 @@ use super::*;
 use crate::collapse::networks::NetworkRows;
 use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
 use crate::verify::student::critical;
+use crate::verify::tests::means_of;
 
 const KAPPAS: [f64; 3] = [1e-6, 1e-5, 1e-4];
 
@@ -52,37 +53,6 @@ fn network(i: usize, j: usize, t: f64, tn: f64) -> NetworkRows {
     }
 }
 
-/// The mean rows of `nets` (sigma_S and sigma_N; their standard deviations over networks).
-fn means(nets: &[NetworkRows]) -> Vec<SeriesRow> {
-    let n = nets.len();
-    (0..nets[0].rows.len())
-        .map(|r| {
-            let mut mean = [None; OBSERVABLES.len()];
-            let mut std = [None; OBSERVABLES.len()];
-            let mut count = [0; OBSERVABLES.len()];
-            for (c, name) in OBSERVABLES.iter().enumerate() {
-                if *name != "sigma_s" && *name != "sigma_n" {
-                    continue;
-                }
-                let v: Vec<f64> = nets.iter().map(|x| x.rows[r].values[c].unwrap()).collect();
-                let m = v.iter().sum::<f64>() / n as f64;
-                let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n as f64 - 1.0);
-                mean[c] = Some(m);
-                std[c] = Some(var.sqrt());
-                count[c] = n;
-            }
-            SeriesRow {
-                gamma: nets[0].rows[r].gamma,
-                n,
-                n_runs: n,
-                mean,
-                std,
-                count,
-            }
-        })
-        .collect()
-}
-
 /// Claim 3's three readings on Fig. 2's series built with `t` and `tn`.
 fn claim3_on(t: f64, tn: f64) -> [Claim; 3] {
     let metas: Vec<SeriesMeta> = KAPPAS
@@ -97,7 +67,7 @@ fn claim3_on(t: f64, tn: f64) -> [Claim; 3] {
     let nets: Vec<Vec<NetworkRows>> = (0..KAPPAS.len())
         .map(|j| (0..SCATTER.len()).map(|i| network(i, j, t, tn)).collect())
         .collect();
-    let rows: Vec<Vec<SeriesRow>> = nets.iter().map(|n| means(n)).collect();
+    let rows: Vec<Vec<SeriesRow>> = nets.iter().map(|n| means_of(n)).collect();
     let all: Vec<Series> = (0..KAPPAS.len())
         .map(|j| Series {
             source: Source::Stresses,
