@@ -498,10 +498,10 @@ fn bad_configurations_are_refused_naming_the_key() {
         "{e}"
     );
     let e = refused(&format!(
-        "{TINY}\n[profiles.tiny.figures.fig10]\ndensity = 8.0\n"
+        "{TINY}\n[profiles.tiny.figures.fig11]\ndensity = 8.0\n"
     ));
     assert!(
-        e.contains("profiles.tiny.figures.fig10") && e.contains("fig9"),
+        e.contains("profiles.tiny.figures.fig11") && e.contains("fig10"),
         "{e}"
     );
     // A figure the profile does not declare, and one that does not exist.
@@ -531,6 +531,32 @@ fn the_repository_pipeline_declaration_is_valid() {
         assert!(!plan.tasks.is_empty());
     }
     assert!(file.profiles.contains_key("paper") && file.profiles.contains_key("quick"));
+}
+
+/// The claims table names a source's files by the scene that reads it (`Kind::reads`): in
+/// every profile of the repository, each series a figure gives the claims is of a source its
+/// kind declares, and `figure_of` names that figure.
+#[test]
+fn every_judged_series_is_of_a_source_its_figure_declares() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.toml");
+    let file = PipelineFile::load(&path).unwrap();
+    let mut seen = 0;
+    for (name, p) in &file.profiles {
+        for s in p.scenes(name).unwrap() {
+            let kind = mikado::scene::REGISTRY
+                .iter()
+                .find(|k| k.name == s.name())
+                .unwrap();
+            for need in s.needs(&p.context()) {
+                if let Some(src) = need.source {
+                    assert!(kind.reads.contains(&src), "{name}: {} {src:?}", kind.name);
+                    assert_eq!(mikado::scene::figure_of(src), kind.name);
+                    seen += 1;
+                }
+            }
+        }
+    }
+    assert!(seen > 0);
 }
 
 #[test]

@@ -12,6 +12,7 @@ use crate::collapse::{col, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 
 /// One point of a figure (a density and kappa over the profile's seeds) and its series.
+#[derive(Clone, Copy)]
 pub struct Point<'a> {
     pub meta: &'a SeriesMeta,
     pub rows: &'a [SeriesRow],
@@ -60,7 +61,7 @@ impl Builder {
 
     /// A curve of observable `y` (negated with `neg`) against `x` from a series.
     #[allow(clippy::too_many_arguments)]
-    fn curve(
+    pub(crate) fn curve(
         &mut self,
         panel: &str,
         label: &str,

@@ -1,6 +1,7 @@
 //! SVG figures. No physics here: every number drawn is computed elsewhere.
 
 pub mod chart;
+pub mod fig10;
 pub mod fig6;
 pub mod fig7;
 pub mod fig8;

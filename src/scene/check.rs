@@ -171,3 +171,24 @@ pub fn methods(
     }
     Ok(())
 }
+
+/// A `declared` key: the date a set of networks (and the readings it is judged by) was
+/// declared, before it was computed.
+pub fn declared(at: &str, date: &str) -> Result<(), Refusal> {
+    let digits = date.len() == 10
+        && date.char_indices().all(|(i, c)| {
+            if i == 4 || i == 7 {
+                c == '-'
+            } else {
+                c.is_ascii_digit()
+            }
+        });
+    if !digits {
+        return Err(refuse(
+            format!("{at}.declared"),
+            "the date the set was declared, before it was computed (YYYY-MM-DD)",
+            date,
+        ));
+    }
+    Ok(())
+}

@@ -199,9 +199,12 @@ impl Scene for Claims {
             .cloned()
             .partition(|s| s.meta.midpoints == model);
         let claims = if finer.is_empty() {
-            verify::evaluate(&at_model)
+            verify::evaluate(&at_model, super::figure_of)
         } else {
-            verify::at_two_resolutions(verify::evaluate(&at_model), verify::evaluate(&finer))
+            verify::at_two_resolutions(
+                verify::evaluate(&at_model, super::figure_of),
+                verify::evaluate(&finer, super::figure_of),
+            )
         };
         let files = vec![
             ("claims.md".to_string(), verify::claims_md(&claims)),

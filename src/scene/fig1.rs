@@ -14,6 +14,7 @@ pub const KIND: Kind = Kind {
     name: "fig1",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

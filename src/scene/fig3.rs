@@ -16,6 +16,7 @@ pub const KIND: Kind = Kind {
     name: "fig3",
     parse,
     resolved: true,
+    reads: &[Source::Response, Source::G0, Source::Buckling],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -12,6 +12,7 @@ pub const KIND: Kind = Kind {
     name: "fig4",
     parse,
     resolved: true,
+    reads: &[Source::NormalVsShear],
 };
 
 fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Refusal> {

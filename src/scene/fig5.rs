@@ -15,6 +15,7 @@ pub const KIND: Kind = Kind {
     name: "fig5",
     parse,
     resolved: true,
+    reads: &[Source::Ratio, Source::RatioDensity],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -17,6 +17,7 @@ pub const KIND: Kind = Kind {
     name: "fig6",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

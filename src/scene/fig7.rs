@@ -15,6 +15,7 @@ pub const KIND: Kind = Kind {
     name: "fig7",
     parse,
     resolved: true,
+    reads: &[Source::Hlm],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -19,6 +19,7 @@ pub const KIND: Kind = Kind {
     name: "fig8",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]

@@ -14,6 +14,7 @@ pub const KIND: Kind = Kind {
     name: "fig9",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 /// The finest resolution a profile may ask for: m = 16 has 17 pieces per segment, about 9x

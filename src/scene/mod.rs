@@ -11,6 +11,7 @@ pub mod by_kappa;
 pub mod check;
 pub mod claims;
 pub mod fig1;
+pub mod fig10;
 pub mod fig2;
 pub mod fig3;
 pub mod fig4;
@@ -274,6 +275,9 @@ pub struct Kind {
     /// ([`resolution::AtMidpoints`]); a scene that sets its own resolutions (Fig. 9) or
     /// reads no ensemble series (the network picture, the benchmarks) does not.
     pub resolved: bool,
+    /// The sources of the claims its series are judged as (each [`Need::judged_as`] of its
+    /// needs): the claims table names the files of those series by this scene's name.
+    pub reads: &'static [Source],
 }
 
 /// Every figure, in drawing order. The claims table is `claims::Claims`, built from the
@@ -288,6 +292,7 @@ pub const REGISTRY: &[Kind] = &[
     fig7::KIND,
     fig8::KIND,
     fig9::KIND,
+    fig10::KIND,
     out_of_sample::onsets::KIND,
     out_of_sample::curves::KIND,
 ];
@@ -301,6 +306,16 @@ pub const TABLES: &[&str] = &[
     out_of_sample::onsets::KIND.name,
     out_of_sample::curves::KIND.name,
 ];
+
+/// The name of the figure that draws `source` (the first of the registry that reads it),
+/// the stem of the files the claims table cites; the claims table's own for the sources no
+/// figure draws (its mirrored and seed-pair runs).
+pub fn figure_of(source: Source) -> &'static str {
+    REGISTRY
+        .iter()
+        .find(|k| k.reads.contains(&source))
+        .map_or(CLAIMS, |k| k.name)
+}
 
 /// The names of the registered figures.
 pub fn names() -> Vec<&'static str> {

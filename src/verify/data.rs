@@ -12,6 +12,8 @@ pub(crate) struct Data<'a> {
     pub(crate) scale: Vec<(f64, Vec<f64>, f64)>,
     /// The thresholds of this judgement.
     pub(crate) t: Thresholds,
+    /// The scene that draws each source (the stem of its files).
+    pub(crate) names: Names,
 }
 
 /// The series of `set` with each point (length, density, kappa, networks, whether
@@ -39,12 +41,13 @@ pub(crate) fn once_per_point<'a>(set: Vec<&'a Series<'a>>) -> Vec<&'a Series<'a>
 }
 
 impl<'a> Data<'a> {
-    pub(crate) fn new(all: &'a [Series<'a>], t: Thresholds) -> Self {
+    pub(crate) fn new(all: &'a [Series<'a>], t: Thresholds, names: Names) -> Self {
         let mut d = Data {
             all,
             spread: Vec::new(),
             scale: Vec::new(),
             t,
+            names,
         };
         d.spread = d.spreads(Source::SpreadPlus, Source::SpreadMinus);
         d.scale = d.spreads(Source::ScalePlus, Source::ScaleMinus);
@@ -59,7 +62,27 @@ impl<'a> Data<'a> {
             spread: self.scale.clone(),
             scale: self.scale.clone(),
             t: self.t,
+            names: self.names,
         })
+    }
+
+    /// The name of the figure that draws `source`.
+    pub(crate) fn name(&self, source: Source) -> &'static str {
+        (self.names)(source)
+    }
+
+    /// The files beside the table that a claim reads, space separated.
+    pub(crate) fn files(&self, files: &[File]) -> String {
+        files
+            .iter()
+            .map(|f| match *f {
+                File::Drawn(s) => format!("{0}.svg {0}.csv", self.name(s)),
+                File::Data(s) => format!("{}.csv", self.name(s)),
+                File::Mirror => MIRROR_CSV.to_string(),
+                File::Networks => NETWORKS_CSV.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 
     /// The series of one source, sorted by kappa then density.
@@ -192,7 +215,7 @@ pub(crate) struct Judge {
     pub(crate) id: u32,
     pub(crate) claim: &'static str,
     pub(crate) threshold: String,
-    pub(crate) sources: &'static str,
+    pub(crate) sources: String,
 }
 
 /// A revised reading of a claim: why it was revised, and when.
@@ -217,7 +240,7 @@ impl Revised {
 
 impl Judge {
     pub(crate) fn claim(self, measured: String, verdict: Verdict) -> Claim {
-        let (sentence, place) = super::sentences::of(self.id);
+        let (sentence, place) = super::table::sentence(self.id);
         Claim {
             id: self.id,
             reading: "registered".into(),
@@ -227,7 +250,7 @@ impl Judge {
             threshold: self.threshold,
             verdict,
             robustness: String::new(),
-            sources: self.sources.into(),
+            sources: self.sources,
             midpoints: 1,
             resolution: String::new(),
         }

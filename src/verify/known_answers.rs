@@ -4,7 +4,8 @@
 //! both ways.
 
 use super::tests::{
-    grid, meta, mirrored, one_seed_metas, registered, registered_on_ratio, rows, series, small_pair,
+    grid, meta, mirrored, one_seed_metas, registered, registered_on_ratio, rows, series,
+    small_pair, test_names,
 };
 use super::*;
 
@@ -35,7 +36,7 @@ fn the_disjoint_scale_judges_claims_1_and_11_by_networks_that_are_not_judged() {
         all.push(series(Source::SpreadPlus, &keys[2 * i], &metas[i], p));
         all.push(series(Source::SpreadMinus, &keys[2 * i + 1], &metas[i], n));
     }
-    let without = evaluate(&all);
+    let without = evaluate(&all, test_names);
     assert_eq!(registered(&without, 11).verdict, Verdict::Pass);
     for id in [1, 11] {
         let c = revised_on(&without, id, PER_NETWORK_ON);
@@ -55,7 +56,7 @@ fn the_disjoint_scale_judges_claims_1_and_11_by_networks_that_are_not_judged() {
             n,
         ));
     }
-    let with = evaluate(&all);
+    let with = evaluate(&all, test_names);
     assert_eq!(registered(&with, 11).verdict, Verdict::Pass);
     let c = revised_on(&with, 11, PER_NETWORK_ON);
     assert_eq!(c.verdict, Verdict::Fail, "{}", c.measured);
@@ -78,7 +79,7 @@ fn claim1_without_mirrored_runs_is_not_tested() {
         "sigma_n" => Some(-0.5 * g * g),
         _ => None,
     });
-    let claims = evaluate(&[series(Source::Stresses, "s", &m, &r)]);
+    let claims = evaluate(&[series(Source::Stresses, "s", &m, &r)], test_names);
     let c = registered(&claims, 1);
     assert_eq!(c.verdict, Verdict::NotTested, "{}", c.measured);
 }
@@ -135,7 +136,7 @@ fn claim5_passes_a_quadratic_range_that_shrinks_with_kappa_and_fails_one_that_gr
             all.push(series(Source::Plus, keys[2 * i], &metas[i], p));
             all.push(series(Source::Minus, keys[2 * i + 1], &metas[i], m));
         }
-        let claims = evaluate(&all);
+        let claims = evaluate(&all, test_names);
         let c = registered(&claims, 5);
         assert_eq!(c.verdict, expect, "{gcs:?}: {}", c.measured);
     }
@@ -200,7 +201,7 @@ fn claim9_on(e: f64, by_kappa: bool, peak: fn(f64) -> f64) -> (Claim, Claim) {
             &d_rows[i],
         ));
     }
-    let claims = evaluate(&all);
+    let claims = evaluate(&all, test_names);
     (
         registered(&claims, 9).clone(),
         revised_on(&claims, 9, REVISED_ON).clone(),
@@ -262,7 +263,7 @@ fn claim4_on(base: [f64; 2], bend: [f64; 3], bound: Option<f64>) -> Claim {
     let all: Vec<Series> = (0..6)
         .map(|i| series(Source::G0, &keys[i], &metas[i], &data[i]))
         .collect();
-    registered(&evaluate(&all), 4).clone()
+    registered(&evaluate(&all, test_names), 4).clone()
 }
 
 #[test]

@@ -16,10 +16,12 @@ mod claims;
 mod data;
 mod ensemble;
 mod output;
-pub mod sentences;
+pub mod sizes;
 mod stats;
 pub mod student;
+mod table;
 
+#[cfg(test)]
 use claims::*;
 pub use data::mirror_parts;
 use data::*;
@@ -68,6 +70,28 @@ impl Source {
             Stresses | Response | Buckling | NormalVsShear | Ratio | RatioDensity | Plus
         )
     }
+}
+
+/// The scene that draws each source: the stem of its files (`scene::figure_of`, from the
+/// scene registry; the claims name no figure themselves).
+pub type Names = fn(Source) -> &'static str;
+
+/// The table's own files beside `claims.md`: the +/- gamma parts of sigma_N, and every
+/// network's own steps.
+pub const MIRROR_CSV: &str = "mirror.csv";
+pub const NETWORKS_CSV: &str = "networks.csv";
+
+/// A file a claim is judged from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum File {
+    /// The drawing of the figure of a source and its data (`NAME.svg NAME.csv`).
+    Drawn(Source),
+    /// Its data alone (`NAME.csv`).
+    Data(Source),
+    /// [`MIRROR_CSV`].
+    Mirror,
+    /// [`NETWORKS_CSV`].
+    Networks,
 }
 
 /// One series of the profile: where it comes from and its data.
@@ -202,68 +226,65 @@ pub const NNS_LEVEL: f64 = 0.1;
 /// For the ensemble mean of n networks the scale is divided by sqrt(n).
 pub const FINITE_SIZE_SIGMAS: f64 = 3.0;
 
-/// The thresholds the claims are judged by: the registered values above, or one of them
-/// scaled (the robustness of each verdict, [`evaluate`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Thresholds {
-    pub(crate) resolve_se: f64,
-    pub(crate) wide_range: f64,
-    pub(crate) order_of: f64,
-    pub(crate) exponent_tolerance: f64,
-    pub(crate) linear_tolerance: f64,
-    pub(crate) saturated_exponent: f64,
-    pub(crate) near_affine: f64,
-    pub(crate) weak_exponent: f64,
-    pub(crate) onset_change: f64,
-    pub(crate) coincide_decades: f64,
-    pub(crate) collapse_factor: f64,
-    pub(crate) nns_level: f64,
-    pub(crate) finite_size_sigmas: f64,
+/// Declares [`Thresholds`] from one list: each field beside the constant that registers it,
+/// so that a threshold added to the list is judged, registered and perturbed alike.
+macro_rules! thresholds {
+    ($($field:ident: $constant:ident),+ $(,)?) => {
+        /// The thresholds the claims are judged by: the registered values above, or one of
+        /// them scaled (the robustness of each verdict, [`evaluate`]).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub(crate) struct Thresholds {
+            $(pub(crate) $field: f64,)+
+        }
+
+        impl Thresholds {
+            pub(crate) const REGISTERED: Thresholds = Thresholds {
+                $($field: $constant,)+
+            };
+
+            /// Every threshold: the name of its constant and its value here, in the order
+            /// of the list.
+            fn each(&mut self) -> Vec<(&'static str, &mut f64)> {
+                vec![$((stringify!($constant), &mut self.$field),)+]
+            }
+        }
+    };
+}
+
+thresholds! {
+    resolve_se: RESOLVE_SE,
+    wide_range: WIDE_RANGE,
+    order_of: ORDER_OF,
+    exponent_tolerance: EXPONENT_TOLERANCE,
+    linear_tolerance: LINEAR_TOLERANCE,
+    saturated_exponent: SATURATED_EXPONENT,
+    near_affine: NEAR_AFFINE,
+    weak_exponent: WEAK_EXPONENT,
+    onset_change: ONSET_CHANGE,
+    coincide_decades: COINCIDE_DECADES,
+    collapse_factor: COLLAPSE_FACTOR,
+    nns_level: NNS_LEVEL,
+    finite_size_sigmas: FINITE_SIZE_SIGMAS,
 }
 
 /// A verdict is `robust` when it is the same with each threshold in turn scaled by these.
 pub const ROBUSTNESS_FACTORS: [f64; 2] = [0.8, 1.2];
 
 impl Thresholds {
-    pub(crate) const REGISTERED: Thresholds = Thresholds {
-        resolve_se: RESOLVE_SE,
-        wide_range: WIDE_RANGE,
-        order_of: ORDER_OF,
-        exponent_tolerance: EXPONENT_TOLERANCE,
-        linear_tolerance: LINEAR_TOLERANCE,
-        saturated_exponent: SATURATED_EXPONENT,
-        near_affine: NEAR_AFFINE,
-        weak_exponent: WEAK_EXPONENT,
-        onset_change: ONSET_CHANGE,
-        coincide_decades: COINCIDE_DECADES,
-        collapse_factor: COLLAPSE_FACTOR,
-        nns_level: NNS_LEVEL,
-        finite_size_sigmas: FINITE_SIZE_SIGMAS,
-    };
-
     /// The registered thresholds with one of them scaled by each robustness factor in turn:
     /// (its name, the factor, the thresholds).
     pub(crate) fn perturbed() -> Vec<(&'static str, f64, Thresholds)> {
+        let count = { Thresholds::REGISTERED }.each().len();
         let mut out = Vec::new();
         for f in ROBUSTNESS_FACTORS {
-            for i in 0..13 {
+            for i in 0..count {
                 let mut t = Thresholds::REGISTERED;
-                let (name, x) = match i {
-                    0 => ("RESOLVE_SE", &mut t.resolve_se),
-                    1 => ("WIDE_RANGE", &mut t.wide_range),
-                    2 => ("ORDER_OF", &mut t.order_of),
-                    3 => ("EXPONENT_TOLERANCE", &mut t.exponent_tolerance),
-                    4 => ("LINEAR_TOLERANCE", &mut t.linear_tolerance),
-                    5 => ("SATURATED_EXPONENT", &mut t.saturated_exponent),
-                    6 => ("NEAR_AFFINE", &mut t.near_affine),
-                    7 => ("WEAK_EXPONENT", &mut t.weak_exponent),
-                    8 => ("ONSET_CHANGE", &mut t.onset_change),
-                    9 => ("COINCIDE_DECADES", &mut t.coincide_decades),
-                    10 => ("COLLAPSE_FACTOR", &mut t.collapse_factor),
-                    11 => ("NNS_LEVEL", &mut t.nns_level),
-                    _ => ("FINITE_SIZE_SIGMAS", &mut t.finite_size_sigmas),
+                let name = {
+                    let mut each = t.each();
+                    let (name, x) = &mut each[i];
+                    **x *= f;
+                    *name
                 };
-                *x *= f;
                 out.push((name, f, t));
             }
         }
@@ -271,43 +292,25 @@ impl Thresholds {
     }
 }
 
-/// Every claim judged with thresholds `t`: each registered reading, followed by its revised
-/// readings.
-fn judge(all: &[Series], t: Thresholds) -> Vec<Claim> {
-    let d = Data::new(all, t);
-    vec![
-        claim1(&d),
-        claim1_disjoint_scale(&d),
-        claim2(&d),
-        claim3(&d),
-        claim3_revised(&d),
-        claim3_small_sample(&d),
-        claim4(&d),
-        claim5(&d),
-        claim6(&d),
-        claim7(&d),
-        claim8(&d),
-        claim8_revised(&d),
-        claim8_onset_law(&d),
-        claim9(&d),
-        claim9_revised(&d),
-        claim10(&d),
-        claim10_revised(&d),
-        claim10_density_trend(&d),
-        claim11(&d),
-        claim11_disjoint_scale(&d),
-        claim12(&d),
-    ]
+/// Every claim judged with thresholds `t`: the readings of the claims table in its order,
+/// each registered reading followed by its revised readings.
+fn judge(all: &[Series], t: Thresholds, names: Names) -> Vec<Claim> {
+    let d = Data::new(all, t, names);
+    table::CLAIMS
+        .iter()
+        .flat_map(|c| c.readings.iter().map(|read| read(&d)))
+        .collect()
 }
 
 /// Judge every claim on the profile's series, and mark each verdict `robust` or `marginal`
 /// by judging it again with each threshold in turn scaled by [`ROBUSTNESS_FACTORS`].
-pub fn evaluate(all: &[Series]) -> Vec<Claim> {
-    let mut claims = judge(all, Thresholds::REGISTERED);
+/// `names` gives the figure that draws each source.
+pub fn evaluate(all: &[Series], names: Names) -> Vec<Claim> {
+    let mut claims = judge(all, Thresholds::REGISTERED, names);
     let midpoints = all.first().map_or(1, |s| s.meta.midpoints);
     let others: Vec<(&str, f64, Vec<Claim>)> = Thresholds::perturbed()
         .into_iter()
-        .map(|(name, f, t)| (name, f, judge(all, t)))
+        .map(|(name, f, t)| (name, f, judge(all, t, names)))
         .collect();
     for (i, c) in claims.iter_mut().enumerate() {
         let flips: Vec<String> = others
@@ -349,7 +352,7 @@ pub fn at_two_resolutions(model: Vec<Claim>, converged: Vec<Claim>) -> Vec<Claim
         }
         // Its numbers are the finer networks' own: in networks.csv, by midpoints (the
         // figure files beside the table are the paper's model).
-        b.sources = "networks.csv".into();
+        b.sources = NETWORKS_CSV.into();
         out.push(a);
         out.push(b);
     }

@@ -4,7 +4,8 @@ use super::*;
 
 /// `mirror.csv`: the +/- gamma parts of every mirrored kappa.
 pub fn mirror_csv(all: &[Series]) -> String {
-    let d = Data::new(all, Thresholds::REGISTERED);
+    // The mirrored runs are no figure's: no names are needed.
+    let d = Data::new(all, Thresholds::REGISTERED, |_| "");
     let mut out = String::from(
         "kappa,gamma,sigma_n_plus,sigma_n_minus,sigma_n_even,sigma_n_odd,sigma_s_odd\n",
     );

@@ -4,6 +4,79 @@
 use super::*;
 use crate::collapse::OBSERVABLES;
 
+/// The names of the figures in these tests: one per source, none a figure of the registry.
+pub(crate) fn test_names(s: Source) -> &'static str {
+    match s {
+        Source::Stresses => "stresses",
+        Source::Response | Source::G0 | Source::Buckling => "response",
+        Source::NormalVsShear => "normal-vs-shear",
+        Source::Ratio | Source::RatioDensity => "ratio",
+        Source::Hlm => "hlm",
+        _ => "table",
+    }
+}
+
+/// The claims table: ids strictly increasing, each entry's readings its own (each reading
+/// returns a row of its entry's id, even without data), the first registered and every
+/// other revised, and every row's sentence the entry's.
+#[test]
+fn the_claims_table_gives_each_reading_its_claim() {
+    let d = Data::new(&[], Thresholds::REGISTERED, test_names);
+    assert!(table::CLAIMS.windows(2).all(|w| w[0].id < w[1].id));
+    for e in table::CLAIMS {
+        for (i, read) in e.readings.iter().enumerate() {
+            let c = read(&d);
+            assert_eq!(
+                c.id, e.id,
+                "a reading of claim {} returns claim {}",
+                e.id, c.id
+            );
+            assert_eq!(
+                c.reading == "registered",
+                i == 0,
+                "claim {}: {}",
+                e.id,
+                c.reading
+            );
+            assert!(c.paper.starts_with(e.sentence), "claim {}", e.id);
+            assert_eq!(c.verdict, Verdict::NotTested, "claim {} without data", e.id);
+        }
+    }
+    let rows: usize = table::CLAIMS.iter().map(|e| e.readings.len()).sum();
+    assert_eq!(evaluate(&[], test_names).len(), rows);
+}
+
+/// Every threshold is perturbed once by each robustness factor, alone: the perturbed
+/// thresholds differ from the registered ones in exactly one value, by that factor, and no
+/// threshold is left out.
+#[test]
+fn every_threshold_is_perturbed_alone_by_each_factor() {
+    let mut registered = Thresholds::REGISTERED;
+    let values: Vec<(&str, f64)> = registered
+        .each()
+        .into_iter()
+        .map(|(n, x)| (n, *x))
+        .collect();
+    let p = Thresholds::perturbed();
+    assert_eq!(p.len(), values.len() * ROBUSTNESS_FACTORS.len());
+    for (name, f, mut t) in p {
+        let changed: Vec<(&str, f64)> = t
+            .each()
+            .into_iter()
+            .zip(&values)
+            .filter(|((_, x), (_, r))| **x != *r)
+            .map(|((n, x), (_, r))| (n, *x / r))
+            .collect();
+        assert_eq!(changed.len(), 1, "{name} x {f}: {changed:?}");
+        assert_eq!(changed[0].0, name);
+        assert!((changed[0].1 - f).abs() < 1e-12, "{name}: {}", changed[0].1);
+    }
+    let mut names: Vec<&str> = values.iter().map(|v| v.0).collect();
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), values.len());
+}
+
 pub(super) fn meta(density: f64, kappa: f64) -> SeriesMeta {
     SeriesMeta {
         kappa,
@@ -157,7 +230,7 @@ fn an_even_normal_stress_passes_claims_1_and_11_and_a_large_odd_term_fails_them(
             series(Source::Plus, "p", &m, &plus),
             series(Source::Minus, "m", &m, &minus),
         ];
-        let claims = evaluate(&all);
+        let claims = evaluate(&all, test_names);
         let expect = Verdict::of(ok);
         assert_eq!(
             registered(&claims, 11).verdict,
@@ -202,7 +275,7 @@ fn peaks_that_grow_and_move_to_smaller_strain_pass_claim_6_and_reversed_ones_fai
 
 #[test]
 fn claims_without_their_data_are_not_tested_never_passed() {
-    for c in evaluate(&[]) {
+    for c in evaluate(&[], test_names) {
         assert_eq!(
             c.verdict,
             Verdict::NotTested,
@@ -211,7 +284,7 @@ fn claims_without_their_data_are_not_tested_never_passed() {
             c.measured
         );
     }
-    let claims = evaluate(&[]);
+    let claims = evaluate(&[], test_names);
     let md = claims_md(&claims);
     assert!(
         md.contains("0 pass, 0 fail, 0 not resolved, 12 not tested"),
@@ -254,7 +327,7 @@ pub(super) fn registered_on_ratio(id: u32, metas: &[SeriesMeta], data: &[Vec<Ser
     let all: Vec<Series> = (0..data.len())
         .map(|i| series(Source::Ratio, &keys[i], &metas[i], &data[i]))
         .collect();
-    registered(&evaluate(&all), id).clone()
+    registered(&evaluate(&all, test_names), id).clone()
 }
 
 #[test]
@@ -269,19 +342,22 @@ fn the_finite_size_scale_is_measured_from_the_spread_seeds_when_there_are_any() 
         series(Source::Plus, "p", &m, &plus),
         series(Source::Minus, "m", &m, &minus),
     ];
-    assert_eq!(registered(&evaluate(&all), 11).verdict, Verdict::Fail);
+    assert_eq!(
+        registered(&evaluate(&all, test_names), 11).verdict,
+        Verdict::Fail
+    );
     let keys = ["a", "b", "c", "d", "e", "f", "g", "h"];
     for (i, (p, n)) in pairs.iter().enumerate() {
         all.push(series(Source::SpreadPlus, keys[2 * i], &metas[i], p));
         all.push(series(Source::SpreadMinus, keys[2 * i + 1], &metas[i], n));
     }
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     assert!(
         (d.finite_size(&m) - 0.9).abs() < 1e-12,
         "{}",
         d.finite_size(&m)
     );
-    let claims = evaluate(&all);
+    let claims = evaluate(&all, test_names);
     let c = registered(&claims, 11);
     assert_eq!(c.verdict, Verdict::Pass, "{}", c.measured);
     assert!(c.measured.contains("rms over 4 seeds"), "{}", c.measured);
@@ -307,7 +383,10 @@ fn claim12_on(metas: &[SeriesMeta]) -> Claim {
         .iter()
         .map(|m| series(Source::Hlm, "k", m, &no_rows))
         .collect();
-    evaluate(&all).into_iter().find(|c| c.id == 12).unwrap()
+    evaluate(&all, test_names)
+        .into_iter()
+        .find(|c| c.id == 12)
+        .unwrap()
 }
 
 #[test]
@@ -354,7 +433,7 @@ fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
         series(Source::RatioDensity, "a", &metas[0], &series_rows[0]),
         series(Source::RatioDensity, "b", &metas[1], &series_rows[1]),
     ];
-    registered(&evaluate(&all), 10).clone()
+    registered(&evaluate(&all, test_names), 10).clone()
 }
 
 #[test]
@@ -378,7 +457,7 @@ fn an_ordering_on_an_ensemble_passes_fails_or_is_unresolved_by_its_standard_erro
 #[test]
 fn the_finite_size_scale_of_an_ensemble_mean_shrinks_as_one_over_sqrt_n() {
     let all: Vec<Series> = Vec::new();
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     let one = meta(13.0, 1e-3);
     let four = SeriesMeta {
         seeds: vec![1, 2, 3, 4],
@@ -480,11 +559,11 @@ fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
         series(Source::Buckling, "panel-d-11", &metas[0], &short),
         series(Source::Buckling, "panel-d-20", &metas[1], &later),
     ];
-    let c = registered(&evaluate(&all), 10).clone();
+    let c = registered(&evaluate(&all, test_names), 10).clone();
     assert_eq!(c.measured.matches("L/l_c 11").count(), 1, "{}", c.measured);
     assert!(c.measured.contains("1 hold"), "{}", c.measured);
     // And once among the +gamma series of claim 1 (the longer of the two).
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     let full = d.full();
     assert_eq!(full.len(), 2);
     assert!(full.iter().any(|s| s.key == "inset-11"));
@@ -493,7 +572,7 @@ fn a_point_two_figures_draw_to_different_strains_is_judged_once() {
 #[test]
 fn a_row_not_tested_is_not_counted_marginal() {
     // No data at all: every reading is not tested, with robustness n/a.
-    let claims = evaluate(&[]);
+    let claims = evaluate(&[], test_names);
     assert!(claims.iter().all(|c| c.verdict == Verdict::NotTested));
     let md = table_md("# t", &claims);
     let line = md

@@ -4,11 +4,13 @@
 //! 9) draw them, on networks no other scene runs. Every reading of these claims, registered
 //! and revised, is judged on them alone.
 
-use super::super::check::{densities, density, kappa, kappas, length, unjudged_seeds, window_end};
+use super::super::check::{
+    declared, densities, density, kappa, kappas, length, unjudged_seeds, window_end,
+};
 use super::super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
 };
-use super::set::{declared, judged_table, seed_range, SetPoint, MIN_SEEDS};
+use super::set::{judged_table, seed_range, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -17,6 +19,7 @@ pub const KIND: Kind = Kind {
     name: "out_of_sample_curves",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 /// The claims judged here: those whose revised readings read whole curves by kappa.

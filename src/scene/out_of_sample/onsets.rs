@@ -4,11 +4,11 @@
 //! these networks alone (`out_of_sample.md`, `out_of_sample.csv`), with each network's own
 //! steps (`out_of_sample_networks.csv`) for a referee.
 
-use super::super::check::{densities, kappa, length, refuse, unjudged_seeds, window_end};
+use super::super::check::{declared, densities, kappa, length, refuse, unjudged_seeds, window_end};
 use super::super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
 };
-use super::set::{declared, judged_table, seed_range, SetPoint, MIN_SEEDS};
+use super::set::{judged_table, seed_range, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -17,6 +17,7 @@ pub const KIND: Kind = Kind {
     name: "out_of_sample",
     parse,
     resolved: false,
+    reads: &[],
 };
 
 /// The claims judged here: those whose revised readings read onsets at one kappa.

@@ -1,10 +1,9 @@
-//! What the out-of-sample sets share: a point of a set, the `declared` check, the table
-//! writer and the seed range of the table's intro.
+//! What the out-of-sample sets share: a point of a set, the table writer and the seed range
+//! of the table's intro.
 
-use super::super::check::refuse;
 use super::super::claims::networks_csv;
 use super::super::{
-    load_series, Direction, Input, Need, Point, Refusal, Rendered, SceneError, Seeds, What, Window,
+    load_series, Direction, Input, Need, Point, Rendered, SceneError, Seeds, What, Window,
 };
 use crate::verify::{self, Source};
 
@@ -42,26 +41,6 @@ impl SetPoint {
     }
 }
 
-/// The `declared` key: the date the set was declared, before it was computed.
-pub(crate) fn declared(at: &str, date: &str) -> Result<(), Refusal> {
-    let digits = date.len() == 10
-        && date.char_indices().all(|(i, c)| {
-            if i == 4 || i == 7 {
-                c == '-'
-            } else {
-                c.is_ascii_digit()
-            }
-        });
-    if !digits {
-        return Err(refuse(
-            format!("{at}.declared"),
-            "the date the set was declared, before it was computed (YYYY-MM-DD)",
-            date,
-        ));
-    }
-    Ok(())
-}
-
 /// Judge `claims` on the set's series alone and write its table: `intro` is given the name
 /// of the per-network file.
 pub(crate) fn judged_table(
@@ -89,7 +68,7 @@ pub(crate) fn judged_table(
             })
         })
         .collect();
-    let mut judged: Vec<verify::Claim> = verify::evaluate(&series)
+    let mut judged: Vec<verify::Claim> = verify::evaluate(&series, super::super::figure_of)
         .into_iter()
         .filter(|c| claims.contains(&c.id))
         .collect();

@@ -11,7 +11,12 @@ pub(crate) fn claim1(d: &Data) -> Claim {
         id: 1,
         claim: text,
         threshold,
-        sources: "fig2.csv fig5.csv fig3.csv mirror.csv",
+        sources: d.files(&[
+            File::Data(Source::Stresses),
+            File::Data(Source::Ratio),
+            File::Data(Source::Response),
+            File::Mirror,
+        ]),
     };
     let full = d.full();
     if full.is_empty() {
@@ -108,11 +113,11 @@ pub(crate) fn claim2(d: &Data) -> Claim {
         id: 2,
         claim: text,
         threshold,
-        sources: "fig5.svg fig5.csv",
+        sources: d.files(&[File::Drawn(Source::Ratio)]),
     };
     let curves = d.of(Source::Ratio);
     if curves.is_empty() {
-        return j.no_data("fig5 not declared");
+        return j.no_data(&format!("{} not declared", d.name(Source::Ratio)));
     }
     let mut parts = Vec::new();
     let mut in_range = true;
@@ -164,11 +169,14 @@ pub(crate) fn claim3(d: &Data) -> Claim {
         id: 3,
         claim: text,
         threshold,
-        sources: "fig2.svg fig2.csv",
+        sources: d.files(&[File::Drawn(Source::Stresses)]),
     };
     let curves = d.of(Source::Stresses);
     if curves.len() < 2 {
-        return j.no_data("fig2 has fewer than two kappa");
+        return j.no_data(&format!(
+            "{} has fewer than two kappa",
+            d.name(Source::Stresses)
+        ));
     }
     let orders = kappa_orders(d, &curves, Law::Normal);
     let (mut ts, mut tn) = (Tally::default(), Tally::default());
@@ -292,7 +300,7 @@ pub(crate) fn claim11(d: &Data) -> Claim {
         id: 11,
         claim: text,
         threshold,
-        sources: "mirror.csv",
+        sources: d.files(&[File::Mirror]),
     };
     let ms = d.mirrors();
     if ms.is_empty() {

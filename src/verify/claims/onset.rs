@@ -14,11 +14,11 @@ pub(crate) fn claim8(d: &Data) -> Claim {
         id: 8,
         claim: text,
         threshold,
-        sources: "fig3.svg fig3.csv",
+        sources: d.files(&[File::Drawn(Source::Response)]),
     };
     let curves = d.of(Source::Response);
     if curves.is_empty() {
-        return j.no_data("fig3 not declared");
+        return j.no_data(&format!("{} not declared", d.name(Source::Response)));
     }
     let mut ok = true;
     let mut parts = Vec::new();
@@ -179,12 +179,12 @@ pub(crate) fn claim9(d: &Data) -> Claim {
         id: 9,
         claim: text,
         threshold,
-        sources: "fig3.svg fig3.csv",
+        sources: d.files(&[File::Drawn(Source::Response)]),
     };
     let kap = d.of(Source::Response);
     let dens = d.of(Source::Buckling);
     if kap.len() < 2 || dens.len() < 2 {
-        return j.no_data("fig3 not declared");
+        return j.no_data(&format!("{} not declared", d.name(Source::Response)));
     }
     let mut ok = true;
     let mut parts = Vec::new();
@@ -231,12 +231,16 @@ pub(crate) fn claim10(d: &Data) -> Claim {
         id: 10,
         claim: text,
         threshold,
-        sources: "fig5.svg fig5.csv fig3.csv",
+        sources: d.files(&[File::Drawn(Source::Ratio), File::Data(Source::Buckling)]),
     };
     let set = onset_densities(d);
     let kappa = set.first().map(|s| s.meta.kappa);
     if set.len() < 2 {
-        return j.no_data("fewer than two densities at one kappa (fig5 inset, fig3 d)");
+        return j.no_data(&format!(
+            "fewer than two densities at one kappa ({} inset, {} d)",
+            d.name(Source::RatioDensity),
+            d.name(Source::Buckling)
+        ));
     }
     let onsets: Vec<(f64, Option<(Estimate, bool)>)> = set
         .iter()
@@ -293,14 +297,17 @@ pub(crate) fn claim12(d: &Data) -> Claim {
         id: 12,
         claim: text,
         threshold,
-        sources: "fig7.svg fig7.csv",
+        sources: d.files(&[File::Drawn(Source::Hlm)]),
     };
     let hlm = d.of(Source::Hlm);
     let mut densities: Vec<f64> = hlm.iter().map(|s| s.meta.target_density).collect();
     densities.sort_by(f64::total_cmp);
     densities.dedup();
     if densities.len() < 2 {
-        return j.no_data("fig7 not declared, or fewer than two densities");
+        return j.no_data(&format!(
+            "{} not declared, or fewer than two densities",
+            d.name(Source::Hlm)
+        ));
     }
     let curves = |x: &dyn Fn(&SeriesMeta) -> f64| -> Vec<Vec<(f64, f64)>> {
         densities

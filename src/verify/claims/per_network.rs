@@ -23,7 +23,7 @@ fn reading(id: u32, claim: &'static str, threshold: String, why: &'static str) -
             id,
             claim,
             threshold,
-            sources: "networks.csv",
+            sources: NETWORKS_CSV.into(),
         },
         why,
         on: PER_NETWORK_ON,
@@ -93,7 +93,10 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
     );
     let curves = d.of(Source::Response);
     if curves.is_empty() {
-        return r.no_data("no response series (fig3, or an out-of-sample set)");
+        return r.no_data(&format!(
+            "no response series ({}, or an out-of-sample set)",
+            d.name(Source::Response)
+        ));
     }
     let mut parts = Vec::new();
     let mut verdicts = Vec::new();

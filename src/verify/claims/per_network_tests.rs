@@ -5,7 +5,7 @@
 use super::*;
 use crate::collapse::networks::NetworkRows;
 use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
-use crate::verify::tests::means_of;
+use crate::verify::tests::{means_of, test_names};
 
 /// The shared test point (`verify::tests::meta`) over `seeds` networks, symmetrized or not.
 fn meta(density: f64, kappa: f64, seeds: usize, pair: bool) -> SeriesMeta {
@@ -100,7 +100,7 @@ fn claim10_on(slope: f64, sd: f64, n: usize, shift: f64) -> Claim {
             networks: n,
         })
         .collect();
-    claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED))
+    claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED, test_names))
 }
 
 #[test]
@@ -160,7 +160,7 @@ fn claim10_needs_three_densities() {
             networks: &nets,
         })
         .collect();
-    let c = claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED));
+    let c = claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED, test_names));
     assert_eq!(c.verdict, Verdict::NotTested);
 }
 
@@ -197,7 +197,7 @@ fn claim8_on(sep: f64, sd: f64, n: usize, pair: bool) -> Claim {
         rows: &rows,
         networks: &nets,
     }];
-    claim8_onset_law(&Data::new(&all, Thresholds::REGISTERED))
+    claim8_onset_law(&Data::new(&all, Thresholds::REGISTERED, test_names))
 }
 
 #[test]
@@ -250,7 +250,7 @@ fn claim10_readings(slope: f64, sd: f64, n: usize) -> [Claim; 3] {
             networks: &nets[i],
         })
         .collect();
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     [claim10(&d), claim10_revised(&d), claim10_density_trend(&d)]
 }
 
@@ -318,7 +318,7 @@ fn claim8_early_readings(gb: f64, gk: f64, gr: f64) -> [Claim; 2] {
         rows: &rows,
         networks: &nets,
     }];
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     [claim8(&d), claim8_revised(&d)]
 }
 

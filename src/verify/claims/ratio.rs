@@ -22,11 +22,14 @@ pub(crate) fn claim6(d: &Data) -> Claim {
         id: 6,
         claim: text,
         threshold,
-        sources: "fig5.svg fig5.csv",
+        sources: d.files(&[File::Drawn(Source::Ratio)]),
     };
     let curves = d.of(Source::Ratio);
     if curves.len() < 2 {
-        return j.no_data("fig5 has fewer than two kappa");
+        return j.no_data(&format!(
+            "{} has fewer than two kappa",
+            d.name(Source::Ratio)
+        ));
     }
     let pk = peaks(&curves);
     // Sorted by kappa ascending: decreasing kappa is the reverse order.
@@ -87,11 +90,14 @@ pub(crate) fn claim7(d: &Data) -> Claim {
         id: 7,
         claim: text,
         threshold,
-        sources: "fig5.svg fig5.csv",
+        sources: d.files(&[File::Drawn(Source::Ratio)]),
     };
     let curves = d.of(Source::Ratio);
     if curves.len() < 2 {
-        return j.no_data("fig5 has fewer than two kappa");
+        return j.no_data(&format!(
+            "{} has fewer than two kappa",
+            d.name(Source::Ratio)
+        ));
     }
     let c = col("neg_ratio");
     let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);

@@ -17,7 +17,7 @@ pub(crate) fn claim3_revised(d: &Data) -> Claim {
             id: 3,
             claim: "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa: each order over the regime where Fig. 2's curves show it",
             threshold: format!("each order, separately: beyond {RESOLVE_SE} standard errors of the per-network differences between every pair of neighbouring kappa at every strain of a range of at least {WIDE_RANGE}x in strain that ends at the largest strain (|sigma_N|: where the mean sigma_N < 0 at every kappa); the strains where it is reversed are reported"),
-            sources: "fig2.svg fig2.csv networks.csv",
+            sources: d.files(&[File::Drawn(Source::Stresses), File::Networks]),
         },
         why: "the sentence reads the orders off Fig. 2's curves, where they separate; the registered reading asks them at every strain, including small strains where the kappa differ by less than their errors or, for |sigma_N|, the order reverses",
         on: REVISED_ON,
@@ -31,7 +31,10 @@ pub(crate) fn claim3_revised(d: &Data) -> Claim {
 pub(crate) fn order_regimes(d: &Data, r: Revised, law: Law) -> Claim {
     let curves = d.of(Source::Stresses);
     if curves.len() < 2 {
-        return r.no_data("fig2 has fewer than two kappa");
+        return r.no_data(&format!(
+            "{} has fewer than two kappa",
+            d.name(Source::Stresses)
+        ));
     }
     let orders = kappa_orders(d, &curves, law);
     let all_hold = |v: &Option<Vec<Outcome>>| {
@@ -127,14 +130,14 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
                 100.0 * ONSET_CHANGE,
                 100.0 * ONSET_CHANGE
             ),
-            sources: "fig3.svg fig3.csv networks.csv",
+            sources: d.files(&[File::Drawn(Source::Response), File::Networks]),
         },
         why: "the sentence speaks of the onset of nonlinearities in the rheology, and the caption reads the coincidence from the insets of (b) and (c), -sigma_N/sigma_S and B; the registered reading takes K's onset alone",
         on: REVISED_ON,
     };
     let curves = d.of(Source::Response);
     if curves.is_empty() {
-        return r.no_data("fig3 not declared");
+        return r.no_data(&format!("{} not declared", d.name(Source::Response)));
     }
     let mut ok = true;
     let mut parts = Vec::new();
@@ -202,7 +205,7 @@ pub(crate) fn claim9_revised(d: &Data) -> Claim {
             id: 9,
             claim: "-sigma_N/sigma_S collapses against sigma_S/kappa on its rising flank (the peak heights grow as kappa falls, claim 6); B collapses against sigma_S/kappa and against sigma_S l_c^3",
             threshold: format!("-sigma_N/sigma_S: the standard deviation over kappa of ln(sigma_S/kappa) where the mean curve first reaches {}, {} and {} (averaged over the levels every curve reaches) <= {COLLAPSE_FACTOR} x that of ln sigma_S there; B: as the registered reading", FLANK_LEVELS[0] * NNS_LEVEL, FLANK_LEVELS[1] * NNS_LEVEL, FLANK_LEVELS[2] * NNS_LEVEL),
-            sources: "fig3.svg fig3.csv",
+            sources: d.files(&[File::Drawn(Source::Response)]),
         },
         why: "the paper itself says the peak of -sigma_N/sigma_S grows as kappa falls (Fig. 5), so its curves cannot collapse at the peak; the registered reading's spread is dominated by the peak heights, while the sentence's collapse is of the rise that buckling controls",
         on: REVISED_ON,
@@ -210,7 +213,7 @@ pub(crate) fn claim9_revised(d: &Data) -> Claim {
     let kap = d.of(Source::Response);
     let dens = d.of(Source::Buckling);
     if kap.len() < 2 || dens.len() < 2 {
-        return r.no_data("fig3 not declared");
+        return r.no_data(&format!("{} not declared", d.name(Source::Response)));
     }
     let sd = |v: &[f64]| {
         let n = v.len() as f64;
@@ -259,7 +262,7 @@ pub(crate) fn claim10_revised(d: &Data) -> Claim {
             id: 10,
             claim: "The strain at which negative normal stress sets in increases with density: the trend over all densities",
             threshold: format!("the slope of a least-squares fit of ln(onset) on ln(L/l_c), each density weighted by 1/se^2 of its onset (claim 10's; the slope's error widened by sqrt(chi^2/dof) where the densities scatter beyond their errors), positive beyond {RESOLVE_SE} of its standard errors; negative beyond them: FAIL; a density whose onset is not measured: not tested"),
-            sources: "fig5.svg fig5.csv fig3.csv networks.csv",
+            sources: d.files(&[File::Drawn(Source::Ratio), File::Data(Source::Buckling), File::Networks]),
         },
         why: "a trend with density is a statement about the whole range; the registered reading asks it of every neighbouring pair, which at 1.15x to 1.3x steps in density asks for differences below the ensemble's resolution",
         on: REVISED_ON,

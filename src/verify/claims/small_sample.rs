@@ -16,7 +16,7 @@ pub(crate) fn claim3_small_sample(d: &Data) -> Claim {
             id: 3,
             claim: "At fixed strain, sigma_S increases with kappa while |sigma_N| decreases with kappa: each order over the regime where Fig. 2's curves show it, judged for the number of networks",
             threshold: format!("each order, separately: beyond Student's paired critical value (n - 1 degrees of freedom, at the coverage of {RESOLVE_SE} normal standard errors) of the per-network differences between every pair of neighbouring kappa, at every strain of a range of at least {WIDE_RANGE}x in strain that ends at the largest strain (|sigma_N|: where the mean sigma_N < 0 at every kappa); the strains where it is reversed are reported"),
-            sources: "fig2.svg fig2.csv networks.csv",
+            sources: d.files(&[File::Drawn(Source::Stresses), File::Networks]),
         },
         why: "the revised reading of 2026-12-18 judges each pair of kappa with the normal law's 2 standard errors of a mean over 8 networks, whose standard error is itself estimated from 8; Student's critical value for the actual number of networks is the test a referee accepts",
         on: SMALL_SAMPLE_ON,

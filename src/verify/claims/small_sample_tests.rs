@@ -7,7 +7,7 @@ use super::*;
 use crate::collapse::networks::NetworkRows;
 use crate::collapse::{ObsRow, SeriesMeta, SeriesRow, OBSERVABLES};
 use crate::verify::student::critical;
-use crate::verify::tests::means_of;
+use crate::verify::tests::{means_of, test_names};
 
 const KAPPAS: [f64; 3] = [1e-6, 1e-5, 1e-4];
 
@@ -77,7 +77,7 @@ fn claim3_on(t: f64, tn: f64) -> [Claim; 3] {
             networks: &nets[j],
         })
         .collect();
-    let d = Data::new(&all, Thresholds::REGISTERED);
+    let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     [claim3(&d), claim3_revised(&d), claim3_small_sample(&d)]
 }
 

@@ -12,11 +12,11 @@ pub(crate) fn claim4(d: &Data) -> Claim {
         id: 4,
         claim: text,
         threshold,
-        sources: "fig3.svg fig3.csv",
+        sources: d.files(&[File::Drawn(Source::G0)]),
     };
     let pts = d.of(Source::G0);
     if pts.is_empty() {
-        return j.no_data("fig3 not declared");
+        return j.no_data(&format!("{} not declared", d.name(Source::G0)));
     }
     let gmin = pts[0].rows.first().map_or(0.0, |r| r.gamma);
     let mut densities: Vec<f64> = pts.iter().map(|s| s.meta.target_density).collect();
@@ -126,7 +126,7 @@ pub(crate) fn claim5(d: &Data) -> Claim {
         id: 5,
         claim: text,
         threshold,
-        sources: "mirror.csv fig4.svg fig4.csv",
+        sources: d.files(&[File::Mirror, File::Drawn(Source::NormalVsShear)]),
     };
     let ms = d.mirrors();
     if ms.len() < 2 {
