@@ -22,7 +22,9 @@ pub enum Regime {
     Onset,
     /// The strain of the largest mean -sigma_N/sigma_S.
     Peak,
-    /// The last strain of the window.
+    /// The last strain where K and B are central differences: the one before the window's
+    /// last (there the stencil is one-sided, and K and B of a nonlinear curve are off by
+    /// several per cent).
     Large,
 }
 
@@ -72,7 +74,8 @@ pub fn regime_strains(rows: &[SeriesRow]) -> Vec<(Regime, usize)> {
     if let Some((j, _)) = peak {
         out.push((Regime::Peak, j));
     }
-    out.push((Regime::Large, rows.len() - 1));
+    let last = if rows.len() >= 3 { rows.len() - 2 } else { rows.len() - 1 };
+    out.push((Regime::Large, last));
     out
 }
 
@@ -420,8 +423,10 @@ mod tests {
                 (Regime::Linear, 0),
                 (Regime::Onset, 2),
                 (Regime::Peak, 3),
-                (Regime::Large, 4)
+                (Regime::Large, 3)
             ]
         );
+        // Two strains have no central difference: the last.
+        assert_eq!(regime_strains(&rows[..2]).last(), Some(&(Regime::Large, 1)));
     }
 }
