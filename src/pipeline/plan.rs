@@ -27,7 +27,7 @@ pub const SHEAR_VERSION: u32 = 5;
 pub const OBSERVE_VERSION: u32 = 5;
 pub const COLLAPSE_VERSION: u32 = 9;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 31;
+pub const PLOT_VERSION: u32 = 32;
 pub const VERIFY_VERSION: u32 = 15;
 
 /// The pipeline's stages, in the order they run.
