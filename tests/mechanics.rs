@@ -11,7 +11,7 @@ use mikado::minimize::newton::Newton;
 use mikado::minimize::{
     run, MinimizeError, Objective, Options, Solver, SparseHessian, Termination, DEFAULT_FTOL,
 };
-use mikado::network::Network;
+use mikado::network::{InvalidNetwork, Network};
 
 /// Checks the gradient against central differences of the energy, and Hessian-vector
 /// products against central differences of the gradient, with steps `h_grad` and `h_hess`.
@@ -429,7 +429,7 @@ fn non_finite_input_is_refused() {
     }
     let mut broken = net.clone();
     broken.nodes[3].pos.x = f64::NAN;
-    assert!(broken.validate().unwrap_err().contains("node 3"));
+    assert_eq!(broken.validate(), Err(InvalidNetwork::NodePosition(3)));
 }
 
 /// A vertical filament bottom -> P -> R -> top with a short first segment (s = 1e-3) and a

@@ -159,7 +159,7 @@ pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<S
         .collect();
     write_networks(&out.join("network_observables.csv"), &nets)?;
     write_steps(&out.join("runs.csv"), &steps)?;
-    let series = ensemble(&runs).map_err(BuildError::Ensemble)?;
+    let series = ensemble(&runs).map_err(|e| BuildError::Ensemble(e.to_string()))?;
     let avg = |f: fn(&RunConstants) -> f64| consts.iter().map(f).sum::<f64>() / consts.len() as f64;
     let (g0_mean, g0_std, g0_count) = g0_stats(&consts);
     let meta = SeriesMeta {

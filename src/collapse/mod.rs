@@ -186,13 +186,22 @@ fn mean_std(xs: &[f64]) -> (f64, Option<f64>) {
     (m, sd)
 }
 
+/// Runs that cannot be averaged.
+#[derive(Debug, thiserror::Error)]
+pub enum EnsembleError {
+    #[error("an ensemble of no runs")]
+    Empty,
+    #[error("run {0} has another strain schedule than run 0")]
+    Schedule(usize),
+}
+
 /// Average runs with one strain schedule; seeds in the given order (fixed-order sums).
-pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, String> {
+pub fn ensemble(runs: &[Vec<ObsRow>]) -> Result<Vec<SeriesRow>, EnsembleError> {
     let n_runs = runs.len();
-    let first = runs.first().ok_or("an ensemble of no runs")?;
+    let first = runs.first().ok_or(EnsembleError::Empty)?;
     for (i, r) in runs.iter().enumerate() {
         if r.len() != first.len() || r.iter().zip(first).any(|(a, b)| a.gamma != b.gamma) {
-            return Err(format!("run {i} has another strain schedule than run 0"));
+            return Err(EnsembleError::Schedule(i));
         }
     }
     Ok((0..first.len())
@@ -244,15 +253,19 @@ fn fmt(x: Option<f64>) -> String {
     x.map_or(String::new(), |v| format!("{v:e}"))
 }
 
-fn parse_opt(s: &str, what: &str) -> Result<Option<f64>, String> {
+/// A cell of the table at `path`: empty (None) or a finite number.
+fn parse_opt(path: &Path, s: &str, what: &str) -> Result<Option<f64>, TableError> {
     if s.is_empty() {
         return Ok(None);
     }
     let v: f64 = s
         .parse()
-        .map_err(|_| format!("{what}: expected a number, got {s:?}"))?;
+        .map_err(|_| table_err(path, format!("{what}: expected a number, got {s:?}")))?;
     if !v.is_finite() {
-        return Err(format!("{what}: expected a finite number, got {s:?}"));
+        return Err(table_err(
+            path,
+            format!("{what}: expected a finite number, got {s:?}"),
+        ));
     }
     Ok(Some(v))
 }
@@ -323,8 +336,7 @@ pub(crate) fn obs_row(
     at: usize,
     line: usize,
 ) -> Result<ObsRow, TableError> {
-    let gamma = parse_opt(&rec[at], &format!("line {line}, gamma"))
-        .map_err(|m| table_err(path, m))?
+    let gamma = parse_opt(path, &rec[at], &format!("line {line}, gamma"))?
         .ok_or_else(|| table_err(path, format!("line {line}: gamma is empty")))?;
     let converged = match &rec[at + 1] {
         "true" => true,
@@ -339,10 +351,10 @@ pub(crate) fn obs_row(
     let mut values = [None; OBSERVABLES.len()];
     for (c, slot) in values.iter_mut().enumerate() {
         *slot = parse_opt(
+            path,
             &rec[at + 2 + c],
             &format!("line {line}, {}", OBSERVABLES[c]),
-        )
-        .map_err(|m| table_err(path, m))?;
+        )?;
     }
     Ok(ObsRow {
         gamma,
@@ -391,10 +403,7 @@ pub fn read_series(path: &Path) -> Result<Vec<SeriesRow>, TableError> {
     for (i, rec) in r.records().enumerate() {
         let line = i + 2;
         let rec = rec.map_err(|e| table_err(path, format!("line {line}: {e}")))?;
-        let num = |j: usize| {
-            parse_opt(&rec[j], &format!("line {line}, column {}", j + 1))
-                .map_err(|m| table_err(path, m))
-        };
+        let num = |j: usize| parse_opt(path, &rec[j], &format!("line {line}, column {}", j + 1));
         let count = |j: usize| {
             rec[j].parse::<usize>().map_err(|_| {
                 table_err(

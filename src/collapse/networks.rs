@@ -161,7 +161,7 @@ pub type PointAt = (f64, f64, f64, f64, u32);
 
 /// The tidy table of `points` (each point's networks and steps), each network's run once: a
 /// run drawn by two points (two figures, two windows) is given as the longest of them.
-pub fn tidy_csv(points: &[(PointAt, &[RunStep])]) -> Result<String, String> {
+pub fn tidy_csv(points: &[(PointAt, &[RunStep])]) -> Result<String, csv::Error> {
     type Key = (u64, u64, u64, u64, u32, u64, String);
     type Run<'a> = (Key, PointAt, Vec<&'a RunStep>);
     let mut runs: Vec<Run> = Vec::new();
@@ -213,12 +213,13 @@ pub fn tidy_csv(points: &[(PointAt, &[RunStep])]) -> Result<String, String> {
                 e_bend: step.e_bend,
                 e_compress: step.e_compress,
                 converged: step.converged,
-            })
-            .map_err(|e| e.to_string())?;
+            })?;
         }
     }
-    let bytes = w.into_inner().map_err(|e| e.to_string())?;
-    String::from_utf8(bytes).map_err(|e| e.to_string())
+    let bytes = w
+        .into_inner()
+        .map_err(|e| csv::Error::from(e.into_error()))?;
+    Ok(String::from_utf8(bytes).expect("a CSV of strings is UTF-8"))
 }
 
 #[cfg(test)]

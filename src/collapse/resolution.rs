@@ -74,7 +74,11 @@ pub fn regime_strains(rows: &[SeriesRow]) -> Vec<(Regime, usize)> {
     if let Some((j, _)) = peak {
         out.push((Regime::Peak, j));
     }
-    let last = if rows.len() >= 3 { rows.len() - 2 } else { rows.len() - 1 };
+    let last = if rows.len() >= 3 {
+        rows.len() - 2
+    } else {
+        rows.len() - 1
+    };
     out.push((Regime::Large, last));
     out
 }

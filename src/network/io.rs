@@ -320,33 +320,37 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     for_rows(&path, &text, NODES_HEADER, |row| {
         let id: u32 = row.int(0, "node id")?;
         if id as usize != nodes.len() {
-            return Err(format!(
+            return Err(RowError(format!(
                 "expected node id {}, found {id} (ids are 0, 1, 2, ... in order)",
                 nodes.len()
-            ));
+            )));
         }
         let x = row.float(1, "x")?;
         let y = row.float(2, "y")?;
         if !(0.0..w).contains(&x) {
-            return Err(format!("x = {x} is outside [0, W = {w})"));
+            return Err(RowError(format!("x = {x} is outside [0, W = {w})")));
         }
         if !(0.0..=w).contains(&y) {
-            return Err(format!("y = {y} is outside [0, W = {w}]"));
+            return Err(RowError(format!("y = {y} is outside [0, W = {w}]")));
         }
-        let role = Role::parse(row.field(3))
-            .ok_or_else(|| format!("role `{}` is not one of free, bottom, top", row.field(3)))?;
+        let role = Role::parse(row.field(3)).ok_or_else(|| {
+            RowError(format!(
+                "role `{}` is not one of free, bottom, top",
+                row.field(3)
+            ))
+        })?;
         // The plates are the lines y = 0 and y = W: a width in network.toml that is not the
         // plate separation of nodes.csv is refused here.
         match role {
             Role::Bottom if y != 0.0 => {
-                return Err(format!(
+                return Err(RowError(format!(
                     "a bottom-plate node must have y = 0, found y = {y}"
-                ))
+                )))
             }
             Role::Top if y != w => {
-                return Err(format!(
+                return Err(RowError(format!(
                     "a top-plate node must have y = W = {w} (network.toml's width), found y = {y}"
-                ))
+                )))
             }
             _ => {}
         }
@@ -358,12 +362,12 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     })?;
     check_hash(&path, "nodes.csv", &text)?;
     let n = nodes.len() as u32;
-    let node = |row: &Row, i: usize, what: &str| -> Result<u32, String> {
+    let node = |row: &Row, i: usize, what: &str| -> Result<u32, RowError> {
         let id: u32 = row.int(i, what)?;
         if id >= n {
-            return Err(format!(
+            return Err(RowError(format!(
                 "{what} = {id} is not a node id (nodes.csv has {n} nodes)"
-            ));
+            )));
         }
         Ok(id)
     };
@@ -382,28 +386,28 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             rest_length: row.positive(4, "rest_length")?,
         };
         if s.a == s.b {
-            return Err(format!(
+            return Err(RowError(format!(
                 "expected two different nodes a and b, found a = b = {}",
                 s.a
-            ));
+            )));
         }
         let (pa, pb) = (nodes[s.a as usize].pos, nodes[s.b as usize].pos);
         let l = Vec2::new(pb.x + f64::from(s.shift) * w - pa.x, pb.y - pa.y).length();
         if (l / s.rest_length - 1.0).abs() > REST_TOLERANCE {
-            return Err(format!(
+            return Err(RowError(format!(
                 "rest_length = {} but nodes {} and {} are {l} apart: the reference state must be stress-free (rest length = distance within {REST_TOLERANCE:e})",
                 s.rest_length, s.a, s.b
-            ));
+            )));
         }
         let line = segments.len() + 2;
         if let Some((_, first, _)) = by_nodes.insert(
             segment_key(s.a, s.b, s.shift),
             (s.filament, line, s.rest_length),
         ) {
-            return Err(format!(
+            return Err(RowError(format!(
                 "the segment {} -> {} (shift {}) is already on line {first}",
                 s.a, s.b, s.shift
-            ));
+            )));
         }
         segments.push(s);
         Ok(())
@@ -431,10 +435,10 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             match by_nodes.get(&segment_key(x, y, shift)) {
                 Some(&(f, _, l)) if f == b.filament => lengths[k] = l,
                 _ => {
-                    return Err(format!(
+                    return Err(RowError(format!(
                         "no segment {x} -> {y} (shift {shift}) of filament {} in segments.csv: a bend joins two consecutive segments of its filament",
                         b.filament
-                    ))
+                    )))
                 }
             }
         }
@@ -443,10 +447,10 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         // filament, the kink at a merged crosslink).
         let mean = 0.5 * (lengths[0] + lengths[1]);
         if (b.rest_length / mean - 1.0).abs() > REST_TOLERANCE {
-            return Err(format!(
+            return Err(RowError(format!(
                 "rest_length = {} but its segments' rest lengths average {mean}: a bend's rest length is the mean of its two segments' (within {REST_TOLERANCE:e})",
                 b.rest_length
-            ));
+            )));
         }
         let v = |x: u32, y: u32, shift: i8| {
             let (px, py) = (nodes[x as usize].pos, nodes[y as usize].pos);
@@ -454,10 +458,10 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         };
         let angle = crate::geom::signed_angle(v(b.a, b.b, b.shift_ab), v(b.b, b.c, b.shift_bc));
         if (b.rest_angle - angle).abs() > ANGLE_TOLERANCE {
-            return Err(format!(
+            return Err(RowError(format!(
                 "rest_angle = {} but its segments meet at {angle} rad in the reference state: the reference state must be free of bending stress (within {ANGLE_TOLERANCE:e} rad)",
                 b.rest_angle
-            ));
+            )));
         }
         bends.push(b);
         Ok(())
@@ -539,6 +543,12 @@ fn segment_key(a: u32, b: u32, shift: i8) -> (u32, u32, i8) {
     }
 }
 
+/// What is wrong with one record of a network file: reported as the file's
+/// [`NetworkIoError::Malformed`] at the record's line.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct RowError(String);
+
 /// One CSV record with typed accessors whose errors say which column and what was expected.
 struct Row<'a> {
     rec: &'a csv::StringRecord,
@@ -549,49 +559,49 @@ impl Row<'_> {
     fn field(&self, i: usize) -> &str {
         self.rec.get(i).unwrap_or("")
     }
-    fn int<T: std::str::FromStr>(&self, i: usize, what: &str) -> Result<T, String> {
+    fn int<T: std::str::FromStr>(&self, i: usize, what: &str) -> Result<T, RowError> {
         let s = self.field(i);
         s.parse().map_err(|_| {
-            format!(
+            RowError(format!(
                 "column `{}`: expected a non-negative integer ({what}), found `{s}`",
                 self.header[i]
-            )
+            ))
         })
     }
-    fn float(&self, i: usize, what: &str) -> Result<f64, String> {
+    fn float(&self, i: usize, what: &str) -> Result<f64, RowError> {
         let s = self.field(i);
         let v: f64 = s.parse().map_err(|_| {
-            format!(
+            RowError(format!(
                 "column `{}`: expected a number ({what}), found `{s}`",
                 self.header[i]
-            )
+            ))
         })?;
         if !v.is_finite() {
-            return Err(format!(
+            return Err(RowError(format!(
                 "column `{}`: expected a finite number ({what}), found `{s}`",
                 self.header[i]
-            ));
+            )));
         }
         Ok(v)
     }
-    fn positive(&self, i: usize, what: &str) -> Result<f64, String> {
+    fn positive(&self, i: usize, what: &str) -> Result<f64, RowError> {
         let v = self.float(i, what)?;
         if v <= 0.0 {
-            return Err(format!(
+            return Err(RowError(format!(
                 "column `{}`: expected {what} > 0, found {v}",
                 self.header[i]
-            ));
+            )));
         }
         Ok(v)
     }
-    fn shift(&self, i: usize, what: &str) -> Result<i8, String> {
+    fn shift(&self, i: usize, what: &str) -> Result<i8, RowError> {
         let s = self.field(i);
         match s.parse::<i8>() {
             Ok(v) if (-1..=1).contains(&v) => Ok(v),
-            _ => Err(format!(
+            _ => Err(RowError(format!(
                 "column `{}`: expected {what} in -1, 0, 1, found `{s}`",
                 self.header[i]
-            )),
+            ))),
         }
     }
 }
@@ -601,7 +611,7 @@ fn for_rows(
     path: &Path,
     text: &str,
     header: &str,
-    mut f: impl FnMut(&Row) -> Result<(), String>,
+    mut f: impl FnMut(&Row) -> Result<(), RowError>,
 ) -> Result<(), NetworkIoError> {
     let malformed = |line: u64, msg: String| NetworkIoError::Malformed {
         path: path.to_path_buf(),
@@ -650,7 +660,7 @@ fn for_rows(
             rec: &rec,
             header: &cols,
         })
-        .map_err(|msg| malformed(line, msg))?;
+        .map_err(|e| malformed(line, e.0))?;
     }
     if first {
         return Err(malformed(

@@ -92,6 +92,23 @@ pub struct Network {
     pub bends: Vec<Bend>,
 }
 
+/// A violated invariant of a network (`Network::validate`).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InvalidNetwork {
+    #[error("width must be finite and > 0, got {0}")]
+    Width(f64),
+    #[error("node {0} has a non-finite position")]
+    NodePosition(usize),
+    #[error("segment {0} names a node that does not exist")]
+    SegmentNode(usize),
+    #[error("segment {0} has rest length {1}")]
+    SegmentLength(usize, f64),
+    #[error("bend {0} names a node that does not exist")]
+    BendNode(usize),
+    #[error("bend {0} has invalid rest length or angle")]
+    BendRest(usize),
+}
+
 impl Network {
     /// Reference vector of a segment `a -> b` with image `shift`.
     pub fn ref_vector(&self, a: u32, b: u32, shift: i8) -> Vec2 {
@@ -121,32 +138,31 @@ impl Network {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Check the structural invariants listed in the module docs; returns a description of
-    /// the first violation.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Check the structural invariants listed in the module docs; the first violation.
+    pub fn validate(&self) -> Result<(), InvalidNetwork> {
         let n = self.nodes.len() as u32;
         if !(self.width.is_finite() && self.width > 0.0) {
-            return Err(format!("width must be finite and > 0, got {}", self.width));
+            return Err(InvalidNetwork::Width(self.width));
         }
         for (i, node) in self.nodes.iter().enumerate() {
             if !(node.pos.x.is_finite() && node.pos.y.is_finite()) {
-                return Err(format!("node {i} has a non-finite position"));
+                return Err(InvalidNetwork::NodePosition(i));
             }
         }
         for (i, s) in self.segments.iter().enumerate() {
             if s.a >= n || s.b >= n {
-                return Err(format!("segment {i} names a node that does not exist"));
+                return Err(InvalidNetwork::SegmentNode(i));
             }
             if !(s.rest_length.is_finite() && s.rest_length > 0.0) {
-                return Err(format!("segment {i} has rest length {}", s.rest_length));
+                return Err(InvalidNetwork::SegmentLength(i, s.rest_length));
             }
         }
         for (i, b) in self.bends.iter().enumerate() {
             if b.a >= n || b.b >= n || b.c >= n {
-                return Err(format!("bend {i} names a node that does not exist"));
+                return Err(InvalidNetwork::BendNode(i));
             }
             if !(b.rest_length.is_finite() && b.rest_length > 0.0 && b.rest_angle.is_finite()) {
-                return Err(format!("bend {i} has invalid rest length or angle"));
+                return Err(InvalidNetwork::BendRest(i));
             }
         }
         Ok(())

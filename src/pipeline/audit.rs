@@ -137,23 +137,53 @@ impl AuditManifest {
     }
 }
 
+/// Why two files could not be compared value by value: they differ in shape or in a cell
+/// that is not a number (the audit reports such a file as changed).
+#[derive(Debug, thiserror::Error)]
+pub enum DiffError {
+    #[error(transparent)]
+    Csv(#[from] csv::Error),
+    #[error(transparent)]
+    Toml(#[from] toml::de::Error),
+    #[error("{0} lines against {1}")]
+    Lines(usize, usize),
+    #[error("line {line}: {a} cells against {b}")]
+    Cells { line: usize, a: usize, b: usize },
+    #[error("line {line}, column {column}: {a:?} against {b:?}")]
+    Cell {
+        line: usize,
+        column: String,
+        a: String,
+        b: String,
+    },
+}
+
+/// An audit that could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum AuditError {
+    /// The manifest's configuration does not plan (this tool refuses it).
+    #[error(transparent)]
+    Plan(#[from] super::plan::PlanError),
+    #[error("--figure {figure}: expected a figure of the manifest ({figures}), got one it does not list")]
+    Figure { figure: String, figures: String },
+}
+
 /// The largest difference between two CSV files of the same shape: per column name, the
 /// largest |a - b| and |a - b| / max(|a|, |b|); cells that are not numbers must be equal.
-pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, String> {
+pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, DiffError> {
     // Parsed as CSV (quoted labels with commas are one cell), so a difference is reported
     // under its own column.
-    let records = |text: &str| -> Result<Vec<csv::StringRecord>, String> {
+    let records = |text: &str| -> Result<Vec<csv::StringRecord>, csv::Error> {
         csv::ReaderBuilder::new()
             .has_headers(false)
             .flexible(true)
             .from_reader(text.as_bytes())
             .records()
-            .collect::<Result<_, _>>()
-            .map_err(|e| e.to_string())
+            .collect()
     };
     let (ra, rb) = (records(a)?, records(b)?);
     if ra.len() != rb.len() {
-        return Err(format!("{} lines against {}", ra.len(), rb.len()));
+        return Err(DiffError::Lines(ra.len(), rb.len()));
     }
     let header: Vec<String> = ra
         .first()
@@ -162,12 +192,11 @@ pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, 
     let mut out: BTreeMap<String, (f64, f64)> = BTreeMap::new();
     for (n, (x, y)) in ra.iter().zip(&rb).enumerate().skip(1) {
         if x.len() != y.len() {
-            return Err(format!(
-                "line {}: {} cells against {}",
-                n + 1,
-                x.len(),
-                y.len()
-            ));
+            return Err(DiffError::Cells {
+                line: n + 1,
+                a: x.len(),
+                b: y.len(),
+            });
         }
         for (c, (p, q)) in x.iter().zip(y.iter()).enumerate() {
             if p == q {
@@ -183,10 +212,12 @@ pub fn csv_difference(a: &str, b: &str) -> Result<BTreeMap<String, (f64, f64)>, 
                     e.1 = e.1.max(r);
                 }
                 _ => {
-                    return Err(format!(
-                        "line {}, column {name}: {p:?} against {q:?}",
-                        n + 1
-                    ))
+                    return Err(DiffError::Cell {
+                        line: n + 1,
+                        column: name,
+                        a: p.to_string(),
+                        b: q.to_string(),
+                    })
                 }
             }
         }
@@ -273,7 +304,7 @@ pub fn is_timing_column(name: &str) -> bool {
 
 /// The keys (dotted paths) at which two TOML documents differ, timing fields left out;
 /// Err if either does not parse.
-pub fn toml_difference(a: &str, b: &str) -> Result<Vec<String>, String> {
+pub fn toml_difference(a: &str, b: &str) -> Result<Vec<String>, DiffError> {
     fn walk(path: &str, a: &toml::Value, b: &toml::Value, out: &mut Vec<String>) {
         match (a, b) {
             (toml::Value::Table(x), toml::Value::Table(y)) => {
@@ -297,8 +328,8 @@ pub fn toml_difference(a: &str, b: &str) -> Result<Vec<String>, String> {
             _ => out.push(path.to_string()),
         }
     }
-    let pa: toml::Value = toml::from_str(a).map_err(|e| e.to_string())?;
-    let pb: toml::Value = toml::from_str(b).map_err(|e| e.to_string())?;
+    let pa: toml::Value = toml::from_str(a)?;
+    let pb: toml::Value = toml::from_str(b)?;
     let mut out = Vec::new();
     walk("", &pa, &pb, &mut out);
     Ok(out)
@@ -415,16 +446,15 @@ pub fn audit(
     original: Option<&Store>,
     jobs: usize,
     log: &(dyn Fn(&str) + Sync),
-) -> Result<Vec<AuditLine>, String> {
+) -> Result<Vec<AuditLine>, AuditError> {
     // The manifest's whole plan, then one figure's part of it: a figure planned alone could
     // take its runs to other windows than the union of the manifest's figures did.
-    let plan = Plan::new(&manifest.profile, &manifest.config, &manifest.figures)
-        .map_err(|e| e.to_string())?;
+    let plan = Plan::new(&manifest.profile, &manifest.config, &manifest.figures)?;
     if let Some(f) = figure.filter(|f| !manifest.figures.iter().any(|g| g == f)) {
-        return Err(format!(
-            "--figure {f}: expected a figure of the manifest ({}), got one it does not list",
-            manifest.figures.join(", ")
-        ));
+        return Err(AuditError::Figure {
+            figure: f.to_string(),
+            figures: manifest.figures.join(", "),
+        });
     }
     let plan = match figure {
         Some(f) => {

@@ -147,13 +147,14 @@ impl PipelineFile {
         // toml's message names the line, the column and the key.
         let mut raw: toml::Table =
             toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().to_string()))?;
-        let file: PipelineFile = if resolve_extends(&mut raw).map_err(parse_err)? {
-            toml::Value::Table(raw)
-                .try_into()
-                .map_err(|e: toml::de::Error| parse_err(e.to_string().trim_end().to_string()))?
-        } else {
-            toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().to_string()))?
-        };
+        let file: PipelineFile =
+            if resolve_extends(&mut raw).map_err(|e| parse_err(e.to_string()))? {
+                toml::Value::Table(raw)
+                    .try_into()
+                    .map_err(|e: toml::de::Error| parse_err(e.to_string().trim_end().to_string()))?
+            } else {
+                toml::from_str(text).map_err(|e| parse_err(e.to_string().trim_end().to_string()))?
+            };
         for (name, p) in &file.profiles {
             p.validate(&format!("profiles.{name}"))
                 .map_err(|(key, expected, got)| {
@@ -190,28 +191,44 @@ impl PipelineFile {
     }
 }
 
+/// A profile's `extends` that cannot be resolved.
+#[derive(Debug, thiserror::Error)]
+enum ExtendsError {
+    #[error("profiles.{0}: expected a profile (a table)")]
+    NotATable(String),
+    #[error("profiles.{0}.extends: expected the name of a profile")]
+    NotAName(String),
+    #[error(
+        "profiles.{name}.extends: expected a declared profile, not part of a cycle, got {parent:?}"
+    )]
+    Unknown { name: String, parent: String },
+}
+
 /// Resolve every `extends` of `raw`'s profiles in place; whether there was any.
-fn resolve_extends(raw: &mut toml::Table) -> Result<bool, String> {
+fn resolve_extends(raw: &mut toml::Table) -> Result<bool, ExtendsError> {
     let Some(toml::Value::Table(profiles)) = raw.get("profiles").cloned() else {
         return Ok(false);
     };
-    fn resolved(profiles: &toml::Table, name: &str, depth: usize) -> Result<toml::Table, String> {
+    fn resolved(
+        profiles: &toml::Table,
+        name: &str,
+        depth: usize,
+    ) -> Result<toml::Table, ExtendsError> {
         let Some(toml::Value::Table(own)) = profiles.get(name) else {
-            return Err(format!("profiles.{name}: expected a profile (a table)"));
+            return Err(ExtendsError::NotATable(name.to_string()));
         };
         let mut own = own.clone();
         let Some(parent) = own.remove("extends") else {
             return Ok(own);
         };
         let toml::Value::String(parent) = parent else {
-            return Err(format!(
-                "profiles.{name}.extends: expected the name of a profile"
-            ));
+            return Err(ExtendsError::NotAName(name.to_string()));
         };
         if depth > profiles.len() || !profiles.contains_key(&parent) {
-            return Err(format!(
-                "profiles.{name}.extends: expected a declared profile, not part of a cycle, got {parent:?}"
-            ));
+            return Err(ExtendsError::Unknown {
+                name: name.to_string(),
+                parent,
+            });
         }
         let mut base = resolved(profiles, &parent, depth + 1)?;
         merge(&mut base, own);

@@ -106,6 +106,14 @@ fn steps_of(gammas: &[f64]) -> Vec<f64> {
     d
 }
 
+/// Too few network sizes to fit the cost of an iteration against the degrees of freedom.
+#[derive(Debug, thiserror::Error)]
+#[error("{runs} runs with iterations, on {sizes} network size(s): the fit needs runs on at least two sizes")]
+pub struct FitError {
+    pub runs: usize,
+    pub sizes: &'static str,
+}
+
 impl CostModel {
     /// The calibration the tool ships with.
     pub fn builtin() -> CostModel {
@@ -178,7 +186,7 @@ impl CostModel {
     }
 
     /// Fit the model to `runs` (at least two network sizes).
-    pub fn fit(runs: &[MeasuredRun], fitted: &str) -> Result<CostModel, String> {
+    pub fn fit(runs: &[MeasuredRun], fitted: &str) -> Result<CostModel, FitError> {
         // The iteration time: ln(seconds / iterations) on ln(dof / 1e4), over runs.
         let pts: Vec<(f64, f64)> = runs
             .iter()
@@ -193,11 +201,10 @@ impl CostModel {
         let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
         let sxx = pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
         if pts.len() < 2 || !(sxx > 1e-6) {
-            return Err(format!(
-                "{} runs with iterations, on {} network size(s): the fit needs runs on at least two sizes",
-                pts.len(),
-                if sxx > 1e-6 { "several" } else { "one" }
-            ));
+            return Err(FitError {
+                runs: pts.len(),
+                sizes: if sxx > 1e-6 { "several" } else { "one" },
+            });
         }
         let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>() / sxx;
         let s0 = (my - p * mx).exp();
@@ -449,7 +456,7 @@ mod tests {
             run(1e4, 1e-3, |_| 2, 0.02, 1.4),
         ];
         let e = CostModel::fit(&runs, "test").unwrap_err();
-        assert!(e.contains("at least two sizes"), "{e}");
+        assert!(e.to_string().contains("at least two sizes"), "{e}");
     }
 
     #[test]

@@ -10,6 +10,7 @@
 pub mod audit;
 pub mod config;
 pub mod cost;
+mod error;
 pub mod gallery;
 pub mod plan;
 mod publish;
@@ -22,6 +23,7 @@ use crate::hash::write_atomic;
 use crate::network;
 use crate::scene::Input;
 use crate::shear::run_files::{build_run, continue_from};
+pub use error::TaskError;
 use plan::{Plan, Stage, Task, Work};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -30,10 +32,10 @@ use std::sync::Mutex;
 use std::time::Instant;
 use store::{Lookup, Manifest, Store};
 
-pub use publish::{check_publish, publish, PUBLISH_LOCK};
+pub use publish::{check_publish, publish, PublishError, PUBLISH_LOCK};
 
 /// How an artifact fared in one pipeline run.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum Fate {
     Cached,
     /// Built now (after a corrupt copy was found, when `replaced`).
@@ -41,11 +43,34 @@ pub enum Fate {
         seconds: f64,
         replaced: bool,
     },
-    Failed(String),
+    /// Its build failed (the stage's error; shared, as a fate is cloned).
+    Failed(std::sync::Arc<TaskError>),
     /// Not attempted: an input failed.
     Skipped,
     /// Built by another process on the same cache while this one waited for it.
     BuiltByAnother,
+}
+
+impl PartialEq for Fate {
+    /// Two failures are equal when their errors read the same.
+    fn eq(&self, other: &Fate) -> bool {
+        use Fate::*;
+        match (self, other) {
+            (Cached, Cached) | (Skipped, Skipped) | (BuiltByAnother, BuiltByAnother) => true,
+            (
+                Computed {
+                    seconds: a,
+                    replaced: x,
+                },
+                Computed {
+                    seconds: b,
+                    replaced: y,
+                },
+            ) => a == b && x == y,
+            (Failed(a), Failed(b)) => a.to_string() == b.to_string(),
+            _ => false,
+        }
+    }
 }
 
 /// The result of executing a plan.
@@ -169,7 +194,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         let done = Mutex::new((0usize, 0.0f64, 0.0f64));
         let workers = jobs.max(1).min(todo.len().max(1));
         let stage_cost: f64 = todo.iter().map(|&i| plan.tasks[i].cost).sum();
-        let results: Mutex<Vec<(usize, Result<(Manifest, bool), String>, f64)>> =
+        let results: Mutex<Vec<(usize, Result<(Manifest, bool), TaskError>, f64)>> =
             Mutex::new(Vec::new());
         let inputs_of = |t: &Task| -> Vec<(PathBuf, Manifest)> {
             t.inputs
@@ -306,7 +331,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                     });
                     manifests[i] = Some(m);
                 }
-                Err(e) => fates[i] = Some(Fate::Failed(e)),
+                Err(e) => fates[i] = Some(Fate::Failed(std::sync::Arc::new(e))),
             }
         }
     }
@@ -321,10 +346,6 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
     }
 }
 
-fn ctx<E: std::fmt::Display>(what: &str) -> impl FnOnce(E) -> String + '_ {
-    move |e| format!("{what}: {e}")
-}
-
 /// Build one artifact into its partial directory and commit it; `false` beside its manifest
 /// when another process built it while this one waited for its lock.
 fn build_task(
@@ -332,24 +353,26 @@ fn build_task(
     inputs: &[(PathBuf, Manifest)],
     store: &Store,
     log: &(dyn Fn(&str) + Sync),
-) -> Result<(Manifest, bool), String> {
+) -> Result<(Manifest, bool), TaskError> {
     let stage = t.stage.name();
     // One builder per artifact across processes: a second run on the same cache waits here,
     // then finds the artifact built (or resumes what a killed builder left).
     let lock_path = format!("{}/{stage}/.{}.lock", store.root.display(), t.key);
-    let _lock = store.lock(stage, &t.key).map_err(ctx(&lock_path))?;
+    let _lock = store
+        .lock(stage, &t.key)
+        .map_err(TaskError::file(&lock_path))?;
     if let Lookup::Cached(m) = store.lookup(stage, &t.key) {
         return Ok((m, false));
     }
     let partial = store.partial_dir(stage, &t.key);
     // Only a shear run resumes from a partial directory; anything else starts clean.
     if !matches!(t.work, Work::Shear(_)) && partial.exists() {
-        std::fs::remove_dir_all(&partial).map_err(ctx(&partial.display().to_string()))?;
+        std::fs::remove_dir_all(&partial).map_err(TaskError::file(partial.display()))?;
     }
-    std::fs::create_dir_all(&partial).map_err(ctx(&partial.display().to_string()))?;
+    std::fs::create_dir_all(&partial).map_err(TaskError::file(partial.display()))?;
     let t0 = Instant::now();
     let summary = match &t.work {
-        Work::Generate(p) => network::io::build(p, &partial).map_err(|e| e.to_string())?,
+        Work::Generate(p) => network::io::build(p, &partial)?,
         Work::Shear(spec) => {
             let label = t.label.clone();
             let points = spec.params.schedule().len();
@@ -369,9 +392,9 @@ fn build_task(
                                 "shear {label}: cannot continue the cached run ({e}); starting again"
                             ));
                             std::fs::remove_dir_all(&partial)
-                                .map_err(ctx(&partial.display().to_string()))?;
+                                .map_err(TaskError::file(partial.display()))?;
                             std::fs::create_dir_all(&partial)
-                                .map_err(ctx(&partial.display().to_string()))?;
+                                .map_err(TaskError::file(partial.display()))?;
                         }
                     }
                 }
@@ -383,23 +406,18 @@ fn build_task(
                 &spec.save_states,
                 &partial,
                 &said,
-            )
-            .map_err(|e| e.to_string())?
+            )?
         }
         Work::Observe { points, seed, .. } => {
             let runs: Vec<&Path> = inputs[1..].iter().map(|(d, _)| d.as_path()).collect();
-            build_observe(&runs, *points, *seed, &partial).map_err(|e| e.to_string())?
+            build_observe(&runs, *points, *seed, &partial)?
         }
         Work::Collapse(spec) => {
             let dirs: Vec<&Path> = inputs.iter().map(|(d, _)| d.as_path()).collect();
-            build_point(spec, &dirs, &partial).map_err(|e| e.to_string())?
+            build_point(spec, &dirs, &partial)?
         }
-        Work::Bench(spec) => {
-            build_bench(spec, &inputs[0].0, &partial).map_err(|e| e.to_string())?
-        }
-        Work::Stability(spec) => {
-            build_stability(spec, &inputs[0].0, &partial).map_err(|e| e.to_string())?
-        }
+        Work::Bench(spec) => build_bench(spec, &inputs[0].0, &partial)?,
+        Work::Stability(spec) => build_stability(spec, &inputs[0].0, &partial)?,
         Work::Scene(spec) => scene_task(spec, inputs, &partial)?,
     };
     let manifest = Manifest {
@@ -416,12 +434,15 @@ fn build_task(
     };
     let m = store
         .commit(&partial, manifest)
-        .map_err(ctx(&partial.display().to_string()))?;
+        .map_err(TaskError::file(partial.display()))?;
     if let Work::Shear(spec) = &t.work {
         let points = spec.params.schedule().len();
         store
             .record_lineage(stage, &spec.lineage, points, &m.key)
-            .map_err(ctx(&format!("{stage}/.lineage/{}", spec.lineage)))?;
+            .map_err(TaskError::file(format!(
+                "{stage}/.lineage/{}",
+                spec.lineage
+            )))?;
     }
     Ok((m, true))
 }
@@ -431,7 +452,7 @@ fn scene_task(
     spec: &plan::SceneSpec,
     inputs: &[(PathBuf, Manifest)],
     partial: &Path,
-) -> Result<String, String> {
+) -> Result<String, TaskError> {
     let given: Vec<Input> = spec
         .inputs
         .iter()
@@ -443,27 +464,27 @@ fn scene_task(
             label: &m.label,
         })
         .collect();
-    let r = spec
-        .scene
-        .render(&given, partial)
-        .map_err(|e| e.to_string())?;
+    let r = spec.scene.render(&given, partial)?;
     for (name, text) in &r.files {
         let p = partial.join(name);
-        write_atomic(&p, text.as_bytes()).map_err(ctx(&p.display().to_string()))?;
+        write_atomic(&p, text.as_bytes()).map_err(TaskError::file(p.display()))?;
     }
     // Every figure as PDF beside its SVG (published and audited with it), those the scene
     // drew into the directory itself included, in name order.
     let mut svgs: Vec<PathBuf> = std::fs::read_dir(partial)
-        .map_err(ctx(&partial.display().to_string()))?
+        .map_err(TaskError::file(partial.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "svg"))
         .collect();
     svgs.sort();
     for svg in svgs {
-        let text = std::fs::read_to_string(&svg).map_err(ctx(&svg.display().to_string()))?;
-        let pdf = crate::plot::pdf::pdf(&text).map_err(|e| format!("{}: {e}", svg.display()))?;
+        let text = std::fs::read_to_string(&svg).map_err(TaskError::file(svg.display()))?;
+        let pdf = crate::plot::pdf::pdf(&text).map_err(|e| TaskError::Pdf {
+            svg: svg.display().to_string(),
+            msg: e.to_string(),
+        })?;
         let p = svg.with_extension("pdf");
-        write_atomic(&p, &pdf).map_err(ctx(&p.display().to_string()))?;
+        write_atomic(&p, &pdf).map_err(TaskError::file(p.display()))?;
     }
     Ok(r.summary)
 }

@@ -7,9 +7,48 @@
 use super::config::Profile;
 use super::plan::{Plan, Stage};
 use super::store::Store;
-use super::{audit, ctx, gallery, Outcome};
-use crate::hash::{write_atomic, write_toml};
+use super::{audit, gallery, Outcome};
+use crate::hash::{write_atomic, write_toml, FileError};
 use std::path::{Path, PathBuf};
+
+/// Why nothing was published (the folder is left as it was).
+#[derive(Debug, thiserror::Error)]
+pub enum PublishError {
+    #[error("{failed} artifacts failed or were skipped: nothing published, {out} left as it was")]
+    Failed { failed: usize, out: String },
+    /// A file of the folder or of the cache that could not be read or written.
+    #[error("{path}: {source}")]
+    File {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Manifest(#[from] FileError),
+    #[error("{0}: a directory where the figure file goes; nothing published")]
+    DirectoryInTheWay(String),
+    #[error("{0}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)")]
+    ForeignReadme(String),
+    /// A rename into place failed; every file already placed was put back.
+    #[error("{path}: {source}; nothing published, {out} left as it was")]
+    Placing {
+        path: String,
+        source: std::io::Error,
+        out: String,
+    },
+    #[error("{path}: its figures {left} were computed with another configuration of profile `{profile}`; publishing {figures} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)")]
+    Unaudited {
+        path: String,
+        left: String,
+        profile: String,
+        figures: String,
+    },
+}
+
+fn file(path: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> PublishError {
+    let path = path.to_string();
+    move |source| PublishError::File { path, source }
+}
 
 /// The folder's publish lock, beside the figures.
 pub const PUBLISH_LOCK: &str = ".publish.lock";
@@ -88,22 +127,21 @@ pub fn publish(
     outcome: &Outcome,
     store: &Store,
     out: &Path,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, PublishError> {
     // All or nothing: a run with a failed artifact leaves the published outputs as they
     // were, and the files of a good one are staged first, then renamed into place, the
     // audit manifest last.
     if outcome.failed() > 0 {
-        return Err(format!(
-            "{} artifacts failed or were skipped: nothing published, {} left as it was",
-            outcome.failed(),
-            out.display()
-        ));
+        return Err(PublishError::Failed {
+            failed: outcome.failed(),
+            out: out.display().to_string(),
+        });
     }
     // One publish at a time into `out`; what a killed one left is swept first, then the
     // folder is checked again (another run may have published into it meanwhile).
-    std::fs::create_dir_all(out).map_err(ctx(&out.display().to_string()))?;
+    std::fs::create_dir_all(out).map_err(file(out.display()))?;
     let lock = out.join(PUBLISH_LOCK);
-    let _lock = crate::hash::lock_file(&lock, true).map_err(ctx(&lock.display().to_string()))?;
+    let _lock = crate::hash::lock_file(&lock, true).map_err(file(lock.display()))?;
     sweep_stale(out);
     check_publish(profile_name, profile, plan, out)?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
@@ -118,18 +156,15 @@ pub fn publish(
         }
         let Some(m) = m else { continue };
         let dir = store.dir(t.stage.name(), &m.key);
-        for file in m.outputs.keys() {
-            let dest = out.join(file);
-            let tmp = out.join(staged_name(file, std::process::id()));
+        for name in m.outputs.keys() {
+            let dest = out.join(name);
+            let tmp = out.join(staged_name(name, std::process::id()));
             let staged_one = (|| {
                 if dest.is_dir() {
-                    return Err(format!(
-                        "{}: a directory where the figure file goes; nothing published",
-                        dest.display()
-                    ));
+                    return Err(PublishError::DirectoryInTheWay(dest.display().to_string()));
                 }
-                let bytes = std::fs::read(dir.join(file)).map_err(ctx(file))?;
-                write_atomic(&tmp, &bytes).map_err(ctx(&tmp.display().to_string()))
+                let bytes = std::fs::read(dir.join(name)).map_err(file(name))?;
+                write_atomic(&tmp, &bytes).map_err(file(tmp.display()))
             })();
             if let Err(e) = staged_one {
                 unstage(&staged);
@@ -153,10 +188,7 @@ pub fn publish(
     if let Ok(text) = std::fs::read_to_string(&readme) {
         if !text.starts_with(gallery::HEADING) {
             unstage(&staged);
-            return Err(format!(
-                "{}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)",
-                readme.display()
-            ));
+            return Err(PublishError::ForeignReadme(readme.display().to_string()));
         }
     }
     let caption = |f: &str| -> Option<String> {
@@ -181,13 +213,13 @@ pub fn publish(
     let tmp = out.join(staged_name("README.md", std::process::id()));
     if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
         unstage(&staged);
-        return Err(format!("{}: {e}", tmp.display()));
+        return Err(file(tmp.display())(e));
     }
     staged.push((tmp, out.join("README.md")));
     let tmp = out.join(staged_name("audit.toml", std::process::id()));
     if let Err(e) = write_toml(&tmp, &manifest) {
         unstage(&staged);
-        return Err(e.to_string());
+        return Err(e.into());
     }
     staged.push((tmp, path.clone()));
     // Into place, each old file kept aside until every new one is in: a failure puts the
@@ -223,11 +255,11 @@ pub fn publish(
                     }
                 }
                 unstage(&staged[i..]);
-                return Err(format!(
-                    "{}: {e}; nothing published, {} left as it was",
-                    dest.display(),
-                    out.display()
-                ));
+                return Err(PublishError::Placing {
+                    path: dest.display().to_string(),
+                    source: e,
+                    out: out.display().to_string(),
+                });
             }
         }
     }
@@ -247,7 +279,7 @@ pub fn check_publish(
     profile: &Profile,
     plan: &Plan,
     out: &Path,
-) -> Result<(), String> {
+) -> Result<(), PublishError> {
     let path = out.join("audit.toml");
     let Ok(old) = audit::AuditManifest::load(&path) else {
         return Ok(());
@@ -264,11 +296,10 @@ pub fn check_publish(
     if left.is_empty() {
         return Ok(());
     }
-    Err(format!(
-        "{}: its figures {} were computed with another configuration of profile `{}`; publishing {} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)",
-        path.display(),
-        left.join(", "),
-        old.profile,
-        plan.figures.join(", ")
-    ))
+    Err(PublishError::Unaudited {
+        path: path.display().to_string(),
+        left: left.join(", "),
+        profile: old.profile,
+        figures: plan.figures.join(", "),
+    })
 }

@@ -76,6 +76,15 @@ pub fn derivative(steps: &[Step], i: usize, f: impl Fn(&Step) -> f64) -> Option<
     )
 }
 
+/// A +gamma and a -gamma run that are not mirror images of one schedule.
+#[derive(Debug, thiserror::Error)]
+pub enum MirrorError {
+    #[error("the +gamma run has {0} strains and the -gamma run {1}")]
+    Strains(usize, usize),
+    #[error("strain {0:e} of the +gamma run has no mirror in the -gamma run ({1:e})")]
+    NoMirror(f64, f64),
+}
+
 /// One network sheared by +gamma (`plus`) and by -gamma (`minus`, the same strains negated)
 /// as one run at |gamma| of the parts of each observable with its parity under
 /// gamma -> -gamma: sigma_S odd, (sigma_S(+) - sigma_S(-))/2; sigma_N and the energies even,
@@ -83,22 +92,15 @@ pub fn derivative(steps: &[Step], i: usize, f: impl Fn(&Step) -> f64) -> Option<
 /// +gamma, an equally likely network, so the pair's mean is unbiased while its odd
 /// finite-size terms (sigma_N's linear term, sigma_S's quadratic one) cancel exactly. A step
 /// is converged where both are; its cost is the sum of the two.
-pub fn symmetrize(plus: &[Step], minus: &[Step]) -> Result<Vec<Step>, String> {
+pub fn symmetrize(plus: &[Step], minus: &[Step]) -> Result<Vec<Step>, MirrorError> {
     if plus.len() != minus.len() {
-        return Err(format!(
-            "the +gamma run has {} strains and the -gamma run {}",
-            plus.len(),
-            minus.len()
-        ));
+        return Err(MirrorError::Strains(plus.len(), minus.len()));
     }
     plus.iter()
         .zip(minus)
         .map(|(p, m)| {
             if (p.gamma + m.gamma).abs() > 1e-12 * p.gamma.abs() || p.gamma <= 0.0 {
-                return Err(format!(
-                    "strain {:e} of the +gamma run has no mirror in the -gamma run ({:e})",
-                    p.gamma, m.gamma
-                ));
+                return Err(MirrorError::NoMirror(p.gamma, m.gamma));
             }
             let even = |f: fn(&Step) -> f64| 0.5 * (f(p) + f(m));
             let worse = if p.converged { m } else { p };

@@ -123,11 +123,28 @@ pub fn claims_csv(claims: &[Claim]) -> Result<String, csv::Error> {
     Ok(String::from_utf8(bytes).expect("CSV of UTF-8 strings"))
 }
 
+/// A claims table that could not be read back: the file, the line (where one is at fault)
+/// and the CSV reader's complaint.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {}{source}", .line.map_or(String::new(), |l| format!("line {l}: ")))]
+pub struct ClaimsReadError {
+    pub path: String,
+    pub line: Option<usize>,
+    pub source: csv::Error,
+}
+
 /// Read `claims.csv` back (for the exit status of `mikado verify`), naming the bad line.
-pub fn read_claims(path: &std::path::Path) -> Result<Vec<Claim>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn read_claims(path: &std::path::Path) -> Result<Vec<Claim>, ClaimsReadError> {
+    let at = |line: Option<usize>| {
+        move |source| ClaimsReadError {
+            path: path.display().to_string(),
+            line,
+            source,
+        }
+    };
+    let mut r = csv::Reader::from_path(path).map_err(at(None))?;
     r.deserialize()
         .enumerate()
-        .map(|(i, c)| c.map_err(|e| format!("{}: line {}: {e}", path.display(), i + 2)))
+        .map(|(i, c)| c.map_err(at(Some(i + 2))))
         .collect()
 }

@@ -1,0 +1,35 @@
+//! Why an artifact could not be built: the typed error of its stage, or a file of the
+//! cache that could not be read or written (named).
+
+/// An artifact that could not be built.
+#[derive(Debug, thiserror::Error)]
+pub enum TaskError {
+    /// A file or directory of the cache (its lock, its partial directory, a written file).
+    #[error("{path}: {source}")]
+    File {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error(transparent)]
+    Generate(#[from] crate::network::io::BuildError),
+    #[error(transparent)]
+    Shear(#[from] crate::shear::run_files::RunFileError),
+    #[error(transparent)]
+    Collapse(#[from] crate::collapse::build::BuildError),
+    #[error(transparent)]
+    Bench(#[from] crate::bench::BuildError),
+    #[error(transparent)]
+    Scene(#[from] crate::scene::SceneError),
+    /// A figure's SVG that could not be converted to PDF.
+    #[error("{svg}: {msg}")]
+    Pdf { svg: String, msg: String },
+}
+
+impl TaskError {
+    /// The wrapper of an I/O error on `path`.
+    pub fn file(path: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> TaskError {
+        let path = path.to_string();
+        move |source| TaskError::File { path, source }
+    }
+}
