@@ -10,7 +10,7 @@
 //! moves a number fails here until the snapshot is reviewed (`cargo insta review`) and
 //! accepted.
 
-use mikado::collapse::{col, read_series, SeriesMeta};
+use mikado::collapse::{read_series, Obs, SeriesMeta};
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::execute;
 use mikado::pipeline::plan::{Plan, Stage, Work};
@@ -74,16 +74,16 @@ fn quick_profile_observables() {
             sig(meta.g0_mean)
         ));
         for r in &rows {
-            let v = |name: &str| sig(r.mean[col(name)]);
+            let v = |o: Obs| sig(r.mean[o.index()]);
             text.push_str(&format!(
                 "  {} {} {} {} {} {} {}\n",
                 sig(Some(r.gamma)),
                 r.n,
-                v("sigma_s"),
-                v("sigma_n"),
-                v("k"),
-                v("neg_ratio"),
-                v("b")
+                v(Obs::SigmaS),
+                v(Obs::SigmaN),
+                v(Obs::K),
+                v(Obs::NegRatio),
+                v(Obs::B)
             ));
         }
     }

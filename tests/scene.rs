@@ -55,7 +55,7 @@ impl Scene for StressTable {
         let l = load_series(inputs[0].dir).map_err(|e| SceneError::new("stress_table", e))?;
         let mut csv = String::from("gamma,sigma_s\n");
         for r in &l.rows {
-            let s = r.mean[mikado::collapse::col("sigma_s")].unwrap_or(f64::NAN);
+            let s = r.mean[mikado::collapse::Obs::SigmaS.index()].unwrap_or(f64::NAN);
             csv.push_str(&format!("{:e},{s:e}\n", r.gamma));
         }
         Ok(Rendered {

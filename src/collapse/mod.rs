@@ -14,30 +14,92 @@ pub mod networks;
 pub mod resolution;
 pub use build::PointSpec;
 
-/// The columns of an observation table, after `gamma` and `converged`.
-pub const OBSERVABLES: [&str; 13] = [
-    "sigma_s",
-    "sigma_n",
-    "g",
-    "k",
-    "neg_ratio",
-    "b",
-    "g_over_gaff",
-    "k_over_gaff",
-    "sigma_s_over_gaff",
-    "sigma_n_over_gaff",
-    "sigma_s_over_kappa",
-    "sigma_s_lc3",
-    "bend_fraction",
-];
-
-/// Index of an observable in [`OBSERVABLES`].
-pub fn col(name: &str) -> usize {
-    OBSERVABLES
-        .iter()
-        .position(|n| *n == name)
-        .unwrap_or_else(|| panic!("unknown observable {name}"))
+/// What a run measures at each strain: the columns of an observation table, after `gamma`
+/// and `converged`, in this order (`Obs::ALL`; each array of values is indexed by
+/// [`Obs::index`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Obs {
+    /// The shear stress sigma_S (from the plate forces).
+    SigmaS,
+    /// The normal stress sigma_N.
+    SigmaN,
+    /// The shear modulus G = sigma_S/gamma.
+    G,
+    /// The differential modulus K = d sigma_S / d gamma (finite differences over neighbouring strains).
+    K,
+    /// -sigma_N/sigma_S.
+    NegRatio,
+    /// The buckling order parameter B = (dE_c/dgamma)/(dE/dgamma).
+    B,
+    /// G / G_AFF.
+    GOverGaff,
+    /// K / G_AFF.
+    KOverGaff,
+    /// sigma_S / G_AFF.
+    SigmaSOverGaff,
+    /// sigma_N / G_AFF.
+    SigmaNOverGaff,
+    /// sigma_S / kappa (the abscissa of claim 9's collapse by kappa).
+    SigmaSOverKappa,
+    /// sigma_S l_c^3 (the abscissa of B's collapse by density).
+    SigmaSLc3,
+    /// E_bend / E: at small strain d ln G0 / d ln kappa.
+    BendFraction,
 }
+
+impl Obs {
+    /// Every observable, in column order.
+    pub const ALL: [Obs; 13] = [
+        Obs::SigmaS,
+        Obs::SigmaN,
+        Obs::G,
+        Obs::K,
+        Obs::NegRatio,
+        Obs::B,
+        Obs::GOverGaff,
+        Obs::KOverGaff,
+        Obs::SigmaSOverGaff,
+        Obs::SigmaNOverGaff,
+        Obs::SigmaSOverKappa,
+        Obs::SigmaSLc3,
+        Obs::BendFraction,
+    ];
+
+    /// Its column name in the observation, series and per-network tables.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Obs::SigmaS => "sigma_s",
+            Obs::SigmaN => "sigma_n",
+            Obs::G => "g",
+            Obs::K => "k",
+            Obs::NegRatio => "neg_ratio",
+            Obs::B => "b",
+            Obs::GOverGaff => "g_over_gaff",
+            Obs::KOverGaff => "k_over_gaff",
+            Obs::SigmaSOverGaff => "sigma_s_over_gaff",
+            Obs::SigmaNOverGaff => "sigma_n_over_gaff",
+            Obs::SigmaSOverKappa => "sigma_s_over_kappa",
+            Obs::SigmaSLc3 => "sigma_s_lc3",
+            Obs::BendFraction => "bend_fraction",
+        }
+    }
+
+    /// Its place in a row's arrays of values.
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// The column names, in [`Obs::ALL`]'s order.
+pub const OBSERVABLES: [&str; 13] = {
+    let mut names = [""; 13];
+    let mut i = 0;
+    while i < names.len() {
+        names[i] = Obs::ALL[i].name();
+        i += 1;
+    }
+    names
+};
 
 /// The constants of one run that the normalizations use.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

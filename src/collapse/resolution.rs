@@ -11,7 +11,7 @@
 //! crosslinks), so every difference between resolutions is taken network by network.
 
 use super::networks::NetworkRows;
-use super::{col, SeriesRow};
+use super::{Obs, SeriesRow};
 
 /// The regimes at which Fig. 9 compares resolutions, each a strain of the point's grid.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,7 +51,7 @@ pub const TOLERANCE_SE: f64 = 0.5;
 /// The strain index of each regime on the mean curve `rows` (the paper's model, m = 1),
 /// in [`Regime::ALL`] order; a regime the curve does not reach is left out.
 pub fn regime_strains(rows: &[SeriesRow]) -> Vec<(Regime, usize)> {
-    let ratio = col("neg_ratio");
+    let ratio = Obs::NegRatio.index();
     let mut out = Vec::new();
     if rows.is_empty() {
         return out;
@@ -164,10 +164,10 @@ fn mean_se(xs: &[f64]) -> (f64, Option<f64>) {
 pub fn convergence(
     points: &[(u32, &[NetworkRows])],
     j: usize,
-    name: &str,
+    o: Obs,
     profile_networks: usize,
 ) -> Option<Convergence> {
-    let c = col(name);
+    let c = o.index();
     let mut points: Vec<(u32, &[NetworkRows])> = points.to_vec();
     points.sort_by_key(|p| p.0);
     let value = |nets: &[NetworkRows], seed: u64| -> Option<f64> {
@@ -352,7 +352,7 @@ mod tests {
     }
 
     fn nets(m: u32, values: &[f64]) -> Vec<NetworkRows> {
-        let g = col("g");
+        let g = Obs::G.index();
         values
             .iter()
             .enumerate()
@@ -379,7 +379,7 @@ mod tests {
             [1, 2, 3, 4].map(|m| (m, nets(m, &continuum))).into();
         let points: Vec<(u32, &[NetworkRows])> =
             at.iter().map(|(m, n)| (*m, n.as_slice())).collect();
-        let c = convergence(&points, 0, "g", 8).unwrap();
+        let c = convergence(&points, 0, Obs::G, 8).unwrap();
         assert!((c.order.unwrap() - 2.0).abs() < 1e-9);
         let mean = continuum.iter().sum::<f64>() / 4.0;
         assert!((c.continuum.unwrap().0 - mean).abs() < 1e-9);
@@ -396,14 +396,14 @@ mod tests {
         // the law 0.4/(m + 1)^2 is within 1.4% from m + 1 = 5.3 on: m = 5.
         assert_eq!(c.converged, None);
         assert_eq!(c.needed, Some(5));
-        let c = convergence(&points, 0, "g", 2).unwrap();
+        let c = convergence(&points, 0, Obs::G, 2).unwrap();
         // At 2 networks the tolerance is 2.9%: m = 3 (2.5%) meets it.
         assert_eq!(c.converged, Some(3));
     }
 
     #[test]
     fn regimes_follow_the_mean_ratio() {
-        let ratio = col("neg_ratio");
+        let ratio = Obs::NegRatio.index();
         let rows: Vec<SeriesRow> = [0.01, 0.05, 0.2, 0.8, 0.5]
             .iter()
             .enumerate()

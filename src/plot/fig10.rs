@@ -4,6 +4,7 @@
 use super::chart::{Corner, Panel};
 use super::figures::{networks, Builder, Drawn, Point};
 use super::DrawError;
+use crate::collapse::Obs;
 
 /// "kappa/(mu L^2) = 2.5e-4": the stiffness both sizes of a pair share.
 pub fn stiffness_label(p: &Point) -> String {
@@ -25,10 +26,10 @@ pub fn size_label(p: &Point) -> String {
 pub fn fig10(pairs: &[(Point, Point)]) -> Result<Drawn, DrawError> {
     let mut b = Builder::new();
     // (panel, observable, negated, log y, title, y label)
-    let panels: [(&str, &str, bool, bool, &str, &str); 4] = [
+    let panels: [(&str, Obs, bool, bool, &str, &str); 4] = [
         (
             "a",
-            "sigma_s_over_gaff",
+            Obs::SigmaSOverGaff,
             false,
             true,
             "(a) shear stress",
@@ -36,7 +37,7 @@ pub fn fig10(pairs: &[(Point, Point)]) -> Result<Drawn, DrawError> {
         ),
         (
             "b",
-            "sigma_n_over_gaff",
+            Obs::SigmaNOverGaff,
             true,
             true,
             "(b) normal stress",
@@ -44,13 +45,13 @@ pub fn fig10(pairs: &[(Point, Point)]) -> Result<Drawn, DrawError> {
         ),
         (
             "c",
-            "neg_ratio",
+            Obs::NegRatio,
             false,
             true,
             "(c) normal over shear stress",
             "-sigma_N/sigma_S",
         ),
-        ("d", "b", false, false, "(d) buckling", "B"),
+        ("d", Obs::B, false, false, "(d) buckling", "B"),
     ];
     let mut drawn = Vec::new();
     for (name, y, neg, y_log, title, y_label) in panels {
@@ -58,7 +59,7 @@ pub fn fig10(pairs: &[(Point, Point)]) -> Result<Drawn, DrawError> {
         for (i, (a, c)) in pairs.iter().enumerate() {
             for (p, dashed) in [(a, false), (c, true)] {
                 let label = format!("{}, {}", stiffness_label(p), size_label(p));
-                curves.push(b.curve(name, &label, p, "gamma", y, neg, (true, y_log), i, dashed));
+                curves.push(b.curve(name, &label, p, None, y, neg, (true, y_log), i, dashed));
             }
         }
         drawn.push(Panel {

@@ -8,13 +8,14 @@ use super::chart::{Corner, Curve, Marker, Panel};
 use super::figures::{networks, Builder, Drawn, Point};
 use super::DrawError;
 use crate::collapse::resolution::{convergence, regime_strains, Convergence, Regime, TOLERANCE_SE};
+use crate::collapse::Obs;
 
 /// The observables of Fig. 9's panels: (column, label).
-pub const OBSERVABLES: [(&str, &str); 4] = [
-    ("g", "G = sigma_S/gamma"),
-    ("neg_ratio", "-sigma_N/sigma_S"),
-    ("b", "B"),
-    ("k", "K"),
+pub const OBSERVABLES: [(Obs, &str); 4] = [
+    (Obs::G, "G = sigma_S/gamma"),
+    (Obs::NegRatio, "-sigma_N/sigma_S"),
+    (Obs::B, "B"),
+    (Obs::K, "K"),
 ];
 
 /// One row of `fig9_convergence.csv`.
@@ -49,7 +50,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
     let mut b = Builder::new();
     let mut rows = Vec::new();
     // (observable, kappa, regime, convergence)
-    let mut found: Vec<(&str, f64, Regime, Convergence)> = Vec::new();
+    let mut found: Vec<(Obs, f64, Regime, Convergence)> = Vec::new();
     for &kappa in &kappas {
         let at: Vec<&Point> = points.iter().filter(|p| p.meta.kappa == kappa).collect();
         let Some(refp) = at
@@ -68,7 +69,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
                 };
                 for (i, &m) in c.midpoints.iter().enumerate() {
                     rows.push(Row {
-                        observable: name,
+                        observable: name.name(),
                         kappa,
                         regime: regime.name(),
                         gamma: refp.rows[j].gamma,
@@ -163,7 +164,7 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
 
 /// A Markdown table: for each observable and regime, the error of the reference resolution
 /// against the continuum (over the kappa), the measured order and the smallest converged m.
-fn summary(found: &[(&str, f64, Regime, Convergence)], reference: u32) -> String {
+fn summary(found: &[(Obs, f64, Regime, Convergence)], reference: u32) -> String {
     let mut s = format!(
         "| observable | regime | kappa | error of m = {reference} | order p | converged at m |\n|---|---|---|---|---|---|\n"
     );

@@ -8,7 +8,7 @@
 
 use super::chart::{draw, layout, Corner, Curve, Marker, Panel};
 use super::DrawError;
-use crate::collapse::{col, SeriesMeta, SeriesRow};
+use crate::collapse::{Obs, SeriesMeta, SeriesRow};
 use crate::plot::table::FigureTable;
 
 /// One point of a figure (a density and kappa over the profile's seeds) and its series.
@@ -59,21 +59,22 @@ impl Builder {
         }
     }
 
-    /// A curve of observable `y` (negated with `neg`) against `x` from a series.
+    /// A curve of observable `y` (negated with `neg`) against `x` (None: gamma) from a
+    /// series.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn curve(
         &mut self,
         panel: &str,
         label: &str,
         pt: &Point,
-        x: &str,
-        y: &str,
+        x: Option<Obs>,
+        y: Obs,
         neg: bool,
         logs: (bool, bool),
         color: usize,
         dashed: bool,
     ) -> Curve {
-        let (cx, cy) = (col_or_gamma(x), col(y));
+        let (cx, cy) = (x.map(Obs::index), y.index());
         let sign = if neg { -1.0 } else { 1.0 };
         let mut points = Vec::new();
         let mut spread = Vec::new();
@@ -239,10 +240,6 @@ impl Builder {
     }
 }
 
-fn col_or_gamma(name: &str) -> Option<usize> {
-    (name != "gamma").then(|| col(name))
-}
-
 fn kappa_label(k: f64) -> String {
     format!("kappa = {k:.0e}")
 }
@@ -288,8 +285,8 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
             "a",
             &format!("sigma_S, {l}"),
             p,
-            "gamma",
-            "sigma_s",
+            None,
+            Obs::SigmaS,
             false,
             (true, true),
             i,
@@ -299,8 +296,8 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
             "a",
             &format!("-sigma_N, {l}"),
             p,
-            "gamma",
-            "sigma_n",
+            None,
+            Obs::SigmaN,
             true,
             (true, true),
             i,
@@ -332,7 +329,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
     let ll = (true, true);
     let lin_y = (true, false);
     let curves =
-        |b: &mut Builder, panel: &str, x: &str, y: &str, logs: (bool, bool)| -> Vec<Curve> {
+        |b: &mut Builder, panel: &str, x: Option<Obs>, y: Obs, logs: (bool, bool)| -> Vec<Curve> {
             main.iter()
                 .enumerate()
                 .map(|(i, p)| {
@@ -351,7 +348,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                 .collect()
         };
     // (a) K/G_AFF with its inset G0/G_AFF against kappa, one curve per density.
-    let a_curves = curves(&mut b, "a", "sigma_s", "k_over_gaff", ll);
+    let a_curves = curves(&mut b, "a", Some(Obs::SigmaS), Obs::KOverGaff, ll);
     let mut densities: Vec<f64> = g0.iter().map(|p| p.meta.target_density).collect();
     densities.dedup();
     let mut g0_curves = Vec::new();
@@ -402,14 +399,20 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
         y_label: "-sigma_N/sigma_S".into(),
         x_log: true,
         y_log: true,
-        curves: curves(&mut b, "b", "sigma_s", "neg_ratio", ll),
+        curves: curves(&mut b, "b", Some(Obs::SigmaS), Obs::NegRatio, ll),
         inset: Some((
             Box::new(Panel {
                 x_label: "sigma_S/kappa".into(),
                 y_label: "-sigma_N/sigma_S".into(),
                 x_log: true,
                 y_log: true,
-                curves: curves(&mut b, "b_inset", "sigma_s_over_kappa", "neg_ratio", ll),
+                curves: curves(
+                    &mut b,
+                    "b_inset",
+                    Some(Obs::SigmaSOverKappa),
+                    Obs::NegRatio,
+                    ll,
+                ),
                 ..Panel::default()
             }),
             Corner::LowerRight,
@@ -422,14 +425,14 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
         y_label: "B".into(),
         x_log: true,
         y_log: false,
-        curves: curves(&mut b, "c", "sigma_s", "b", lin_y),
+        curves: curves(&mut b, "c", Some(Obs::SigmaS), Obs::B, lin_y),
         inset: Some((
             Box::new(Panel {
                 x_label: "sigma_S/kappa".into(),
                 y_label: "B".into(),
                 x_log: true,
                 y_log: false,
-                curves: curves(&mut b, "c_inset", "sigma_s_over_kappa", "b", lin_y),
+                curves: curves(&mut b, "c_inset", Some(Obs::SigmaSOverKappa), Obs::B, lin_y),
                 ..Panel::default()
             }),
             Corner::UpperRight,
@@ -444,8 +447,8 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                 "d",
                 &density_label(p.meta),
                 p,
-                "sigma_s",
-                "b",
+                Some(Obs::SigmaS),
+                Obs::B,
                 false,
                 lin_y,
                 i,
@@ -461,8 +464,8 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                 "d_inset",
                 &density_label(p.meta),
                 p,
-                "sigma_s_lc3",
-                "b",
+                Some(Obs::SigmaSLc3),
+                Obs::B,
                 false,
                 lin_y,
                 i,
@@ -514,8 +517,8 @@ pub fn fig4(main: &[Point]) -> Result<Drawn, DrawError> {
                 "a",
                 &kappa_label(p.meta.kappa),
                 p,
-                "sigma_s_over_gaff",
-                "sigma_n_over_gaff",
+                Some(Obs::SigmaSOverGaff),
+                Obs::SigmaNOverGaff,
                 true,
                 (true, true),
                 i,
@@ -553,8 +556,8 @@ pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
                 "a",
                 &kappa_label(p.meta.kappa),
                 p,
-                "gamma",
-                "neg_ratio",
+                None,
+                Obs::NegRatio,
                 false,
                 (true, true),
                 i,
@@ -570,8 +573,8 @@ pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
                 "a_inset",
                 &density_label(p.meta),
                 p,
-                "gamma",
-                "neg_ratio",
+                None,
+                Obs::NegRatio,
                 false,
                 (true, true),
                 i,
@@ -643,7 +646,7 @@ mod tests {
     /// Three networks at three strains, every step converged; network 3 has no K at the
     /// middle strain (a neighbouring strain of its run did not converge).
     fn networks() -> Vec<NetworkRows> {
-        let (cs, ck) = (col("sigma_s"), col("k"));
+        let (cs, ck) = (Obs::SigmaS.index(), Obs::K.index());
         (1..=3u64)
             .map(|seed| NetworkRows {
                 seed,
@@ -704,8 +707,8 @@ mod tests {
             "a",
             "c",
             &pt,
-            "gamma",
-            "sigma_s",
+            None,
+            Obs::SigmaS,
             false,
             (true, true),
             0,
@@ -715,7 +718,17 @@ mod tests {
         // K against sigma_S: the middle point is over 2 of the 3 networks, though every
         // step of every run converged.
         let mut b = Builder::new();
-        b.curve("a", "c", &pt, "sigma_s", "k", false, (true, true), 0, false);
+        b.curve(
+            "a",
+            "c",
+            &pt,
+            Some(Obs::SigmaS),
+            Obs::K,
+            false,
+            (true, true),
+            0,
+            false,
+        );
         assert_eq!(b.short, 1);
     }
 }

@@ -190,7 +190,7 @@ impl<'a> Data<'a> {
 /// Even and odd parts of sigma_N and the odd part of sigma_S at each |gamma| both runs
 /// converged: (|gamma|, sigma_N(+), sigma_N(-), even, odd, sigma_S odd).
 pub fn mirror_parts(plus: &Series, minus: &Series) -> Vec<[f64; 6]> {
-    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
+    let (cs, cn) = (Obs::SigmaS.index(), Obs::SigmaN.index());
     plus.rows
         .iter()
         .zip(minus.rows)

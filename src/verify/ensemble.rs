@@ -33,10 +33,10 @@ impl Estimate {
             n: m.g0_count,
         })
     }
-    /// Observable `name` of a series at strain `gamma` (None where no network has it there).
-    pub(crate) fn at(s: &Series, name: &str, gamma: f64) -> Option<Estimate> {
+    /// Observable `o` of a series at strain `gamma` (None where no network has it there).
+    pub(crate) fn at(s: &Series, o: Obs, gamma: f64) -> Option<Estimate> {
         let r = s.rows.iter().find(|r| r.gamma == gamma)?;
-        Estimate::of(r, col(name))
+        Estimate::of(r, o.index())
     }
     /// "1.806 +/- 0.041 (8 networks)"; "1.806 (1 network)" without a standard error.
     pub(crate) fn show(&self) -> String {
@@ -363,8 +363,8 @@ pub(crate) fn differences(a: &PerNetwork, b: &PerNetwork) -> PerNetwork {
 /// crossing, interpolated as the crossing is ((1 - t) s0 + t s1: exact for fully correlated
 /// errors, an upper bound otherwise), through the curve's slope there. A curve at or above
 /// the level from its first strain has its crossing there or before: `censored`.
-pub(crate) fn crossing_estimate(s: &Series, name: &str, level: f64) -> Option<(Estimate, bool)> {
-    let c = col(name);
+pub(crate) fn crossing_estimate(s: &Series, o: Obs, level: f64) -> Option<(Estimate, bool)> {
+    let c = o.index();
     let pts: Vec<(f64, Estimate)> = s
         .rows
         .iter()

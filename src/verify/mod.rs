@@ -9,7 +9,7 @@
 //! do not depend on the data. Strains are compared on the sampled grid, with crossings
 //! interpolated linearly in ln(gamma).
 
-use crate::collapse::{col, SeriesMeta, SeriesRow};
+use crate::collapse::{Obs, SeriesMeta, SeriesRow};
 use serde::{Deserialize, Serialize};
 
 mod claims;

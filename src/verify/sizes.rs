@@ -11,18 +11,18 @@ use super::*;
 
 /// The observables compared, all dimensionless: the stresses over G_AFF, their ratio, B and
 /// K over G_AFF.
-pub const SIZE_OBSERVABLES: [&str; 5] = [
-    "sigma_s_over_gaff",
-    "sigma_n_over_gaff",
-    "neg_ratio",
-    "b",
-    "k_over_gaff",
+pub const SIZE_OBSERVABLES: [Obs; 5] = [
+    Obs::SigmaSOverGaff,
+    Obs::SigmaNOverGaff,
+    Obs::NegRatio,
+    Obs::B,
+    Obs::KOverGaff,
 ];
 
 /// One observable at one strain, at both sizes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Move {
-    pub observable: &'static str,
+    pub observable: Obs,
     pub gamma: f64,
     /// (mean, standard error, networks) at the first size and at the second.
     pub first: (f64, f64, usize),
@@ -48,7 +48,7 @@ fn mean_var(xs: &[f64]) -> (f64, f64, usize) {
 pub fn moves(first: &Series, second: &Series) -> Vec<Move> {
     let mut out = Vec::new();
     for observable in SIZE_OBSERVABLES {
-        let c = col(observable);
+        let c = observable.index();
         for (i, r) in first.rows.iter().enumerate() {
             let Some(j) = second.rows.iter().position(|s| s.gamma == r.gamma) else {
                 continue;
@@ -96,7 +96,7 @@ pub fn moves_csv(rows: &[(String, Move)]) -> String {
     for (label, m) in rows {
         s.push_str(&format!(
             "{label},{},{:e},{:e},{:e},{},{:e},{:e},{},{:.4},{:.3},{:.4},{}\n",
-            m.observable,
+            m.observable.name(),
             m.gamma,
             m.first.0,
             m.first.1,
@@ -117,7 +117,7 @@ pub fn moves_csv(rows: &[(String, Move)]) -> String {
 /// beyond their errors, the range of those strains and the largest relative move there.
 pub fn moves_md(rows: &[(String, Move)], first: &str, second: &str) -> String {
     let mut s = format!("| stiffness | observable | strains tested | move beyond the critical value | at gamma | largest (second - first)/first where it moves ({second} against {first}) |\n|---|---|---|---|---|---|\n");
-    let mut keys: Vec<(&str, &str)> = Vec::new();
+    let mut keys: Vec<(&str, Obs)> = Vec::new();
     for (l, m) in rows {
         if !keys.contains(&(l.as_str(), m.observable)) {
             keys.push((l.as_str(), m.observable));
@@ -148,7 +148,8 @@ pub fn moves_md(rows: &[(String, Move)], first: &str, second: &str) -> String {
             _ => ("-".into(), "-".into()),
         };
         s.push_str(&format!(
-            "| {l} | {o} | {} | {} | {range} | {largest} |\n",
+            "| {l} | {} | {} | {} | {range} | {largest} |\n",
+            o.name(),
             these.len(),
             hits.len()
         ));

@@ -5,8 +5,8 @@ use super::*;
 
 /// (gamma, mean) of one observable where any network of the ensemble has it (the mean over
 /// those that converged there).
-pub(crate) fn points(s: &Series, name: &str) -> Vec<(f64, f64)> {
-    let c = col(name);
+pub(crate) fn points(s: &Series, o: Obs) -> Vec<(f64, f64)> {
+    let c = o.index();
     s.rows
         .iter()
         .filter_map(|r| r.mean[c].map(|v| (r.gamma, v)))
@@ -14,8 +14,8 @@ pub(crate) fn points(s: &Series, name: &str) -> Vec<(f64, f64)> {
 }
 
 /// (x, y) of two observables at the strains where both are known.
-pub(crate) fn xy(s: &Series, x: &str, y: &str) -> Vec<(f64, f64)> {
-    let (cx, cy) = (col(x), col(y));
+pub(crate) fn xy(s: &Series, x: Obs, y: Obs) -> Vec<(f64, f64)> {
+    let (cx, cy) = (x.index(), y.index());
     s.rows
         .iter()
         .filter_map(|r| Some((r.mean[cx]?, r.mean[cy]?)))
@@ -41,7 +41,7 @@ pub(crate) fn first_crossing(p: &[(f64, f64)], level: f64, upward: bool) -> Opti
 
 /// The strain from which sigma_N stays negative to the end of the run (None if it ends >= 0).
 pub fn negative_onset(s: &Series) -> Option<f64> {
-    let p = points(s, "sigma_n");
+    let p = points(s, Obs::SigmaN);
     match p.iter().rposition(|&(_, y)| y >= 0.0) {
         None => p.first().map(|q| q.0),
         Some(i) => p.get(i + 1).map(|q| q.0),

@@ -413,7 +413,7 @@ fn claim10_with_spread(onsets: [f64; 2], rel: f64) -> Claim {
             ..meta(d, 1e-5)
         })
         .collect();
-    let c = crate::collapse::col("neg_ratio");
+    let c = Obs::NegRatio.index();
     let series_rows: Vec<Vec<SeriesRow>> = onsets
         .iter()
         .map(|&onset| {

@@ -17,7 +17,7 @@ use super::normal_stress::{claim1, claim11};
 /// have an even part of sigma_N below zero, and the largest |t| of the odd part's mean
 /// over networks (t = mean / se) with the critical value at its degrees of freedom.
 fn per_network_parts(d: &Data) -> Option<String> {
-    let c = col("sigma_n");
+    let c = Obs::SigmaN.index();
     let (mut negative, mut total) = (0, 0);
     let mut worst: Option<(f64, f64, f64, usize)> = None; // (|t|, critical, gamma, kappa index)
     let mut strains = 0;

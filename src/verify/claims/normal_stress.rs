@@ -28,7 +28,7 @@ pub(crate) fn claim1(d: &Data) -> Claim {
     let mut never = Vec::new();
     for s in &full {
         let bound = d.finite_size(s.meta);
-        for (sn, ss) in xy(s, "sigma_n", "sigma_s") {
+        for (sn, ss) in xy(s, Obs::SigmaN, Obs::SigmaS) {
             total += 1;
             if sn >= 0.0 {
                 positives += 1;
@@ -122,7 +122,7 @@ pub(crate) fn claim2(d: &Data) -> Claim {
     let mut parts = Vec::new();
     let mut in_range = true;
     for s in &curves {
-        let p = points(s, "neg_ratio");
+        let p = points(s, Obs::NegRatio);
         let Some(&(gp, peak)) = p.iter().max_by(|a, b| a.1.total_cmp(&b.1)) else {
             in_range = false;
             continue;
@@ -131,12 +131,12 @@ pub(crate) fn claim2(d: &Data) -> Claim {
         parts.push(format!(
             "kappa {}: {} at gamma {}",
             k(s.meta.kappa),
-            Estimate::at(s, "neg_ratio", gp).map_or(format!("{peak:.3}"), |e| e.show()),
+            Estimate::at(s, Obs::NegRatio, gp).map_or(format!("{peak:.3}"), |e| e.show()),
             g(gp)
         ));
     }
     let soft = curves[0];
-    let p = points(soft, "neg_ratio");
+    let p = points(soft, Obs::NegRatio);
     let mut run = 0;
     let mut best = 0;
     for &(_, y) in &p {
@@ -244,7 +244,7 @@ pub(crate) struct KappaOrders {
 /// networks: compared network by network (`below_paired`, beyond `z` standard errors
 /// read by `law`).
 pub(crate) fn kappa_orders(d: &Data, curves: &[&Series], law: Law) -> Vec<KappaOrders> {
-    let (cs, cn) = (col("sigma_s"), col("sigma_n"));
+    let (cs, cn) = (Obs::SigmaS.index(), Obs::SigmaN.index());
     let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
     let z = d.t.resolve_se;
     (0..n)

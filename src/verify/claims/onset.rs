@@ -23,7 +23,7 @@ pub(crate) fn claim8(d: &Data) -> Claim {
     let mut ok = true;
     let mut parts = Vec::new();
     for s in &curves {
-        let b_first = points(s, "b").first().map(|p| p.1);
+        let b_first = points(s, Obs::B).first().map(|p| p.1);
         ok &= b_first.is_some_and(|v| (v - 1.0).abs() < 1e-9);
         let (gb, gk) = mean_onsets(s, d.t.onset_change);
         let sep = match (gb, gk) {
@@ -69,23 +69,23 @@ pub(crate) struct Collapse {
 
 /// Claim 9's three collapses (`kap`: one density's kappa; `dens`: one kappa's densities).
 pub(crate) fn collapses(d: &Data, kap: &[&Series], dens: &[&Series]) -> Vec<Collapse> {
-    let curves = |set: &[&Series], x: &str, y: &str| -> Vec<Vec<(f64, f64)>> {
+    let curves = |set: &[&Series], x: Obs, y: Obs| -> Vec<Vec<(f64, f64)>> {
         set.iter().map(|s| xy(s, x, y)).collect()
     };
     let cases = [
         (
             "-sigma_N/sigma_S vs sigma_S/kappa",
             kap,
-            "sigma_s_over_kappa",
-            "neg_ratio",
+            Obs::SigmaSOverKappa,
+            Obs::NegRatio,
         ),
-        ("B vs sigma_S/kappa", kap, "sigma_s_over_kappa", "b"),
-        ("B vs sigma_S l_c^3", dens, "sigma_s_lc3", "b"),
+        ("B vs sigma_S/kappa", kap, Obs::SigmaSOverKappa, Obs::B),
+        ("B vs sigma_S l_c^3", dens, Obs::SigmaSLc3, Obs::B),
     ];
     cases
         .into_iter()
         .map(|(name, set, x, y)| {
-            let before = spread(&curves(set, "sigma_s", y));
+            let before = spread(&curves(set, Obs::SigmaS, y));
             let after = spread(&curves(set, x, y));
             let pass = match (before, after) {
                 (Some(b), Some(a)) => a <= d.t.collapse_factor * b,
@@ -107,9 +107,9 @@ pub(crate) fn collapses(d: &Data, kap: &[&Series], dens: &[&Series]) -> Vec<Coll
 /// The onsets of the ensemble means: where B has fallen by `change`, and where K has left
 /// the mean G0 by `change`.
 pub(crate) fn mean_onsets(s: &Series, change: f64) -> (Option<f64>, Option<f64>) {
-    let gb = first_crossing(&points(s, "b"), 1.0 - change, false);
+    let gb = first_crossing(&points(s, Obs::B), 1.0 - change, false);
     let gk = s.meta.g0_mean.and_then(|g0| {
-        let dev: Vec<(f64, f64)> = points(s, "k")
+        let dev: Vec<(f64, f64)> = points(s, Obs::K)
             .iter()
             .map(|&(x, y)| (x, (y / g0 - 1.0).abs()))
             .collect();
@@ -120,14 +120,14 @@ pub(crate) fn mean_onsets(s: &Series, change: f64) -> (Option<f64>, Option<f64>)
 
 /// Each network's onset of buckling: B has fallen by `change` (ln gamma, by seed).
 pub(crate) fn b_onsets(s: &Series, change: f64) -> PerNetwork {
-    let c = col("b");
+    let c = Obs::B.index();
     network_crossings(s, &|_, r| r.values[c], 1.0 - change, false).0
 }
 
 /// Each network's onset of nonlinearity: K has left that network's G0 (its G at the first
 /// strain) by `change`.
 pub(crate) fn k_onsets(s: &Series, change: f64) -> PerNetwork {
-    let (ck, cg) = (col("k"), col("g"));
+    let (ck, cg) = (Obs::K.index(), Obs::G.index());
     let dev = |n: &crate::collapse::networks::NetworkRows, r: &crate::collapse::ObsRow| {
         let g0 = n.rows.first()?.values[cg]?;
         Some((r.values[ck]? / g0 - 1.0).abs())
@@ -139,8 +139,8 @@ pub(crate) fn k_onsets(s: &Series, change: f64) -> PerNetwork {
 /// -sigma_N/sigma_S first reaches `level` (ln gamma; `true`: at the first strain, censored),
 /// with the standard error of the mean of the per-network onsets.
 pub(crate) fn ratio_onset(s: &Series, level: f64) -> Option<(Estimate, bool)> {
-    let (mean, censored) = crossing_estimate(s, "neg_ratio", level)?;
-    let c = col("neg_ratio");
+    let (mean, censored) = crossing_estimate(s, Obs::NegRatio, level)?;
+    let c = Obs::NegRatio.index();
     let (per, _) = network_crossings(s, &|_, r| r.values[c], level, true);
     Some(match estimate_of(&per) {
         Some(e) => (
@@ -158,7 +158,7 @@ pub(crate) fn ratio_onset(s: &Series, level: f64) -> Option<(Estimate, bool)> {
 /// How many of a point's networks never reach `level` of -sigma_N/sigma_S: "; 2 of 8
 /// networks never reach it, counted at their last strain", or "".
 pub(crate) fn never_reached(s: &Series, level: f64) -> String {
-    let c = col("neg_ratio");
+    let c = Obs::NegRatio.index();
     let (per, never) = network_crossings(s, &|_, r| r.values[c], level, true);
     if never == 0 {
         String::new()

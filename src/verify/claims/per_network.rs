@@ -38,7 +38,7 @@ pub(crate) fn n_onsets(s: &Series, change: f64) -> PerNetwork {
     if !s.meta.pair {
         return Vec::new();
     }
-    let c = col("sigma_n");
+    let c = Obs::SigmaN.index();
     let dev = |n: &crate::collapse::networks::NetworkRows, r: &crate::collapse::ObsRow| {
         let first = n.rows.first()?;
         let law = first.values[c]? / (first.gamma * first.gamma);
@@ -197,7 +197,7 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     if set.len() < 3 {
         return r.no_data("fewer than three densities at one kappa");
     }
-    let c = col("neg_ratio");
+    let c = Obs::NegRatio.index();
     let mut per_density = Vec::new();
     let (mut never_total, mut at_first) = (0, 0);
     for s in &set {

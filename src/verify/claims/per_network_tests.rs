@@ -294,7 +294,7 @@ fn claim8_early_readings(gb: f64, gk: f64, gr: f64) -> [Claim; 2] {
                 "b" => Some(1.0 - ONSET_CHANGE * (g - 1e-5) / (gb * f - 1e-5)),
                 _ => None,
             });
-            let (c, cb) = (col("neg_ratio"), col("b"));
+            let (c, cb) = (Obs::NegRatio.index(), Obs::B.index());
             NetworkRows {
                 seed: base.seed,
                 rows: base

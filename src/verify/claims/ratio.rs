@@ -8,9 +8,9 @@ pub(crate) fn peaks(curves: &[&Series]) -> Vec<(f64, Estimate, f64)> {
     curves
         .iter()
         .filter_map(|s| {
-            let p = points(s, "neg_ratio");
+            let p = points(s, Obs::NegRatio);
             let &(gp, _) = p.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
-            Some((s.meta.kappa, Estimate::at(s, "neg_ratio", gp)?, gp))
+            Some((s.meta.kappa, Estimate::at(s, Obs::NegRatio, gp)?, gp))
         })
         .collect()
 }
@@ -99,7 +99,7 @@ pub(crate) fn claim7(d: &Data) -> Claim {
             d.name(Source::Ratio)
         ));
     }
-    let c = col("neg_ratio");
+    let c = Obs::NegRatio.index();
     let n = curves.iter().map(|s| s.rows.len()).min().unwrap_or(0);
     let at = |i: usize| -> Option<Vec<(f64, Estimate)>> {
         curves

@@ -154,7 +154,7 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
         };
         ok &= sep.is_some_and(|x| x.abs() <= d.t.coincide_decades);
         // Per network: B's onset against the earlier of its K and ratio onsets.
-        let c = col("neg_ratio");
+        let c = Obs::NegRatio.index();
         let (gr_net, _) = network_crossings(s, &|_, row| row.values[c], d.t.nns_level, true);
         let k_net = k_onsets(s, d.t.onset_change);
         // Each network's first onset: the earlier of its two, or the one it has.
@@ -226,7 +226,7 @@ pub(crate) fn claim9_revised(d: &Data) -> Claim {
         let at: Option<Vec<(f64, f64)>> = kap
             .iter()
             .map(|s| {
-                let x = first_crossing(&xy(s, "sigma_s", "neg_ratio"), level, true)?;
+                let x = first_crossing(&xy(s, Obs::SigmaS, Obs::NegRatio), level, true)?;
                 Some((x.ln(), (x / s.meta.kappa).ln()))
             })
             .collect();

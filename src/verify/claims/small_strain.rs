@@ -32,7 +32,7 @@ pub(crate) fn claim4(d: &Data) -> Claim {
     // (G0/G_AFF, E_bend/E at the first strain) of one point.
     let point = |dens: f64, kap: f64| {
         let s = at(dens, kap)?;
-        let f = points(s, "bend_fraction").first().map(|p| p.1)?;
+        let f = points(s, Obs::BendFraction).first().map(|p| p.1)?;
         Some((s.meta.g0_mean? / s.meta.g_aff, f))
     };
     let (mut bound_ratio, mut formula_ratio, mut formula_dev) = (0.0f64, 0.0f64, 0.0f64);
