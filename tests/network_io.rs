@@ -219,7 +219,23 @@ fn inconsistent_networks_are_rejected_with_file_line_and_expectation() {
     };
     let bend_long = with(6, format!("{}", 10.0 * bend[6].parse::<f64>().unwrap()));
     let bend_kinked = with(7, "1.0".into());
+    // A plate's node relabelled free: it lies on the plate line but would not be held.
+    let nodes = std::fs::read_to_string(good.join("nodes.csv")).unwrap();
+    let (bottom_line, unheld) = nodes
+        .lines()
+        .enumerate()
+        .find(|(_, l)| l.ends_with(",bottom"))
+        .map(|(i, l)| (i + 1, l.replace(",bottom", ",free")))
+        .unwrap();
+    let at_bottom = format!("nodes.csv:{bottom_line}");
     let cases = [
+        (
+            "nodes.csv",
+            bottom_line,
+            unheld,
+            at_bottom.as_str(),
+            "must be that plate's",
+        ),
         (
             "segments.csv",
             2,
@@ -393,12 +409,17 @@ fn a_free_node_on_no_segment_and_a_network_no_plate_holds_are_refused() {
         err.contains(&format!("nodes.csv:{}", n + 2)) && err.contains("on no segment"),
         "{err}"
     );
-    // Every top-plate node relabelled free: nothing holds the network at the top.
+    // Every top-plate node relabelled free: nothing would hold the network at the top; the
+    // first such node is refused at its line, a free node lying on the plate.
     let unheld = nodes.replace(",top", ",free");
+    let first_top = nodes.lines().position(|l| l.ends_with(",top")).unwrap() + 1;
     std::fs::write(d.join("nodes.csv"), &unheld).unwrap();
     let meta = meta.replace(&sha(&edited), &sha(&unheld));
     std::fs::write(d.join("network.toml"), &meta).unwrap();
     std::fs::write(d.join("network.sha256"), sha(&meta)).unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
-    assert!(err.contains("no top-plate node"), "{err}");
+    assert!(
+        err.contains(&format!("nodes.csv:{first_top}")) && err.contains("must be that plate's"),
+        "{err}"
+    );
 }

@@ -497,6 +497,12 @@ fn bad_configurations_are_refused_naming_the_key() {
         e.contains("profiles.tiny.figures.fig5.inset_gamma_max"),
         "{e}"
     );
+    // A benchmark budget beyond any run a machine finishes.
+    let e = refused(&TINY.replace("work_limit = 300.0", "work_limit = 1e300"));
+    assert!(
+        e.contains("profiles.tiny.figures.fig6.work_limit") && e.contains("from 1 to"),
+        "{e}"
+    );
     let e = refused(&format!(
         "{TINY}\n[profiles.tiny.figures.fig11]\ndensity = 8.0\n"
     ));

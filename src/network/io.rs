@@ -342,6 +342,12 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         // The plates are the lines y = 0 and y = W: a width in network.toml that is not the
         // plate separation of nodes.csv is refused here.
         match role {
+            // A node on a plate line is the plate's: a free one there would not be held.
+            Role::Free if y == 0.0 || y == w => {
+                return Err(RowError(format!(
+                    "a node on a plate (y = {y}) must be that plate's (bottom or top), found free"
+                )))
+            }
             Role::Bottom if y != 0.0 => {
                 return Err(RowError(format!(
                     "a bottom-plate node must have y = 0, found y = {y}"

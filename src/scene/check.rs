@@ -146,6 +146,12 @@ pub fn unjudged_seeds(
 }
 
 /// The minimizers of a benchmark figure, their work budget and its weights.
+/// The most gradient evaluations a step may be given in a benchmark or a stability map: a
+/// gradient evaluation of the paper's networks takes about a millisecond (1.3 ms at 50,000
+/// degrees of freedom), so 1e6 is some 20 minutes per step and minimizer; beyond it a map
+/// of 64 steps and several minimizers would run for weeks.
+pub const MAX_WORK_LIMIT: f64 = 1e6;
+
 pub fn methods(
     at: &str,
     solvers: &[crate::minimize::Solver],
@@ -155,10 +161,10 @@ pub fn methods(
     if solvers.is_empty() {
         return Err(refuse(format!("{at}.solvers"), "a non-empty list", solvers));
     }
-    if !(work_limit.is_finite() && work_limit >= 1.0) {
+    if !(work_limit.is_finite() && (1.0..=MAX_WORK_LIMIT).contains(&work_limit)) {
         return Err(refuse(
             format!("{at}.work_limit"),
-            "a number of gradient evaluations >= 1",
+            &format!("a number of gradient evaluations per step from 1 to {MAX_WORK_LIMIT:e}"),
             work_limit,
         ));
     }
