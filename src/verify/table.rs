@@ -102,3 +102,7 @@ pub fn sentence(id: u32) -> (&'static str, &'static str) {
         .find(|c| c.id == id)
         .map_or(("", ""), |c| (c.sentence, c.place))
 }
+
+#[cfg(test)]
+#[path = "table_tests.rs"]
+mod tests;
