@@ -177,7 +177,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
 /// `mikado build-artifact`: build the artifact on line `index` of the key file (its inputs
 /// must be cached, or are built too), under the per-artifact lock.
 pub fn build(b: BuildArgs) -> Result<()> {
-    let (_, profile) = crate::load_profile(&b.args)?;
+    let (_, profile) = crate::cli::pipeline::load_profile(&b.args)?;
     let plan = Plan::new(&b.args.profile, &profile, &b.args.figures)?;
     let text = std::fs::read_to_string(&b.keys)
         .with_context(|| format!("reading {}", b.keys.display()))?;

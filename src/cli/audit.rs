@@ -1,0 +1,93 @@
+//! `audit`: a published manifest checked, its files or its artifacts recomputed.
+
+use crate::*;
+
+/// Print the audit's lines; an error when any differs.
+pub(crate) fn report_audit(lines: &[AuditLine]) -> Result<()> {
+    let bad = lines.iter().filter(|l| !l.matched).count();
+    for l in lines {
+        tell!(
+            "{:<9} {:<70} {} {}",
+            l.stage,
+            l.label,
+            if l.matched { "OK  " } else { "DIFF" },
+            l.detail
+        );
+    }
+    tell!("{} checked, {bad} differ", lines.len());
+    anyhow::ensure!(bad == 0, "{bad} do not match the manifest");
+    Ok(())
+}
+
+/// `mikado audit`.
+pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
+    let AuditArgs {
+        manifest,
+        figure,
+        cache,
+        scratch,
+        files_only,
+        sample,
+        sample_seed,
+        jobs,
+    } = a;
+    let m = AuditManifest::load(&manifest)?;
+    // Refused before anything is checked: an audit that checks nothing is no audit.
+    if let Some(f) = &figure {
+        anyhow::ensure!(
+            m.figures.iter().any(|g| g == f),
+            "--figure {f}: expected a figure of {} ({}), got one it does not list",
+            manifest.display(),
+            m.figures.join(", ")
+        );
+    }
+    anyhow::ensure!(
+        sample != Some(0),
+        "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
+    );
+    let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+    let mut lines = check_published(&m, published_dir, figure.as_deref());
+    if files_only {
+        return report_audit(&lines);
+    }
+    // The recomputation goes into an empty cache: a scratch that already holds artifacts
+    // would pass them unrecomputed.
+    if let Some(d) = &scratch {
+        let empty = std::fs::read_dir(d).map(|mut e| e.next().is_none());
+        anyhow::ensure!(
+            !d.exists() || matches!(empty, Ok(true)),
+            "--scratch {}: expected a new or empty directory to recompute into, found {}",
+            d.display(),
+            if d.is_dir() {
+                "one that holds files"
+            } else {
+                "a file"
+            }
+        );
+    }
+    let temp = scratch.is_none();
+    let scratch = scratch.unwrap_or_else(|| {
+        std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
+    });
+    let original = Store::new(&cache);
+    lines.extend(
+        audit(
+            &m,
+            figure.as_deref(),
+            sample.map(|count| Sample {
+                count,
+                seed: sample_seed,
+            }),
+            &Store::new(&scratch),
+            cache.exists().then_some(&original),
+            jobs.unwrap_or_else(default_jobs).max(1),
+            &log_line,
+        )
+        .map_err(anyhow::Error::msg)?,
+    );
+    if temp {
+        let _ = std::fs::remove_dir_all(&scratch);
+    }
+    report_audit(&lines)?;
+    Ok(())
+}

@@ -1,0 +1,228 @@
+//! `run`, `verify` and `status`: a profile of `pipeline.toml` planned, computed, published
+//! and judged, or its state and cost shown; and the SLURM submission of the same plan.
+
+use crate::*;
+
+/// The pipeline file and the profile `args` names in it.
+pub(crate) fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
+    let file = PipelineFile::load(&args.config)?;
+    let profile = file.profile(&args.profile, &args.config)?.clone();
+    Ok((file, profile))
+}
+
+/// The plan's estimated core-seconds (the cost model), refused above
+/// `WORK_BOUND_CORE_HOURS` unless --yes was given.
+pub(crate) fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
+    let seconds = plan.estimated_seconds(&CostModel::builtin());
+    let hours = seconds / 3600.0;
+    anyhow::ensure!(
+        hours <= WORK_BOUND_CORE_HOURS || args.yes,
+        "profile {}: the estimated work, {hours:.1} core-hours of shear runs, is above the \
+         bound of {WORK_BOUND_CORE_HOURS} core-hours (about 2 times the paper profile); check \
+         the profile, or pass --yes to run it",
+        args.profile
+    );
+    Ok(seconds)
+}
+
+/// `mikado run`: execute the plan of the selected figures, publish them and their audit
+/// manifest; returns the output directory.
+pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<PathBuf> {
+    anyhow::ensure!(
+        !args.cache.exists() || args.cache.is_dir(),
+        "--cache {}: expected a cache directory (or none yet), got a file",
+        args.cache.display()
+    );
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    let work = check_work(args, &plan)?;
+    let out = checked_out(args, &profile, &plan)?;
+    let store = Store::new(&args.cache);
+    let jobs = jobs.unwrap_or_else(default_jobs).max(1);
+    say!(
+        "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated cold cost {:.1} core-hours of shear runs",
+        args.profile,
+        plan.tasks.len(),
+        if args.figures.is_empty() {
+            "every figure".to_string()
+        } else {
+            args.figures.join(", ")
+        },
+        args.cache.display(),
+        work / 3600.0
+    );
+    let quiet = args.quiet();
+    let outcome = execute(&plan, &store, jobs, &|m: &str| {
+        // Failures and corrupt copies are always told.
+        if !quiet || m.contains("FAILED") || m.contains("corrupt") {
+            say!("{m}");
+        }
+    });
+    for (t, f) in plan.tasks.iter().zip(&outcome.fates) {
+        if let Fate::Failed(e) = f {
+            say!("failed: {} {}: {e}", t.stage.name(), t.label);
+        }
+    }
+    let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
+        .map_err(anyhow::Error::msg)?;
+    if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
+        say!("nothing to recompute: every artifact was cached");
+    }
+    say!("{}", outcome.summary());
+    say!(
+        "figures in {}, audit manifest {}",
+        out.display(),
+        manifest.display()
+    );
+    anyhow::ensure!(
+        outcome.failed() == 0,
+        "{} artifacts failed or were skipped",
+        outcome.failed()
+    );
+    Ok(out)
+}
+
+/// `mikado run --executor slurm`: check the plan as a local run would, then submit it.
+/// Where a run publishes (`--out`, default `figures/<profile>`), refused when publishing
+/// the plan there would leave figures unaudited (`pipeline::check_publish`).
+pub(crate) fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -> Result<PathBuf> {
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "--out {}: expected a folder for the figures (or none yet), got a file",
+        out.display()
+    );
+    mikado::pipeline::check_publish(&args.profile, profile, plan, &out)
+        .map_err(anyhow::Error::msg)?;
+    Ok(out)
+}
+
+pub(crate) fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
+    let (_, profile) = load_profile(args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    check_work(args, &plan)?;
+    let out = checked_out(args, &profile, &plan)?;
+    cli::slurm::submit(args, &plan, &out, sbatch_args)
+}
+
+/// `mikado verify`.
+pub(crate) fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) -> Result<()> {
+    if !args.figures.is_empty() && !args.figures.iter().any(|f| f == CLAIMS) {
+        args.figures.push(CLAIMS.to_string());
+    }
+    let out = run_pipeline(&args, jobs)?;
+    let path = out.join("claims.csv");
+    let claims = read_claims(&path).map_err(anyhow::Error::msg)?;
+    for c in &claims {
+        let reading = if c.reading == "registered" {
+            "registered"
+        } else {
+            "revised"
+        };
+        tell!(
+            "claim {:>2} {reading:<10} m={:<2} {:<12} {}",
+            c.id,
+            c.midpoints,
+            c.verdict.label(),
+            c.claim
+        );
+    }
+    // The verdict of record: the registered readings on the paper's model (the first
+    // resolution); revised readings and a converged resolution are reported beside.
+    let model = claims.first().map_or(1, |c| c.midpoints);
+    let registered: Vec<&mikado::verify::Claim> = claims
+        .iter()
+        .filter(|c| c.reading == "registered" && c.midpoints == model)
+        .collect();
+    let failed: Vec<String> = registered
+        .iter()
+        .filter(|c| c.verdict == Verdict::Fail)
+        .map(|c| c.id.to_string())
+        .collect();
+    tell!(
+        "table with the numbers: {}",
+        out.join("claims.md").display()
+    );
+    if !failed.is_empty() {
+        tell!(
+            "{} of {} claims fail (registered readings, m = {model}): {}",
+            failed.len(),
+            registered.len(),
+            failed.join(", ")
+        );
+    }
+    anyhow::ensure!(
+        !strict || failed.is_empty(),
+        "--strict: {} of {} claims fail (registered readings, m = {model}): {}",
+        failed.len(),
+        registered.len(),
+        failed.join(", ")
+    );
+    Ok(())
+}
+
+/// `mikado status`.
+pub(crate) fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
+    let (_, profile) = load_profile(&args)?;
+    let plan = Plan::new(&args.profile, &profile, &args.figures)?;
+    anyhow::ensure!(
+        !args.cache.exists() || args.cache.is_dir(),
+        "--cache {}: expected a cache directory (or none yet), got a file",
+        args.cache.display()
+    );
+    let store = Store::new(&args.cache);
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    anyhow::ensure!(
+        !out.exists() || out.is_dir(),
+        "--out {}: expected the folder of the profile's figures (or none yet), got a file",
+        out.display()
+    );
+    let locked = AuditManifest::load(&out.join("audit.toml")).ok();
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    let mut counts: std::collections::BTreeMap<&str, usize> = Default::default();
+    let status = Status::of(&plan, &store);
+    for (i, t) in plan.tasks.iter().enumerate() {
+        let (line, word) = status.line(i, t, locked.as_ref());
+        *counts.entry(word).or_default() += 1;
+        // A closed pipe (`| head`) ends the listing quietly.
+        if !args.quiet && writeln!(stdout, "{line}").is_err() {
+            return Ok(());
+        }
+    }
+    let summary: Vec<String> = ["cached", "stale", "corrupt", "missing"]
+        .iter()
+        .map(|w| format!("{} {w}", counts.get(w).copied().unwrap_or(0)))
+        .collect();
+    // The per-scene costs, unless --quiet (the summary line alone).
+    let model = CostModel::builtin();
+    let table = status.cost_table(&plan, &profile, &model, jobs.unwrap_or_else(default_jobs));
+    if !args.quiet {
+        for line in &table[..table.len() - 2] {
+            let _ = writeln!(stdout, "{line}");
+        }
+        if status.unreadable > 0 {
+            let _ = writeln!(
+                stdout,
+                "({} cached shear runs have a run.csv that cannot be read: their seconds are left out)",
+                status.unreadable
+            );
+        }
+        let _ = writeln!(stdout, "{}", table[table.len() - 1]);
+    }
+    let _ = writeln!(
+        stdout,
+        "{} artifacts of profile {}: {}; {}",
+        plan.tasks.len(),
+        args.profile,
+        summary.join(", "),
+        table[table.len() - 2]
+    );
+    Ok(())
+}

@@ -1,0 +1,108 @@
+//! `shear`: one network sheared along a strain grid, into a run directory.
+
+use crate::*;
+
+/// `shear --out`: the run's paths, and its lock, held while the run is written. Refused: a
+/// path that is not a CSV or not in a folder, a run another process writes, a run already
+/// there without --resume or --force, and under --force a record that is not a run's.
+pub(crate) fn run_out(
+    out: &std::path::Path,
+    resume: bool,
+    force: bool,
+) -> Result<(mikado::shear::run_files::RunPaths, std::fs::File)> {
+    use mikado::shear::run_files::RunPaths;
+    // The run's CSV: its other files (RUN.toml, RUN.state.csv, RUN.states/) are named from
+    // it, so another extension could name one of them (--out run.toml) or a network's file.
+    anyhow::ensure!(
+        out.extension().is_some_and(|x| x == "csv"),
+        "--out {}: expected a path ending in .csv (the run's CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it)",
+        out.display()
+    );
+    let paths = RunPaths::new(out);
+    let folder = out.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(d) = folder.filter(|d| !d.is_dir()) {
+        anyhow::bail!(
+            "--out {}: expected a path in an existing folder, but {} is not one",
+            out.display(),
+            d.display()
+        );
+    }
+    // One process per run, then a run already there is kept unless replaced on purpose (or
+    // resumed).
+    let lock = paths.lock()?;
+    let existing = paths.existing();
+    anyhow::ensure!(
+        existing.is_empty() || resume || force,
+        "--out {}: expected a path without a run, but {} {} there (--resume continues the run, --force replaces it)",
+        out.display(),
+        existing
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        if existing.len() == 1 { "is" } else { "are" }
+    );
+    // --force replaces a run, nothing else (not a network's network.toml or nodes.csv, nor a
+    // table of the user's).
+    if let Some(why) = force.then(|| paths.not_a_run()).flatten() {
+        anyhow::bail!("--force: {why}, and is kept");
+    }
+    Ok((paths, lock))
+}
+
+/// `mikado shear`.
+pub(crate) fn shear(a: ShearArgs) -> Result<()> {
+    let ShearArgs {
+        network,
+        params,
+        save_states,
+        resume,
+        out,
+        force,
+        yes,
+    } = a;
+    let (paths, _lock) = run_out(&out, resume, force)?;
+    let params = params.params();
+    // Named as the flag the user typed, with the bound a relative check compares against.
+    params.validate().map_err(|e| {
+        let bound = match e.key {
+            "gamma_max" => format!(" (--gamma-min is {})", params.gamma_min),
+            _ => String::new(),
+        };
+        anyhow::anyhow!(
+            "--{}: expected {}, got {}{bound}",
+            e.key.replace('_', "-"),
+            e.expected,
+            e.got
+        )
+    })?;
+    for &g in &save_states {
+        anyhow::ensure!(
+            g.is_finite() && g >= params.gamma_min && g <= params.gamma_max,
+            "--save-states {g}: expected strains of the schedule, from --gamma-min {} to --gamma-max {} (a state is saved at the step nearest each)",
+            params.gamma_min,
+            params.gamma_max
+        );
+    }
+    let stored =
+        read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    let seconds = CostModel::builtin().run_seconds(
+        2.0 * stored.net.nodes.len() as f64,
+        params.kappa / params.mu,
+        &params.schedule(),
+    );
+    let hours = seconds / 3600.0;
+    anyhow::ensure!(
+        yes || hours <= WORK_BOUND_CORE_HOURS,
+        "--steps {}: an estimated {hours:.1} core-hours on this network (the cost model), above the bound of {WORK_BOUND_CORE_HOURS} that `run` also has; add --yes to go ahead",
+        params.steps,
+    );
+    // Only now, with every input checked: a refused run removes nothing.
+    if force {
+        paths.remove_saved_states()?;
+    }
+    run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
+        tell!("{m}")
+    })?;
+    Ok(())
+}
