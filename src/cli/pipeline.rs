@@ -3,6 +3,13 @@
 
 use crate::*;
 
+/// Where a run publishes: `--out`, default `figures/<profile>`.
+fn out_dir(args: &PipelineArgs) -> PathBuf {
+    args.out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile))
+}
+
 /// The pipeline file and the profile `args` names in it.
 pub(crate) fn load_profile(args: &PipelineArgs) -> Result<(PipelineFile, Profile)> {
     let file = PipelineFile::load(&args.config)?;
@@ -86,10 +93,7 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
 /// Where a run publishes (`--out`, default `figures/<profile>`), refused when publishing
 /// the plan there would leave figures unaudited (`pipeline::check_publish`).
 pub(crate) fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -> Result<PathBuf> {
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    let out = out_dir(args);
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
         "--out {}: expected a folder for the figures (or none yet), got a file",
@@ -174,10 +178,7 @@ pub(crate) fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
         args.cache.display()
     );
     let store = Store::new(&args.cache);
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("figures").join(&args.profile));
+    let out = out_dir(&args);
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
         "--out {}: expected the folder of the profile's figures (or none yet), got a file",

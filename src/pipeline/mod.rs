@@ -23,7 +23,7 @@ use crate::hash::write_atomic;
 use crate::network;
 use crate::scene::Input;
 use crate::shear::run_files::{build_run, continue_from};
-pub use error::TaskError;
+pub use error::{PathError, TaskError};
 use plan::{Plan, Stage, Task, Work};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -360,16 +360,16 @@ fn build_task(
     let lock_path = format!("{}/{stage}/.{}.lock", store.root.display(), t.key);
     let _lock = store
         .lock(stage, &t.key)
-        .map_err(TaskError::file(&lock_path))?;
+        .map_err(PathError::at(&lock_path))?;
     if let Lookup::Cached(m) = store.lookup(stage, &t.key) {
         return Ok((m, false));
     }
     let partial = store.partial_dir(stage, &t.key);
     // Only a shear run resumes from a partial directory; anything else starts clean.
     if !matches!(t.work, Work::Shear(_)) && partial.exists() {
-        std::fs::remove_dir_all(&partial).map_err(TaskError::file(partial.display()))?;
+        std::fs::remove_dir_all(&partial).map_err(PathError::at(partial.display()))?;
     }
-    std::fs::create_dir_all(&partial).map_err(TaskError::file(partial.display()))?;
+    std::fs::create_dir_all(&partial).map_err(PathError::at(partial.display()))?;
     let t0 = Instant::now();
     let summary = match &t.work {
         Work::Generate(p) => network::io::build(p, &partial)?,
@@ -392,9 +392,9 @@ fn build_task(
                                 "shear {label}: cannot continue the cached run ({e}); starting again"
                             ));
                             std::fs::remove_dir_all(&partial)
-                                .map_err(TaskError::file(partial.display()))?;
+                                .map_err(PathError::at(partial.display()))?;
                             std::fs::create_dir_all(&partial)
-                                .map_err(TaskError::file(partial.display()))?;
+                                .map_err(PathError::at(partial.display()))?;
                         }
                     }
                 }
@@ -434,15 +434,12 @@ fn build_task(
     };
     let m = store
         .commit(&partial, manifest)
-        .map_err(TaskError::file(partial.display()))?;
+        .map_err(PathError::at(partial.display()))?;
     if let Work::Shear(spec) = &t.work {
         let points = spec.params.schedule().len();
         store
             .record_lineage(stage, &spec.lineage, points, &m.key)
-            .map_err(TaskError::file(format!(
-                "{stage}/.lineage/{}",
-                spec.lineage
-            )))?;
+            .map_err(PathError::at(format!("{stage}/.lineage/{}", spec.lineage)))?;
     }
     Ok((m, true))
 }
@@ -467,24 +464,24 @@ fn scene_task(
     let r = spec.scene.render(&given, partial)?;
     for (name, text) in &r.files {
         let p = partial.join(name);
-        write_atomic(&p, text.as_bytes()).map_err(TaskError::file(p.display()))?;
+        write_atomic(&p, text.as_bytes()).map_err(PathError::at(p.display()))?;
     }
     // Every figure as PDF beside its SVG (published and audited with it), those the scene
     // drew into the directory itself included, in name order.
     let mut svgs: Vec<PathBuf> = std::fs::read_dir(partial)
-        .map_err(TaskError::file(partial.display()))?
+        .map_err(PathError::at(partial.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "svg"))
         .collect();
     svgs.sort();
     for svg in svgs {
-        let text = std::fs::read_to_string(&svg).map_err(TaskError::file(svg.display()))?;
+        let text = std::fs::read_to_string(&svg).map_err(PathError::at(svg.display()))?;
         let pdf = crate::plot::pdf::pdf(&text).map_err(|e| TaskError::Pdf {
             svg: svg.display().to_string(),
             msg: e.to_string(),
         })?;
         let p = svg.with_extension("pdf");
-        write_atomic(&p, &pdf).map_err(TaskError::file(p.display()))?;
+        write_atomic(&p, &pdf).map_err(PathError::at(p.display()))?;
     }
     Ok(r.summary)
 }

@@ -7,7 +7,7 @@
 use super::config::Profile;
 use super::plan::{Plan, Stage};
 use super::store::Store;
-use super::{audit, gallery, Outcome};
+use super::{audit, gallery, Outcome, PathError};
 use crate::hash::{write_atomic, write_toml, FileError};
 use std::path::{Path, PathBuf};
 
@@ -17,12 +17,8 @@ pub enum PublishError {
     #[error("{failed} artifacts failed or were skipped: nothing published, {out} left as it was")]
     Failed { failed: usize, out: String },
     /// A file of the folder or of the cache that could not be read or written.
-    #[error("{path}: {source}")]
-    File {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    File(#[from] super::PathError),
     #[error(transparent)]
     Manifest(#[from] FileError),
     #[error("{0}: a directory where the figure file goes; nothing published")]
@@ -30,10 +26,10 @@ pub enum PublishError {
     #[error("{0}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)")]
     ForeignReadme(String),
     /// A rename into place failed; every file already placed was put back.
-    #[error("{path}: {source}; nothing published, {out} left as it was")]
+    #[error("{path}: {err}; nothing published, {out} left as it was")]
     Placing {
         path: String,
-        source: std::io::Error,
+        err: std::io::Error,
         out: String,
     },
     #[error("{path}: its figures {left} were computed with another configuration of profile `{profile}`; publishing {figures} alone would leave them beside a manifest that does not describe them. Run every figure (no --figure), or publish elsewhere (--out)")]
@@ -43,11 +39,6 @@ pub enum PublishError {
         profile: String,
         figures: String,
     },
-}
-
-fn file(path: impl std::fmt::Display) -> impl FnOnce(std::io::Error) -> PublishError {
-    let path = path.to_string();
-    move |source| PublishError::File { path, source }
 }
 
 /// The folder's publish lock, beside the figures.
@@ -139,9 +130,9 @@ pub fn publish(
     }
     // One publish at a time into `out`; what a killed one left is swept first, then the
     // folder is checked again (another run may have published into it meanwhile).
-    std::fs::create_dir_all(out).map_err(file(out.display()))?;
+    std::fs::create_dir_all(out).map_err(PathError::at(out.display()))?;
     let lock = out.join(PUBLISH_LOCK);
-    let _lock = crate::hash::lock_file(&lock, true).map_err(file(lock.display()))?;
+    let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
     sweep_stale(out);
     check_publish(profile_name, profile, plan, out)?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
@@ -163,8 +154,8 @@ pub fn publish(
                 if dest.is_dir() {
                     return Err(PublishError::DirectoryInTheWay(dest.display().to_string()));
                 }
-                let bytes = std::fs::read(dir.join(name)).map_err(file(name))?;
-                write_atomic(&tmp, &bytes).map_err(file(tmp.display()))
+                let bytes = std::fs::read(dir.join(name)).map_err(PathError::at(name))?;
+                Ok(write_atomic(&tmp, &bytes).map_err(PathError::at(tmp.display()))?)
             })();
             if let Err(e) = staged_one {
                 unstage(&staged);
@@ -213,7 +204,7 @@ pub fn publish(
     let tmp = out.join(staged_name("README.md", std::process::id()));
     if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
         unstage(&staged);
-        return Err(file(tmp.display())(e));
+        return Err(PathError::at(tmp.display())(e).into());
     }
     staged.push((tmp, out.join("README.md")));
     let tmp = out.join(staged_name("audit.toml", std::process::id()));
@@ -257,7 +248,7 @@ pub fn publish(
                 unstage(&staged[i..]);
                 return Err(PublishError::Placing {
                     path: dest.display().to_string(),
-                    source: e,
+                    err: e,
                     out: out.display().to_string(),
                 });
             }

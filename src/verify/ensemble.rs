@@ -351,6 +351,33 @@ pub(crate) fn estimate_of(v: &PerNetwork) -> Option<Estimate> {
     Some(Estimate { mean, se, n })
 }
 
+/// Welch's test of two independent means, b against a.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Welch {
+    /// (b - a) over the standard error of the difference.
+    pub(crate) t: f64,
+    /// Welch-Satterthwaite's degrees of freedom.
+    pub(crate) dof: f64,
+    /// Student's critical value at the coverage of `z` normal standard errors (None below
+    /// one degree of freedom).
+    pub(crate) critical: Option<f64>,
+}
+
+/// [`Welch`] of `b` against `a`; None unless both have a standard error and one of them is
+/// above zero.
+pub(crate) fn welch(a: &Estimate, b: &Estimate, z: f64) -> Option<Welch> {
+    let (sa, sb) = (a.se?, b.se?);
+    if !(sa > 0.0 || sb > 0.0) {
+        return None;
+    }
+    let dof = super::student::welch_dof(sa * sa * a.n as f64, a.n, sb * sb * b.n as f64, b.n);
+    Some(Welch {
+        t: (b.mean - a.mean) / (sa * sa + sb * sb).sqrt(),
+        dof,
+        critical: super::student::critical(z, dof),
+    })
+}
+
 /// The per-network differences b_i - a_i over the seeds both have.
 pub(crate) fn differences(a: &PerNetwork, b: &PerNetwork) -> PerNetwork {
     a.iter()

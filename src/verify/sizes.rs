@@ -6,7 +6,7 @@
 //! degrees of freedom at the coverage of [`RESOLVE_SE`] normal standard errors (95.45 %).
 //! Of the strains tested, about 4.5 % move by chance alone; the summary says how many that is.
 
-use super::ensemble::per_network;
+use super::ensemble::{estimate_of, per_network, welch, Welch};
 use super::*;
 
 /// The observables compared, all dimensionless: the stresses over G_AFF, their ratio, B and
@@ -35,14 +35,6 @@ pub struct Move {
     pub moves: bool,
 }
 
-/// (mean, sample variance, n) of `xs`.
-fn mean_var(xs: &[f64]) -> (f64, f64, usize) {
-    let n = xs.len();
-    let m = xs.iter().sum::<f64>() / n as f64;
-    let v = xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n as f64 - 1.0);
-    (m, v, n)
-}
-
 /// Every observable of [`SIZE_OBSERVABLES`] at every strain both series have, with two or
 /// more networks at each size and a spread that is not zero.
 pub fn moves(first: &Series, second: &Series) -> Vec<Move> {
@@ -53,27 +45,26 @@ pub fn moves(first: &Series, second: &Series) -> Vec<Move> {
             let Some(j) = second.rows.iter().position(|s| s.gamma == r.gamma) else {
                 continue;
             };
-            let xa: Vec<f64> = per_network(first, i, c).iter().map(|v| v.1).collect();
-            let xb: Vec<f64> = per_network(second, j, c).iter().map(|v| v.1).collect();
-            if xa.len() < 2 || xb.len() < 2 {
-                continue;
-            }
-            let (ma, va, na) = mean_var(&xa);
-            let (mb, vb, nb) = mean_var(&xb);
-            let se = (va / na as f64 + vb / nb as f64).sqrt();
-            if !(se > 0.0) {
-                continue;
-            }
-            let dof = student::welch_dof(va, na, vb, nb);
-            let Some(critical) = student::critical(RESOLVE_SE, dof) else {
+            let (Some(a), Some(b)) = (
+                estimate_of(&per_network(first, i, c)),
+                estimate_of(&per_network(second, j, c)),
+            ) else {
                 continue;
             };
-            let t = (mb - ma) / se;
+            let Some(Welch {
+                t,
+                dof,
+                critical: Some(critical),
+            }) = welch(&a, &b, RESOLVE_SE)
+            else {
+                continue;
+            };
+            let at = |e: &Estimate| (e.mean, e.se.unwrap_or(0.0), e.n);
             out.push(Move {
                 observable,
                 gamma: r.gamma,
-                first: (ma, (va / na as f64).sqrt(), na),
-                second: (mb, (vb / nb as f64).sqrt(), nb),
+                first: at(&a),
+                second: at(&b),
                 t,
                 dof,
                 critical,

@@ -11,7 +11,7 @@
 //!   unweighted over every network and weighted over the densities' means, decided only where
 //!   both agree; every neighbouring pair by Welch's test, the wrong-way pairs named.
 
-use super::super::student::{critical, welch_dof};
+use super::super::student::critical;
 use super::super::*;
 use super::onset::{b_onsets, describe_densities, k_onsets, onset_densities};
 use super::revised::weighted_slope;
@@ -219,11 +219,9 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     for w in per_density.windows(2) {
         let ((da, _, a), (db, _, b)) = (&w[0], &w[1]);
         let diff = b.mean - a.mean;
-        let text = match (a.se, b.se) {
-            (Some(sa), Some(sb)) if sa > 0.0 || sb > 0.0 => {
-                let t = diff / (sa * sa + sb * sb).sqrt();
-                let dof = welch_dof(sa * sa * a.n as f64, a.n, sb * sb * b.n as f64, b.n);
-                let crit = critical(z, dof).unwrap_or(f64::INFINITY);
+        let text = match welch(a, b, z) {
+            Some(Welch { t, dof, critical }) => {
+                let crit = critical.unwrap_or(f64::INFINITY);
                 let outcome = if t > crit {
                     "holds"
                 } else if t < -crit {
@@ -233,7 +231,7 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
                 };
                 format!("{da} -> {db}: {diff:+.3} in ln gamma (t = {t:+.2}, critical {crit:.2} at {dof:.1} dof, {outcome})")
             }
-            _ => format!("{da} -> {db}: {diff:+.3} in ln gamma"),
+            None => format!("{da} -> {db}: {diff:+.3} in ln gamma"),
         };
         if diff < 0.0 {
             wrong.push(text.clone());
