@@ -75,14 +75,12 @@ enum Cmd {
         #[arg(short, long, value_parser = jobs_flag())]
         jobs: Option<usize>,
         /// Where the artifacts are built: here, or on a SLURM cluster (one job array per
-        /// stage, a task per missing artifact, then a job that publishes; the command
-        /// submits them, prints the job ids and returns).
+        /// stage, its tasks bundles of missing artifacts, then a job that publishes; the
+        /// command submits them, prints the job ids and returns).
         #[arg(long, value_enum, default_value_t = Executor::Local)]
         executor: Executor,
-        /// With --executor slurm: an argument passed to every sbatch (repeatable), e.g.
-        /// --sbatch-arg=--partition=short --sbatch-arg=--time=2:00:00.
-        #[arg(long = "sbatch-arg", allow_hyphen_values = true)]
-        sbatch_args: Vec<String>,
+        #[command(flatten)]
+        slurm: cli::slurm::SlurmArgs,
     },
     /// Build one artifact of a profile's plan into the cache (what each task of a SLURM job
     /// array runs): line --index of the key file --keys.
@@ -295,9 +293,7 @@ fn try_main() -> Result<()> {
         } => {
             cli::pipeline::run_pipeline(&args, jobs)?;
         }
-        Cmd::Run {
-            args, sbatch_args, ..
-        } => cli::pipeline::submit_slurm(&args, &sbatch_args)?,
+        Cmd::Run { args, slurm, .. } => cli::pipeline::submit_slurm(&args, &slurm)?,
         Cmd::BuildArtifact(b) => cli::slurm::build(b)?,
         Cmd::Verify { args, jobs, strict } => cli::pipeline::verify(args, jobs, strict)?,
         Cmd::Status { args, jobs } => cli::pipeline::status(args, jobs)?,

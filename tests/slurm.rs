@@ -2,8 +2,9 @@
 //! once in this process and once through `mikado run --executor slurm` on a running SLURM
 //! cluster (`.ci/slurm-up` makes a one-node one), each into its own cache. The published
 //! figures and claims must be the same bytes, and the audit manifests the same artifacts
-//! with the same outputs, where only wall-clock timings may differ. Then the local
-//! manifest is audited as on a fresh clone, with no original cache.
+//! with the same outputs, where only wall-clock timings may differ. The arrays' tasks are
+//! bundles of artifacts with a time limit and memory from the plan. Then the local manifest
+//! is audited as on a fresh clone, with no original cache.
 //!
 //! Ignored by default (it needs SLURM and takes minutes): `.ci/run` runs it with
 //! `cargo test --release --test slurm -- --ignored`. The method benchmarks (Figs. 6 and 8)
@@ -74,19 +75,42 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
     let (local_cache, local_out) = (scratch.join("local-cache"), scratch.join("local"));
     let (slurm_cache, slurm_out) = (scratch.join("slurm-cache"), scratch.join("slurm"));
 
-    // The SLURM run first: it returns at once, and the cluster works while we do.
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_mikado"));
-    cmd.args(["run", "--profile", "quick", "--executor", "slurm"])
-        .arg("--config")
-        .arg(&config)
-        .arg("--cache")
-        .arg(&slurm_cache)
-        .arg("--out")
-        .arg(&slurm_out);
-    for f in FIGURES {
-        cmd.args(["--figure", f]);
+    // Bundles of about a minute of estimated work, so that the shear array has several
+    // tasks and both cores of the one-node cluster are busy.
+    let submission = |extra: &[&str]| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_mikado"));
+        cmd.args(["run", "--profile", "quick", "--executor", "slurm"])
+            .args(["--bundle-seconds", "60"])
+            .args(extra)
+            .arg("--config")
+            .arg(&config)
+            .arg("--cache")
+            .arg(&slurm_cache)
+            .arg("--out")
+            .arg(&slurm_out);
+        for f in FIGURES {
+            cmd.args(["--figure", f]);
+        }
+        cmd.output().unwrap()
+    };
+
+    // A dry run prints the sbatch lines, each array with its time and memory, and writes
+    // nothing.
+    let dry = submission(&["--dry-run"]);
+    let said = String::from_utf8_lossy(&dry.stdout).to_string();
+    assert!(dry.status.success(), "{said}{}", String::from_utf8_lossy(&dry.stderr));
+    let shear_line = said
+        .lines()
+        .find(|l| l.starts_with("sbatch") && l.contains("--job-name=mikado-shear"))
+        .unwrap_or_else(|| panic!("{said}"));
+    for flag in ["'--time=", "'--mem=", "'--array=0-", "'--dependency=afterok:"] {
+        assert!(shear_line.contains(flag), "{flag}: {shear_line}");
     }
-    let out = cmd.output().unwrap();
+    assert!(!shear_line.contains("'--array=0-0'"), "one shear task: {shear_line}");
+    assert!(!slurm_cache.exists() && !slurm_out.exists());
+
+    // The SLURM run first: it returns at once, and the cluster works while we do.
+    let out = submission(&[]);
     let stdout = String::from_utf8_lossy(&out.stdout).to_string();
     assert!(
         out.status.success(),
@@ -105,6 +129,20 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
         })
         .collect();
     assert!(jobs.len() >= 5, "{stdout}");
+    // Every array asks for a time limit and memory from the plan (`scontrol` keeps a job's
+    // record for minutes after it ends).
+    for id in &jobs {
+        let out = Command::new("scontrol")
+            .args(["show", "job", "-o", id])
+            .output()
+            .expect("scontrol");
+        let record = String::from_utf8_lossy(&out.stdout).to_string();
+        assert!(
+            record.contains("TimeLimit=") && !record.contains("TimeLimit=UNLIMITED"),
+            "job {id}: {record}"
+        );
+        assert!(record.contains("MinMemoryNode="), "job {id}: {record}");
+    }
 
     let store = Store::new(&local_cache);
     let outcome = execute(&plan, &store, 2, &|_| {});

@@ -104,12 +104,13 @@ pub(crate) fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -
     Ok(out)
 }
 
-pub(crate) fn submit_slurm(args: &PipelineArgs, sbatch_args: &[String]) -> Result<()> {
+/// `mikado run --executor slurm`.
+pub(crate) fn submit_slurm(args: &PipelineArgs, slurm: &cli::slurm::SlurmArgs) -> Result<()> {
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     check_work(args, &plan)?;
     let out = checked_out(args, &profile, &plan)?;
-    cli::slurm::submit(args, &plan, &out, sbatch_args)
+    cli::slurm::submit(args, &plan, &out, slurm)
 }
 
 /// `mikado verify`.

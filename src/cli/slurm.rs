@@ -1,26 +1,60 @@
 //! `mikado run --executor slurm`: the plan submitted to a SLURM cluster, one job array per
-//! stage (a task per missing artifact, built into the shared cache under the per-artifact
-//! lock by `mikado build-artifact`), each array waiting for the one before it
-//! (`--dependency=afterok`), and a last job that publishes the figures. Submits and returns;
-//! `mikado status` shows the progress from the cache, and a rerun submits only what is
-//! still missing.
+//! stage, each array waiting for the one before it (`--dependency=afterok`), and a last job
+//! that publishes the figures. An array task builds a bundle of missing artifacts (about
+//! `--bundle-seconds` of estimated work, `pipeline::bundle`) into the shared cache under the
+//! per-artifact locks (`mikado build-artifact`); each array asks for the time and memory its
+//! longest bundle and largest network need. Submits and returns (`--dry-run`: prints the
+//! `sbatch` lines instead); `mikado status` shows the progress from the cache, and a rerun
+//! submits only what is still missing.
 
 use crate::PipelineArgs;
 use anyhow::{Context, Result};
+use mikado::pipeline::bundle::{self, Sizing};
+use mikado::pipeline::cost::CostModel;
 use mikado::pipeline::plan::{Plan, Stage};
 use mikado::pipeline::store::{Lookup, Store};
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// The flags of `mikado run` for `--executor slurm`.
+#[derive(clap::Args)]
+pub struct SlurmArgs {
+    /// With --executor slurm: an argument passed to every sbatch (repeatable), e.g.
+    /// --sbatch-arg=--partition=short. A --time or --mem given here replaces the plan's.
+    #[arg(long = "sbatch-arg", allow_hyphen_values = true)]
+    pub sbatch_args: Vec<String>,
+    /// With --executor slurm: the estimated core-seconds of work of one array task (the cost
+    /// model); short artifacts are bundled up to it, a longer one is a task alone.
+    #[arg(long, default_value_t = Sizing::default().target_seconds, value_parser = positive)]
+    pub bundle_seconds: f64,
+    /// With --executor slurm: each array's --time is its longest task's estimate times this,
+    /// plus 10 minutes.
+    #[arg(long, default_value_t = Sizing::default().time_factor, value_parser = positive)]
+    pub time_factor: f64,
+    /// With --executor slurm: print the sbatch command lines and the bundles, submit
+    /// nothing and write nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+}
+
+fn positive(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("expected a positive number, not {s:?}")),
+    }
+}
 
 /// Flags of `mikado build-artifact` (what one array task runs).
 #[derive(clap::Args)]
 pub struct BuildArgs {
     #[command(flatten)]
     pub args: PipelineArgs,
-    /// The file of artifact keys, one per line, written by the submitting run.
+    /// The file of artifact keys written by the submitting run: a line per array task, the
+    /// keys of its bundle separated by spaces.
     #[arg(long)]
     pub keys: PathBuf,
-    /// Which line of the key file (from 0; a job array passes $SLURM_ARRAY_TASK_ID).
+    /// Which line of the key file (from 0; a job array passes $SLURM_ARRAY_TASK_ID): its
+    /// artifacts are built one after the other.
     #[arg(long)]
     pub index: usize,
 }
@@ -78,15 +112,33 @@ fn sbatch(flags: &[String], wrap: &str) -> Result<String> {
     Ok(id)
 }
 
-/// Submit what `plan` still misses in `store`; prints the job ids and returns.
-pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[String]) -> Result<()> {
-    std::fs::create_dir_all(&args.cache)
-        .with_context(|| format!("creating the cache {}", args.cache.display()))?;
-    let cache = std::fs::canonicalize(&args.cache)?;
+/// Whether the user's sbatch arguments set the option `long` (or its short form `short`).
+fn user_sets(args: &[String], long: &str, short: Option<&str>) -> bool {
+    args.iter().any(|a| {
+        a == long
+            || a.starts_with(&format!("{long}="))
+            || short.is_some_and(|s| a == s || (a.starts_with(s) && !a.starts_with("--")))
+    })
+}
+
+/// Submit what `plan` still misses in `store` (print it with --dry-run); prints the job ids
+/// and returns.
+pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -> Result<()> {
+    let dry = slurm.dry_run;
+    if !dry {
+        std::fs::create_dir_all(&args.cache)
+            .with_context(|| format!("creating the cache {}", args.cache.display()))?;
+        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    }
+    let absolute = |p: &Path| -> Result<PathBuf> {
+        Ok(std::fs::canonicalize(p)
+            .or_else(|_| std::env::current_dir().map(|d| d.join(p)))
+            .with_context(|| p.display().to_string())?)
+    };
+    let cache = absolute(&args.cache)?;
     let config = std::fs::canonicalize(&args.config)
         .with_context(|| format!("{}", args.config.display()))?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let out = std::fs::canonicalize(out)?;
+    let out = absolute(out)?;
     let exe = std::env::current_exe().context("the path of this mikado binary")?;
     let store = Store::new(&cache);
     let stamp = format!(
@@ -97,25 +149,55 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
         std::process::id()
     );
     let dir = cache.join("slurm").join(&stamp);
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    if !dry {
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let sizing = Sizing {
+        target_seconds: slurm.bundle_seconds,
+        time_factor: slurm.time_factor,
+    };
+    let (own_time, own_mem) = (
+        user_sets(&slurm.sbatch_args, "--time", Some("-t")),
+        user_sets(&slurm.sbatch_args, "--mem", None)
+            || user_sets(&slurm.sbatch_args, "--mem-per-cpu", None),
+    );
+    let model = CostModel::builtin();
     let flags = pipeline_flags(args, &config, &cache);
     let cwd = std::env::current_dir()?;
     let mut previous: Option<String> = None;
     let mut submitted = 0;
     for stage in Stage::ALL {
-        let missing: Vec<&str> = plan
-            .tasks
-            .iter()
-            .filter(|t| t.stage == stage)
-            .filter(|t| !matches!(store.lookup(stage.name(), &t.key), Lookup::Cached(_)))
-            .map(|t| t.key.as_str())
+        let missing: Vec<usize> = plan
+            .stage_tasks(stage)
+            .into_iter()
+            .filter(|&i| {
+                !matches!(
+                    store.lookup(stage.name(), &plan.tasks[i].key),
+                    Lookup::Cached(_)
+                )
+            })
             .collect();
         if missing.is_empty() {
             continue;
         }
+        let array = bundle::array(plan, &model, &missing, sizing);
         let keys = dir.join(format!("{}.keys", stage.name()));
-        mikado::hash::write_atomic(&keys, (missing.join("\n") + "\n").as_bytes())
-            .with_context(|| format!("writing {}", keys.display()))?;
+        let lines: String = array
+            .bundles
+            .iter()
+            .map(|b| {
+                let k: Vec<&str> = b
+                    .tasks
+                    .iter()
+                    .map(|&i| plan.tasks[i].key.as_str())
+                    .collect();
+                k.join(" ") + "\n"
+            })
+            .collect();
+        if !dry {
+            mikado::hash::write_atomic(&keys, lines.as_bytes())
+                .with_context(|| format!("writing {}", keys.display()))?;
+        }
         let mut job = flags.clone();
         job.splice(0..0, ["build-artifact".to_string()]);
         job.extend([
@@ -129,20 +211,45 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
             command_line(&exe, &job).replace("'$SLURM_ARRAY_TASK_ID'", "\"$SLURM_ARRAY_TASK_ID\"");
         let mut sb = vec![
             format!("--job-name=mikado-{}", stage.name()),
-            format!("--array=0-{}", missing.len() - 1),
+            format!("--array=0-{}", array.bundles.len() - 1),
             format!("--chdir={}", cwd.display()),
             format!("--output={}/{}-%A_%a.out", dir.display(), stage.name()),
         ];
+        if let (Some(m), false) = (array.minutes, own_time) {
+            sb.push(format!("--time={m}"));
+        }
+        if !own_mem {
+            sb.push(format!("--mem={}M", array.mem_mb));
+        }
         if let Some(p) = &previous {
             sb.push(format!("--dependency=afterok:{p}"));
         }
-        sb.extend(sbatch_args.iter().cloned());
-        let id = sbatch(&sb, &wrap)?;
-        tell!(
-            "{}: {} artifacts, job array {id}",
+        sb.extend(slurm.sbatch_args.iter().cloned());
+        let longest = array
+            .bundles
+            .iter()
+            .filter_map(|b| b.seconds)
+            .fold(0.0, f64::max);
+        let sized = match array.minutes {
+            Some(m) => format!("the longest {longest:.0} core-s estimated, --time={m}"),
+            None => "not in the cost model (run under a work budget): no --time from the plan"
+                .to_string(),
+        };
+        let what = format!(
+            "{}: {} artifacts in {} tasks, {sized}, --mem={}M",
             stage.name(),
-            missing.len()
+            missing.len(),
+            array.bundles.len(),
+            array.mem_mb
         );
+        let id = if dry {
+            println!("# {what}\n{}", sbatch_line(&sb, &wrap));
+            format!("<{}>", stage.name())
+        } else {
+            let id = sbatch(&sb, &wrap)?;
+            tell!("{what}; job array {id}");
+            id
+        };
         submitted += missing.len();
         previous = Some(id);
     }
@@ -161,10 +268,22 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
         format!("--chdir={}", cwd.display()),
         format!("--output={}/publish-%j.out", dir.display()),
     ];
+    if !own_time {
+        sb.push(format!("--time={PUBLISH_MINUTES}"));
+    }
     if let Some(p) = &previous {
         sb.push(format!("--dependency=afterok:{p}"));
     }
-    sb.extend(sbatch_args.iter().cloned());
+    sb.extend(slurm.sbatch_args.iter().cloned());
+    if dry {
+        println!(
+            "# publish: the figures into {}\n{}",
+            out.display(),
+            sbatch_line(&sb, &command_line(&exe, &publish))
+        );
+        tell!("dry run: {submitted} artifacts, nothing submitted, nothing written");
+        return Ok(());
+    }
     let id = sbatch(&sb, &command_line(&exe, &publish))?;
     tell!(
         "publish: job {id} (figures into {}); {submitted} artifacts submitted; job logs in {}",
@@ -174,41 +293,67 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, sbatch_args: &[Strin
     Ok(())
 }
 
-/// `mikado build-artifact`: build the artifact on line `index` of the key file (its inputs
-/// must be cached, or are built too), under the per-artifact lock.
+/// The time limit of the publishing job, in minutes: it finds every artifact cached, copies
+/// the figures and writes the audit manifest.
+const PUBLISH_MINUTES: u64 = 30;
+
+/// The `sbatch` command line of `flags` and `wrap`, for the shell.
+fn sbatch_line(flags: &[String], wrap: &str) -> String {
+    std::iter::once("sbatch --parsable".to_string())
+        .chain(flags.iter().map(|f| quote(f)))
+        .chain(["--wrap".to_string(), quote(wrap)])
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `mikado build-artifact`: build the artifacts on line `index` of the key file (their
+/// inputs must be cached, or are built too), one at a time, each under its per-artifact lock.
 pub fn build(b: BuildArgs) -> Result<()> {
     let (_, profile) = crate::cli::pipeline::load_profile(&b.args)?;
     let plan = Plan::new(&b.args.profile, &profile, &b.args.figures)?;
     let text = std::fs::read_to_string(&b.keys)
         .with_context(|| format!("reading {}", b.keys.display()))?;
-    let key = text.lines().nth(b.index).with_context(|| {
+    let line = text.lines().nth(b.index).with_context(|| {
         format!(
-            "{}: no line {} (the file lists {} keys)",
+            "{}: no line {} (the file lists {} tasks)",
             b.keys.display(),
             b.index,
             text.lines().count()
         )
     })?;
-    let i = plan
-        .tasks
-        .iter()
-        .position(|t| t.key == key)
-        .with_context(|| {
-            format!(
-                "{}: key {key} is not in the plan of profile {}",
-                b.keys.display(),
-                b.args.profile
-            )
-        })?;
-    let one = plan.restricted(&[i]);
+    let mut keep = Vec::new();
+    for key in line.split_whitespace() {
+        let i = plan
+            .tasks
+            .iter()
+            .position(|t| t.key == key)
+            .with_context(|| {
+                format!(
+                    "{} line {}: key {key} is not in the plan of profile {}",
+                    b.keys.display(),
+                    b.index + 1,
+                    b.args.profile
+                )
+            })?;
+        keep.push(i);
+    }
+    anyhow::ensure!(
+        !keep.is_empty(),
+        "{} line {}: no artifact key",
+        b.keys.display(),
+        b.index + 1
+    );
+    let some = plan.restricted(&keep);
     let store = Store::new(&b.args.cache);
-    let outcome = mikado::pipeline::execute(&one, &store, 1, &|m: &str| say!("{m}"));
+    let outcome = mikado::pipeline::execute(&some, &store, 1, &|m: &str| say!("{m}"));
     say!("{}", outcome.summary());
     anyhow::ensure!(
         outcome.failed() == 0,
-        "{} {}: failed",
-        plan.tasks[i].stage.name(),
-        plan.tasks[i].label
+        "{} line {}: {} of {} artifacts failed",
+        b.keys.display(),
+        b.index + 1,
+        outcome.failed(),
+        keep.len()
     );
     Ok(())
 }

@@ -8,6 +8,7 @@
 //! depends on it is skipped; unconverged strain steps are not failures but flagged rows.
 
 pub mod audit;
+pub mod bundle;
 pub mod config;
 pub mod cost;
 mod error;
