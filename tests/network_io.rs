@@ -423,3 +423,92 @@ fn a_free_node_on_no_segment_and_a_network_no_plate_holds_are_refused() {
         "{err}"
     );
 }
+
+/// `file` of network `d` replaced by `text`, with its hash, its row count (`key` of
+/// network.toml, when given) and the metadata's hash updated: only the geometry can refuse it.
+fn tamper(d: &Path, file: &str, text: &str, count: Option<(&str, i64)>) {
+    let sha = |t: &str| mikado::hash::sha256_hex(t.as_bytes());
+    let old = std::fs::read_to_string(d.join(file)).unwrap();
+    let mut meta = std::fs::read_to_string(d.join("network.toml"))
+        .unwrap()
+        .replace(&sha(&old), &sha(text));
+    if let Some((key, by)) = count {
+        let line = meta
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap();
+        let n: i64 = line.split(" = ").nth(1).unwrap().parse().unwrap();
+        meta = meta.replace(line, &format!("{key} = {}", n + by));
+    }
+    std::fs::write(d.join(file), text).unwrap();
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::write(d.join("network.sha256"), sha(&meta)).unwrap();
+}
+
+/// The battery's acceptances: a bend row duplicated or deleted (counts and hashes updated)
+/// changed sigma_S, and `midpoints = 3` in a 1-midpoint network's metadata was believed.
+#[test]
+fn a_duplicated_or_deleted_bend_and_a_false_midpoint_count_are_refused() {
+    let good = scratch("joints");
+    write(&small(5), &good);
+    assert!(read_dir(&good).is_ok());
+    let bends = std::fs::read_to_string(good.join("bends.csv")).unwrap();
+    let rows: Vec<&str> = bends.lines().collect();
+    let case = |name: &str| {
+        let d = scratch(name);
+        std::fs::create_dir_all(&d).unwrap();
+        for f in [
+            "network.toml",
+            "network.sha256",
+            "nodes.csv",
+            "segments.csv",
+            "bends.csv",
+        ] {
+            std::fs::copy(good.join(f), d.join(f)).unwrap();
+        }
+        d
+    };
+
+    let d = case("bend-twice");
+    let twice = format!("{bends}{}\n", rows[3]);
+    tamper(&d, "bends.csv", &twice, Some(("bends", 1)));
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains(&format!("bends.csv:{}", rows.len() + 1)) && err.contains("already on line 4"),
+        "{err}"
+    );
+
+    let d = case("bend-gone");
+    let gone: String = rows
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 3)
+        .map(|(_, l)| format!("{l}\n"))
+        .collect();
+    tamper(&d, "bends.csv", &gone, Some(("bends", -1)));
+    let err = read_dir(&d).unwrap_err().to_string();
+    let f: Vec<&str> = rows[3].split(',').collect();
+    assert!(
+        err.contains(&format!("filament {} meet at node {}", f[0], f[2]))
+            && err.contains("no bend"),
+        "{err}"
+    );
+
+    for m in [0, 2, 3] {
+        let d = case(&format!("midpoints-{m}"));
+        let meta = std::fs::read_to_string(d.join("network.toml"))
+            .unwrap()
+            .replace("midpoints = 1\n", &format!("midpoints = {m}\n"));
+        std::fs::write(d.join("network.toml"), &meta).unwrap();
+        std::fs::write(
+            d.join("network.sha256"),
+            mikado::hash::sha256_hex(meta.as_bytes()),
+        )
+        .unwrap();
+        let err = read_dir(&d).unwrap_err().to_string();
+        assert!(
+            err.contains("network.toml") && err.contains(&format!("`midpoints` = {m}")),
+            "{err}"
+        );
+    }
+}

@@ -1079,6 +1079,24 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
         "{lines:?}"
     );
     std::fs::write(out.join("README.md"), &gallery).unwrap();
+    // The battery's missed tampers: the manifest's profile name or tool version edited
+    // (its files untouched) is reported, by the gallery it no longer matches and by the
+    // version this tool is; so is a figure dropped from its list.
+    let edits: [(&str, fn(&mut AuditManifest)); 3] = [
+        ("gallery", |m| m.profile = "paper".into()),
+        ("tool_version", |m| m.tool_version = "9.9.9".into()),
+        ("gallery", |m| m.figures.retain(|f| f != "fig1")),
+    ];
+    for (label, edit) in edits {
+        let mut t = m.clone();
+        edit(&mut t);
+        let lines = check_published(&t, &out, None);
+        let bad: Vec<_> = lines.iter().filter(|l| !l.matched).collect();
+        assert!(
+            bad.len() == 1 && bad[0].label == label,
+            "{label}: {lines:?}"
+        );
+    }
     // A README.md of the user's in --out is not replaced: nothing is published there.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

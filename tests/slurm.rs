@@ -98,15 +98,27 @@ fn the_slurm_executor_publishes_what_the_local_one_does() {
     // nothing.
     let dry = submission(&["--dry-run"]);
     let said = String::from_utf8_lossy(&dry.stdout).to_string();
-    assert!(dry.status.success(), "{said}{}", String::from_utf8_lossy(&dry.stderr));
+    assert!(
+        dry.status.success(),
+        "{said}{}",
+        String::from_utf8_lossy(&dry.stderr)
+    );
     let shear_line = said
         .lines()
         .find(|l| l.starts_with("sbatch") && l.contains("--job-name=mikado-shear"))
         .unwrap_or_else(|| panic!("{said}"));
-    for flag in ["'--time=", "'--mem=", "'--array=0-", "'--dependency=afterok:"] {
+    for flag in [
+        "'--time=",
+        "'--mem=",
+        "'--array=0-",
+        "'--dependency=afterok:",
+    ] {
         assert!(shear_line.contains(flag), "{flag}: {shear_line}");
     }
-    assert!(!shear_line.contains("'--array=0-0'"), "one shear task: {shear_line}");
+    assert!(
+        !shear_line.contains("'--array=0-0'"),
+        "one shear task: {shear_line}"
+    );
     assert!(!slurm_cache.exists() && !slurm_out.exists());
 
     // The SLURM run first: it returns at once, and the cluster works while we do.

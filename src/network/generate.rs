@@ -257,6 +257,9 @@ fn draw_rod(rng: &mut ChaCha20Rng, w: f64, l: f64) -> Rod {
     }
 }
 
+/// The lengths W and L may take: a product of four stays a normal double.
+pub const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
+
 /// Check parameters and estimate the memory the network needs.
 pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
     let bad = |key, expected, got: f64| GenerateError::Invalid {
@@ -269,6 +272,18 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
     }
     if !(p.length.is_finite() && p.length > 0.0) {
         return Err(bad("length", "a finite number > 0", p.length));
+    }
+    // The geometry multiplies lengths (cross products, squared distances, the energies'
+    // products of them): outside this range they under- or overflow, a crossing is never
+    // found and deposition never reaches its density.
+    let range = |x: f64| (LENGTH_RANGE.0..=LENGTH_RANGE.1).contains(&x);
+    const IN_RANGE: &str = "a length between 1e-50 and 1e50 (the geometry's products of \
+                            lengths under- or overflow outside it; the unit is free)";
+    if !range(p.width) {
+        return Err(bad("width", IN_RANGE, p.width));
+    }
+    if !range(p.length) {
+        return Err(bad("length", IN_RANGE, p.length));
     }
     if p.length >= p.width {
         return Err(GenerateError::Invalid {

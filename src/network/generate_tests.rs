@@ -313,6 +313,46 @@ fn bad_parameters_are_refused_with_the_key() {
     ));
 }
 
+/// The battery's hang: W = 1e-300 (and 1e200) squared under- (over-) flows, no crossing is
+/// found and deposition never ends. Lengths outside `LENGTH_RANGE` are refused at once, and
+/// at its ends the network is the unit-size one's, scaled: the generator deposits in units
+/// of the box.
+#[test]
+fn lengths_whose_products_leave_the_double_range_are_refused_and_the_range_ends_scale() {
+    for (w, l, key) in [
+        (1e-300, 1e-301, "width"),
+        (1e200, 5e199, "width"),
+        (0.5, 1e-51, "length"),
+    ] {
+        let p = GenerateParams {
+            width: w,
+            length: l,
+            merge_tolerance: 5e-5 * l,
+            ..params(2.0, 8.0, 1)
+        };
+        match generate(&p) {
+            Err(GenerateError::Invalid { key: k, .. }) => assert_eq!(k, key, "W = {w}, L = {l}"),
+            other => panic!("W = {w}, L = {l}: {:?}", other.map(|_| ())),
+        }
+    }
+    let (unit, _) = generate(&params(2.0, 8.0, 1)).unwrap();
+    for s in [LENGTH_RANGE.0, LENGTH_RANGE.1 / 2.0] {
+        let p = GenerateParams {
+            width: 2.0 * s,
+            length: s,
+            merge_tolerance: 5e-5 * s,
+            ..params(2.0, 8.0, 1)
+        };
+        let (net, _) = generate(&p).unwrap();
+        assert_eq!(net.nodes.len(), unit.nodes.len(), "scale {s}");
+        assert_eq!(net.segments.len(), unit.segments.len(), "scale {s}");
+        assert_eq!(net.bends.len(), unit.bends.len(), "scale {s}");
+        for (a, b) in net.nodes.iter().zip(&unit.nodes) {
+            assert!((a.pos.x / s - b.pos.x).abs() < 1e-12, "scale {s}");
+        }
+    }
+}
+
 #[test]
 fn a_density_too_low_for_any_plate_to_plate_path_is_an_error_not_an_empty_network() {
     match generate(&params(3.0, 1e-9, 1)) {

@@ -422,6 +422,9 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
 
     let (path, text) = load("bends.csv")?;
     let mut bends = Vec::new();
+    // Each bend by its filament, middle node and outer nodes (in either order): a joint
+    // has one bend.
+    let mut joints: BTreeMap<(u32, u32, u32, u32), usize> = BTreeMap::new();
     for_rows(&path, &text, BENDS_HEADER, |row| {
         let b = Bend {
             filament: row.int(0, "filament")?,
@@ -469,6 +472,14 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
                 b.rest_angle
             )));
         }
+        let line = bends.len() + 2;
+        let key = (b.filament, b.b, b.a.min(b.c), b.a.max(b.c));
+        if let Some(first) = joints.insert(key, line) {
+            return Err(RowError(format!(
+                "the bend of filament {} at node {} (between {} and {}) is already on line {first}: a joint has one bend",
+                b.filament, b.b, b.a, b.c
+            )));
+        }
         bends.push(b);
         Ok(())
     })?;
@@ -508,6 +519,8 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
                     .into(),
         });
     }
+    check_joints(&dir.join("bends.csv"), &segments, &joints)?;
+    check_midpoints(&meta_path, meta.midpoints, nodes.len(), &segments)?;
 
     let net = Network {
         width: w,
@@ -528,6 +541,63 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     }
     check_meta_hash(dir, &meta_path, &meta_text)?;
     Ok(StoredNetwork { net, meta })
+}
+
+/// Every node where two segments of one filament meet is a joint with its bend (Eq. 2
+/// acts there): a bend row deleted leaves a hinge the energy does not see.
+fn check_joints(
+    path: &Path,
+    segments: &[Segment],
+    joints: &BTreeMap<(u32, u32, u32, u32), usize>,
+) -> Result<(), NetworkIoError> {
+    let mut ends: BTreeMap<(u32, u32), u32> = BTreeMap::new();
+    for s in segments {
+        *ends.entry((s.filament, s.a)).or_default() += 1;
+        *ends.entry((s.filament, s.b)).or_default() += 1;
+    }
+    let bent: std::collections::BTreeSet<(u32, u32)> =
+        joints.keys().map(|&(f, b, _, _)| (f, b)).collect();
+    match ends
+        .iter()
+        .find(|&(k, &n)| n == 2 && !bent.contains(k))
+    {
+        Some((&(f, node), _)) => Err(NetworkIoError::Meta {
+            path: path.to_path_buf(),
+            msg: format!(
+                "two segments of filament {f} meet at node {node}, but no bend joins them: every joint of a filament has its bend (a row was deleted?)"
+            ),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// `midpoints` against the geometry: each crosslink-to-crosslink piece is cut into
+/// `midpoints + 1` segments (`generate`), so the midpoints (free nodes on exactly two
+/// segments, of one filament) number `midpoints` per piece.
+fn check_midpoints(
+    path: &Path,
+    midpoints: u32,
+    nodes: usize,
+    segments: &[Segment],
+) -> Result<(), NetworkIoError> {
+    let mut on: Vec<Vec<u32>> = vec![Vec::new(); nodes];
+    for s in segments {
+        on[s.a as usize].push(s.filament);
+        on[s.b as usize].push(s.filament);
+    }
+    let inner = on.iter().filter(|f| f.len() == 2 && f[0] == f[1]).count() as u64;
+    let (m, n) = (u64::from(midpoints), segments.len() as u64);
+    if n % (m + 1) == 0 && inner == m * (n / (m + 1)) {
+        return Ok(());
+    }
+    Err(NetworkIoError::Meta {
+        path: path.to_path_buf(),
+        msg: format!(
+            "`midpoints` = {midpoints}, but the {n} segments have {inner} nodes inside a crosslink-to-crosslink piece: {midpoints} per piece would be {} pieces of {} segments",
+            n as f64 / (m + 1) as f64,
+            m + 1
+        ),
+    })
 }
 
 /// Largest relative difference between a segment's rest length and the distance of its

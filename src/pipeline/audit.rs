@@ -371,15 +371,62 @@ pub fn check_published(
             }
         })
         .chain(manifest.gallery.as_ref().map(|sha| {
-            let detail = published_difference(dir, "README.md", sha);
+            let detail = published_difference(dir, "README.md", sha)
+                .or_else(|| header_difference(manifest, dir, sha));
             AuditLine {
                 stage: "published".into(),
                 label: "gallery".into(),
                 matched: detail.is_none(),
-                detail: detail.unwrap_or_else(|| "1 file, hash matches".into()),
+                detail: detail.unwrap_or_else(|| {
+                    "1 file, hash matches; the manifest's profile, description and figures are the ones it was written from".into()
+                }),
             }
         }))
+        .chain(std::iter::once(version_line(manifest)))
         .collect()
+}
+
+/// The tool that wrote the manifest against this one: an audit by another version is no
+/// audit of it (its stages may plan other keys, its figures other bytes).
+fn version_line(manifest: &AuditManifest) -> AuditLine {
+    let here = env!("CARGO_PKG_VERSION");
+    let matched = manifest.tool_version == here;
+    AuditLine {
+        stage: "header".into(),
+        label: "tool_version".into(),
+        matched,
+        detail: if matched {
+            format!("mikado {here}, this tool")
+        } else {
+            format!(
+                "the manifest says mikado {}, this is mikado {here}: audit with the version that wrote it",
+                manifest.tool_version
+            )
+        },
+    }
+}
+
+/// Whether the manifest's header (its profile's name and description, its figures) is the
+/// one its gallery was written from: the gallery regenerated from them and the folder's
+/// captions, against the manifest's hash of it (`sha`, which the published README.md has).
+fn header_difference(manifest: &AuditManifest, dir: &Path, sha: &str) -> Option<String> {
+    let caption = |f: &str| -> Option<String> {
+        let name = if f == crate::scene::CLAIMS {
+            "claims.md".to_string()
+        } else {
+            format!("{f}.md")
+        };
+        std::fs::read_to_string(dir.join(name)).ok()
+    };
+    let description =
+        (!manifest.config.description.is_empty()).then_some(manifest.config.description.as_str());
+    let text = super::gallery::gallery(&manifest.profile, description, &manifest.figures, &caption);
+    (crate::hash::sha256_hex(text.as_bytes()) != sha).then(|| {
+        format!(
+            "the manifest's header (profile `{}`, its description or its figures) is not the one README.md was written from: the manifest was edited",
+            manifest.profile
+        )
+    })
 }
 
 /// Whether the outputs of `a` are copied into the published folder (the figures, their data
