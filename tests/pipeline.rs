@@ -1114,6 +1114,25 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
         "my notes\n"
     );
     assert!(!mine.join("fig2.svg").exists());
+    // Nor a directory of that name (the battery's: moved to a hidden .README.md.old.PID/ and
+    // never restored).
+    let theirs = dir.join("theirs");
+    std::fs::create_dir_all(theirs.join("README.md")).unwrap();
+    std::fs::write(theirs.join("README.md").join("notes.txt"), "mine\n").unwrap();
+    let o = mikado_run(&config, &cache, &theirs, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("README.md"), "{e}");
+    let left: Vec<_> = std::fs::read_dir(&theirs)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, vec![std::ffi::OsString::from("README.md")]);
+    assert_eq!(
+        std::fs::read_to_string(theirs.join("README.md").join("notes.txt")).unwrap(),
+        "mine\n"
+    );
     // Each figure as PDF beside its SVG, in the manifest with it.
     for fig in ["fig1", "fig2"] {
         let pdf = std::fs::read(out.join(format!("{fig}.pdf"))).unwrap();

@@ -175,12 +175,9 @@ pub fn publish(
     };
     // The gallery of the folder's figures after this publish: a caption from the files
     // staged now, else from the folder. A README.md that is not a gallery is the user's.
-    let readme = out.join("README.md");
-    if let Ok(text) = std::fs::read_to_string(&readme) {
-        if !text.starts_with(gallery::HEADING) {
-            unstage(&staged);
-            return Err(PublishError::ForeignReadme(readme.display().to_string()));
-        }
+    if let Err(e) = check_readme(out) {
+        unstage(&staged);
+        return Err(e);
     }
     let caption = |f: &str| -> Option<String> {
         let name = if f == crate::scene::CLAIMS {
@@ -262,15 +259,32 @@ pub fn publish(
     Ok(path)
 }
 
-/// Whether publishing `plan` into `out` would leave figures there unaudited: an audit
-/// manifest of the same profile with another configuration (or another profile) lists
-/// figures this plan does not redraw. Checked before computing anything.
+/// A README.md in `out` that is not this tool's gallery (another text, a directory, a link)
+/// is the user's: nothing is published there.
+fn check_readme(out: &Path) -> Result<(), PublishError> {
+    let readme = out.join("README.md");
+    let foreign = match std::fs::symlink_metadata(&readme) {
+        Err(_) => false,
+        Ok(m) if !m.is_file() => true,
+        Ok(_) => !std::fs::read_to_string(&readme).is_ok_and(|t| t.starts_with(gallery::HEADING)),
+    };
+    match foreign {
+        true => Err(PublishError::ForeignReadme(readme.display().to_string())),
+        false => Ok(()),
+    }
+}
+
+/// Whether publishing `plan` into `out` would replace the user's README.md, or leave
+/// figures there unaudited: an audit manifest of the same profile with another
+/// configuration (or another profile) lists figures this plan does not redraw. Checked
+/// before computing anything.
 pub fn check_publish(
     profile_name: &str,
     profile: &Profile,
     plan: &Plan,
     out: &Path,
 ) -> Result<(), PublishError> {
+    check_readme(out)?;
     let path = out.join("audit.toml");
     let Ok(old) = audit::AuditManifest::load(&path) else {
         return Ok(());
