@@ -1298,6 +1298,45 @@ fn a_publish_that_cannot_complete_leaves_the_old_figures_and_no_staged_files() {
     ] {
         std::fs::write(out.join(name), "left by a killed publish").unwrap();
     }
+    // An interrupted publish is a state the tool names: the audit (files alone) and
+    // `status` say so, with the process.
+    let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    let lines = check_published(&m, &out, None);
+    let named = lines
+        .iter()
+        .find(|l| l.label == "interrupted publish")
+        .unwrap_or_else(|| panic!("{lines:?}"));
+    assert!(
+        !named.matched && named.detail.contains(&renaming.to_string()),
+        "{named:?}"
+    );
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(["status", "--profile", "tiny", "-q", "--config"])
+        .arg(&config)
+        .arg("--cache")
+        .arg(&cache)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let said = String::from_utf8_lossy(&o.stdout);
+    assert!(said.contains("interrupted publish"), "{said}");
+    // A run of another configuration, refused for the figures it would leave unaudited,
+    // still finishes or undoes the killed publish first (the battery's: refused, unrepaired).
+    std::fs::write(
+        &config,
+        TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]"),
+    )
+    .unwrap();
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("interrupted publish"),
+        "{e}"
+    );
+    std::fs::write(&config, TINY).unwrap();
     // Fig. 4 alone: the sweep does not depend on what this publish writes.
     let o = mikado_run(&config, &cache, &out, &["--figure", "fig4"])
         .output()

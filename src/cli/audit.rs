@@ -31,7 +31,14 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         sample_seed,
         jobs,
     } = a;
-    let m = AuditManifest::load(&manifest)?;
+    let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
+    let m = match AuditManifest::load(&manifest) {
+        Ok(m) => m,
+        Err(e) => match mikado::pipeline::interrupted_publish(published_dir) {
+            Some(why) => anyhow::bail!("{e}\n{why}"),
+            None => return Err(e.into()),
+        },
+    };
     // Refused before anything is checked: an audit that checks nothing is no audit.
     if let Some(f) = &figure {
         anyhow::ensure!(
@@ -45,7 +52,6 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         sample != Some(0),
         "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
     );
-    let published_dir = manifest.parent().unwrap_or(std::path::Path::new("."));
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     if files_only {
         return report_audit(&lines);

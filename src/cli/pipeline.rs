@@ -43,7 +43,7 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     let work = check_work(args, &plan)?;
-    let out = checked_out(args, &profile, &plan)?;
+    let out = checked_out(args, &profile, &plan, true)?;
     let store = Store::new(&args.cache);
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     say!(
@@ -92,13 +92,27 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
 /// `mikado run --executor slurm`: check the plan as a local run would, then submit it.
 /// Where a run publishes (`--out`, default `figures/<profile>`), refused when publishing
 /// the plan there would leave figures unaudited (`pipeline::check_publish`).
-pub(crate) fn checked_out(args: &PipelineArgs, profile: &Profile, plan: &Plan) -> Result<PathBuf> {
+pub(crate) fn checked_out(
+    args: &PipelineArgs,
+    profile: &Profile,
+    plan: &Plan,
+    repair: bool,
+) -> Result<PathBuf> {
     let out = out_dir(args);
     anyhow::ensure!(
         !out.exists() || out.is_dir(),
         "--out {}: expected a folder for the figures (or none yet), got a file",
         out.display()
     );
+    // A publish killed part way is finished or undone before anything else, whatever this
+    // run's profile or figures (a dry run only says so).
+    if repair {
+        if let Some(found) = mikado::pipeline::repair_publish(&out).map_err(anyhow::Error::msg)? {
+            say!("{found}: done");
+        }
+    } else if let Some(found) = mikado::pipeline::interrupted_publish(&out) {
+        say!("{found}");
+    }
     mikado::pipeline::check_publish(&args.profile, profile, plan, &out)
         .map_err(anyhow::Error::msg)?;
     Ok(out)
@@ -109,7 +123,7 @@ pub(crate) fn submit_slurm(args: &PipelineArgs, slurm: &cli::slurm::SlurmArgs) -
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     check_work(args, &plan)?;
-    let out = checked_out(args, &profile, &plan)?;
+    let out = checked_out(args, &profile, &plan, !slurm.dry_run)?;
     cli::slurm::submit(args, &plan, &out, slurm)
 }
 
@@ -226,5 +240,8 @@ pub(crate) fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
         summary.join(", "),
         table[table.len() - 2]
     );
+    if let Some(why) = mikado::pipeline::interrupted_publish(&out) {
+        let _ = writeln!(stdout, "{why}");
+    }
     Ok(())
 }

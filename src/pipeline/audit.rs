@@ -383,6 +383,12 @@ pub fn check_published(
             }
         }))
         .chain(std::iter::once(version_line(manifest)))
+        .chain(super::interrupted_publish(dir).map(|detail| AuditLine {
+            stage: "published".into(),
+            label: "interrupted publish".into(),
+            matched: false,
+            detail,
+        }))
         .collect()
 }
 

@@ -33,7 +33,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 use store::{Lookup, Manifest, Store};
 
-pub use publish::{check_publish, publish, PublishError, PUBLISH_LOCK};
+pub use publish::{
+    check_publish, interrupted_publish, publish, repair_publish, PublishError, PUBLISH_LOCK,
+};
 
 /// How an artifact fared in one pipeline run.
 #[derive(Clone, Debug)]

@@ -54,15 +54,19 @@ fn aside_name(file: &str, pid: u32) -> String {
     format!(".{file}.old.{pid}")
 }
 
-/// What a publish killed part way (kill -9, a power cut) left in `out`, swept while holding
-/// the folder's lock (so that no publish is running). Only names a publish makes, of files
-/// a publish writes (SVG, PDF, CSV, Markdown, TOML), are touched. A publish whose manifest
-/// is still staged had not finished: every file it had set aside goes back over its new
-/// one, so the old set and its manifest stand. One whose manifest was in place had: its
-/// set-aside files are removed. Staged files, and their temporaries, are removed.
-fn sweep_stale(out: &Path) {
+/// What a publish killed part way (kill -9, a power cut) left in `out`: its staged files
+/// (and their temporaries) and the old files it had set aside, by process. Only names a
+/// publish makes, of files a publish writes (SVG, PDF, CSV, Markdown, TOML), count.
+#[derive(Debug, Default)]
+struct Leftovers {
+    staged: Vec<String>,
+    aside: Vec<(u32, String)>,
+}
+
+fn leftovers(out: &Path) -> Leftovers {
+    let mut found = Leftovers::default();
     let Ok(entries) = std::fs::read_dir(out) else {
-        return;
+        return found;
     };
     let published = |f: &str| {
         [".svg", ".pdf", ".csv", ".md", ".toml"]
@@ -70,8 +74,6 @@ fn sweep_stale(out: &Path) {
             .any(|x| f.len() > x.len() && f.ends_with(x))
     };
     let me = std::process::id();
-    let mut staged: Vec<String> = Vec::new();
-    let mut aside: Vec<(u32, String)> = Vec::new();
     for e in entries.flatten() {
         let name = e.file_name().to_string_lossy().into_owned();
         // A staged file's own temporary (`..NAME.publish.PID.tmp.PID`) is its staged name.
@@ -87,14 +89,66 @@ fn sweep_stale(out: &Path) {
         }
         if let Some(file) = stem.strip_suffix(".publish").filter(|f| published(f)) {
             if base.len() == name.len() || base == staged_name(file, pid) {
-                staged.push(name.clone());
+                found.staged.push(name.clone());
             }
         } else if let Some(file) = stem.strip_suffix(".old").filter(|f| published(f)) {
             if base.len() == name.len() {
-                aside.push((pid, file.to_string()));
+                found.aside.push((pid, file.to_string()));
             }
         }
     }
+    found.staged.sort();
+    found.aside.sort();
+    found
+}
+
+/// A publish into `out` that was killed part way, described with how to finish it; None
+/// when there is none.
+pub fn interrupted_publish(out: &Path) -> Option<String> {
+    let l = leftovers(out);
+    if l.staged.is_empty() && l.aside.is_empty() {
+        return None;
+    }
+    let mut pids: Vec<u32> = l.aside.iter().map(|(p, _)| *p).collect();
+    pids.extend(l.staged.iter().filter_map(|n| {
+        let base = n.split_once(".tmp.").map_or(n.as_str(), |(b, _)| b);
+        base.rsplit_once('.')?.1.parse::<u32>().ok()
+    }));
+    pids.sort_unstable();
+    pids.dedup();
+    let set_aside: Vec<&str> = l.aside.iter().map(|(_, f)| f.as_str()).collect();
+    Some(format!(
+        "interrupted publish in {}: process {} was stopped with {} files staged and {} set aside ({}); the folder may be half replaced. Any `mikado run` or `mikado verify` into it finishes or undoes that publish first, whatever its profile or figures",
+        out.display(),
+        pids.iter().map(u32::to_string).collect::<Vec<_>>().join(", "),
+        l.staged.len(),
+        l.aside.len(),
+        if set_aside.is_empty() {
+            "none".to_string()
+        } else {
+            set_aside.join(", ")
+        }
+    ))
+}
+
+/// Finish or undo what a killed publish left in `out`, under the folder's lock (so that no
+/// publish is running); returns what was found, None when nothing was.
+pub fn repair_publish(out: &Path) -> Result<Option<String>, PublishError> {
+    let Some(found) = interrupted_publish(out) else {
+        return Ok(None);
+    };
+    let lock = out.join(PUBLISH_LOCK);
+    let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
+    sweep_stale(out);
+    Ok(Some(found))
+}
+
+/// Sweep what a killed publish left, while holding the folder's lock. A publish whose
+/// manifest is still staged had not finished: every file it had set aside goes back over
+/// its new one, so the old set and its manifest stand. One whose manifest was in place had:
+/// its set-aside files are removed. Staged files, and their temporaries, are removed.
+fn sweep_stale(out: &Path) {
+    let Leftovers { staged, aside } = leftovers(out);
     let unfinished = |pid: u32| out.join(staged_name("audit.toml", pid)).exists();
     for (pid, file) in &aside {
         let from = out.join(aside_name(file, *pid));
