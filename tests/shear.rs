@@ -360,6 +360,47 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
                 && err.contains("edited after it was written"),
             "{err}"
         );
+        // The battery's: run.toml's steps_done lowered from 8 to 5 resumed steps 6-8 from the
+        // state of step 8 (rows off by up to 1.6%); refused.
+        run_to_files(&s, &params, &[], false, &c, Some(8), quiet).unwrap();
+        let meta = read(&dir.join("c.toml"));
+        assert!(meta.contains("steps_done = 8\n"));
+        std::fs::write(
+            dir.join("c.toml"),
+            meta.replace("steps_done = 8\n", "steps_done = 5\n"),
+        )
+        .unwrap();
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.toml: cannot resume: steps_done = 5") && err.contains("edited"),
+            "{err}"
+        );
+        // The battery's: the saved states removed, then a resume, was accepted (and the run
+        // ended without the state it was asked for); refused, naming the state.
+        let d = dir.join("d.csv");
+        run_to_files(&s, &params, &[0.1], false, &d, Some(9), quiet).unwrap();
+        let states = dir.join("d.states");
+        let saved: Vec<_> = std::fs::read_dir(&states)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        assert_eq!(saved.len(), 2, "{saved:?}");
+        for f in &saved {
+            std::fs::remove_file(f).unwrap();
+        }
+        let err = run_to_files(&s, &params, &[0.1], true, &d, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("state-008.csv: cannot resume") && err.contains("missing"),
+            "{err}"
+        );
+        let _ = std::fs::remove_dir_all(&states);
+        for ext in ["csv", "toml", "state.csv", "state.csv.sha256"] {
+            let _ = std::fs::remove_file(dir.join(format!("d.{ext}")));
+        }
         for f in ["a", "b", "c"] {
             for ext in ["csv", "toml", "state.csv"] {
                 let _ = std::fs::remove_file(dir.join(format!("{f}.{ext}")));

@@ -373,6 +373,24 @@ pub fn read_progress(
         });
     }
     steps.truncate(meta.steps_done);
+    // The state is the last relaxed one of the steps done: at the last converged step's
+    // strain, or (halvings of a failed step relax part of its increment) between it and the
+    // last step's; the reference (0) before any. A `steps_done` lowered by hand would
+    // resume later steps from a state past them.
+    let relaxed = steps
+        .iter()
+        .rev()
+        .find(|s| s.converged)
+        .map_or(0.0, |s| s.gamma);
+    let last = steps.last().map_or(0.0, |s| s.gamma);
+    let g = meta.state_gamma;
+    let between = relaxed.abs() <= g.abs() && g.abs() <= last.abs();
+    if !between || (g != 0.0 && (g > 0.0) != (last > 0.0)) {
+        return Err(mismatch(format!(
+            "steps_done = {}, whose last relaxed strain is {relaxed:e} (last step {last:e}), but the state it records is at gamma {g:e}: run.toml was edited after the run wrote it",
+            meta.steps_done
+        )));
+    }
     // The state run.toml records: a next state it records is finished (renamed in), one it
     // does not record (a kill before run.toml was written) discarded.
     if paths.state_next.exists() {
@@ -712,6 +730,20 @@ pub fn run_to_files(
                     ))
             ));
             return Ok(r.meta);
+        }
+        // The states saved at the steps done are there: a resume would not save them again.
+        for i in nearest_steps(&params.grid(), save_states) {
+            let csv = paths.states_dir.join(format!("state-{:03}.csv", i + 1));
+            if i < r.steps.len() && !(csv.is_file() && csv.with_extension("toml").is_file()) {
+                return Err(RunFileError::Mismatch {
+                    path: csv,
+                    msg: format!(
+                        "the state saved at step {} (of the {} done) is missing, with or without its .toml: a resume does not compute it again (run afresh with --force)",
+                        i + 1,
+                        r.steps.len()
+                    ),
+                });
+            }
         }
         log(&format!(
             "resuming after {} of {} steps",
