@@ -20,6 +20,7 @@ pub mod sizes;
 mod stats;
 pub mod student;
 mod table;
+pub mod two_level;
 
 #[cfg(test)]
 use claims::*;

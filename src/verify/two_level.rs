@@ -1,0 +1,183 @@
+//! The two-level estimate of an ensemble mean at a finer resolution (docs/claims.md, "The
+//! claims at a converged resolution: the two-level reading", registered 2026-12-23): the
+//! coarse model's mean over all of a series' networks, plus the mean paired correction
+//! (fine minus coarse, network by network) over a subset of them,
+//!
+//!   Y = mean_{S0} y1 + mean_{S1} (y4 - y1),   S1 inside S0,
+//!
+//! unbiased for the fine ensemble's mean, E[y1] + E[y4 - y1] = E[y4] (Giles' multilevel
+//! Monte Carlo with two levels). Its variance, with S1 inside S0 so that the two terms
+//! share networks, is s1^2/n0 + sd^2/n1 + 2 c/n0: s1^2 the variance of y1 over S0, sd^2
+//! that of the correction over S1, c the covariance of y1 and the correction over S1.
+
+/// One network of a series: its coarse value, and its fine value where it is a correction
+/// network.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Paired {
+    pub coarse: f64,
+    pub fine: Option<f64>,
+}
+
+/// The two-level estimate of a mean.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TwoLevel {
+    pub mean: f64,
+    /// Its standard error (NaN with fewer than 2 correction networks).
+    pub se: f64,
+    /// Networks of the coarse level and of the correction.
+    pub n0: usize,
+    pub n1: usize,
+    /// The mean correction, fine minus coarse, over the correction networks.
+    pub correction: f64,
+    /// Each network's value as the judges read it: its fine value where it has one, else its
+    /// coarse value plus the mean correction; their mean is `mean`.
+    pub imputed: Vec<f64>,
+}
+
+/// The sample mean and the sample (co)variance of paired values, in a fixed order.
+fn mean(x: &[f64]) -> f64 {
+    x.iter().fold(0.0, |a, b| a + b) / x.len() as f64
+}
+
+fn covariance(x: &[f64], y: &[f64]) -> f64 {
+    let (mx, my) = (mean(x), mean(y));
+    x.iter()
+        .zip(y)
+        .fold(0.0, |a, (p, q)| a + (p - mx) * (q - my))
+        / (x.len() as f64 - 1.0)
+}
+
+/// The two-level estimate over `networks` (S0, in the series' order); None without a
+/// correction network.
+pub fn estimate(networks: &[Paired]) -> Option<TwoLevel> {
+    let coarse: Vec<f64> = networks.iter().map(|p| p.coarse).collect();
+    let (c1, d): (Vec<f64>, Vec<f64>) = networks
+        .iter()
+        .filter_map(|p| Some((p.coarse, p.fine? - p.coarse)))
+        .unzip();
+    if d.is_empty() {
+        return None;
+    }
+    let (n0, n1) = (coarse.len(), d.len());
+    let correction = mean(&d);
+    let mean0 = mean(&coarse);
+    let se = if n1 < 2 {
+        f64::NAN
+    } else {
+        let s1 = covariance(&coarse, &coarse);
+        let sd = covariance(&d, &d);
+        let c = covariance(&c1, &d);
+        (s1 / n0 as f64 + sd / n1 as f64 + 2.0 * c / n0 as f64)
+            .max(0.0)
+            .sqrt()
+    };
+    let imputed = networks
+        .iter()
+        .map(|p| p.fine.unwrap_or(p.coarse + correction))
+        .collect();
+    Some(TwoLevel {
+        mean: mean0 + correction,
+        se,
+        n0,
+        n1,
+        correction,
+        imputed,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_chacha::rand_core::{Rng, SeedableRng};
+
+    /// Uniform in (0, 1]: 53 random bits.
+    fn uniform(r: &mut rand_chacha::ChaCha8Rng) -> f64 {
+        ((r.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    fn pairs(coarse: &[f64], fine: &[Option<f64>]) -> Vec<Paired> {
+        coarse
+            .iter()
+            .zip(fine)
+            .map(|(&coarse, &fine)| Paired { coarse, fine })
+            .collect()
+    }
+
+    #[test]
+    fn every_network_corrected_is_the_fine_mean_and_none_is_no_estimate() {
+        let c = [1.0, 2.0, 4.0, 7.0];
+        let f = [Some(1.5), Some(2.1), Some(4.9), Some(6.0)];
+        let t = estimate(&pairs(&c, &f)).unwrap();
+        assert!((t.mean - (1.5 + 2.1 + 4.9 + 6.0) / 4.0).abs() < 1e-15);
+        assert_eq!(t.imputed, vec![1.5, 2.1, 4.9, 6.0]);
+        // Then the variance formula is that of the fine values' mean:
+        // s1^2 + sd^2 + 2c = var(y1 + d) = var(y4).
+        let fine: Vec<f64> = f.iter().map(|x| x.unwrap()).collect();
+        let var4 = covariance(&fine, &fine);
+        assert!(
+            (t.se - (var4 / 4.0).sqrt()).abs() < 1e-14,
+            "{} {}",
+            t.se,
+            var4
+        );
+        assert!(estimate(&pairs(&c, &[None; 4])).is_none());
+    }
+
+    #[test]
+    fn the_imputed_values_average_to_the_estimate_and_a_constant_shift_is_exact() {
+        let c = [3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0];
+        // The fine model is the coarse one shifted by 0.25 on every network: the estimate is
+        // exact from any subset, and its error is that of the coarse mean alone.
+        let f: Vec<Option<f64>> = c
+            .iter()
+            .enumerate()
+            .map(|(i, x)| (i >= 4).then_some(x + 0.25))
+            .collect();
+        let t = estimate(&pairs(&c, &f)).unwrap();
+        assert!((t.mean - (mean(&c) + 0.25)).abs() < 1e-14);
+        assert!((mean(&t.imputed) - t.mean).abs() < 1e-14);
+        assert!((t.correction - 0.25).abs() < 1e-15);
+        assert!((t.se - (covariance(&c, &c) / 8.0).sqrt()).abs() < 1e-14);
+        assert_eq!((t.n0, t.n1), (8, 4));
+    }
+
+    /// Unbiased, and its standard error the spread of the estimate: on 20,000 synthetic
+    /// ensembles whose fine values are a noisy, network-correlated map of the coarse ones.
+    #[test]
+    fn unbiased_with_the_spread_its_standard_error_says() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (trials, n0, n1) = (20_000, 8, 4);
+        let (mut sum, mut sum2, mut se2) = (0.0, 0.0, 0.0);
+        let gauss = |r: &mut rand_chacha::ChaCha8Rng| -> f64 {
+            // Box-Muller.
+            let (u, v) = (uniform(r), uniform(r));
+            (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        // y1 ~ 1 + 0.3 g, y4 = 1.2 y1 + 0.05 h: E[y4] = 1.2.
+        for _ in 0..trials {
+            let mut net = Vec::with_capacity(n0);
+            for i in 0..n0 {
+                let y1 = 1.0 + 0.3 * gauss(&mut rng);
+                let y4 = 1.2 * y1 + 0.05 * gauss(&mut rng);
+                net.push(Paired {
+                    coarse: y1,
+                    fine: (i >= n0 - n1).then_some(y4),
+                });
+            }
+            let t = estimate(&net).unwrap();
+            sum += t.mean;
+            sum2 += t.mean * t.mean;
+            se2 += t.se * t.se;
+        }
+        let m = sum / trials as f64;
+        let var = sum2 / trials as f64 - m * m;
+        // The mean within 4 standard errors of the trials' mean (sd about 0.13 / sqrt(2e4)).
+        assert!((m - 1.2).abs() < 4.0 * (var / trials as f64).sqrt(), "{m}");
+        // The mean squared standard error is the estimate's variance, within 5 %.
+        assert!(
+            (se2 / trials as f64 / var - 1.0).abs() < 0.05,
+            "{} {var}",
+            se2 / trials as f64
+        );
+    }
+}
