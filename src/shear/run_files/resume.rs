@@ -1,0 +1,266 @@
+//! Resuming a run: its record read back and checked against the network, the parameters,
+//! its own rows and its state (recomputed energy and stress), so that an edited or
+//! half-written run is refused, never carried on.
+
+use super::record::{
+    io_err, param_differences, promote_next_state, read_rows, RunFileError, RunMeta, RunPaths,
+};
+use crate::energy::NetworkEnergy;
+use crate::shear::observe::Row;
+use crate::shear::Step;
+use std::path::Path;
+
+/// What a resume starts from.
+pub struct Resumed {
+    pub meta: RunMeta,
+    pub steps: Vec<Step>,
+    pub u: Vec<f64>,
+    pub previous: Option<(f64, Vec<f64>)>,
+}
+
+/// Read a partial run back, checking that it is the same network and parameters, that its
+/// derived columns are what its steps give, and that its state is the one it recorded
+/// (`check_state`).
+pub fn read_progress(
+    paths: &RunPaths,
+    expect: &RunMeta,
+    energy: &NetworkEnergy,
+) -> Result<Resumed, RunFileError> {
+    let (meta, rows) = read_rows(paths)?;
+    let mismatch = |msg: String| RunFileError::Mismatch {
+        path: paths.meta.clone(),
+        msg,
+    };
+    if meta.network_sha256 != expect.network_sha256 {
+        return Err(mismatch(
+            "it was run on another network (network_sha256 differs)".into(),
+        ));
+    }
+    if meta.params != expect.params {
+        return Err(mismatch(format!(
+            "its parameters differ: {}",
+            param_differences(&meta.params, &expect.params)
+        )));
+    }
+    let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    // The derived columns are what the steps give (the run writes them from the steps, in
+    // full precision): a stress edited into run.csv is refused, not carried on.
+    for (i, (read, derived)) in rows
+        .iter()
+        .zip(crate::shear::observe::rows(&steps))
+        .enumerate()
+    {
+        // Bit for bit, but a NaN read back ("NaN") is any NaN computed (0/0 where a ratio's
+        // denominator is zero: B before any compression energy).
+        let same = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+            (a, b) => a.is_none() && b.is_none(),
+        };
+        let columns = [
+            ("g", Some(read.g), Some(derived.g)),
+            ("neg_ratio", Some(read.neg_ratio), Some(derived.neg_ratio)),
+            ("k", read.k, derived.k),
+            ("b", read.b, derived.b),
+        ];
+        if let Some((name, a, b)) = columns.into_iter().find(|(_, a, b)| !same(*a, *b)) {
+            let show = |v: Option<f64>| v.map_or("empty".to_string(), |v| format!("{v:e}"));
+            return Err(RunFileError::Mismatch {
+                path: paths.csv.clone(),
+                msg: format!(
+                    "line {}: {name} is {}, but the steps give {}: the run was edited after it was written",
+                    i + 2,
+                    show(a),
+                    show(b)
+                ),
+            });
+        }
+    }
+    // Rows beyond run.toml's count are a step whose record a kill interrupted (run.csv is
+    // written first): dropped, and the step is computed again.
+    if rows.len() < meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!(
+                "{} rows but {} says {} steps are done",
+                rows.len(),
+                paths.meta.display(),
+                meta.steps_done
+            ),
+        });
+    }
+    steps.truncate(meta.steps_done);
+    // The state is the last relaxed one of the steps done: at the last converged step's
+    // strain, or (halvings of a failed step relax part of its increment) between it and the
+    // last step's; the reference (0) before any. A `steps_done` lowered by hand would
+    // resume later steps from a state past them.
+    let relaxed = steps
+        .iter()
+        .rev()
+        .find(|s| s.converged)
+        .map_or(0.0, |s| s.gamma);
+    let last = steps.last().map_or(0.0, |s| s.gamma);
+    let g = meta.state_gamma;
+    let between = relaxed.abs() <= g.abs() && g.abs() <= last.abs();
+    if !between || (g != 0.0 && (g > 0.0) != (last > 0.0)) {
+        return Err(mismatch(format!(
+            "steps_done = {}, whose last relaxed strain is {relaxed:e} (last step {last:e}), but the state it records is at gamma {g:e}: run.toml was edited after the run wrote it",
+            meta.steps_done
+        )));
+    }
+    // The state run.toml records: a next state it records is finished (renamed in), one it
+    // does not record (a kill before run.toml was written) discarded.
+    if paths.state_next.exists() {
+        let sha = if paths.state_next_sha256.exists() {
+            &paths.state_next_sha256
+        } else {
+            &paths.state_sha256
+        };
+        let next = read_state_file(&paths.state_next, sha, energy.n_dof())
+            .map(|(u, u_prev)| resumed(&meta, &steps, u, u_prev))
+            .and_then(|r| check_state(paths, energy, &r).map(|_| r));
+        if let Ok(r) = next {
+            promote_next_state(paths)?;
+            return Ok(r);
+        }
+        for p in [&paths.state_next, &paths.state_next_sha256] {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+    let (u, u_prev) = read_state_file(&paths.state, &paths.state_sha256, energy.n_dof())?;
+    let r = resumed(&meta, &steps, u, u_prev);
+    check_state(paths, energy, &r)?;
+    Ok(r)
+}
+
+pub(super) fn resumed(meta: &RunMeta, steps: &[Step], u: Vec<f64>, u_prev: Vec<f64>) -> Resumed {
+    Resumed {
+        meta: meta.clone(),
+        steps: steps.to_vec(),
+        u,
+        previous: meta.state_prev_gamma.map(|g| (g, u_prev)),
+    }
+}
+
+/// A run's state file (`dof,u,u_prev`), checked against the sha256 in `sha_path`.
+pub(super) fn read_state_file(
+    path: &Path,
+    sha_path: &Path,
+    n_dof: usize,
+) -> Result<(Vec<f64>, Vec<f64>), RunFileError> {
+    let mismatch = |msg: String| RunFileError::Mismatch {
+        path: path.to_path_buf(),
+        msg,
+    };
+    let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+    let recorded = std::fs::read_to_string(sha_path).map_err(|err| {
+        if err.kind() == std::io::ErrorKind::NotFound {
+            mismatch(format!(
+                "{} is missing, so nothing says it is the state the run wrote",
+                sha_path.display()
+            ))
+        } else {
+            io_err(sha_path)(err)
+        }
+    })?;
+    // The hash alone, or `sha256sum`'s line (the hash, then the file's name).
+    let recorded = recorded.split_whitespace().next().unwrap_or("");
+    if crate::hash::sha256_hex(text.as_bytes()) != recorded.to_ascii_lowercase() {
+        return Err(mismatch(format!(
+            "does not match the sha256 recorded in {}: the state was changed or truncated",
+            sha_path.display()
+        )));
+    }
+    let mut u = Vec::with_capacity(n_dof);
+    let mut u_prev = Vec::with_capacity(n_dof);
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let bad = |msg: String| RunFileError::Format {
+            path: path.to_path_buf(),
+            msg: format!("line {}: {msg}", i + 1),
+        };
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 3 || f[0].parse::<usize>().ok() != Some(u.len()) {
+            return Err(bad(format!(
+                "expected `{},u,u_prev`, got {line:?}",
+                u.len()
+            )));
+        }
+        let num = |s: &str| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("expected a finite number, got {s:?}")))
+        };
+        u.push(num(f[1])?);
+        u_prev.push(num(f[2])?);
+    }
+    if u.len() != n_dof {
+        return Err(RunFileError::Format {
+            path: path.to_path_buf(),
+            msg: format!("{} dofs, the network has {n_dof}", u.len()),
+        });
+    }
+    Ok((u, u_prev))
+}
+
+/// The resumed state must be the one the run recorded, not only the one its `.state.sha256`
+/// names (a file anyone can update beside it). The run's own record says what the state is:
+/// run.toml its strain and shear stress, run.csv the energy and shear stress of each
+/// converged step, and the reference state (gamma = 0) has u = 0. The recorded values are
+/// matched to the round-off of recomputing them (`STATE_MATCH`), which the same binary
+/// meets exactly. An edit shifts the energy of a relaxed state by its square only, the plate
+/// stress to first order only where it moves a node next to a plate: an edit of a free
+/// node's u below about 1e-6 can pass, and the minimizer relaxes it away.
+pub(super) fn check_state(
+    paths: &RunPaths,
+    energy: &NetworkEnergy,
+    r: &Resumed,
+) -> Result<(), RunFileError> {
+    let edited = |what: String| RunFileError::Mismatch {
+        path: paths.state.clone(),
+        msg: format!("{what}: the state was edited after the run wrote it"),
+    };
+    let differs = |a: f64, b: f64| (a - b).abs() > STATE_MATCH * a.abs().max(b.abs());
+    let mut states = vec![("state", r.meta.state_gamma, &r.u)];
+    if let Some((g, u_prev)) = &r.previous {
+        states.push(("previous state", *g, u_prev));
+    }
+    for (name, gamma, u) in states {
+        if gamma == 0.0 {
+            if let Some(i) = u.iter().position(|v| *v != 0.0) {
+                return Err(edited(format!(
+                    "the {name} is the reference state (gamma 0), whose displacements are zero, but dof {i} has u = {:e}",
+                    u[i]
+                )));
+            }
+            continue;
+        }
+        if let Some(row) = r.steps.iter().find(|s| s.gamma == gamma && s.converged) {
+            let e = energy.parts(gamma, u).total();
+            let s = energy.stresses(gamma, u).sigma_s;
+            for (what, got, recorded) in [("energy", e, row.energy), ("sigma_s", s, row.sigma_s)] {
+                if differs(got, recorded) {
+                    return Err(edited(format!(
+                        "the {name} at gamma {gamma:e} has {what} {got:e}, but {} records {recorded:e} for that step",
+                        paths.csv.display()
+                    )));
+                }
+            }
+        }
+    }
+    if let Some(recorded) = r.meta.state_sigma_s {
+        let s = energy.stresses(r.meta.state_gamma, &r.u).sigma_s;
+        if differs(s, recorded) {
+            return Err(edited(format!(
+                "the state at gamma {:e} has sigma_s {s:e}, but {} records {recorded:e}",
+                r.meta.state_gamma,
+                paths.meta.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Relative agreement asked of a resumed state's recomputed energy and stress with the
+/// values the run recorded for it: far below any edit's trace, far above the round-off of
+/// one evaluation (1e-16 per term).
+pub(super) const STATE_MATCH: f64 = 1e-12;
