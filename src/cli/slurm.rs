@@ -31,8 +31,8 @@ pub struct SlurmArgs {
     /// plus 10 minutes.
     #[arg(long, default_value_t = Sizing::default().time_factor, value_parser = positive)]
     pub time_factor: f64,
-    /// With --executor slurm: print the sbatch command lines and the bundles, submit
-    /// nothing and write nothing.
+    /// With --executor slurm: print the sbatch command lines, each array with its tasks,
+    /// their longest estimate, time and memory; submit nothing and write nothing.
     #[arg(long)]
     pub dry_run: bool,
 }
