@@ -661,3 +661,80 @@ fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run(
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The battery's: a saved state edited (a position, or its strain in its .toml) was drawn
+/// without complaint. A state is checked against its run: the strain of its step, the plate
+/// nodes where that strain puts them, the energy and shear stress its row records.
+#[test]
+fn a_saved_state_is_checked_against_its_run_before_it_is_drawn() {
+    use mikado::shear::run_files::{check_saved_state, read_state};
+    let s = stored(3.0, 10.0, 2);
+    let dir = std::env::temp_dir().join(format!("mikado-saved-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 6,
+        gamma_max: 0.2,
+        ..ShearParams::default()
+    };
+    let csv = dir.join("r.csv");
+    run_to_files(&s, &params, &[0.1], false, &csv, None, |_: &str| {}).unwrap();
+    let state = std::fs::read_dir(dir.join("r.states"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "csv"))
+        .unwrap();
+    let check = |state: &std::path::Path| {
+        let (sm, pos) = read_state(state, s.net.nodes.len()).unwrap();
+        check_saved_state(state, &s, &sm, &pos).map_err(|e| e.to_string())
+    };
+    check(&state).unwrap();
+    let text = std::fs::read_to_string(&state).unwrap();
+    let meta = std::fs::read_to_string(state.with_extension("toml")).unwrap();
+    let role = |i: usize| s.net.nodes[i].role;
+    let free = (0..s.net.nodes.len())
+        .find(|&i| role(i) == mikado::network::Role::Free)
+        .unwrap();
+    let plate = (0..s.net.nodes.len())
+        .find(|&i| role(i) != mikado::network::Role::Free)
+        .unwrap();
+    // One position moved by 1e-4 (of a free node, of a plate node).
+    let moved = |node: usize| -> String {
+        text.lines()
+            .enumerate()
+            .map(|(k, l)| {
+                if k == node + 1 {
+                    let f: Vec<&str> = l.split(',').collect();
+                    let x: f64 = f[1].parse().unwrap();
+                    format!("{},{:?},{}\n", f[0], x + 1e-4, f[2])
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect()
+    };
+    for (what, node) in [("energy", free), ("plate node", plate)] {
+        std::fs::write(&state, moved(node)).unwrap();
+        let err = check(&state).unwrap_err();
+        assert!(
+            err.contains(what) && err.contains("edited"),
+            "{what}: {err}"
+        );
+    }
+    std::fs::write(&state, &text).unwrap();
+    // Its strain edited in the .toml.
+    let g_line = meta.lines().find(|l| l.starts_with("gamma = ")).unwrap();
+    std::fs::write(
+        state.with_extension("toml"),
+        meta.replace(g_line, "gamma = 0.11"),
+    )
+    .unwrap();
+    let err = check(&state).unwrap_err();
+    assert!(
+        err.contains("gamma 1.1e-1") && err.contains("edited"),
+        "{err}"
+    );
+    std::fs::write(state.with_extension("toml"), &meta).unwrap();
+    check(&state).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+}

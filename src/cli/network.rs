@@ -108,6 +108,7 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
                 sm.network_sha256,
                 stored.digest()
             );
+            mikado::shear::run_files::check_saved_state(path, &stored, &sm, &pos)?;
             Some((sm, pos))
         }
         None => None,

@@ -167,6 +167,25 @@ impl<'a> NetworkEnergy<'a> {
         out
     }
 
+    /// The inverse of `positions`: the non-affine displacements of the free nodes at strain
+    /// `gamma` from every node's position, and the largest distance of a plate node from its
+    /// affine place (zero for positions `positions` wrote, up to round-off).
+    pub fn displacements(&self, gamma: f64, pos: &[Vec2]) -> (Vec<f64>, f64) {
+        let mut u = vec![0.0; self.n_dof];
+        let mut off_plate = 0.0_f64;
+        for (node, (n, p)) in self.net.nodes.iter().zip(pos).enumerate() {
+            let d = Vec2::new(p.x - n.pos.x - gamma * n.pos.y, p.y - n.pos.y);
+            match self.dof[node] {
+                NOT_FREE => off_plate = off_plate.max(d.x.hypot(d.y)),
+                k => {
+                    u[k as usize] = d.x;
+                    u[k as usize + 1] = d.y;
+                }
+            }
+        }
+        (u, off_plate)
+    }
+
     fn disp(&self, node: u32, u: &[f64]) -> Vec2 {
         let k = self.dof[node as usize];
         if k == NOT_FREE {

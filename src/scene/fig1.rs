@@ -6,7 +6,7 @@ use super::{
 };
 use crate::network::io::read_dir;
 use crate::plot::network::draw_state;
-use crate::shear::run_files::{read_state, StateMeta};
+use crate::shear::run_files::{check_saved_state, read_state, StateMeta};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -104,6 +104,7 @@ impl Scene for Fig1 {
         }
         let (_, path) = best.ok_or_else(|| err(format!("{}: no saved state", states.display())))?;
         let (sm, pos) = read_state(&path, stored.net.nodes.len()).map_err(err)?;
+        check_saved_state(&path, &stored, &sm, &pos).map_err(err)?;
         let strains =
             draw_state(&stored, Some((&sm, &pos)), &out.join("fig1.svg"), 700).map_err(err)?;
         let mut csv = String::from("segment,strain\n");

@@ -18,7 +18,7 @@ mod states;
 
 pub use record::{read_run, write_progress, RunFileError, RunMeta, RunPaths};
 pub use resume::{read_progress, Resumed};
-pub use states::{nearest_steps, read_state, save_state, StateMeta};
+pub use states::{check_saved_state, nearest_steps, read_state, save_state, StateMeta};
 
 use crate::hash::write_atomic;
 use crate::network::io::StoredNetwork;

@@ -1,9 +1,11 @@
 //! Saved states: node positions at the strains asked for (`--save-states`), each with its
 //! strain, kappa and network in a `.toml` beside it (Fig. 1 draws one).
 
-use super::record::{io_err, RunFileError, RunPaths};
+use super::record::{io_err, read_run, RunFileError, RunPaths};
 use crate::energy::NetworkEnergy;
+use crate::geom::Vec2;
 use crate::hash::write_atomic;
+use crate::network::io::StoredNetwork;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -134,4 +136,95 @@ pub fn read_state(
         });
     }
     Ok((meta, pos))
+}
+
+/// How closely a saved state's recomputed energy must match its step's row: the positions
+/// are written in shortest round-trip form, so only the subtraction of the reference loses
+/// digits; a moved node raises the energy at second order, far above that.
+const SAVED_MATCH: f64 = 1e-9;
+/// The same for the shear stress, the sum of the plate nodes' forces: each is a difference
+/// of the tensions of segments down to 1e-4 L, stiff against the positions' round-off (up
+/// to 1e-7 relative on the 161 states of the cache, at L/l_c up to 60).
+const SAVED_STRESS_MATCH: f64 = 1e-6;
+
+/// A saved state (`RUN.states/state-NNN.csv`, read by `read_state`) checked against the run
+/// it belongs to (`RUN.csv` beside the states folder): the same network and kappa, the
+/// strain of step NNN, the plate nodes where the strain puts them, and, where that step
+/// converged, the energy and shear stress its row records, recomputed from the positions.
+pub fn check_saved_state(
+    csv_path: &Path,
+    stored: &StoredNetwork,
+    meta: &StateMeta,
+    pos: &[Vec2],
+) -> Result<(), RunFileError> {
+    let edited = |msg: String| RunFileError::Format {
+        path: csv_path.to_path_buf(),
+        msg: format!("{msg}: the state was edited after the run wrote it"),
+    };
+    let name = csv_path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let step: Option<usize> = name
+        .strip_prefix("state-")
+        .and_then(|n| n.strip_suffix(".csv"))
+        .and_then(|n| n.parse().ok());
+    let dir = csv_path.parent().unwrap_or(Path::new("."));
+    let run = dir
+        .file_name()
+        .and_then(|d| d.to_str())
+        .and_then(|d| d.strip_suffix(".states"))
+        .map(|stem| dir.with_file_name(format!("{stem}.csv")));
+    let (Some(step), Some(run)) = (step, run) else {
+        return Err(RunFileError::Format {
+            path: csv_path.to_path_buf(),
+            msg: "not a state saved by `shear --save-states` (RUN.states/state-NNN.csv)".into(),
+        });
+    };
+    let (record, rows) = read_run(&run)?;
+    if meta.network_sha256 != record.network_sha256 || meta.network_sha256 != stored.digest() {
+        return Err(edited(format!(
+            "its network_sha256 is not that of its run ({}) and of the network",
+            run.display()
+        )));
+    }
+    let row = rows.get(step.wrapping_sub(1)).ok_or_else(|| {
+        edited(format!(
+            "step {step}, but {} has {} steps",
+            run.display(),
+            rows.len()
+        ))
+    })?;
+    if meta.gamma.to_bits() != row.gamma.to_bits() || meta.kappa != record.params.kappa {
+        return Err(edited(format!(
+            "gamma {:e} and kappa {:e} in its .toml, but step {step} of {} is at gamma {:e} with kappa {:e}",
+            meta.gamma,
+            meta.kappa,
+            run.display(),
+            row.gamma,
+            record.params.kappa
+        )));
+    }
+    let energy = NetworkEnergy::new(&stored.net, record.params.mu, record.params.kappa);
+    let (u, off_plate) = energy.displacements(meta.gamma, pos);
+    if off_plate > SAVED_MATCH * stored.net.width {
+        return Err(edited(format!(
+            "a plate node is {off_plate:e} from where the strain puts it"
+        )));
+    }
+    // The energy sees every node (a moved one raises it at second order, far above the
+    // round-off), the shear stress the plates' forces.
+    if row.converged {
+        let e = energy.parts(meta.gamma, &u).total();
+        let s = energy.stresses(meta.gamma, &u).sigma_s;
+        for (what, got, recorded, within) in [
+            ("energy", e, row.energy, SAVED_MATCH),
+            ("shear stress", s, row.sigma_s, SAVED_STRESS_MATCH),
+        ] {
+            if (got - recorded).abs() > within * got.abs().max(recorded.abs()) {
+                return Err(edited(format!(
+                    "its {what} is {got:e}, but step {step} of {} records {recorded:e}",
+                    run.display()
+                )));
+            }
+        }
+    }
+    Ok(())
 }
