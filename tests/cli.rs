@@ -123,6 +123,11 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     );
     call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
     call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
+    // The battery's: --mu 1e300 was refused showing "got 1e-5", the kappa alone.
+    call(
+        &["--mu", "1e300"],
+        &["kappa/mu", "mu = 1e300", "kappa/mu = 1e-303"],
+    );
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
     call(&["--steps", "100000000"], &["--steps", "at most 100000"]);
     call(
@@ -326,5 +331,24 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["--scratch", "holds files"],
     );
     refused(&["audit", p, "--scratch", f], &["--scratch", "a file"]);
+    // A file where the cache keeps a stage's folder: one error naming it, before anything is
+    // computed (every artifact of the stage failed with "File exists" on its lock).
+    let odd = dir.join("odd-cache");
+    std::fs::create_dir_all(&odd).unwrap();
+    std::fs::write(odd.join("observe"), "mine").unwrap();
+    let odd = odd.to_str().unwrap();
+    let out = dir.join("odd-out");
+    refused(
+        &[
+            &args[..],
+            &[odd, "--figure", "fig2", "--out", out.to_str().unwrap()],
+        ]
+        .concat(),
+        &["odd-cache/observe", "a file where the cache keeps a folder"],
+    );
+    assert!(
+        !std::path::Path::new(odd).join("generate").exists(),
+        "nothing computed"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

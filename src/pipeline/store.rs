@@ -40,6 +40,11 @@ pub enum Lookup {
     Corrupt(String),
 }
 
+/// A file where the cache keeps a folder (its root, or a stage's artifacts).
+#[derive(Debug, thiserror::Error)]
+#[error("{}: a file where the cache keeps a folder (the cache itself, or one stage's artifacts): move it, or give another --cache", .0.display())]
+pub struct LayoutError(pub PathBuf);
+
 /// The cache directory.
 #[derive(Clone, Debug)]
 pub struct Store {
@@ -144,6 +149,23 @@ impl Store {
             }
         }
         Lookup::Cached(m)
+    }
+
+    /// The cache's layout before anything is built: the root and each stage's place in it
+    /// are folders where they exist (a file there failed every artifact of the stage with
+    /// "File exists" on its lock).
+    pub fn check_layout(&self) -> Result<(), LayoutError> {
+        let places = std::iter::once(self.root.clone()).chain(
+            super::plan::Stage::ALL
+                .iter()
+                .map(|s| self.root.join(s.name())),
+        );
+        for p in places {
+            if p.exists() && !p.is_dir() {
+                return Err(LayoutError(p));
+            }
+        }
+        Ok(())
     }
 
     /// Hold the artifact's build lock: an exclusive OS lock on `<stage>/.<key>.lock`,

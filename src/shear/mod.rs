@@ -146,7 +146,7 @@ impl ShearParams {
             return bad(
                 "kappa",
                 "kappa/mu from 1e-12 to 1e2 (beyond, one of the two energies is below the round-off of the other and the minimization cannot converge)",
-                format!("{kappa:e}"),
+                format!("kappa = {kappa:e} with mu = {mu:e} (kappa/mu = {:e})", kappa / mu),
             );
         }
         Ok(())
