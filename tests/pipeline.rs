@@ -704,10 +704,28 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
         !refused.status.success() && err.contains("expected a cache directory"),
         "{err}"
     );
-    // A cache whose stage directory is a plain file: every artifact fails.
+    // A cache whose stage directory is a plain file: refused naming it, before anything is
+    // computed.
+    let odd = dir.join("odd");
+    std::fs::create_dir_all(&odd).unwrap();
+    std::fs::write(odd.join("generate"), "").unwrap();
+    let refused = run(&odd);
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && err.contains("a file where the cache keeps a folder"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(out.join("audit.toml")).unwrap(), before);
+    // One artifact that cannot be built (its lock file's place taken by a folder): the run
+    // fails and publishes nothing.
     let broken = dir.join("broken");
-    std::fs::create_dir_all(&broken).unwrap();
-    std::fs::write(broken.join("generate"), "").unwrap();
+    let (_, plan) = plan_of(TINY, &["fig2"]);
+    let first = plan
+        .tasks
+        .iter()
+        .find(|t| t.stage == Stage::Generate)
+        .unwrap();
+    std::fs::create_dir_all(broken.join("generate").join(format!(".{}.lock", first.key))).unwrap();
     let failed = run(&broken);
     assert!(!failed.status.success());
     let err = String::from_utf8_lossy(&failed.stderr);
