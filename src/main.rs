@@ -7,7 +7,7 @@ use mikado::network::io::{read_dir, write_dir, NetworkMeta};
 use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest, Sample};
 use mikado::pipeline::config::{PipelineFile, Profile};
 use mikado::pipeline::cost::CostModel;
-use mikado::pipeline::plan::{Plan, WORK_BOUND_CORE_HOURS};
+use mikado::pipeline::plan::{Plan, Stage, WORK_BOUND_CORE_HOURS};
 use mikado::pipeline::status::Status;
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate};

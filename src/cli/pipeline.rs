@@ -45,7 +45,7 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
     let work = check_work(args, &plan)?;
     let out = checked_out(args, &profile, &plan, true)?;
     let store = Store::new(&args.cache);
-    store.check_layout()?;
+    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     say!(
         "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated cold cost {:.1} core-hours of shear runs",
@@ -194,7 +194,7 @@ pub(crate) fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
         args.cache.display()
     );
     let store = Store::new(&args.cache);
-    store.check_layout()?;
+    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
     let out = out_dir(&args);
     anyhow::ensure!(
         !out.exists() || out.is_dir(),

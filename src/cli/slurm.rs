@@ -141,7 +141,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
     let out = absolute(out)?;
     let exe = std::env::current_exe().context("the path of this mikado binary")?;
     let store = Store::new(&cache);
-    store.check_layout()?;
+    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
     let stamp = format!(
         "{}-{}",
         std::time::SystemTime::now()

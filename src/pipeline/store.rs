@@ -151,15 +151,12 @@ impl Store {
         Lookup::Cached(m)
     }
 
-    /// The cache's layout before anything is built: the root and each stage's place in it
-    /// are folders where they exist (a file there failed every artifact of the stage with
-    /// "File exists" on its lock).
-    pub fn check_layout(&self) -> Result<(), LayoutError> {
-        let places = std::iter::once(self.root.clone()).chain(
-            super::plan::Stage::ALL
-                .iter()
-                .map(|s| self.root.join(s.name())),
-        );
+    /// The cache's layout before anything is built: the root and the place of each of
+    /// `stages` in it are folders where they exist (a file there failed every artifact of
+    /// the stage with "File exists" on its lock).
+    pub fn check_layout(&self, stages: &[&str]) -> Result<(), LayoutError> {
+        let places =
+            std::iter::once(self.root.clone()).chain(stages.iter().map(|s| self.root.join(s)));
         for p in places {
             if p.exists() && !p.is_dir() {
                 return Err(LayoutError(p));
