@@ -82,8 +82,8 @@ enum Cmd {
         #[command(flatten)]
         slurm: cli::slurm::SlurmArgs,
     },
-    /// Build one artifact of a profile's plan into the cache (what each task of a SLURM job
-    /// array runs): line --index of the key file --keys.
+    /// Build artifacts of a profile's plan into the cache (what each task of a SLURM job
+    /// array runs): the keys on line --index of the key file --keys, one after the other.
     BuildArtifact(cli::slurm::BuildArgs),
     /// Judge the paper's claims on the profile's data: run the pipeline of every figure the
     /// claims need (cached artifacts are reused), write claims.md, claims.csv and mirror.csv
@@ -289,8 +289,9 @@ fn try_main() -> Result<()> {
             args,
             jobs,
             executor: Executor::Local,
-            ..
+            slurm,
         } => {
+            slurm.refuse_without_slurm()?;
             cli::pipeline::run_pipeline(&args, jobs)?;
         }
         Cmd::Run { args, slurm, .. } => cli::pipeline::submit_slurm(&args, &slurm)?,

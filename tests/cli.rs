@@ -331,6 +331,20 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["--scratch", "holds files"],
     );
     refused(&["audit", p, "--scratch", f], &["--scratch", "a file"]);
+    // The SLURM flags without --executor slurm: refused (the review's: --dry-run alone ran
+    // and published the whole profile here).
+    for flag in [
+        &["--dry-run"][..],
+        &["--bundle-seconds", "60"],
+        &["--sbatch-arg=--partition=x"],
+    ] {
+        let said = &flag[0][..flag[0].find('=').unwrap_or(flag[0].len())];
+        refused(
+            &[&args[..], &[cache], flag].concat(),
+            &[said, "--executor slurm", "nothing was run"],
+        );
+    }
+    assert!(!std::path::Path::new(cache).exists(), "nothing computed");
     // A file where the cache keeps a stage's folder: one error naming it, before anything is
     // computed (every artifact of the stage failed with "File exists" on its lock).
     let odd = dir.join("odd-cache");

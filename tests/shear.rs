@@ -664,7 +664,7 @@ fn a_run_killed_at_any_point_of_writing_a_step_resumes_to_the_uninterrupted_run(
 
 /// The battery's: a saved state edited (a position, or its strain in its .toml) was drawn
 /// without complaint. A state is checked against its run: the strain of its step, the plate
-/// nodes where that strain puts them, the energy and shear stress its row records.
+/// nodes where that strain puts them, the energy its row records.
 #[test]
 fn a_saved_state_is_checked_against_its_run_before_it_is_drawn() {
     use mikado::shear::run_files::{check_saved_state, read_state};

@@ -37,6 +37,26 @@ pub struct SlurmArgs {
     pub dry_run: bool,
 }
 
+impl SlurmArgs {
+    /// The SLURM flags are refused without `--executor slurm`: a `--dry-run` would otherwise
+    /// compute and publish the whole profile here.
+    pub fn refuse_without_slurm(&self) -> Result<()> {
+        let d = Sizing::default();
+        let given = [
+            (self.dry_run, "--dry-run"),
+            (!self.sbatch_args.is_empty(), "--sbatch-arg"),
+            (self.bundle_seconds != d.target_seconds, "--bundle-seconds"),
+            (self.time_factor != d.time_factor, "--time-factor"),
+        ];
+        match given.iter().find(|(set, _)| *set) {
+            Some((_, flag)) => anyhow::bail!(
+                "{flag}: a flag of --executor slurm, given to the local executor (add --executor slurm, or leave it out); nothing was run"
+            ),
+            None => Ok(()),
+        }
+    }
+}
+
 fn positive(s: &str) -> std::result::Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
@@ -157,10 +177,18 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
         target_seconds: slurm.bundle_seconds,
         time_factor: slurm.time_factor,
     };
+    // The user's own limits (flags, or sbatch's input environment variables) win.
+    let env = |v: &[&str]| v.iter().any(|k| std::env::var_os(k).is_some());
     let (own_time, own_mem) = (
-        user_sets(&slurm.sbatch_args, "--time", Some("-t")),
-        user_sets(&slurm.sbatch_args, "--mem", None)
-            || user_sets(&slurm.sbatch_args, "--mem-per-cpu", None),
+        user_sets(&slurm.sbatch_args, "--time", Some("-t")) || env(&["SBATCH_TIMELIMIT"]),
+        ["--mem", "--mem-per-cpu", "--mem-per-gpu"]
+            .iter()
+            .any(|f| user_sets(&slurm.sbatch_args, f, None))
+            || env(&[
+                "SBATCH_MEM_PER_NODE",
+                "SBATCH_MEM_PER_CPU",
+                "SBATCH_MEM_PER_GPU",
+            ]),
     );
     let model = CostModel::builtin();
     let flags = pipeline_flags(args, &config, &cache);

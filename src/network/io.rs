@@ -520,7 +520,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         });
     }
     check_joints(&dir.join("bends.csv"), &segments, &joints)?;
-    check_midpoints(&meta_path, meta.midpoints, nodes.len(), &segments)?;
+    check_midpoints(&meta_path, meta.midpoints, &nodes, &segments)?;
 
     let net = Network {
         width: w,
@@ -577,15 +577,21 @@ fn check_joints(
 fn check_midpoints(
     path: &Path,
     midpoints: u32,
-    nodes: usize,
+    nodes: &[Node],
     segments: &[Segment],
 ) -> Result<(), NetworkIoError> {
-    let mut on: Vec<Vec<u32>> = vec![Vec::new(); nodes];
+    let mut on: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
     for s in segments {
         on[s.a as usize].push(s.filament);
         on[s.b as usize].push(s.filament);
     }
-    let inner = on.iter().filter(|f| f.len() == 2 && f[0] == f[1]).count() as u64;
+    // A plate node inside a filament (its crossing merged with another filament's plate
+    // end) is an anchor, not a midpoint.
+    let inner = on
+        .iter()
+        .zip(nodes)
+        .filter(|(f, n)| n.role == Role::Free && f.len() == 2 && f[0] == f[1])
+        .count() as u64;
     let (m, n) = (u64::from(midpoints), segments.len() as u64);
     if n % (m + 1) == 0 && inner == m * (n / (m + 1)) {
         return Ok(());

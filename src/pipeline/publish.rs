@@ -109,6 +109,20 @@ pub fn interrupted_publish(out: &Path) -> Option<String> {
     if l.staged.is_empty() && l.aside.is_empty() {
         return None;
     }
+    // A publish that holds the folder's lock is running, not stopped (the lock file exists
+    // wherever a publish ran: trying it writes nothing).
+    let lock = out.join(PUBLISH_LOCK);
+    if lock.is_file() && matches!(crate::hash::lock_file(&lock, false), Ok(None)) {
+        return Some(format!(
+            "a publish is running in {}: its files are staged, not yet in place",
+            out.display()
+        ));
+    }
+    Some(describe(out, &l))
+}
+
+/// What a killed publish left, and how to finish it.
+fn describe(out: &Path, l: &Leftovers) -> String {
     let mut pids: Vec<u32> = l.aside.iter().map(|(p, _)| *p).collect();
     pids.extend(l.staged.iter().filter_map(|n| {
         let base = n.split_once(".tmp.").map_or(n.as_str(), |(b, _)| b);
@@ -117,7 +131,7 @@ pub fn interrupted_publish(out: &Path) -> Option<String> {
     pids.sort_unstable();
     pids.dedup();
     let set_aside: Vec<&str> = l.aside.iter().map(|(_, f)| f.as_str()).collect();
-    Some(format!(
+    format!(
         "interrupted publish in {}: process {} was stopped with {} files staged and {} set aside ({}); the folder may be half replaced. Any `mikado run` or `mikado verify` into it finishes or undoes that publish first, whatever its profile or figures",
         out.display(),
         pids.iter().map(u32::to_string).collect::<Vec<_>>().join(", "),
@@ -128,17 +142,25 @@ pub fn interrupted_publish(out: &Path) -> Option<String> {
         } else {
             set_aside.join(", ")
         }
-    ))
+    )
 }
 
 /// Finish or undo what a killed publish left in `out`, under the folder's lock (so that no
 /// publish is running); returns what was found, None when nothing was.
 pub fn repair_publish(out: &Path) -> Result<Option<String>, PublishError> {
-    let Some(found) = interrupted_publish(out) else {
+    let l = leftovers(out);
+    if l.staged.is_empty() && l.aside.is_empty() {
         return Ok(None);
-    };
+    }
+    // The lock first (a running publish is waited for, and leaves nothing to repair), then
+    // what is left.
     let lock = out.join(PUBLISH_LOCK);
     let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
+    let l = leftovers(out);
+    if l.staged.is_empty() && l.aside.is_empty() {
+        return Ok(None);
+    }
+    let found = describe(out, &l);
     sweep_stale(out);
     Ok(Some(found))
 }

@@ -7,8 +7,9 @@
 //!
 //! unbiased for the fine ensemble's mean, E[y1] + E[y4 - y1] = E[y4] (Giles' multilevel
 //! Monte Carlo with two levels). Its variance, with S1 inside S0 so that the two terms
-//! share networks, is s1^2/n0 + sd^2/n1 + 2 c/n0: s1^2 the variance of y1 over S0, sd^2
-//! that of the correction over S1, c the covariance of y1 and the correction over S1.
+//! share networks, is s1^2/n0 + sd^2/n1 + 2 c/n0 (s1^2 the variance of y1, sd^2 that of
+//! the correction, c their covariance), estimated as the sum over two disjoint samples
+//! (`estimate`), which cannot go negative.
 
 /// One network of a series: its coarse value, and its fine value where it is a correction
 /// network.
@@ -61,15 +62,18 @@ pub fn estimate(networks: &[Paired]) -> Option<TwoLevel> {
     let (n0, n1) = (coarse.len(), d.len());
     let correction = mean(&d);
     let mean0 = mean(&coarse);
+    // Y = (1/n0) sum over R of y1 + (1/n1) sum over S1 of z, z = (n1/n0) y1 + d, with R the
+    // networks of S0 outside S1: two disjoint samples, so Var Y = (n0 - n1) s1^2 / n0^2 +
+    // s_z^2 / n1 (s1 over all of S0, s_z over S1). It is s1^2/n0 + sd^2/n1 + 2c/n0 in
+    // expectation, but never negative, as that sum of three estimates can be.
     let se = if n1 < 2 {
         f64::NAN
     } else {
         let s1 = covariance(&coarse, &coarse);
-        let sd = covariance(&d, &d);
-        let c = covariance(&c1, &d);
-        (s1 / n0 as f64 + sd / n1 as f64 + 2.0 * c / n0 as f64)
-            .max(0.0)
-            .sqrt()
+        let w = n1 as f64 / n0 as f64;
+        let z: Vec<f64> = c1.iter().zip(&d).map(|(y, d)| w * y + d).collect();
+        let rest = (n0 - n1) as f64 / (n0 * n0) as f64;
+        (rest * s1 + covariance(&z, &z) / n1 as f64).sqrt()
     };
     let imputed = networks
         .iter()
@@ -126,8 +130,8 @@ mod tests {
     #[test]
     fn the_imputed_values_average_to_the_estimate_and_a_constant_shift_is_exact() {
         let c = [3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0];
-        // The fine model is the coarse one shifted by 0.25 on every network: the estimate is
-        // exact from any subset, and its error is that of the coarse mean alone.
+        // The fine model is the coarse one shifted by 0.25 on every network: the correction is
+        // exact from any subset.
         let f: Vec<Option<f64>> = c
             .iter()
             .enumerate()
@@ -137,8 +141,34 @@ mod tests {
         assert!((t.mean - (mean(&c) + 0.25)).abs() < 1e-14);
         assert!((mean(&t.imputed) - t.mean).abs() < 1e-14);
         assert!((t.correction - 0.25).abs() < 1e-15);
-        assert!((t.se - (covariance(&c, &c) / 8.0).sqrt()).abs() < 1e-14);
+        // Its error is the coarse mean's (z = y1/2 + 0.25 on the corrected networks: the
+        // variance of y1 over the two disjoint samples).
+        let half: Vec<f64> = c[4..].iter().map(|y| 0.5 * y).collect();
+        let var = 4.0 * covariance(&c, &c) / 64.0 + covariance(&half, &half) / 4.0;
+        assert!((t.se - var.sqrt()).abs() < 1e-14, "{} {}", t.se, var.sqrt());
         assert_eq!((t.n0, t.n1), (8, 4));
+    }
+
+    /// The reviewer's case: the correction anticorrelated with y1 on the corrected networks
+    /// (y4 = y1/2 there), the others alike. The plain sum s1^2/n0 + sd^2/n1 + 2c/n0 is
+    /// negative here (-0.012); the error is the coarse part's alone, z being constant.
+    #[test]
+    fn the_standard_error_is_never_negative_where_the_plain_sum_of_estimates_is() {
+        let c = [1.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 2.0];
+        let f: Vec<Option<f64>> = c
+            .iter()
+            .enumerate()
+            .map(|(i, y)| (i >= 4).then_some(0.5 * y))
+            .collect();
+        let t = estimate(&pairs(&c, &f)).unwrap();
+        let (s1, d, y1) = (
+            covariance(&c, &c),
+            [0.0, -1.0, 0.0, -1.0],
+            [0.0, 2.0, 0.0, 2.0],
+        );
+        let plain = s1 / 8.0 + covariance(&d, &d) / 4.0 + 2.0 * covariance(&y1, &d) / 8.0;
+        assert!(plain < 0.0, "{plain}");
+        assert!((t.se - (4.0 * s1 / 64.0).sqrt()).abs() < 1e-15, "{}", t.se);
     }
 
     /// Unbiased, and its standard error the spread of the estimate: on 20,000 synthetic

@@ -140,17 +140,17 @@ pub fn read_state(
 
 /// How closely a saved state's recomputed energy must match its step's row: the positions
 /// are written in shortest round-trip form, so only the subtraction of the reference loses
-/// digits; a moved node raises the energy at second order, far above that.
+/// digits, and at a minimum those move the energy at first order only by the residual
+/// gradient; a moved node raises it at second order, far above that. (The shear stress is
+/// not compared: it is the plate nodes' forces, which the round-off of their neighbours'
+/// positions moves at first order, by about 1e-11 whatever the strain, so relatively by
+/// up to 1e-3 in linear response.)
 const SAVED_MATCH: f64 = 1e-9;
-/// The same for the shear stress, the sum of the plate nodes' forces: each is a difference
-/// of the tensions of segments down to 1e-4 L, stiff against the positions' round-off (up
-/// to 1e-7 relative on the 161 states of the cache, at L/l_c up to 60).
-const SAVED_STRESS_MATCH: f64 = 1e-6;
 
 /// A saved state (`RUN.states/state-NNN.csv`, read by `read_state`) checked against the run
 /// it belongs to (`RUN.csv` beside the states folder): the same network and kappa, the
 /// strain of step NNN, the plate nodes where the strain puts them, and, where that step
-/// converged, the energy and shear stress its row records, recomputed from the positions.
+/// converged, the energy its row records, recomputed from the positions.
 pub fn check_saved_state(
     csv_path: &Path,
     stored: &StoredNetwork,
@@ -209,21 +209,15 @@ pub fn check_saved_state(
             "a plate node is {off_plate:e} from where the strain puts it"
         )));
     }
-    // The energy sees every node (a moved one raises it at second order, far above the
-    // round-off), the shear stress the plates' forces.
+    // The energy sees every node: a moved one raises it at second order.
     if row.converged {
         let e = energy.parts(meta.gamma, &u).total();
-        let s = energy.stresses(meta.gamma, &u).sigma_s;
-        for (what, got, recorded, within) in [
-            ("energy", e, row.energy, SAVED_MATCH),
-            ("shear stress", s, row.sigma_s, SAVED_STRESS_MATCH),
-        ] {
-            if (got - recorded).abs() > within * got.abs().max(recorded.abs()) {
-                return Err(edited(format!(
-                    "its {what} is {got:e}, but step {step} of {} records {recorded:e}",
-                    run.display()
-                )));
-            }
+        if (e - row.energy).abs() > SAVED_MATCH * e.abs().max(row.energy.abs()) {
+            return Err(edited(format!(
+                "its energy is {e:e}, but step {step} of {} records {:e}",
+                run.display(),
+                row.energy
+            )));
         }
     }
     Ok(())
