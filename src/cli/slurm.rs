@@ -110,13 +110,19 @@ fn pipeline_flags(args: &PipelineArgs, config: &Path, cache: &Path) -> Vec<Strin
     v
 }
 
+/// The arguments of `sbatch` for `flags` and the job command `wrap` (what `sbatch` runs and
+/// `--dry-run` prints).
+fn sbatch_args(flags: &[String], wrap: &str) -> Vec<String> {
+    let mut v = vec!["--parsable".to_string()];
+    v.extend(flags.iter().cloned());
+    v.extend(["--wrap".to_string(), wrap.to_string()]);
+    v
+}
+
 /// Run `sbatch` with `flags` and the job command `wrap`; returns the job id.
 fn sbatch(flags: &[String], wrap: &str) -> Result<String> {
     let out = Command::new("sbatch")
-        .arg("--parsable")
-        .args(flags)
-        .arg("--wrap")
-        .arg(wrap)
+        .args(sbatch_args(flags, wrap))
         .output()
         .context("running sbatch (is SLURM installed and on the PATH?)")?;
     anyhow::ensure!(
@@ -254,14 +260,9 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
             sb.push(format!("--dependency=afterok:{p}"));
         }
         sb.extend(slurm.sbatch_args.iter().cloned());
-        let longest = array
-            .bundles
-            .iter()
-            .filter_map(|b| b.seconds)
-            .fold(0.0, f64::max);
-        let sized = match array.minutes {
-            Some(m) => format!("the longest {longest:.0} core-s estimated, --time={m}"),
-            None => "not in the cost model (run under a work budget): no --time from the plan"
+        let sized = match (array.longest, array.minutes) {
+            (Some(s), Some(m)) => format!("the longest {s:.0} core-s estimated, --time={m}"),
+            _ => "not in the cost model (run under a work budget): no --time from the plan"
                 .to_string(),
         };
         let what = format!(
@@ -328,9 +329,8 @@ const PUBLISH_MINUTES: u64 = 30;
 
 /// The `sbatch` command line of `flags` and `wrap`, for the shell.
 fn sbatch_line(flags: &[String], wrap: &str) -> String {
-    std::iter::once("sbatch --parsable".to_string())
-        .chain(flags.iter().map(|f| quote(f)))
-        .chain(["--wrap".to_string(), quote(wrap)])
+    std::iter::once("sbatch".to_string())
+        .chain(sbatch_args(flags, wrap).iter().map(|a| quote(a)))
         .collect::<Vec<_>>()
         .join(" ")
 }

@@ -519,8 +519,9 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
                     .into(),
         });
     }
-    check_joints(&dir.join("bends.csv"), &segments, &joints)?;
-    check_midpoints(&meta_path, meta.midpoints, &nodes, &segments)?;
+    let ends = filament_ends(&segments);
+    check_joints(&dir.join("bends.csv"), &ends, &joints)?;
+    check_midpoints(&meta_path, meta.midpoints, &nodes, segments.len(), &ends)?;
 
     let net = Network {
         width: w,
@@ -543,18 +544,23 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     Ok(StoredNetwork { net, meta })
 }
 
-/// Every node where two segments of one filament meet is a joint with its bend (Eq. 2
-/// acts there): a bend row deleted leaves a hinge the energy does not see.
-fn check_joints(
-    path: &Path,
-    segments: &[Segment],
-    joints: &BTreeMap<(u32, u32, u32, u32), usize>,
-) -> Result<(), NetworkIoError> {
+/// How many segments of each filament end at each node: (filament, node) -> count.
+fn filament_ends(segments: &[Segment]) -> BTreeMap<(u32, u32), u32> {
     let mut ends: BTreeMap<(u32, u32), u32> = BTreeMap::new();
     for s in segments {
         *ends.entry((s.filament, s.a)).or_default() += 1;
         *ends.entry((s.filament, s.b)).or_default() += 1;
     }
+    ends
+}
+
+/// Every node where two segments of one filament meet is a joint with its bend (Eq. 2
+/// acts there): a bend row deleted leaves a hinge the energy does not see.
+fn check_joints(
+    path: &Path,
+    ends: &BTreeMap<(u32, u32), u32>,
+    joints: &BTreeMap<(u32, u32, u32, u32), usize>,
+) -> Result<(), NetworkIoError> {
     let bent: std::collections::BTreeSet<(u32, u32)> =
         joints.keys().map(|&(f, b, _, _)| (f, b)).collect();
     match ends
@@ -578,21 +584,23 @@ fn check_midpoints(
     path: &Path,
     midpoints: u32,
     nodes: &[Node],
-    segments: &[Segment],
+    segments: usize,
+    ends: &BTreeMap<(u32, u32), u32>,
 ) -> Result<(), NetworkIoError> {
-    let mut on: Vec<Vec<u32>> = vec![Vec::new(); nodes.len()];
-    for s in segments {
-        on[s.a as usize].push(s.filament);
-        on[s.b as usize].push(s.filament);
+    let mut degree = vec![0u32; nodes.len()];
+    for (&(_, node), &count) in ends {
+        degree[node as usize] += count;
     }
-    // A plate node inside a filament (its crossing merged with another filament's plate
-    // end) is an anchor, not a midpoint.
-    let inner = on
+    // A node on two segments of one filament and on no other; a plate node inside a
+    // filament (its crossing merged with another filament's plate end) is an anchor, not a
+    // midpoint.
+    let inner = ends
         .iter()
-        .zip(nodes)
-        .filter(|(f, n)| n.role == Role::Free && f.len() == 2 && f[0] == f[1])
+        .filter(|&(&(_, node), &count)| {
+            count == 2 && degree[node as usize] == 2 && nodes[node as usize].role == Role::Free
+        })
         .count() as u64;
-    let (m, n) = (u64::from(midpoints), segments.len() as u64);
+    let (m, n) = (u64::from(midpoints), segments as u64);
     if n % (m + 1) == 0 && inner == m * (n / (m + 1)) {
         return Ok(());
     }

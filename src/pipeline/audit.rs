@@ -416,17 +416,14 @@ fn version_line(manifest: &AuditManifest) -> AuditLine {
 /// one its gallery was written from: the gallery regenerated from them and the folder's
 /// captions, against the manifest's hash of it (`sha`, which the published README.md has).
 fn header_difference(manifest: &AuditManifest, dir: &Path, sha: &str) -> Option<String> {
-    let caption = |f: &str| -> Option<String> {
-        let name = if f == crate::scene::CLAIMS {
-            "claims.md".to_string()
-        } else {
-            format!("{f}.md")
-        };
-        std::fs::read_to_string(dir.join(name)).ok()
-    };
-    let description =
-        (!manifest.config.description.is_empty()).then_some(manifest.config.description.as_str());
-    let text = super::gallery::gallery(&manifest.profile, description, &manifest.figures, &caption);
+    use super::gallery::{caption_file, gallery};
+    let caption = |f: &str| std::fs::read_to_string(dir.join(caption_file(f))).ok();
+    let text = gallery(
+        &manifest.profile,
+        &manifest.config.description,
+        &manifest.figures,
+        &caption,
+    );
     (crate::hash::sha256_hex(text.as_bytes()) != sha).then(|| {
         format!(
             "the manifest's header (profile `{}`, its description or its figures) is not the one README.md was written from: the manifest was edited",

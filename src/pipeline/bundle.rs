@@ -61,11 +61,12 @@ pub struct Bundle {
     pub seconds: Option<f64>,
 }
 
-/// One job array: its bundles, its time limit in minutes (None: not estimated) and its
-/// memory per task in MB.
+/// One job array: its bundles, the longest one's estimated core-seconds and the time limit
+/// in minutes it sets (None: a bundle is not estimated), and its memory per task in MB.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Array {
     pub bundles: Vec<Bundle>,
+    pub longest: Option<f64>,
     pub minutes: Option<u64>,
     pub mem_mb: u64,
 }
@@ -155,6 +156,7 @@ pub fn array(plan: &Plan, model: &CostModel, missing: &[usize], sizing: Sizing) 
         .fold(MEM_BASE_MB, f64::max);
     Array {
         bundles,
+        longest,
         minutes,
         mem_mb: ((mem / 100.0).ceil() * 100.0) as u64,
     }

@@ -7,18 +7,28 @@
 /// How a gallery begins: a `README.md` that does not is someone's own and is not replaced.
 pub const HEADING: &str = "# Figures of the `";
 
-/// The gallery's Markdown. `figures`: the published figures in drawing order (the tables,
-/// `crate::scene::TABLES`, among them); `caption`: the text of a figure's `NAME.md` (the
-/// claims table for `claims`), None where the folder has none.
+/// The file beside the figures that holds figure `f`'s caption (the claims table for
+/// `claims`).
+pub fn caption_file(f: &str) -> String {
+    if f == crate::scene::CLAIMS {
+        "claims.md".to_string()
+    } else {
+        format!("{f}.md")
+    }
+}
+
+/// The gallery's Markdown. `description`: the profile's (none when empty); `figures`: the
+/// published figures in drawing order (the tables, `crate::scene::TABLES`, among them);
+/// `caption`: the text of a figure's `caption_file`, None where the folder has none.
 pub fn gallery(
     profile: &str,
-    description: Option<&str>,
+    description: &str,
     figures: &[String],
     caption: &dyn Fn(&str) -> Option<String>,
 ) -> String {
     let mut s = format!("{HEADING}{profile}` profile\n\n");
-    if let Some(d) = description {
-        s.push_str(&format!("{d}\n\n"));
+    if !description.is_empty() {
+        s.push_str(&format!("{description}\n\n"));
     }
     s.push_str(
         "Written by `mikado run` with the figures (do not edit: the next run replaces it). \

@@ -59,8 +59,16 @@ fn aside_name(file: &str, pid: u32) -> String {
 /// publish makes, of files a publish writes (SVG, PDF, CSV, Markdown, TOML), count.
 #[derive(Debug, Default)]
 struct Leftovers {
-    staged: Vec<String>,
+    /// Staged files (and their temporaries): the process, the file's name in `out`.
+    staged: Vec<(u32, String)>,
+    /// Old files set aside: the process, the published file's name.
     aside: Vec<(u32, String)>,
+}
+
+impl Leftovers {
+    fn is_empty(&self) -> bool {
+        self.staged.is_empty() && self.aside.is_empty()
+    }
 }
 
 fn leftovers(out: &Path) -> Leftovers {
@@ -89,7 +97,7 @@ fn leftovers(out: &Path) -> Leftovers {
         }
         if let Some(file) = stem.strip_suffix(".publish").filter(|f| published(f)) {
             if base.len() == name.len() || base == staged_name(file, pid) {
-                found.staged.push(name.clone());
+                found.staged.push((pid, name.clone()));
             }
         } else if let Some(file) = stem.strip_suffix(".old").filter(|f| published(f)) {
             if base.len() == name.len() {
@@ -106,7 +114,7 @@ fn leftovers(out: &Path) -> Leftovers {
 /// when there is none.
 pub fn interrupted_publish(out: &Path) -> Option<String> {
     let l = leftovers(out);
-    if l.staged.is_empty() && l.aside.is_empty() {
+    if l.is_empty() {
         return None;
     }
     // A publish that holds the folder's lock is running, not stopped (the lock file exists
@@ -123,11 +131,7 @@ pub fn interrupted_publish(out: &Path) -> Option<String> {
 
 /// What a killed publish left, and how to finish it.
 fn describe(out: &Path, l: &Leftovers) -> String {
-    let mut pids: Vec<u32> = l.aside.iter().map(|(p, _)| *p).collect();
-    pids.extend(l.staged.iter().filter_map(|n| {
-        let base = n.split_once(".tmp.").map_or(n.as_str(), |(b, _)| b);
-        base.rsplit_once('.')?.1.parse::<u32>().ok()
-    }));
+    let mut pids: Vec<u32> = l.aside.iter().chain(&l.staged).map(|(p, _)| *p).collect();
     pids.sort_unstable();
     pids.dedup();
     let set_aside: Vec<&str> = l.aside.iter().map(|(_, f)| f.as_str()).collect();
@@ -148,8 +152,7 @@ fn describe(out: &Path, l: &Leftovers) -> String {
 /// Finish or undo what a killed publish left in `out`, under the folder's lock (so that no
 /// publish is running); returns what was found, None when nothing was.
 pub fn repair_publish(out: &Path) -> Result<Option<String>, PublishError> {
-    let l = leftovers(out);
-    if l.staged.is_empty() && l.aside.is_empty() {
+    if leftovers(out).is_empty() {
         return Ok(None);
     }
     // The lock first (a running publish is waited for, and leaves nothing to repair), then
@@ -157,22 +160,21 @@ pub fn repair_publish(out: &Path) -> Result<Option<String>, PublishError> {
     let lock = out.join(PUBLISH_LOCK);
     let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
     let l = leftovers(out);
-    if l.staged.is_empty() && l.aside.is_empty() {
+    if l.is_empty() {
         return Ok(None);
     }
-    let found = describe(out, &l);
-    sweep_stale(out);
-    Ok(Some(found))
+    sweep_stale(out, &l);
+    Ok(Some(describe(out, &l)))
 }
 
 /// Sweep what a killed publish left, while holding the folder's lock. A publish whose
 /// manifest is still staged had not finished: every file it had set aside goes back over
 /// its new one, so the old set and its manifest stand. One whose manifest was in place had:
 /// its set-aside files are removed. Staged files, and their temporaries, are removed.
-fn sweep_stale(out: &Path) {
-    let Leftovers { staged, aside } = leftovers(out);
+fn sweep_stale(out: &Path, l: &Leftovers) {
+    let Leftovers { staged, aside } = l;
     let unfinished = |pid: u32| out.join(staged_name("audit.toml", pid)).exists();
-    for (pid, file) in &aside {
+    for (pid, file) in aside {
         let from = out.join(aside_name(file, *pid));
         // (A file is never lost: one whose new copy is not there goes back in any case.)
         if unfinished(*pid) || !out.join(file).exists() {
@@ -181,7 +183,7 @@ fn sweep_stale(out: &Path) {
             let _ = std::fs::remove_file(&from);
         }
     }
-    for name in &staged {
+    for (_, name) in staged {
         let _ = std::fs::remove_file(out.join(name));
     }
 }
@@ -209,7 +211,7 @@ pub fn publish(
     std::fs::create_dir_all(out).map_err(PathError::at(out.display()))?;
     let lock = out.join(PUBLISH_LOCK);
     let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
-    sweep_stale(out);
+    sweep_stale(out, &leftovers(out));
     check_publish(profile_name, profile, plan, out)?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let unstage = |staged: &[(PathBuf, PathBuf)]| {
@@ -256,20 +258,19 @@ pub fn publish(
         return Err(e);
     }
     let caption = |f: &str| -> Option<String> {
-        let name = if f == crate::scene::CLAIMS {
-            "claims.md".to_string()
-        } else {
-            format!("{f}.md")
-        };
-        let dest = out.join(&name);
+        let dest = out.join(gallery::caption_file(f));
         let from = staged
             .iter()
             .find(|(_, d)| *d == dest)
             .map_or(dest.clone(), |(tmp, _)| tmp.clone());
         std::fs::read_to_string(from).ok()
     };
-    let description = (!profile.description.is_empty()).then_some(profile.description.as_str());
-    let text = gallery::gallery(profile_name, description, &manifest.figures, &caption);
+    let text = gallery::gallery(
+        profile_name,
+        &profile.description,
+        &manifest.figures,
+        &caption,
+    );
     let manifest = audit::AuditManifest {
         gallery: Some(crate::hash::sha256_hex(text.as_bytes())),
         ..manifest

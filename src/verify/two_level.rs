@@ -147,6 +147,21 @@ mod tests {
         let var = 4.0 * covariance(&c, &c) / 64.0 + covariance(&half, &half) / 4.0;
         assert!((t.se - var.sqrt()).abs() < 1e-14, "{} {}", t.se, var.sqrt());
         assert_eq!((t.n0, t.n1), (8, 4));
+        // A constant correction carries no noise: the error does not depend on its size.
+        for shift in [0.0, 7.0, -3.0] {
+            let g: Vec<Option<f64>> = c
+                .iter()
+                .enumerate()
+                .map(|(i, x)| (i >= 4).then_some(x + shift))
+                .collect();
+            let u = estimate(&pairs(&c, &g)).unwrap();
+            assert!(
+                (u.se - t.se).abs() < 1e-13,
+                "shift {shift}: {} {}",
+                u.se,
+                t.se
+            );
+        }
     }
 
     /// The reviewer's case: the correction anticorrelated with y1 on the corrected networks

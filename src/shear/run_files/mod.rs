@@ -69,6 +69,12 @@ pub fn run_to_files(
             ),
         });
     }
+    // The saved strains are placed on the whole grid, so that a window has the states of
+    // the longer run it begins (and no state nearest a strain beyond its end).
+    let save_at: Vec<usize> = nearest_steps(&params.grid(), save_states)
+        .into_iter()
+        .filter(|&i| i < meta.schedule.len())
+        .collect();
     if resume && paths.meta.exists() {
         let r = read_progress(&paths, &meta, &shear.energy)?;
         if r.steps.len() == meta.schedule.len() {
@@ -85,8 +91,8 @@ pub fn run_to_files(
             return Ok(r.meta);
         }
         // The states saved at the steps done are there: a resume would not save them again.
-        for i in nearest_steps(&params.grid(), save_states) {
-            let csv = paths.states_dir.join(format!("state-{:03}.csv", i + 1));
+        for &i in &save_at {
+            let csv = paths.saved_state(i + 1);
             if i < r.steps.len() && !(csv.is_file() && csv.with_extension("toml").is_file()) {
                 return Err(RunFileError::Mismatch {
                     path: csv,
@@ -118,12 +124,6 @@ pub fn run_to_files(
         // after the first minimization (and a resume from here starts afresh).
         write_progress(&paths, &mut meta, &steps, (0.0, None), &shear.u, None)?;
     }
-    // The saved strains are placed on the whole grid, so that a window has the states of
-    // the longer run it begins (and no state nearest a strain beyond its end).
-    let save_at: Vec<usize> = nearest_steps(&params.grid(), save_states)
-        .into_iter()
-        .filter(|&i| i < meta.schedule.len())
-        .collect();
     let schedule = meta.schedule.clone();
     for (i, &gamma) in schedule.iter().enumerate().skip(steps.len()) {
         if stop_after.is_some_and(|n| steps.len() >= n) {

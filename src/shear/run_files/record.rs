@@ -58,6 +58,11 @@ pub struct RunPaths {
 }
 
 impl RunPaths {
+    /// The state saved at step `step` (counted from 1, as the progress lines count them).
+    pub fn saved_state(&self, step: usize) -> PathBuf {
+        self.states_dir.join(format!("state-{step:03}.csv"))
+    }
+
     pub fn new(csv: &Path) -> Self {
         let with = |suffix: &str| {
             let mut s = csv.with_extension("").into_os_string();

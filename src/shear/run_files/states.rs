@@ -49,7 +49,7 @@ pub fn save_state(
     network_sha256: &str,
 ) -> Result<PathBuf, RunFileError> {
     std::fs::create_dir_all(&paths.states_dir).map_err(io_err(&paths.states_dir))?;
-    let csv_path = paths.states_dir.join(format!("state-{step:03}.csv"));
+    let csv_path = paths.saved_state(step);
     let mut text = String::from("id,x,y\n");
     for (i, p) in energy.positions(gamma, u).iter().enumerate() {
         text.push_str(&format!("{i},{:?},{:?}\n", p.x, p.y));
