@@ -245,3 +245,67 @@ fn the_claims_judge_the_profiles_model_whatever_resolution_a_figure_draws_at() {
     let e = plan(&format!("{TINY}{verify}converged_midpoints = 1\n")).unwrap_err();
     assert!(e.contains("verify.converged_midpoints"), "{e}");
 }
+
+#[test]
+fn the_two_level_correction_runs_the_last_seeds_of_each_judged_point_at_the_finer_resolution() {
+    let three = TINY.replace("seeds = [1, 2]", "seeds = [1, 2, 3]");
+    let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\n";
+    let corrected = |c: &str| format!("{three}{verify}correction = {{ {c} }}\n");
+    // The collapse artifacts the verify artifact reads: (midpoints, seeds, negative).
+    let judged = |p: &Plan| -> Vec<(u32, Vec<u64>, bool)> {
+        let v = p
+            .tasks
+            .iter()
+            .find(|t| t.stage == mikado::pipeline::plan::Stage::Verify)
+            .unwrap();
+        v.inputs
+            .iter()
+            .filter_map(|&i| match &p.tasks[i].work {
+                Work::Collapse(spec) => Some((spec.midpoints, spec.seeds.clone(), spec.negative)),
+                _ => None,
+            })
+            .collect()
+    };
+    let p = plan(&corrected("midpoints = 2, networks = 2, max_density = 8.0")).unwrap();
+    let j = judged(&p);
+    let fine: Vec<_> = j.iter().filter(|t| t.0 == 2).collect();
+    // Fig. 2's two kappa and the mirrored kappa's +gamma and -gamma runs, each on its
+    // last two seeds; every judged point at m = 1 keeps its three.
+    assert_eq!(fine.len(), 2 + 2, "{j:?}");
+    assert!(fine.iter().all(|t| t.1 == vec![2, 3]), "{j:?}");
+    assert!(fine.iter().any(|t| t.2), "the -gamma runs are corrected too: {j:?}");
+    assert!(j.iter().filter(|t| t.0 == 1).all(|t| t.1 == vec![1, 2, 3]));
+    // Beyond max_density (and beyond linear response) nothing is corrected.
+    let none = plan(&corrected("midpoints = 2, networks = 2, max_density = 5.0")).unwrap();
+    assert!(judged(&none).iter().all(|t| t.0 == 1), "{:?}", judged(&none));
+    // Without the section the same plan less the finer runs.
+    let base = plan(&format!("{three}{verify}")).unwrap();
+    assert_eq!(judged(&base).len() + fine.len(), j.len());
+    // Refused: one network (no spread), more than the profile's seeds, the profile's own
+    // resolution, another resolution than converged_midpoints beside it.
+    for (c, key) in [
+        ("midpoints = 2, networks = 1, max_density = 8.0", "verify.correction.networks"),
+        ("midpoints = 2, networks = 4, max_density = 8.0", "verify.correction.networks"),
+        ("midpoints = 1, networks = 2, max_density = 8.0", "verify.correction.midpoints"),
+        ("midpoints = 2, networks = 2, max_density = 0.5", "verify.correction.max_density"),
+    ] {
+        let e = plan(&corrected(c)).unwrap_err();
+        assert!(e.contains(key), "{c}: {e}");
+    }
+    let e = plan(&format!(
+        "{}converged_midpoints = 3\n",
+        corrected("midpoints = 2, networks = 2, max_density = 8.0")
+    ))
+    .unwrap_err();
+    assert!(e.contains("verify.correction.midpoints"), "{e}");
+    // Beside converged_midpoints at its resolution, every network is there already: no
+    // correction runs of their own.
+    let both = plan(&format!(
+        "{}converged_midpoints = 2\n",
+        corrected("midpoints = 2, networks = 2, max_density = 8.0")
+    ))
+    .unwrap();
+    assert!(judged(&both)
+        .iter()
+        .all(|t| t.0 == 1 || t.1 == vec![1, 2, 3]));
+}

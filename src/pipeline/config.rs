@@ -414,6 +414,16 @@ impl Profile {
         self.scenes(at)?;
         if let Some(v) = &self.verify {
             v.validate(&format!("{at}.verify"), &self.context())?;
+            if let Some(c) = v.correction.as_ref().filter(|c| c.midpoints <= self.midpoints) {
+                return Err(refuse(
+                    format!("{at}.verify.correction.midpoints"),
+                    &format!(
+                        "a resolution finer than the profile's midpoints = {} (the claims are judged there already)",
+                        self.midpoints
+                    ),
+                    c.midpoints,
+                ));
+            }
             if v.converged_midpoints == Some(self.midpoints) {
                 return Err(refuse(
                     format!("{at}.verify.converged_midpoints"),

@@ -227,6 +227,21 @@ fn judged_at(needs: &[Need], m: u32) -> Vec<Need> {
         .collect()
 }
 
+/// The two-level corrections of the judged needs among `needs` (the profile's `verify.correction`):
+/// each corrected point at the finer resolution on the last of its seeds.
+fn corrections(p: &Profile, needs: &[Need]) -> Vec<Need> {
+    let Some(c) = p.verify.as_ref().and_then(|v| v.two_level()) else {
+        return Vec::new();
+    };
+    needs
+        .iter()
+        .filter_map(|n| match &n.what {
+            What::Series(pt) => c.of(n, &Plan::seeds_of(p, pt)),
+            _ => None,
+        })
+        .collect()
+}
+
 /// The labels' note of a resolution other than the profile's (the profile's keeps its
 /// labels as they were before resolutions could differ).
 fn midpoints_label(p: &Profile, at: At) -> String {
@@ -469,6 +484,7 @@ impl Plan {
             if let Some(m) = finer {
                 judged.extend(judged_at(&all, m));
             }
+            judged.extend(corrections(p, &all));
             all.extend(judged);
             all.extend(p.claims().needs(&ctx));
         }
@@ -512,6 +528,16 @@ impl Plan {
             if let Some(m) = finer {
                 for i in &judged {
                     let need = i.need.clone().at_midpoints(m);
+                    let task = plan.need(p, &need, CLAIMS);
+                    judged_both.push(SceneInput {
+                        scene: i.scene,
+                        need,
+                        task,
+                    });
+                }
+            }
+            for i in &judged {
+                for need in corrections(p, std::slice::from_ref(&i.need)) {
                     let task = plan.need(p, &need, CLAIMS);
                     judged_both.push(SceneInput {
                         scene: i.scene,
@@ -706,6 +732,12 @@ impl Plan {
                 if let (true, Some(m)) = (s.judges(), finer) {
                     for other in scenes.iter().filter(|o| !o.judges()) {
                         needs.extend(judged_at(&other.needs(&ctx), m));
+                    }
+                }
+                // The two-level corrections: the claims' own runs on the last seeds.
+                if s.judges() {
+                    for other in scenes.iter().filter(|o| !o.judges()) {
+                        needs.extend(corrections(p, &other.needs(&ctx)));
                     }
                 }
                 let runs = Self::union(p, &needs);

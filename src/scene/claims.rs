@@ -35,6 +35,82 @@ pub struct VerifySection {
     /// networks, the same points, a finer model. None: the profile's model alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub converged_midpoints: Option<u32>,
+    /// Judge every claim again at a finer resolution by the two-level estimate: the
+    /// profile's networks at its own resolution, plus the paired correction (finer minus
+    /// coarser, network by network) on the last few seeds of each judged point. Beside
+    /// `converged_midpoints` (every network at the finer resolution) it is not planned:
+    /// with every network corrected the estimate is the finer mean itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correction: Option<Correction>,
+}
+
+impl VerifySection {
+    /// The two-level correction where it is planned (not beside `converged_midpoints`).
+    pub fn two_level(&self) -> Option<&Correction> {
+        self.correction
+            .as_ref()
+            .filter(|_| self.converged_midpoints.is_none())
+    }
+}
+
+/// The two-level reading of the claims at a converged resolution (docs/claims.md, "The
+/// claims at a converged resolution: the two-level reading", registered on 2026-12-23):
+/// `verify::two_level` estimates each judged mean at `midpoints` as the profile-resolution
+/// mean over all of a point's networks plus the mean correction over its last `networks`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Correction {
+    /// The finer resolution: midpoints per inter-crosslink segment.
+    pub midpoints: u32,
+    /// The correction networks: the last this many seeds of each judged point.
+    pub networks: usize,
+    /// Points beyond linear response are corrected up to this density (L/l_c); the
+    /// small-strain points (G0, Figs. 3 (a) inset and 7) at every density.
+    pub max_density: f64,
+}
+
+impl Correction {
+    /// The correction of a judged need whose networks are `seeds`: the same point at the
+    /// finer resolution on the last `networks` of them; None where the point is not
+    /// corrected (beyond `max_density` and beyond linear response).
+    pub fn of(&self, need: &Need, seeds: &[u64]) -> Option<Need> {
+        let What::Series(pt) = &need.what else {
+            return None;
+        };
+        need.source?;
+        let small = pt.window == Window::Small;
+        if !small && pt.density > self.max_density * (1.0 + 1e-12) {
+            return None;
+        }
+        let last = seeds[seeds.len().saturating_sub(self.networks)..].to_vec();
+        let mut n = need.clone().at_midpoints(self.midpoints);
+        if let What::Series(pt) = &mut n.what {
+            pt.seeds = Seeds::These(last);
+        }
+        Some(n)
+    }
+
+    fn validate(&self, at: &str, ctx: &Context) -> Result<(), Refusal> {
+        let max = crate::scene::fig9::MAX_MIDPOINTS;
+        if !(2..=max).contains(&self.midpoints) {
+            return Err(refuse(
+                format!("{at}.midpoints"),
+                &format!("an integer from 2 to {max}: the finer midpoints per segment"),
+                self.midpoints,
+            ));
+        }
+        if self.networks < 2 || self.networks > ctx.seeds.len() {
+            return Err(refuse(
+                format!("{at}.networks"),
+                &format!(
+                    "from 2 (a correction's spread needs two networks) to the profile's {} seeds",
+                    ctx.seeds.len()
+                ),
+                self.networks,
+            ));
+        }
+        density(format!("{at}.max_density"), self.max_density)
+    }
 }
 
 impl VerifySection {
@@ -67,6 +143,16 @@ impl VerifySection {
                         crate::scene::fig9::MAX_MIDPOINTS
                     ),
                     m,
+                ));
+            }
+        }
+        if let Some(c) = &self.correction {
+            c.validate(&format!("{at}.correction"), ctx)?;
+            if self.converged_midpoints.is_some_and(|m| m != c.midpoints) {
+                return Err(refuse(
+                    format!("{at}.correction.midpoints"),
+                    "the resolution of converged_midpoints beside it (the claims are judged at one finer resolution)",
+                    c.midpoints,
                 ));
             }
         }
@@ -142,8 +228,16 @@ impl Scene for Claims {
         let length = v.mirror_length.unwrap_or(ctx.length);
         let d = v.mirror_density;
         let mut out = Vec::new();
+        let mut corrections = Vec::new();
         for &k in &v.mirror_kappas {
-            out.extend(pair(MIRROR, length, d, k, Window::Full, &ctx.seeds));
+            let mirror = pair(MIRROR, length, d, k, Window::Full, &ctx.seeds);
+            // The two-level correction of the judged +/- gamma runs; the spread and scale
+            // pairs measure the finite-size scale of the profile's model and are not means
+            // the claims take.
+            if let Some(c) = v.two_level() {
+                corrections.extend(mirror.iter().filter_map(|n| c.of(n, &ctx.seeds)));
+            }
+            out.extend(mirror);
             // The seed-to-seed spread of the odd part in linear response: one +/- gamma
             // pair of small-strain runs per seed.
             for &seed in &v.spread_seeds {
@@ -157,6 +251,7 @@ impl Scene for Claims {
             let finer: Vec<Need> = out.iter().map(|n| n.clone().at_midpoints(m)).collect();
             out.extend(finer);
         }
+        out.extend(corrections);
         out
     }
     fn judges(&self) -> bool {
