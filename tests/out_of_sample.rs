@@ -230,3 +230,44 @@ fn a_finite_size_scale_must_come_from_networks_that_are_not_judged() {
         "{e}"
     );
 }
+
+#[test]
+fn with_the_two_level_correction_each_out_of_sample_row_is_followed_by_its_converged_one() {
+    let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\n";
+    let corrected = format!(
+        "{}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 11.0 }}\n",
+        profile()
+    );
+    let plain = read_claims(&run(&format!("{}{verify}", profile()), "plain").join("out_of_sample.csv"))
+        .unwrap();
+    let out = run(&corrected, "two-level");
+    let two = read_claims(&out.join("out_of_sample.csv")).unwrap();
+    assert_eq!(two.len(), 2 * plain.len());
+    for (pair, p) in two.chunks(2).zip(&plain) {
+        // The model's row is the table without correction's; its converged row follows.
+        assert_eq!((pair[0].id, &pair[0].measured), (p.id, &p.measured));
+        assert_eq!(pair[0].verdict, p.verdict);
+        assert_eq!(pair[1].id, p.id);
+        assert_eq!(pair[1].midpoints, 2, "{:?}", pair[1]);
+        assert!(pair[1].resolution.contains("two-level"), "{:?}", pair[1]);
+        // L/l_c = 12, beyond max_density, has no correction.
+        assert!(
+            pair[1].resolution.contains("1 points without a correction left out"),
+            "{}",
+            pair[1].resolution
+        );
+    }
+    // The correction networks' own steps are published beside the others'.
+    let nets = std::fs::read_to_string(out.join("out_of_sample_networks.csv")).unwrap();
+    let header: Vec<&str> = nets.lines().next().unwrap().split(',').collect();
+    let m = header.iter().position(|h| *h == "midpoints").unwrap();
+    let seed = header.iter().position(|h| *h == "seed").unwrap();
+    let fine: Vec<&str> = nets
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(m) == Some("2"))
+        .map(|l| l.split(',').nth(seed).unwrap())
+        .collect();
+    assert!(!fine.is_empty());
+    assert!(fine.iter().all(|s| *s == "12" || *s == "13"), "the last 2 seeds: {fine:?}");
+}

@@ -309,3 +309,83 @@ fn the_two_level_correction_runs_the_last_seeds_of_each_judged_point_at_the_fine
         .iter()
         .all(|t| t.0 == 1 || t.1 == vec![1, 2, 3]));
 }
+
+/// The claims table of profile text `text` run into `dir` (cache shared across calls):
+/// claims.csv's rows.
+fn claims_rows(text: &str, dir: &Path, out: &str) -> Vec<csv::StringRecord> {
+    let file = PipelineFile::parse(text, Path::new("test.toml")).unwrap();
+    let profile = file.profiles["tiny"].clone();
+    let plan = Plan::new("tiny", &profile, &["claims".to_string()]).unwrap();
+    let store = Store::new(&dir.join("cache"));
+    let outcome = execute(&plan, &store, 2, &|_| {});
+    assert_eq!(outcome.failed(), 0, "{:?}", outcome.fates);
+    let out = dir.join(out);
+    publish("tiny", &profile, &plan, &outcome, &store, &out).unwrap();
+    let mut r = csv::Reader::from_path(out.join("claims.csv")).unwrap();
+    let mut rows = vec![r.headers().unwrap().clone()];
+    rows.extend(r.records().map(|x| x.unwrap()));
+    rows
+}
+
+#[test]
+fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_keep_the_model_rows(
+) {
+    let three = TINY.replace("seeds = [1, 2]", "seeds = [1, 2, 3]");
+    let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3, 1e-5]\n";
+    let dir = std::env::temp_dir().join(format!("mikado-two-level-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let converged = claims_rows(
+        &format!("{three}{verify}converged_midpoints = 2\n"),
+        &dir,
+        "converged",
+    );
+    let all = claims_rows(
+        &format!("{three}{verify}correction = {{ midpoints = 2, networks = 3, max_density = 8.0 }}\n"),
+        &dir,
+        "all",
+    );
+    let some = claims_rows(
+        &format!("{three}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 8.0 }}\n"),
+        &dir,
+        "some",
+    );
+    let model = claims_rows(&format!("{three}{verify}"), &dir, "model");
+    let h = &converged[0];
+    let at = |name: &str| h.iter().position(|c| c == name).unwrap();
+    assert_eq!(converged.len(), all.len());
+    assert_eq!(some.len(), all.len());
+    let (mut same, mut judged) = (0, 0);
+    for (c, a) in converged.iter().zip(&all).skip(1) {
+        assert_eq!(c[at("id")], a[at("id")]);
+        assert_eq!(c[at("reading")], a[at("reading")]);
+        if c[at("midpoints")] == *"1" || a[at("id")] == *"7" {
+            continue;
+        }
+        // Every network corrected: the estimate is the finer ensemble's own mean and error
+        // (to round-off), so each converged row measures and judges as converged_midpoints.
+        judged += 1;
+        assert_eq!(c[at("verdict")], a[at("verdict")], "{c:?}\n{a:?}");
+        same += usize::from(c[at("measured")] == a[at("measured")]);
+        assert!(a[at("resolution")].contains("two-level"), "{a:?}\n{}", dir.display());
+    }
+    assert!(judged >= 10, "{judged}");
+    assert_eq!(same, judged, "measured alike");
+    // On 2 of 3 networks: the rows of the paper's model are the table without correction's,
+    // each followed by its two-level row; claim 7's is its m = 1 row.
+    let model_rows: Vec<_> = some.iter().skip(1).step_by(2).collect();
+    assert_eq!(model_rows.len(), model.len() - 1);
+    for (r, m) in model_rows.iter().zip(model.iter().skip(1)) {
+        for col in ["id", "reading", "measured", "verdict"] {
+            assert_eq!(r[at(col)], m[at(col)], "{col}");
+        }
+    }
+    for pair in some[1..].chunks(2) {
+        if pair[0][at("id")] == *"7" {
+            assert_eq!(pair[1][at("measured")], pair[0][at("measured")]);
+            assert_eq!(pair[1][at("midpoints")], *"1");
+        } else {
+            assert_eq!(pair[1][at("midpoints")], *"2");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -153,10 +153,13 @@ pub(crate) fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) 
     // The verdict of record: the registered readings on the paper's model (the first
     // resolution); revised readings and a converged resolution are reported beside.
     let model = claims.first().map_or(1, |c| c.midpoints);
-    let registered: Vec<&mikado::verify::Claim> = claims
+    let mut registered: Vec<&mikado::verify::Claim> = claims
         .iter()
         .filter(|c| c.reading == "registered" && c.midpoints == model)
         .collect();
+    // Claim 7's converged row under the two-level reading is its model row again (large
+    // strain): each claim once, its first row.
+    registered.dedup_by_key(|c| c.id);
     let failed: Vec<String> = registered
         .iter()
         .filter(|c| c.verdict == Verdict::Fail)

@@ -288,6 +288,7 @@ impl Profile {
             save_states: self.shear.save_states.clone(),
             grid: (self.shear.gamma_min, self.shear.gamma_max),
             mu: self.shear.mu,
+            correction: self.verify.as_ref().and_then(|v| v.two_level()).cloned(),
         }
     }
 

@@ -236,7 +236,7 @@ fn corrections(p: &Profile, needs: &[Need]) -> Vec<Need> {
     needs
         .iter()
         .filter_map(|n| match &n.what {
-            What::Series(pt) => c.of(n, &Plan::seeds_of(p, pt)),
+            What::Series(pt) if n.source.is_some() => c.of(n, &Plan::seeds_of(p, pt)),
             _ => None,
         })
         .collect()
@@ -588,13 +588,18 @@ impl Plan {
         }
         let deps: Vec<usize> = inputs.iter().map(|i| i.task).collect();
         let (stage, params) = if s.judges() {
-            // The verify artifact's parameters name its inputs by scene, role and point;
-            // their keys enter the artifact key as inputs.
+            // The verify artifact's parameters name its inputs by scene, role and point
+            // (their keys enter the artifact key as inputs) and its section: the same
+            // series judged another way (every network at a finer resolution, or the
+            // two-level correction on all of them) is another artifact.
             #[derive(Serialize)]
             struct Canon<'a> {
+                section: &'a str,
                 inputs: Vec<(&'a str, &'a str, f64, f64)>,
             }
+            let section = s.section();
             let params = canonical(&Canon {
+                section: &section,
                 inputs: inputs
                     .iter()
                     .map(|i| (i.scene, i.need.role, i.need.density, i.need.kappa))

@@ -70,14 +70,13 @@ pub struct Correction {
 }
 
 impl Correction {
-    /// The correction of a judged need whose networks are `seeds`: the same point at the
+    /// The correction of a judged series whose networks are `seeds`: the same point at the
     /// finer resolution on the last `networks` of them; None where the point is not
     /// corrected (beyond `max_density` and beyond linear response).
     pub fn of(&self, need: &Need, seeds: &[u64]) -> Option<Need> {
         let What::Series(pt) = &need.what else {
             return None;
         };
-        need.source?;
         let small = pt.window == Window::Small;
         if !small && pt.density > self.max_density * (1.0 + 1e-12) {
             return None;
@@ -274,12 +273,19 @@ impl Scene for Claims {
                 meta: &l.meta,
                 rows: &l.rows,
                 networks: &l.networks,
+                levels: None,
             })
             .collect();
         // The inputs at the profile's resolution come first (the judged series of the other
-        // scenes lead); with `converged_midpoints`, the same series at that resolution follow.
+        // scenes lead); with `converged_midpoints`, the same series at that resolution follow,
+        // or with a two-level `correction`, the corrections on the last seeds.
         let model = self.1;
-        let converged = self.0.as_ref().and_then(|v| v.converged_midpoints);
+        let correction = self.0.as_ref().and_then(|v| v.two_level());
+        let converged = self
+            .0
+            .as_ref()
+            .and_then(|v| v.converged_midpoints)
+            .or(correction.map(|c| c.midpoints));
         if let Some(s) = series
             .iter()
             .find(|s| s.meta.midpoints != model && Some(s.meta.midpoints) != converged)
@@ -293,7 +299,29 @@ impl Scene for Claims {
             .iter()
             .cloned()
             .partition(|s| s.meta.midpoints == model);
-        let claims = if finer.is_empty() {
+        let corrected = match correction {
+            Some(_) => two_level_series(&at_model, &finer)?,
+            None => Vec::new(),
+        };
+        let claims = if let Some(c) = correction {
+            // The converged set: each corrected point, and the finite-size scale's pairs of
+            // the profile's model (a spread, not a mean the claims take); the points beyond
+            // the correction's densities are left out.
+            let mut set: Vec<verify::Series> = corrected
+                .iter()
+                .map(|(source, key, k)| k.series(*source, key))
+                .collect();
+            set.extend(at_model.iter().filter(|s| scale_source(s.source)).cloned());
+            verify::at_two_levels(
+                verify::evaluate(&at_model, super::figure_of),
+                verify::evaluate(&set, super::figure_of),
+                c.networks,
+                &format!(
+                    "points beyond L/l_c = {} past linear response left out",
+                    c.max_density
+                ),
+            )
+        } else if finer.is_empty() {
             verify::evaluate(&at_model, super::figure_of)
         } else {
             verify::at_two_resolutions(
@@ -326,6 +354,45 @@ impl Scene for Claims {
             ),
         })
     }
+}
+
+/// The sources of the finite-size scale's small-strain pairs.
+fn scale_source(s: Source) -> bool {
+    matches!(
+        s,
+        Source::SpreadPlus | Source::SpreadMinus | Source::ScalePlus | Source::ScaleMinus
+    )
+}
+
+/// Each correction series (`finer`) with the point it corrects (the same source and point at
+/// the profile's resolution, on seeds that include its own), as the two-level estimate.
+pub(crate) fn two_level_series<'a>(
+    at_model: &[verify::Series<'a>],
+    finer: &[verify::Series<'a>],
+) -> Result<Vec<(Source, &'a str, verify::two_level::Corrected)>, SceneError> {
+    let mut out = Vec::new();
+    for f in finer {
+        let (fm, found) = (f.meta, at_model.iter().find(|s| {
+            let m = s.meta;
+            s.source == f.source
+                && m.length == f.meta.length
+                && m.target_density == f.meta.target_density
+                && m.kappa == f.meta.kappa
+                && m.pair == f.meta.pair
+                && s.rows.len() == f.rows.len()
+                && f.meta.seeds.iter().all(|x| m.seeds.contains(x))
+        }));
+        let Some(c) = found else {
+            return Err(err(format!(
+                "the correction at {} midpoints of L/l_c = {}, kappa = {:e} (seeds {:?}) has no point at the profile's resolution to correct",
+                fm.midpoints, fm.target_density, fm.kappa, fm.seeds
+            )));
+        };
+        let k = verify::two_level::correct((c.meta, c.rows, c.networks), (f.meta, f.networks))
+            .map_err(err)?;
+        out.push((c.source, c.key, k));
+    }
+    Ok(out)
 }
 
 /// Every network's own steps, each run once (`collapse::networks::tidy_csv`).

@@ -150,6 +150,7 @@ impl Scene for Fig10 {
             meta: &loaded[i].meta,
             rows: &loaded[i].rows,
             networks: &loaded[i].networks,
+            levels: None,
         };
         let mut moves = Vec::new();
         for (k, (a, _)) in pairs.iter().enumerate() {

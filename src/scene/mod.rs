@@ -200,6 +200,9 @@ pub struct Context {
     pub grid: (f64, f64),
     /// The stretching stiffness, against which every kappa must be one a run can minimize.
     pub mu: f64,
+    /// The claims' two-level correction (`verify.correction`), which the scenes that judge
+    /// readings of their own (the out-of-sample sets) apply to their points too.
+    pub correction: Option<claims::Correction>,
 }
 
 /// One built input of a scene, in the order of its needs.

@@ -5,6 +5,7 @@
 //! the point values, as a single network shows them.
 
 use super::*;
+use crate::collapse::networks::NetworkRows;
 
 /// An ensemble estimate of one number.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -124,8 +125,143 @@ pub(crate) fn below(a: Estimate, b: Estimate, z: f64) -> Outcome {
     }
 }
 
-/// One value per network, by seed.
-pub(crate) type PerNetwork = Vec<(u64, f64)>;
+/// One value per network, by seed, as the judges read it; where its series is a two-level
+/// estimate (`Series::levels`), also the same quantity at both levels, network by network,
+/// so that its mean and standard error are the two-level ones of that quantity
+/// ([`estimate_of`], [`below_paired`]) and each value is the network's fine value or its
+/// coarse value plus the mean correction (`two_level::TwoLevel::imputed`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct PerNetwork {
+    values: Vec<(u64, f64)>,
+    levels: Option<Vec<(u64, two_level::Paired)>>,
+}
+
+impl std::ops::Deref for PerNetwork {
+    type Target = Vec<(u64, f64)>;
+    fn deref(&self) -> &Self::Target {
+        &self.values
+    }
+}
+
+impl FromIterator<(u64, f64)> for PerNetwork {
+    fn from_iter<I: IntoIterator<Item = (u64, f64)>>(it: I) -> Self {
+        PerNetwork {
+            values: it.into_iter().collect(),
+            levels: None,
+        }
+    }
+}
+
+impl From<Vec<(u64, f64)>> for PerNetwork {
+    fn from(values: Vec<(u64, f64)>) -> Self {
+        PerNetwork {
+            values,
+            levels: None,
+        }
+    }
+}
+
+impl PerNetwork {
+    /// A per-network quantity of a series' networks; on a two-level series computed at both
+    /// levels and imputed (none where no correction network has it).
+    pub(crate) fn over(s: &Series, f: &dyn Fn(&NetworkRows) -> Option<f64>) -> PerNetwork {
+        match s.levels {
+            None => s
+                .networks
+                .iter()
+                .filter_map(|n| Some((n.seed, f(n)?)))
+                .collect(),
+            Some(l) => PerNetwork::from_levels(l.paired(f)),
+        }
+    }
+
+    fn from_levels(levels: Vec<(u64, two_level::Paired)>) -> PerNetwork {
+        let pairs: Vec<two_level::Paired> = levels.iter().map(|p| p.1).collect();
+        match two_level::estimate(&pairs) {
+            None => PerNetwork::default(),
+            Some(t) => PerNetwork {
+                values: levels.iter().map(|p| p.0).zip(t.imputed).collect(),
+                levels: Some(levels),
+            },
+        }
+    }
+
+    /// Each network's own value: on a two-level quantity its fine value where it has one,
+    /// else its coarse value (not the imputed one); else the values as read.
+    pub(crate) fn own(&self) -> Vec<(u64, f64)> {
+        match &self.levels {
+            Some(l) => l.iter().map(|(seed, p)| (*seed, p.fine.unwrap_or(p.coarse))).collect(),
+            None => self.values.clone(),
+        }
+    }
+
+    /// The same, in the order of the seeds.
+    pub(crate) fn sorted_by_seed(mut self) -> PerNetwork {
+        self.values.sort_by_key(|p| p.0);
+        if let Some(l) = &mut self.levels {
+            l.sort_by_key(|p| p.0);
+        }
+        self
+    }
+
+    /// The two-level estimate of its mean (None on a series of its own networks).
+    pub(crate) fn two_level(&self) -> Option<two_level::TwoLevel> {
+        let l = self.levels.as_ref()?;
+        two_level::estimate(&l.iter().map(|p| p.1).collect::<Vec<_>>())
+    }
+
+    /// `f` of several per-network quantities, network by network, over the networks any of
+    /// them has (in the order of their first appearance): of the values as read, or, where
+    /// every part is two-level, at each level and then imputed.
+    pub(crate) fn combine(parts: &[&PerNetwork], f: &dyn Fn(&[Option<f64>]) -> Option<f64>) -> PerNetwork {
+        let mut seeds: Vec<u64> = Vec::new();
+        for p in parts {
+            for &(seed, _) in p.iter() {
+                if !seeds.contains(&seed) {
+                    seeds.push(seed);
+                }
+            }
+        }
+        let levels: Option<Vec<&Vec<(u64, two_level::Paired)>>> =
+            parts.iter().map(|p| p.levels.as_ref()).collect();
+        match levels {
+            Some(levels) if !parts.is_empty() => {
+                let at = |seed: u64, fine: bool| -> Vec<Option<f64>> {
+                    levels
+                        .iter()
+                        .map(|l| {
+                            let p = l.iter().find(|p| p.0 == seed)?.1;
+                            if fine {
+                                p.fine
+                            } else {
+                                Some(p.coarse)
+                            }
+                        })
+                        .collect()
+                };
+                let combined = seeds
+                    .iter()
+                    .filter_map(|&seed| {
+                        let coarse = f(&at(seed, false))?;
+                        let fine = f(&at(seed, true));
+                        Some((seed, two_level::Paired { coarse, fine }))
+                    })
+                    .collect();
+                PerNetwork::from_levels(combined)
+            }
+            _ => seeds
+                .iter()
+                .filter_map(|&seed| {
+                    let v: Vec<Option<f64>> = parts
+                        .iter()
+                        .map(|p| p.iter().find(|q| q.0 == seed).map(|q| q.1))
+                        .collect();
+                    Some((seed, f(&v)?))
+                })
+                .collect(),
+        }
+    }
+}
 
 /// The law "beyond `z` standard errors" is read by, for a mean of `n` per-network values.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -159,6 +295,21 @@ pub(crate) fn below_paired(
     z: f64,
     law: Law,
 ) -> Outcome {
+    // On a two-level series: the two-level mean and error of the per-network differences,
+    // with the correction's degrees of freedom.
+    if let Some(t) = differences(a, b).two_level().filter(|t| t.n1 >= 2 && t.se.is_finite()) {
+        let c = law.critical(z, t.n1);
+        return if t.mean > c * t.se {
+            Outcome::Holds
+        } else if t.mean < -c * t.se {
+            Outcome::Opposite
+        } else {
+            Outcome::Unresolved {
+                needed: needed_for(t.se * t.se * t.n1 as f64, t.mean, z),
+                rel: relative(t.mean, means.0.mean, means.1.mean),
+            }
+        };
+    }
     let diffs: Vec<(f64, f64, f64)> = a
         .iter()
         .filter_map(|&(seed, x)| b.iter().find(|p| p.0 == seed).map(|p| (p.1 - x, x, p.1)))
@@ -189,10 +340,7 @@ pub(crate) fn below_paired(
 
 /// Observable `c` of each network of a series at row `i` (the networks that have it there).
 pub(crate) fn per_network(s: &Series, i: usize, c: usize) -> PerNetwork {
-    s.networks
-        .iter()
-        .filter_map(|n| Some((n.seed, n.rows.get(i)?.values[c]?)))
-        .collect()
+    PerNetwork::over(s, &|n| n.rows.get(i)?.values[c])
 }
 
 /// The outcomes of the relations a claim part consists of.
@@ -315,30 +463,38 @@ pub(crate) fn network_crossings(
     level: f64,
     upward: bool,
 ) -> (PerNetwork, usize) {
-    let mut never = 0;
-    let per = s
+    let onset = |n: &NetworkRows| -> Option<(f64, bool)> {
+        let pts: Vec<(f64, f64)> = n
+            .rows
+            .iter()
+            .filter_map(|r| Some((r.gamma, value(n, r)?)))
+            .collect();
+        match first_crossing(&pts, level, upward) {
+            Some(g) => Some((g.ln(), true)),
+            None => Some((pts.last()?.0.ln(), false)),
+        }
+    };
+    let per = PerNetwork::over(s, &|n| onset(n).map(|o| o.0));
+    // The networks as the judges read them (on a two-level series, the imputed ones).
+    let never = s
         .networks
         .iter()
-        .filter_map(|n| {
-            let pts: Vec<(f64, f64)> = n
-                .rows
-                .iter()
-                .filter_map(|r| Some((r.gamma, value(n, r)?)))
-                .collect();
-            match first_crossing(&pts, level, upward) {
-                Some(g) => Some((n.seed, g.ln())),
-                None => {
-                    never += 1;
-                    Some((n.seed, pts.last()?.0.ln()))
-                }
-            }
-        })
-        .collect();
+        .filter(|n| onset(n).is_some_and(|o| !o.1))
+        .count();
     (per, never)
 }
 
 /// The mean of per-network values with its standard error (None below two networks).
 pub(crate) fn estimate_of(v: &PerNetwork) -> Option<Estimate> {
+    // A two-level quantity: its two-level mean and error, over the correction's networks
+    // (whose n - 1 are the degrees of freedom of the small-sample tests).
+    if let Some(t) = v.two_level() {
+        return Some(Estimate {
+            mean: t.mean,
+            se: t.se.is_finite().then_some(t.se),
+            n: t.n1,
+        });
+    }
     let n = v.len();
     if n == 0 {
         return None;
@@ -380,9 +536,7 @@ pub(crate) fn welch(a: &Estimate, b: &Estimate, z: f64) -> Option<Welch> {
 
 /// The per-network differences b_i - a_i over the seeds both have.
 pub(crate) fn differences(a: &PerNetwork, b: &PerNetwork) -> PerNetwork {
-    a.iter()
-        .filter_map(|&(seed, x)| b.iter().find(|p| p.0 == seed).map(|p| (seed, p.1 - x)))
-        .collect()
+    PerNetwork::combine(&[a, b], &|v| Some(v[1]? - v[0]?))
 }
 
 /// The strain where a curve first reaches `level` from below (as `first_crossing`), in
@@ -488,13 +642,64 @@ mod tests {
         assert_eq!(below(one(0.1), one(0.0), RESOLVE_SE), Outcome::Opposite);
     }
 
+    /// A two-level quantity on 4 networks, its fine value on the last two.
+    fn levels(coarse: [f64; 4], fine: [f64; 2]) -> PerNetwork {
+        PerNetwork::from_levels(
+            (0..4)
+                .map(|i| {
+                    let paired = two_level::Paired {
+                        coarse: coarse[i],
+                        fine: (i >= 2).then(|| fine[i - 2]),
+                    };
+                    (i as u64 + 1, paired)
+                })
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn a_two_level_difference_takes_the_two_level_error_with_the_corrections_networks() {
+        // The coarse differences are 0.1 on every network; the fine ones 0.4 and 0.0 on the
+        // corrected networks: correction 0.1, estimate 0.2, and z = 0.05 + (0.3, -0.1), so
+        // the error is sqrt(0.08 / 2) = 0.2.
+        let a = levels([1.0, 5.0, 9.0, 13.0], [9.0, 13.0]);
+        let b = levels([1.1, 5.1, 9.1, 13.1], [9.4, 13.0]);
+        let d = differences(&a, &b);
+        let e = estimate_of(&d).unwrap();
+        assert!((e.mean - 0.2).abs() < 1e-12, "{e:?}");
+        assert!((e.se.unwrap() - 0.2).abs() < 1e-12, "{e:?}");
+        assert_eq!(e.n, 2, "the correction's networks");
+        // The values as read: fine on the corrected networks, coarse + 0.1 elsewhere.
+        let v: Vec<f64> = d.iter().map(|p| p.1).collect();
+        for (x, y) in v.iter().zip([0.2, 0.2, 0.4, 0.0]) {
+            assert!((x - y).abs() < 1e-12, "{v:?}");
+        }
+        let m = |p: &PerNetwork| estimate_of(p).unwrap();
+        // 0.2 is within 2 two-level errors: not resolved. The same values read as four
+        // networks of their own (error 0.08) would hold.
+        assert!(matches!(
+            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
+            Outcome::Unresolved { .. }
+        ));
+        let plain_a: PerNetwork = a.iter().copied().collect();
+        let plain_b: PerNetwork = b.iter().copied().collect();
+        assert_eq!(
+            below_paired(&plain_a, &plain_b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
+            Outcome::Holds
+        );
+        // A per-network map keeps both levels: -d has the opposite mean, the same error.
+        let neg = PerNetwork::combine(&[&d], &|v| Some(-v[0]?));
+        let n = estimate_of(&neg).unwrap();
+        assert!((n.mean + 0.2).abs() < 1e-12 && (n.se.unwrap() - 0.2).abs() < 1e-12);
+    }
+
     #[test]
     fn shared_networks_are_compared_by_their_differences() {
         // Two points on the same three networks: a large spread between networks (1, 5, 9)
         // that both share, and a per-network difference of 0.1 +/- 0.01. Unpaired, the
         // difference is far inside the spread; paired, it holds.
-        let a: PerNetwork = vec![(1, 1.0), (2, 5.0), (3, 9.0)];
-        let b: PerNetwork = vec![(1, 1.09), (2, 5.1), (3, 9.11)];
+        let a: PerNetwork = vec![(1, 1.0), (2, 5.0), (3, 9.0)].into();
+        let b: PerNetwork = vec![(1, 1.09), (2, 5.1), (3, 9.11)].into();
         let m = |v: &PerNetwork| {
             let n = v.len() as f64;
             let mean = v.iter().map(|p| p.1).sum::<f64>() / n;
@@ -514,7 +719,7 @@ mod tests {
             Outcome::Opposite
         );
         // Networks are matched by seed, not by position: b's seeds reversed is another pairing.
-        let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)];
+        let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)].into();
         assert!(matches!(
             below_paired(
                 &a,
@@ -526,7 +731,7 @@ mod tests {
             Outcome::Unresolved { .. }
         ));
         // No network in common: the points are independent.
-        let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)];
+        let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)].into();
         assert_eq!(
             below_paired(&a, &other, (m(&a), m(&other)), RESOLVE_SE, Law::Normal),
             below(m(&a), m(&other), RESOLVE_SE)

@@ -106,6 +106,10 @@ pub struct Series<'a> {
     /// Each network's observables (empty where the point's networks are not at hand: its
     /// comparisons are then those of independent points).
     pub networks: &'a [crate::collapse::networks::NetworkRows],
+    /// Where the series is a two-level estimate at a finer resolution (`two_level::correct`):
+    /// both levels, so that a per-network judge takes the two-level mean and error of its
+    /// own per-network quantity. None: the series is its networks' own.
+    pub levels: Option<&'a two_level::Levels>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -356,6 +360,57 @@ pub fn at_two_resolutions(model: Vec<Claim>, converged: Vec<Claim>) -> Vec<Claim
         b.sources = NETWORKS_CSV.into();
         out.push(a);
         out.push(b);
+    }
+    out
+}
+
+/// The claim that reads large strain alone (claim 7: -sigma_N/sigma_S at the largest
+/// strain), where m = 1 is within 0.3 % to 2.1 % of the continuum (Fig. 9): the two-level
+/// reading takes its m = 1 verdict as its converged one (docs/claims.md, registered
+/// 2026-12-23).
+pub const LARGE_STRAIN_CLAIM: u32 = 7;
+
+/// The claims judged on the paper's model (`model`) and by the two-level estimate at a finer
+/// resolution (`two_level`, the same rows in the same order, judged on the corrected points;
+/// `networks` correction networks per point; `left_out` says which points have none, empty
+/// if every point has one): as [`at_two_resolutions`], each converged row saying which
+/// estimator it is, and claim 7's converged row its m = 1 row.
+pub fn at_two_levels(
+    model: Vec<Claim>,
+    mut two_level: Vec<Claim>,
+    networks: usize,
+    left_out: &str,
+) -> Vec<Claim> {
+    let fine = two_level.first().map_or(1, |c| c.midpoints);
+    for (m, c) in model.iter().zip(two_level.iter_mut()) {
+        if m.id == LARGE_STRAIN_CLAIM {
+            *c = m.clone();
+        }
+    }
+    let mut out = at_two_resolutions(model, two_level);
+    for pair in out.chunks_mut(2) {
+        let [a, b] = pair else { continue };
+        if a.id == LARGE_STRAIN_CLAIM {
+            a.resolution = format!(
+                "m = {0}, the paper's model, and its converged resolution: it reads large strain, where m = {0} is converged (Fig. 9)",
+                a.midpoints
+            );
+            b.resolution = format!(
+                "m = {}: its converged verdict is the one at m = {} (large strain; not corrected)",
+                a.midpoints, a.midpoints
+            );
+            b.sources = a.sources.clone();
+            continue;
+        }
+        let left_out = if left_out.is_empty() {
+            String::new()
+        } else {
+            format!("; {left_out}")
+        };
+        b.resolution = format!(
+            "{}; two-level estimate at m = {fine}: every network at m = {}, plus the mean correction (m = {fine} minus m = {}) on the last {networks} seeds of each point, its error over both{left_out}",
+            b.resolution, a.midpoints, a.midpoints
+        );
     }
     out
 }

@@ -87,6 +87,7 @@ pub(super) fn series<'a>(
         meta,
         rows,
         networks: &[],
+        levels: None,
     }
 }
 

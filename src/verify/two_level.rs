@@ -11,6 +11,9 @@
 //! the correction, c their covariance), estimated as the sum over two disjoint samples
 //! (`estimate`), which cannot go negative.
 
+use crate::collapse::networks::NetworkRows;
+use crate::collapse::{ObsRow, SeriesMeta, SeriesRow};
+
 /// One network of a series: its coarse value, and its fine value where it is a correction
 /// network.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -86,6 +89,145 @@ pub fn estimate(networks: &[Paired]) -> Option<TwoLevel> {
         n1,
         correction,
         imputed,
+    })
+}
+
+/// One point's networks at both resolutions: the coarse level on every network of the
+/// point (S0), the fine level on its correction networks (S1, by seed).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Levels {
+    pub coarse: Vec<NetworkRows>,
+    pub fine: Vec<NetworkRows>,
+}
+
+impl Levels {
+    /// A per-network quantity `f` at both levels, network by network in S0's order, with
+    /// its seed: its coarse value and, on S1, its fine value. Networks without a coarse value
+    /// are left out; a correction network without a fine value counts as coarse alone.
+    pub fn paired(&self, f: &dyn Fn(&NetworkRows) -> Option<f64>) -> Vec<(u64, Paired)> {
+        self.coarse
+            .iter()
+            .filter_map(|n| {
+                let fine = self.fine.iter().find(|m| m.seed == n.seed).and_then(f);
+                Some((n.seed, Paired { coarse: f(n)?, fine }))
+            })
+            .collect()
+    }
+}
+
+/// A point judged at the fine resolution by the two-level estimate, owned: the rows and the
+/// small-strain modulus of the estimate (mean; standard deviation the standard error times
+/// sqrt(n1), and count n1, so that the standard error a judge takes, std/sqrt(count), is
+/// the two-level one with the degrees of freedom of the correction), the networks as the
+/// judges read them (`TwoLevel::imputed`, strain by strain and observable by observable),
+/// and both levels for the per-network judges.
+#[derive(Clone, Debug)]
+pub struct Corrected {
+    pub meta: SeriesMeta,
+    pub rows: Vec<SeriesRow>,
+    pub networks: Vec<NetworkRows>,
+    pub levels: Levels,
+}
+
+impl Corrected {
+    /// The corrected point as a series the claims judge, read as `source`.
+    pub fn series<'a>(&'a self, source: super::Source, key: &'a str) -> super::Series<'a> {
+        super::Series {
+            source,
+            key,
+            meta: &self.meta,
+            rows: &self.rows,
+            networks: &self.networks,
+            levels: Some(&self.levels),
+        }
+    }
+}
+
+/// The two-level estimate of a point at `fine`'s resolution from its `coarse` series over
+/// every network and `fine`, the same point on some of them. The two must be one point (its
+/// length, density, kappa and direction) on one grid, with the fine networks among the
+/// coarse ones.
+pub fn correct(
+    coarse: (&SeriesMeta, &[SeriesRow], &[NetworkRows]),
+    fine: (&SeriesMeta, &[NetworkRows]),
+) -> Result<Corrected, String> {
+    let ((cm, crows, cnets), (fm, fnets)) = (coarse, fine);
+    let same = cm.length == fm.length
+        && cm.target_density == fm.target_density
+        && cm.kappa == fm.kappa
+        && cm.pair == fm.pair
+        && cm.width == fm.width;
+    if !same {
+        return Err(format!(
+            "the correction at {} midpoints (L/l_c = {}, kappa = {:e}) is not of the point at {} midpoints (L/l_c = {}, kappa = {:e})",
+            fm.midpoints, fm.target_density, fm.kappa, cm.midpoints, cm.target_density, cm.kappa
+        ));
+    }
+    if let Some(s) = fm.seeds.iter().find(|s| !cm.seeds.contains(s)) {
+        return Err(format!(
+            "correction network {s} at {} midpoints is not among the point's seeds {:?}",
+            fm.midpoints, cm.seeds
+        ));
+    }
+    let levels = Levels {
+        coarse: cnets.to_vec(),
+        fine: fnets.to_vec(),
+    };
+    for n in &levels.fine {
+        let grid = |r: &[ObsRow]| r.iter().map(|r| r.gamma.to_bits()).collect::<Vec<_>>();
+        let Some(c) = levels.coarse.iter().find(|c| c.seed == n.seed) else {
+            return Err(format!("correction network {} has no coarse run", n.seed));
+        };
+        if grid(&n.rows) != grid(&c.rows) {
+            return Err(format!(
+                "correction network {}: its strains are not those of its coarse run",
+                n.seed
+            ));
+        }
+    }
+    let mut rows = crows.to_vec();
+    let mut networks = levels.coarse.clone();
+    for (i, row) in rows.iter_mut().enumerate() {
+        for c in 0..row.mean.len() {
+            let paired = levels.paired(&|n| n.rows.get(i)?.values[c]);
+            let pairs: Vec<Paired> = paired.iter().map(|p| p.1).collect();
+            let t = estimate(&pairs).filter(|t| t.se.is_finite());
+            row.mean[c] = t.as_ref().map(|t| t.mean);
+            row.std[c] = t.as_ref().map(|t| t.se * (t.n1 as f64).sqrt());
+            row.count[c] = t.as_ref().map_or(0, |t| t.n1);
+            // The networks as the judges read them: the fine value on a correction network,
+            // the coarse value plus the mean correction on any other; none without an estimate.
+            for n in &mut networks {
+                let Some(r) = n.rows.get_mut(i) else { continue };
+                r.values[c] = t.as_ref().and_then(|t| {
+                    let k = paired.iter().position(|p| p.0 == n.seed)?;
+                    Some(t.imputed[k])
+                });
+            }
+        }
+    }
+    let mut meta = cm.clone();
+    meta.midpoints = fm.midpoints;
+    let g = crate::collapse::Obs::G.index();
+    let g0 = estimate(
+        &levels
+            .paired(&|n| n.rows.first()?.values[g])
+            .into_iter()
+            .map(|p| p.1)
+            .collect::<Vec<_>>(),
+    )
+    .filter(|t| t.se.is_finite());
+    meta.g0_mean = g0.as_ref().map(|t| t.mean);
+    meta.g0_std = g0.as_ref().map(|t| t.se * (t.n1 as f64).sqrt());
+    meta.g0_count = g0.as_ref().map_or(0, |t| t.n1);
+    // The network-by-network bound G0 <= G_affine is checked at the coarse level; the
+    // estimate has no networks of its own.
+    meta.g0_over_affine_max = None;
+    Ok(Corrected {
+        meta,
+        rows,
+        networks,
+        levels,
     })
 }
 

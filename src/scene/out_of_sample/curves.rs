@@ -10,7 +10,7 @@ use super::super::check::{
 use super::super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
 };
-use super::set::{judged_table, seed_range, SetPoint, MIN_SEEDS};
+use super::set::{judged_table, seed_range, set_needs, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -104,11 +104,7 @@ impl Scene for OutOfSampleCurves {
         canonical(self)
     }
     fn needs(&self, ctx: &Context) -> Vec<Need> {
-        let length = self.length.unwrap_or(ctx.length);
-        self.points()
-            .iter()
-            .map(|p| p.need(KIND.name, length))
-            .collect()
+        set_needs(&self.points(), KIND.name, self.length.unwrap_or(ctx.length), ctx)
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
         let list = |v: &[f64]| {

@@ -8,7 +8,7 @@ use super::super::check::{declared, densities, kappa, length, refuse, unjudged_s
 use super::super::{
     canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
 };
-use super::set::{judged_table, seed_range, SetPoint, MIN_SEEDS};
+use super::set::{judged_table, seed_range, set_needs, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -147,11 +147,7 @@ impl Scene for OutOfSample {
         canonical(self)
     }
     fn needs(&self, ctx: &Context) -> Vec<Need> {
-        let length = self.length.unwrap_or(ctx.length);
-        self.points()
-            .iter()
-            .map(|p| p.need(KIND.name, length))
-            .collect()
+        set_needs(&self.points(), KIND.name, self.length.unwrap_or(ctx.length), ctx)
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
         let intro = |sources: &str| {

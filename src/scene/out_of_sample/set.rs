@@ -1,9 +1,9 @@
 //! What the out-of-sample sets share: a point of a set, the table writer and the seed range
 //! of the table's intro.
 
-use super::super::claims::networks_csv;
+use super::super::claims::{networks_csv, two_level_series};
 use super::super::{
-    load_series, Direction, Input, Need, Point, Rendered, SceneError, Seeds, What, Window,
+    load_series, Context, Direction, Input, Need, Point, Rendered, SceneError, Seeds, What, Window,
 };
 use crate::verify::{self, Source};
 
@@ -41,8 +41,49 @@ impl SetPoint {
     }
 }
 
+/// The set's needs: each point's series, in the order of `points`, then, where the profile
+/// judges its claims by the two-level correction (`verify.correction`), each corrected
+/// point's correction: the same point at the finer resolution on its last seeds.
+pub(crate) fn set_needs(
+    points: &[SetPoint],
+    role: &'static str,
+    length: f64,
+    ctx: &Context,
+) -> Vec<Need> {
+    let mut needs: Vec<Need> = points.iter().map(|p| p.need(role, length)).collect();
+    if let Some(c) = &ctx.correction {
+        let corrections: Vec<Need> = points
+            .iter()
+            .zip(&needs)
+            .filter_map(|(p, n)| c.of(n, &p.seeds))
+            .collect();
+        needs.extend(corrections);
+    }
+    needs
+}
+
+/// The loaded points of a set, each read as each of its sources.
+fn as_series<'a>(
+    v: &'a [(&'a Vec<Source>, &'a str, crate::scene::Loaded)],
+) -> Vec<verify::Series<'a>> {
+    v.iter()
+        .flat_map(|(sources, key, l)| {
+            sources.iter().map(move |&source| verify::Series {
+                source,
+                key,
+                meta: &l.meta,
+                rows: &l.rows,
+                networks: &l.networks,
+                levels: None,
+            })
+        })
+        .collect()
+}
+
 /// Judge `claims` on the set's series alone and write its table: `intro` is given the name
-/// of the per-network file.
+/// of the per-network file. Inputs beyond the points' own are their two-level corrections
+/// (`set_needs`): the claims are then judged on the corrected points too, each row followed
+/// by its converged one.
 pub(crate) fn judged_table(
     name: &'static str,
     claims: &[u32],
@@ -56,19 +97,44 @@ pub(crate) fn judged_table(
         let l = load_series(i.dir).map_err(|e| err(e.to_string()))?;
         loaded.push((&p.sources, i.key, l));
     }
-    let series: Vec<verify::Series> = loaded
-        .iter()
-        .flat_map(|(sources, key, l)| {
-            sources.iter().map(move |&source| verify::Series {
-                source,
-                key,
-                meta: &l.meta,
-                rows: &l.rows,
-                networks: &l.networks,
-            })
-        })
-        .collect();
-    let mut judged: Vec<verify::Claim> = verify::evaluate(&series, super::super::figure_of)
+    // The corrections, each read as the sources of the point it corrects.
+    let mut finer = Vec::new();
+    for i in &inputs[points.len().min(inputs.len())..] {
+        let l = load_series(i.dir).map_err(|e| err(e.to_string()))?;
+        let Some(p) = points.iter().find(|p| {
+            p.density == l.meta.target_density
+                && p.kappa == l.meta.kappa
+                && l.meta.seeds.iter().all(|s| p.seeds.contains(s))
+        }) else {
+            return Err(err(format!("{}: the correction of no point of the set", i.label)));
+        };
+        finer.push((&p.sources, i.key, l));
+    }
+    let series = as_series(&loaded);
+    let fine_series = as_series(&finer);
+    let model = verify::evaluate(&series, super::super::figure_of);
+    let all = if fine_series.is_empty() {
+        model
+    } else {
+        let corrected = two_level_series(&series, &fine_series)?;
+        let set: Vec<verify::Series> = corrected
+            .iter()
+            .map(|(source, key, k)| k.series(*source, key))
+            .collect();
+        let networks = finer.iter().map(|f| f.2.meta.seeds.len()).max().unwrap_or(0);
+        let left_out = loaded.len() - finer.len();
+        verify::at_two_levels(
+            model,
+            verify::evaluate(&set, super::super::figure_of),
+            networks,
+            &if left_out == 0 {
+                String::new()
+            } else {
+                format!("{left_out} points without a correction left out")
+            },
+        )
+    };
+    let mut judged: Vec<verify::Claim> = all
         .into_iter()
         .filter(|c| claims.contains(&c.id))
         .collect();
@@ -76,7 +142,7 @@ pub(crate) fn judged_table(
     for c in &mut judged {
         c.sources = sources.clone();
     }
-    let networks = networks_csv(loaded.iter().map(|(_, _, l)| l))?;
+    let networks = networks_csv(loaded.iter().chain(&finer).map(|(_, _, l)| l))?;
     let files = vec![
         (
             format!("{name}.md"),

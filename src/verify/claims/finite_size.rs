@@ -24,31 +24,18 @@ fn per_network_parts(d: &Data) -> Option<String> {
     let mut beyond = 0;
     let mirrors = d.mirrors();
     for (i, (_, p, m)) in mirrors.iter().enumerate() {
-        // Each network's parts at the strains both of its runs have, by strain.
-        let mut odd_at: Vec<(f64, Vec<f64>)> = Vec::new();
-        for np in p.networks {
-            let Some(nm) = m.networks.iter().find(|n| n.seed == np.seed) else {
+        // Each network's parts at each strain both of its runs have (on a two-level series,
+        // each part at both levels: its mean and error are the two-level ones).
+        for (j, (a, b)) in p.rows.iter().zip(m.rows).enumerate() {
+            if (a.gamma.abs() - b.gamma.abs()).abs() > 1e-12 * a.gamma.abs() {
                 continue;
-            };
-            for (a, b) in np.rows.iter().zip(&nm.rows) {
-                let (Some(x), Some(y)) = (a.values[c], b.values[c]) else {
-                    continue;
-                };
-                if (a.gamma.abs() - b.gamma.abs()).abs() > 1e-12 * a.gamma.abs() {
-                    continue;
-                }
-                total += 1;
-                negative += usize::from(0.5 * (x + y) < 0.0);
-                let g = a.gamma.abs();
-                match odd_at.iter_mut().find(|o| o.0 == g) {
-                    Some(o) => o.1.push(0.5 * (x - y)),
-                    None => odd_at.push((g, vec![0.5 * (x - y)])),
-                }
             }
-        }
-        for (g, odd) in &odd_at {
-            let per: PerNetwork = odd.iter().map(|&v| (0, v)).collect();
-            let Some(e) = estimate_of(&per) else { continue };
+            let parts = [&per_network(p, j, c), &per_network(m, j, c)];
+            let even = PerNetwork::combine(&parts, &|v| Some(0.5 * (v[0]? + v[1]?)));
+            let odd = PerNetwork::combine(&parts, &|v| Some(0.5 * (v[0]? - v[1]?)));
+            total += even.len();
+            negative += even.iter().filter(|e| e.1 < 0.0).count();
+            let Some(e) = estimate_of(&odd) else { continue };
             let (Some(se), Some(crit)) = (e.se, critical(d.t.resolve_se, e.n as f64 - 1.0)) else {
                 continue;
             };
@@ -59,7 +46,7 @@ fn per_network_parts(d: &Data) -> Option<String> {
             let t = (e.mean / se).abs();
             beyond += usize::from(t > crit);
             if worst.is_none_or(|w| t > w.0) {
-                worst = Some((t, crit, *g, i));
+                worst = Some((t, crit, a.gamma.abs(), i));
             }
         }
     }

@@ -255,12 +255,7 @@ pub(crate) fn kappa_orders(d: &Data, curves: &[&Series], law: Law) -> Vec<KappaO
             let each = |c: usize, f: fn(f64) -> f64| -> Vec<PerNetwork> {
                 curves
                     .iter()
-                    .map(|s| {
-                        per_network(s, i, c)
-                            .into_iter()
-                            .map(|(n, x)| (n, f(x)))
-                            .collect()
-                    })
+                    .map(|s| PerNetwork::combine(&[&per_network(s, i, c)], &|v| Some(f(v[0]?))))
                     .collect()
             };
             let shear = means(cs).map(|m| {

@@ -36,7 +36,7 @@ fn reading(id: u32, claim: &'static str, threshold: String, why: &'static str) -
 /// finite-size term dominates sigma_N at small strain).
 pub(crate) fn n_onsets(s: &Series, change: f64) -> PerNetwork {
     if !s.meta.pair {
-        return Vec::new();
+        return PerNetwork::default();
     }
     let c = Obs::SigmaN.index();
     let dev = |n: &crate::collapse::networks::NetworkRows, r: &crate::collapse::ObsRow| {
@@ -51,9 +51,11 @@ pub(crate) fn n_onsets(s: &Series, change: f64) -> PerNetwork {
 }
 
 /// How many of `per`'s networks have their value at the first (`first`) or the last strain
-/// of their own rows: an onset at or before the window's start, or never within it.
+/// of their own rows: an onset at or before the window's start, or never within it (on a
+/// two-level series, each network's own value at its finest resolution, not the imputed one).
 pub(crate) fn at_window_end(s: &Series, per: &PerNetwork, first: bool) -> usize {
-    per.iter()
+    per.own()
+        .iter()
         .filter(|p| {
             let rows = s.networks.iter().find(|n| n.seed == p.0).map(|n| &n.rows);
             let end = rows.and_then(|r| if first { r.first() } else { r.last() });
@@ -104,9 +106,11 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
         let (b, kk, n) = (b_onsets(s, ch), k_onsets(s, ch), n_onsets(s, ch));
         // Per network: B's onset against the earlier of K's and sigma_N's (the seeds with all
         // three), and which came first.
-        let mut sep: PerNetwork = Vec::new();
+        let sep = PerNetwork::combine(&[&b, &kk, &n], &|v| {
+            Some((v[0]? - v[1]?.min(v[2]?)) / std::f64::consts::LN_10)
+        });
         let (mut k_first, mut n_first) = (0, 0);
-        for &(seed, gb) in &b {
+        for &(seed, _) in sep.iter() {
             let gk = kk.iter().find(|p| p.0 == seed).map(|p| p.1);
             let gn = n.iter().find(|p| p.0 == seed).map(|p| p.1);
             let Some((gk, gn)) = gk.zip(gn) else { continue };
@@ -115,7 +119,6 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
             } else {
                 n_first += 1;
             }
-            sep.push((seed, (gb - gk.min(gn)) / std::f64::consts::LN_10));
         }
         let label = format!("kappa {}", k(s.meta.kappa));
         let Some(e) = estimate_of(&sep) else {

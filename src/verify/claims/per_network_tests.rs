@@ -98,6 +98,7 @@ fn claim10_on(slope: f64, sd: f64, n: usize, shift: f64) -> Claim {
             meta: m,
             rows: &rows,
             networks: n,
+            levels: None,
         })
         .collect();
     claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED, test_names))
@@ -158,6 +159,7 @@ fn claim10_needs_three_densities() {
             meta: m,
             rows: &rows,
             networks: &nets,
+            levels: None,
         })
         .collect();
     let c = claim10_density_trend(&Data::new(&all, Thresholds::REGISTERED, test_names));
@@ -196,6 +198,7 @@ fn claim8_on(sep: f64, sd: f64, n: usize, pair: bool) -> Claim {
         meta: &m,
         rows: &rows,
         networks: &nets,
+        levels: None,
     }];
     claim8_onset_law(&Data::new(&all, Thresholds::REGISTERED, test_names))
 }
@@ -248,6 +251,7 @@ fn claim10_readings(slope: f64, sd: f64, n: usize) -> [Claim; 3] {
             meta: &metas[i],
             rows: &rows[i],
             networks: &nets[i],
+            levels: None,
         })
         .collect();
     let d = Data::new(&all, Thresholds::REGISTERED, test_names);
@@ -317,6 +321,7 @@ fn claim8_early_readings(gb: f64, gk: f64, gr: f64) -> [Claim; 2] {
         meta: &m,
         rows: &rows,
         networks: &nets,
+        levels: None,
     }];
     let d = Data::new(&all, Thresholds::REGISTERED, test_names);
     [claim8(&d), claim8_revised(&d)]

@@ -158,15 +158,11 @@ pub(crate) fn claim8_revised(d: &Data) -> Claim {
         let (gr_net, _) = network_crossings(s, &|_, row| row.values[c], d.t.nns_level, true);
         let k_net = k_onsets(s, d.t.onset_change);
         // Each network's first onset: the earlier of its two, or the one it has.
-        let mut first_net: PerNetwork = k_net
-            .iter()
-            .map(|&(seed, x)| match gr_net.iter().find(|p| p.0 == seed) {
-                Some(p) => (seed, x.min(p.1)),
-                None => (seed, x),
-            })
-            .collect();
-        first_net.extend(gr_net.iter().filter(|p| !k_net.iter().any(|q| q.0 == p.0)));
-        first_net.sort_by_key(|p| p.0);
+        let first_net = PerNetwork::combine(&[&k_net, &gr_net], &|v| match (v[0], v[1]) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        })
+        .sorted_by_seed();
         let se = estimate_of(&differences(&first_net, &b_onsets(s, d.t.onset_change)))
             .and_then(|e| e.se)
             .map(|e| e / std::f64::consts::LN_10);

@@ -75,6 +75,7 @@ fn claim3_on(t: f64, tn: f64) -> [Claim; 3] {
             meta: &metas[j],
             rows: &rows[j],
             networks: &nets[j],
+            levels: None,
         })
         .collect();
     let d = Data::new(&all, Thresholds::REGISTERED, test_names);
