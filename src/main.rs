@@ -249,7 +249,7 @@ struct PipelineArgs {
     /// above 24 core-hours (the cost model; about 2 times the paper profile).
     #[arg(long)]
     yes: bool,
-    /// Only the summary. Without it, run and verify write a progress line per artifact
+    /// Only the summary: run writes one line at the end (and every failure). Without it, run and verify write a progress line per artifact
     /// built, and a line a minute naming what is still being built, to stderr (a terminal or
     /// a log file alike); status lists every artifact.
     #[arg(long, short)]

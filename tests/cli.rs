@@ -223,6 +223,17 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
         refused(&args, &["is not a run's file", "kept"]);
         assert_eq!(std::fs::read(&table).unwrap(), before);
+        // Without --force, refused as a run already there; neither refusal leaves a lock
+        // file in the user's folder (the battery's `.nodes.lock` in a network).
+        let v = with_out(&table);
+        let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+        refused(&args, &["expected a path without a run"]);
+        let stem = table.file_stem().unwrap().to_string_lossy().to_string();
+        assert!(
+            !table.with_file_name(format!(".{stem}.lock")).exists(),
+            "a lock left beside {}",
+            table.display()
+        );
     }
     // ... and does not follow a link where the saved states go.
     let theirs = dir.join("theirs");

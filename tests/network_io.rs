@@ -366,8 +366,31 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
         err.contains("network.toml") && err.contains("network.sha256") && err.contains("changed"),
         "{err}"
     );
-    // No hash at all: refused, saying what was expected.
+    // Sealed again by hand with `sha256sum network.toml > network.sha256`: accepted, in
+    // text and binary mode; another file's line, or no hash, refused saying what is expected.
     std::fs::write(d.join("network.toml"), &meta).unwrap();
+    let sum = mikado::hash::sha256_hex(meta.as_bytes());
+    for line in [
+        format!("{sum}  network.toml\n"),
+        format!("{sum} *network.toml\n"),
+        format!("{}\n", sum.to_uppercase()),
+    ] {
+        std::fs::write(d.join("network.sha256"), &line).unwrap();
+        assert_eq!(read_dir(&d).unwrap(), read_dir(&good).unwrap(), "{line}");
+    }
+    for line in [
+        format!("{sum}  nodes.csv\n"),
+        "not a hash\n".to_string(),
+        String::new(),
+    ] {
+        std::fs::write(d.join("network.sha256"), &line).unwrap();
+        let err = read_dir(&d).unwrap_err().to_string();
+        assert!(
+            err.contains("network.sha256") && err.contains("64 hex digits"),
+            "{line}: {err}"
+        );
+    }
+    // No hash at all: refused, saying what was expected.
     std::fs::remove_file(d.join("network.sha256")).unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(err.contains("no hash covers it"), "{err}");

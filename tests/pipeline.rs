@@ -1411,5 +1411,11 @@ fn progress_lines_reach_a_log_that_is_not_a_terminal_unless_quiet() {
     }
     let quiet = run(true);
     assert!(!quiet.contains("[shear 1/"), "{quiet}");
+    // --quiet is one line: the summary and where the figures are (the battery's 3 lines).
+    assert_eq!(quiet.lines().count(), 1, "{quiet}");
+    assert!(
+        quiet.contains("computed") && quiet.contains("figures in"),
+        "{quiet}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -377,6 +377,57 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("c.toml: cannot resume: steps_done = 5") && err.contains("edited"),
             "{err}"
         );
+        // The battery's: run.toml's ftol edited and the resume asked at the edited value. Tighter
+        // than the steps were computed at: refused (a looser one every row still meets).
+        let meta8 = meta.clone();
+        let ftol = format!("ftol = {:e}", params.ftol);
+        // Half the largest residual of a converged step: at least that step is beyond it.
+        let csv = read(&c);
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        let (res, conv) = (
+            header.iter().position(|h| *h == "residual").unwrap(),
+            header.iter().position(|h| *h == "converged").unwrap(),
+        );
+        let largest = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|r| r[conv] == "true")
+            .map(|r| r[res].parse::<f64>().unwrap())
+            .fold(0.0, f64::max);
+        assert!(largest > 0.0 && largest <= params.ftol);
+        let tight = format!("ftol = {:e}", largest / 2.0);
+        let toml_ftol = meta8
+            .lines()
+            .find(|l| l.starts_with("ftol = "))
+            .unwrap()
+            .to_string();
+        std::fs::write(dir.join("c.toml"), meta8.replace(&toml_ftol, &tight)).unwrap();
+        let mut tighter = params.clone();
+        tighter.ftol = largest / 2.0;
+        let err = run_to_files(&s, &tighter, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("c.toml: cannot resume: ftol") && err.contains("another tolerance"),
+            "{err} ({ftol})"
+        );
+        std::fs::write(dir.join("c.toml"), &meta8).unwrap();
+        // The battery's: run.csv's last rows cut off blamed a derived column ("k is ...,
+        // the run was edited"); refused as truncated, before the derived columns are read.
+        std::fs::write(dir.join("c.toml"), &meta).unwrap();
+        let text = read(&c);
+        let kept: Vec<&str> = text.lines().take(1 + 6).collect();
+        std::fs::write(&c, kept.join("\n") + "\n").unwrap();
+        let err = run_to_files(&s, &params, &[], true, &c, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("6 rows but")
+                && err.contains("8 steps are done")
+                && err.contains("truncated"),
+            "{err}"
+        );
         // The battery's: the saved states removed, then a resume, was accepted (and the run
         // ended without the state it was asked for); refused, naming the state.
         let d = dir.join("d.csv");

@@ -47,7 +47,10 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
     let store = Store::new(&args.cache);
     store.check_layout(&Stage::ALL.map(|s| s.name()))?;
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
-    say!(
+    let quiet = args.quiet();
+    // --quiet: one line at the end (and every failure).
+    if !quiet {
+        say!(
         "profile {}: {} artifacts for {}; {jobs} jobs; cache {}; estimated cold cost {:.1} core-hours of shear runs",
         args.profile,
         plan.tasks.len(),
@@ -59,7 +62,7 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
         args.cache.display(),
         work / 3600.0
     );
-    let quiet = args.quiet();
+    }
     let outcome = execute(&plan, &store, jobs, &|m: &str| {
         // Failures and corrupt copies are always told.
         if !quiet || m.contains("FAILED") || m.contains("corrupt") {
@@ -73,15 +76,19 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
     }
     let manifest = publish(&args.profile, &profile, &plan, &outcome, &store, &out)
         .map_err(anyhow::Error::msg)?;
-    if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
-        say!("nothing to recompute: every artifact was cached");
+    if quiet {
+        say!("{}; figures in {}", outcome.summary(), out.display());
+    } else {
+        if outcome.count(|f| matches!(f, Fate::Computed { .. })) == 0 && outcome.failed() == 0 {
+            say!("nothing to recompute: every artifact was cached");
+        }
+        say!("{}", outcome.summary());
+        say!(
+            "figures in {}, audit manifest {}",
+            out.display(),
+            manifest.display()
+        );
     }
-    say!("{}", outcome.summary());
-    say!(
-        "figures in {}, audit manifest {}",
-        out.display(),
-        manifest.display()
-    );
     anyhow::ensure!(
         outcome.failed() == 0,
         "{} artifacts failed or were skipped",
@@ -153,13 +160,10 @@ pub(crate) fn verify(mut args: PipelineArgs, jobs: Option<usize>, strict: bool) 
     // The verdict of record: the registered readings on the paper's model (the first
     // resolution); revised readings and a converged resolution are reported beside.
     let model = claims.first().map_or(1, |c| c.midpoints);
-    let mut registered: Vec<&mikado::verify::Claim> = claims
+    let registered: Vec<&mikado::verify::Claim> = claims
         .iter()
         .filter(|c| c.reading == "registered" && c.midpoints == model)
         .collect();
-    // Claim 7's converged row under the two-level reading is its model row again (large
-    // strain): each claim once, its first row.
-    registered.dedup_by_key(|c| c.id);
     let failed: Vec<String> = registered
         .iter()
         .filter(|c| c.verdict == Verdict::Fail)

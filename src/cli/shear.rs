@@ -27,25 +27,35 @@ pub(crate) fn run_out(
             d.display()
         );
     }
-    // One process per run, then a run already there is kept unless replaced on purpose (or
-    // resumed).
+    // A run already there is kept unless replaced on purpose (or resumed); --force replaces a
+    // run, nothing else (not a network's network.toml or nodes.csv, nor a table of the
+    // user's). Checked before the lock is taken, so that a refusal leaves no lock file in the
+    // user's folder, and again under it (one process per run).
+    let refusal = || -> Option<String> {
+        let existing = paths.existing();
+        if !(existing.is_empty() || resume || force) {
+            return Some(format!(
+                "--out {}: expected a path without a run, but {} {} there (--resume continues the run, --force replaces it)",
+                out.display(),
+                existing
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                if existing.len() == 1 { "is" } else { "are" }
+            ));
+        }
+        force
+            .then(|| paths.not_a_run())
+            .flatten()
+            .map(|why| format!("--force: {why}, and is kept"))
+    };
+    if let Some(why) = refusal() {
+        anyhow::bail!(why);
+    }
     let lock = paths.lock()?;
-    let existing = paths.existing();
-    anyhow::ensure!(
-        existing.is_empty() || resume || force,
-        "--out {}: expected a path without a run, but {} {} there (--resume continues the run, --force replaces it)",
-        out.display(),
-        existing
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", "),
-        if existing.len() == 1 { "is" } else { "are" }
-    );
-    // --force replaces a run, nothing else (not a network's network.toml or nodes.csv, nor a
-    // table of the user's).
-    if let Some(why) = force.then(|| paths.not_a_run()).flatten() {
-        anyhow::bail!("--force: {why}, and is kept");
+    if let Some(why) = refusal() {
+        anyhow::bail!(why);
     }
     Ok((paths, lock))
 }

@@ -169,12 +169,15 @@ pub fn write_dir(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<(), Ne
 /// every file of the directory is covered by a hash.
 pub const META_SHA256: &str = "network.sha256";
 
+/// The network's metadata, with the hashes of its CSVs.
+pub const META_FILE: &str = "network.toml";
+
 /// Every file [`write_dir`] writes into a network directory.
 pub const NETWORK_FILES: [&str; 5] = [
     "nodes.csv",
     "segments.csv",
     "bends.csv",
-    "network.toml",
+    META_FILE,
     META_SHA256,
 ];
 
@@ -205,6 +208,28 @@ fn write_files(dir: &Path, net: &Network, meta: &NetworkMeta) -> Result<String, 
     Ok(text)
 }
 
+/// The hash `network.sha256` holds: 64 hex digits alone (what `write_dir` writes) or as
+/// `sha256sum network.toml` prints them (`HASH  network.toml`, `HASH *network.toml`).
+fn sealed_hash(text: &str, path: &Path) -> Result<String, NetworkIoError> {
+    let words: Vec<&str> = text.split_whitespace().collect();
+    let hash = match words[..] {
+        [h] => Some(h),
+        [h, name] if name.trim_start_matches('*') == META_FILE => Some(h),
+        _ => None,
+    };
+    match hash {
+        Some(h) if h.len() == 64 && h.bytes().all(|b| b.is_ascii_hexdigit()) => {
+            Ok(h.to_ascii_lowercase())
+        }
+        _ => Err(NetworkIoError::Meta {
+            path: path.to_path_buf(),
+            msg: format!(
+                "expected the sha256 of {META_FILE}: 64 hex digits, alone or as `sha256sum {META_FILE}` prints them"
+            ),
+        }),
+    }
+}
+
 /// `network.toml` must be covered by a hash, as the CSVs are by it: `network.sha256` beside
 /// it (what `write_dir` writes), or, in a cache, the artifact's `manifest.toml`, whose
 /// `outputs` table holds the sha256 of every file of the artifact.
@@ -215,7 +240,7 @@ fn check_meta_hash(dir: &Path, meta_path: &Path, text: &str) -> Result<(), Netwo
     let manifest = dir.join("manifest.toml");
     let (expected, by) = if sealed.exists() {
         let t = std::fs::read_to_string(&sealed).map_err(io(sealed.clone()))?;
-        (t.trim().to_string(), sealed)
+        (sealed_hash(&t, &sealed)?, sealed)
     } else if manifest.exists() {
         // The one thing this module knows of the cache: an artifact's manifest.toml has an
         // `outputs` table of the sha256 of each file (pipeline::store::Manifest; its other

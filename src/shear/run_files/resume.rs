@@ -42,6 +42,39 @@ pub fn read_progress(
             param_differences(&meta.params, &expect.params)
         )));
     }
+    // A converged step met its tolerance (residual <= ftol, the minimizer's stopping test):
+    // a row beyond the recorded ftol was computed at a looser one, and a tolerance edited
+    // tighter into run.toml would claim an accuracy its steps do not have. (Edited looser,
+    // every row still meets it: the rows cannot tell.)
+    if let Some((i, r)) = rows
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.converged && r.residual > meta.params.ftol)
+    {
+        return Err(RunFileError::Mismatch {
+            path: paths.meta.clone(),
+            msg: format!(
+                "ftol = {:e}, but the converged step of {} line {} has residual {:e}: the run was computed at another tolerance (run.toml was edited after the run wrote it)",
+                meta.params.ftol,
+                paths.csv.display(),
+                i + 2,
+                r.residual
+            ),
+        });
+    }
+    // Fewer rows than run.toml's count: run.csv lost its last rows (checked before the
+    // derived columns, whose finite differences at the new last row would be blamed).
+    if rows.len() < meta.steps_done {
+        return Err(RunFileError::Format {
+            path: paths.csv.clone(),
+            msg: format!(
+                "{} rows but {} says {} steps are done: run.csv was truncated after the run wrote it",
+                rows.len(),
+                paths.meta.display(),
+                meta.steps_done
+            ),
+        });
+    }
     let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
     // The derived columns are what the steps give (the run writes them from the steps, in
     // full precision): a stress edited into run.csv is refused, not carried on.
@@ -77,17 +110,6 @@ pub fn read_progress(
     }
     // Rows beyond run.toml's count are a step whose record a kill interrupted (run.csv is
     // written first): dropped, and the step is computed again.
-    if rows.len() < meta.steps_done {
-        return Err(RunFileError::Format {
-            path: paths.csv.clone(),
-            msg: format!(
-                "{} rows but {} says {} steps are done",
-                rows.len(),
-                paths.meta.display(),
-                meta.steps_done
-            ),
-        });
-    }
     steps.truncate(meta.steps_done);
     // The state is the last relaxed one of the steps done: at the last converged step's
     // strain, or (halvings of a failed step relax part of its increment) between it and the
