@@ -238,8 +238,9 @@ fn with_the_two_level_correction_each_out_of_sample_row_is_followed_by_its_conve
         "{}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 11.0 }}\n",
         profile()
     );
-    let plain = read_claims(&run(&format!("{}{verify}", profile()), "plain").join("out_of_sample.csv"))
-        .unwrap();
+    let plain =
+        read_claims(&run(&format!("{}{verify}", profile()), "plain").join("out_of_sample.csv"))
+            .unwrap();
     let out = run(&corrected, "two-level");
     let two = read_claims(&out.join("out_of_sample.csv")).unwrap();
     assert_eq!(two.len(), 2 * plain.len());
@@ -252,7 +253,9 @@ fn with_the_two_level_correction_each_out_of_sample_row_is_followed_by_its_conve
         assert!(pair[1].resolution.contains("two-level"), "{:?}", pair[1]);
         // L/l_c = 12, beyond max_density, has no correction.
         assert!(
-            pair[1].resolution.contains("1 points without a correction left out"),
+            pair[1]
+                .resolution
+                .contains("1 points without a correction left out"),
             "{}",
             pair[1].resolution
         );
@@ -269,5 +272,30 @@ fn with_the_two_level_correction_each_out_of_sample_row_is_followed_by_its_conve
         .map(|l| l.split(',').nth(seed).unwrap())
         .collect();
     assert!(!fine.is_empty());
-    assert!(fine.iter().all(|s| *s == "12" || *s == "13"), "the last 2 seeds: {fine:?}");
+    assert!(
+        fine.iter().all(|s| *s == "12" || *s == "13"),
+        "the last 2 seeds: {fine:?}"
+    );
+}
+
+#[test]
+fn the_curve_set_with_the_two_level_correction_pairs_each_window_with_its_own() {
+    // Two points at one density and kappa with different windows (Fig. 3's whole curves and
+    // its buckling panel to gamma = 0.05 at L/l_c = 10, kappa = 1e-5): each correction
+    // corrects its own.
+    let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\n";
+    let text = format!(
+        "{}{CURVES}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 10.0 }}\n",
+        tiny_profile!()
+    );
+    let out = run(&text, "curves-two-level");
+    let two = read_claims(&out.join("out_of_sample_curves.csv")).unwrap();
+    assert_eq!(two.len(), 10, "five readings, each at m = 1 and m = 2");
+    for pair in two.chunks(2) {
+        assert_eq!(pair[0].id, pair[1].id);
+        assert_eq!((pair[0].midpoints, pair[1].midpoints), (1, 2));
+        assert_ne!(pair[1].verdict, Verdict::NotTested, "{:?}", pair[1]);
+        assert!(pair[1].resolution.contains("two-level"), "{:?}", pair[1]);
+        assert!(!pair[1].resolution.contains("left out"), "{:?}", pair[1]);
+    }
 }

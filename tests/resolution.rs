@@ -273,21 +273,40 @@ fn the_two_level_correction_runs_the_last_seeds_of_each_judged_point_at_the_fine
     // last two seeds; every judged point at m = 1 keeps its three.
     assert_eq!(fine.len(), 2 + 2, "{j:?}");
     assert!(fine.iter().all(|t| t.1 == vec![2, 3]), "{j:?}");
-    assert!(fine.iter().any(|t| t.2), "the -gamma runs are corrected too: {j:?}");
+    assert!(
+        fine.iter().any(|t| t.2),
+        "the -gamma runs are corrected too: {j:?}"
+    );
     assert!(j.iter().filter(|t| t.0 == 1).all(|t| t.1 == vec![1, 2, 3]));
     // Beyond max_density (and beyond linear response) nothing is corrected.
     let none = plan(&corrected("midpoints = 2, networks = 2, max_density = 5.0")).unwrap();
-    assert!(judged(&none).iter().all(|t| t.0 == 1), "{:?}", judged(&none));
+    assert!(
+        judged(&none).iter().all(|t| t.0 == 1),
+        "{:?}",
+        judged(&none)
+    );
     // Without the section the same plan less the finer runs.
     let base = plan(&format!("{three}{verify}")).unwrap();
     assert_eq!(judged(&base).len() + fine.len(), j.len());
     // Refused: one network (no spread), more than the profile's seeds, the profile's own
     // resolution, another resolution than converged_midpoints beside it.
     for (c, key) in [
-        ("midpoints = 2, networks = 1, max_density = 8.0", "verify.correction.networks"),
-        ("midpoints = 2, networks = 4, max_density = 8.0", "verify.correction.networks"),
-        ("midpoints = 1, networks = 2, max_density = 8.0", "verify.correction.midpoints"),
-        ("midpoints = 2, networks = 2, max_density = 0.5", "verify.correction.max_density"),
+        (
+            "midpoints = 2, networks = 1, max_density = 8.0",
+            "verify.correction.networks",
+        ),
+        (
+            "midpoints = 2, networks = 4, max_density = 8.0",
+            "verify.correction.networks",
+        ),
+        (
+            "midpoints = 1, networks = 2, max_density = 8.0",
+            "verify.correction.midpoints",
+        ),
+        (
+            "midpoints = 2, networks = 2, max_density = 0.5",
+            "verify.correction.max_density",
+        ),
     ] {
         let e = plan(&corrected(c)).unwrap_err();
         assert!(e.contains(key), "{c}: {e}");
@@ -328,9 +347,32 @@ fn claims_rows(text: &str, dir: &Path, out: &str) -> Vec<csv::StringRecord> {
 }
 
 #[test]
-fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_keep_the_model_rows(
-) {
-    let three = TINY.replace("seeds = [1, 2]", "seeds = [1, 2, 3]");
+fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_keep_the_model_rows()
+{
+    // Every claim's data: Figs. 2, 3, 5 and 7 besides the mirrored runs.
+    let three = format!(
+        "{}{}",
+        TINY.replace("seeds = [1, 2]", "seeds = [1, 2, 3]"),
+        r#"
+[profiles.tiny.figures.fig3]
+density = 8.0
+kappas = [1e-3, 1e-5]
+g0_densities = [8.0, 10.0]
+g0_kappas = [1e-5, 1e-3]
+buckling_kappa = 1e-5
+buckling_densities = [8.0, 10.0]
+
+[profiles.tiny.figures.fig5]
+density = 8.0
+kappas = [1e-3, 1e-5]
+inset_kappa = 1e-5
+inset_densities = [8.0, 10.0]
+
+[profiles.tiny.figures.fig7]
+densities = [8.0, 10.0]
+kappas = [1e-5, 1e-3]
+"#
+    );
     let verify = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3, 1e-5]\n";
     let dir = std::env::temp_dir().join(format!("mikado-two-level-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -340,12 +382,16 @@ fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_k
         "converged",
     );
     let all = claims_rows(
-        &format!("{three}{verify}correction = {{ midpoints = 2, networks = 3, max_density = 8.0 }}\n"),
+        &format!(
+            "{three}{verify}correction = {{ midpoints = 2, networks = 3, max_density = 10.0 }}\n"
+        ),
         &dir,
         "all",
     );
     let some = claims_rows(
-        &format!("{three}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 8.0 }}\n"),
+        &format!(
+            "{three}{verify}correction = {{ midpoints = 2, networks = 2, max_density = 10.0 }}\n"
+        ),
         &dir,
         "some",
     );
@@ -358,18 +404,28 @@ fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_k
     for (c, a) in converged.iter().zip(&all).skip(1) {
         assert_eq!(c[at("id")], a[at("id")]);
         assert_eq!(c[at("reading")], a[at("reading")]);
-        if c[at("midpoints")] == *"1" || a[at("id")] == *"7" {
+        // Claim 7's converged row is its m = 1 row; claims 1 and 11 keep the finite-size
+        // scale of the profile's model under the correction, where converged_midpoints
+        // measures it again at m = 2.
+        if c[at("midpoints")] == *"1" || ["1", "7", "11"].contains(&&a[at("id")]) {
             continue;
         }
         // Every network corrected: the estimate is the finer ensemble's own mean and error
         // (to round-off), so each converged row measures and judges as converged_midpoints.
-        judged += 1;
+        let tested = &c[at("verdict")] != "not_tested";
+        judged += usize::from(tested);
         assert_eq!(c[at("verdict")], a[at("verdict")], "{c:?}\n{a:?}");
-        same += usize::from(c[at("measured")] == a[at("measured")]);
-        assert!(a[at("resolution")].contains("two-level"), "{a:?}\n{}", dir.display());
+        // The same text but for saying which networks were corrected.
+        let a_measured = a[at("measured")].replace(", 3 of them corrected at m = 2", "");
+        same += usize::from(tested && c[at("measured")] == a_measured);
+        assert!(
+            a[at("resolution")].contains("two-level"),
+            "{a:?}\n{}",
+            dir.display()
+        );
     }
-    assert!(judged >= 10, "{judged}");
-    assert_eq!(same, judged, "measured alike");
+    assert!(judged >= 12, "{judged} tested rows");
+    assert_eq!(same, judged, "tested rows measured alike");
     // On 2 of 3 networks: the rows of the paper's model are the table without correction's,
     // each followed by its two-level row; claim 7's is its m = 1 row.
     let model_rows: Vec<_> = some.iter().skip(1).step_by(2).collect();
@@ -380,11 +436,9 @@ fn the_two_level_claims_on_every_network_are_the_converged_claims_and_on_fewer_k
         }
     }
     for pair in some[1..].chunks(2) {
+        assert_eq!(pair[1][at("midpoints")], *"2");
         if pair[0][at("id")] == *"7" {
             assert_eq!(pair[1][at("measured")], pair[0][at("measured")]);
-            assert_eq!(pair[1][at("midpoints")], *"1");
-        } else {
-            assert_eq!(pair[1][at("midpoints")], *"2");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

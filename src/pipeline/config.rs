@@ -415,7 +415,11 @@ impl Profile {
         self.scenes(at)?;
         if let Some(v) = &self.verify {
             v.validate(&format!("{at}.verify"), &self.context())?;
-            if let Some(c) = v.correction.as_ref().filter(|c| c.midpoints <= self.midpoints) {
+            if let Some(c) = v
+                .correction
+                .as_ref()
+                .filter(|c| c.midpoints <= self.midpoints)
+            {
                 return Err(refuse(
                     format!("{at}.verify.correction.midpoints"),
                     &format!(

@@ -300,7 +300,7 @@ impl Scene for Claims {
             .cloned()
             .partition(|s| s.meta.midpoints == model);
         let corrected = match correction {
-            Some(_) => two_level_series(&at_model, &finer)?,
+            Some(_) => two_level_series(&at_model, &finer).map_err(err)?,
             None => Vec::new(),
         };
         let claims = if let Some(c) = correction {
@@ -312,14 +312,28 @@ impl Scene for Claims {
                 .map(|(source, key, k)| k.series(*source, key))
                 .collect();
             set.extend(at_model.iter().filter(|s| scale_source(s.source)).cloned());
+            let uncorrected = at_model
+                .iter()
+                .filter(|s| !scale_source(s.source))
+                .filter(|s| {
+                    !corrected
+                        .iter()
+                        .any(|(source, key, _)| *source == s.source && *key == s.key)
+                })
+                .count();
+            let left_out = if uncorrected == 0 {
+                String::new()
+            } else {
+                format!(
+                    "{uncorrected} judged series beyond L/l_c = {} past linear response left out",
+                    c.max_density
+                )
+            };
             verify::at_two_levels(
                 verify::evaluate(&at_model, super::figure_of),
                 verify::evaluate(&set, super::figure_of),
                 c.networks,
-                &format!(
-                    "points beyond L/l_c = {} past linear response left out",
-                    c.max_density
-                ),
+                &left_out,
             )
         } else if finer.is_empty() {
             verify::evaluate(&at_model, super::figure_of)
@@ -369,27 +383,30 @@ fn scale_source(s: Source) -> bool {
 pub(crate) fn two_level_series<'a>(
     at_model: &[verify::Series<'a>],
     finer: &[verify::Series<'a>],
-) -> Result<Vec<(Source, &'a str, verify::two_level::Corrected)>, SceneError> {
+) -> Result<Vec<(Source, &'a str, verify::two_level::Corrected)>, String> {
+    // One strain grid: the same window of the profile's grid.
+    let grid = |s: &verify::Series| s.rows.iter().map(|r| r.gamma.to_bits()).collect::<Vec<_>>();
     let mut out = Vec::new();
     for f in finer {
-        let (fm, found) = (f.meta, at_model.iter().find(|s| {
+        let fm = f.meta;
+        let found = at_model.iter().find(|s| {
             let m = s.meta;
             s.source == f.source
-                && m.length == f.meta.length
-                && m.target_density == f.meta.target_density
-                && m.kappa == f.meta.kappa
-                && m.pair == f.meta.pair
-                && s.rows.len() == f.rows.len()
-                && f.meta.seeds.iter().all(|x| m.seeds.contains(x))
-        }));
+                && m.length == fm.length
+                && m.width == fm.width
+                && m.target_density == fm.target_density
+                && m.kappa == fm.kappa
+                && m.pair == fm.pair
+                && grid(s) == grid(f)
+                && fm.seeds.iter().all(|x| m.seeds.contains(x))
+        });
         let Some(c) = found else {
-            return Err(err(format!(
+            return Err(format!(
                 "the correction at {} midpoints of L/l_c = {}, kappa = {:e} (seeds {:?}) has no point at the profile's resolution to correct",
                 fm.midpoints, fm.target_density, fm.kappa, fm.seeds
-            )));
+            ));
         };
-        let k = verify::two_level::correct((c.meta, c.rows, c.networks), (f.meta, f.networks))
-            .map_err(err)?;
+        let k = verify::two_level::correct((c.meta, c.rows, c.networks), (fm, f.networks))?;
         out.push((c.source, c.key, k));
     }
     Ok(out)

@@ -190,7 +190,10 @@ impl PerNetwork {
     /// else its coarse value (not the imputed one); else the values as read.
     pub(crate) fn own(&self) -> Vec<(u64, f64)> {
         match &self.levels {
-            Some(l) => l.iter().map(|(seed, p)| (*seed, p.fine.unwrap_or(p.coarse))).collect(),
+            Some(l) => l
+                .iter()
+                .map(|(seed, p)| (*seed, p.fine.unwrap_or(p.coarse)))
+                .collect(),
             None => self.values.clone(),
         }
     }
@@ -213,7 +216,10 @@ impl PerNetwork {
     /// `f` of several per-network quantities, network by network, over the networks any of
     /// them has (in the order of their first appearance): of the values as read, or, where
     /// every part is two-level, at each level and then imputed.
-    pub(crate) fn combine(parts: &[&PerNetwork], f: &dyn Fn(&[Option<f64>]) -> Option<f64>) -> PerNetwork {
+    pub(crate) fn combine(
+        parts: &[&PerNetwork],
+        f: &dyn Fn(&[Option<f64>]) -> Option<f64>,
+    ) -> PerNetwork {
         let mut seeds: Vec<u64> = Vec::new();
         for p in parts {
             for &(seed, _) in p.iter() {
@@ -222,10 +228,21 @@ impl PerNetwork {
                 }
             }
         }
-        let levels: Option<Vec<&Vec<(u64, two_level::Paired)>>> =
-            parts.iter().map(|p| p.levels.as_ref()).collect();
+        // Two-level where any part is: an empty part has no value at either level; a part
+        // with values of one level alone cannot be combined with the others' two.
+        let empty = Vec::new();
+        let two_level = parts.iter().any(|p| p.levels.is_some());
+        let levels: Option<Vec<&Vec<(u64, two_level::Paired)>>> = parts
+            .iter()
+            .map(|p| match &p.levels {
+                Some(l) => Some(l),
+                None if p.is_empty() => Some(&empty),
+                None => None,
+            })
+            .collect();
         match levels {
-            Some(levels) if !parts.is_empty() => {
+            None if two_level => PerNetwork::default(),
+            Some(levels) if two_level => {
                 let at = |seed: u64, fine: bool| -> Vec<Option<f64>> {
                     levels
                         .iter()
@@ -297,7 +314,13 @@ pub(crate) fn below_paired(
 ) -> Outcome {
     // On a two-level series: the two-level mean and error of the per-network differences,
     // with the correction's degrees of freedom.
-    if let Some(t) = differences(a, b).two_level().filter(|t| t.n1 >= 2 && t.se.is_finite()) {
+    let d = differences(a, b);
+    if d.levels.is_some() || (d.is_empty() && (a.levels.is_some() || b.levels.is_some())) {
+        // Without two corrected networks there is no two-level error of the differences:
+        // as independent points, on the means.
+        let Some(t) = d.two_level().filter(|t| t.n1 >= 2 && t.se.is_finite()) else {
+            return below(means.0, means.1, z);
+        };
         let c = law.critical(z, t.n1);
         return if t.mean > c * t.se {
             Outcome::Holds
@@ -416,10 +439,26 @@ pub(crate) fn networks(n: usize) -> String {
 pub(crate) fn networks_per_point(series: &[&Series]) -> String {
     let n = series.iter().map(|s| s.meta.seeds.len());
     let (lo, hi) = (n.clone().min().unwrap_or(0), n.max().unwrap_or(0));
-    if lo == hi {
+    let all = if lo == hi {
         per_point(hi)
     } else {
         format!("{lo} to {hi} networks per point")
+    };
+    // Two-level points: how many of them carry the correction.
+    let fine: Vec<usize> = series
+        .iter()
+        .filter_map(|s| s.levels.map(|l| l.fine.len()))
+        .collect();
+    match (fine.iter().min(), fine.iter().max()) {
+        (Some(a), Some(b)) if a == b => format!(
+            "{all}, {a} of them corrected at m = {}",
+            series[0].meta.midpoints
+        ),
+        (Some(a), Some(b)) => format!(
+            "{all}, {a} to {b} of them corrected at m = {}",
+            series[0].meta.midpoints
+        ),
+        _ => all,
     }
 }
 
@@ -475,12 +514,20 @@ pub(crate) fn network_crossings(
         }
     };
     let per = PerNetwork::over(s, &|n| onset(n).map(|o| o.0));
-    // The networks as the judges read them (on a two-level series, the imputed ones).
-    let never = s
-        .networks
-        .iter()
-        .filter(|n| onset(n).is_some_and(|o| !o.1))
-        .count();
+    // Each network's own crossing, at its finest resolution (on a two-level series, its
+    // fine run where it has one).
+    let never = match s.levels {
+        None => s
+            .networks
+            .iter()
+            .filter(|n| onset(n).is_some_and(|o| !o.1))
+            .count(),
+        Some(l) => l
+            .paired(&|n| onset(n).map(|o| if o.1 { 1.0 } else { 0.0 }))
+            .iter()
+            .filter(|(_, p)| p.fine.unwrap_or(p.coarse) == 0.0)
+            .count(),
+    };
     (per, never)
 }
 
@@ -488,10 +535,11 @@ pub(crate) fn network_crossings(
 pub(crate) fn estimate_of(v: &PerNetwork) -> Option<Estimate> {
     // A two-level quantity: its two-level mean and error, over the correction's networks
     // (whose n - 1 are the degrees of freedom of the small-sample tests).
+    // Fewer than two correction networks: no estimate (as for the table's rows).
     if let Some(t) = v.two_level() {
-        return Some(Estimate {
+        return t.se.is_finite().then_some(Estimate {
             mean: t.mean,
-            se: t.se.is_finite().then_some(t.se),
+            se: Some(t.se),
             n: t.n1,
         });
     }

@@ -384,7 +384,11 @@ pub fn at_two_levels(
     let fine = two_level.first().map_or(1, |c| c.midpoints);
     for (m, c) in model.iter().zip(two_level.iter_mut()) {
         if m.id == LARGE_STRAIN_CLAIM {
-            *c = m.clone();
+            // Its m = 1 judgement, as the row of the finer resolution (which says so).
+            *c = Claim {
+                midpoints: fine,
+                ..m.clone()
+            };
         }
     }
     let mut out = at_two_resolutions(model, two_level);
@@ -396,7 +400,7 @@ pub fn at_two_levels(
                 a.midpoints
             );
             b.resolution = format!(
-                "m = {}: its converged verdict is the one at m = {} (large strain; not corrected)",
+                "m = {fine}: its converged verdict is the one at m = {} (large strain; not corrected), its numbers those of m = {}",
                 a.midpoints, a.midpoints
             );
             b.sources = a.sources.clone();
@@ -408,7 +412,7 @@ pub fn at_two_levels(
             format!("; {left_out}")
         };
         b.resolution = format!(
-            "{}; two-level estimate at m = {fine}: every network at m = {}, plus the mean correction (m = {fine} minus m = {}) on the last {networks} seeds of each point, its error over both{left_out}",
+            "{}; two-level estimate at m = {fine}: every network at m = {}, plus the mean correction (m = {fine} minus m = {}) on the last {networks} seeds of each point, its error over both, with their n - 1 degrees of freedom (a count of networks that would resolve a relation is one of correction networks beside this m = 1 ensemble){left_out}",
             b.resolution, a.midpoints, a.midpoints
         );
     }

@@ -109,7 +109,13 @@ impl Levels {
             .iter()
             .filter_map(|n| {
                 let fine = self.fine.iter().find(|m| m.seed == n.seed).and_then(f);
-                Some((n.seed, Paired { coarse: f(n)?, fine }))
+                Some((
+                    n.seed,
+                    Paired {
+                        coarse: f(n)?,
+                        fine,
+                    },
+                ))
             })
             .collect()
     }
@@ -220,9 +226,12 @@ pub fn correct(
     meta.g0_mean = g0.as_ref().map(|t| t.mean);
     meta.g0_std = g0.as_ref().map(|t| t.se * (t.n1 as f64).sqrt());
     meta.g0_count = g0.as_ref().map_or(0, |t| t.n1);
-    // The network-by-network bound G0 <= G_affine is checked at the coarse level; the
-    // estimate has no networks of its own.
-    meta.g0_over_affine_max = None;
+    // The network-by-network bound G0 <= G_affine: the largest over every run, each at its
+    // own resolution.
+    meta.g0_over_affine_max = match (cm.g0_over_affine_max, fm.g0_over_affine_max) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
+    };
     Ok(Corrected {
         meta,
         rows,

@@ -104,7 +104,12 @@ impl Scene for OutOfSampleCurves {
         canonical(self)
     }
     fn needs(&self, ctx: &Context) -> Vec<Need> {
-        set_needs(&self.points(), KIND.name, self.length.unwrap_or(ctx.length), ctx)
+        set_needs(
+            &self.points(),
+            KIND.name,
+            self.length.unwrap_or(ctx.length),
+            ctx,
+        )
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
         let list = |v: &[f64]| {

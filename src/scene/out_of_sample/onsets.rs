@@ -147,7 +147,12 @@ impl Scene for OutOfSample {
         canonical(self)
     }
     fn needs(&self, ctx: &Context) -> Vec<Need> {
-        set_needs(&self.points(), KIND.name, self.length.unwrap_or(ctx.length), ctx)
+        set_needs(
+            &self.points(),
+            KIND.name,
+            self.length.unwrap_or(ctx.length),
+            ctx,
+        )
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
         let intro = |sources: &str| {

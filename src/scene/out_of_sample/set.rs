@@ -101,12 +101,21 @@ pub(crate) fn judged_table(
     let mut finer = Vec::new();
     for i in &inputs[points.len().min(inputs.len())..] {
         let l = load_series(i.dir).map_err(|e| err(e.to_string()))?;
-        let Some(p) = points.iter().find(|p| {
-            p.density == l.meta.target_density
-                && p.kappa == l.meta.kappa
-                && l.meta.seeds.iter().all(|s| p.seeds.contains(s))
-        }) else {
-            return Err(err(format!("{}: the correction of no point of the set", i.label)));
+        // The point it corrects: the same point (density, kappa, window) on seeds of its own.
+        let corrects = |p: &SetPoint| match &i.need.what {
+            What::Series(pt) => {
+                pt.density == p.density
+                    && pt.kappa == p.kappa
+                    && pt.window == p.until.map_or(Window::Full, Window::Until)
+                    && l.meta.seeds.iter().all(|s| p.seeds.contains(s))
+            }
+            _ => false,
+        };
+        let Some(p) = points.iter().find(|p| corrects(p)) else {
+            return Err(err(format!(
+                "{}: the correction of no point of the set",
+                i.label
+            )));
         };
         finer.push((&p.sources, i.key, l));
     }
@@ -116,12 +125,16 @@ pub(crate) fn judged_table(
     let all = if fine_series.is_empty() {
         model
     } else {
-        let corrected = two_level_series(&series, &fine_series)?;
+        let corrected = two_level_series(&series, &fine_series).map_err(err)?;
         let set: Vec<verify::Series> = corrected
             .iter()
             .map(|(source, key, k)| k.series(*source, key))
             .collect();
-        let networks = finer.iter().map(|f| f.2.meta.seeds.len()).max().unwrap_or(0);
+        let networks = finer
+            .iter()
+            .map(|f| f.2.meta.seeds.len())
+            .max()
+            .unwrap_or(0);
         let left_out = loaded.len() - finer.len();
         verify::at_two_levels(
             model,
@@ -134,10 +147,8 @@ pub(crate) fn judged_table(
             },
         )
     };
-    let mut judged: Vec<verify::Claim> = all
-        .into_iter()
-        .filter(|c| claims.contains(&c.id))
-        .collect();
+    let mut judged: Vec<verify::Claim> =
+        all.into_iter().filter(|c| claims.contains(&c.id)).collect();
     let sources = format!("{name}_networks.csv");
     for c in &mut judged {
         c.sources = sources.clone();

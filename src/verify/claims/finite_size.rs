@@ -34,7 +34,7 @@ fn per_network_parts(d: &Data) -> Option<String> {
             let even = PerNetwork::combine(&parts, &|v| Some(0.5 * (v[0]? + v[1]?)));
             let odd = PerNetwork::combine(&parts, &|v| Some(0.5 * (v[0]? - v[1]?)));
             total += even.len();
-            negative += even.iter().filter(|e| e.1 < 0.0).count();
+            negative += even.own().iter().filter(|e| e.1 < 0.0).count();
             let Some(e) = estimate_of(&odd) else { continue };
             let (Some(se), Some(crit)) = (e.se, critical(d.t.resolve_se, e.n as f64 - 1.0)) else {
                 continue;

@@ -110,9 +110,11 @@ pub(crate) fn claim8_onset_law(d: &Data) -> Claim {
             Some((v[0]? - v[1]?.min(v[2]?)) / std::f64::consts::LN_10)
         });
         let (mut k_first, mut n_first) = (0, 0);
+        // Which came first, of each network's own onsets (at its finest resolution).
+        let (own_k, own_n) = (kk.own(), n.own());
         for &(seed, _) in sep.iter() {
-            let gk = kk.iter().find(|p| p.0 == seed).map(|p| p.1);
-            let gn = n.iter().find(|p| p.0 == seed).map(|p| p.1);
+            let gk = own_k.iter().find(|p| p.0 == seed).map(|p| p.1);
+            let gn = own_n.iter().find(|p| p.0 == seed).map(|p| p.1);
             let Some((gk, gn)) = gk.zip(gn) else { continue };
             if gk <= gn {
                 k_first += 1;
@@ -185,6 +187,39 @@ fn sign_of(slope: f64, se: f64, dof: f64, z: f64) -> (Verdict, Option<f64>) {
     }
 }
 
+/// The slope of the unweighted fit over every network, from each density's mean: with n_d
+/// networks at x_d, sum_d n_d (x_d - x) (y_d - y) / sum_d n_d (x_d - x)^2 (x, y the network
+/// averages), and its error from the means' own, sqrt(sum_d (n_d (x_d - x) / Sxx)^2 se_d^2),
+/// with the fewest degrees of freedom of a mean's (n - 1). For two-level means, whose error
+/// is not the imputed values' spread. None without three densities or without errors.
+fn pooled_slope(per_density: &[(f64, PerNetwork, Estimate)]) -> Option<(f64, f64, f64)> {
+    if per_density.len() < 3 {
+        return None;
+    }
+    let pts: Vec<(f64, f64, f64, f64)> = per_density
+        .iter()
+        .map(|(dens, per, e)| Some((dens.ln(), per.len() as f64, e.mean, e.se?)))
+        .collect::<Option<_>>()?;
+    let n: f64 = pts.iter().map(|p| p.1).sum();
+    let xm = pts.iter().map(|p| p.1 * p.0).sum::<f64>() / n;
+    let ym = pts.iter().map(|p| p.1 * p.2).sum::<f64>() / n;
+    let sxx: f64 = pts.iter().map(|p| p.1 * (p.0 - xm).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let slope = pts
+        .iter()
+        .map(|p| p.1 * (p.0 - xm) * (p.2 - ym))
+        .sum::<f64>()
+        / sxx;
+    let var: f64 = pts
+        .iter()
+        .map(|p| (p.1 * (p.0 - xm) / sxx).powi(2) * p.3 * p.3)
+        .sum();
+    let dof = per_density.iter().map(|e| e.2.n).min()? as f64 - 1.0;
+    Some((slope, var.sqrt(), dof))
+}
+
 /// Claim 10: the trend with density by two fits, and every neighbouring pair by Welch.
 pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
     let z = d.t.resolve_se;
@@ -250,8 +285,17 @@ pub(crate) fn claim10_density_trend(d: &Data) -> Claim {
         .iter()
         .map(|(dens, _, e)| (dens.ln(), *e))
         .collect();
-    let unweighted =
-        ols_slope(&all).map(|(s, se)| (s, se, sign_of(s, se, all.len() as f64 - 2.0, z)));
+    // On two-level series the networks' values are imputed (a constant correction on most of
+    // them): the unweighted slope, the same sum, takes the two-level error of each
+    // density's mean instead of the residuals, with the correction's degrees of freedom.
+    let two_level = per_density
+        .iter()
+        .any(|(_, per, _)| per.two_level().is_some());
+    let unweighted = if two_level {
+        pooled_slope(&per_density).map(|(s, se, dof)| (s, se, sign_of(s, se, dof, z)))
+    } else {
+        ols_slope(&all).map(|(s, se)| (s, se, sign_of(s, se, all.len() as f64 - 2.0, z)))
+    };
     let weighted =
         weighted_slope(&means).map(|(s, se)| (s, se, sign_of(s, se, means.len() as f64 - 2.0, z)));
     let fit = |name: &str, f: Option<(f64, f64, (Verdict, Option<f64>))>| match f {

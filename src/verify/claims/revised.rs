@@ -87,7 +87,13 @@ pub(crate) fn order_regimes(d: &Data, r: Revised, law: Law) -> Claim {
     let law_text = match law {
         Law::Normal => String::new(),
         Law::Student => {
-            let n = curves.iter().map(|s| s.networks.len()).min().unwrap_or(0);
+            // The networks behind the differences' error: on two-level series the
+            // correction's.
+            let n = curves
+                .iter()
+                .map(|s| s.levels.map_or(s.networks.len(), |l| l.fine.len()))
+                .min()
+                .unwrap_or(0);
             if n < 2 {
                 // `below_paired` compares the means as independent points.
                 " (no Student's value below 2 networks: the means compared by their own errors)"
