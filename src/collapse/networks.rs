@@ -32,6 +32,9 @@ pub struct RunStep {
     pub e_bend: f64,
     pub e_compress: f64,
     pub converged: bool,
+    /// How the step's minimization ended (`minimize::Termination`: `converged`, else why
+    /// not, as run.csv records it).
+    pub termination: String,
 }
 
 impl RunStep {
@@ -51,6 +54,7 @@ impl RunStep {
             e_bend: s.e_bend,
             e_compress: s.e_compress,
             converged: s.converged,
+            termination: s.termination.as_str().to_string(),
         }
     }
 }
@@ -154,6 +158,8 @@ struct TidyRow<'a> {
     e_bend: f64,
     e_compress: f64,
     converged: bool,
+    /// How the step's minimization ended: `converged`, else why not.
+    termination: &'a str,
 }
 
 /// A point's networks: (width, length, target L/l_c, kappa, midpoints).
@@ -213,6 +219,7 @@ pub fn tidy_csv(points: &[(PointAt, &[RunStep])]) -> Result<String, csv::Error> 
                 e_bend: step.e_bend,
                 e_compress: step.e_compress,
                 converged: step.converged,
+                termination: &step.termination,
             })?;
         }
     }
@@ -242,6 +249,7 @@ mod tests {
             e_bend: 0.0,
             e_compress: 0.0,
             converged: true,
+            termination: "converged".into(),
         }
     }
 

@@ -24,10 +24,10 @@ pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 /// Algorithm versions: bump by hand when the meaning of a stage's output changes.
 pub const GENERATE_VERSION: u32 = 2;
 pub const SHEAR_VERSION: u32 = 5;
-pub const OBSERVE_VERSION: u32 = 5;
+pub const OBSERVE_VERSION: u32 = 6;
 pub const COLLAPSE_VERSION: u32 = 9;
 pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 32;
+pub const PLOT_VERSION: u32 = 33;
 pub const VERIFY_VERSION: u32 = 15;
 
 /// The pipeline's stages, in the order they run.

@@ -18,6 +18,9 @@ pub struct Point<'a> {
     pub rows: &'a [SeriesRow],
     /// Each network's observables (empty: the means of `rows` are used as they are).
     pub networks: &'a [crate::collapse::networks::NetworkRows],
+    /// Each run's own steps, with how each minimization ended (the captions count the
+    /// steps that did not converge by cause).
+    pub runs: &'a [crate::collapse::networks::RunStep],
 }
 
 /// The mean, sample standard deviation (two or more) and number of `xs`.
@@ -47,6 +50,10 @@ pub(crate) struct Builder {
     /// The most networks behind one point, and the points with fewer than their ensemble.
     most: usize,
     short: usize,
+    /// The unconverged steps of the runs drawn, by how their minimization ended, each point
+    /// counted once however many panels draw it.
+    causes: std::collections::BTreeMap<String, usize>,
+    counted: Vec<(u64, u64, u64, u32, bool, Vec<u64>)>,
 }
 
 impl Builder {
@@ -56,7 +63,30 @@ impl Builder {
             dropped: 0,
             most: 0,
             short: 0,
+            causes: Default::default(),
+            counted: Vec::new(),
         }
+    }
+
+    /// Count the unconverged steps of a point's runs within its strains, once per point.
+    fn count_failures(&mut self, pt: &Point) {
+        let m = pt.meta;
+        let id = (
+            m.length.to_bits(),
+            m.target_density.to_bits(),
+            m.kappa.to_bits(),
+            m.midpoints,
+            m.pair,
+            m.seeds.clone(),
+        );
+        if self.counted.contains(&id) {
+            return;
+        }
+        let last = pt.rows.iter().map(|r| r.gamma.abs()).fold(0.0, f64::max);
+        for s in pt.runs.iter().filter(|s| !s.converged && s.gamma.abs() <= last) {
+            *self.causes.entry(s.termination.clone()).or_default() += 1;
+        }
+        self.counted.push(id);
     }
 
     /// A curve of observable `y` (negated with `neg`) against `x` (None: gamma) from a
@@ -74,6 +104,7 @@ impl Builder {
         color: usize,
         dashed: bool,
     ) -> Curve {
+        self.count_failures(pt);
         let (cx, cy) = (x.map(Obs::index), y.index());
         let sign = if neg { -1.0 } else { 1.0 };
         let mut points = Vec::new();
@@ -220,6 +251,19 @@ impl Builder {
             caption.push_str(&format!(
                 " At {} points a network is left out: its run did not converge there, or at a strain the value needs (K and B are differences over neighbouring strains).",
                 self.short
+            ));
+        }
+        if !self.causes.is_empty() {
+            let total: usize = self.causes.values().sum();
+            let by: Vec<String> = self
+                .causes
+                .iter()
+                .map(|(cause, n)| format!("{n} {cause}"))
+                .collect();
+            caption.push_str(&format!(
+                " The runs drawn have {total} step{} that did not converge (after their halvings), by how the minimization ended (run.csv's `termination`): {}; each leaves its network out of that strain's point.",
+                if total == 1 { "" } else { "s" },
+                by.join(", ")
             ));
         }
         let mut hidden = 0;
@@ -693,6 +737,49 @@ mod tests {
     }
 
     #[test]
+    fn the_unconverged_steps_of_the_runs_drawn_are_counted_by_cause_once_per_point() {
+        let (m, nets) = (meta(), networks());
+        let r = rows(&nets);
+        let last = r.iter().map(|r| r.gamma).fold(0.0, f64::max);
+        let step = |gamma: f64, termination: &str| crate::collapse::networks::RunStep {
+            seed: 1,
+            l_c: 0.1,
+            g_aff: 1.0,
+            g_affine: 1.0,
+            g_stretch: 1.0,
+            direction: "plus".into(),
+            gamma,
+            sigma_s: 0.0,
+            sigma_n: 0.0,
+            energy: 0.0,
+            e_stretch: 0.0,
+            e_bend: 0.0,
+            e_compress: 0.0,
+            converged: termination == "converged",
+            termination: termination.into(),
+        };
+        // Two failures within the point's strains, one beyond them (another scene's window).
+        let runs = [
+            step(last / 2.0, "max_iter"),
+            step(last, "stalled"),
+            step(last / 4.0, "converged"),
+            step(2.0 * last, "max_iter"),
+        ];
+        let pt = Point {
+            meta: &m,
+            rows: &r,
+            networks: &nets,
+            runs: &runs,
+        };
+        let mut b = Builder::new();
+        for y in [Obs::SigmaS, Obs::SigmaN] {
+            b.curve("a", "c", &pt, None, y, false, (true, false), 0, false);
+        }
+        let by: Vec<(&str, usize)> = b.causes.iter().map(|(c, n)| (c.as_str(), *n)).collect();
+        assert_eq!(by, [("max_iter", 1), ("stalled", 1)]);
+    }
+
+    #[test]
     fn a_point_whose_mean_lacks_a_network_is_counted_in_the_caption() {
         let (m, nets) = (meta(), networks());
         let r = rows(&nets);
@@ -700,6 +787,7 @@ mod tests {
             meta: &m,
             rows: &r,
             networks: &nets,
+            runs: &[],
         };
         // sigma_S against gamma: every network at every strain.
         let mut b = Builder::new();

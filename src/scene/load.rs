@@ -43,6 +43,7 @@ pub(crate) fn points(loaded: &[Loaded]) -> Vec<crate::plot::figures::Point<'_>> 
             meta: &l.meta,
             rows: &l.rows,
             networks: &l.networks,
+            runs: &l.runs,
         })
         .collect()
 }
