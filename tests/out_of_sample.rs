@@ -299,3 +299,26 @@ fn the_curve_set_with_the_two_level_correction_pairs_each_window_with_its_own() 
         assert!(!pair[1].resolution.contains("left out"), "{:?}", pair[1]);
     }
 }
+
+#[test]
+fn out_of_sample_sets_and_the_scale_seeds_share_no_network() {
+    // The battery's: two sets (or a set and the finite-size scale) on one network were
+    // accepted, though each set's networks are judged by it alone.
+    let both = format!("{}{CURVES}", profile());
+    let e = refused(&both.replace("seeds = [21, 22, 23]", "seeds = [13, 22, 23]"));
+    assert!(
+        e.contains("out_of_sample_curves.seeds") && e.contains("[13] in both"),
+        "{e}"
+    );
+    let scale = "\n[profiles.tiny.verify]\nmirror_density = 8.0\nmirror_kappas = [1e-3]\nscale_seeds = [12, 31, 32]\n";
+    let e = refused(&format!("{}{scale}", profile()));
+    assert!(
+        e.contains("verify.scale_seeds")
+            && e.contains("out_of_sample.seeds")
+            && e.contains("[12] in both"),
+        "{e}"
+    );
+    // Disjoint: accepted.
+    let ok = format!("{both}{}", scale.replace("12, 31, 32", "30, 31, 32"));
+    mikado::pipeline::config::PipelineFile::parse(&ok, Path::new("pipeline.toml")).unwrap();
+}

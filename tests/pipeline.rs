@@ -1151,6 +1151,83 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
         std::fs::read_to_string(theirs.join("README.md").join("notes.txt")).unwrap(),
         "mine\n"
     );
+    // The battery's data loss: a table of the user's where a figure file goes, a link there,
+    // a foreign audit.toml, and a published file changed since: each refused by name before
+    // anything is computed, and kept as it was.
+    let cases: [(&str, &dyn Fn(&Path), &str); 4] = [
+        (
+            "user-table",
+            &|d: &Path| std::fs::write(d.join("fig2.csv"), "mine\n").unwrap(),
+            "fig2.csv: a file the folder's audit.toml does not list",
+        ),
+        (
+            "user-link",
+            &|d: &Path| {
+                std::fs::write(d.join("precious.csv"), "mine\n").unwrap();
+                std::os::unix::fs::symlink(d.join("precious.csv"), d.join("fig2.csv")).unwrap();
+            },
+            "fig2.csv: a link",
+        ),
+        (
+            "user-manifest",
+            &|d: &Path| std::fs::write(d.join("audit.toml"), "x = 1\n").unwrap(),
+            "audit.toml: not this tool's audit manifest",
+        ),
+        (
+            "edited",
+            &|d: &Path| {
+                for f in std::fs::read_dir(&out).unwrap() {
+                    let f = f.unwrap();
+                    std::fs::copy(f.path(), d.join(f.file_name())).unwrap();
+                }
+                let csv = std::fs::read_to_string(d.join("fig2.csv")).unwrap();
+                std::fs::write(d.join("fig2.csv"), format!("{csv}1,2,3,4,5,6\n")).unwrap();
+            },
+            "fig2.csv: changed since it was published",
+        ),
+    ];
+    for (name, make, why) in cases {
+        let d = dir.join(name);
+        std::fs::create_dir_all(&d).unwrap();
+        make(&d);
+        let before: Vec<(std::ffi::OsString, Vec<u8>)> = {
+            let mut v: Vec<_> = std::fs::read_dir(&d)
+                .unwrap()
+                .map(|e| {
+                    let e = e.unwrap();
+                    (e.file_name(), std::fs::read(e.path()).unwrap())
+                })
+                .collect();
+            v.sort();
+            v
+        };
+        let o = mikado_run(&config, &cache, &d, &["--figure", "fig2"])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(why), "{name}: {e}");
+        let mut after: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                (e.file_name(), std::fs::read(e.path()).unwrap())
+            })
+            .collect();
+        after.sort();
+        assert_eq!(before, after, "{name}: the folder was changed");
+    }
+    // The battery's: --out as the cache or inside it wrote the figures among the artifacts.
+    for inside in [cache.clone(), cache.join("shear")] {
+        let o = mikado_run(&config, &cache, &inside, &["--figure", "fig2"])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && e.contains("outside the cache"),
+            "{e}"
+        );
+        assert!(!inside.join("fig2.svg").exists());
+    }
     // Each figure as PDF beside its SVG, in the manifest with it.
     for fig in ["fig1", "fig2"] {
         let pdf = std::fs::read(out.join(format!("{fig}.pdf"))).unwrap();

@@ -112,6 +112,20 @@ pub(crate) fn checked_out(
         "--out {}: expected a folder for the figures (or none yet), got a file",
         out.display()
     );
+    // The figures and the cache apart: a publish among the artifacts would write files
+    // the cache does not list, and a cache inside the figures would be published over.
+    let absolute = |p: &std::path::Path| {
+        std::path::absolute(p)
+            .map(|a| a.components().collect::<PathBuf>())
+            .unwrap_or_else(|_| p.to_path_buf())
+    };
+    let (o, c) = (absolute(&out), absolute(&args.cache));
+    anyhow::ensure!(
+        !o.starts_with(&c) && !c.starts_with(&o),
+        "--out {}: expected a folder outside the cache {} (and the cache outside it)",
+        out.display(),
+        args.cache.display()
+    );
     // A publish killed part way is finished or undone before anything else, whatever this
     // run's profile or figures (a dry run only says so).
     if repair {

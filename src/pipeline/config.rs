@@ -412,7 +412,38 @@ impl Profile {
                 ));
             }
         }
-        self.scenes(at)?;
+        // The out-of-sample sets and the finite-size scale's seeds: each networks that no
+        // other set judges.
+        let mut sets: Vec<(String, Vec<u64>)> = self
+            .scenes(at)?
+            .iter()
+            .filter(|s| !s.own_seeds().is_empty())
+            .map(|s| {
+                (
+                    format!("{at}.figures.{}.seeds", s.name()),
+                    s.own_seeds().to_vec(),
+                )
+            })
+            .collect();
+        if let Some(v) = self.verify.as_ref().filter(|v| !v.scale_seeds.is_empty()) {
+            sets.push((format!("{at}.verify.scale_seeds"), v.scale_seeds.clone()));
+        }
+        for (i, (key, seeds)) in sets.iter().enumerate() {
+            for (other, theirs) in &sets[..i] {
+                let shared: Vec<u64> = seeds
+                    .iter()
+                    .copied()
+                    .filter(|s| theirs.contains(s))
+                    .collect();
+                if !shared.is_empty() {
+                    return Err(refuse(
+                        key.clone(),
+                        &format!("seeds disjoint from {other} (each set's networks are judged by it alone)"),
+                        format!("{shared:?} in both"),
+                    ));
+                }
+            }
+        }
         if let Some(v) = &self.verify {
             v.validate(&format!("{at}.verify"), &self.context())?;
             if let Some(c) = v

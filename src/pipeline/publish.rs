@@ -25,6 +25,9 @@ pub enum PublishError {
     DirectoryInTheWay(String),
     #[error("{0}: a README.md that is not this tool's gallery; nothing published (publish into another --out, or move it)")]
     ForeignReadme(String),
+    /// A file where this publish would write that the tool cannot prove it wrote.
+    #[error("{path}: {why}, where this publish writes; nothing published (publish into another --out, or move it)")]
+    NotOurs { path: String, why: String },
     /// A rename into place failed; every file already placed was put back.
     #[error("{path}: {err}; nothing published, {out} left as it was")]
     Placing {
@@ -351,6 +354,70 @@ fn check_readme(out: &Path) -> Result<(), PublishError> {
     }
 }
 
+/// Whether a file name is one the figures of `plan` publish: a figure's own files
+/// (`fig2.svg`, `fig10_moves.csv`, `claims.md`) and the claims table's `mirror.csv` and
+/// `networks.csv`.
+fn may_write(name: &str, plan: &Plan) -> bool {
+    let own = plan.figures.iter().any(|f| {
+        name.strip_prefix(f.as_str())
+            .is_some_and(|rest| rest.starts_with('.') || rest.starts_with('_'))
+    });
+    own || [crate::verify::MIRROR_CSV, crate::verify::NETWORKS_CSV].contains(&name)
+}
+
+/// Nothing of the user's is replaced: every file of `out` where this publish may write is
+/// one the folder's manifest `old` lists, with the content it has there (not a link, not a
+/// table of the user's, not a published file changed since).
+fn check_owned(
+    out: &Path,
+    plan: &Plan,
+    old: Option<&audit::AuditManifest>,
+) -> Result<(), PublishError> {
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.') && may_write(n, plan))
+        .collect();
+    names.sort();
+    for name in names {
+        let path = out.join(&name);
+        let not_ours = |why: &str| PublishError::NotOurs {
+            path: path.display().to_string(),
+            why: why.to_string(),
+        };
+        let meta = std::fs::symlink_metadata(&path).map_err(|_| not_ours("unreadable"))?;
+        if meta.is_dir() {
+            // `publish` refuses it by name (DirectoryInTheWay).
+            continue;
+        }
+        if !meta.is_file() {
+            return Err(not_ours(
+                "a link or a special file, not one this tool wrote",
+            ));
+        }
+        let recorded = old.and_then(|m| {
+            m.artifacts
+                .iter()
+                .find_map(|a| a.outputs.get(&name).cloned())
+        });
+        let Some(recorded) = recorded else {
+            return Err(not_ours(
+                "a file the folder's audit.toml does not list (not published by this tool)",
+            ));
+        };
+        let bytes = std::fs::read(&path).map_err(|_| not_ours("unreadable"))?;
+        if crate::hash::sha256_hex(&bytes) != recorded {
+            return Err(not_ours(
+                "changed since it was published (its sha256 is not the one audit.toml records)",
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Whether publishing `plan` into `out` would replace the user's README.md, or leave
 /// figures there unaudited: an audit manifest of the same profile with another
 /// configuration (or another profile) lists figures this plan does not redraw. Checked
@@ -363,7 +430,17 @@ pub fn check_publish(
 ) -> Result<(), PublishError> {
     check_readme(out)?;
     let path = out.join("audit.toml");
-    let Ok(old) = audit::AuditManifest::load(&path) else {
+    let old = match std::fs::symlink_metadata(&path) {
+        Err(_) => None,
+        Ok(_) => Some(
+            audit::AuditManifest::load(&path).map_err(|_| PublishError::NotOurs {
+                path: path.display().to_string(),
+                why: "not this tool's audit manifest".into(),
+            })?,
+        ),
+    };
+    check_owned(out, plan, old.as_ref())?;
+    let Some(old) = old else {
         return Ok(());
     };
     if old.profile == profile_name && &old.config == profile {

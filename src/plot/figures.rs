@@ -83,7 +83,11 @@ impl Builder {
             return;
         }
         let last = pt.rows.iter().map(|r| r.gamma.abs()).fold(0.0, f64::max);
-        for s in pt.runs.iter().filter(|s| !s.converged && s.gamma.abs() <= last) {
+        for s in pt
+            .runs
+            .iter()
+            .filter(|s| !s.converged && s.gamma.abs() <= last)
+        {
             *self.causes.entry(s.termination.clone()).or_default() += 1;
         }
         self.counted.push(id);

@@ -138,7 +138,7 @@ impl VerifySection {
                 return Err(refuse(
                     format!("{at}.converged_midpoints"),
                     &format!(
-                        "an integer from 1 to {}: the midpoints per segment of the converged model",
+                        "an integer from 1 to {}, other than the profile's midpoints: the midpoints per segment of the converged model",
                         crate::scene::fig9::MAX_MIDPOINTS
                     ),
                     m,

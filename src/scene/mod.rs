@@ -264,6 +264,11 @@ pub trait Scene: std::fmt::Debug + Send + Sync {
     fn judges(&self) -> bool {
         false
     }
+    /// The seeds of networks this scene alone judges (an out-of-sample set), which no other
+    /// such set may share (`Profile::validate`); none for a scene on the profile's seeds.
+    fn own_seeds(&self) -> &[u64] {
+        &[]
+    }
     /// Draw or judge; `out` is the artifact's directory, where a drawing that writes its own
     /// file puts it (the returned files are written there too).
     fn render(&self, inputs: &[Input], out: &Path) -> Result<Rendered, SceneError>;

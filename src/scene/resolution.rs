@@ -33,6 +33,9 @@ impl Scene for AtMidpoints {
     fn judges(&self) -> bool {
         self.inner.judges()
     }
+    fn own_seeds(&self) -> &[u64] {
+        self.inner.own_seeds()
+    }
     fn render(&self, inputs: &[Input], out: &Path) -> Result<Rendered, SceneError> {
         self.inner.render(inputs, out)
     }

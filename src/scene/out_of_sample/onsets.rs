@@ -146,6 +146,9 @@ impl Scene for OutOfSample {
     fn section(&self) -> String {
         canonical(self)
     }
+    fn own_seeds(&self) -> &[u64] {
+        &self.seeds
+    }
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         set_needs(
             &self.points(),
