@@ -1154,7 +1154,13 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     // The battery's data loss: a table of the user's where a figure file goes, a link there,
     // a foreign audit.toml, and a published file changed since: each refused by name before
     // anything is computed, and kept as it was.
-    let cases: [(&str, &dyn Fn(&Path), &str); 4] = [
+    let cases: [(&str, &dyn Fn(&Path), &str); 5] = [
+        (
+            // Refused before anything is computed or locked: no .publish.lock left.
+            "directory",
+            &|d: &Path| std::fs::create_dir(d.join("fig2.svg")).unwrap(),
+            "fig2.svg: a directory where the figure file goes",
+        ),
         (
             "user-table",
             &|d: &Path| std::fs::write(d.join("fig2.csv"), "mine\n").unwrap(),
@@ -1186,35 +1192,33 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             "fig2.csv: changed since it was published",
         ),
     ];
+    // Every file of a folder with its bytes, by name.
+    let listing = |d: &Path| -> Vec<(std::ffi::OsString, Vec<u8>)> {
+        let mut v: Vec<_> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                let bytes = match e.path().is_dir() {
+                    true => b"a directory".to_vec(),
+                    false => std::fs::read(e.path()).unwrap(),
+                };
+                (e.file_name(), bytes)
+            })
+            .collect();
+        v.sort();
+        v
+    };
     for (name, make, why) in cases {
         let d = dir.join(name);
         std::fs::create_dir_all(&d).unwrap();
         make(&d);
-        let before: Vec<(std::ffi::OsString, Vec<u8>)> = {
-            let mut v: Vec<_> = std::fs::read_dir(&d)
-                .unwrap()
-                .map(|e| {
-                    let e = e.unwrap();
-                    (e.file_name(), std::fs::read(e.path()).unwrap())
-                })
-                .collect();
-            v.sort();
-            v
-        };
+        let before = listing(&d);
         let o = mikado_run(&config, &cache, &d, &["--figure", "fig2"])
             .output()
             .unwrap();
         let e = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && e.contains(why), "{name}: {e}");
-        let mut after: Vec<_> = std::fs::read_dir(&d)
-            .unwrap()
-            .map(|e| {
-                let e = e.unwrap();
-                (e.file_name(), std::fs::read(e.path()).unwrap())
-            })
-            .collect();
-        after.sort();
-        assert_eq!(before, after, "{name}: the folder was changed");
+        assert_eq!(before, listing(&d), "{name}: the folder was changed");
     }
     // The battery's: --out as the cache or inside it wrote the figures among the artifacts.
     for inside in [cache.clone(), cache.join("shear")] {

@@ -390,8 +390,8 @@ fn check_owned(
         };
         let meta = std::fs::symlink_metadata(&path).map_err(|_| not_ours("unreadable"))?;
         if meta.is_dir() {
-            // `publish` refuses it by name (DirectoryInTheWay).
-            continue;
+            // Refused before anything is computed or locked (`publish` checks it again).
+            return Err(PublishError::DirectoryInTheWay(path.display().to_string()));
         }
         if !meta.is_file() {
             return Err(not_ours(
