@@ -266,6 +266,22 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         refused(&["draw", "--network", out_s, "--out", t], &["--out", t]);
         assert_eq!(std::fs::read(&run).unwrap(), before);
     }
+    // The battery's: a run's resume state given to draw asked for a .toml it never had.
+    let resume_state = dir.join("run.state.csv");
+    assert!(resume_state.exists());
+    let svg = dir.join("state.svg");
+    refused(
+        &[
+            "draw",
+            "--network",
+            out_s,
+            "--state",
+            resume_state.to_str().unwrap(),
+            "--out",
+            svg.to_str().unwrap(),
+        ],
+        &["not a state saved by", "a run resumes from"],
+    );
     // An --out in a folder that does not exist is named.
     let v = with_out(&dir.join("no-such-folder/run.csv"));
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();

@@ -96,6 +96,14 @@ pub fn read_state(
         }
     })?;
     let meta_path = csv_path.with_extension("toml");
+    // A run's resume state (RUN.state.csv) or any other CSV is no saved state: say so
+    // rather than ask for a .toml it never had.
+    if !meta_path.exists() && !is_saved_state_name(csv_path) {
+        return Err(RunFileError::Format {
+            path: csv_path.to_path_buf(),
+            msg: "not a state saved by `shear --save-states` (those are RUN.states/state-NNN.csv, each with its .toml; RUN.state.csv is the state a run resumes from)".into(),
+        });
+    }
     let t = std::fs::read_to_string(&meta_path).map_err(|err| RunFileError::Format {
         path: meta_path.clone(),
         msg: format!(
@@ -151,6 +159,21 @@ const SAVED_MATCH: f64 = 1e-9;
 /// it belongs to (`RUN.csv` beside the states folder): the same network and kappa, the
 /// strain of step NNN, the plate nodes where the strain puts them, and, where that step
 /// converged, the energy its row records, recomputed from the positions.
+/// Whether `path` is named as a saved state is: RUN.states/state-NNN.csv.
+fn is_saved_state_name(path: &Path) -> bool {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    let numbered = name
+        .strip_prefix("state-")
+        .and_then(|n| n.strip_suffix(".csv"))
+        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+    let folder = path
+        .parent()
+        .and_then(|d| d.file_name())
+        .and_then(|d| d.to_str())
+        .is_some_and(|d| d.ends_with(".states"));
+    numbered && folder
+}
+
 pub fn check_saved_state(
     csv_path: &Path,
     stored: &StoredNetwork,
