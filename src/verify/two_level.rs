@@ -250,6 +250,15 @@ mod tests {
         ((r.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// The fine values of the last `n1` networks as `f` of their coarse ones, none on the others.
+    fn last(c: &[f64], n1: usize, f: impl Fn(f64) -> f64) -> Vec<Option<f64>> {
+        let from = c.len() - n1;
+        c.iter()
+            .enumerate()
+            .map(|(i, &x)| (i >= from).then(|| f(x)))
+            .collect()
+    }
+
     fn pairs(coarse: &[f64], fine: &[Option<f64>]) -> Vec<Paired> {
         coarse
             .iter()
@@ -283,11 +292,7 @@ mod tests {
         let c = [3.0, 1.0, 4.0, 1.0, 5.0, 9.0, 2.0, 6.0];
         // The fine model is the coarse one shifted by 0.25 on every network: the correction is
         // exact from any subset.
-        let f: Vec<Option<f64>> = c
-            .iter()
-            .enumerate()
-            .map(|(i, x)| (i >= 4).then_some(x + 0.25))
-            .collect();
+        let f = last(&c, 4, |x| x + 0.25);
         let t = estimate(&pairs(&c, &f)).unwrap();
         assert!((t.mean - (mean(&c) + 0.25)).abs() < 1e-14);
         assert!((mean(&t.imputed) - t.mean).abs() < 1e-14);
@@ -300,11 +305,7 @@ mod tests {
         assert_eq!((t.n0, t.n1), (8, 4));
         // A constant correction carries no noise: the error does not depend on its size.
         for shift in [0.0, 7.0, -3.0] {
-            let g: Vec<Option<f64>> = c
-                .iter()
-                .enumerate()
-                .map(|(i, x)| (i >= 4).then_some(x + shift))
-                .collect();
+            let g = last(&c, 4, |x| x + shift);
             let u = estimate(&pairs(&c, &g)).unwrap();
             assert!(
                 (u.se - t.se).abs() < 1e-13,
@@ -321,11 +322,7 @@ mod tests {
     #[test]
     fn the_standard_error_is_never_negative_where_the_plain_sum_of_estimates_is() {
         let c = [1.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 2.0];
-        let f: Vec<Option<f64>> = c
-            .iter()
-            .enumerate()
-            .map(|(i, y)| (i >= 4).then_some(0.5 * y))
-            .collect();
+        let f = last(&c, 4, |y| 0.5 * y);
         let t = estimate(&pairs(&c, &f)).unwrap();
         let (s1, d, y1) = (
             covariance(&c, &c),

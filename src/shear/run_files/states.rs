@@ -98,7 +98,7 @@ pub fn read_state(
     let meta_path = csv_path.with_extension("toml");
     // A run's resume state (RUN.state.csv) or any other CSV is no saved state: say so
     // rather than ask for a .toml it never had.
-    if !meta_path.exists() && !is_saved_state_name(csv_path) {
+    if !meta_path.exists() && saved_state_of(csv_path).is_none() {
         return Err(RunFileError::Format {
             path: csv_path.to_path_buf(),
             msg: "not a state saved by `shear --save-states` (those are RUN.states/state-NNN.csv, each with its .toml; RUN.state.csv is the state a run resumes from)".into(),
@@ -159,19 +159,20 @@ const SAVED_MATCH: f64 = 1e-9;
 /// it belongs to (`RUN.csv` beside the states folder): the same network and kappa, the
 /// strain of step NNN, the plate nodes where the strain puts them, and, where that step
 /// converged, the energy its row records, recomputed from the positions.
-/// Whether `path` is named as a saved state is: RUN.states/state-NNN.csv.
-fn is_saved_state_name(path: &Path) -> bool {
-    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    let numbered = name
+/// A saved state's step and its run's CSV, from its path: RUN.states/state-NNN.csv is
+/// step NNN of RUN.csv; None for any other name.
+fn saved_state_of(path: &Path) -> Option<(usize, std::path::PathBuf)> {
+    let name = path.file_name().and_then(|n| n.to_str())?;
+    let step = name
         .strip_prefix("state-")
         .and_then(|n| n.strip_suffix(".csv"))
-        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
-    let folder = path
-        .parent()
-        .and_then(|d| d.file_name())
-        .and_then(|d| d.to_str())
-        .is_some_and(|d| d.ends_with(".states"));
-    numbered && folder
+        .and_then(|n| n.parse().ok())?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let stem = dir
+        .file_name()
+        .and_then(|d| d.to_str())?
+        .strip_suffix(".states")?;
+    Some((step, dir.with_file_name(format!("{stem}.csv"))))
 }
 
 pub fn check_saved_state(
@@ -184,18 +185,7 @@ pub fn check_saved_state(
         path: csv_path.to_path_buf(),
         msg: format!("{msg}: the state was edited after the run wrote it"),
     };
-    let name = csv_path.file_name().and_then(|n| n.to_str()).unwrap_or("");
-    let step: Option<usize> = name
-        .strip_prefix("state-")
-        .and_then(|n| n.strip_suffix(".csv"))
-        .and_then(|n| n.parse().ok());
-    let dir = csv_path.parent().unwrap_or(Path::new("."));
-    let run = dir
-        .file_name()
-        .and_then(|d| d.to_str())
-        .and_then(|d| d.strip_suffix(".states"))
-        .map(|stem| dir.with_file_name(format!("{stem}.csv")));
-    let (Some(step), Some(run)) = (step, run) else {
+    let Some((step, run)) = saved_state_of(csv_path) else {
         return Err(RunFileError::Format {
             path: csv_path.to_path_buf(),
             msg: "not a state saved by `shear --save-states` (RUN.states/state-NNN.csv)".into(),
