@@ -4,7 +4,9 @@ use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
 use mikado::network::generate::{generate, GenerateParams};
 use mikado::network::io::{read_dir, write_dir, NetworkMeta};
-use mikado::pipeline::audit::{audit, check_published, AuditLine, AuditManifest, Sample};
+use mikado::pipeline::audit::{
+    audit, check_against_cache, check_published, AuditLine, AuditManifest, Sample,
+};
 use mikado::pipeline::config::{PipelineFile, Profile};
 use mikado::pipeline::cost::CostModel;
 use mikado::pipeline::plan::{Plan, Stage, WORK_BOUND_CORE_HOURS};

@@ -7,8 +7,8 @@ mod common;
 
 use common::refused;
 use mikado::pipeline::audit::{
-    audit, check_published, csv_difference, is_timing_column, toml_difference, AuditManifest,
-    Sample,
+    audit, check_against_cache, check_published, csv_difference, is_timing_column, toml_difference,
+    AuditManifest, Sample,
 };
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Stage};
@@ -231,6 +231,23 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     e.outputs.insert(file, "0".repeat(64));
     let lines = audit_fig2(&forged);
     assert!(lines.iter().any(|l| !l.matched));
+    // So is a summary forged (the steps that converged), and only it.
+    let mut forged = manifest.clone();
+    let e = forged
+        .artifacts
+        .iter_mut()
+        .find(|e| e.stage == "shear" && e.figures.iter().any(|f| f == "fig2"))
+        .unwrap();
+    assert!(e.summary.contains(" 0 not converged"), "{}", e.summary);
+    e.summary = e
+        .summary
+        .replacen(" 0 not converged", " 2 not converged", 1);
+    let lines = audit_fig2(&forged);
+    let bad: Vec<_> = lines.iter().filter(|l| !l.matched).collect();
+    assert!(
+        bad.len() == 1 && bad[0].detail.contains("summary: the manifest says"),
+        "{lines:?}"
+    );
     // A sampled audit recomputes the drawn artifacts and what they need, no more, and the
     // same seed draws the same ones.
     let sample = Some(Sample { count: 2, seed: 7 });
@@ -1100,21 +1117,73 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     // The battery's missed tampers: the manifest's profile name or tool version edited
     // (its files untouched) is reported, by the gallery it no longer matches and by the
     // version this tool is; so is a figure dropped from its list.
-    let edits: [(&str, fn(&mut AuditManifest)); 3] = [
-        ("gallery", |m| m.profile = "paper".into()),
-        ("tool_version", |m| m.tool_version = "9.9.9".into()),
-        ("gallery", |m| m.figures.retain(|f| f != "fig1")),
+    // The entries are checked against the plan of the manifest's own configuration (no
+    // recomputation): a parameter, label or key edited, an entry deleted, a figure dropped
+    // from the list while its entries stay.
+    fn entry<'a>(
+        m: &'a mut AuditManifest,
+        stage: &str,
+    ) -> &'a mut mikado::pipeline::audit::AuditEntry {
+        m.artifacts.iter_mut().find(|a| a.stage == stage).unwrap()
+    }
+    let edits: [(&[&str], fn(&mut AuditManifest)); 8] = [
+        (&["gallery"], |m| m.profile = "paper".into()),
+        (&["tool_version"], |m| m.tool_version = "9.9.9".into()),
+        (&["gallery", "entries"], |m| {
+            m.figures.retain(|f| f != "fig1")
+        }),
+        (&["entries"], |m| {
+            let e = entry(m, "shear");
+            e.params = e.params.replacen("kappa = 0.001", "kappa = 0.002", 1);
+            assert!(e.params.contains("kappa = 0.002"));
+        }),
+        (&["entries"], |m| entry(m, "plot").label.push_str(" FORGED")),
+        (&["entries"], |m| entry(m, "collapse").key = "0".repeat(64)),
+        (&["entries"], |m| {
+            m.artifacts
+                .retain(|a| a.stage != "plot" || a.label != "fig2")
+        }),
+        (&["entries"], |m| {
+            m.artifacts.retain(|a| a.stage != "observe")
+        }),
     ];
-    for (label, edit) in edits {
+    for (i, (labels, edit)) in edits.into_iter().enumerate() {
         let mut t = m.clone();
         edit(&mut t);
         let lines = check_published(&t, &out, None);
-        let bad: Vec<_> = lines.iter().filter(|l| !l.matched).collect();
-        assert!(
-            bad.len() == 1 && bad[0].label == label,
-            "{label}: {lines:?}"
-        );
+        let bad: Vec<&str> = lines
+            .iter()
+            .filter(|l| !l.matched)
+            .map(|l| l.label.as_str())
+            .collect();
+        assert_eq!(bad, labels, "edit {i}: {lines:?}");
     }
+    // Where the cache the manifest was made from is at hand, each entry is its artifact
+    // there: an output hash or a summary edited in the manifest alone shows.
+    let store = mikado::pipeline::store::Store::new(&cache);
+    let line = |m: &AuditManifest| check_against_cache(m, None, &store).unwrap();
+    assert!(line(&m).matched, "{:?}", line(&m));
+    let edits: [fn(&mut AuditManifest); 3] = [
+        |m| {
+            let e = entry(m, "collapse");
+            let sha = e.outputs.values_mut().next().unwrap();
+            *sha = "0".repeat(64);
+        },
+        |m| entry(m, "shear").summary = "5 steps, 5 not converged, 0.1 s of minimization".into(),
+        |m| {
+            entry(m, "plot").outputs.remove("fig2.csv");
+        },
+    ];
+    for (i, edit) in edits.into_iter().enumerate() {
+        let mut t = m.clone();
+        edit(&mut t);
+        assert!(!line(&t).matched, "edit {i}: {:?}", line(&t));
+    }
+    // A shear run's summary differs between builds in its wall-clock time alone.
+    let mut t = m.clone();
+    let e = entry(&mut t, "shear");
+    e.summary = e.summary.replace(" s of", "9 s of");
+    assert!(line(&t).matched, "{:?}", line(&t));
     // A README.md of the user's in --out is not replaced: nothing is published there.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

@@ -53,6 +53,8 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
     );
     let mut lines = check_published(&m, published_dir, figure.as_deref());
+    let original = Store::new(&cache);
+    lines.extend(check_against_cache(&m, figure.as_deref(), &original));
     if files_only {
         return report_audit(&lines);
     }
@@ -75,7 +77,6 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
     let scratch = scratch.unwrap_or_else(|| {
         std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
     });
-    let original = Store::new(&cache);
     lines.extend(
         audit(
             &m,

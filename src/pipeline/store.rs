@@ -105,6 +105,14 @@ impl Store {
         self.root.join(stage).join(format!(".{key}.partial"))
     }
 
+    /// The manifest the cache records for an artifact, read without verifying its files
+    /// (`lookup` does that): None where there is none or it does not parse or name this key.
+    pub fn recorded(&self, stage: &str, key: &str) -> Option<Manifest> {
+        let text = std::fs::read_to_string(self.dir(stage, key).join(MANIFEST)).ok()?;
+        let m: Manifest = toml::from_str(&text).ok()?;
+        (m.key == key && m.stage == stage).then_some(m)
+    }
+
     /// Look up and verify an artifact: its manifest parses, names this key, and every output
     /// file exists with the recorded hash.
     pub fn lookup(&self, stage: &str, key: &str) -> Lookup {
