@@ -423,6 +423,12 @@ fn bad_configurations_are_refused_naming_the_key() {
     );
     let e = refused(&TINY.replace("mu = 1.0", "mu = -1.0"));
     assert!(e.contains("profiles.tiny.shear.mu"), "{e}");
+    // The battery's hang, as a profile: 100,000 midpoints per segment, refused when read.
+    let e = refused(&TINY.replace("length = 1.0", "length = 1.0\nmidpoints = 100000"));
+    assert!(
+        e.contains("profiles.tiny.midpoints") && e.contains("at most 16"),
+        "{e}"
+    );
     // A kappa of one value (Fig. 1's run) is checked as a list's are.
     let e = refused(&TINY.replace("kappa = 1e-3\ngamma", "kappa = 1e300\ngamma"));
     assert!(

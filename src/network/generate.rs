@@ -108,6 +108,11 @@ pub fn estimated_size(p: &GenerateParams) -> (f64, f64) {
     (n_fil, nodes)
 }
 
+/// The most midpoints per segment a network is built with: beyond it the segments are
+/// shorter than anything the observables resolve (they converge by m = 4, Fig. 9), and a
+/// small box already has tens of millions of nodes.
+pub const MAX_MIDPOINTS: u32 = 64;
+
 /// Memory the generator may plan for.
 pub const MEMORY_LIMIT_BYTES: f64 = 12.0 * 1024.0 * 1024.0 * 1024.0;
 
@@ -308,6 +313,14 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
             "a length well below L (< 0.01 L)",
             p.merge_tolerance,
         ));
+    }
+    if p.midpoints > MAX_MIDPOINTS {
+        return Err(GenerateError::Invalid {
+            key: "midpoints",
+            expected: "at most 64 midpoints per segment (the observables converge by m = 4, \
+                       Fig. 9; finer networks take hours to build and cannot be sheared)",
+            got: p.midpoints.to_string(),
+        });
     }
     let (n_fil, nodes) = estimated_size(p);
     // ~ 300 bytes a node over the generator's tables, the network and its CSV text.

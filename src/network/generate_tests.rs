@@ -292,6 +292,22 @@ fn bad_parameters_are_refused_with_the_key() {
             },
             "merge_tolerance",
         ),
+        // The battery's hang: 100,000 midpoints on a W = 2 box fit the memory guard (4e7
+        // nodes) and build silently for minutes.
+        (
+            GenerateParams {
+                midpoints: 100_000,
+                ..ok.clone()
+            },
+            "midpoints",
+        ),
+        (
+            GenerateParams {
+                midpoints: MAX_MIDPOINTS + 1,
+                ..ok.clone()
+            },
+            "midpoints",
+        ),
     ];
     for (p, key) in cases {
         match generate(&p) {

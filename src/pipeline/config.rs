@@ -369,6 +369,16 @@ impl Profile {
                 0,
             ));
         }
+        if self.midpoints > crate::scene::fig9::MAX_MIDPOINTS {
+            return Err(refuse(
+                format!("{at}.midpoints"),
+                &format!(
+                    "at most {} midpoints per segment, as for any figure's (the observables converge by m = 4, Fig. 9)",
+                    crate::scene::fig9::MAX_MIDPOINTS
+                ),
+                self.midpoints,
+            ));
+        }
         if let Some(t) = self.merge_tolerance {
             if !(t.is_finite() && t >= 0.0) {
                 return Err(refuse(format!("{at}.merge_tolerance"), "a length >= 0", t));
