@@ -32,6 +32,37 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written
 }
 
+/// Remove the temporary files `write_atomic` leaves when it is killed between its write and
+/// its rename (`.NAME.tmp.PID`) in `dir`, where `of(NAME)` says the file is the caller's
+/// and the PID is not this process's. Only under a lock that keeps every other writer of
+/// those files away (a run's, an artifact's): a live writer's temporary file has its PID too.
+pub fn remove_stale_temps(dir: &Path, of: &dyn Fn(&str) -> bool) -> std::io::Result<usize> {
+    let own = format!(".tmp.{}", std::process::id());
+    let mut removed = 0;
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(e),
+    };
+    for entry in entries {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some((target, pid)) = name.strip_prefix('.').and_then(|n| n.rsplit_once(".tmp."))
+        else {
+            continue;
+        };
+        let stale = pid.chars().all(|c| c.is_ascii_digit())
+            && !pid.is_empty()
+            && !name.ends_with(&own)
+            && of(target);
+        if stale && entry.file_type()?.is_file() {
+            std::fs::remove_file(entry.path())?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 /// An exclusive OS lock on `path` (created if missing and never removed: it holds nothing),
 /// held for as long as the returned file lives and released when the process dies. `wait`:
 /// block until it is free; otherwise `None` while another process holds it.

@@ -149,6 +149,25 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
     let (ok, err) = mikado(&args);
     assert!(ok, "{err}");
+    // The battery's litter: a kill between a write and its rename left `.NAME.tmp.PID`.
+    // The next command on the run (here a resume with nothing left) removes the run's own,
+    // under its lock, and no other file of the folder.
+    let litter = [
+        (dir.join(".run.csv.tmp.4000001"), false),
+        (dir.join(".run.toml.tmp.4000002"), false),
+        (dir.join("run.states/.state-001.csv.tmp.4000003"), false),
+        (dir.join(".notes.txt.tmp.4000004"), true),
+        (dir.join(".other.csv.tmp.4000005"), true),
+    ];
+    for (p, _) in &litter {
+        std::fs::write(p, "half").unwrap();
+    }
+    let resumed = [&args[..], &["--resume"]].concat();
+    let (ok, err) = mikado(&resumed);
+    assert!(ok, "{err}");
+    for (p, kept) in &litter {
+        assert_eq!(p.exists(), *kept, "{}", p.display());
+    }
     let before = std::fs::read(&run).unwrap();
     let other = [&small[..], &["--kappa", "1e-4"]].concat();
     call(&other, &["--out", "--resume", "--force"]);

@@ -227,6 +227,18 @@ impl Store {
     /// Commit a built artifact: hash its files into the manifest, write the manifest, and
     /// rename the partial directory into place (replacing a corrupt one).
     pub fn commit(&self, partial: &Path, mut manifest: Manifest) -> std::io::Result<Manifest> {
+        // A killed build's temporary files (`.NAME.tmp.PID`, never outputs) do not go into
+        // the cache with it: the artifact's lock is held, so they are nobody's now.
+        let mut dirs = vec![partial.to_path_buf()];
+        while let Some(d) = dirs.pop() {
+            crate::hash::remove_stale_temps(&d, &|_| true)?;
+            for e in std::fs::read_dir(&d)? {
+                let e = e?;
+                if e.file_type()?.is_dir() {
+                    dirs.push(e.path());
+                }
+            }
+        }
         manifest.outputs = hash_tree(partial)?;
         let text = toml::to_string(&manifest).map_err(std::io::Error::other)?;
         write_atomic(&partial.join(MANIFEST), text.as_bytes())?;
@@ -302,9 +314,15 @@ mod tests {
         std::fs::create_dir_all(partial.join("sub")).unwrap();
         std::fs::write(partial.join("a.csv"), "x\n1\n").unwrap();
         std::fs::write(partial.join("sub/b.csv"), "y\n2\n").unwrap();
+        // A killed build's temporary files are not taken into the cache.
+        std::fs::write(partial.join(".a.csv.tmp.4000001"), "half").unwrap();
+        std::fs::write(partial.join("sub/.b.csv.tmp.4000002"), "half").unwrap();
         let m = store.commit(&partial, manifest(key)).unwrap();
         assert_eq!(m.outputs.len(), 2);
         assert!(!partial.exists());
+        let dir = store.dir("observe", key);
+        assert!(!dir.join(".a.csv.tmp.4000001").exists());
+        assert!(!dir.join("sub/.b.csv.tmp.4000002").exists());
         match store.lookup("observe", key) {
             Lookup::Cached(found) => assert_eq!(found, m),
             other => panic!("expected cached, got {other:?}"),

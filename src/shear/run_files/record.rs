@@ -108,7 +108,10 @@ impl RunPaths {
             .map_or("run".into(), |n| n.to_string_lossy());
         let path = self.csv.with_file_name(format!(".{stem}.lock"));
         match crate::hash::lock_file(&path, false).map_err(io_err(&path))? {
-            Some(file) => Ok(file),
+            Some(file) => {
+                self.remove_stale_temps()?;
+                Ok(file)
+            }
             None => Err(RunFileError::Format {
                 path: self.csv.clone(),
                 msg: format!(
@@ -117,6 +120,33 @@ impl RunPaths {
                 ),
             }),
         }
+    }
+
+    /// The temporary files a killed write of this run left (`.run.csv.tmp.PID` beside
+    /// run.csv, any in RUN.states/): under the run's lock they are nobody's. Other files of
+    /// the folder (another run's, the user's) are not touched.
+    fn remove_stale_temps(&self) -> Result<(), RunFileError> {
+        let mine: Vec<String> = [
+            &self.csv,
+            &self.meta,
+            &self.state,
+            &self.state_sha256,
+            &self.state_next,
+            &self.state_next_sha256,
+        ]
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+        let dir = self
+            .csv
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        crate::hash::remove_stale_temps(dir, &|name| mine.iter().any(|m| m == name))
+            .map_err(io_err(dir))?;
+        crate::hash::remove_stale_temps(&self.states_dir, &|_| true)
+            .map_err(io_err(&self.states_dir))?;
+        Ok(())
     }
 
     /// Why a file at these paths is not a run's, if one is not: a RUN.toml that is not a
