@@ -1190,6 +1190,38 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     let e = entry(&mut t, "shear");
     e.summary = e.summary.replace(" s of", "9 s of");
     assert!(line(&t).matched, "{:?}", line(&t));
+    // A configuration that no longer declares a published figure (fig1): refused before
+    // anything is computed, and not told to "run every figure", which would not redraw it;
+    // one that still declares them all, with --figure, is.
+    let fig1 = "[profiles.tiny.figures.fig1]\ndensity = 8.0\nkappa = 1e-3\ngamma = 0.1\n";
+    assert!(TINY.contains(fig1));
+    let other = dir.join("other.toml");
+    for (text, figure, said) in [
+        (
+            TINY.replace(fig1, ""),
+            None,
+            "this configuration does not, so this run cannot redraw them",
+        ),
+        (
+            TINY.replace(fig1, ""),
+            Some("fig2"),
+            "this configuration does not, so this run cannot redraw them",
+        ),
+        (
+            TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]"),
+            Some("fig2"),
+            "Run every figure (no --figure)",
+        ),
+    ] {
+        std::fs::write(&other, text).unwrap();
+        let args: Vec<&str> = figure.iter().flat_map(|f| ["--figure", *f]).collect();
+        let o = mikado_run(&other, &cache, &out, &args).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && e.contains(said) && e.contains("fig1"),
+            "{e}"
+        );
+    }
     // A README.md of the user's in --out is not replaced: nothing is published there.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

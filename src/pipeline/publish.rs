@@ -42,6 +42,15 @@ pub enum PublishError {
         profile: String,
         figures: String,
     },
+    /// A run of every figure the configuration declares, into a folder holding figures it no
+    /// longer declares.
+    #[error("{path}: its figures {left} were computed with another configuration of profile `{profile}`, which declared them; this configuration does not, so this run cannot redraw them, and publishing would leave them beside a manifest that does not describe them. Publish into a new folder (--out), or move {out} away first")]
+    Undeclared {
+        path: String,
+        left: String,
+        profile: String,
+        out: String,
+    },
 }
 
 /// The folder's publish lock, beside the figures.
@@ -454,6 +463,22 @@ pub fn check_publish(
         .collect();
     if left.is_empty() {
         return Ok(());
+    }
+    // Figures this configuration does not declare: running every figure would not redraw
+    // them.
+    let declared = Plan::new(profile_name, profile, &[]).map(|all| all.figures);
+    let undeclared: Vec<&str> = left
+        .iter()
+        .copied()
+        .filter(|f| declared.as_ref().is_ok_and(|d| !d.iter().any(|g| g == f)))
+        .collect();
+    if !undeclared.is_empty() {
+        return Err(PublishError::Undeclared {
+            path: path.display().to_string(),
+            left: undeclared.join(", "),
+            profile: old.profile,
+            out: out.display().to_string(),
+        });
     }
     Err(PublishError::Unaudited {
         path: path.display().to_string(),
