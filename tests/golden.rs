@@ -169,6 +169,9 @@ fn quick_profile_observables() {
         assert!(agreed >= 9, "only {agreed} numbers recomputed");
         // ... and claim 4's exact bound, network by network.
         assert_eq!(referee::claim4_bound(&dir), Some(2));
+        // ... and claim 8's three readings: every onset, separation and verdict (one
+        // network per point here, so no standard error).
+        assert_eq!(referee::claim8(&dir), 44);
         for c in read_claims(&dir.join("claims.csv")).unwrap() {
             claims.push_str(&format!(
                 "\nclaim {} ({}) {}, {}\n  {}\n",
@@ -199,4 +202,19 @@ fn published_paper_claims_recompute_from_the_published_files() {
     let agreed = referee::recompute(&dir, 2.0, 15.0, 1e-5);
     // Five kappa (peak and strain each) and eight densities.
     assert_eq!(agreed, 2 * 5 + 8);
+    // Claim 8's three readings at three kappa on 8 networks each, with their standard
+    // errors and critical values.
+    assert_eq!(referee::claim8(&dir), 47);
+}
+
+/// The committed out-of-sample set's claim 8 (its revised readings judged on networks the
+/// profile's other scenes never run), recomputed from its published files alone.
+#[test]
+fn published_out_of_sample_claim8_recomputes_from_the_published_files() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("figures/out-of-sample");
+    let agreed = referee::claim8_files(
+        &dir.join("out_of_sample_networks.csv"),
+        &dir.join("out_of_sample.csv"),
+    );
+    assert_eq!(agreed, 56);
 }

@@ -7,6 +7,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+mod claim8;
+pub use claim8::{claim8, claim8_files};
+
 /// One row of `networks.csv`.
 #[derive(serde::Deserialize)]
 struct Row {

@@ -1,0 +1,97 @@
+//! What the plan costs by the cost model: each shear run's core-seconds, the plan's and each
+//! scene's alone, and the order of the work (longest first).
+
+use super::*;
+
+impl Plan {
+    /// The estimated core-seconds of shear task `i` over its first `points` strains (the
+    /// cost model); None for a task that is not a shear run.
+    pub fn run_seconds(&self, model: &CostModel, i: usize, points: usize) -> Option<f64> {
+        let t = &self.tasks[i];
+        let Work::Shear(spec) = &t.work else {
+            return None;
+        };
+        let net = t.inputs.iter().find_map(|&j| match &self.tasks[j].work {
+            Work::Generate(g) => Some(g),
+            _ => None,
+        })?;
+        let mut gammas = spec.params.schedule();
+        gammas.truncate(points);
+        let k = spec.params.kappa / spec.params.mu;
+        Some(model.run_seconds(cost::dof(net), k, &gammas))
+    }
+
+    /// The estimated core-seconds of the plan's shear runs, each to its last strain (cached
+    /// runs too: what a cold run costs).
+    pub fn estimated_seconds(&self, model: &CostModel) -> f64 {
+        (0..self.tasks.len())
+            .filter_map(|i| self.run_seconds(model, i, usize::MAX))
+            .fold(0.0, |a, b| a + b)
+    }
+
+    /// The tasks the cost model does not estimate: the benchmarks and the stability map
+    /// (Figs. 6 and 8), whose minimizations run under a work budget, not to convergence.
+    pub fn unestimated(&self) -> usize {
+        self.tasks
+            .iter()
+            .filter(|t| matches!(t.work, Work::Bench(_) | Work::Stability(_)))
+            .count()
+    }
+
+    /// Each shear run's `cost` in the cost model's core-seconds (the longest first, the
+    /// progress lines' ETA), and the artifacts built from one inherit it; the tasks are in
+    /// an order where inputs come first.
+    pub(super) fn price(&mut self, model: &CostModel) {
+        for i in 0..self.tasks.len() {
+            if let Some(s) = self.run_seconds(model, i, usize::MAX) {
+                self.tasks[i].cost = s;
+            } else if !matches!(self.tasks[i].work, Work::Generate(_)) {
+                let t = &self.tasks[i];
+                let inherited = t
+                    .inputs
+                    .iter()
+                    .map(|&j| self.tasks[j].cost)
+                    .fold(0.0, f64::max);
+                self.tasks[i].cost = inherited;
+            }
+        }
+    }
+
+    /// The estimated cold cost of each selected scene planned alone, in the plan's order,
+    /// each run as far as that scene needs it. The claims count their own +/- gamma runs
+    /// only (the figures they judge are listed on their own).
+    pub fn scene_costs(&self, p: &Profile) -> Vec<SceneCost> {
+        let ctx = p.context();
+        let mut scenes: Vec<Arc<dyn Scene>> = p.scenes("").unwrap_or_default();
+        scenes.push(Arc::new(p.claims()));
+        self.figures
+            .iter()
+            .filter_map(|name| scenes.iter().find(|s| s.name() == name))
+            .map(|s| {
+                let mut needs = s.needs(&ctx);
+                // The claims at a converged resolution: the judged series of every declared
+                // scene again on finer networks, theirs alone.
+                let finer = p.verify.as_ref().and_then(|v| v.converged_midpoints);
+                if let (true, Some(m)) = (s.judges(), finer) {
+                    for other in scenes.iter().filter(|o| !o.judges()) {
+                        needs.extend(judged_at(&other.needs(&ctx), m));
+                    }
+                }
+                // The two-level corrections: the claims' own runs on the last seeds.
+                if s.judges() {
+                    for other in scenes.iter().filter(|o| !o.judges()) {
+                        needs.extend(corrections(p, &other.needs(&ctx)));
+                    }
+                }
+                let runs = Self::union(p, &needs);
+                SceneCost {
+                    scene: s.name().to_string(),
+                    runs: runs
+                        .iter()
+                        .filter_map(|(id, &points)| Some((*self.runs.get(id)?, points)))
+                        .collect(),
+                }
+            })
+            .collect()
+    }
+}
