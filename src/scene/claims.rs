@@ -383,7 +383,8 @@ fn scale_source(s: Source) -> bool {
 pub(crate) fn two_level_series<'a>(
     at_model: &[verify::Series<'a>],
     finer: &[verify::Series<'a>],
-) -> Result<Vec<(Source, &'a str, verify::two_level::Corrected)>, String> {
+) -> Result<Vec<(Source, &'a str, verify::two_level::Corrected)>, verify::two_level::CorrectionError>
+{
     // One strain grid: the same window of the profile's grid.
     let grid = |s: &verify::Series| s.rows.iter().map(|r| r.gamma.to_bits()).collect::<Vec<_>>();
     let mut out = Vec::new();
@@ -401,10 +402,12 @@ pub(crate) fn two_level_series<'a>(
                 && fm.seeds.iter().all(|x| m.seeds.contains(x))
         });
         let Some(c) = found else {
-            return Err(format!(
-                "the correction at {} midpoints of L/l_c = {}, kappa = {:e} (seeds {:?}) has no point at the profile's resolution to correct",
-                fm.midpoints, fm.target_density, fm.kappa, fm.seeds
-            ));
+            return Err(verify::two_level::CorrectionError::NoPoint {
+                m: fm.midpoints,
+                density: fm.target_density,
+                kappa: fm.kappa,
+                seeds: fm.seeds.clone(),
+            });
         };
         let k = verify::two_level::correct((c.meta, c.rows, c.networks), (fm, f.networks))?;
         out.push((c.source, c.key, k));

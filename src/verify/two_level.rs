@@ -149,6 +149,33 @@ impl Corrected {
     }
 }
 
+/// Why a correction could not be paired with the point it corrects.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum CorrectionError {
+    #[error("the correction at {fine_m} midpoints (L/l_c = {fine_density}, kappa = {fine_kappa:e}) is not of the point at {coarse_m} midpoints (L/l_c = {coarse_density}, kappa = {coarse_kappa:e})")]
+    OtherPoint {
+        fine_m: u32,
+        fine_density: f64,
+        fine_kappa: f64,
+        coarse_m: u32,
+        coarse_density: f64,
+        coarse_kappa: f64,
+    },
+    #[error("correction network {seed} at {m} midpoints is not among the point's seeds {seeds:?}")]
+    NotAmongSeeds { seed: u64, m: u32, seeds: Vec<u64> },
+    #[error("correction network {0} has no coarse run")]
+    NoCoarseRun(u64),
+    #[error("correction network {0}: its strains are not those of its coarse run")]
+    OtherStrains(u64),
+    #[error("the correction at {m} midpoints of L/l_c = {density}, kappa = {kappa:e} (seeds {seeds:?}) has no point at the profile's resolution to correct")]
+    NoPoint {
+        m: u32,
+        density: f64,
+        kappa: f64,
+        seeds: Vec<u64>,
+    },
+}
+
 /// The two-level estimate of a point at `fine`'s resolution from its `coarse` series over
 /// every network and `fine`, the same point on some of them. The two must be one point (its
 /// length, density, kappa and direction) on one grid, with the fine networks among the
@@ -156,7 +183,7 @@ impl Corrected {
 pub fn correct(
     coarse: (&SeriesMeta, &[SeriesRow], &[NetworkRows]),
     fine: (&SeriesMeta, &[NetworkRows]),
-) -> Result<Corrected, String> {
+) -> Result<Corrected, CorrectionError> {
     let ((cm, crows, cnets), (fm, fnets)) = (coarse, fine);
     let same = cm.length == fm.length
         && cm.target_density == fm.target_density
@@ -164,16 +191,21 @@ pub fn correct(
         && cm.pair == fm.pair
         && cm.width == fm.width;
     if !same {
-        return Err(format!(
-            "the correction at {} midpoints (L/l_c = {}, kappa = {:e}) is not of the point at {} midpoints (L/l_c = {}, kappa = {:e})",
-            fm.midpoints, fm.target_density, fm.kappa, cm.midpoints, cm.target_density, cm.kappa
-        ));
+        return Err(CorrectionError::OtherPoint {
+            fine_m: fm.midpoints,
+            fine_density: fm.target_density,
+            fine_kappa: fm.kappa,
+            coarse_m: cm.midpoints,
+            coarse_density: cm.target_density,
+            coarse_kappa: cm.kappa,
+        });
     }
     if let Some(s) = fm.seeds.iter().find(|s| !cm.seeds.contains(s)) {
-        return Err(format!(
-            "correction network {s} at {} midpoints is not among the point's seeds {:?}",
-            fm.midpoints, cm.seeds
-        ));
+        return Err(CorrectionError::NotAmongSeeds {
+            seed: *s,
+            m: fm.midpoints,
+            seeds: cm.seeds.clone(),
+        });
     }
     let levels = Levels {
         coarse: cnets.to_vec(),
@@ -182,13 +214,10 @@ pub fn correct(
     for n in &levels.fine {
         let grid = |r: &[ObsRow]| r.iter().map(|r| r.gamma.to_bits()).collect::<Vec<_>>();
         let Some(c) = levels.coarse.iter().find(|c| c.seed == n.seed) else {
-            return Err(format!("correction network {} has no coarse run", n.seed));
+            return Err(CorrectionError::NoCoarseRun(n.seed));
         };
         if grid(&n.rows) != grid(&c.rows) {
-            return Err(format!(
-                "correction network {}: its strains are not those of its coarse run",
-                n.seed
-            ));
+            return Err(CorrectionError::OtherStrains(n.seed));
         }
     }
     let mut rows = crows.to_vec();
@@ -319,6 +348,88 @@ mod tests {
     /// The reviewer's case: the correction anticorrelated with y1 on the corrected networks
     /// (y4 = y1/2 there), the others alike. The plain sum s1^2/n0 + sd^2/n1 + 2c/n0 is
     /// negative here (-0.012); the error is the coarse part's alone, z being constant.
+    /// A correction that is not of its point is refused, naming what differs: another
+    /// point, a network the point does not have, or other strains than its coarse run's.
+    #[test]
+    fn a_correction_not_of_its_point_is_refused_by_what_differs() {
+        use crate::collapse::OBSERVABLES;
+        let meta = |m: u32, density: f64, seeds: Vec<u64>| SeriesMeta {
+            kappa: 1e-5,
+            mu: 1.0,
+            length: 2.0,
+            width: 7.0,
+            target_density: density,
+            midpoints: m,
+            pair: true,
+            seeds,
+            measured_density: density,
+            l_c: 2.0 / density,
+            g_aff: 1.0,
+            g_affine_measured: 1.0,
+            g_affine_stretch: 1.0,
+            g0_mean: None,
+            g0_std: None,
+            g0_count: 0,
+            g0_over_affine_max: None,
+        };
+        let run = |seed: u64, gammas: &[f64]| NetworkRows {
+            seed,
+            rows: gammas
+                .iter()
+                .map(|&gamma| ObsRow {
+                    gamma,
+                    converged: true,
+                    values: [Some(1.0); OBSERVABLES.len()],
+                })
+                .collect(),
+        };
+        let grid = [1e-3, 1e-2];
+        let rows: Vec<SeriesRow> = grid
+            .iter()
+            .map(|&gamma| SeriesRow {
+                gamma,
+                n: 2,
+                n_runs: 2,
+                mean: [Some(1.0); OBSERVABLES.len()],
+                std: [Some(0.0); OBSERVABLES.len()],
+                count: [2; OBSERVABLES.len()],
+            })
+            .collect();
+        let coarse_meta = meta(1, 13.0, vec![1, 2]);
+        let coarse_nets = vec![run(1, &grid), run(2, &grid)];
+        let coarse = (&coarse_meta, &rows[..], &coarse_nets[..]);
+        let ok = meta(4, 13.0, vec![2]);
+        assert!(correct(coarse, (&ok, &[run(2, &grid)])).is_ok());
+        let other = meta(4, 15.0, vec![2]);
+        assert!(matches!(
+            correct(coarse, (&other, &[run(2, &grid)])),
+            Err(CorrectionError::OtherPoint { .. })
+        ));
+        let stranger = meta(4, 13.0, vec![3]);
+        assert_eq!(
+            correct(coarse, (&stranger, &[run(3, &grid)])).err(),
+            Some(CorrectionError::NotAmongSeeds {
+                seed: 3,
+                m: 4,
+                seeds: vec![1, 2]
+            })
+        );
+        assert_eq!(
+            correct(coarse, (&ok, &[run(2, &[1e-3, 2e-2])])).err(),
+            Some(CorrectionError::OtherStrains(2))
+        );
+        // Its seeds list one network, its rows another, which the point has no run of.
+        let (lone_meta, lone_nets) = (meta(1, 13.0, vec![1, 2]), vec![run(1, &grid)]);
+        assert_eq!(
+            correct(
+                (&lone_meta, &rows[..], &lone_nets[..]),
+                (&ok, &[run(2, &grid)])
+            )
+            .err(),
+            Some(CorrectionError::NoCoarseRun(2))
+        );
+    }
+
     #[test]
     fn the_standard_error_is_never_negative_where_the_plain_sum_of_estimates_is() {
         let c = [1.0, 1.0, 1.0, 1.0, 0.0, 2.0, 0.0, 2.0];

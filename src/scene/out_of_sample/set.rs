@@ -125,7 +125,7 @@ pub(crate) fn judged_table(
     let all = if fine_series.is_empty() {
         model
     } else {
-        let corrected = two_level_series(&series, &fine_series).map_err(err)?;
+        let corrected = two_level_series(&series, &fine_series).map_err(|e| err(e.to_string()))?;
         let set: Vec<verify::Series> = corrected
             .iter()
             .map(|(source, key, k)| k.series(*source, key))
