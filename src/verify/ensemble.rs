@@ -4,6 +4,7 @@
 //! measured spread. One network per point has no error estimate: its relations are judged on
 //! the point values, as a single network shows them.
 
+pub(crate) use super::per_network::{differences, per_network, PerNetwork};
 use super::*;
 use crate::collapse::networks::NetworkRows;
 
@@ -125,161 +126,6 @@ pub(crate) fn below(a: Estimate, b: Estimate, z: f64) -> Outcome {
     }
 }
 
-/// One value per network, by seed, as the judges read it; where its series is a two-level
-/// estimate (`Series::levels`), also the same quantity at both levels, network by network,
-/// so that its mean and standard error are the two-level ones of that quantity
-/// ([`estimate_of`], [`below_paired`]) and each value is the network's fine value or its
-/// coarse value plus the mean correction (`two_level::TwoLevel::imputed`).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct PerNetwork {
-    values: Vec<(u64, f64)>,
-    levels: Option<Vec<(u64, two_level::Paired)>>,
-}
-
-impl std::ops::Deref for PerNetwork {
-    type Target = Vec<(u64, f64)>;
-    fn deref(&self) -> &Self::Target {
-        &self.values
-    }
-}
-
-impl FromIterator<(u64, f64)> for PerNetwork {
-    fn from_iter<I: IntoIterator<Item = (u64, f64)>>(it: I) -> Self {
-        PerNetwork {
-            values: it.into_iter().collect(),
-            levels: None,
-        }
-    }
-}
-
-impl From<Vec<(u64, f64)>> for PerNetwork {
-    fn from(values: Vec<(u64, f64)>) -> Self {
-        PerNetwork {
-            values,
-            levels: None,
-        }
-    }
-}
-
-impl PerNetwork {
-    /// A per-network quantity of a series' networks; on a two-level series computed at both
-    /// levels and imputed (none where no correction network has it).
-    pub(crate) fn over(s: &Series, f: &dyn Fn(&NetworkRows) -> Option<f64>) -> PerNetwork {
-        match s.levels {
-            None => s
-                .networks
-                .iter()
-                .filter_map(|n| Some((n.seed, f(n)?)))
-                .collect(),
-            Some(l) => PerNetwork::from_levels(l.paired(f)),
-        }
-    }
-
-    fn from_levels(levels: Vec<(u64, two_level::Paired)>) -> PerNetwork {
-        let pairs: Vec<two_level::Paired> = levels.iter().map(|p| p.1).collect();
-        match two_level::estimate(&pairs) {
-            None => PerNetwork::default(),
-            Some(t) => PerNetwork {
-                values: levels.iter().map(|p| p.0).zip(t.imputed).collect(),
-                levels: Some(levels),
-            },
-        }
-    }
-
-    /// Each network's own value: on a two-level quantity its fine value where it has one,
-    /// else its coarse value (not the imputed one); else the values as read.
-    pub(crate) fn own(&self) -> Vec<(u64, f64)> {
-        match &self.levels {
-            Some(l) => l
-                .iter()
-                .map(|(seed, p)| (*seed, p.fine.unwrap_or(p.coarse)))
-                .collect(),
-            None => self.values.clone(),
-        }
-    }
-
-    /// The same, in the order of the seeds.
-    pub(crate) fn sorted_by_seed(mut self) -> PerNetwork {
-        self.values.sort_by_key(|p| p.0);
-        if let Some(l) = &mut self.levels {
-            l.sort_by_key(|p| p.0);
-        }
-        self
-    }
-
-    /// The two-level estimate of its mean (None on a series of its own networks).
-    pub(crate) fn two_level(&self) -> Option<two_level::TwoLevel> {
-        let l = self.levels.as_ref()?;
-        two_level::estimate(&l.iter().map(|p| p.1).collect::<Vec<_>>())
-    }
-
-    /// `f` of several per-network quantities, network by network, over the networks any of
-    /// them has (in the order of their first appearance): of the values as read, or, where
-    /// every part is two-level, at each level and then imputed.
-    pub(crate) fn combine(
-        parts: &[&PerNetwork],
-        f: &dyn Fn(&[Option<f64>]) -> Option<f64>,
-    ) -> PerNetwork {
-        let mut seeds: Vec<u64> = Vec::new();
-        for p in parts {
-            for &(seed, _) in p.iter() {
-                if !seeds.contains(&seed) {
-                    seeds.push(seed);
-                }
-            }
-        }
-        // Two-level where any part is: an empty part has no value at either level; a part
-        // with values of one level alone cannot be combined with the others' two.
-        let empty = Vec::new();
-        let two_level = parts.iter().any(|p| p.levels.is_some());
-        let levels: Option<Vec<&Vec<(u64, two_level::Paired)>>> = parts
-            .iter()
-            .map(|p| match &p.levels {
-                Some(l) => Some(l),
-                None if p.is_empty() => Some(&empty),
-                None => None,
-            })
-            .collect();
-        match levels {
-            None if two_level => PerNetwork::default(),
-            Some(levels) if two_level => {
-                let at = |seed: u64, fine: bool| -> Vec<Option<f64>> {
-                    levels
-                        .iter()
-                        .map(|l| {
-                            let p = l.iter().find(|p| p.0 == seed)?.1;
-                            if fine {
-                                p.fine
-                            } else {
-                                Some(p.coarse)
-                            }
-                        })
-                        .collect()
-                };
-                let combined = seeds
-                    .iter()
-                    .filter_map(|&seed| {
-                        let coarse = f(&at(seed, false))?;
-                        let fine = f(&at(seed, true));
-                        Some((seed, two_level::Paired { coarse, fine }))
-                    })
-                    .collect();
-                PerNetwork::from_levels(combined)
-            }
-            _ => seeds
-                .iter()
-                .filter_map(|&seed| {
-                    let v: Vec<Option<f64>> = parts
-                        .iter()
-                        .map(|p| p.iter().find(|q| q.0 == seed).map(|q| q.1))
-                        .collect();
-                    Some((seed, f(&v)?))
-                })
-                .collect(),
-        }
-    }
-}
-
 /// The law "beyond `z` standard errors" is read by, for a mean of `n` per-network values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Law {
@@ -315,7 +161,7 @@ pub(crate) fn below_paired(
     // On a two-level series: the two-level mean and error of the per-network differences,
     // with the correction's degrees of freedom.
     let d = differences(a, b);
-    if d.levels.is_some() || (d.is_empty() && (a.levels.is_some() || b.levels.is_some())) {
+    if d.has_levels() || (d.is_empty() && (a.has_levels() || b.has_levels())) {
         // Without two corrected networks there is no two-level error of the differences:
         // as independent points, on the means.
         let Some(t) = d.two_level().filter(|t| t.n1 >= 2 && t.se.is_finite()) else {
@@ -359,11 +205,6 @@ pub(crate) fn below_paired(
             rel: relative(d, ma, mb),
         }
     }
-}
-
-/// Observable `c` of each network of a series at row `i` (the networks that have it there).
-pub(crate) fn per_network(s: &Series, i: usize, c: usize) -> PerNetwork {
-    PerNetwork::over(s, &|n| n.rows.get(i)?.values[c])
 }
 
 /// The outcomes of the relations a claim part consists of.
@@ -582,11 +423,6 @@ pub(crate) fn welch(a: &Estimate, b: &Estimate, z: f64) -> Option<Welch> {
     })
 }
 
-/// The per-network differences b_i - a_i over the seeds both have.
-pub(crate) fn differences(a: &PerNetwork, b: &PerNetwork) -> PerNetwork {
-    PerNetwork::combine(&[a, b], &|v| Some(v[1]? - v[0]?))
-}
-
 /// The strain where a curve first reaches `level` from below (as `first_crossing`), in
 /// ln(gamma), with a standard error propagated from those of the two values that bracket the
 /// crossing, interpolated as the crossing is ((1 - t) s0 + t s1: exact for fully correlated
@@ -638,184 +474,5 @@ pub(crate) fn crossing(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn est(mean: f64, se: f64, n: usize) -> Estimate {
-        Estimate {
-            mean,
-            se: Some(se),
-            n,
-        }
-    }
-
-    #[test]
-    fn an_order_holds_fails_or_is_unresolved_at_two_standard_errors() {
-        // Difference 1, combined standard error 0.3 (0.3 = hypot(0.18, 0.24)).
-        assert_eq!(
-            below(est(0.0, 0.18, 4), est(1.0, 0.24, 4), RESOLVE_SE),
-            Outcome::Holds
-        );
-        assert_eq!(
-            below(est(1.0, 0.18, 4), est(0.0, 0.24, 4), RESOLVE_SE),
-            Outcome::Opposite
-        );
-        // Difference 0.3 against 2 x 0.3: per-network spreads 0.36 and 0.48, so resolving
-        // needs 4 (0.36^2 + 0.48^2) / 0.3^2 = 16 networks per point.
-        assert_eq!(
-            below(est(0.0, 0.18, 4), est(0.3, 0.24, 4), RESOLVE_SE),
-            Outcome::Unresolved {
-                needed: 16,
-                rel: 0.3 / 0.3
-            }
-        );
-        // One side on a single network takes the other side's per-network spread (0.48):
-        // the difference 1 is within 2 x sqrt(0.48^2 + 0.48^2 / 4) = 1.07.
-        let single = Estimate {
-            mean: 1.0,
-            se: None,
-            n: 1,
-        };
-        assert!(matches!(
-            below(est(0.0, 0.24, 4), single, RESOLVE_SE),
-            Outcome::Unresolved { .. }
-        ));
-        // One network: the point values decide.
-        let one = |m| Estimate {
-            mean: m,
-            se: None,
-            n: 1,
-        };
-        assert_eq!(below(one(0.0), one(1e-9), RESOLVE_SE), Outcome::Holds);
-        assert_eq!(below(one(0.1), one(0.0), RESOLVE_SE), Outcome::Opposite);
-    }
-
-    /// A two-level quantity on 4 networks, its fine value on the last two.
-    fn levels(coarse: [f64; 4], fine: [f64; 2]) -> PerNetwork {
-        PerNetwork::from_levels(
-            (0..4)
-                .map(|i| {
-                    let paired = two_level::Paired {
-                        coarse: coarse[i],
-                        fine: (i >= 2).then(|| fine[i - 2]),
-                    };
-                    (i as u64 + 1, paired)
-                })
-                .collect(),
-        )
-    }
-
-    #[test]
-    fn a_two_level_difference_takes_the_two_level_error_with_the_corrections_networks() {
-        // The coarse differences are 0.1 on every network; the fine ones 0.4 and 0.0 on the
-        // corrected networks: correction 0.1, estimate 0.2, and z = 0.05 + (0.3, -0.1), so
-        // the error is sqrt(0.08 / 2) = 0.2.
-        let a = levels([1.0, 5.0, 9.0, 13.0], [9.0, 13.0]);
-        let b = levels([1.1, 5.1, 9.1, 13.1], [9.4, 13.0]);
-        let d = differences(&a, &b);
-        let e = estimate_of(&d).unwrap();
-        assert!((e.mean - 0.2).abs() < 1e-12, "{e:?}");
-        assert!((e.se.unwrap() - 0.2).abs() < 1e-12, "{e:?}");
-        assert_eq!(e.n, 2, "the correction's networks");
-        // The values as read: fine on the corrected networks, coarse + 0.1 elsewhere.
-        let v: Vec<f64> = d.iter().map(|p| p.1).collect();
-        for (x, y) in v.iter().zip([0.2, 0.2, 0.4, 0.0]) {
-            assert!((x - y).abs() < 1e-12, "{v:?}");
-        }
-        let m = |p: &PerNetwork| estimate_of(p).unwrap();
-        // 0.2 is within 2 two-level errors: not resolved. The same values read as four
-        // networks of their own (error 0.08) would hold.
-        assert!(matches!(
-            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
-            Outcome::Unresolved { .. }
-        ));
-        let plain_a: PerNetwork = a.iter().copied().collect();
-        let plain_b: PerNetwork = b.iter().copied().collect();
-        assert_eq!(
-            below_paired(&plain_a, &plain_b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
-            Outcome::Holds
-        );
-        // A per-network map keeps both levels: -d has the opposite mean, the same error.
-        let neg = PerNetwork::combine(&[&d], &|v| Some(-v[0]?));
-        let n = estimate_of(&neg).unwrap();
-        assert!((n.mean + 0.2).abs() < 1e-12 && (n.se.unwrap() - 0.2).abs() < 1e-12);
-    }
-
-    #[test]
-    fn shared_networks_are_compared_by_their_differences() {
-        // Two points on the same three networks: a large spread between networks (1, 5, 9)
-        // that both share, and a per-network difference of 0.1 +/- 0.01. Unpaired, the
-        // difference is far inside the spread; paired, it holds.
-        let a: PerNetwork = vec![(1, 1.0), (2, 5.0), (3, 9.0)].into();
-        let b: PerNetwork = vec![(1, 1.09), (2, 5.1), (3, 9.11)].into();
-        let m = |v: &PerNetwork| {
-            let n = v.len() as f64;
-            let mean = v.iter().map(|p| p.1).sum::<f64>() / n;
-            let var = v.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (n - 1.0);
-            est(mean, (var / n).sqrt(), v.len())
-        };
-        assert!(matches!(
-            below(m(&a), m(&b), RESOLVE_SE),
-            Outcome::Unresolved { .. }
-        ));
-        assert_eq!(
-            below_paired(&a, &b, (m(&a), m(&b)), RESOLVE_SE, Law::Normal),
-            Outcome::Holds
-        );
-        assert_eq!(
-            below_paired(&b, &a, (m(&b), m(&a)), RESOLVE_SE, Law::Normal),
-            Outcome::Opposite
-        );
-        // Networks are matched by seed, not by position: b's seeds reversed is another pairing.
-        let shuffled: PerNetwork = vec![(3, 1.09), (2, 5.1), (1, 9.11)].into();
-        assert!(matches!(
-            below_paired(
-                &a,
-                &shuffled,
-                (m(&a), m(&shuffled)),
-                RESOLVE_SE,
-                Law::Normal
-            ),
-            Outcome::Unresolved { .. }
-        ));
-        // No network in common: the points are independent.
-        let other: PerNetwork = vec![(7, 1.09), (8, 5.1), (9, 9.11)].into();
-        assert_eq!(
-            below_paired(&a, &other, (m(&a), m(&other)), RESOLVE_SE, Law::Normal),
-            below(m(&a), m(&other), RESOLVE_SE)
-        );
-    }
-
-    #[test]
-    fn a_tally_is_never_a_pass_with_an_unresolved_relation() {
-        let mut t = Tally::default();
-        assert_eq!(t.verdict(), Verdict::Fail, "nothing held");
-        t.add(Outcome::Holds);
-        assert_eq!(t.verdict(), Verdict::Pass);
-        t.add(Outcome::Unresolved {
-            needed: 9,
-            rel: 0.1,
-        });
-        assert_eq!(t.verdict(), Verdict::NotResolved);
-        t.add(Outcome::Unresolved {
-            needed: 400,
-            rel: 0.01,
-        });
-        t.add(Outcome::Opposite);
-        assert_eq!(t.verdict(), Verdict::Fail);
-        // The easiest unresolved relation is the one that sets the ensemble to quote.
-        assert_eq!(t.needed, 9);
-        assert!(
-            t.describe().contains("about 9 networks"),
-            "{}",
-            t.describe()
-        );
-        let mut hard = Tally::default();
-        hard.add(Outcome::Unresolved {
-            needed: usize::MAX,
-            rel: 2e-3,
-        });
-        assert!(hard.describe().contains("not resolvable at this precision"));
-        assert!(hard.describe().contains("0.2 %"), "{}", hard.describe());
-    }
-}
+#[path = "ensemble_tests.rs"]
+mod tests;

@@ -16,6 +16,7 @@ mod claims;
 mod data;
 mod ensemble;
 mod output;
+mod per_network;
 pub mod sizes;
 mod stats;
 pub mod student;
