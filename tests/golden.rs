@@ -126,7 +126,7 @@ fn quick_profile_observables() {
         for name in m.outputs.keys().filter(|f| f.ends_with(".md")) {
             let caption = std::fs::read_to_string(dir.join(name)).unwrap();
             assert!(
-                !caption.contains(mikado::plot::figures::HIDDEN_POINTS),
+                !caption.contains(mikado::plot::builder::HIDDEN_POINTS),
                 "{name}: {caption}"
             );
         }

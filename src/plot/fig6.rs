@@ -8,8 +8,8 @@
 //! CG curve where it would have stopped. Wall times are in `fig6_seconds.csv` beside it (a
 //! timing file: only its `seconds` column may differ between runs).
 
+use super::builder::Drawn;
 use super::chart::{draw_keyed, Curve, Marker, Panel};
-use super::figures::Drawn;
 use super::table::FigureTable;
 use super::DrawError;
 use crate::bench::{BenchRow, RowMark};

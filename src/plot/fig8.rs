@@ -6,8 +6,8 @@
 //! Newton run did not converge either. A last panel shows the tool's own shear runs (Newton
 //! with halvings) at one kappa against density. `fig8.csv` has one row per cell.
 
+use super::builder::Drawn;
 use super::chart::{grid_svg, Area};
-use super::figures::Drawn;
 use super::DrawError;
 use crate::bench::stability::StabilityCell;
 use crate::minimize::{Solver, Termination};

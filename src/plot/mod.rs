@@ -1,5 +1,6 @@
 //! SVG figures. No physics here: every number drawn is computed elsewhere.
 
+pub mod builder;
 pub mod chart;
 pub mod fig10;
 pub mod fig6;

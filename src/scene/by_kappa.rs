@@ -5,7 +5,7 @@ use super::check::{density, kappas, length};
 use super::{
     canonical, load, typed, Context, Input, Need, Refusal, Rendered, Scene, SceneError, Window,
 };
-use crate::plot::figures::{Drawn, Point};
+use crate::plot::builder::{Drawn, Point};
 use crate::plot::DrawError;
 use crate::verify::Source;
 use serde::{Deserialize, Serialize};

@@ -17,8 +17,8 @@ use super::{
     canonical, load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
 };
+use crate::plot::builder::Point as Drawn;
 use crate::plot::fig10::{self as draw, size_label, stiffness_label};
-use crate::plot::figures::Point as Drawn;
 use crate::verify::{self, sizes, Source};
 use serde::{Deserialize, Serialize};
 use std::path::Path;

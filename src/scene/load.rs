@@ -36,10 +36,10 @@ pub(crate) fn all(scene: &'static str, inputs: &[Input]) -> Result<Vec<Loaded>, 
 }
 
 /// The points as the drawing takes them.
-pub(crate) fn points(loaded: &[Loaded]) -> Vec<crate::plot::figures::Point<'_>> {
+pub(crate) fn points(loaded: &[Loaded]) -> Vec<crate::plot::builder::Point<'_>> {
     loaded
         .iter()
-        .map(|l| crate::plot::figures::Point {
+        .map(|l| crate::plot::builder::Point {
             meta: &l.meta,
             rows: &l.rows,
             networks: &l.networks,

@@ -222,7 +222,7 @@ pub struct Rendered {
 
 impl Rendered {
     /// `NAME.svg`, `NAME.csv`, `NAME.md` and the figure's extra files.
-    pub fn figure(name: &str, d: crate::plot::figures::Drawn, summary: String) -> Rendered {
+    pub fn figure(name: &str, d: crate::plot::builder::Drawn, summary: String) -> Rendered {
         let mut files = vec![
             (format!("{name}.svg"), d.svg),
             (format!("{name}.csv"), d.csv),
