@@ -9,7 +9,7 @@
 //! a 628-dof test network at kappa = 1e-5 FIRE then did not converge in 570k steps, against 18k
 //! steps with 0.1.)
 
-use super::driver::curvature;
+use super::curvature::curvature;
 use super::{dot, Counted, Method, Objective, State, Termination};
 
 pub struct Fire {

@@ -7,6 +7,7 @@
 //! (`Termination`), never a silent "done"; `Err` is for invalid input.
 
 pub mod cg;
+pub mod curvature;
 pub mod driver;
 pub mod fire;
 pub mod lbfgs;
@@ -14,9 +15,9 @@ pub mod linesearch;
 pub mod newton;
 pub mod work;
 
+pub use curvature::{curvature, Curvature};
 pub use driver::{
-    curvature, minimize, Counted, Counts, Curvature, Mark, Milestone, Minimized, Options, State,
-    DEFAULT_FTOL,
+    minimize, Counted, Counts, Mark, Milestone, Minimized, Options, State, DEFAULT_FTOL,
 };
 use serde::{Deserialize, Serialize};
 
