@@ -426,17 +426,17 @@ fn an_upward_import_anywhere_in_a_lower_file_fails_the_check() {
         format!("use crate::pipeline::plan::Plan;\n{t}")
     });
     // After the test module of a file whose test module comes before its last items.
-    let late = tree_with("late", "network/generate.rs", |t| {
+    let late = tree_with("late", "network/generate/mod.rs", |t| {
         format!("{t}\nfn late() {{ let _ = crate::scene::names(); }}\n")
     });
     // Inside a test file.
-    let test = tree_with("test", "network/generate_tests.rs", |t| {
+    let test = tree_with("test", "network/generate/tests.rs", |t| {
         format!("{t}\nuse crate::verify::Verdict;\n")
     });
     for (root, file, path) in [
         (&top, "geom.rs", "pipeline::plan::Plan"),
-        (&late, "generate.rs", "scene::names"),
-        (&test, "generate_tests.rs", "verify::Verdict"),
+        (&late, "generate/mod.rs", "scene::names"),
+        (&test, "generate/tests.rs", "verify::Verdict"),
     ] {
         let (wrong, _) = upward_imports(root, &layers);
         let _ = std::fs::remove_dir_all(root);
