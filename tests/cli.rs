@@ -134,6 +134,11 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &["--max-halvings", "4000000000"],
         &["--max-halvings", "at most 52"],
     );
+    // The battery's panic: a time limit beyond what a Duration holds.
+    call(
+        &["--step-time-limit", "1e300"],
+        &["--step-time-limit", "a year"],
+    );
     assert!(!run.exists(), "nothing written");
     // A run already at --out is kept: refused without --resume or --force; --force
     // replaces it and its saved states.

@@ -85,8 +85,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
         a.kappa
     );
     anyhow::ensure!(
-        a.time_limit.is_none_or(|t| t.is_finite() && t > 0.0),
-        "--time-limit: expected a positive number of seconds, got {:?}",
+        a.time_limit
+            .is_none_or(|t| t.is_finite() && t > 0.0 && t <= mikado::shear::MAX_STEP_SECONDS),
+        "--time-limit: expected a positive number of seconds, at most 3.2e7 (a year), got {:?}",
         a.time_limit
     );
     anyhow::ensure!(

@@ -19,6 +19,9 @@ pub const MAX_STEPS: usize = 100_000;
 /// increment is below double precision's resolution of the strain it is added to.
 pub const MAX_HALVINGS: u32 = 52;
 
+/// The longest time limit a step may be given: a year.
+pub const MAX_STEP_SECONDS: f64 = 3.2e7;
+
 /// Parameters of one shear run (the binary's `mikado shear` flags set them).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -223,10 +226,13 @@ impl ShearParams {
         if !(pos(self.ftol) && self.ftol < 1.0) {
             return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
         }
-        if !(self.step_time_limit.is_finite() && self.step_time_limit >= 0.0) {
+        // A year bounds any step (and stays a Duration: 1e300 s overflowed it, a panic).
+        if !(self.step_time_limit.is_finite()
+            && (0.0..=MAX_STEP_SECONDS).contains(&self.step_time_limit))
+        {
             return bad(
                 "step_time_limit",
-                "seconds >= 0",
+                "seconds from 0 (no limit) to 3.2e7 (a year)",
                 self.step_time_limit.to_string(),
             );
         }
