@@ -227,6 +227,9 @@ struct DrawArgs {
     /// Picture size in pixels (16 to 20,000).
     #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u32).range(16..=20_000))]
     size: u32,
+    /// Replace an SVG already at --out (never a file of another kind).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Where the pipeline reads its declaration and keeps its cache.

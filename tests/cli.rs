@@ -290,6 +290,40 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         refused(&["draw", "--network", out_s, "--out", t], &["--out", t]);
         assert_eq!(std::fs::read(&run).unwrap(), before);
     }
+    // An SVG already there (a published figure, another drawing) is replaced only with
+    // --force (the battery's x01: a published fig2.svg was replaced).
+    let svg = dir.join("net.svg");
+    let s = svg.to_str().unwrap();
+    let (ok, err) = mikado(&["draw", "--network", out_s, "--out", s]);
+    assert!(ok, "{err}");
+    std::fs::write(&svg, "<svg>a published figure</svg>").unwrap();
+    refused(
+        &["draw", "--network", out_s, "--out", s],
+        &["--out", "only with --force"],
+    );
+    assert_eq!(
+        std::fs::read_to_string(&svg).unwrap(),
+        "<svg>a published figure</svg>"
+    );
+    let (ok, err) = mikado(&["draw", "--network", out_s, "--out", s, "--force"]);
+    assert!(
+        ok && std::fs::read_to_string(&svg).unwrap().len() > 100,
+        "{err}"
+    );
+    // cost --fit writes over a calibration only (the battery's co7: over a pipeline.toml),
+    // and its date is a date.
+    let mine = dir.join("mine.toml");
+    std::fs::write(&mine, "[profiles.x]\n").unwrap();
+    let m = mine.to_str().unwrap();
+    refused(
+        &["cost", "--fit", "--cache", "no-cache", "--out", m],
+        &["--out", "not a cost calibration"],
+    );
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "[profiles.x]\n");
+    refused(
+        &["cost", "--fit", "--date", "notadate", "--out", m],
+        &["--date notadate", "YYYY-MM-DD"],
+    );
     // The battery's: a run's resume state given to draw asked for a .toml it never had.
     let resume_state = dir.join("run.state.csv");
     assert!(resume_state.exists());

@@ -27,6 +27,29 @@ pub struct CostArgs {
 }
 
 pub fn run(a: CostArgs) -> Result<()> {
+    if let Some(d) = &a.date {
+        let b = d.as_bytes();
+        let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
+        anyhow::ensure!(
+            b.len() == 10
+                && digits(0..4)
+                && b[4] == b'-'
+                && digits(5..7)
+                && b[7] == b'-'
+                && digits(8..10),
+            "--date {d}: expected a date YYYY-MM-DD"
+        );
+    }
+    // The calibration replaces only a calibration (the shipped one, an earlier fit), never
+    // another file of the user's.
+    if a.fit && a.out.exists() {
+        let text = std::fs::read_to_string(&a.out).unwrap_or_default();
+        anyhow::ensure!(
+            a.out.is_file() && toml::from_str::<CostModel>(&text).is_ok(),
+            "--out {}: a file that is not a cost calibration is there; --fit writes only a new path or over a calibration",
+            a.out.display()
+        );
+    }
     if let Some(size) = &a.size {
         anyhow::ensure!(
             size.len() == 2,

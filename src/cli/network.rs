@@ -78,6 +78,7 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
         state,
         out,
         size,
+        force,
     } = a;
     // An SVG, and never over a file that is not one (a network's nodes.csv, a run).
     anyhow::ensure!(
@@ -93,6 +94,13 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
                 && (text.trim_start().starts_with("<svg")
                     || text.trim_start().starts_with("<?xml")),
             "--out {}: expected a new path or an SVG to replace, found a file that is not an SVG",
+            out.display()
+        );
+        // An SVG of someone else's (a published figure, a drawing of another network) is
+        // not replaced without being asked.
+        anyhow::ensure!(
+            force,
+            "--out {}: an SVG is there already; draw replaces it only with --force",
             out.display()
         );
     }
