@@ -231,6 +231,22 @@ fn results_do_not_depend_on_the_number_of_jobs_and_the_audit_reproduces_them() {
     e.outputs.insert(file, "0".repeat(64));
     let lines = audit_fig2(&forged);
     assert!(lines.iter().any(|l| !l.matched));
+    // So is a run's timing-free hash forged (its other values agree with the
+    // recomputation's, its timings not).
+    let mut forged = manifest.clone();
+    let e = forged
+        .artifacts
+        .iter_mut()
+        .find(|e| e.stage == "shear" && e.figures.iter().any(|f| f == "fig2"))
+        .unwrap();
+    *e.content.get_mut("run.csv").unwrap() = "0".repeat(64);
+    let lines = audit_fig2(&forged);
+    assert!(
+        lines
+            .iter()
+            .any(|l| !l.matched && l.detail.contains("timing-free hash of it is not")),
+        "{lines:?}"
+    );
     // So is a summary forged (the steps that converged), and only it.
     let mut forged = manifest.clone();
     let e = forged
@@ -1169,12 +1185,18 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     let store = mikado::pipeline::store::Store::new(&cache);
     let line = |m: &AuditManifest| check_against_cache(m, None, &store).unwrap();
     assert!(line(&m).matched, "{:?}", line(&m));
-    let edits: [fn(&mut AuditManifest); 3] = [
+    let edits: [fn(&mut AuditManifest); 5] = [
         |m| {
             let e = entry(m, "collapse");
             let sha = e.outputs.values_mut().next().unwrap();
             *sha = "0".repeat(64);
         },
+        // The battery's t27 and t47: a run's timing-free hash edited, or removed.
+        |m| {
+            let e = entry(m, "shear");
+            *e.content.get_mut("run.csv").unwrap() = "0".repeat(64);
+        },
+        |m| entry(m, "shear").content.clear(),
         |m| entry(m, "shear").summary = "5 steps, 5 not converged, 0.1 s of minimization".into(),
         |m| {
             entry(m, "plot").outputs.remove("fig2.csv");

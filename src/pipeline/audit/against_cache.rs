@@ -29,25 +29,38 @@ pub fn check_against_cache(
         held += 1;
         let dir = cache.dir(&a.stage, &a.key);
         let mut differ: Vec<String> = Vec::new();
+        // The cached copy's hash without its wall-clock fields, for the files that have
+        // them (a run's, a benchmark's): what the entry's `content` must say.
+        let timing_free = |file: &str| {
+            std::fs::read_to_string(dir.join(file))
+                .ok()
+                .and_then(|t| timing_free_sha256(file, &t))
+        };
+        let timed = matches!(a.stage.as_str(), "shear" | "bench");
         for (file, sha) in &a.outputs {
+            let content_checked = timed && (file.ends_with(".csv") || file.ends_with(".toml"));
             match m.outputs.get(file) {
                 None => differ.push(format!("{file} (not in the cache's artifact)")),
-                Some(s) if s == sha => {}
+                Some(s) if s == sha => {
+                    if content_checked && timing_free(file).as_ref() != a.content.get(file) {
+                        differ.push(format!("{file} (its timing-free hash)"));
+                    }
+                }
                 // Another build of the same artifact (its copy was recomputed): only its
                 // wall-clock fields may differ, which the entry's timing-free hash tells.
                 Some(_) => {
-                    let same = a.content.get(file).is_some_and(|want| {
-                        std::fs::read_to_string(dir.join(file))
-                            .ok()
-                            .and_then(|t| timing_free_sha256(file, &t))
-                            .as_ref()
-                            == Some(want)
-                    });
+                    let same = a
+                        .content
+                        .get(file)
+                        .is_some_and(|want| timing_free(file).as_ref() == Some(want));
                     if !same {
                         differ.push(file.clone());
                     }
                 }
             }
+        }
+        if a.content.keys().any(|f| !a.outputs.contains_key(f)) {
+            differ.push("a timing-free hash of no output".into());
         }
         if m.outputs.keys().any(|f| !a.outputs.contains_key(f)) {
             differ.push("the list of outputs".into());

@@ -156,6 +156,23 @@ pub fn audit(
                 }
             }
         }
+        // A file with wall-clock fields is the recomputation's up to them only if the
+        // entry's timing-free hash of it says so (an edited or deleted one is a difference,
+        // though every other value agrees).
+        for (file, sha) in &entry.outputs {
+            let Some(b) = std::fs::read_to_string(scratch.dir(&stage, &t.key).join(file))
+                .ok()
+                .and_then(|b| timing_free_sha256(file, &b))
+            else {
+                continue;
+            };
+            if m.outputs.get(file) != Some(sha) && entry.content.get(file) != Some(&b) {
+                only_timing = false;
+                diffs.push(format!(
+                    "{file}: the manifest's timing-free hash of it is not the recomputation's"
+                ));
+            }
+        }
         // The summary is the entry's account of its outputs (steps converged, verdicts
         // counted): it must be the recomputed one's, up to wall-clock times.
         if timing_free_summary(&entry.summary) != timing_free_summary(&m.summary) {
