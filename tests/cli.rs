@@ -416,6 +416,8 @@ fn status_and_audit_refuse_what_would_check_nothing() {
         &["--scratch", "holds files"],
     );
     refused(&["audit", p, "--scratch", f], &["--scratch", "a file"]);
+    // The battery's r66: a file as --cache skipped the comparison with the cache silently.
+    refused(&["audit", p, "--cache", f], &["--cache", "found a file"]);
     // The SLURM flags without --executor slurm: refused (the review's: --dry-run alone ran
     // and published the whole profile here).
     for flag in [
@@ -429,6 +431,24 @@ fn status_and_audit_refuse_what_would_check_nothing() {
             &[said, "--executor slurm", "nothing was run"],
         );
     }
+    assert!(!std::path::Path::new(cache).exists(), "nothing computed");
+    // A safety factor whose --time overflows what sbatch takes (the battery's r48b:
+    // --time-factor 1e300 gave --time=18446744073709551615).
+    refused(
+        &[
+            &args[..],
+            &[
+                cache,
+                "--executor",
+                "slurm",
+                "--dry-run",
+                "--time-factor",
+                "1e300",
+            ],
+        ]
+        .concat(),
+        &["--time-factor", "from 1 to 100"],
+    );
     assert!(!std::path::Path::new(cache).exists(), "nothing computed");
     // A file where the cache keeps a stage's folder: one error naming it, before anything is
     // computed (every artifact of the stage failed with "File exists" on its lock).

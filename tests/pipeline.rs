@@ -439,6 +439,15 @@ fn bad_configurations_are_refused_naming_the_key() {
     );
     let e = refused(&TINY.replace("mu = 1.0", "mu = -1.0"));
     assert!(e.contains("profiles.tiny.shear.mu"), "{e}");
+    // The battery's p74: a solver twice in Fig. 6's list, the same benchmark run twice.
+    let e = refused(&TINY.replace(
+        "solvers = [\"newton\", \"cg\"]",
+        "solvers = [\"newton\", \"cg\", \"newton\"]",
+    ));
+    assert!(
+        e.contains("profiles.tiny.figures.fig6.solvers[2]") && e.contains("distinct"),
+        "{e}"
+    );
     // The battery's hang, as a profile: 100,000 midpoints per segment, refused when read.
     let e = refused(&TINY.replace("length = 1.0", "length = 1.0\nmidpoints = 100000"));
     assert!(

@@ -52,6 +52,12 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         sample != Some(0),
         "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
     );
+    // The cache compared with (where it is): a folder, or nothing to compare with.
+    anyhow::ensure!(
+        !cache.exists() || cache.is_dir(),
+        "--cache {}: expected the cache folder the manifest was made from (or a path that does not exist), found a file",
+        cache.display()
+    );
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     let original = Store::new(&cache);
     lines.extend(check_against_cache(&m, figure.as_deref(), &original));

@@ -29,7 +29,7 @@ pub struct SlurmArgs {
     pub bundle_seconds: f64,
     /// With --executor slurm: each array's --time is its longest task's estimate times this,
     /// plus 10 minutes.
-    #[arg(long, default_value_t = Sizing::default().time_factor, value_parser = positive)]
+    #[arg(long, default_value_t = Sizing::default().time_factor, value_parser = time_factor)]
     pub time_factor: f64,
     /// With --executor slurm: print the sbatch command lines, each array with its tasks,
     /// their longest estimate, time and memory; submit nothing and write nothing.
@@ -54,6 +54,15 @@ impl SlurmArgs {
             ),
             None => Ok(()),
         }
+    }
+}
+
+/// A safety factor on the estimated time of a task: at least 1, at most 100 (beyond it the
+/// `--time` of a long task overflows what sbatch takes).
+fn time_factor(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && (1.0..=100.0).contains(&x) => Ok(x),
+        _ => Err(format!("expected a factor from 1 to 100, not {s:?}")),
     }
 }
 

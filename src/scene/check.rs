@@ -161,6 +161,13 @@ pub fn methods(
     if solvers.is_empty() {
         return Err(refuse(format!("{at}.solvers"), "a non-empty list", solvers));
     }
+    if let Some(i) = (1..solvers.len()).find(|&i| solvers[..i].contains(&solvers[i])) {
+        return Err(refuse(
+            format!("{at}.solvers[{i}]"),
+            "distinct solvers (a repeated one is the same benchmark run twice)",
+            solvers,
+        ));
+    }
     if !(work_limit.is_finite() && (1.0..=MAX_WORK_LIMIT).contains(&work_limit)) {
         return Err(refuse(
             format!("{at}.work_limit"),
