@@ -247,11 +247,18 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
         refused(&args, &["is not a run's file", "kept"]);
         assert_eq!(std::fs::read(&table).unwrap(), before);
-        // Without --force, refused as a run already there; neither refusal leaves a lock
-        // file in the user's folder (the battery's `.nodes.lock` in a network).
+        // Without --force, refused as a file already there, and not told that --force would
+        // replace it (the battery's s43); neither refusal leaves a lock file in the user's
+        // folder (the battery's `.nodes.lock` in a network).
         let v = with_out(&table);
         let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
-        refused(&args, &["expected a path without a run"]);
+        refused(
+            &args,
+            &[
+                "expected a path without a run",
+                "neither --resume nor --force",
+            ],
+        );
         let stem = table.file_stem().unwrap().to_string_lossy().to_string();
         assert!(
             !table.with_file_name(format!(".{stem}.lock")).exists(),
@@ -379,7 +386,10 @@ fn status_and_audit_refuse_what_would_check_nothing() {
     };
     let store = mikado::pipeline::store::Store::new(dir.join("no-cache"));
     let m = mikado::pipeline::audit::AuditManifest::new("quick", profile, &plan, &outcome, &store);
-    let path = dir.join("audit.toml");
+    // In a folder of its own: the folder of an audit.toml is a published one, where no
+    // cache may go.
+    std::fs::create_dir_all(dir.join("published")).unwrap();
+    let path = dir.join("published/audit.toml");
     std::fs::write(&path, toml::to_string(&m).unwrap()).unwrap();
     let p = path.to_str().unwrap();
     refused(

@@ -1253,6 +1253,79 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             "{e}"
         );
     }
+    // Nothing of a user's is written into the tool's own folders, whose files the cache or
+    // the audit vouches for (the battery's x01, x04-x06, x08, r44): a network, a drawing or
+    // a run into the published folder or the cache, a cache in the published folder.
+    let net = dir.join("net");
+    let mikado = |args: &[&std::ffi::OsStr]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mikado"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let gen = |to: &Path| {
+        mikado(&[
+            "generate".as_ref(),
+            "--width".as_ref(),
+            "2".as_ref(),
+            "--length".as_ref(),
+            "1".as_ref(),
+            "--density".as_ref(),
+            "8".as_ref(),
+            "--out".as_ref(),
+            to.as_os_str(),
+        ])
+    };
+    assert!(gen(&net).status.success());
+    let run_key = std::fs::read_dir(cache.join("shear"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("manifest.toml").is_file())
+        .unwrap();
+    let fig2 = std::fs::read(out.join("fig2.svg")).unwrap();
+    let before = std::fs::read(run_key.join("run.csv")).unwrap();
+    for (o, said) in [
+        (gen(&out.join("net")), "is a published folder"),
+        (gen(&cache), "is a cache"),
+        (
+            mikado(&[
+                "draw".as_ref(),
+                "--network".as_ref(),
+                net.as_os_str(),
+                "--out".as_ref(),
+                out.join("fig2.svg").as_os_str(),
+                "--force".as_ref(),
+            ]),
+            "is a published folder",
+        ),
+        (
+            mikado(&[
+                "shear".as_ref(),
+                "--network".as_ref(),
+                net.as_os_str(),
+                "--kappa".as_ref(),
+                "1e-3".as_ref(),
+                "--steps".as_ref(),
+                "3".as_ref(),
+                "--force".as_ref(),
+                "--out".as_ref(),
+                run_key.join("run.csv").as_os_str(),
+            ]),
+            "is a cache artifact",
+        ),
+        (
+            mikado_run(&config, &out, &dir.join("o2"), &["--figure", "fig2"])
+                .output()
+                .unwrap(),
+            "is a published folder",
+        ),
+    ] {
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(said), "{said}: {e}");
+    }
+    assert_eq!(std::fs::read(out.join("fig2.svg")).unwrap(), fig2);
+    assert_eq!(std::fs::read(run_key.join("run.csv")).unwrap(), before);
+    assert!(!out.join("shear").exists() && !out.join("net").exists());
     // A README.md of the user's in --out is not replaced: nothing is published there.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

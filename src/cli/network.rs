@@ -21,6 +21,14 @@ pub(crate) fn generate_cmd(a: GenerateArgs) -> Result<()> {
         "--midpoints 0: expected at least 1 (without a midpoint a segment between two crosslinks \
          cannot buckle; the paper adds midpoints between consecutive crosslinks)"
     );
+    // Not into the cache or a published folder (the battery's x04, x06).
+    if let Some(o) = mikado::pipeline::store::owned_by_tool(&out) {
+        anyhow::bail!(
+            "--out {}: {}; a network is written outside the tool's own folders",
+            out.display(),
+            o.what
+        );
+    }
     // Any file the network would replace (a user's own nodes.csv as much as a network's).
     let existing: Vec<String> = mikado::network::io::NETWORK_FILES
         .iter()
@@ -80,6 +88,16 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
         size,
         force,
     } = a;
+    // Not into the cache or a published folder (the battery's x01 drew over a published
+    // figure).
+    let folder = out.parent().unwrap_or(std::path::Path::new("."));
+    if let Some(o) = mikado::pipeline::store::owned_by_tool(folder) {
+        anyhow::bail!(
+            "--out {}: {}; a drawing is written outside the tool's own folders",
+            out.display(),
+            o.what
+        );
+    }
     // An SVG, and never over a file that is not one (a network's nodes.csv, a run).
     anyhow::ensure!(
         out.extension().is_some_and(|x| x == "svg"),

@@ -40,6 +40,18 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
         "--cache {}: expected a cache directory (or none yet), got a file",
         args.cache.display()
     );
+    // A cache is its own root: not a published folder, nor inside one or inside another
+    // cache (the battery's r44 and x05: a published folder filled with stage folders).
+    let here = args.cache.canonicalize().ok();
+    if let Some(o) = mikado::pipeline::store::owned_by_tool(&args.cache)
+        .filter(|o| !(o.cache_root && Some(&o.at) == here.as_ref()))
+    {
+        anyhow::bail!(
+            "--cache {}: {}; a cache is a folder of its own",
+            args.cache.display(),
+            o.what
+        );
+    }
     let (_, profile) = load_profile(args)?;
     let plan = Plan::new(&args.profile, &profile, &args.figures)?;
     let work = check_work(args, &plan)?;

@@ -27,6 +27,17 @@ pub(crate) fn run_out(
             d.display()
         );
     }
+    // Not into the cache or a published folder, whose files the tool vouches for (the
+    // battery's x08: --force replaced a cache artifact's run).
+    if let Some(o) =
+        mikado::pipeline::store::owned_by_tool(folder.unwrap_or(std::path::Path::new(".")))
+    {
+        anyhow::bail!(
+            "--out {}: {}; a run is written outside the tool's own folders",
+            out.display(),
+            o.what
+        );
+    }
     // A run already there is kept unless replaced on purpose (or resumed); --force replaces a
     // run, nothing else (not a network's network.toml or nodes.csv, nor a table of the
     // user's). Checked before the lock is taken, so that a refusal leaves no lock file in the
@@ -34,8 +45,16 @@ pub(crate) fn run_out(
     let refusal = || -> Option<String> {
         let existing = paths.existing();
         if !(existing.is_empty() || resume || force) {
+            // Only a run's files can be continued or replaced: for anything else (a network's
+            // nodes.csv, a table of the user's) neither flag would help (the battery's s43).
+            let advice = match paths.not_a_run() {
+                None => "--resume continues the run, --force replaces it".to_string(),
+                Some(why) => format!(
+                    "{why}, which neither --resume nor --force writes over: choose another --out"
+                ),
+            };
             return Some(format!(
-                "--out {}: expected a path without a run, but {} {} there (--resume continues the run, --force replaces it)",
+                "--out {}: expected a path without a run, but {} {} there ({advice})",
                 out.display(),
                 existing
                     .iter()

@@ -62,6 +62,72 @@ pub fn artifact_key(stage: &str, version: u32, params: &str, inputs: &[String]) 
     sha256_hex(text.as_bytes())
 }
 
+/// A folder of the tool's own, found at or above a path (`owned_by_tool`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Owned {
+    /// The folder: a cache artifact's, a cache's root, or a published folder.
+    pub at: PathBuf,
+    pub cache_root: bool,
+    /// What it is, for a message.
+    pub what: String,
+}
+
+/// Whose folder `dir` is, if the tool's own: a cache artifact's (its `manifest.toml` names a
+/// stage), a cache's root (a stage folder holding artifacts), or a published folder's (its
+/// `audit.toml`), at `dir` or above it (from the nearest folder of it that exists). What a
+/// command writing a user's files there (a network, a run, a drawing) must refuse: it would
+/// change what the cache or the audit vouches for.
+pub fn owned_by_tool(dir: &Path) -> Option<Owned> {
+    let stages = [
+        "generate", "shear", "observe", "collapse", "bench", "plot", "verify",
+    ];
+    let start = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let start = start.ancestors().find_map(|a| {
+        let a = if a.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            a
+        };
+        a.canonicalize().ok()
+    })?;
+    for d in start.ancestors() {
+        let owned = |cache_root: bool, what: String| Owned {
+            at: d.to_path_buf(),
+            cache_root,
+            what: format!("{} is {what}", d.display()),
+        };
+        if let Ok(text) = std::fs::read_to_string(d.join(MANIFEST)) {
+            if let Ok(m) = toml::from_str::<Manifest>(&text) {
+                return Some(owned(
+                    false,
+                    format!("a cache artifact (stage {}, {})", m.stage, m.label),
+                ));
+            }
+        }
+        if d.join("audit.toml").is_file() {
+            return Some(owned(
+                false,
+                "a published folder (it holds audit.toml)".into(),
+            ));
+        }
+        let holds_artifacts = |s: &str| {
+            std::fs::read_dir(d.join(s))
+                .is_ok_and(|mut e| e.any(|e| e.is_ok_and(|e| e.path().join(MANIFEST).is_file())))
+        };
+        if stages.iter().any(|s| holds_artifacts(s)) {
+            return Some(owned(
+                true,
+                "a cache (its stage folders hold artifacts)".into(),
+            ));
+        }
+    }
+    None
+}
+
 /// sha256 of every file under `dir` except the manifest, by relative path ('/'-separated).
 pub fn hash_tree(dir: &Path) -> std::io::Result<BTreeMap<String, String>> {
     let mut out = BTreeMap::new();
