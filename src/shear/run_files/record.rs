@@ -80,8 +80,8 @@ impl RunPaths {
         }
     }
 
-    /// Every file of the run that a new run at this path would write over.
-    pub fn existing(&self) -> Vec<&Path> {
+    /// The run's files beside its CSV (the CSV included; not RUN.states/).
+    fn files(&self) -> [&PathBuf; 6] {
         [
             &self.csv,
             &self.meta,
@@ -89,12 +89,17 @@ impl RunPaths {
             &self.state_sha256,
             &self.state_next,
             &self.state_next_sha256,
-            &self.states_dir,
         ]
-        .into_iter()
-        .map(PathBuf::as_path)
-        .filter(|p| p.exists())
-        .collect()
+    }
+
+    /// Every file of the run that a new run at this path would write over.
+    pub fn existing(&self) -> Vec<&Path> {
+        self.files()
+            .into_iter()
+            .chain([&self.states_dir])
+            .map(PathBuf::as_path)
+            .filter(|p| p.exists())
+            .collect()
     }
 
     /// Hold the run's lock (`.RUN.lock` beside run.csv, named like the run's other files
@@ -126,17 +131,11 @@ impl RunPaths {
     /// run.csv, any in RUN.states/): under the run's lock they are nobody's. Other files of
     /// the folder (another run's, the user's) are not touched.
     fn remove_stale_temps(&self) -> Result<(), RunFileError> {
-        let mine: Vec<String> = [
-            &self.csv,
-            &self.meta,
-            &self.state,
-            &self.state_sha256,
-            &self.state_next,
-            &self.state_next_sha256,
-        ]
-        .iter()
-        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
-        .collect();
+        let mine: Vec<String> = self
+            .files()
+            .iter()
+            .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+            .collect();
         let dir = self
             .csv
             .parent()
