@@ -134,6 +134,20 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &["--max-halvings", "4000000000"],
         &["--max-halvings", "at most 52"],
     );
+    // The battery's s85: a strain to save beyond the window's end saved nothing, silently.
+    call(
+        &[
+            "--steps",
+            "5",
+            "--gamma-max",
+            "0.1",
+            "--window",
+            "2",
+            "--save-states",
+            "0.05",
+        ],
+        &["--save-states 0.05", "the run reaches", "--window 2"],
+    );
     // The battery's panic: a time limit beyond what a Duration holds.
     call(
         &["--step-time-limit", "1e300"],

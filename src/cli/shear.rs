@@ -105,12 +105,26 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
             e.got
         )
     })?;
+    // The last strain the run reaches: --gamma-max, or the window's end (the battery's s85:
+    // a strain beyond the window saved nothing and said nothing).
+    let last = params
+        .schedule()
+        .last()
+        .copied()
+        .unwrap_or(params.gamma_max);
     for &g in &save_states {
         anyhow::ensure!(
             g.is_finite() && g >= params.gamma_min && g <= params.gamma_max,
             "--save-states {g}: expected strains of the schedule, from --gamma-min {} to --gamma-max {} (a state is saved at the step nearest each)",
             params.gamma_min,
             params.gamma_max
+        );
+        // Placed on the whole grid, as the run places it.
+        let nearest = mikado::shear::run_files::nearest_steps(&params.grid(), &[g]);
+        anyhow::ensure!(
+            nearest.iter().all(|&i| i < params.schedule().len()),
+            "--save-states {g}: expected a strain the run reaches, up to {last:.4e} (its last, --window {}), not beyond",
+            params.schedule().len()
         );
     }
     let stored =
