@@ -425,7 +425,7 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
         assert!(
             err.contains("6 rows but")
                 && err.contains("8 steps are done")
-                && err.contains("truncated"),
+                && err.contains("run.csv lost rows, or run.toml's steps_done was raised"),
             "{err}"
         );
         // The battery's: the saved states removed, then a resume, was accepted (and the run

@@ -68,7 +68,7 @@ pub fn read_progress(
         return Err(RunFileError::Format {
             path: paths.csv.clone(),
             msg: format!(
-                "{} rows but {} says {} steps are done: run.csv was truncated after the run wrote it",
+                "{} rows but {} says {} steps are done: run.csv lost rows, or run.toml's steps_done was raised, after the run wrote them",
                 rows.len(),
                 paths.meta.display(),
                 meta.steps_done
