@@ -166,14 +166,64 @@ fn code_only(text: &str) -> String {
     out
 }
 
+/// The byte ranges of a file's inline modules (`mod tests { ... }`), in code without comments
+/// or strings: inside one, `super` is the file's own module.
+fn inline_modules(code: &str) -> Vec<(usize, usize)> {
+    let b = code.as_bytes();
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(k) = code[from..].find("mod ") {
+        let at = from + k;
+        from = at + 4;
+        if at > 0 && (b[at - 1].is_ascii_alphanumeric() || b[at - 1] == b'_') {
+            continue;
+        }
+        let name_end = at
+            + 4
+            + code[at + 4..]
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(code.len() - at - 4);
+        let after = code[name_end..].trim_start();
+        if !after.starts_with('{') {
+            continue;
+        }
+        let open = code.len() - after.len();
+        let mut depth = 0usize;
+        let mut end = code.len();
+        for (j, &c) in b.iter().enumerate().skip(open) {
+            match c {
+                b'{' => depth += 1,
+                b'}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = j;
+                        break;
+                    }
+                }
+                _ => {}
+            }
+        }
+        out.push((open, end));
+    }
+    out
+}
+
 /// The paths a file names: `crate::a::b` and `super::x` (resolved against its module).
 fn named_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
     let mut out = Vec::new();
-    // `super` is the parent of the file's module (of the folder, for a mod.rs).
+    // `super` is the parent of the file's module (of the folder, for a mod.rs), or, inside
+    // an inline module (a test module), the file's own.
     let parent = module[..module.len().saturating_sub(1)].to_vec();
-    for (prefix, base) in [("crate::", Vec::new()), ("super::", parent)] {
+    let inline = inline_modules(code);
+    for (prefix, outer) in [("crate::", Vec::new()), ("super::", parent)] {
         let mut rest = code;
         while let Some(i) = rest.find(prefix) {
+            let at = code.len() - rest.len() + i;
+            let base = if prefix == "super::" && inline.iter().any(|&(a, b)| a < at && at < b) {
+                module.to_vec()
+            } else {
+                outer.clone()
+            };
             let before = rest[..i].chars().last();
             rest = &rest[i + prefix.len()..];
             if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
@@ -467,5 +517,23 @@ fn two_siblings_importing_each_other_fail_the_check() {
             .iter()
             .any(|c| c == "verify::claims::onset <-> verify::claims::revised"),
         "{siblings:?}"
+    );
+}
+
+/// Inside an inline module (a file's test module), `super` is the file's own module, not its
+/// parent: a test module's `use super::*` imports nothing from the folder.
+#[test]
+fn super_inside_a_test_module_is_the_file_itself() {
+    let module: Vec<String> = ["pipeline", "audit", "diff"].map(String::from).to_vec();
+    let code = "use super::published::x;\nfn f() {}\n#[cfg(test)]\nmod tests {\n    use super::*;\n    fn g() { let _ = super::f(); }\n}\n";
+    let paths = named_paths(code, &module);
+    let as_text: Vec<String> = paths.iter().map(|p| p.join("::")).collect();
+    assert_eq!(
+        as_text,
+        vec![
+            "pipeline::audit::published::x",
+            "pipeline::audit::diff",
+            "pipeline::audit::diff::f"
+        ]
     );
 }
