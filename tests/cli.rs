@@ -296,6 +296,10 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     let mut args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
     args.push("--resume");
     refused(&args, &["lone.toml", "lone.state.csv is there"]);
+    // The battery's s79: `--out .csv` was told to end in .csv.
+    let v = with_out(&dir.join(".csv"));
+    let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
+    refused(&args, &["a run's name before .csv"]);
     // A first strain below round-off.
     let mut v = with_out(&dir.join("fresh.csv"));
     v.extend(["--gamma-min".to_string(), "1e-20".to_string()]);

@@ -13,6 +13,12 @@ pub(crate) fn run_out(
     use mikado::shear::run_files::RunPaths;
     // The run's CSV: its other files (RUN.toml, RUN.state.csv, RUN.states/) are named from
     // it, so another extension could name one of them (--out run.toml) or a network's file.
+    // ".csv" alone is a hidden file's name without an extension: it names no run.
+    anyhow::ensure!(
+        out.file_name().is_none_or(|n| n != ".csv"),
+        "--out {}: expected a run's name before .csv (RUN.csv: RUN.toml, RUN.state.csv and RUN.states/ are named from it)",
+        out.display()
+    );
     anyhow::ensure!(
         out.extension().is_some_and(|x| x == "csv"),
         "--out {}: expected a path ending in .csv (the run's CSV; RUN.toml, RUN.state.csv and RUN.states/ are written beside it)",
