@@ -37,7 +37,27 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 /// and the PID is not this process's. Only under a lock that keeps every other writer of
 /// those files away (a run's, an artifact's): a live writer's temporary file has its PID too.
 pub fn remove_stale_temps(dir: &Path, of: &dyn Fn(&str) -> bool) -> std::io::Result<usize> {
-    let own = format!(".tmp.{}", std::process::id());
+    remove_temps(dir, of, &|_| true)
+}
+
+/// `remove_stale_temps` where no lock keeps other writers away: only the temporary files of
+/// processes that are gone (a killed `generate`, a killed lineage write).
+pub fn remove_dead_temps(dir: &Path, of: &dyn Fn(&str) -> bool) -> std::io::Result<usize> {
+    remove_temps(dir, of, &process_gone)
+}
+
+/// Whether process `pid` is gone: true only where /proc says so (on a system without /proc
+/// every process counts as alive, and nothing is removed for it).
+pub fn process_gone(pid: &str) -> bool {
+    Path::new("/proc/self").exists() && !Path::new("/proc").join(pid).exists()
+}
+
+fn remove_temps(
+    dir: &Path,
+    of: &dyn Fn(&str) -> bool,
+    gone: &dyn Fn(&str) -> bool,
+) -> std::io::Result<usize> {
+    let own = std::process::id().to_string();
     let mut removed = 0;
     let entries = match std::fs::read_dir(dir) {
         Ok(e) => e,
@@ -51,10 +71,11 @@ pub fn remove_stale_temps(dir: &Path, of: &dyn Fn(&str) -> bool) -> std::io::Res
         else {
             continue;
         };
-        let stale = pid.chars().all(|c| c.is_ascii_digit())
-            && !pid.is_empty()
-            && !name.ends_with(&own)
-            && of(target);
+        let stale = !pid.is_empty()
+            && pid.chars().all(|c| c.is_ascii_digit())
+            && pid != own
+            && of(target)
+            && gone(pid);
         if stale && entry.file_type()?.is_file() {
             std::fs::remove_file(entry.path())?;
             removed += 1;

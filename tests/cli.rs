@@ -64,12 +64,22 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         before,
         "kept"
     );
+    // What a killed generate left (the battery's kG1: `.nodes.csv.tmp.PID` of a process that
+    // is gone) goes with the next write; a live process's, or a file of the user's, stays.
+    let dead = out.join(".nodes.csv.tmp.4000001");
+    let alive = out.join(format!(".nodes.csv.tmp.{}", std::process::id()));
+    let theirs = out.join(".notes.txt.tmp.4000002");
+    for p in [&dead, &alive, &theirs] {
+        std::fs::write(p, "half").unwrap();
+    }
     assert!(mikado(&[&base[..], &["--seed", "2", "--force"]].concat()).0);
     assert_ne!(
         std::fs::read(out.join("nodes.csv")).unwrap(),
         before,
         "replaced"
     );
+    assert!(!dead.exists() && alive.exists() && theirs.exists());
+    std::fs::remove_file(&alive).unwrap();
     // A user's own nodes.csv, with no network beside it, is kept too.
     let mine = dir.join("mine");
     std::fs::create_dir_all(&mine).unwrap();

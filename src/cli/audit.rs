@@ -79,6 +79,18 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
             }
         );
     }
+    // The scratch caches of audits that were killed (the battery's au3), whose process is
+    // gone.
+    if let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(pid) = name.strip_prefix("mikado-audit-") {
+                if pid.chars().all(|c| c.is_ascii_digit()) && mikado::hash::process_gone(pid) {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
+    }
     let temp = scratch.is_none();
     let scratch = scratch.unwrap_or_else(|| {
         std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))

@@ -54,6 +54,11 @@ pub(crate) fn generate_cmd(a: GenerateArgs) -> Result<()> {
     let (net, report) = generate(&params)?;
     let meta = NetworkMeta::new(&params, &report, &net);
     write_dir(&out, &net, &meta)?;
+    // What a killed generate left of the network's files (the battery's kG1: it survived a
+    // later --force), if the process that wrote it is gone.
+    let ours = |name: &str| mikado::network::io::NETWORK_FILES.contains(&name);
+    mikado::hash::remove_dead_temps(&out, &ours)
+        .with_context(|| format!("--out {}", out.display()))?;
     let (free, bottom, top) = net.role_counts();
     tell!(
             "network: L/l_c = {:.4} (target {}), l_c = {:.6}; {} filaments deposited, {} kept \

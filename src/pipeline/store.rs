@@ -262,6 +262,8 @@ impl Store {
     ) -> std::io::Result<()> {
         let dir = self.root.join(stage).join(".lineage").join(lineage);
         std::fs::create_dir_all(&dir)?;
+        // A killed writer's temporary entry (the battery's lin1) goes with the next write.
+        crate::hash::remove_dead_temps(&dir, &|_| true)?;
         write_atomic(&dir.join(format!("{points:08}")), key.as_bytes())
     }
 
