@@ -131,6 +131,12 @@ fn a_curve_set_must_be_out_of_sample_and_dated() {
         e.contains("out_of_sample_curves.declared") && e.contains("YYYY-MM-DD"),
         "{e}"
     );
+    // The battery's p84: a declaration dated in the future was accepted.
+    let e = refused(&curves.replace("\"2026-12-23\"", "\"2099-01-01\""));
+    assert!(
+        e.contains("out_of_sample_curves.declared") && e.contains("not after today"),
+        "{e}"
+    );
     let e = refused(&curves.replace("buckling_gamma_max = 0.05", "buckling_gamma_max = 5.0"));
     assert!(e.contains("out_of_sample_curves.buckling_gamma_max"), "{e}");
 }

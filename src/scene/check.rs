@@ -203,5 +203,56 @@ pub fn declared(at: &str, date: &str) -> Result<(), Refusal> {
             date,
         ));
     }
+    // A declaration is in the past: a date after today's (UTC) declares nothing yet (the
+    // battery's p84: "2099-01-01" was accepted). A date valid once stays valid.
+    if date > today_utc().as_str() {
+        return Err(refuse(
+            format!("{at}.declared"),
+            &format!(
+                "the date the set was declared, not after today ({})",
+                today_utc()
+            ),
+            date,
+        ));
+    }
     Ok(())
+}
+
+/// Today's date in UTC as YYYY-MM-DD, from the system clock.
+fn today_utc() -> String {
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    civil_date((secs / 86_400) as i64)
+}
+
+/// The date `days` after 1970-01-01, as YYYY-MM-DD (the proleptic Gregorian calendar, Howard
+/// Hinnant's civil-from-days).
+fn civil_date(days: i64) -> String {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1_460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!("{year:04}-{month:02}-{day:02}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn civil_dates_of_known_days_and_a_declaration_after_today_is_refused() {
+        assert_eq!(civil_date(0), "1970-01-01");
+        assert_eq!(civil_date(11_016), "2000-02-29");
+        assert_eq!(civil_date(20_811), "2026-12-24");
+        assert_eq!(civil_date(47_541), "2100-03-01");
+        assert!(declared("x", "2026-12-21").is_ok());
+        assert!(declared("x", "2999-01-01").is_err());
+        assert!(declared("x", &today_utc()).is_ok());
+    }
 }
