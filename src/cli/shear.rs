@@ -113,9 +113,9 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
     })?;
     // The last strain the run reaches: --gamma-max, or the window's end (the battery's s85:
     // a strain beyond the window saved nothing and said nothing).
-    let last = params
-        .schedule()
-        .last()
+    let (grid, window) = (params.grid(), params.schedule().len());
+    let last = grid
+        .get(window.wrapping_sub(1))
         .copied()
         .unwrap_or(params.gamma_max);
     for &g in &save_states {
@@ -126,11 +126,10 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
             params.gamma_max
         );
         // Placed on the whole grid, as the run places it.
-        let nearest = mikado::shear::run_files::nearest_steps(&params.grid(), &[g]);
+        let nearest = mikado::shear::run_files::nearest_steps(&grid, &[g]);
         anyhow::ensure!(
-            nearest.iter().all(|&i| i < params.schedule().len()),
-            "--save-states {g}: expected a strain the run reaches, up to {last:.4e} (its last, --window {}), not beyond",
-            params.schedule().len()
+            nearest.iter().all(|&i| i < window),
+            "--save-states {g}: expected a strain the run reaches, up to {last:.4e} (its last, --window {window}), not beyond"
         );
     }
     let stored =

@@ -383,22 +383,26 @@ pub fn claim8_files(networks_csv: &Path, claims_csv: &Path) -> usize {
                     .collect(),
             ),
         ];
-        let printed_sep = after(&reg, "(");
-        assert!(
-            dec2(separations[0].0, printed_sep),
-            "claim 8 registered {label} separation {} against {printed_sep}",
-            separations[0].0
-        );
-        agreed += 1;
-        if n > 1 {
-            let se = mean_se(&separations[0].1).1;
-            let p = after(&reg, "+/-");
+        // A reading's separation of the mean curves and, with two or more networks, the
+        // standard error of the per-network separations, against its printed text.
+        let separation_agrees = |reading: &str, text: &str, (sep, per): &(f64, Vec<f64>)| {
+            let printed = after(text, "(");
+            assert!(
+                dec2(*sep, printed),
+                "claim 8 {reading} {label} separation {sep} against {printed}"
+            );
+            if n < 2 {
+                return 1;
+            }
+            let se = mean_se(per).1;
+            let p = after(text, "+/-");
             assert!(
                 dec2(se, p),
-                "claim 8 registered {label} standard error {se} against {p}"
+                "claim 8 {reading} {label} standard error {se} against {p}"
             );
-            agreed += 1;
-        }
+            2
+        };
+        agreed += separation_agrees("registered", &reg, &separations[0]);
         all_within[0] &= separations[0].0.abs() <= 0.5;
         // Revised on 2026-12-18: against the first of K's onset and -sigma_N/sigma_S = 0.1.
         if let Some(r18) = row("revised on 2026-12-18") {
@@ -415,22 +419,7 @@ pub fn claim8_files(networks_csv: &Path, claims_csv: &Path) -> usize {
                 );
                 agreed += 1;
             }
-            let printed = after(&t, "(");
-            assert!(
-                dec2(separations[1].0, printed),
-                "claim 8 2026-12-18 {label} separation {} against {printed}",
-                separations[1].0
-            );
-            agreed += 1;
-            if n > 1 {
-                let se = mean_se(&separations[1].1).1;
-                let p = after(&t, "+/-");
-                assert!(
-                    dec2(se, p),
-                    "claim 8 2026-12-18 {label} standard error {se} against {p}"
-                );
-                agreed += 1;
-            }
+            agreed += separation_agrees("2026-12-18", &t, &separations[1]);
             all_within[1] &= separations[1].0.abs() <= 0.5;
         }
         // Revised on 2026-12-21: per-network onsets, each from its own small-strain law.

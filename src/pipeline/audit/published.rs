@@ -102,6 +102,11 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
     let of_figure = |figures: &[String]| figure.is_none_or(|f| figures.iter().any(|g| g == f));
     let planned: BTreeMap<&str, &crate::pipeline::plan::Task> =
         plan.tasks.iter().map(|t| (t.key.as_str(), t)).collect();
+    let names: std::collections::BTreeSet<(&str, &str)> = plan
+        .tasks
+        .iter()
+        .map(|t| (t.stage.name(), t.label.as_str()))
+        .collect();
     let listed: BTreeMap<&str, &AuditEntry> = manifest
         .artifacts
         .iter()
@@ -117,11 +122,7 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
         let Some(t) = planned.get(a.key.as_str()) else {
             // The same artifact at another key: the tool's stage versions or canonical
             // parameters moved since the entry was written (a key edited alone reads so too).
-            let same = plan
-                .tasks
-                .iter()
-                .any(|t| t.stage.name() == a.stage && t.label == a.label);
-            if same {
+            if names.contains(&(a.stage.as_str(), a.label.as_str())) {
                 moved.push(name);
             } else {
                 unplanned.push(name);
