@@ -3,7 +3,9 @@
 //! (`network_observables.csv`, symmetrized for a pair), so that a statistic over the networks (paired differences,
 //! per-network onsets) and a referee's own recomputation need nothing but these files.
 
-use super::{obs_row, observation_reader, table_err, ObsRow, TableError, OBSERVABLES};
+use super::{
+    mean_std, obs_row, observation_reader, table_err, Obs, ObsRow, TableError, OBSERVABLES,
+};
 use crate::shear::Step;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -83,6 +85,31 @@ pub fn read_steps(path: &Path) -> Result<Vec<RunStep>, TableError> {
 pub struct NetworkRows {
     pub seed: u64,
     pub rows: Vec<ObsRow>,
+}
+
+/// Observable `y` at strain `j` averaged over the networks that have both it and `x` there,
+/// and `x` over the same networks (a curve of y against x then pairs two means of one set):
+/// (mean x, mean y, y's sample standard deviation (two networks or more), networks); None
+/// where no network has both. Sums in the networks' order.
+pub fn joint_mean(
+    nets: &[NetworkRows],
+    j: usize,
+    x: Obs,
+    y: Obs,
+) -> Option<(f64, f64, Option<f64>, usize)> {
+    let (cx, cy) = (x.index(), y.index());
+    let (xs, ys): (Vec<f64>, Vec<f64>) = nets
+        .iter()
+        .filter_map(|n| {
+            let row = n.rows.get(j)?;
+            Some((row.values[cx]?, row.values[cy]?))
+        })
+        .unzip();
+    if ys.is_empty() {
+        return None;
+    }
+    let (my, sd) = mean_std(&ys);
+    Some((mean_std(&xs).0, my, sd, ys.len()))
 }
 
 pub fn write_networks(path: &Path, nets: &[NetworkRows]) -> Result<(), TableError> {
@@ -287,5 +314,38 @@ mod tests {
         let text = tidy_csv(&[(at, &steps[..1]), (at, &longer)]).unwrap();
         assert_eq!(text.lines().count(), 3, "{text}");
         assert!(text.starts_with("width,length,density,kappa,midpoints,seed,"));
+    }
+
+    #[test]
+    fn a_joint_mean_is_over_the_networks_that_have_both_values() {
+        let net = |seed, x: Option<f64>, y: Option<f64>| {
+            let mut values = [None; OBSERVABLES.len()];
+            values[Obs::SigmaS.index()] = x;
+            values[Obs::K.index()] = y;
+            NetworkRows {
+                seed,
+                rows: vec![ObsRow {
+                    gamma: 0.1,
+                    converged: true,
+                    values,
+                }],
+            }
+        };
+        // The third network lacks K there (its neighbouring strain did not converge): it
+        // counts in neither mean; the fourth lacks sigma_S.
+        let nets = [
+            net(1, Some(1.0), Some(2.0)),
+            net(2, Some(3.0), Some(6.0)),
+            net(3, Some(100.0), None),
+            net(4, None, Some(100.0)),
+        ];
+        let (x, y, sd, n) = joint_mean(&nets, 0, Obs::SigmaS, Obs::K).unwrap();
+        assert_eq!((x, y, n), (2.0, 4.0, 2));
+        assert!((sd.unwrap() - 8f64.sqrt()).abs() < 1e-15);
+        // One network: no spread; none: no point; a strain beyond the rows: none.
+        let one = joint_mean(&nets[..1], 0, Obs::SigmaS, Obs::K).unwrap();
+        assert_eq!(one, (1.0, 2.0, None, 1));
+        assert_eq!(joint_mean(&nets[2..3], 0, Obs::SigmaS, Obs::K), None);
+        assert_eq!(joint_mean(&nets, 1, Obs::SigmaS, Obs::K), None);
     }
 }

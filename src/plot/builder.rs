@@ -20,13 +20,44 @@ pub struct Point<'a> {
     pub runs: &'a [crate::collapse::networks::RunStep],
 }
 
-/// The mean, sample standard deviation (two or more) and number of `xs`.
-fn stats(xs: &[f64]) -> (f64, Option<f64>, usize) {
-    let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    let sd = (xs.len() > 1)
-        .then(|| (xs.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (n - 1.0)).sqrt());
-    (m, sd, xs.len())
+/// What a curve draws: observable `y`, negated where `negated`, against `x` (None: gamma;
+/// else x's mean over the same networks as y's).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Plotted {
+    pub x: Option<Obs>,
+    pub y: Obs,
+    pub negated: bool,
+}
+
+impl Plotted {
+    /// `y` against gamma.
+    pub(crate) fn of(y: Obs) -> Self {
+        Plotted {
+            x: None,
+            y,
+            negated: false,
+        }
+    }
+    /// Against `x` instead of gamma.
+    pub(crate) fn against(self, x: Obs) -> Self {
+        Plotted { x: Some(x), ..self }
+    }
+    /// Its negative (what a log axis shows of sigma_N < 0).
+    pub(crate) fn negated(self) -> Self {
+        Plotted {
+            negated: true,
+            ..self
+        }
+    }
+}
+
+/// How a curve is drawn: which axes are logarithmic (x, y), its colour and symbol index,
+/// dashed or solid.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Style {
+    pub logs: (bool, bool),
+    pub color: usize,
+    pub dashed: bool,
 }
 
 /// What a caption says after the number of points an inset or a legend covers, where they cover any.
@@ -90,47 +121,36 @@ impl Builder {
         self.counted.push(id);
     }
 
-    /// A curve of observable `y` (negated with `neg`) against `x` (None: gamma) from a
-    /// series.
-    #[allow(clippy::too_many_arguments)]
+    /// A curve of `what` from a point's series, drawn in `style`.
     pub(crate) fn curve(
         &mut self,
         panel: &str,
         label: &str,
         pt: &Point,
-        x: Option<Obs>,
-        y: Obs,
-        neg: bool,
-        logs: (bool, bool),
-        color: usize,
-        dashed: bool,
+        what: Plotted,
+        style: Style,
     ) -> Curve {
+        let Plotted { x, y, negated } = what;
+        let Style {
+            logs,
+            color,
+            dashed,
+        } = style;
         self.count_failures(pt);
         let (cx, cy) = (x.map(Obs::index), y.index());
-        let sign = if neg { -1.0 } else { 1.0 };
+        let sign = if negated { -1.0 } else { 1.0 };
         let mut points = Vec::new();
         let mut spread = Vec::new();
         for (j, r) in pt.rows.iter().enumerate() {
             // x and y are means over the same networks: both over the networks that have
             // both there (K needs both neighbouring strains, so it can lack where sigma_S
             // has a value).
-            let same = match cx {
-                Some(c) if !pt.networks.is_empty() => {
-                    let both: Vec<(f64, f64)> = pt
-                        .networks
-                        .iter()
-                        .filter_map(|n| {
-                            let row = n.rows.get(j)?;
-                            Some((row.values[c]?, row.values[cy]?))
-                        })
-                        .collect();
-                    if both.is_empty() {
-                        continue;
+            let same = match x {
+                Some(x) if !pt.networks.is_empty() => {
+                    match crate::collapse::networks::joint_mean(pt.networks, j, x, y) {
+                        Some(v) => Some(v),
+                        None => continue,
                     }
-                    let xs: Vec<f64> = both.iter().map(|b| b.0).collect();
-                    let ys: Vec<f64> = both.iter().map(|b| b.1).collect();
-                    let (y, sd, n) = stats(&ys);
-                    Some((stats(&xs).0, y, sd, n))
                 }
                 _ => None,
             };
@@ -433,7 +453,17 @@ mod tests {
         };
         let mut b = Builder::new();
         for y in [Obs::SigmaS, Obs::SigmaN] {
-            b.curve("a", "c", &pt, None, y, false, (true, false), 0, false);
+            b.curve(
+                "a",
+                "c",
+                &pt,
+                Plotted::of(y),
+                Style {
+                    logs: (true, false),
+                    color: 0,
+                    dashed: false,
+                },
+            );
         }
         let by: Vec<(&str, usize)> = b.causes.iter().map(|(c, n)| (c.as_str(), *n)).collect();
         assert_eq!(by, [("max_iter", 1), ("stalled", 1)]);
@@ -455,12 +485,12 @@ mod tests {
             "a",
             "c",
             &pt,
-            None,
-            Obs::SigmaS,
-            false,
-            (true, true),
-            0,
-            false,
+            Plotted::of(Obs::SigmaS),
+            Style {
+                logs: (true, true),
+                color: 0,
+                dashed: false,
+            },
         );
         assert_eq!(b.short, 0);
         // K against sigma_S: the middle point is over 2 of the 3 networks, though every
@@ -470,12 +500,12 @@ mod tests {
             "a",
             "c",
             &pt,
-            Some(Obs::SigmaS),
-            Obs::K,
-            false,
-            (true, true),
-            0,
-            false,
+            Plotted::of(Obs::K).against(Obs::SigmaS),
+            Style {
+                logs: (true, true),
+                color: 0,
+                dashed: false,
+            },
         );
         assert_eq!(b.short, 1);
     }

@@ -1,7 +1,7 @@
 //! Fig. 10 (beyond the paper): the paper's two sizes, W/L = 3.5 and 7, at equal bending
 //! stiffness kappa/(mu L^2). Drawing only: the comparison's numbers are the scene's.
 
-use super::builder::{networks, Builder, Drawn, Point};
+use super::builder::{networks, Builder, Drawn, Plotted, Point, Style};
 use super::chart::{Corner, Panel};
 use super::DrawError;
 use crate::collapse::Obs;
@@ -59,7 +59,21 @@ pub fn fig10(pairs: &[(Point, Point)]) -> Result<Drawn, DrawError> {
         for (i, (a, c)) in pairs.iter().enumerate() {
             for (p, dashed) in [(a, false), (c, true)] {
                 let label = format!("{}, {}", stiffness_label(p), size_label(p));
-                curves.push(b.curve(name, &label, p, None, y, neg, (true, y_log), i, dashed));
+                curves.push(b.curve(
+                    name,
+                    &label,
+                    p,
+                    Plotted {
+                        x: None,
+                        y,
+                        negated: neg,
+                    },
+                    Style {
+                        logs: (true, y_log),
+                        color: i,
+                        dashed,
+                    },
+                ));
             }
         }
         drawn.push(Panel {

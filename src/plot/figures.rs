@@ -6,7 +6,9 @@
 //! caption counts the points that lost one. Values a log axis cannot show are left out
 //! (counted in the caption).
 
-use super::builder::{density_label, kappa_label, networks, refs, Builder, Drawn, Point};
+use super::builder::{
+    density_label, kappa_label, networks, refs, Builder, Drawn, Plotted, Point, Style,
+};
 use super::chart::{Corner, Curve, Panel};
 use super::DrawError;
 use crate::collapse::Obs;
@@ -22,23 +24,23 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
             "a",
             &format!("sigma_S, {l}"),
             p,
-            None,
-            Obs::SigmaS,
-            false,
-            (true, true),
-            i,
-            false,
+            Plotted::of(Obs::SigmaS),
+            Style {
+                logs: (true, true),
+                color: i,
+                dashed: false,
+            },
         ));
         curves.push(b.curve(
             "a",
             &format!("-sigma_N, {l}"),
             p,
-            None,
-            Obs::SigmaN,
-            true,
-            (true, true),
-            i,
-            true,
+            Plotted::of(Obs::SigmaN).negated(),
+            Style {
+                logs: (true, true),
+                color: i,
+                dashed: true,
+            },
         ));
     }
     let panel = Panel {
@@ -74,12 +76,16 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                         panel,
                         &kappa_label(p.meta.kappa),
                         p,
-                        x,
-                        y,
-                        false,
-                        logs,
-                        i,
-                        false,
+                        Plotted {
+                            x,
+                            y,
+                            negated: false,
+                        },
+                        Style {
+                            logs,
+                            color: i,
+                            dashed: false,
+                        },
                     )
                 })
                 .collect()
@@ -184,12 +190,12 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                 "d",
                 &density_label(p.meta),
                 p,
-                Some(Obs::SigmaS),
-                Obs::B,
-                false,
-                lin_y,
-                i,
-                false,
+                Plotted::of(Obs::B).against(Obs::SigmaS),
+                Style {
+                    logs: lin_y,
+                    color: i,
+                    dashed: false,
+                },
             )
         })
         .collect();
@@ -201,12 +207,12 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
                 "d_inset",
                 &density_label(p.meta),
                 p,
-                Some(Obs::SigmaSLc3),
-                Obs::B,
-                false,
-                lin_y,
-                i,
-                false,
+                Plotted::of(Obs::B).against(Obs::SigmaSLc3),
+                Style {
+                    logs: lin_y,
+                    color: i,
+                    dashed: false,
+                },
             )
         })
         .collect();
@@ -254,12 +260,14 @@ pub fn fig4(main: &[Point]) -> Result<Drawn, DrawError> {
                 "a",
                 &kappa_label(p.meta.kappa),
                 p,
-                Some(Obs::SigmaSOverGaff),
-                Obs::SigmaNOverGaff,
-                true,
-                (true, true),
-                i,
-                false,
+                Plotted::of(Obs::SigmaNOverGaff)
+                    .against(Obs::SigmaSOverGaff)
+                    .negated(),
+                Style {
+                    logs: (true, true),
+                    color: i,
+                    dashed: false,
+                },
             )
         })
         .collect();
@@ -293,12 +301,12 @@ pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
                 "a",
                 &kappa_label(p.meta.kappa),
                 p,
-                None,
-                Obs::NegRatio,
-                false,
-                (true, true),
-                i,
-                false,
+                Plotted::of(Obs::NegRatio),
+                Style {
+                    logs: (true, true),
+                    color: i,
+                    dashed: false,
+                },
             )
         })
         .collect();
@@ -310,12 +318,12 @@ pub fn fig5(main: &[Point], inset: &[Point]) -> Result<Drawn, DrawError> {
                 "a_inset",
                 &density_label(p.meta),
                 p,
-                None,
-                Obs::NegRatio,
-                false,
-                (true, true),
-                i,
-                false,
+                Plotted::of(Obs::NegRatio),
+                Style {
+                    logs: (true, true),
+                    color: i,
+                    dashed: false,
+                },
             )
         })
         .collect();
