@@ -224,7 +224,7 @@ fn named_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
             } else {
                 outer.clone()
             };
-            let before = rest[..i].chars().last();
+            let before = code[..at].chars().last();
             rest = &rest[i + prefix.len()..];
             if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
                 continue;
@@ -250,8 +250,13 @@ fn named_paths(code: &str, module: &[String]) -> Vec<Vec<String>> {
                 .chars()
                 .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == ':')
                 .collect();
+            // Each further leading `super` (`super::super::x`) is one module up.
             let mut full = base.clone();
-            full.extend(path.split("::").filter(|s| !s.is_empty()).map(String::from));
+            let mut segments = path.split("::").filter(|s| !s.is_empty()).peekable();
+            while segments.next_if_eq(&"super").is_some() {
+                full.pop();
+            }
+            full.extend(segments.map(String::from));
             out.push(full);
         }
     }
@@ -534,6 +539,27 @@ fn super_inside_a_test_module_is_the_file_itself() {
             "pipeline::audit::published::x",
             "pipeline::audit::diff",
             "pipeline::audit::diff::f"
+        ]
+    );
+}
+
+/// `super::super::x` is two modules up: in pipeline/runner/build.rs, pipeline's `x`, not a
+/// path through `pipeline::runner` (which counted a circle of runner and each child).
+#[test]
+fn each_further_super_is_one_module_up() {
+    let module: Vec<String> = ["pipeline", "runner", "build"].map(String::from).to_vec();
+    let code = "use super::super::store::Manifest;
+use super::queue::run_all;
+fn f() { super::super::plan::g(); }
+";
+    let paths = named_paths(code, &module);
+    let as_text: Vec<String> = paths.iter().map(|p| p.join("::")).collect();
+    assert_eq!(
+        as_text,
+        vec![
+            "pipeline::store::Manifest",
+            "pipeline::runner::queue::run_all",
+            "pipeline::plan::g"
         ]
     );
 }
