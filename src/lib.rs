@@ -1,7 +1,7 @@
 //! mikado: 2D crosslinked stiff-filament (Mikado) networks under simple shear, after
 //! Conti & MacKintosh, PRL 2009.
 //!
-//! Layers, bottom to top: `geom`, `hash`, `choice`, `minimize`, `network`, `energy`,
+//! Layers, bottom to top: `geom`, `hash`, `choice`, `stage`, `minimize`, `network`, `energy`,
 //! `shear`, `bench`, `collapse`, `plot`, `verify`, `scene`, `pipeline` (no module imports
 //! one after it; `tests/layers.rs` checks it, and that this list is ARCHITECTURE.md's).
 //! The pipeline's stages: generate (`network`) -> shear (`energy`, `minimize`, `shear`) ->
@@ -20,4 +20,5 @@ pub mod pipeline;
 pub mod plot;
 pub mod scene;
 pub mod shear;
+pub mod stage;
 pub mod verify;

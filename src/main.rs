@@ -9,7 +9,7 @@ use mikado::pipeline::audit::{
 };
 use mikado::pipeline::config::{PipelineFile, Profile};
 use mikado::pipeline::cost::CostModel;
-use mikado::pipeline::plan::{Plan, Stage, WORK_BOUND_CORE_HOURS};
+use mikado::pipeline::plan::{Plan, StageId, WORK_BOUND_CORE_HOURS};
 use mikado::pipeline::status::Status;
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate};

@@ -13,7 +13,7 @@
 use mikado::collapse::{read_series, Obs, SeriesMeta};
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::execute;
-use mikado::pipeline::plan::{Plan, Stage, Work};
+use mikado::pipeline::plan::{Plan, StageId, Work};
 use mikado::pipeline::store::Store;
 use mikado::verify::read_claims;
 use std::path::Path;
@@ -49,7 +49,7 @@ fn quick_profile_observables() {
     );
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         let m = m.as_ref().unwrap();
-        if t.stage == Stage::Generate {
+        if t.stage == StageId::Generate {
             text.push_str(&format!("\nnetwork {}\n", t.label));
             for f in ["nodes.csv", "segments.csv", "bends.csv"] {
                 text.push_str(&format!("  {f} {}\n", &m.outputs[f][..16]));
@@ -93,7 +93,7 @@ fn quick_profile_observables() {
     // across the first step).
     let mut linear = 0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if t.stage != Stage::Shear {
+        if t.stage != StageId::Shear {
             continue;
         }
         let dir = store.dir("shear", &m.as_ref().unwrap().key);
@@ -117,7 +117,7 @@ fn quick_profile_observables() {
     // panel,curve,x,y,y_std,n,drawn.
     let mut checked = 0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
+        if !matches!(t.stage, StageId::Plot | StageId::Verify) {
             continue;
         }
         let m = m.as_ref().unwrap();
@@ -160,7 +160,7 @@ fn quick_profile_observables() {
     // The claims: measured numbers are printed to 3-4 significant digits by `verify`.
     let mut claims = String::from("# quick profile: the paper's claims (mikado verify)\n");
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if t.stage != Stage::Verify {
+        if t.stage != StageId::Verify {
             continue;
         }
         let dir = store.dir("verify", &m.as_ref().unwrap().key);

@@ -11,7 +11,7 @@ use mikado::pipeline::audit::{
     AuditManifest, Sample,
 };
 use mikado::pipeline::config::PipelineFile;
-use mikado::pipeline::plan::{Plan, Stage};
+use mikado::pipeline::plan::{Plan, StageId};
 use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate, PUBLISH_LOCK};
 use std::path::{Path, PathBuf};
@@ -96,7 +96,7 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
     let changed = TINY.replace("kappas = [1e-3, 1e-5]", "kappas = [1e-3, 1e-6]");
     let (_, plan2) = plan_of(&changed, &[]);
     let third = execute(&plan2, &store, 2, &quiet);
-    let by_stage = |s: Stage| {
+    let by_stage = |s: StageId| {
         plan2
             .tasks
             .iter()
@@ -104,19 +104,19 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
             .filter(|(t, f)| t.stage == s && computed(f))
             .count()
     };
-    assert_eq!(by_stage(Stage::Generate), 0);
-    assert_eq!(by_stage(Stage::Shear), 4);
-    assert_eq!(by_stage(Stage::Observe), 2);
-    assert_eq!(by_stage(Stage::Collapse), 1);
-    assert_eq!(by_stage(Stage::Plot), 2);
-    assert_eq!(by_stage(Stage::Verify), 1);
+    assert_eq!(by_stage(StageId::Generate), 0);
+    assert_eq!(by_stage(StageId::Shear), 4);
+    assert_eq!(by_stage(StageId::Observe), 2);
+    assert_eq!(by_stage(StageId::Collapse), 1);
+    assert_eq!(by_stage(StageId::Plot), 2);
+    assert_eq!(by_stage(StageId::Verify), 1);
     assert_eq!(third.count(computed), 10);
 
     // A truncated artifact is detected by its hash and rebuilt, alone.
     let victim = plan2
         .tasks
         .iter()
-        .position(|t| t.stage == Stage::Observe)
+        .position(|t| t.stage == StageId::Observe)
         .unwrap();
     let file = store
         .dir("observe", &plan2.tasks[victim].key)
@@ -620,7 +620,7 @@ fn a_damaged_partial_run_is_discarded_and_recomputed() {
     let shear = plan
         .tasks
         .iter()
-        .position(|t| t.stage == Stage::Shear)
+        .position(|t| t.stage == StageId::Shear)
         .unwrap();
     let partial = store.partial_dir("shear", &plan.tasks[shear].key);
     std::fs::create_dir_all(&partial).unwrap();
@@ -637,7 +637,7 @@ fn a_damaged_partial_run_is_discarded_and_recomputed() {
     let obs = plan
         .tasks
         .iter()
-        .position(|t| t.stage == Stage::Observe && t.inputs.contains(&shear))
+        .position(|t| t.stage == StageId::Observe && t.inputs.contains(&shear))
         .unwrap();
     assert_eq!(
         out.manifests[obs].as_ref().unwrap().outputs,
@@ -771,7 +771,7 @@ fn a_failed_run_publishes_nothing_and_leaves_the_last_good_outputs() {
     let first = plan
         .tasks
         .iter()
-        .find(|t| t.stage == Stage::Generate)
+        .find(|t| t.stage == StageId::Generate)
         .unwrap();
     std::fs::create_dir_all(broken.join("generate").join(format!(".{}.lock", first.key))).unwrap();
     let failed = run(&broken);
@@ -829,7 +829,7 @@ fn dense_full_runs_use_the_first_seeds_and_small_strain_runs_all() {
         + "\n[profiles.tiny.figures.fig3]\ndensity = 8.0\nkappas = [1e-3]\ng0_densities = [8.0, 12.0]\ng0_kappas = [1e-3]\nbuckling_kappa = 1e-3\nbuckling_densities = [8.0, 12.0]\n";
     let (_, plan) = plan_of(&text, &["fig3"]);
     let mut seen = Vec::new();
-    for t in plan.tasks.iter().filter(|t| t.stage == Stage::Collapse) {
+    for t in plan.tasks.iter().filter(|t| t.stage == StageId::Collapse) {
         let full = t.label.contains(" 5 strains");
         let twelve = t.label.contains("L/lc=12 ");
         let seeds = t.label.split("seeds=").nth(1).unwrap().to_string();
@@ -868,7 +868,7 @@ fn each_run_goes_as_far_as_its_longest_window_and_a_longer_window_continues_it()
     let runs: Vec<&str> = plan
         .tasks
         .iter()
-        .filter(|t| t.stage == Stage::Shear)
+        .filter(|t| t.stage == StageId::Shear)
         .map(|t| t.label.as_str())
         .collect();
     let at = |kappa: &str| runs.iter().filter(|l| l.contains(kappa)).count();
@@ -943,7 +943,7 @@ fn a_series_cut_from_a_longer_run_is_the_series_of_a_run_of_its_own_window() {
             .tasks
             .iter()
             .zip(&out.manifests)
-            .find(|(t, _)| t.stage == Stage::Collapse && t.label.contains("kappa=1e-4 3 strains"))
+            .find(|(t, _)| t.stage == StageId::Collapse && t.label.contains("kappa=1e-4 3 strains"))
             .expect("the buckling point");
         let m = m.as_ref().unwrap();
         let text = std::fs::read_to_string(store.dir(t.stage.name(), &m.key).join("series.csv"));
@@ -1019,7 +1019,7 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
     let mut all5 = 0.0;
     let mut shear_total = 0.0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if t.stage != Stage::Shear {
+        if t.stage != StageId::Shear {
             continue;
         }
         let dir = store.dir("shear", &m.as_ref().unwrap().key);
@@ -1036,7 +1036,7 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
     // to 3 strains: the same runs), whole; each scene's other artifacts as built.
     let mut main = 0.0;
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if t.stage == Stage::Shear && t.label.contains("kappa=1e-3") {
+        if t.stage == StageId::Shear && t.label.contains("kappa=1e-3") {
             let dir = store.dir("shear", &m.as_ref().unwrap().key);
             let (_, rows) = mikado::shear::run_files::read_run(&dir.join("run.csv")).unwrap();
             main += rows.iter().map(|r| r.seconds).sum::<f64>();
@@ -1046,7 +1046,7 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
         plan.tasks
             .iter()
             .zip(&outcome.manifests)
-            .filter(|(t, _)| t.stage != Stage::Shear && t.figures.iter().any(|f| f == scene))
+            .filter(|(t, _)| t.stage != StageId::Shear && t.figures.iter().any(|f| f == scene))
             .map(|(_, m)| m.as_ref().unwrap().seconds)
             .sum()
     };
@@ -1106,7 +1106,7 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
         .tasks
         .iter()
         .zip(&outcome.manifests)
-        .filter(|(t, _)| t.stage != Stage::Shear)
+        .filter(|(t, _)| t.stage != StageId::Shear)
         .map(|(_, m)| m.as_ref().unwrap().seconds)
         .sum();
     assert!(close(status.total_seconds(), shear_total + others));

@@ -182,7 +182,7 @@ fn the_claims_judge_the_profiles_model_whatever_resolution_a_figure_draws_at() {
         let v = p
             .tasks
             .iter()
-            .find(|t| t.stage == mikado::pipeline::plan::Stage::Verify)
+            .find(|t| t.stage == mikado::pipeline::plan::StageId::Verify)
             .unwrap();
         let mut m: Vec<u32> = v
             .inputs
@@ -256,7 +256,7 @@ fn the_two_level_correction_runs_the_last_seeds_of_each_judged_point_at_the_fine
         let v = p
             .tasks
             .iter()
-            .find(|t| t.stage == mikado::pipeline::plan::Stage::Verify)
+            .find(|t| t.stage == mikado::pipeline::plan::StageId::Verify)
             .unwrap();
         v.inputs
             .iter()

@@ -8,7 +8,7 @@ mod common;
 
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::execute;
-use mikado::pipeline::plan::{Plan, Stage};
+use mikado::pipeline::plan::{Plan, StageId};
 use mikado::pipeline::store::Store;
 use mikado::scene::{
     canonical, load_series, Context, Input, Need, Rendered, Scene, SceneError, Window,
@@ -79,7 +79,7 @@ fn a_scene_outside_the_registry_is_planned_drawn_and_shares_the_runs_it_can() {
     // strains.
     let alone = Plan::of_scenes(p, std::slice::from_ref(&table), false);
     let runs = |plan: &Plan| -> Vec<String> {
-        plan.stage_tasks(Stage::Shear)
+        plan.stage_tasks(StageId::Shear)
             .into_iter()
             .map(|i| plan.tasks[i].label.clone())
             .collect()

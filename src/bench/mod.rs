@@ -7,8 +7,10 @@ pub mod shear;
 pub mod stability;
 pub mod step;
 
+use crate::stage::{Built, Stage};
 pub use costs::measure_costs;
 pub use shear::{run_shear_bench, ShearBenchParams, ShearBenchRow};
+use std::path::Path;
 pub use step::{run_bench, BenchParams, BenchRow, BenchSpec, Reference, RowMark};
 
 /// Peak resident memory of this process in bytes (Linux), if known.
@@ -91,33 +93,57 @@ pub enum BuildError {
     Write(#[from] crate::hash::FileError),
 }
 
-/// The `bench` stage's artifact of Fig. 6: `bench.csv` in `out`, on the network in `net`.
-pub fn build_bench(
-    spec: &BenchSpec,
-    net: &std::path::Path,
-    out: &std::path::Path,
-) -> Result<String, BuildError> {
-    let stored = crate::network::io::read_dir(net)?;
-    let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
-    crate::hash::write_rows(&out.join("bench.csv"), &rows)?;
-    let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
-    let converged = ends.iter().filter(|r| r.termination.converged()).count();
-    Ok(format!(
-        "{} rows, {converged} of {} runs converged",
-        rows.len(),
-        ends.len()
-    ))
+/// The version of the `bench` stage, both kinds of its artifacts (Fig. 6's benchmarks and
+/// Fig. 8's stability maps).
+const BENCH_VERSION: u32 = 3;
+
+/// The `bench` stage's artifact of Fig. 6: `bench.csv`, the minimizers against one another
+/// on the network of the one input.
+pub struct BenchStage;
+
+impl Stage for BenchStage {
+    const NAME: &'static str = "bench";
+    const VERSION: u32 = BENCH_VERSION;
+    type Params = BenchSpec;
+    type Error = BuildError;
+    fn build(
+        spec: &BenchSpec,
+        inputs: &[Built],
+        out: &Path,
+        _log: &dyn Fn(&str),
+    ) -> Result<String, BuildError> {
+        let stored = crate::network::io::read_dir(inputs[0].dir)?;
+        let (rows, _refs) = run_bench(&stored.net, &spec.params(), |_| {});
+        crate::hash::write_rows(&out.join("bench.csv"), &rows)?;
+        let ends: Vec<_> = rows.iter().filter(|r| r.mark == RowMark::End).collect();
+        let converged = ends.iter().filter(|r| r.termination.converged()).count();
+        Ok(format!(
+            "{} rows, {converged} of {} runs converged",
+            rows.len(),
+            ends.len()
+        ))
+    }
 }
 
-/// The `bench` stage's artifact of Fig. 8: `stability.csv` in `out`.
-pub fn build_stability(
-    spec: &stability::StabilitySpec,
-    net: &std::path::Path,
-    out: &std::path::Path,
-) -> Result<String, BuildError> {
-    let stored = crate::network::io::read_dir(net)?;
-    let cells = stability::run_stability(&stored.net, spec, |_| {});
-    crate::hash::write_rows(&out.join("stability.csv"), &cells)?;
-    let failed = cells.iter().filter(|c| !c.termination.converged()).count();
-    Ok(format!("{} cells, {failed} not converged", cells.len()))
+/// The `bench` stage's artifact of Fig. 8: `stability.csv`, the stability map on the
+/// network of the one input.
+pub struct StabilityStage;
+
+impl Stage for StabilityStage {
+    const NAME: &'static str = "bench";
+    const VERSION: u32 = BENCH_VERSION;
+    type Params = stability::StabilitySpec;
+    type Error = BuildError;
+    fn build(
+        spec: &stability::StabilitySpec,
+        inputs: &[Built],
+        out: &Path,
+        _log: &dyn Fn(&str),
+    ) -> Result<String, BuildError> {
+        let stored = crate::network::io::read_dir(inputs[0].dir)?;
+        let cells = stability::run_stability(&stored.net, spec, |_| {});
+        crate::hash::write_rows(&out.join("stability.csv"), &cells)?;
+        let failed = cells.iter().filter(|c| !c.termination.converged()).count();
+        Ok(format!("{} cells, {failed} not converged", cells.len()))
+    }
 }

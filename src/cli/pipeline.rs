@@ -57,7 +57,7 @@ pub(crate) fn run_pipeline(args: &PipelineArgs, jobs: Option<usize>) -> Result<P
     let work = check_work(args, &plan)?;
     let out = checked_out(args, &profile, &plan, true)?;
     let store = Store::new(&args.cache);
-    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
+    store.check_layout(&StageId::ALL.map(|s| s.name()))?;
     let jobs = jobs.unwrap_or_else(default_jobs).max(1);
     let quiet = args.quiet();
     // --quiet: one line at the end (and every failure).
@@ -227,7 +227,7 @@ pub(crate) fn status(args: PipelineArgs, jobs: Option<usize>) -> Result<()> {
         args.cache.display()
     );
     let store = Store::new(&args.cache);
-    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
+    store.check_layout(&StageId::ALL.map(|s| s.name()))?;
     let out = out_dir(&args);
     anyhow::ensure!(
         !out.exists() || out.is_dir(),

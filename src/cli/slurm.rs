@@ -11,7 +11,7 @@ use crate::PipelineArgs;
 use anyhow::{Context, Result};
 use mikado::pipeline::bundle::{self, Sizing};
 use mikado::pipeline::cost::CostModel;
-use mikado::pipeline::plan::{Plan, Stage};
+use mikado::pipeline::plan::{Plan, StageId};
 use mikado::pipeline::store::{Lookup, Store};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -176,7 +176,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
     let out = absolute(out)?;
     let exe = std::env::current_exe().context("the path of this mikado binary")?;
     let store = Store::new(&cache);
-    store.check_layout(&Stage::ALL.map(|s| s.name()))?;
+    store.check_layout(&StageId::ALL.map(|s| s.name()))?;
     let stamp = format!(
         "{}-{}",
         std::time::SystemTime::now()
@@ -210,7 +210,7 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
     let cwd = std::env::current_dir()?;
     let mut previous: Option<String> = None;
     let mut submitted = 0;
-    for stage in Stage::ALL {
+    for stage in StageId::ALL {
         let missing: Vec<usize> = plan
             .stage_tasks(stage)
             .into_iter()

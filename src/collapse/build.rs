@@ -9,6 +9,7 @@ use super::{
 };
 use crate::hash::{read_toml, write_toml, FileError};
 use crate::shear::run_files::{read_run, RunFileError};
+use crate::stage::{Built, Stage};
 use serde::Serialize;
 use std::path::Path;
 
@@ -53,13 +54,62 @@ pub struct PointSpec {
     pub pair: bool,
 }
 
+/// Parameters of an observe artifact: a run's first `points` strains (`pair`: of a +gamma and
+/// a -gamma run of one network, symmetrized), its network's `seed` in the tables.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObserveSpec {
+    pub points: usize,
+    pub pair: bool,
+    pub seed: u64,
+}
+
+/// The `observe` stage: one network's observables.
+pub struct ObserveStage;
+
+impl Stage for ObserveStage {
+    const NAME: &'static str = "observe";
+    const VERSION: u32 = 6;
+    type Params = ObserveSpec;
+    type Error = BuildError;
+    /// Its inputs: the network, then its run (or its +gamma and -gamma runs).
+    fn build(
+        spec: &ObserveSpec,
+        inputs: &[Built],
+        out: &Path,
+        _log: &dyn Fn(&str),
+    ) -> Result<String, BuildError> {
+        let runs: Vec<&Path> = inputs[1..].iter().map(|b| b.dir).collect();
+        build_observe(&runs, spec.points, spec.seed, out)
+    }
+}
+
+/// The `collapse` stage: a point's ensemble series and per-network tables.
+pub struct CollapseStage;
+
+impl Stage for CollapseStage {
+    const NAME: &'static str = "collapse";
+    const VERSION: u32 = 9;
+    type Params = PointSpec;
+    type Error = BuildError;
+    /// Its inputs: the observe artifacts of its networks, in seed order.
+    fn build(
+        spec: &PointSpec,
+        inputs: &[Built],
+        out: &Path,
+        _log: &dyn Fn(&str),
+    ) -> Result<String, BuildError> {
+        let dirs: Vec<&Path> = inputs.iter().map(|b| b.dir).collect();
+        build_point(spec, &dirs, out)
+    }
+}
+
 /// The observe artifact of the first `points` strains of one network's run in `runs[0]`,
 /// or of its +gamma and -gamma runs in `runs[0]` and `runs[1]` symmetrized
 /// (`shear::observe::symmetrize`): `observe.csv` and `constants.toml` in `out`, and the
 /// runs' own steps in `steps.csv` (under the network's `seed`). The derived columns (K and B, finite differences) are
 /// computed from those strains alone, so that they are what a run of exactly that window
 /// has, whatever the run's own length.
-pub fn build_observe(
+fn build_observe(
     runs: &[&Path],
     points: usize,
     seed: u64,
@@ -136,7 +186,7 @@ pub fn build_observe(
 /// network, in seed order, each observed to the point's strains): `series.csv` and
 /// `series.toml` in `out`, and the per-network tables (`collapse::networks`):
 /// `network_observables.csv` and `runs.csv`.
-pub fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<String, BuildError> {
+fn build_point(spec: &PointSpec, observed: &[&Path], out: &Path) -> Result<String, BuildError> {
     let mut runs = Vec::new();
     let mut consts = Vec::new();
     let mut steps = Vec::new();

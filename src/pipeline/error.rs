@@ -32,9 +32,7 @@ pub enum TaskError {
     Collapse(#[from] crate::collapse::build::BuildError),
     #[error(transparent)]
     Bench(#[from] crate::bench::BuildError),
+    /// A figure or the claims table that could not be rendered (or its PDF made).
     #[error(transparent)]
-    Scene(#[from] crate::scene::SceneError),
-    /// A figure's SVG that could not be converted to PDF.
-    #[error("{svg}: {msg}")]
-    Pdf { svg: String, msg: String },
+    Render(#[from] crate::scene::render::RenderError),
 }

@@ -5,7 +5,7 @@
 //! lock what a killed publish left is swept first (`sweep_stale`).
 
 use super::config::Profile;
-use super::plan::{Plan, Stage};
+use super::plan::{Plan, StageId};
 use super::store::Store;
 use super::{audit, gallery, Outcome, PathError};
 use crate::hash::{write_atomic, write_toml, FileError};
@@ -232,7 +232,7 @@ pub fn publish(
         }
     };
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
-        if !matches!(t.stage, Stage::Plot | Stage::Verify) {
+        if !matches!(t.stage, StageId::Plot | StageId::Verify) {
             continue;
         }
         let Some(m) = m else { continue };

@@ -4,7 +4,7 @@
 use super::audit::AuditManifest;
 use super::config::Profile;
 use super::cost::CostModel;
-use super::plan::{Plan, SceneCost, Stage, Task};
+use super::plan::{Plan, SceneCost, StageId, Task};
 use super::store::{Lookup, Store};
 use std::collections::BTreeMap;
 
@@ -43,7 +43,7 @@ impl Status {
             .enumerate()
             .map(|(i, t)| {
                 let l = store.lookup(t.stage.name(), &t.key);
-                if let (Stage::Shear, Lookup::Cached(m)) = (t.stage, &l) {
+                if let (StageId::Shear, Lookup::Cached(m)) = (t.stage, &l) {
                     let csv = store.dir(t.stage.name(), &m.key).join("run.csv");
                     match crate::shear::run_files::read_run(&csv) {
                         Ok((_, rows)) => {
@@ -112,7 +112,7 @@ impl Status {
                     .tasks
                     .iter()
                     .enumerate()
-                    .filter(|(_, t)| t.stage != Stage::Shear && t.figures.contains(&cost.scene))
+                    .filter(|(_, t)| t.stage != StageId::Shear && t.figures.contains(&cost.scene))
                     .filter_map(|(i, _)| self.seconds(i))
                     .fold(0.0, |a, b| a + b);
                 SceneSeconds {
@@ -158,7 +158,7 @@ impl Status {
                 ratio(s.cached_estimated, s.cached_measured)
             ));
         }
-        let shear: Vec<usize> = plan.stage_tasks(Stage::Shear);
+        let shear: Vec<usize> = plan.stage_tasks(StageId::Shear);
         let total = plan.estimated_seconds(model);
         let (mut ce, mut cm) = (0.0, 0.0);
         let mut longest: f64 = 0.0;

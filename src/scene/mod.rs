@@ -22,6 +22,7 @@ pub mod fig8;
 pub mod fig9;
 mod load;
 pub mod out_of_sample;
+pub mod render;
 pub mod resolution;
 
 use crate::bench::BenchSpec;

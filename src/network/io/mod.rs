@@ -10,6 +10,7 @@ use super::generate::{generate, GenerateError, GenerateParams, GenerateReport};
 use super::{Bend, Network, Node, Role, Segment};
 use crate::geom::{Planar, Vec2};
 use crate::hash::{sha256_hex, write_atomic};
+use crate::stage::{Built, Stage};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -223,8 +224,26 @@ pub enum BuildError {
     Io(#[from] NetworkIoError),
 }
 
-/// The `generate` stage's artifact: the network of `p` written into `out`.
-pub fn build(p: &GenerateParams, out: &Path) -> Result<String, BuildError> {
+/// The `generate` stage: a network of the seeded model written into its artifact.
+pub struct GenerateStage;
+
+impl Stage for GenerateStage {
+    const NAME: &'static str = "generate";
+    const VERSION: u32 = 2;
+    type Params = GenerateParams;
+    type Error = BuildError;
+    /// The network of `p` written into `out` (no inputs).
+    fn build(
+        p: &GenerateParams,
+        _inputs: &[Built],
+        out: &Path,
+        _log: &dyn Fn(&str),
+    ) -> Result<String, BuildError> {
+        build(p, out)
+    }
+}
+
+fn build(p: &GenerateParams, out: &Path) -> Result<String, BuildError> {
     let (net, report) = generate(p)?;
     let meta = NetworkMeta::new(p, &report, &net);
     // No network.sha256 in the cache: the artifact's manifest.toml covers network.toml, and

@@ -12,6 +12,14 @@ use crate::scene::{
     self, Direction, Need, Point, Scene, Seeds, What, Window, CLAIMS, SMALL_POINTS,
 };
 use crate::shear::ShearParams;
+use crate::stage::Stage;
+use crate::{
+    bench::BenchStage,
+    collapse::build::{CollapseStage, ObserveStage},
+    network::io::GenerateStage,
+    scene::render::{PlotStage, VerifyStage},
+    shear::run_files::ShearStage,
+};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -26,19 +34,10 @@ use runs::{corrections, judged_at, RunId};
 /// profile, so most of a day on a 2-core machine; the cluster profiles need `--yes`.
 pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 
-/// Algorithm versions: bump by hand when the meaning of a stage's output changes.
-pub const GENERATE_VERSION: u32 = 2;
-pub const SHEAR_VERSION: u32 = 5;
-pub const OBSERVE_VERSION: u32 = 6;
-pub const COLLAPSE_VERSION: u32 = 9;
-pub const BENCH_VERSION: u32 = 3;
-pub const PLOT_VERSION: u32 = 33;
-pub const VERIFY_VERSION: u32 = 15;
-
-/// The pipeline's stages, in the order they run.
+/// The pipeline's stages, in the order they run (each one's code: `crate::stage::Stage`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "lowercase")]
-pub enum Stage {
+pub enum StageId {
     Generate,
     Shear,
     Observe,
@@ -48,89 +47,53 @@ pub enum Stage {
     Verify,
 }
 
-impl Stage {
-    pub const ALL: [Stage; 7] = [
-        Stage::Generate,
-        Stage::Shear,
-        Stage::Observe,
-        Stage::Collapse,
-        Stage::Bench,
-        Stage::Plot,
-        Stage::Verify,
+impl StageId {
+    pub const ALL: [StageId; 7] = [
+        StageId::Generate,
+        StageId::Shear,
+        StageId::Observe,
+        StageId::Collapse,
+        StageId::Bench,
+        StageId::Plot,
+        StageId::Verify,
     ];
+    /// Its name and version, as its own code declares them (`crate::stage::Stage`).
     pub fn name(self) -> &'static str {
         match self {
-            Stage::Generate => "generate",
-            Stage::Shear => "shear",
-            Stage::Observe => "observe",
-            Stage::Collapse => "collapse",
-            Stage::Bench => "bench",
-            Stage::Plot => "plot",
-            Stage::Verify => "verify",
+            StageId::Generate => GenerateStage::NAME,
+            StageId::Shear => ShearStage::NAME,
+            StageId::Observe => ObserveStage::NAME,
+            StageId::Collapse => CollapseStage::NAME,
+            StageId::Bench => BenchStage::NAME,
+            StageId::Plot => PlotStage::NAME,
+            StageId::Verify => VerifyStage::NAME,
         }
     }
     pub fn version(self) -> u32 {
         match self {
-            Stage::Generate => GENERATE_VERSION,
-            Stage::Shear => SHEAR_VERSION,
-            Stage::Observe => OBSERVE_VERSION,
-            Stage::Collapse => COLLAPSE_VERSION,
-            Stage::Bench => BENCH_VERSION,
-            Stage::Plot => PLOT_VERSION,
-            Stage::Verify => VERIFY_VERSION,
+            StageId::Generate => GenerateStage::VERSION,
+            StageId::Shear => ShearStage::VERSION,
+            StageId::Observe => ObserveStage::VERSION,
+            StageId::Collapse => CollapseStage::VERSION,
+            StageId::Bench => BenchStage::VERSION,
+            StageId::Plot => PlotStage::VERSION,
+            StageId::Verify => VerifyStage::VERSION,
         }
     }
 }
 
-/// Parameters of a shear artifact.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ShearSpec {
-    pub params: ShearParams,
-    pub save_states: Vec<f64>,
-    /// The key of the run without its window: runs of one lineage differ only in how far
-    /// along the grid they go, and a longer one continues a shorter one (not in the key).
-    #[serde(skip)]
-    pub lineage: String,
-}
+pub use crate::shear::run_files::ShearSpec;
 
+pub use crate::collapse::build::ObserveSpec;
 pub use crate::collapse::PointSpec;
 
-/// One input of a scene: what it needs, and the artifact that holds it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SceneInput {
-    /// The scene that declared the need.
-    pub scene: &'static str,
-    pub need: Need,
-    pub task: usize,
-}
-
-/// Parameters of a plot or verify artifact: the scene and its inputs in the order of its
-/// needs (for the claims: the judged needs of the other scenes first).
-#[derive(Clone, Debug)]
-pub struct SceneSpec {
-    pub scene: Arc<dyn Scene>,
-    pub inputs: Vec<SceneInput>,
-}
-
-impl PartialEq for SceneSpec {
-    fn eq(&self, o: &Self) -> bool {
-        self.scene.name() == o.scene.name()
-            && self.scene.section() == o.scene.section()
-            && self.inputs == o.inputs
-    }
-}
+pub use crate::scene::render::{SceneInput, SceneSpec};
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Work {
     Generate(GenerateParams),
     Shear(ShearSpec),
-    /// The observables of a run's first strains (`pair`: of a +gamma and a -gamma run of one
-    /// network, symmetrized).
-    Observe {
-        points: usize,
-        pair: bool,
-        seed: u64,
-    },
+    Observe(ObserveSpec),
     Collapse(PointSpec),
     Bench(BenchSpec),
     Stability(StabilitySpec),
@@ -141,7 +104,7 @@ pub enum Work {
 /// One artifact of the plan.
 #[derive(Clone, Debug)]
 pub struct Task {
-    pub stage: Stage,
+    pub stage: StageId,
     pub label: String,
     /// Canonical parameters (TOML, field order of the typed struct).
     pub params: String,
@@ -189,7 +152,7 @@ use scene::canonical;
 impl Plan {
     fn add(
         &mut self,
-        stage: Stage,
+        stage: StageId,
         label: String,
         params: String,
         inputs: Vec<usize>,
@@ -264,7 +227,7 @@ impl Plan {
     }
 
     /// Indices of the tasks of one stage, in plan order.
-    pub fn stage_tasks(&self, stage: Stage) -> Vec<usize> {
+    pub fn stage_tasks(&self, stage: StageId) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&i| self.tasks[i].stage == stage)
             .collect()
@@ -477,7 +440,7 @@ impl Plan {
                     .map(|i| (i.scene, i.need.role, i.need.density, i.need.kappa))
                     .collect(),
             });
-            (Stage::Verify, params)
+            (StageId::Verify, params)
         } else {
             #[derive(Serialize)]
             struct Canon<'a> {
@@ -494,7 +457,7 @@ impl Plan {
                     .map(|i| (i.need.role, i.need.density, i.need.kappa))
                     .collect(),
             });
-            (Stage::Plot, params)
+            (StageId::Plot, params)
         };
         let spec = SceneSpec {
             scene: s.clone(),

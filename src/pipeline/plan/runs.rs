@@ -121,7 +121,7 @@ impl Plan {
                 let names: Vec<&str> = spec.solvers.iter().map(|s| s.as_str()).collect();
                 let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
                 let work = Work::Bench(spec.clone());
-                self.add(Stage::Bench, label, canonical(spec), vec![net], work, fig)
+                self.add(StageId::Bench, label, canonical(spec), vec![net], work, fig)
             }
             What::Stability {
                 length,
@@ -149,7 +149,7 @@ impl Plan {
                 );
                 let params = canonical(&spec);
                 self.add(
-                    Stage::Bench,
+                    StageId::Bench,
                     label,
                     params,
                     vec![net],
@@ -188,7 +188,7 @@ impl Plan {
             midpoints_label(p, at)
         );
         self.add(
-            Stage::Generate,
+            StageId::Generate,
             label,
             canonical(&g),
             vec![],
@@ -306,7 +306,7 @@ impl Plan {
         let all_saved: &[f64] = if negative { &[] } else { &p.shear.save_states };
         let lineage = artifact_key(
             "shear-lineage",
-            Stage::Shear.version(),
+            StageId::Shear.version(),
             &canonical(&Lineage {
                 params: &whole,
                 save_states: all_saved,
@@ -328,7 +328,7 @@ impl Plan {
             grid.get(points.saturating_sub(1)).map_or(0.0, |g| g.abs())
         );
         let run = self.add(
-            Stage::Shear,
+            StageId::Shear,
             label,
             canonical(&spec),
             vec![net],
@@ -377,11 +377,11 @@ impl Plan {
                 pair: bool,
             }
             let obs = self.add(
-                Stage::Observe,
+                StageId::Observe,
                 label,
                 canonical(&Canon { points, pair }),
                 deps,
-                Work::Observe { points, pair, seed },
+                Work::Observe(ObserveSpec { points, pair, seed }),
                 fig,
             );
             observed.push(obs);
@@ -408,7 +408,7 @@ impl Plan {
             midpoints_label(p, at)
         );
         self.add(
-            Stage::Collapse,
+            StageId::Collapse,
             label,
             canonical(&spec),
             observed,

@@ -23,7 +23,9 @@ pub use states::{check_saved_state, nearest_steps, read_state, save_state, State
 use crate::hash::write_atomic;
 use crate::network::io::StoredNetwork;
 use crate::shear::{ShearParams, Step};
+use crate::stage::{Built, Stage};
 use record::{io_err, param_differences};
+use serde::Serialize;
 use states::log_distance;
 use std::path::Path;
 
@@ -182,12 +184,42 @@ pub fn run_to_files(
     Ok(meta)
 }
 
+/// Parameters of a shear artifact: the run and the strains whose states it saves.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ShearSpec {
+    pub params: ShearParams,
+    pub save_states: Vec<f64>,
+    /// The key of the run without its window: runs of one lineage differ only in how far
+    /// along the grid they go, and a longer one continues a shorter one (not in the key).
+    #[serde(skip)]
+    pub lineage: String,
+}
+
+/// The `shear` stage: a run's files (`run.csv` and the rest) as its artifact.
+pub struct ShearStage;
+
+impl Stage for ShearStage {
+    const NAME: &'static str = "shear";
+    const VERSION: u32 = 5;
+    type Params = ShearSpec;
+    type Error = RunFileError;
+    /// The run of `spec` on the network of the one input.
+    fn build(
+        spec: &ShearSpec,
+        inputs: &[Built],
+        out: &Path,
+        log: &dyn Fn(&str),
+    ) -> Result<String, RunFileError> {
+        build_run(inputs[0].dir, &spec.params, &spec.save_states, out, log)
+    }
+}
+
 /// The `shear` stage's artifact: the run of `params` on the network in `net`, its files in
 /// the directory `out` (`run.csv` and the rest). A partial run left there (interrupted, or
 /// begun by [`continue_from`]) is resumed; one that cannot be resumed (damaged, or another
 /// version's) is discarded, never trusted, and the run starts again from the first strain.
 /// The resume state stays: a longer window continues from it. `log` hears of resumes.
-pub fn build_run(
+fn build_run(
     net: &Path,
     params: &ShearParams,
     save_states: &[f64],

@@ -1,0 +1,134 @@
+//! The runner: a plan executed against the cache, stage by stage in the fixed order. Each
+//! stage's artifacts are looked up (`store`); those not cached are built longest first by
+//! the work queue (`queue.rs`, with its heartbeat), each by its stage's own build under its
+//! lock (`build.rs`), and reported as they finish (`progress.rs`); how each fared is its
+//! `Fate` (`fate.rs`).
+
+mod build;
+mod fate;
+mod progress;
+mod queue;
+
+pub use fate::{Fate, Outcome};
+pub use queue::HEARTBEAT_SECONDS;
+
+use super::plan::{Plan, StageId, Work};
+use super::store::{Lookup, Manifest, Store};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Execute `plan` against `store` with `jobs` threads; `log` hears about every artifact.
+pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sync)) -> Outcome {
+    let t0 = Instant::now();
+    let n = plan.tasks.len();
+    let mut fates: Vec<Option<Fate>> = vec![None; n];
+    let mut manifests: Vec<Option<Manifest>> = vec![None; n];
+    for stage in StageId::ALL {
+        let ids = plan.stage_tasks(stage);
+        let mut todo = Vec::new();
+        let mut replaced = vec![false; n];
+        for &i in &ids {
+            let t = &plan.tasks[i];
+            if t.inputs.iter().any(|&j| manifests[j].is_none()) {
+                fates[i] = Some(Fate::Skipped);
+                log(&format!(
+                    "{} {}: skipped (an input failed)",
+                    stage.name(),
+                    t.label
+                ));
+                continue;
+            }
+            match store.lookup(stage.name(), &t.key) {
+                Lookup::Cached(m) => {
+                    // Indexed again (idempotent): a builder that died between its commit
+                    // and the index leaves a run that a longer window could not find.
+                    if let Work::Shear(spec) = &t.work {
+                        let n = spec.params.schedule().len();
+                        let _ = store.record_lineage(stage.name(), &spec.lineage, n, &t.key);
+                    }
+                    fates[i] = Some(Fate::Cached);
+                    manifests[i] = Some(m);
+                }
+                Lookup::Missing => todo.push(i),
+                Lookup::Corrupt(why) => {
+                    log(&format!(
+                        "{} {}: cached copy is corrupt ({why}); recomputing",
+                        stage.name(),
+                        t.label
+                    ));
+                    replaced[i] = true;
+                    todo.push(i);
+                }
+            }
+        }
+        // Longest first (the largest networks, the most steps), which shortens the stage on
+        // several jobs.
+        todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
+        let cached = ids.len() - todo.len();
+        if !ids.is_empty() {
+            log(&format!(
+                "{}: {} artifacts, {} cached, {} to compute",
+                stage.name(),
+                ids.len(),
+                cached,
+                todo.len()
+            ));
+        }
+        // Each artifact to build with its inputs' directories and manifests.
+        let prepared: Vec<(usize, Vec<(PathBuf, Manifest)>)> = todo
+            .iter()
+            .map(|&i| {
+                let inputs = plan.tasks[i]
+                    .inputs
+                    .iter()
+                    .map(|&j| {
+                        let m = manifests[j].clone().expect("inputs built");
+                        (store.dir(plan.tasks[j].stage.name(), &m.key), m)
+                    })
+                    .collect();
+                (i, inputs)
+            })
+            .collect();
+        let costs: Vec<f64> = todo.iter().map(|&i| plan.tasks[i].cost).collect();
+        let workers = jobs.max(1).min(todo.len().max(1));
+        let progress = progress::Progress::new(stage.name(), &costs, workers);
+        let results = queue::run_all(
+            &prepared,
+            jobs,
+            stage.name(),
+            |(i, _)| plan.tasks[*i].label.clone(),
+            |(i, inputs)| build::build_task(&plan.tasks[*i], inputs, store, log),
+            |(i, _), r, secs| {
+                let t = &plan.tasks[*i];
+                log(&progress.finished(&t.label, t.cost, secs, r))
+            },
+            log,
+        );
+        for (k, r, secs) in results {
+            let i = prepared[k].0;
+            match r {
+                Ok((m, here)) => {
+                    fates[i] = Some(if here {
+                        Fate::Computed {
+                            seconds: secs,
+                            replaced: replaced[i],
+                        }
+                    } else {
+                        Fate::BuiltByAnother
+                    });
+                    manifests[i] = Some(m);
+                }
+                Err(e) => fates[i] = Some(Fate::Failed(std::sync::Arc::new(e))),
+            }
+        }
+    }
+    Outcome {
+        fates: fates
+            .into_iter()
+            .map(|f| f.expect("every task visited"))
+            .collect(),
+        manifests,
+        seconds: t0.elapsed().as_secs_f64(),
+        jobs,
+    }
+}
