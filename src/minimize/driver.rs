@@ -231,12 +231,31 @@ pub struct Minimized {
     pub milestones: Vec<Milestone>,
 }
 
+/// A sign of life during a long minimization: `beat` hears the iterations so far and the
+/// current residual at most once every `period` of wall time. It reads the state and never
+/// changes what is computed.
+pub struct Heartbeat<'a> {
+    pub period: Duration,
+    pub beat: &'a dyn Fn(u64, f64),
+}
+
 /// Minimize `obj` from `x0` with `method`.
 pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     method: &mut M,
     obj: &O,
     x0: Vec<f64>,
     opts: &Options,
+) -> Result<Minimized, MinimizeError> {
+    minimize_with(method, obj, x0, opts, None)
+}
+
+/// [`minimize`], with a heartbeat.
+pub fn minimize_with<O: Objective + ?Sized, M: Method<O>>(
+    method: &mut M,
+    obj: &O,
+    x0: Vec<f64>,
+    opts: &Options,
+    heartbeat: Option<&Heartbeat>,
 ) -> Result<Minimized, MinimizeError> {
     if x0.len() != obj.dim() {
         return Err(MinimizeError::WrongDimension {
@@ -275,6 +294,7 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
     let mut previous_energy: Option<f64> = None;
     let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
     let mut iterations = 0u64;
+    let mut last_beat = start;
     let termination = loop {
         // The floor matters only once the residual is small; refresh it from there on (one
         // Hessian evaluation each time). Not tied to ftol: the floor can sit far above it.
@@ -339,6 +359,12 @@ pub fn minimize<O: Objective + ?Sized, M: Method<O>>(
         }
         if opts.time_limit.is_some_and(|t| start.elapsed() >= t) {
             break Termination::TimeLimit;
+        }
+        if let Some(h) = heartbeat {
+            if last_beat.elapsed() >= h.period {
+                last_beat = Instant::now();
+                (h.beat)(iterations, r);
+            }
         }
         if let (Some(w), Some(b)) = (work, &opts.work) {
             if w >= b.limit {
@@ -481,5 +507,44 @@ mod tests {
         }
         // The rule only records: the run goes on to its own end.
         assert_eq!(m.termination, Termination::MaxIter);
+    }
+
+    #[test]
+    fn a_heartbeat_hears_each_due_iteration_and_changes_nothing() {
+        let opts = Options {
+            ftol: 1e-30,
+            max_iter: 60,
+            check_saddle: false,
+            ..Options::default()
+        };
+        let heard = std::cell::RefCell::new(Vec::new());
+        let beat = |it: u64, r: f64| heard.borrow_mut().push((it, r));
+        // Due at every iteration: it hears each one, in order, with its residual.
+        let every = Heartbeat {
+            period: Duration::ZERO,
+            beat: &beat,
+        };
+        let with =
+            minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&every)).unwrap();
+        let without = shrink(&opts);
+        assert_eq!(with.x, without.x);
+        assert_eq!(with.iterations, without.iterations);
+        let heard = heard.into_inner();
+        assert_eq!(heard.len() as u64, with.iterations);
+        assert!(heard.iter().enumerate().all(|(k, &(it, _))| it == k as u64));
+        // The residual of x_k = sqrt(2) 2^(-k/2) is |x_k| (force scale 1).
+        for &(it, r) in &heard {
+            let x = 2f64.sqrt() * 2f64.powf(-(it as f64) / 2.0);
+            assert!((r - x).abs() <= 1e-12 * x, "iteration {it}: {r} against {x}");
+        }
+        // Never due within the run: silent.
+        let quiet = std::cell::Cell::new(0);
+        let count = |_: u64, _: f64| quiet.set(quiet.get() + 1);
+        let hour = Heartbeat {
+            period: Duration::from_secs(3600),
+            beat: &count,
+        };
+        minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&hour)).unwrap();
+        assert_eq!(quiet.get(), 0);
     }
 }

@@ -17,7 +17,8 @@ pub mod work;
 
 pub use curvature::{curvature, Curvature};
 pub use driver::{
-    minimize, Counted, Counts, Mark, Milestone, Minimized, Options, State, DEFAULT_FTOL,
+    minimize, minimize_with, Counted, Counts, Heartbeat, Mark, Milestone, Minimized, Options,
+    State, DEFAULT_FTOL,
 };
 use serde::{Deserialize, Serialize};
 
@@ -297,21 +298,35 @@ pub fn run<O: SparseHessian + ?Sized>(
     x0: Vec<f64>,
     opts: &Options,
 ) -> Result<Minimized, MinimizeError> {
+    run_with(solver, newton, obj, x0, opts, None)
+}
+
+/// [`run`], with a heartbeat during the minimization.
+pub fn run_with<O: SparseHessian + ?Sized>(
+    solver: Solver,
+    newton: &mut newton::Newton,
+    obj: &O,
+    x0: Vec<f64>,
+    opts: &Options,
+    beat: Option<&Heartbeat>,
+) -> Result<Minimized, MinimizeError> {
     match solver {
-        Solver::Cg => minimize(&mut cg::ConjugateGradient::default(), obj, x0, opts),
-        Solver::Lbfgs => minimize(&mut lbfgs::Lbfgs::default(), obj, x0, opts),
-        Solver::Fire => minimize(&mut fire::Fire::default(), obj, x0, opts),
-        Solver::Newton => minimize(
+        Solver::Cg => minimize_with(&mut cg::ConjugateGradient::default(), obj, x0, opts, beat),
+        Solver::Lbfgs => minimize_with(&mut lbfgs::Lbfgs::default(), obj, x0, opts, beat),
+        Solver::Fire => minimize_with(&mut fire::Fire::default(), obj, x0, opts, beat),
+        Solver::Newton => minimize_with(
             &mut newton::trust_region::TrustRegion::new(newton),
             obj,
             x0,
             opts,
+            beat,
         ),
-        Solver::NewtonLs => minimize(
+        Solver::NewtonLs => minimize_with(
             &mut newton::line_search::LineSearch::new(newton),
             obj,
             x0,
             opts,
+            beat,
         ),
     }
 }

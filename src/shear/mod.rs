@@ -7,10 +7,13 @@ pub mod run_files;
 
 use crate::energy::NetworkEnergy;
 use crate::minimize::newton::Newton;
-use crate::minimize::{run, Options, Solver, Termination, DEFAULT_FTOL};
+use crate::minimize::{run_with, Heartbeat, Options, Solver, Termination, DEFAULT_FTOL};
 use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
+
+/// How often a minimization that runs long says so ([`Shear::step_to_with`]).
+pub const HEARTBEAT: Duration = Duration::from_secs(60);
 
 /// The most strains a run may have (`ShearParams::steps`).
 pub const MAX_STEPS: usize = 100_000;
@@ -430,7 +433,14 @@ impl<'a> Shear<'a> {
     /// reported with `converged = false` and the state stays at the last relaxed strain; a
     /// jump that survives the halvings is accepted as a snap-through (`snap = true`).
     pub fn step_to(&mut self, target: f64) -> Step {
+        self.step_to_with(target, None)
+    }
+
+    /// [`Shear::step_to`], with `beat` told of each minimization that runs long (every
+    /// [`HEARTBEAT`] of wall time: the strain it relaxes at, its iterations and residual).
+    pub fn step_to_with(&mut self, target: f64, beat: Option<&dyn Fn(&str)>) -> Step {
         let opts = self.options();
+        let solver = self.params.solver;
         let mut pending = vec![target];
         let (mut retries, mut iterations, mut seconds) = (0u32, 0u64, 0.0f64);
         let mut snap = false;
@@ -440,12 +450,25 @@ impl<'a> Shear<'a> {
         let mut failed: Option<Vec<f64>> = None;
         while let Some(&t) = pending.last() {
             let guess = self.predict(t);
-            let mut m = run(
-                self.params.solver,
+            let said = |it: u64, r: f64| {
+                if let Some(b) = beat {
+                    b(&format!(
+                        "still minimizing at gamma {t:.4e} ({}: {it} iterations, residual {r:.3e})",
+                        crate::choice::Choice::name(solver)
+                    ))
+                }
+            };
+            let heartbeat = Heartbeat {
+                period: HEARTBEAT,
+                beat: &said,
+            };
+            let mut m = run_with(
+                solver,
                 &mut self.newton,
                 &self.energy.at(t),
                 guess.clone(),
                 &opts,
+                beat.map(|_| &heartbeat),
             )
             .expect("the state carried between steps is always finite");
             if m.x.iter().any(|v| !v.is_finite()) {

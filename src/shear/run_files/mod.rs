@@ -131,7 +131,14 @@ pub fn run_to_files(
         if stop_after.is_some_and(|n| steps.len() >= n) {
             break;
         }
-        let step = shear.step_to(gamma);
+        let step = {
+            // A minimization that runs long says so (the log is FnMut; the heartbeat, Fn).
+            let said = std::cell::RefCell::new(&mut log);
+            let beat = |m: &str| {
+                (said.borrow_mut())(&format!("step {:>3}/{}: {m}", i + 1, schedule.len()))
+            };
+            shear.step_to_with(gamma, Some(&beat))
+        };
         log(&format!(
             "step {:>3}/{}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
             i + 1,
