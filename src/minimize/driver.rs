@@ -535,7 +535,10 @@ mod tests {
         // The residual of x_k = sqrt(2) 2^(-k/2) is |x_k| (force scale 1).
         for &(it, r) in &heard {
             let x = 2f64.sqrt() * 2f64.powf(-(it as f64) / 2.0);
-            assert!((r - x).abs() <= 1e-12 * x, "iteration {it}: {r} against {x}");
+            assert!(
+                (r - x).abs() <= 1e-12 * x,
+                "iteration {it}: {r} against {x}"
+            );
         }
         // Never due within the run: silent.
         let quiet = std::cell::Cell::new(0);
