@@ -24,6 +24,12 @@ pub struct CostArgs {
     /// paper's size), whose iterations the calibration is to price.
     #[arg(long, value_name = "W,L", value_delimiter = ',')]
     pub size: Option<Vec<f64>>,
+    /// With --fit: keep the seconds of a Newton iteration (and their exponent of the degrees
+    /// of freedom) of this earlier calibration, refitting only the iterations: for a cache
+    /// whose runs were timed on a shared machine, where the iteration counts hold but the
+    /// seconds were slowed by other work.
+    #[arg(long, requires = "fit", value_name = "CALIBRATION")]
+    pub seconds_from: Option<PathBuf>,
 }
 
 pub fn run(a: CostArgs) -> Result<()> {
@@ -57,6 +63,19 @@ pub fn run(a: CostArgs) -> Result<()> {
             size.len()
         );
     }
+    let kept = match &a.seconds_from {
+        None => None,
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("--seconds-from {}", p.display()))?;
+            Some(toml::from_str::<CostModel>(&text).map_err(|e| {
+                anyhow::anyhow!(
+                    "--seconds-from {}: expected a cost calibration (as --fit writes): {e}",
+                    p.display()
+                )
+            })?)
+        }
+    };
     let mut runs = measured_runs(&a.cache);
     if let Some(size) = &a.size {
         runs.retain(|r| r.size == (size[0], size[1]));
@@ -84,9 +103,18 @@ pub fn run(a: CostArgs) -> Result<()> {
             ),
         )
         .map_err(|e| anyhow::anyhow!("--cache {}: {e}", a.cache.display()))?;
+        let m = match &kept {
+            Some(k) => m.with_iteration_time_of(k),
+            None => m,
+        };
         let text = toml::to_string(&m).context("writing the calibration")?;
         let header = "# The cost model's calibration (src/pipeline/cost.rs), written by `mikado cost --fit`;\n# refit from a cache with `mikado cost --fit --cache CACHE --size 7,2 --date YYYY-MM-DD`.\n";
-        std::fs::write(&a.out, format!("{header}{text}"))
+        let kept_note = if kept.is_some() {
+            "# The seconds of an iteration are an earlier calibration's (--seconds-from): see `fitted`.\n"
+        } else {
+            ""
+        };
+        std::fs::write(&a.out, format!("{header}{kept_note}{text}"))
             .with_context(|| format!("--out {}", a.out.display()))?;
         println!("wrote {}", a.out.display());
         m
@@ -100,8 +128,8 @@ pub fn run(a: CostArgs) -> Result<()> {
 /// The model against each run, and in total.
 fn report(m: &CostModel, runs: &[MeasuredRun]) {
     println!(
-        "calibration: {}; {:.4} s per Newton iteration at 1e4 degrees of freedom, x (dof/1e4)^{:.3}",
-        m.fitted, m.seconds_per_iteration, m.dof_exponent
+        "calibration: {}; {:.4} s per Newton iteration at 1e4 degrees of freedom, x (dof/1e4)^{:.3}; iterations x ((m + 1)/2)^{:.2} at m midpoints",
+        m.fitted, m.seconds_per_iteration, m.dof_exponent, m.midpoints_exponent
     );
     println!(
         "{:>9} {:>8} {:>6} {:>10} {:>10} {:>9} {:>9} {:>6}  run",
@@ -110,8 +138,8 @@ fn report(m: &CostModel, runs: &[MeasuredRun]) {
     let (mut est, mut meas) = (0.0, 0.0);
     let mut ratios = Vec::new();
     for r in runs {
-        let it_est = m.run_iterations(r.kappa_over_mu, &r.gammas);
-        let s_est = m.run_seconds(r.dof, r.kappa_over_mu, &r.gammas);
+        let it_est = m.run_iterations(r.kappa_over_mu, r.midpoints, &r.gammas);
+        let s_est = m.run_seconds(r.dof, r.midpoints, r.kappa_over_mu, &r.gammas);
         let it: u64 = r.iterations.iter().sum();
         let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
         est += s_est;

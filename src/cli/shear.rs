@@ -136,6 +136,7 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
     let seconds = CostModel::builtin().run_seconds(
         2.0 * stored.net.nodes.len() as f64,
+        stored.meta.midpoints,
         params.kappa / params.mu,
         &params.schedule(),
     );

@@ -9,7 +9,11 @@
 //!   linear response, tens to a hundred where filaments buckle and realign): a table of the
 //!   mean iterations per step by decade of kappa/mu and half-decade of |gamma|, interpolated
 //!   in log kappa, and scaled by the step's size against the calibration's as
-//!   `(dln gamma / dln gamma_cal)^q`, with q fitted to the calibration's grids.
+//!   `(dln gamma / dln gamma_cal)^q`, with q fitted to the calibration's grids;
+//! - a finer discretization takes more iterations per step: the table is of the paper's
+//!   model (m = 1 midpoint per inter-crosslink segment), and a run at m midpoints takes
+//!   `((m + 1) / 2)^r` times as many, with r fitted where the calibration has runs at m > 1
+//!   (the ratio of the segments per inter-crosslink stretch to the paper's).
 //!
 //! The calibration is `assets/cost.toml`, fitted from the shear runs of a cache by
 //! `mikado cost --fit` (which also prints how well it predicts each run it was fitted on).
@@ -31,6 +35,10 @@ const DOF_UNIT: f64 = 1e4;
 /// step never takes fewer iterations: where the calibration's grids belong to different
 /// networks, a fit below 0 would be theirs, not the step's.
 const STEP_EXPONENTS: std::ops::RangeInclusive<i32> = 0..=30;
+
+/// The exponents the fit tries for the midpoints factor `((m + 1) / 2)^r`: r from 0 to 2
+/// in steps of 0.05 (r = 0: the iterations do not depend on the discretization).
+const MIDPOINT_EXPONENTS: std::ops::RangeInclusive<i32> = 0..=40;
 
 /// The first half-decade bin of |gamma|: its lower edge, log10.
 const GAMMA_FROM: f64 = -6.0;
@@ -55,7 +63,11 @@ pub struct CostModel {
     /// its iterations (fitted where the calibration has several grids).
     pub step: f64,
     pub step_exponent: f64,
-    /// Mean iterations per step, by decade of kappa/mu.
+    /// The exponent r of the midpoints factor `((m + 1) / 2)^r` of a run's iterations (0 in
+    /// a calibration fitted on m = 1 runs alone, or written before it was modelled).
+    #[serde(default)]
+    pub midpoints_exponent: f64,
+    /// Mean iterations per step at m = 1, by decade of kappa/mu.
     pub kappa: Vec<KappaRow>,
 }
 
@@ -75,6 +87,8 @@ pub struct MeasuredRun {
     /// The network's box width W and filament length L.
     pub size: (f64, f64),
     pub dof: f64,
+    /// Midpoints per inter-crosslink segment (the discretization; 1 is the paper's model).
+    pub midpoints: u32,
     pub kappa_over_mu: f64,
     pub gammas: Vec<f64>,
     pub iterations: Vec<u64>,
@@ -85,6 +99,11 @@ pub struct MeasuredRun {
 /// size (the planner's, before the network exists).
 pub fn dof(g: &GenerateParams) -> f64 {
     2.0 * estimated_size(g).1
+}
+
+/// How many times the iterations at `midpoints` are those at m = 1, for exponent `r`.
+fn midpoints_factor(midpoints: u32, r: f64) -> f64 {
+    ((f64::from(midpoints) + 1.0) / 2.0).powf(r)
 }
 
 fn gamma_bin(g: f64) -> Option<usize> {
@@ -162,8 +181,10 @@ impl CostModel {
             .unwrap_or(0.0)
     }
 
-    /// The estimated Newton iterations of a run at kappa/mu `k` over the strains `gammas`.
-    pub fn run_iterations(&self, k: f64, gammas: &[f64]) -> f64 {
+    /// The estimated Newton iterations of a run at kappa/mu `k` on a network of `midpoints`
+    /// over the strains `gammas`.
+    pub fn run_iterations(&self, k: f64, midpoints: u32, gammas: &[f64]) -> f64 {
+        let finer = midpoints_factor(midpoints, self.midpoints_exponent);
         gammas
             .iter()
             .zip(steps_of(gammas))
@@ -174,15 +195,30 @@ impl CostModel {
                     1.0
                 };
                 // Every step takes at least one iteration (a gradient and a factorization).
-                (self.step_iterations(k, g) * scale).max(1.0)
+                (self.step_iterations(k, g) * scale * finer).max(1.0)
             })
             .fold(0.0, |a, b| a + b)
     }
 
-    /// The estimated core-seconds of a run on `dof` degrees of freedom at kappa/mu `k` over
-    /// the strains `gammas`.
-    pub fn run_seconds(&self, dof: f64, k: f64, gammas: &[f64]) -> f64 {
-        self.run_iterations(k, gammas) * self.iteration_seconds(dof)
+    /// The estimated core-seconds of a run on `dof` degrees of freedom (a network of
+    /// `midpoints`) at kappa/mu `k` over the strains `gammas`.
+    pub fn run_seconds(&self, dof: f64, midpoints: u32, k: f64, gammas: &[f64]) -> f64 {
+        self.run_iterations(k, midpoints, gammas) * self.iteration_seconds(dof)
+    }
+
+    /// This model with the iteration time (seconds at 1e4 degrees of freedom and their
+    /// exponent) of `other`, whose provenance is added to `fitted`: the iterations of these
+    /// runs, priced at another calibration's seconds.
+    pub fn with_iteration_time_of(self, other: &CostModel) -> CostModel {
+        CostModel {
+            fitted: format!(
+                "{}; the seconds of an iteration from {}",
+                self.fitted, other.fitted
+            ),
+            seconds_per_iteration: other.seconds_per_iteration,
+            dof_exponent: other.dof_exponent,
+            ..self
+        }
     }
 
     /// Fit the model to `runs` (at least two network sizes).
@@ -214,11 +250,19 @@ impl CostModel {
             .collect();
         steps.sort_by(f64::total_cmp);
         let step = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
-        // The table at each trial exponent (each step's iterations brought to the median
-        // step), and the exponent whose model best predicts the runs' iterations (least
-        // squares in logs); ties to the smallest |q|.
+        // The table at each trial pair of exponents (each step's iterations brought to the
+        // median step and to m = 1), and the pair whose model best predicts the runs'
+        // iterations (least squares in logs); ties to the smallest q, then r. Without runs at
+        // m > 1 nothing measures r: it stays 0.
+        let finer = runs.iter().any(|r| r.midpoints != 1);
+        let rs: Vec<f64> = if finer {
+            MIDPOINT_EXPONENTS.map(|i| f64::from(i) * 0.05).collect()
+        } else {
+            vec![0.0]
+        };
+        let pairs = STEP_EXPONENTS.flat_map(|i| rs.iter().map(move |&r| (f64::from(i) * 0.05, r)));
         let mut best: Option<(f64, CostModel)> = None;
-        for q in STEP_EXPONENTS.map(|i| f64::from(i) * 0.05) {
+        for (q, r) in pairs {
             let m = CostModel {
                 fitted: fitted.to_string(),
                 runs: runs.len(),
@@ -227,19 +271,19 @@ impl CostModel {
                 dof_exponent: p,
                 step,
                 step_exponent: q,
-                kappa: table(runs, step, q),
+                midpoints_exponent: r,
+                kappa: table(runs, step, q, r),
             };
             let err: f64 = runs
                 .iter()
-                .filter_map(|r| {
-                    let it: u64 = r.iterations.iter().sum();
-                    let est = m.run_iterations(r.kappa_over_mu, &r.gammas);
+                .filter_map(|run| {
+                    let it: u64 = run.iterations.iter().sum();
+                    let est = m.run_iterations(run.kappa_over_mu, run.midpoints, &run.gammas);
                     (it > 0 && est > 0.0).then(|| (est / it as f64).ln().powi(2))
                 })
                 .fold(0.0, |a, b| a + b);
-            let better = best.as_ref().is_none_or(|(e, b)| {
-                err < *e - 1e-12 || (err <= *e + 1e-12 && q.abs() < b.step_exponent.abs())
-            });
+            // Ties to the smallest q, then the smallest r (both tried from 0 upwards).
+            let better = best.as_ref().is_none_or(|(e, _)| err < *e - 1e-12);
             if better {
                 best = Some((err, m));
             }
@@ -249,10 +293,11 @@ impl CostModel {
 }
 
 /// The mean iterations per step by decade of kappa/mu and bin of |gamma|, each step's
-/// brought to the size `step` by `(step / d)^q`.
-fn table(runs: &[MeasuredRun], step: f64, q: f64) -> Vec<KappaRow> {
+/// brought to the size `step` by `(step / d)^q` and to m = 1 by the midpoints factor of `r`.
+fn table(runs: &[MeasuredRun], step: f64, q: f64, r_exp: f64) -> Vec<KappaRow> {
     let mut cells: std::collections::BTreeMap<i32, Vec<(f64, usize)>> = Default::default();
     for r in runs {
+        let coarser = 1.0 / midpoints_factor(r.midpoints, r_exp);
         let row = cells
             .entry(r.kappa_over_mu.log10().round() as i32)
             .or_insert_with(|| vec![(0.0, 0); GAMMA_BINS]);
@@ -263,7 +308,7 @@ fn table(runs: &[MeasuredRun], step: f64, q: f64) -> Vec<KappaRow> {
                 } else {
                     1.0
                 };
-                row[b].0 += it as f64 * scale;
+                row[b].0 += it as f64 * scale * coarser;
                 row[b].1 += 1;
             }
         }
@@ -313,6 +358,7 @@ pub fn measured_runs(root: &Path) -> Vec<MeasuredRun> {
         let run = MeasuredRun {
             label: m.label.clone(),
             size: (g.width, g.length),
+            midpoints: g.midpoints,
             dof: dof(&GenerateParams {
                 width: g.width,
                 length: g.length,
@@ -367,6 +413,7 @@ mod tests {
             label: format!("dof {dof} kappa {k:e}"),
             size: (7.0, 2.0),
             dof,
+            midpoints: 1,
             kappa_over_mu: k,
             seconds: iterations.iter().map(|&i| i as f64 * per).collect(),
             gammas,
@@ -396,7 +443,7 @@ mod tests {
         // Every run, predicted on the strains it was measured on, costs what it cost.
         for r in &runs {
             let measured: f64 = r.seconds.iter().sum();
-            let est = m.run_seconds(r.dof, r.kappa_over_mu, &r.gammas);
+            let est = m.run_seconds(r.dof, r.midpoints, r.kappa_over_mu, &r.gammas);
             assert!(
                 (est / measured - 1.0).abs() < 1e-9,
                 "{}: {est} {measured}",
@@ -437,7 +484,7 @@ mod tests {
         assert!((m.step_exponent - 0.5).abs() < 0.051, "{}", m.step_exponent);
         for r in &runs {
             let it: u64 = r.iterations.iter().sum();
-            let est = m.run_iterations(1e-5, &r.gammas);
+            let est = m.run_iterations(1e-5, 1, &r.gammas);
             assert!(
                 (est / it as f64 - 1.0).abs() < 0.05,
                 "{}: {est} {it}",
@@ -446,7 +493,42 @@ mod tests {
         }
         // No step is free: a grid a million times finer still costs an iteration a step.
         let tiny: Vec<f64> = (0..1000).map(|i| 1e-5 * (1.0 + 1e-9 * i as f64)).collect();
-        assert!(m.run_iterations(1e-5, &tiny) >= 1000.0);
+        assert!(m.run_iterations(1e-5, 1, &tiny) >= 1000.0);
+    }
+
+    #[test]
+    fn the_midpoints_exponent_is_fitted_from_runs_at_two_resolutions() {
+        // The same networks at m = 4 take 1.5 times the iterations of m = 1 at every step:
+        // r = ln 1.5 / ln 2.5 = 0.4425, which the fit's grid of 0.05 brackets; each run is
+        // then priced within the grid's error (2.5^0.0075 - 1 = 0.7%), and the table is of
+        // m = 1.
+        let at = |dof: f64, m: u32| {
+            let mut r = run(dof, 1e-5, |g| if g < 1e-3 { 4 } else { 40 }, 0.02, 1.4);
+            if m == 4 {
+                r.midpoints = 4;
+                r.iterations = r.iterations.iter().map(|&i| i * 3 / 2).collect();
+                let per = 0.02 * (dof / DOF_UNIT).powf(1.4);
+                r.seconds = r.iterations.iter().map(|&i| i as f64 * per).collect();
+            }
+            r
+        };
+        let runs = [at(1e4, 1), at(4e4, 1), at(1e4, 4), at(4e4, 4)];
+        let m = CostModel::fit(&runs, "test").unwrap();
+        let r = 1.5f64.ln() / 2.5f64.ln();
+        assert!((m.midpoints_exponent - r).abs() <= 0.025 + 1e-12, "{m:?}");
+        for run in &runs {
+            let it: u64 = run.iterations.iter().sum();
+            let est = m.run_iterations(1e-5, run.midpoints, &run.gammas);
+            assert!(
+                (est / it as f64 - 1.0).abs() < 0.01,
+                "{}: {est} {it}",
+                run.label
+            );
+        }
+        assert!((m.step_iterations(1e-5, 0.1) - 40.0).abs() < 0.4, "{m:?}");
+        // On m = 1 runs alone nothing measures it.
+        let coarse = CostModel::fit(&runs[..2], "test").unwrap();
+        assert_eq!(coarse.midpoints_exponent, 0.0);
     }
 
     #[test]

@@ -18,7 +18,7 @@ impl Plan {
         let mut gammas = spec.params.schedule();
         gammas.truncate(points);
         let k = spec.params.kappa / spec.params.mu;
-        Some(model.run_seconds(cost::dof(net), k, &gammas))
+        Some(model.run_seconds(cost::dof(net), net.midpoints, k, &gammas))
     }
 
     /// The estimated core-seconds of the plan's shear runs, each to its last strain (cached
