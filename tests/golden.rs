@@ -168,7 +168,7 @@ fn quick_profile_observables() {
         let agreed = referee::recompute(&dir, profile.length, 15.0, 1e-5);
         assert!(agreed >= 9, "only {agreed} numbers recomputed");
         // ... and claim 4's exact bound, network by network.
-        assert_eq!(referee::claim4_bound(&dir), Some(2));
+        assert_eq!(referee::claim4_bound(&dir), Some(3));
         // ... and claim 8's three readings: every onset, separation and verdict (one
         // network per point here, so no standard error).
         assert_eq!(referee::claim8(&dir), 44);

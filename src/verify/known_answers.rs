@@ -234,6 +234,16 @@ fn claim9_passes_curves_that_are_functions_of_sigma_s_over_kappa_and_fails_other
 /// and its stretch part 1 (so G0/G_AFF <= 1 is the G_AFF bound). `bound`: the largest
 /// network's G0/G_affine at the first point.
 fn claim4_on(base: [f64; 2], bend: [f64; 3], bound: Option<f64>) -> Claim {
+    claim4_with(base, bend, bound, &[])
+}
+
+/// [`claim4_on`] with `networks` as the first point's own (each network's observables).
+fn claim4_with(
+    base: [f64; 2],
+    bend: [f64; 3],
+    bound: Option<f64>,
+    networks: &[crate::collapse::networks::NetworkRows],
+) -> Claim {
     let densities = [9.0, 13.0];
     let kappas = [1e-7, 1e-5, 1e-3];
     let s = [0.01, 0.5, 1.0];
@@ -260,10 +270,50 @@ fn claim4_on(base: [f64; 2], bend: [f64; 3], bound: Option<f64>) -> Claim {
         }
     }
     let keys: Vec<String> = (0..6).map(|i| format!("g{i}")).collect();
-    let all: Vec<Series> = (0..6)
+    let mut all: Vec<Series> = (0..6)
         .map(|i| series(Source::G0, &keys[i], &metas[i], &data[i]))
         .collect();
+    all[0].networks = networks;
     registered(&evaluate(&all, test_names), 4).clone()
+}
+
+#[test]
+fn claim4_reports_the_largest_modulus_of_one_network_beside_that_of_a_mean() {
+    use crate::collapse::networks::NetworkRows;
+    use crate::collapse::{Obs, ObsRow, OBSERVABLES};
+    // The first point's networks: G0/G_AFF 1.05 and 0.01 at the first strain (one above the
+    // formula, as a network may be), none at the next; the means stay as in the passing case.
+    let net = |seed, g0: f64| {
+        let mut values = [None; OBSERVABLES.len()];
+        values[Obs::GOverGaff.index()] = Some(g0);
+        let first = ObsRow {
+            gamma: 1e-5,
+            converged: true,
+            values,
+        };
+        let next = ObsRow {
+            gamma: 1.2e-5,
+            converged: true,
+            values: [None; OBSERVABLES.len()],
+        };
+        NetworkRows {
+            seed,
+            rows: vec![first, next],
+        }
+    };
+    let nets = [net(1, 1.05), net(2, 0.01)];
+    let c = claim4_with([0.6, 0.9], [1.0, 0.5, 0.05], None, &nets);
+    assert!(
+        c.measured
+            .contains("max G0/G_AFF = 0.9000 (of a mean; of one network: 1.0500)"),
+        "{}",
+        c.measured
+    );
+    // Reported, not judged: the registered bound reads the means.
+    assert_eq!(c.verdict, Verdict::Pass, "{}", c.measured);
+    // Without the networks at hand, nothing is said of them.
+    let c = claim4_on([0.6, 0.9], [1.0, 0.5, 0.05], None);
+    assert!(!c.measured.contains("of one network"), "{}", c.measured);
 }
 
 #[test]

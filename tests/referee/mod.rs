@@ -213,8 +213,9 @@ pub fn recompute(dir: &Path, length: f64, peak_density: f64, onset_kappa: f64) -
 /// / gamma at its first strain, where it converged) over its own affine modulus, at most
 /// 1 + that strain (the bound is exact, network by network); and the row's "max
 /// G0/G_affine" and "max |G_stretch/G_AFF - 1|" (over the G0 points, which the file does not
-/// mark) each attained by a published network, to the printed digits. None where the file
-/// has no affine moduli.
+/// mark) each attained by a published network, to the printed digits, and so the largest
+/// G0/G_AFF "of one network" where the row gives it. None where the file has no affine
+/// moduli.
 pub fn claim4_bound(dir: &Path) -> Option<usize> {
     let mut r = csv::Reader::from_path(dir.join("networks.csv")).unwrap();
     let rows: Vec<Row> = r
@@ -274,11 +275,32 @@ pub fn claim4_bound(dir: &Path) -> Option<usize> {
         .find(|r| &r[id] == "4" && &r[reading] == "registered")
         .expect("claim 4")[meas]
         .to_string();
+    // Each network's own G0/G_AFF: a +/- gamma pair's symmetrized (the odd part of sigma_S
+    // over gamma at the first strains), else the one run's.
+    let mut by_network: BTreeMap<(u64, u64, u64, u64, u64), Vec<&Row>> = BTreeMap::new();
+    for (k, r) in &first {
+        by_network
+            .entry((k.0, k.1, k.2, k.3, k.4))
+            .or_default()
+            .push(*r);
+    }
+    let own: Vec<f64> = by_network
+        .values()
+        .filter(|runs| runs.iter().all(|r| r.converged))
+        .map(|runs| match runs.as_slice() {
+            [a, b] => (a.sigma_s - b.sigma_s) / (a.gamma - b.gamma) / a.g_aff,
+            _ => runs[0].sigma_s / runs[0].gamma / runs[0].g_aff,
+        })
+        .collect();
     let mut agreed = 0;
-    for (label, values) in [
+    let mut checks = vec![
         ("max G0/G_affine =", &ratios),
         ("max |G_stretch/G_AFF - 1| =", &stretch),
-    ] {
+    ];
+    if m4.contains("of one network:") {
+        checks.push(("of one network:", &own));
+    }
+    for (label, values) in checks {
         let printed = numbers_after(&m4, label)[0];
         assert!(
             values.iter().any(|&v| printed_as_fixed(v, printed)),

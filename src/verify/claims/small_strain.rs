@@ -87,9 +87,18 @@ pub(crate) fn claim4(d: &Data) -> Claim {
             }
         }
     }
+    // The largest G0/G_AFF of one network, beside that of a mean (the registered bound reads
+    // the means; the formula is not an exact bound for each network): of the networks
+    // measured at the series' resolution (on a two-level series, its correction networks:
+    // the others' values there are imputed), where they are at hand.
+    let own = pts
+        .iter()
+        .flat_map(|s| s.levels.map_or(s.networks, |l| l.fine.as_slice()))
+        .filter_map(|n| n.rows.first()?.values[Obs::GOverGaff.index()]);
+    let network_max = own.fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))));
     let networks = networks_per_point(&pts);
     let measured = format!(
-        "{} points (kappa {} to {}), {}{}: max G0/G_affine = {:.4}, max G0/G_AFF = {:.4}, max |G_stretch/G_AFF - 1| = {:.4}; exponent E_bend/E from softest to stiffest kappa: {}; G0/G_AFF between neighbouring densities: {}",
+        "{} points (kappa {} to {}), {}{}: max G0/G_affine = {:.4}, max G0/G_AFF = {:.4}{}, max |G_stretch/G_AFF - 1| = {:.4}; exponent E_bend/E from softest to stiffest kappa: {}; G0/G_AFF between neighbouring densities: {}",
         pts.len(),
         k(kappas[0]),
         k(kappas[kappas.len() - 1]),
@@ -97,6 +106,7 @@ pub(crate) fn claim4(d: &Data) -> Claim {
         if missing > 0 { format!(", {missing} without G0") } else { String::new() },
         bound_ratio,
         formula_ratio,
+        network_max.map_or(String::new(), |x| format!(" (of a mean; of one network: {x:.4})")),
         formula_dev,
         per_density.join("; "),
         by_density.describe()
