@@ -220,7 +220,7 @@ impl Status {
                 });
                 if stale {
                     (
-                        "stale (parameters changed since the last run)".into(),
+                        "stale (published at another key: its parameters or its stage's version changed since)".into(),
                         "stale",
                     )
                 } else {

@@ -30,8 +30,8 @@ mod runs;
 use runs::{corrections, judged_at, RunId};
 
 /// Estimated core-hours of shear runs (`Plan::estimated_seconds`, the cost model) above
-/// which `mikado run`, `verify` and `shear` ask for `--yes`: about 2 times the paper
-/// profile, so most of a day on a 2-core machine; the cluster profiles need `--yes`.
+/// which `mikado run`, `verify` and `shear` ask for `--yes`: a little above the paper
+/// profile's 22, so about half a day on a 2-core machine; the cluster profiles need `--yes`.
 pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 
 /// The pipeline's stages, in the order they run (each one's code: `crate::stage::Stage`).
