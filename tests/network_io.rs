@@ -535,3 +535,46 @@ fn a_duplicated_or_deleted_bend_and_a_false_midpoint_count_are_refused() {
         );
     }
 }
+
+/// The battery's acceptances of edited counts in network.toml (hash updated): the crosslinks
+/// and the filaments kept are what the segments show, and the filaments deposited are those
+/// kept and removed; each edit is refused naming the key. (The seed and the merge tolerance
+/// say how the network was made and cannot be checked without generating it again.)
+#[test]
+fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
+    let good = scratch("counts");
+    write(&small(5), &good);
+    let text = std::fs::read_to_string(good.join("network.toml")).unwrap();
+    let value = |key: &str| -> u64 {
+        let line = text
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap();
+        line.split(" = ").nth(1).unwrap().parse().unwrap()
+    };
+    assert!(read_dir(&good).is_ok());
+    for key in ["crosslinks", "filaments_kept", "filaments_deposited"] {
+        let d = scratch(&format!("counts-{key}"));
+        std::fs::create_dir_all(&d).unwrap();
+        for f in ["nodes.csv", "segments.csv", "bends.csv"] {
+            std::fs::copy(good.join(f), d.join(f)).unwrap();
+        }
+        let was = value(key);
+        let meta = text.replace(
+            &format!("\n{key} = {was}\n"),
+            &format!("\n{key} = {}\n", was + 1),
+        );
+        assert_ne!(meta, text, "{key}");
+        std::fs::write(d.join("network.toml"), &meta).unwrap();
+        std::fs::write(
+            d.join("network.sha256"),
+            mikado::hash::sha256_hex(meta.as_bytes()),
+        )
+        .unwrap();
+        let err = read_dir(&d).unwrap_err().to_string();
+        assert!(
+            err.contains("network.toml") && err.contains(&format!("`{key}` = {}", was + 1)),
+            "{key}: {err}"
+        );
+    }
+}

@@ -73,6 +73,58 @@ pub(super) fn check_midpoints(
     })
 }
 
+/// What `network.toml` counts that the segments show: the filaments kept (those with a
+/// segment), the crosslinks (nodes on two filaments or more), and the filaments deposited,
+/// each either kept or removed (dangling or disconnected).
+pub(super) fn check_counts(
+    path: &Path,
+    meta: &NetworkMeta,
+    ends: &BTreeMap<(u32, u32), u32>,
+) -> Result<(), NetworkIoError> {
+    let filaments: std::collections::BTreeSet<u32> = ends.keys().map(|&(f, _)| f).collect();
+    let mut on: BTreeMap<u32, u32> = BTreeMap::new();
+    for &(_, node) in ends.keys() {
+        *on.entry(node).or_default() += 1;
+    }
+    let crosslinks = on.values().filter(|&&n| n >= 2).count() as u64;
+    let err = |msg: String| {
+        Err(NetworkIoError::Meta {
+            path: path.to_path_buf(),
+            msg,
+        })
+    };
+    for (what, want, got) in [
+        (
+            "filaments_kept",
+            meta.filaments_kept,
+            filaments.len() as u64,
+        ),
+        ("crosslinks", meta.crosslinks, crosslinks),
+    ] {
+        if want != got {
+            let of = if what == "crosslinks" {
+                "nodes on two filaments or more"
+            } else {
+                "filaments"
+            };
+            return err(format!(
+                "`{what}` = {want}, but segments.csv has {got} {of}"
+            ));
+        }
+    }
+    let removed = meta
+        .filaments_removed_dangling
+        .saturating_add(meta.filaments_removed_disconnected);
+    if meta.filaments_deposited != meta.filaments_kept.saturating_add(removed) {
+        return err(format!(
+            "`filaments_deposited` = {}, but the filaments kept and removed add up to {}",
+            meta.filaments_deposited,
+            meta.filaments_kept.saturating_add(removed)
+        ));
+    }
+    Ok(())
+}
+
 /// Largest relative difference between a segment's rest length and the distance of its
 /// nodes: the rest lengths are the reference geometry (a stress-free reference state); the
 /// shortest round-trip floats of the positions agree with them to ~1e-11.

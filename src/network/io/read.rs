@@ -349,6 +349,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let ends = filament_ends(&segments);
     check_joints(&dir.join("bends.csv"), &ends, &joints)?;
     check_midpoints(&meta_path, meta.midpoints, &nodes, segments.len(), &ends)?;
+    check_counts(&meta_path, &meta, &ends)?;
 
     let net = Network {
         width: w,
