@@ -384,7 +384,7 @@ fn shear(a: &BenchArgs) -> Result<()> {
         },
     };
     tell!(
-        "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8}",
+        "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10} {:>9} {:>8} {:>8} {:>8}",
         "solver",
         "ord",
         "dof",
@@ -394,11 +394,13 @@ fn shear(a: &BenchArgs) -> Result<()> {
         "fact",
         "seconds",
         "s/step",
+        "ms/iter",
+        "ms/fact",
         "peak_MiB"
     );
     let rows = run_shear_bench(&net, length, density, &p, |r| {
         tell!(
-            "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8}",
+            "{:<9} {:>4} {:>8} {:>7} {:>6} {:>10} {:>8} {:>10.2} {:>9.3} {:>8} {:>8} {:>8}",
             r.solver.as_str(),
             format!("{:?}", r.ordering).to_lowercase(),
             r.dof,
@@ -408,10 +410,23 @@ fn shear(a: &BenchArgs) -> Result<()> {
             r.factorizations,
             r.seconds,
             r.seconds / r.steps as f64,
+            // The whole run's seconds over its iterations and over its factorizations: what
+            // one costs, to compare two builds on one machine state (`farm-bench --vs`).
+            per_ms(r.seconds, r.iterations),
+            per_ms(r.seconds, r.factorizations),
             r.peak_rss_mib.map_or("-".into(), |m| format!("{m:.0}"))
         );
     });
     write_csv(a.out.as_deref(), &rows)
+}
+
+/// Milliseconds per count (`-` for none).
+fn per_ms(seconds: f64, count: u64) -> String {
+    if count == 0 {
+        "-".into()
+    } else {
+        format!("{:.2}", 1e3 * seconds / count as f64)
+    }
 }
 
 fn write_csv<T: Serialize>(out: Option<&Path>, rows: &[T]) -> Result<()> {
