@@ -167,8 +167,9 @@ fn quick_profile_observables() {
         // A referee recomputes claims 2 and 10 from the published files alone.
         let agreed = referee::recompute(&dir, profile.length, 15.0, 1e-5);
         assert!(agreed >= 9, "only {agreed} numbers recomputed");
-        // ... and claim 4's exact bound, network by network.
-        assert_eq!(referee::claim4_bound(&dir), Some(3));
+        // ... and claim 4: its counts, maxima, exponents, tally and verdicts (3 densities,
+        // 4 kappa, 1 network per point), and its exact bound network by network.
+        assert_eq!(referee::claim4(&dir, &g0_points("quick")), Some(23));
         // ... and claim 8's three readings: every onset, separation and verdict (one
         // network per point here, so no standard error).
         assert_eq!(referee::claim8(&dir), 44);
@@ -205,6 +206,23 @@ fn published_paper_claims_recompute_from_the_published_files() {
     // Claim 8's three readings at three kappa on 8 networks each, with their standard
     // errors and critical values.
     assert_eq!(referee::claim8(&dir), 47);
+    // Claim 4 at the G0 points the folder's manifest declares (4 densities, 7 kappa, 8
+    // networks each), where its networks.csv has the affine moduli (a folder published
+    // before it carried them has none).
+    let manifest: toml::Table =
+        toml::from_str(&std::fs::read_to_string(dir.join("audit.toml")).unwrap()).unwrap();
+    let at = referee::G0Points::of(manifest["config"].as_table().unwrap());
+    if let Some(agreed) = referee::claim4(&dir, &at) {
+        assert_eq!(agreed, 26);
+    }
+}
+
+/// The G0 points of a profile of `pipeline.toml`.
+fn g0_points(profile: &str) -> referee::G0Points {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let file: toml::Table =
+        toml::from_str(&std::fs::read_to_string(root.join("pipeline.toml")).unwrap()).unwrap();
+    referee::G0Points::of(file["profiles"][profile].as_table().unwrap())
 }
 
 /// The committed out-of-sample set's claim 8 (its revised readings judged on networks the

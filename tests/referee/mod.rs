@@ -7,7 +7,9 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
+mod claim4;
 mod claim8;
+pub use claim4::{claim4, G0Points};
 pub use claim8::{claim8, claim8_files};
 
 /// One row of `networks.csv`.
@@ -124,7 +126,9 @@ pub fn recompute(dir: &Path, length: f64, peak_density: f64, onset_kappa: f64) -
     let rows: Vec<Row> = r
         .deserialize()
         .map(|x: Result<Row, _>| x.unwrap())
-        .filter(|r| r.length == length)
+        // The paper's model (m = 1): a table at two resolutions also has the correction
+        // networks at m > 1, with the same seeds.
+        .filter(|r| r.length == length && r.midpoints == 1)
         .collect();
     let mut c = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
     let header = c.headers().unwrap().clone();
@@ -207,106 +211,4 @@ pub fn recompute(dir: &Path, length: f64, peak_density: f64, onset_kappa: f64) -
         agreed += 1;
     }
     agreed
-}
-
-/// Claim 4's exact bound recomputed from `dir`'s `networks.csv`: every network's G0 (sigma_S
-/// / gamma at its first strain, where it converged) over its own affine modulus, at most
-/// 1 + that strain (the bound is exact, network by network); and the row's "max
-/// G0/G_affine" and "max |G_stretch/G_AFF - 1|" (over the G0 points, which the file does not
-/// mark) each attained by a published network, to the printed digits, and so the largest
-/// G0/G_AFF "of one network" where the row gives it. None where the file has no affine
-/// moduli.
-pub fn claim4_bound(dir: &Path) -> Option<usize> {
-    let mut r = csv::Reader::from_path(dir.join("networks.csv")).unwrap();
-    let rows: Vec<Row> = r
-        .deserialize()
-        .map(|x: Result<Row, _>| x.unwrap())
-        .collect();
-    if rows.iter().any(|r| r.g_affine.is_none()) {
-        return None;
-    }
-    let mut first: BTreeMap<(u64, u64, u64, u64, u64, String), &Row> = BTreeMap::new();
-    for r in &rows {
-        let key = (
-            r.width.to_bits(),
-            r.length.to_bits(),
-            r.density.to_bits(),
-            r.kappa.to_bits(),
-            r.seed * 16 + u64::from(r.midpoints),
-            r.direction.clone(),
-        );
-        first
-            .entry(key)
-            .and_modify(|f| {
-                if r.gamma.abs() < f.gamma.abs() {
-                    *f = r
-                }
-            })
-            .or_insert(r);
-    }
-    let ratios: Vec<f64> = first
-        .values()
-        .filter(|r| r.converged)
-        .map(|r| {
-            let g0 = r.sigma_s / r.gamma;
-            let ratio = g0 / r.g_affine.unwrap();
-            assert!(
-                ratio <= 1.0 + r.gamma.abs(),
-                "claim 4: G0/G_affine = {ratio} above the exact bound ({} seed {} L/l_c {} kappa {})",
-                r.direction,
-                r.seed,
-                r.density,
-                r.kappa
-            );
-            ratio
-        })
-        .collect();
-    let stretch: Vec<f64> = first
-        .values()
-        .map(|r| (r.g_stretch.unwrap() / r.g_aff - 1.0).abs())
-        .collect();
-    let mut c = csv::Reader::from_path(dir.join("claims.csv")).unwrap();
-    let header = c.headers().unwrap().clone();
-    let field = |name: &str| header.iter().position(|h| h == name).unwrap();
-    let (id, reading, meas) = (field("id"), field("reading"), field("measured"));
-    let m4 = c
-        .records()
-        .map(|x| x.unwrap())
-        .find(|r| &r[id] == "4" && &r[reading] == "registered")
-        .expect("claim 4")[meas]
-        .to_string();
-    // Each network's own G0/G_AFF: a +/- gamma pair's symmetrized (the odd part of sigma_S
-    // over gamma at the first strains), else the one run's.
-    let mut by_network: BTreeMap<(u64, u64, u64, u64, u64), Vec<&Row>> = BTreeMap::new();
-    for (k, r) in &first {
-        by_network
-            .entry((k.0, k.1, k.2, k.3, k.4))
-            .or_default()
-            .push(*r);
-    }
-    let own: Vec<f64> = by_network
-        .values()
-        .filter(|runs| runs.iter().all(|r| r.converged))
-        .map(|runs| match runs.as_slice() {
-            [a, b] => (a.sigma_s - b.sigma_s) / (a.gamma - b.gamma) / a.g_aff,
-            _ => runs[0].sigma_s / runs[0].gamma / runs[0].g_aff,
-        })
-        .collect();
-    let mut agreed = 0;
-    let mut checks = vec![
-        ("max G0/G_affine =", &ratios),
-        ("max |G_stretch/G_AFF - 1| =", &stretch),
-    ];
-    if m4.contains("of one network:") {
-        checks.push(("of one network:", &own));
-    }
-    for (label, values) in checks {
-        let printed = numbers_after(&m4, label)[0];
-        assert!(
-            values.iter().any(|&v| printed_as_fixed(v, printed)),
-            "claim 4 {label} {printed}: no published network has it"
-        );
-        agreed += 1;
-    }
-    Some(agreed)
 }
