@@ -83,19 +83,57 @@ pub(super) fn check_meta_hash(
     Ok(())
 }
 
-/// Read a network directory written by `write_dir`, checking every value and hash.
+/// Read a network directory written by `write_dir`, checking every value and hash: its
+/// network.toml, each CSV in turn (rows, then its hash), the network's invariants, and last
+/// the hash that covers network.toml.
 pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     let meta_path = dir.join("network.toml");
-    let meta_text = std::fs::read_to_string(&meta_path).map_err(|err| NetworkIoError::Io {
-        path: meta_path.clone(),
+    let (meta, meta_text) = read_meta(&meta_path)?;
+    let files = Files { dir, meta: &meta };
+    let nodes = read_nodes(&files)?;
+    let (segments, by_nodes) = read_segments(&files, &nodes)?;
+    let (bends, joints) = read_bends(&files, &nodes, &by_nodes)?;
+    check_held(dir, &nodes, &segments)?;
+    let ends = filament_ends(&segments);
+    check_joints(&dir.join("bends.csv"), &ends, &joints)?;
+    check_midpoints(&meta_path, meta.midpoints, &nodes, segments.len(), &ends)?;
+    check_counts(&meta_path, &meta, &ends)?;
+
+    let net = Network {
+        width: meta.width,
+        nodes,
+        segments,
+        bends,
+    };
+    for (what, got, want) in [
+        ("nodes", net.nodes.len() as u64, meta.nodes),
+        ("segments", net.segments.len() as u64, meta.segments),
+        ("bends", net.bends.len() as u64, meta.bends),
+    ] {
+        if got != want {
+            return Err(NetworkIoError::Meta {
+                path: meta_path.clone(),
+                msg: format!("`{what}` = {want}, but the CSV holds {got}"),
+            });
+        }
+    }
+    check_meta_hash(dir, &meta_path, &meta_text)?;
+    Ok(StoredNetwork { net, meta })
+}
+
+/// network.toml, parsed, with the checks that need no CSV: its format version, a positive
+/// width, and l_c = length / measured_density. Also its text, for the hash that covers it.
+fn read_meta(meta_path: &Path) -> Result<(NetworkMeta, String), NetworkIoError> {
+    let meta_text = std::fs::read_to_string(meta_path).map_err(|err| NetworkIoError::Io {
+        path: meta_path.to_path_buf(),
         err,
     })?;
     let meta: NetworkMeta = toml::from_str(&meta_text).map_err(|e| NetworkIoError::Meta {
-        path: meta_path.clone(),
+        path: meta_path.to_path_buf(),
         msg: e.to_string(),
     })?;
     let meta_err = |msg: String| NetworkIoError::Meta {
-        path: meta_path.clone(),
+        path: meta_path.to_path_buf(),
         msg,
     };
     if meta.format_version != FORMAT_VERSION {
@@ -116,18 +154,29 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             meta.l_c, meta.length, meta.measured_density
         )));
     }
-    let w = meta.width;
-    let load = |name: &str| -> Result<(PathBuf, String), NetworkIoError> {
-        let path = dir.join(name);
+    Ok((meta, meta_text))
+}
+
+/// The CSV files of a network directory and the hashes network.toml records for them.
+struct Files<'a> {
+    dir: &'a Path,
+    meta: &'a NetworkMeta,
+}
+
+impl Files<'_> {
+    fn load(&self, name: &str) -> Result<(PathBuf, String), NetworkIoError> {
+        let path = self.dir.join(name);
         let text = std::fs::read_to_string(&path).map_err(|err| NetworkIoError::Io {
             path: path.clone(),
             err,
         })?;
         Ok((path, text))
-    };
-    let check_hash = |path: &Path, name: &str, text: &str| -> Result<(), NetworkIoError> {
+    }
+
+    fn check_hash(&self, path: &Path, name: &str, text: &str) -> Result<(), NetworkIoError> {
         let found = sha256_hex(text.as_bytes());
-        let expected = meta
+        let expected = self
+            .meta
             .sha256
             .get(name)
             .cloned()
@@ -140,9 +189,24 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             });
         }
         Ok(())
-    };
+    }
+}
 
-    let (path, text) = load("nodes.csv")?;
+/// A node id of column `i`, one of the `n` nodes of nodes.csv.
+fn node_id(row: &Row, i: usize, what: &str, n: usize) -> Result<u32, RowError> {
+    let id: u32 = row.int(i, what)?;
+    if id as usize >= n {
+        return Err(RowError(format!(
+            "{what} = {id} is not a node id (nodes.csv has {n} nodes)"
+        )));
+    }
+    Ok(id)
+}
+
+/// nodes.csv: ids in order, positions inside the cell, each plate node on its plate line.
+fn read_nodes(files: &Files) -> Result<Vec<Node>, NetworkIoError> {
+    let w = files.meta.width;
+    let (path, text) = files.load("nodes.csv")?;
     let mut nodes = Vec::new();
     for_rows(&path, &text, NODES_HEADER, |row| {
         let id: u32 = row.int(0, "node id")?;
@@ -193,23 +257,28 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         });
         Ok(())
     })?;
-    check_hash(&path, "nodes.csv", &text)?;
-    let n = nodes.len() as u32;
-    let node = |row: &Row, i: usize, what: &str| -> Result<u32, RowError> {
-        let id: u32 = row.int(i, what)?;
-        if id >= n {
-            return Err(RowError(format!(
-                "{what} = {id} is not a node id (nodes.csv has {n} nodes)"
-            )));
-        }
-        Ok(id)
-    };
+    files.check_hash(&path, "nodes.csv", &text)?;
+    Ok(nodes)
+}
 
-    let (path, text) = load("segments.csv")?;
+/// Each segment by its nodes (the lower id first, the shift from it): its filament, line
+/// and rest length.
+type SegmentsByNodes = BTreeMap<(u32, u32, i8), (u32, usize, f64)>;
+
+/// segments.csv: two different nodes each, stress-free (rest length = distance), no
+/// duplicate; and the segments by their nodes, along which every bend must run.
+fn read_segments(
+    files: &Files,
+    nodes: &[Node],
+) -> Result<(Vec<Segment>, SegmentsByNodes), NetworkIoError> {
+    let w = files.meta.width;
+    let n = nodes.len();
+    let node = |row: &Row, i: usize, what: &str| node_id(row, i, what, n);
+    let (path, text) = files.load("segments.csv")?;
     let mut segments: Vec<Segment> = Vec::new();
     // Each segment by its nodes (the lower id first, the shift from it), with its filament
     // and line: duplicates are refused, and every bend must run along two of them.
-    let mut by_nodes: BTreeMap<(u32, u32, i8), (u32, usize, f64)> = BTreeMap::new();
+    let mut by_nodes: SegmentsByNodes = BTreeMap::new();
     for_rows(&path, &text, SEGMENTS_HEADER, |row| {
         let s = Segment {
             filament: row.int(0, "filament")?,
@@ -245,13 +314,28 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         segments.push(s);
         Ok(())
     })?;
-    check_hash(&path, "segments.csv", &text)?;
+    files.check_hash(&path, "segments.csv", &text)?;
+    Ok((segments, by_nodes))
+}
 
-    let (path, text) = load("bends.csv")?;
+/// Each bend by its filament, middle node and outer nodes (the lower id first).
+type Joints = BTreeMap<(u32, u32, u32, u32), usize>;
+
+/// bends.csv: along two consecutive segments of its filament, its rest length and angle
+/// those of the reference state, one bend per joint; and the bends by their joints.
+fn read_bends(
+    files: &Files,
+    nodes: &[Node],
+    by_nodes: &SegmentsByNodes,
+) -> Result<(Vec<Bend>, Joints), NetworkIoError> {
+    let w = files.meta.width;
+    let n = nodes.len();
+    let node = |row: &Row, i: usize, what: &str| node_id(row, i, what, n);
+    let (path, text) = files.load("bends.csv")?;
     let mut bends = Vec::new();
     // Each bend by its filament, middle node and outer nodes (in either order): a joint
     // has one bend.
-    let mut joints: BTreeMap<(u32, u32, u32, u32), usize> = BTreeMap::new();
+    let mut joints: Joints = BTreeMap::new();
     for_rows(&path, &text, BENDS_HEADER, |row| {
         let b = Bend {
             filament: row.int(0, "filament")?,
@@ -310,11 +394,16 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         bends.push(b);
         Ok(())
     })?;
-    check_hash(&path, "bends.csv", &text)?;
+    files.check_hash(&path, "bends.csv", &text)?;
+    Ok((bends, joints))
+}
+
+/// Every free node on a segment, both plates and the free nodes present.
+fn check_held(dir: &Path, nodes: &[Node], segments: &[Segment]) -> Result<(), NetworkIoError> {
     // Every free node is on a segment: one on none has no stiffness at all, a singular
     // direction no minimizer can fix (its unknowns have no entry in the Hessian).
     let mut touched = vec![false; nodes.len()];
-    for s in &segments {
+    for s in segments {
         touched[s.a as usize] = true;
         touched[s.b as usize] = true;
     }
@@ -346,28 +435,5 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
                     .into(),
         });
     }
-    let ends = filament_ends(&segments);
-    check_joints(&dir.join("bends.csv"), &ends, &joints)?;
-    check_midpoints(&meta_path, meta.midpoints, &nodes, segments.len(), &ends)?;
-    check_counts(&meta_path, &meta, &ends)?;
-
-    let net = Network {
-        width: w,
-        nodes,
-        segments,
-        bends,
-    };
-    for (what, got, want) in [
-        ("nodes", net.nodes.len() as u64, meta.nodes),
-        ("segments", net.segments.len() as u64, meta.segments),
-        ("bends", net.bends.len() as u64, meta.bends),
-    ] {
-        if got != want {
-            return Err(meta_err(format!(
-                "`{what}` = {want}, but the CSV holds {got}"
-            )));
-        }
-    }
-    check_meta_hash(dir, &meta_path, &meta_text)?;
-    Ok(StoredNetwork { net, meta })
+    Ok(())
 }
