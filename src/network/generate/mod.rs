@@ -39,9 +39,9 @@
 //!
 //! Crossings are found with a uniform cell list of cells at least L wide (expected O(N)).
 
-use super::merge::{merge, Anchor, Dsu};
+use super::merge::{merge, Anchor, Merged};
 use super::rod::Rod;
-use super::{Bend, Network, Node, Role, Segment};
+use super::{Network, Role};
 use crate::geom::{wrap, Planar, Vec2};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha20Rng;
@@ -49,6 +49,8 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 mod params;
+mod prune;
+mod refine;
 
 pub use params::{
     check_params, estimated_size, GenerateError, GenerateParams, LENGTH_RANGE, MAX_MIDPOINTS,
@@ -279,9 +281,63 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
     check_params(p)?;
     let w = p.width;
     let (rods, crossings, measured_density) = deposit(p);
+    let (points, anchors) = anchor_points(&rods, &crossings, w);
+    let n_points = points.len();
+    // Merge near-coincident anchors.
+    let mut merged = merge(points, &anchors, &rods, p.merge_tolerance, w);
+    let merges = merged.merges;
+    let mut chains = chains_of(&anchors, &rods, &mut merged, w);
+    let role = |root: u32| merged.point_of(root as usize).1;
+    let (mut alive, removed_dangling) = prune::dangling(&mut chains, n_points, role);
+    let removed_disconnected = prune::not_spanning(&chains, &mut alive, n_points, role);
+    let refined = refine::refine(
+        &chains,
+        &alive,
+        &rods,
+        &merged,
+        n_points,
+        p.midpoints as usize,
+        w,
+    );
+    let crosslinks = refined.shares.iter().filter(|&&s| s >= 2).count() as u64;
+    let mut net = Network {
+        width: w,
+        nodes: refined.nodes,
+        segments: refined.segments,
+        bends: refined.bends,
+    };
+    for k in refined.kinked_bends {
+        net.bends[k].rest_angle = net.ref_angle(&net.bends[k]);
+    }
+    let kept = alive.iter().filter(|a| **a).count() as u64;
+    let report = GenerateReport {
+        filaments_deposited: rods.len() as u64,
+        filaments_kept: kept,
+        filaments_removed_dangling: removed_dangling,
+        filaments_removed_disconnected: removed_disconnected,
+        crossings: crossings.len() as u64,
+        measured_density,
+        l_c: p.length / measured_density,
+        merges,
+        crosslinks,
+        shortest_segment: net.shortest_segment(),
+    };
+    if !net.nodes.iter().any(|n| n.role == Role::Free) {
+        return Err(GenerateError::Empty {
+            density: p.density,
+            deposited: report.filaments_deposited,
+        });
+    }
+    Ok((net, report))
+}
 
-    // Anchor points: crossings, then plate ends.
-    let nc = crossings.len();
+/// The anchor points (recipe step 3): every crossing, then the plate ends of each rod; and
+/// each rod's anchors, sorted by arc length (then point).
+fn anchor_points(
+    rods: &[Rod],
+    crossings: &[Crossing],
+    w: f64,
+) -> (Vec<(Vec2, Role)>, Vec<Vec<Anchor>>) {
     let mut points: Vec<(Vec2, Role)> = crossings.iter().map(|c| (c.p, Role::Free)).collect();
     let mut anchors: Vec<Vec<Anchor>> = vec![Vec::new(); rods.len()];
     for (k, c) in crossings.iter().enumerate() {
@@ -312,16 +368,21 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
         a.sort_by(|x, y| x.s.total_cmp(&y.s).then(x.point.cmp(&y.point)));
     }
 
-    // Merge near-coincident anchors.
-    let n_points = points.len();
-    let mut merged = merge(points, &anchors, &rods, p.merge_tolerance, w);
-    let merges = merged.merges;
+    (points, anchors)
+}
 
-    // Chains of cluster roots along each rod, at the arc length of the root's position
-    // projected on the rod (its anchor's own for an unmerged point).
-    let mut chains: Vec<Vec<Anchor>> = anchors
+/// The chains of cluster roots along each rod (consecutive equal roots once), at the arc
+/// length of the root's position projected on the rod (its anchor's own for an unmerged
+/// point).
+fn chains_of(
+    anchors: &[Vec<Anchor>],
+    rods: &[Rod],
+    merged: &mut Merged,
+    w: f64,
+) -> Vec<Vec<Anchor>> {
+    anchors
         .iter()
-        .zip(&rods)
+        .zip(rods)
         .map(|(a, rod)| {
             let mut c: Vec<Anchor> = Vec::with_capacity(a.len());
             for x in a {
@@ -335,183 +396,7 @@ pub fn generate(p: &GenerateParams) -> Result<(Network, GenerateReport), Generat
             }
             c
         })
-        .collect();
-    let cluster_size = &merged.cluster_size;
-    let point_of = |root: usize| merged.point_of(root);
-    let is_plate = |root: u32| point_of(root as usize).1 != Role::Free;
-
-    // Prune dangling ends, cascading.
-    let mut alive: Vec<bool> = chains.iter().map(|c| c.len() >= 2).collect();
-    let mut removed_dangling = alive.iter().filter(|a| !**a).count() as u64;
-    let mut count = vec![0u32; n_points];
-    loop {
-        count.iter_mut().for_each(|c| *c = 0);
-        for (f, c) in chains.iter().enumerate() {
-            if alive[f] {
-                for a in c {
-                    count[a.point as usize] += 1;
-                }
-            }
-        }
-        let mut changed = false;
-        for f in 0..chains.len() {
-            if !alive[f] {
-                continue;
-            }
-            let before = chains[f].len();
-            chains[f].retain(|a| count[a.point as usize] >= 2 || is_plate(a.point));
-            if chains[f].len() != before {
-                changed = true;
-            }
-            if chains[f].len() < 2 {
-                alive[f] = false;
-                removed_dangling += 1;
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-
-    // Keep components touching both plates.
-    let mut comp = Dsu::new(n_points);
-    for (f, c) in chains.iter().enumerate() {
-        if alive[f] {
-            for pair in c.windows(2) {
-                comp.union(pair[0].point, pair[1].point);
-            }
-        }
-    }
-    let mut touches = vec![(false, false); n_points];
-    for (f, c) in chains.iter().enumerate() {
-        if alive[f] {
-            for a in c {
-                let role = point_of(a.point as usize).1;
-                let r = comp.find(a.point) as usize;
-                touches[r].0 |= role == Role::Bottom;
-                touches[r].1 |= role == Role::Top;
-            }
-        }
-    }
-    let mut removed_disconnected = 0u64;
-    for (f, c) in chains.iter().enumerate() {
-        if alive[f] {
-            let r = comp.find(c[0].point) as usize;
-            if touches[r] != (true, true) {
-                alive[f] = false;
-                removed_disconnected += 1;
-            }
-        }
-    }
-
-    // Refine and number the nodes.
-    let mut node_of = vec![u32::MAX; n_points];
-    let mut nodes: Vec<Node> = Vec::new();
-    let mut segments: Vec<Segment> = Vec::new();
-    let mut bends: Vec<Bend> = Vec::new();
-    let mut merged_node = Vec::new();
-    let mut shares = vec![0u32; n_points];
-    let mut kinked_bends = Vec::new();
-    let m = p.midpoints as usize;
-    for (f, chain) in chains.iter().enumerate() {
-        if !alive[f] {
-            continue;
-        }
-        let rod = &rods[f];
-        // (node id, unwrapped x along this rod) for the filament's nodes in order.
-        let mut path: Vec<(u32, f64)> = Vec::with_capacity(chain.len() * (m + 1));
-        for (k, a) in chain.iter().enumerate() {
-            let root = a.point as usize;
-            shares[root] += 1;
-            if node_of[root] == u32::MAX {
-                let (pos, role) = point_of(root);
-                node_of[root] = nodes.len() as u32;
-                nodes.push(Node { pos, role });
-                merged_node.push(cluster_size[root] >= 2);
-            }
-            path.push((node_of[root], rod.point(a.s).x));
-            if k + 1 < chain.len() {
-                let (s0, s1) = (a.s, chain[k + 1].s);
-                for q in 1..=m {
-                    let s = s0 + (s1 - s0) * q as f64 / (m + 1) as f64;
-                    let pt = rod.point(s);
-                    path.push((nodes.len() as u32, pt.x));
-                    nodes.push(Node {
-                        pos: Vec2::new(wrap(pt.x, w), pt.y),
-                        role: Role::Free,
-                    });
-                    merged_node.push(false);
-                }
-            }
-        }
-        // Image of each path node relative to the rod's frame.
-        let image = |(id, xu): (u32, f64)| ((xu - nodes[id as usize].pos.x) / w).round() as i64;
-        let seg_start = segments.len();
-        for pair in path.windows(2) {
-            let shift = (image(pair[1]) - image(pair[0])) as i8;
-            let (a, b) = (pair[0].0, pair[1].0);
-            let pa = nodes[a as usize].pos;
-            let pb = nodes[b as usize].pos;
-            let v = Vec2::new(pb.x + f64::from(shift) * w - pa.x, pb.y - pa.y);
-            segments.push(Segment {
-                filament: f as u32,
-                a,
-                b,
-                shift,
-                rest_length: v.length(),
-            });
-        }
-        for k in seg_start + 1..segments.len() {
-            let (s1, s2) = (segments[k - 1], segments[k]);
-            let kinked = merged_node[s1.a as usize]
-                || merged_node[s1.b as usize]
-                || merged_node[s2.b as usize];
-            if kinked {
-                kinked_bends.push(bends.len());
-            }
-            bends.push(Bend {
-                filament: f as u32,
-                a: s1.a,
-                b: s1.b,
-                c: s2.b,
-                shift_ab: s1.shift,
-                shift_bc: s2.shift,
-                rest_length: 0.5 * (s1.rest_length + s2.rest_length),
-                rest_angle: 0.0,
-            });
-        }
-    }
-    let crosslinks = shares.iter().filter(|&&s| s >= 2).count() as u64;
-    let mut net = Network {
-        width: w,
-        nodes,
-        segments,
-        bends,
-    };
-    for k in kinked_bends {
-        net.bends[k].rest_angle = net.ref_angle(&net.bends[k]);
-    }
-    let kept = alive.iter().filter(|a| **a).count() as u64;
-    let report = GenerateReport {
-        filaments_deposited: rods.len() as u64,
-        filaments_kept: kept,
-        filaments_removed_dangling: removed_dangling,
-        filaments_removed_disconnected: removed_disconnected,
-        crossings: nc as u64,
-        measured_density,
-        l_c: p.length / measured_density,
-        merges,
-        crosslinks,
-        shortest_segment: net.shortest_segment(),
-    };
-    if !net.nodes.iter().any(|n| n.role == Role::Free) {
-        return Err(GenerateError::Empty {
-            density: p.density,
-            deposited: report.filaments_deposited,
-        });
-    }
-    Ok((net, report))
+        .collect()
 }
 
 #[cfg(test)]
