@@ -65,33 +65,156 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
 pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawError> {
     let (main, g0, buck) = (refs(main), refs(g0), refs(buck));
     let mut b = Builder::new();
-    let ll = (true, true);
-    let lin_y = (true, false);
-    let curves =
-        |b: &mut Builder, panel: &str, x: Option<Obs>, y: Obs, logs: (bool, bool)| -> Vec<Curve> {
-            main.iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    b.curve(
-                        panel,
-                        &kappa_label(p.meta.kappa),
-                        p,
-                        Plotted {
-                            x,
-                            y,
-                            negated: false,
-                        },
-                        Style {
-                            logs,
-                            color: i,
-                            dashed: false,
-                        },
-                    )
-                })
-                .collect()
-        };
-    // (a) K/G_AFF with its inset G0/G_AFF against kappa, one curve per density.
-    let a_curves = curves(&mut b, "a", Some(Obs::SigmaS), Obs::KOverGaff, ll);
+    let by_kappa = |p: &Point| kappa_label(p.meta.kappa);
+    let pa = fig3_a(&mut b, &main, &g0);
+    let pb = twin(
+        &mut b,
+        &main,
+        by_kappa,
+        Twin {
+            panel: "b",
+            title: "(b) -sigma_N/sigma_S; inset vs sigma_S/kappa".into(),
+            y: Obs::NegRatio,
+            y_label: "-sigma_N/sigma_S",
+            y_log: true,
+            inset_x: Obs::SigmaSOverKappa,
+            inset_x_label: "sigma_S/kappa",
+            inset_corner: Corner::LowerRight,
+        },
+    );
+    let pc = twin(
+        &mut b,
+        &main,
+        by_kappa,
+        Twin {
+            panel: "c",
+            title: "(c) B; inset vs sigma_S/kappa".into(),
+            y: Obs::B,
+            y_label: "B",
+            y_log: false,
+            inset_x: Obs::SigmaSOverKappa,
+            inset_x_label: "sigma_S/kappa",
+            inset_corner: Corner::UpperRight,
+        },
+    );
+    let pd = twin(
+        &mut b,
+        &buck,
+        |p: &Point| density_label(p.meta),
+        Twin {
+            panel: "d",
+            title: format!(
+                "(d) B at kappa = {:.0e}; inset vs sigma_S l_c^3",
+                buck.first().map_or(0.0, |p| p.meta.kappa)
+            ),
+            y: Obs::B,
+            y_label: "B",
+            y_log: false,
+            inset_x: Obs::SigmaSLc3,
+            inset_x_label: "sigma_S l_c^3",
+            inset_corner: Corner::UpperRight,
+        },
+    );
+    let caption = format!(
+        "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (G0 at the first strain of the grid). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
+        networks(&main),
+        networks(&g0),
+        networks(&buck)
+    );
+    b.finish(&[pa, pb, pc, pd], 2, caption)
+}
+
+/// One curve of `y` against `x` per point, coloured in order, in panel `panel`.
+fn curves_of(
+    b: &mut Builder,
+    panel: &str,
+    pts: &[&Point],
+    label: impl Fn(&Point) -> String,
+    plotted: Plotted,
+    logs: (bool, bool),
+) -> Vec<Curve> {
+    pts.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            b.curve(
+                panel,
+                &label(p),
+                p,
+                plotted,
+                Style {
+                    logs,
+                    color: i,
+                    dashed: false,
+                },
+            )
+        })
+        .collect()
+}
+
+/// A panel of an observable against sigma_S, with an inset of the same against another
+/// abscissa (Fig. 3 (b) to (d)).
+struct Twin {
+    panel: &'static str,
+    title: String,
+    y: Obs,
+    y_label: &'static str,
+    y_log: bool,
+    inset_x: Obs,
+    inset_x_label: &'static str,
+    inset_corner: Corner,
+}
+
+fn twin(b: &mut Builder, pts: &[&Point], label: impl Fn(&Point) -> String, t: Twin) -> Panel {
+    let logs = (true, t.y_log);
+    let main = curves_of(
+        b,
+        t.panel,
+        pts,
+        &label,
+        Plotted::of(t.y).against(Obs::SigmaS),
+        logs,
+    );
+    let inset = curves_of(
+        b,
+        &format!("{}_inset", t.panel),
+        pts,
+        &label,
+        Plotted::of(t.y).against(t.inset_x),
+        logs,
+    );
+    Panel {
+        title: t.title,
+        x_label: "sigma_S".into(),
+        y_label: t.y_label.into(),
+        x_log: true,
+        y_log: t.y_log,
+        curves: main,
+        inset: Some((
+            Box::new(Panel {
+                x_label: t.inset_x_label.into(),
+                y_label: t.y_label.into(),
+                x_log: true,
+                y_log: t.y_log,
+                curves: inset,
+                ..Panel::default()
+            }),
+            t.inset_corner,
+        )),
+        legend: Some(Corner::UpperLeft),
+    }
+}
+
+/// Fig. 3 (a): K/G_AFF against sigma_S, one curve per kappa, with its inset G0/G_AFF
+/// against kappa, one curve per density.
+fn fig3_a(b: &mut Builder, main: &[&Point], g0: &[&Point]) -> Panel {
+    let a_curves = curves_of(
+        b,
+        "a",
+        main,
+        |p: &Point| kappa_label(p.meta.kappa),
+        Plotted::of(Obs::KOverGaff).against(Obs::SigmaS),
+        (true, true),
+    );
     let mut densities: Vec<f64> = g0.iter().map(|p| p.meta.target_density).collect();
     densities.dedup();
     let mut g0_curves = Vec::new();
@@ -126,7 +249,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
         legend: Some(Corner::LowerRight),
         ..Panel::default()
     };
-    let pa = Panel {
+    Panel {
         title: "(a) K/G_AFF; inset G0/G_AFF vs kappa".into(),
         x_label: "sigma_S".into(),
         y_label: "K/G_AFF".into(),
@@ -135,117 +258,7 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
         curves: a_curves,
         inset: Some((Box::new(inset_a), Corner::UpperLeft)),
         legend: Some(Corner::LowerRight),
-    };
-    let pb = Panel {
-        title: "(b) -sigma_N/sigma_S; inset vs sigma_S/kappa".into(),
-        x_label: "sigma_S".into(),
-        y_label: "-sigma_N/sigma_S".into(),
-        x_log: true,
-        y_log: true,
-        curves: curves(&mut b, "b", Some(Obs::SigmaS), Obs::NegRatio, ll),
-        inset: Some((
-            Box::new(Panel {
-                x_label: "sigma_S/kappa".into(),
-                y_label: "-sigma_N/sigma_S".into(),
-                x_log: true,
-                y_log: true,
-                curves: curves(
-                    &mut b,
-                    "b_inset",
-                    Some(Obs::SigmaSOverKappa),
-                    Obs::NegRatio,
-                    ll,
-                ),
-                ..Panel::default()
-            }),
-            Corner::LowerRight,
-        )),
-        legend: Some(Corner::UpperLeft),
-    };
-    let pc = Panel {
-        title: "(c) B; inset vs sigma_S/kappa".into(),
-        x_label: "sigma_S".into(),
-        y_label: "B".into(),
-        x_log: true,
-        y_log: false,
-        curves: curves(&mut b, "c", Some(Obs::SigmaS), Obs::B, lin_y),
-        inset: Some((
-            Box::new(Panel {
-                x_label: "sigma_S/kappa".into(),
-                y_label: "B".into(),
-                x_log: true,
-                y_log: false,
-                curves: curves(&mut b, "c_inset", Some(Obs::SigmaSOverKappa), Obs::B, lin_y),
-                ..Panel::default()
-            }),
-            Corner::UpperRight,
-        )),
-        legend: Some(Corner::UpperLeft),
-    };
-    let d_main: Vec<Curve> = buck
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            b.curve(
-                "d",
-                &density_label(p.meta),
-                p,
-                Plotted::of(Obs::B).against(Obs::SigmaS),
-                Style {
-                    logs: lin_y,
-                    color: i,
-                    dashed: false,
-                },
-            )
-        })
-        .collect();
-    let d_inset: Vec<Curve> = buck
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            b.curve(
-                "d_inset",
-                &density_label(p.meta),
-                p,
-                Plotted::of(Obs::B).against(Obs::SigmaSLc3),
-                Style {
-                    logs: lin_y,
-                    color: i,
-                    dashed: false,
-                },
-            )
-        })
-        .collect();
-    let pd = Panel {
-        title: format!(
-            "(d) B at kappa = {:.0e}; inset vs sigma_S l_c^3",
-            buck.first().map_or(0.0, |p| p.meta.kappa)
-        ),
-        x_label: "sigma_S".into(),
-        y_label: "B".into(),
-        x_log: true,
-        y_log: false,
-        curves: d_main,
-        inset: Some((
-            Box::new(Panel {
-                x_label: "sigma_S l_c^3".into(),
-                y_label: "B".into(),
-                x_log: true,
-                y_log: false,
-                curves: d_inset,
-                ..Panel::default()
-            }),
-            Corner::UpperRight,
-        )),
-        legend: Some(Corner::UpperLeft),
-    };
-    let caption = format!(
-        "Fig. 3. (a) K/G_AFF against sigma_S, one curve per kappa; inset G0/G_AFF against kappa, one curve per density (G0 at the first strain of the grid). (b) -sigma_N/sigma_S against sigma_S; inset against sigma_S/kappa. (c) B against sigma_S; inset against sigma_S/kappa. (d) B against sigma_S for several densities; inset against sigma_S l_c^3. G_AFF uses each network's measured l_c and its L. Networks (a-c): {}. Inset of (a): {}. (d): {}. Tests: onset of nonlinearity with buckling (claim 8), the collapses (claim 9), G0 against G_AFF (claim 4).",
-        networks(&main),
-        networks(&g0),
-        networks(&buck)
-    );
-    b.finish(&[pa, pb, pc, pd], 2, caption)
+    }
 }
 
 /// Fig. 4: -sigma_N/G_AFF against sigma_S/G_AFF.
