@@ -159,55 +159,9 @@ fn user_sets(args: &[String], long: &str, short: Option<&str>) -> bool {
 /// Submit what `plan` still misses in `store` (print it with --dry-run); prints the job ids
 /// and returns.
 pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -> Result<()> {
-    let dry = slurm.dry_run;
-    if !dry {
-        std::fs::create_dir_all(&args.cache)
-            .with_context(|| format!("creating the cache {}", args.cache.display()))?;
-        std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    }
-    let absolute = |p: &Path| -> Result<PathBuf> {
-        Ok(std::fs::canonicalize(p)
-            .or_else(|_| std::env::current_dir().map(|d| d.join(p)))
-            .with_context(|| p.display().to_string())?)
-    };
-    let cache = absolute(&args.cache)?;
-    let config = std::fs::canonicalize(&args.config)
-        .with_context(|| format!("{}", args.config.display()))?;
-    let out = absolute(out)?;
-    let exe = std::env::current_exe().context("the path of this mikado binary")?;
-    let store = Store::new(&cache);
-    store.check_layout(&StageId::ALL.map(|s| s.name()))?;
-    let stamp = format!(
-        "{}-{}",
-        std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map_or(0, |d| d.as_secs()),
-        std::process::id()
-    );
-    let dir = cache.join("slurm").join(&stamp);
-    if !dry {
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    }
-    let sizing = Sizing {
-        target_seconds: slurm.bundle_seconds,
-        time_factor: slurm.time_factor,
-    };
-    // The user's own limits (flags, or sbatch's input environment variables) win.
-    let env = |v: &[&str]| v.iter().any(|k| std::env::var_os(k).is_some());
-    let (own_time, own_mem) = (
-        user_sets(&slurm.sbatch_args, "--time", Some("-t")) || env(&["SBATCH_TIMELIMIT"]),
-        ["--mem", "--mem-per-cpu", "--mem-per-gpu"]
-            .iter()
-            .any(|f| user_sets(&slurm.sbatch_args, f, None))
-            || env(&[
-                "SBATCH_MEM_PER_NODE",
-                "SBATCH_MEM_PER_CPU",
-                "SBATCH_MEM_PER_GPU",
-            ]),
-    );
+    let sub = Submission::prepare(args, out, slurm)?;
+    let store = Store::new(&sub.cache);
     let model = CostModel::builtin();
-    let flags = pipeline_flags(args, &config, &cache);
-    let cwd = std::env::current_dir()?;
     let mut previous: Option<String> = None;
     let mut submitted = 0;
     for stage in StageId::ALL {
@@ -224,8 +178,105 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
         if missing.is_empty() {
             continue;
         }
-        let array = bundle::array(plan, &model, &missing, sizing);
-        let keys = dir.join(format!("{}.keys", stage.name()));
+        let id = sub.submit_stage(plan, &model, stage, &missing, previous.as_deref())?;
+        submitted += missing.len();
+        previous = Some(id);
+    }
+    sub.submit_publish(previous.as_deref(), submitted)
+}
+
+/// What every sbatch of one submission shares: its paths, the pipeline's flags, and which
+/// limits the user set.
+struct Submission<'a> {
+    slurm: &'a SlurmArgs,
+    dry: bool,
+    cache: PathBuf,
+    out: PathBuf,
+    exe: PathBuf,
+    cwd: PathBuf,
+    /// The submission's directory in the cache: key files and job logs.
+    dir: PathBuf,
+    flags: Vec<String>,
+    /// The user gave a --time, or a --mem of any kind (flags, or sbatch's input
+    /// environment variables): theirs wins over the plan's.
+    own_time: bool,
+    own_mem: bool,
+}
+
+impl<'a> Submission<'a> {
+    /// The absolute paths, and (unless a dry run) the cache, the output folder and the
+    /// submission's directory created.
+    fn prepare(args: &PipelineArgs, out: &Path, slurm: &'a SlurmArgs) -> Result<Submission<'a>> {
+        let dry = slurm.dry_run;
+        if !dry {
+            std::fs::create_dir_all(&args.cache)
+                .with_context(|| format!("creating the cache {}", args.cache.display()))?;
+            std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+        }
+        let absolute = |p: &Path| -> Result<PathBuf> {
+            Ok(std::fs::canonicalize(p)
+                .or_else(|_| std::env::current_dir().map(|d| d.join(p)))
+                .with_context(|| p.display().to_string())?)
+        };
+        let cache = absolute(&args.cache)?;
+        let config = std::fs::canonicalize(&args.config)
+            .with_context(|| format!("{}", args.config.display()))?;
+        let out = absolute(out)?;
+        let exe = std::env::current_exe().context("the path of this mikado binary")?;
+        Store::new(&cache).check_layout(&StageId::ALL.map(|s| s.name()))?;
+        let stamp = format!(
+            "{}-{}",
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs()),
+            std::process::id()
+        );
+        let dir = cache.join("slurm").join(&stamp);
+        if !dry {
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        let env = |v: &[&str]| v.iter().any(|k| std::env::var_os(k).is_some());
+        let own_time =
+            user_sets(&slurm.sbatch_args, "--time", Some("-t")) || env(&["SBATCH_TIMELIMIT"]);
+        let own_mem = ["--mem", "--mem-per-cpu", "--mem-per-gpu"]
+            .iter()
+            .any(|f| user_sets(&slurm.sbatch_args, f, None))
+            || env(&[
+                "SBATCH_MEM_PER_NODE",
+                "SBATCH_MEM_PER_CPU",
+                "SBATCH_MEM_PER_GPU",
+            ]);
+        let flags = pipeline_flags(args, &config, &cache);
+        Ok(Submission {
+            slurm,
+            dry,
+            cache,
+            out,
+            exe,
+            cwd: std::env::current_dir()?,
+            dir,
+            flags,
+            own_time,
+            own_mem,
+        })
+    }
+
+    /// One stage's missing artifacts as a job array of bundles (their keys in
+    /// `STAGE.keys`), after the array `previous`; its job id (a placeholder on a dry run).
+    fn submit_stage(
+        &self,
+        plan: &Plan,
+        model: &CostModel,
+        stage: StageId,
+        missing: &[usize],
+        previous: Option<&str>,
+    ) -> Result<String> {
+        let sizing = Sizing {
+            target_seconds: self.slurm.bundle_seconds,
+            time_factor: self.slurm.time_factor,
+        };
+        let array = bundle::array(plan, model, missing, sizing);
+        let keys = self.dir.join(format!("{}.keys", stage.name()));
         let lines: String = array
             .bundles
             .iter()
@@ -238,11 +289,11 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
                 k.join(" ") + "\n"
             })
             .collect();
-        if !dry {
+        if !self.dry {
             mikado::hash::write_atomic(&keys, lines.as_bytes())
                 .with_context(|| format!("writing {}", keys.display()))?;
         }
-        let mut job = flags.clone();
+        let mut job = self.flags.clone();
         job.splice(0..0, ["build-artifact".to_string()]);
         job.extend([
             "--keys".into(),
@@ -251,24 +302,24 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
             "$SLURM_ARRAY_TASK_ID".into(),
         ]);
         // The task index is the shell's to expand: leave it out of the quotes.
-        let wrap =
-            command_line(&exe, &job).replace("'$SLURM_ARRAY_TASK_ID'", "\"$SLURM_ARRAY_TASK_ID\"");
+        let wrap = command_line(&self.exe, &job)
+            .replace("'$SLURM_ARRAY_TASK_ID'", "\"$SLURM_ARRAY_TASK_ID\"");
         let mut sb = vec![
             format!("--job-name=mikado-{}", stage.name()),
             format!("--array=0-{}", array.bundles.len() - 1),
-            format!("--chdir={}", cwd.display()),
-            format!("--output={}/{}-%A_%a.out", dir.display(), stage.name()),
+            format!("--chdir={}", self.cwd.display()),
+            format!("--output={}/{}-%A_%a.out", self.dir.display(), stage.name()),
         ];
-        if let (Some(m), false) = (array.minutes, own_time) {
+        if let (Some(m), false) = (array.minutes, self.own_time) {
             sb.push(format!("--time={m}"));
         }
-        if !own_mem {
+        if !self.own_mem {
             sb.push(format!("--mem={}M", array.mem_mb));
         }
-        if let Some(p) = &previous {
+        if let Some(p) = previous {
             sb.push(format!("--dependency=afterok:{p}"));
         }
-        sb.extend(slurm.sbatch_args.iter().cloned());
+        sb.extend(self.slurm.sbatch_args.iter().cloned());
         let sized = match (array.longest, array.minutes) {
             (Some(s), Some(m)) => format!("the longest {s:.0} core-s estimated, --time={m}"),
             _ => "not in the cost model (run under a work budget): no --time from the plan"
@@ -281,55 +332,58 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
             array.bundles.len(),
             array.mem_mb
         );
-        let id = if dry {
+        if self.dry {
             println!("# {what}\n{}", sbatch_line(&sb, &wrap));
-            format!("<{}>", stage.name())
+            Ok(format!("<{}>", stage.name()))
         } else {
             let id = sbatch(&sb, &wrap)?;
             tell!("{what}; job array {id}");
-            id
-        };
-        submitted += missing.len();
-        previous = Some(id);
+            Ok(id)
+        }
     }
-    let mut publish = flags;
-    publish.splice(0..0, ["run".to_string()]);
-    publish.extend([
-        "--out".into(),
-        out.display().to_string(),
-        "-j".into(),
-        "1".into(),
-        "--yes".into(),
-        "--quiet".into(),
-    ]);
-    let mut sb = vec![
-        "--job-name=mikado-publish".to_string(),
-        format!("--chdir={}", cwd.display()),
-        format!("--output={}/publish-%j.out", dir.display()),
-    ];
-    if !own_time {
-        sb.push(format!("--time={PUBLISH_MINUTES}"));
-    }
-    if let Some(p) = &previous {
-        sb.push(format!("--dependency=afterok:{p}"));
-    }
-    sb.extend(slurm.sbatch_args.iter().cloned());
-    if dry {
-        println!(
-            "# publish: the figures into {}\n{}",
-            out.display(),
-            sbatch_line(&sb, &command_line(&exe, &publish))
+
+    /// The last job, after the array `previous`: `mikado run` publishing the figures (every
+    /// artifact then cached).
+    fn submit_publish(&self, previous: Option<&str>, submitted: usize) -> Result<()> {
+        let mut publish = self.flags.clone();
+        publish.splice(0..0, ["run".to_string()]);
+        publish.extend([
+            "--out".into(),
+            self.out.display().to_string(),
+            "-j".into(),
+            "1".into(),
+            "--yes".into(),
+            "--quiet".into(),
+        ]);
+        let mut sb = vec![
+            "--job-name=mikado-publish".to_string(),
+            format!("--chdir={}", self.cwd.display()),
+            format!("--output={}/publish-%j.out", self.dir.display()),
+        ];
+        if !self.own_time {
+            sb.push(format!("--time={PUBLISH_MINUTES}"));
+        }
+        if let Some(p) = previous {
+            sb.push(format!("--dependency=afterok:{p}"));
+        }
+        sb.extend(self.slurm.sbatch_args.iter().cloned());
+        if self.dry {
+            println!(
+                "# publish: the figures into {}\n{}",
+                self.out.display(),
+                sbatch_line(&sb, &command_line(&self.exe, &publish))
+            );
+            tell!("dry run: {submitted} artifacts, nothing submitted, nothing written");
+            return Ok(());
+        }
+        let id = sbatch(&sb, &command_line(&self.exe, &publish))?;
+        tell!(
+            "publish: job {id} (figures into {}); {submitted} artifacts submitted; job logs in {}",
+            self.out.display(),
+            self.dir.display()
         );
-        tell!("dry run: {submitted} artifacts, nothing submitted, nothing written");
-        return Ok(());
+        Ok(())
     }
-    let id = sbatch(&sb, &command_line(&exe, &publish))?;
-    tell!(
-        "publish: job {id} (figures into {}); {submitted} artifacts submitted; job logs in {}",
-        out.display(),
-        dir.display()
-    );
-    Ok(())
 }
 
 /// The time limit of the publishing job, in minutes: it finds every artifact cached, copies
