@@ -51,25 +51,8 @@ pub fn run_to_files(
     let mut shear = super::Shear::new(&stored.net, params.clone());
     let mut meta = RunMeta::new(stored, &shear.energy, params);
     let mut steps: Vec<Step> = Vec::new();
-    // A run.csv of no step (its header alone) is what a kill before the first run.toml
-    // leaves: nothing was computed, and the run starts.
-    let has_steps = |p: &Path| {
-        std::fs::read_to_string(p).map_or(true, |t| t.lines().skip(1).any(|l| !l.is_empty()))
-    };
-    let orphan = [&paths.csv, &paths.state]
-        .into_iter()
-        .find(|p| p.exists() && (*p != &paths.csv || has_steps(p)));
-    if let Some(found) = orphan.filter(|_| resume && !paths.meta.exists()) {
-        // The steps (or a state) are there but not the record they are resumed from:
-        // refused rather than started again over them.
-        return Err(RunFileError::Format {
-            path: paths.meta.clone(),
-            msg: format!(
-                "missing, but {} is there: the run's record is gone, so it cannot be resumed; remove {} to start again",
-                found.display(),
-                found.display()
-            ),
-        });
+    if resume {
+        refuse_orphans(&paths)?;
     }
     // The saved strains are placed on the whole grid, so that a window has the states of
     // the longer run it begins (and no state nearest a strain beyond its end).
@@ -84,28 +67,11 @@ pub fn run_to_files(
                 "the run is complete ({} of {} steps): nothing to resume; G0 {}",
                 r.steps.len(),
                 meta.schedule.len(),
-                r.meta
-                    .g0
-                    .map_or("n/a (first step not converged)".to_string(), |g| format!(
-                        "{g:.4e}"
-                    ))
+                g0_text(r.meta.g0)
             ));
             return Ok(r.meta);
         }
-        // The states saved at the steps done are there: a resume would not save them again.
-        for &i in &save_at {
-            let csv = paths.saved_state(i + 1);
-            if i < r.steps.len() && !(csv.is_file() && csv.with_extension("toml").is_file()) {
-                return Err(RunFileError::Mismatch {
-                    path: csv,
-                    msg: format!(
-                        "the state saved at step {} (of the {} done) is missing, with or without its .toml: a resume does not compute it again (run afresh with --force)",
-                        i + 1,
-                        r.steps.len()
-                    ),
-                });
-            }
-        }
+        check_saved_states(&paths, &save_at, r.steps.len())?;
         log(&format!(
             "resuming after {} of {} steps",
             r.steps.len(),
@@ -139,22 +105,7 @@ pub fn run_to_files(
             };
             shear.step_to_with(gamma, Some(&beat))
         };
-        log(&format!(
-            "step {:>3}/{}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
-            i + 1,
-            schedule.len(),
-            step.gamma,
-            step.sigma_s,
-            step.sigma_n,
-            step.termination.as_str(),
-            step.iterations,
-            step.seconds,
-            if step.retries > 0 {
-                format!(", {} halvings", step.retries)
-            } else {
-                String::new()
-            }
-        ));
+        log(&step_line(i, schedule.len(), &step));
         steps.push(step);
         if save_at.contains(&i) {
             let p = save_state(
@@ -185,10 +136,80 @@ pub fn run_to_files(
         meta.seconds,
         meta.g_aff,
         meta.g_affine_measured,
-        meta.g0.map_or("n/a (first step not converged)".to_string(), |g| format!("{g:.4e}")),
+        g0_text(meta.g0),
         paths.csv.display()
     ));
     Ok(meta)
+}
+
+/// A resume needs the run's record: steps (or a state) without it are refused rather than
+/// started again over them. A run.csv of no step (its header alone) is what a kill before
+/// the first run.toml leaves: nothing was computed, and the run starts.
+fn refuse_orphans(paths: &RunPaths) -> Result<(), RunFileError> {
+    let has_steps = |p: &Path| {
+        std::fs::read_to_string(p).map_or(true, |t| t.lines().skip(1).any(|l| !l.is_empty()))
+    };
+    let orphan = [&paths.csv, &paths.state]
+        .into_iter()
+        .find(|p| p.exists() && (*p != &paths.csv || has_steps(p)));
+    match orphan.filter(|_| !paths.meta.exists()) {
+        Some(found) => Err(RunFileError::Format {
+            path: paths.meta.clone(),
+            msg: format!(
+                "missing, but {} is there: the run's record is gone, so it cannot be resumed; remove {} to start again",
+                found.display(),
+                found.display()
+            ),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// The states saved at the `done` steps are there: a resume would not save them again.
+fn check_saved_states(
+    paths: &RunPaths,
+    save_at: &[usize],
+    done: usize,
+) -> Result<(), RunFileError> {
+    for &i in save_at {
+        let csv = paths.saved_state(i + 1);
+        if i < done && !(csv.is_file() && csv.with_extension("toml").is_file()) {
+            return Err(RunFileError::Mismatch {
+                path: csv,
+                msg: format!(
+                    "the state saved at step {} (of the {done} done) is missing, with or without its .toml: a resume does not compute it again (run afresh with --force)",
+                    i + 1
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The log line of step `i` of `n`.
+fn step_line(i: usize, n: usize, step: &Step) -> String {
+    format!(
+        "step {:>3}/{n}: gamma {:.4e} sigma_s {:.4e} sigma_n {:.4e} {} ({} it, {:.2} s{})",
+        i + 1,
+        step.gamma,
+        step.sigma_s,
+        step.sigma_n,
+        step.termination.as_str(),
+        step.iterations,
+        step.seconds,
+        if step.retries > 0 {
+            format!(", {} halvings", step.retries)
+        } else {
+            String::new()
+        }
+    )
+}
+
+/// G0 as the log prints it.
+fn g0_text(g0: Option<f64>) -> String {
+    g0.map_or("n/a (first step not converged)".to_string(), |g| {
+        format!("{g:.4e}")
+    })
 }
 
 /// Parameters of a shear artifact: the run and the strains whose states it saves.
