@@ -225,12 +225,40 @@ pub fn publish(
     let _lock = crate::hash::lock_file(&lock, true).map_err(PathError::at(lock.display()))?;
     sweep_stale(out, &leftovers(out));
     check_publish(profile_name, profile, plan, out)?;
+    let mut staged = stage_figures(plan, outcome, store, out)?;
+    let path = out.join("audit.toml");
+    if let Err(e) = stage_gallery_and_manifest(
+        profile_name,
+        profile,
+        plan,
+        outcome,
+        store,
+        out,
+        &mut staged,
+    ) {
+        unstage(&staged);
+        return Err(e);
+    }
+    place(&staged, out)?;
+    Ok(path)
+}
+
+/// Remove the staged copies of `staged`.
+fn unstage(staged: &[(PathBuf, PathBuf)]) {
+    for (tmp, _) in staged {
+        let _ = std::fs::remove_file(tmp);
+    }
+}
+
+/// Every file of the plot and verify artifacts copied beside its place in `out` under a
+/// staged name: (the staged copy, its place). On a failure nothing staged is left.
+fn stage_figures(
+    plan: &Plan,
+    outcome: &Outcome,
+    store: &Store,
+    out: &Path,
+) -> Result<Vec<(PathBuf, PathBuf)>, PublishError> {
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
-    let unstage = |staged: &[(PathBuf, PathBuf)]| {
-        for (tmp, _) in staged {
-            let _ = std::fs::remove_file(tmp);
-        }
-    };
     for (t, m) in plan.tasks.iter().zip(&outcome.manifests) {
         if !matches!(t.stage, StageId::Plot | StageId::Verify) {
             continue;
@@ -255,20 +283,30 @@ pub fn publish(
             staged.push((tmp, dest));
         }
     }
-    // The manifest, staged last: merged with the one there (the figures published before by
-    // another run of the same profile stay audited).
+    Ok(staged)
+}
+
+/// The gallery (README.md) and the audit manifest staged after the figures, the manifest
+/// last. The manifest is merged with the one there (the figures published before by another
+/// run of the same profile stay audited); the gallery shows the folder's figures after this
+/// publish, each caption from the files staged now, else from the folder. A README.md that
+/// is not a gallery is the user's, and refused.
+fn stage_gallery_and_manifest(
+    profile_name: &str,
+    profile: &Profile,
+    plan: &Plan,
+    outcome: &Outcome,
+    store: &Store,
+    out: &Path,
+    staged: &mut Vec<(PathBuf, PathBuf)>,
+) -> Result<(), PublishError> {
     let path = out.join("audit.toml");
     let manifest = audit::AuditManifest::new(profile_name, profile, plan, outcome, store);
     let manifest = match audit::AuditManifest::load(&path) {
         Ok(old) => old.merged(manifest),
         Err(_) => manifest,
     };
-    // The gallery of the folder's figures after this publish: a caption from the files
-    // staged now, else from the folder. A README.md that is not a gallery is the user's.
-    if let Err(e) = check_readme(out) {
-        unstage(&staged);
-        return Err(e);
-    }
+    check_readme(out)?;
     let caption = |f: &str| -> Option<String> {
         let dest = out.join(gallery::caption_file(f));
         let from = staged
@@ -288,19 +326,20 @@ pub fn publish(
         ..manifest
     };
     let tmp = out.join(staged_name("README.md", std::process::id()));
-    if let Err(e) = write_atomic(&tmp, text.as_bytes()) {
-        unstage(&staged);
-        return Err(PathError::at(tmp.display())(e).into());
-    }
+    write_atomic(&tmp, text.as_bytes()).map_err(PathError::at(tmp.display()))?;
     staged.push((tmp, out.join("README.md")));
     let tmp = out.join(staged_name("audit.toml", std::process::id()));
     if let Err(e) = write_toml(&tmp, &manifest) {
-        unstage(&staged);
+        let _ = std::fs::remove_file(&tmp);
         return Err(e.into());
     }
-    staged.push((tmp, path.clone()));
-    // Into place, each old file kept aside until every new one is in: a failure puts the
-    // old set back.
+    staged.push((tmp, path));
+    Ok(())
+}
+
+/// The staged files renamed into place, each old file kept aside until every new one is in:
+/// a failure puts the old set back and removes what is still staged.
+fn place(staged: &[(PathBuf, PathBuf)], out: &Path) -> Result<(), PublishError> {
     let mut placed: Vec<(PathBuf, Option<PathBuf>)> = Vec::new();
     for (i, (tmp, dest)) in staged.iter().enumerate() {
         let name = dest
@@ -345,7 +384,7 @@ pub fn publish(
             let _ = std::fs::remove_file(o);
         }
     }
-    Ok(path)
+    Ok(())
 }
 
 /// A README.md in `out` that is not this tool's gallery (another text, a directory, a link)
