@@ -42,6 +42,19 @@ pub fn read_progress(
             param_differences(&meta.params, &expect.params)
         )));
     }
+    check_rows(paths, &meta, &rows)?;
+    let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    check_derived(paths, &rows, &steps)?;
+    // Rows beyond run.toml's count are a step whose record a kill interrupted (run.csv is
+    // written first): dropped, and the step is computed again.
+    steps.truncate(meta.steps_done);
+    check_state_strain(paths, &meta, &steps)?;
+    load_state(paths, &meta, &steps, energy)
+}
+
+/// The rows against run.toml: every converged one within its ftol, and at least its
+/// `steps_done` of them.
+fn check_rows(paths: &RunPaths, meta: &RunMeta, rows: &[Row]) -> Result<(), RunFileError> {
     // A converged step met its tolerance (residual <= ftol, the minimizer's stopping test):
     // a row beyond the recorded ftol was computed at a looser one, and a tolerance edited
     // tighter into run.toml would claim an accuracy its steps do not have. (Edited looser,
@@ -75,12 +88,16 @@ pub fn read_progress(
             ),
         });
     }
-    let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
+    Ok(())
+}
+
+/// The derived columns of each row are what the steps give.
+fn check_derived(paths: &RunPaths, rows: &[Row], steps: &[Step]) -> Result<(), RunFileError> {
     // The derived columns are what the steps give (the run writes them from the steps, in
     // full precision): a stress edited into run.csv is refused, not carried on.
     for (i, (read, derived)) in rows
         .iter()
-        .zip(crate::shear::observe::rows(&steps))
+        .zip(crate::shear::observe::rows(steps))
         .enumerate()
     {
         // Bit for bit, but a NaN read back ("NaN") is any NaN computed (0/0 where a ratio's
@@ -108,9 +125,16 @@ pub fn read_progress(
             });
         }
     }
-    // Rows beyond run.toml's count are a step whose record a kill interrupted (run.csv is
-    // written first): dropped, and the step is computed again.
-    steps.truncate(meta.steps_done);
+    Ok(())
+}
+
+/// The strain of the state run.toml records is that of the last relaxed state of the steps
+/// done.
+fn check_state_strain(
+    paths: &RunPaths,
+    meta: &RunMeta,
+    steps: &[Step],
+) -> Result<(), RunFileError> {
     // The state is the last relaxed one of the steps done: at the last converged step's
     // strain, or (halvings of a failed step relax part of its increment) between it and the
     // last step's; the reference (0) before any. A `steps_done` lowered by hand would
@@ -124,11 +148,24 @@ pub fn read_progress(
     let g = meta.state_gamma;
     let between = relaxed.abs() <= g.abs() && g.abs() <= last.abs();
     if !between || (g != 0.0 && (g > 0.0) != (last > 0.0)) {
-        return Err(mismatch(format!(
-            "steps_done = {}, whose last relaxed strain is {relaxed:e} (last step {last:e}), but the state it records is at gamma {g:e}: run.toml was edited after the run wrote it",
-            meta.steps_done
-        )));
+        return Err(RunFileError::Mismatch {
+            path: paths.meta.clone(),
+            msg: format!(
+                "steps_done = {}, whose last relaxed strain is {relaxed:e} (last step {last:e}), but the state it records is at gamma {g:e}: run.toml was edited after the run wrote it",
+                meta.steps_done
+            ),
+        });
     }
+    Ok(())
+}
+
+/// The state to resume from, checked against the network and the last step.
+fn load_state(
+    paths: &RunPaths,
+    meta: &RunMeta,
+    steps: &[Step],
+    energy: &NetworkEnergy,
+) -> Result<Resumed, RunFileError> {
     // The state run.toml records: a next state it records is finished (renamed in), one it
     // does not record (a kill before run.toml was written) discarded.
     if paths.state_next.exists() {
@@ -138,7 +175,7 @@ pub fn read_progress(
             &paths.state_sha256
         };
         let next = read_state_file(&paths.state_next, sha, energy.n_dof())
-            .map(|(u, u_prev)| resumed(&meta, &steps, u, u_prev))
+            .map(|(u, u_prev)| resumed(meta, steps, u, u_prev))
             .and_then(|r| check_state(paths, energy, &r).map(|_| r));
         if let Ok(r) = next {
             promote_next_state(paths)?;
@@ -149,7 +186,7 @@ pub fn read_progress(
         }
     }
     let (u, u_prev) = read_state_file(&paths.state, &paths.state_sha256, energy.n_dof())?;
-    let r = resumed(&meta, &steps, u, u_prev);
+    let r = resumed(meta, steps, u, u_prev);
     check_state(paths, energy, &r)?;
     Ok(r)
 }
