@@ -167,28 +167,9 @@ pub fn convergence(
     o: Obs,
     profile_networks: usize,
 ) -> Option<Convergence> {
-    let c = o.index();
     let mut points: Vec<(u32, &[NetworkRows])> = points.to_vec();
     points.sort_by_key(|p| p.0);
-    let value = |nets: &[NetworkRows], seed: u64| -> Option<f64> {
-        nets.iter().find(|n| n.seed == seed)?.rows.get(j)?.values[c]
-    };
-    // The networks every resolution has a value for, in the first resolution's order.
-    let seeds: Vec<u64> = points
-        .first()?
-        .1
-        .iter()
-        .map(|n| n.seed)
-        .filter(|&s| points.iter().all(|(_, nets)| value(nets, s).is_some()))
-        .collect();
-    if seeds.is_empty() {
-        return None;
-    }
-    // per[i][k]: network k at resolution i.
-    let per: Vec<Vec<f64>> = points
-        .iter()
-        .map(|(_, nets)| seeds.iter().filter_map(|&s| value(nets, s)).collect())
-        .collect();
+    let (seeds, per) = paired(&points, j, o)?;
     let stats: Vec<(f64, Option<f64>)> = per.iter().map(|v| mean_se(v)).collect();
     let means: Vec<f64> = stats.iter().map(|s| s.0).collect();
     let k = points.len();
@@ -259,26 +240,11 @@ pub fn convergence(
     // Against the finest m alone nothing is shown converged: its own error is 0 by
     // construction and the approach is not measured.
     let tolerance = tolerance.filter(|_| extrapolated.is_some());
-    let converged = tolerance.and_then(|tol| {
-        points
-            .iter()
-            .zip(&errors)
-            .find(|(_, e)| e.0.abs() <= tol)
-            .map(|(p, _)| p.0)
-    });
-    // The fitted law's error at m: e_finest ((m_finest + 1)/(m + 1))^p (only where the
-    // order was accepted above).
-    let needed = match (converged, extrapolated, tolerance) {
-        (None, Some((p, _)), Some(tol)) if tol > 0.0 => {
-            let e = errors[k - 1].0.abs();
-            let n_finest = f64::from(points[k - 1].0) + 1.0;
-            let n = n_finest * (e / tol).powf(1.0 / p);
-            Some((n.ceil() - 1.0).clamp(1.0, f64::from(MAX_NEEDED)) as u32)
-        }
-        _ => None,
-    };
+    let midpoints: Vec<u32> = points.iter().map(|p| p.0).collect();
+    let (converged, needed) =
+        converged_at(&midpoints, &errors, tolerance, extrapolated.map(|e| e.0));
     Some(Convergence {
-        midpoints: points.iter().map(|p| p.0).collect(),
+        midpoints,
         means,
         standard_errors: stats.iter().map(|s| s.1).collect(),
         networks: seeds.len(),
@@ -289,6 +255,59 @@ pub fn convergence(
         converged,
         needed,
     })
+}
+
+/// The networks every resolution has a value of `o` for at strain `j`, in the first
+/// resolution's order, and `per[i][k]`: network k at resolution i. None without one.
+fn paired(points: &[(u32, &[NetworkRows])], j: usize, o: Obs) -> Option<(Vec<u64>, Vec<Vec<f64>>)> {
+    let c = o.index();
+    let value = |nets: &[NetworkRows], seed: u64| -> Option<f64> {
+        nets.iter().find(|n| n.seed == seed)?.rows.get(j)?.values[c]
+    };
+    let seeds: Vec<u64> = points
+        .first()?
+        .1
+        .iter()
+        .map(|n| n.seed)
+        .filter(|&s| points.iter().all(|(_, nets)| value(nets, s).is_some()))
+        .collect();
+    if seeds.is_empty() {
+        return None;
+    }
+    let per = points
+        .iter()
+        .map(|(_, nets)| seeds.iter().filter_map(|&s| value(nets, s)).collect())
+        .collect();
+    Some((seeds, per))
+}
+
+/// The first resolution (of `midpoints`, ascending) whose relative error is within
+/// `tolerance`; where none is and an order `p` was accepted, the m from which the fitted law
+/// e_finest ((m_finest + 1)/(m + 1))^p would be (at most [`MAX_NEEDED`]).
+fn converged_at(
+    midpoints: &[u32],
+    errors: &[(f64, Option<f64>)],
+    tolerance: Option<f64>,
+    order: Option<f64>,
+) -> (Option<u32>, Option<u32>) {
+    let converged = tolerance.and_then(|tol| {
+        midpoints
+            .iter()
+            .zip(errors)
+            .find(|(_, e)| e.0.abs() <= tol)
+            .map(|(m, _)| *m)
+    });
+    let k = midpoints.len();
+    let needed = match (converged, order, tolerance) {
+        (None, Some(p), Some(tol)) if tol > 0.0 => {
+            let e = errors[k - 1].0.abs();
+            let n_finest = f64::from(midpoints[k - 1]) + 1.0;
+            let n = n_finest * (e / tol).powf(1.0 / p);
+            Some((n.ceil() - 1.0).clamp(1.0, f64::from(MAX_NEEDED)) as u32)
+        }
+        _ => None,
+    };
+    (converged, needed)
 }
 
 /// Jackknife standard errors of the continuum estimate and of each resolution's relative
