@@ -21,60 +21,103 @@ use std::time::Instant;
 pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sync)) -> Outcome {
     let t0 = Instant::now();
     let n = plan.tasks.len();
-    let mut fates: Vec<Option<Fate>> = vec![None; n];
-    let mut manifests: Vec<Option<Manifest>> = vec![None; n];
+    let mut run = Run {
+        plan,
+        store,
+        log,
+        fates: vec![None; n],
+        manifests: vec![None; n],
+        replaced: vec![false; n],
+    };
     for stage in StageId::ALL {
         let ids = plan.stage_tasks(stage);
+        let mut todo = run.look_up(stage, &ids);
+        // Longest first (the largest networks, the most steps), which shortens the stage on
+        // several jobs.
+        todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
+        if !ids.is_empty() {
+            log(&format!(
+                "{}: {} artifacts, {} cached, {} to compute",
+                stage.name(),
+                ids.len(),
+                ids.len() - todo.len(),
+                todo.len()
+            ));
+        }
+        run.build(stage, &todo, jobs);
+    }
+    Outcome {
+        fates: run
+            .fates
+            .into_iter()
+            .map(|f| f.expect("every task visited"))
+            .collect(),
+        manifests: run.manifests,
+        seconds: t0.elapsed().as_secs_f64(),
+        jobs,
+    }
+}
+
+/// A plan being executed: how each task fared so far, and the manifest of each built or
+/// cached artifact.
+struct Run<'a> {
+    plan: &'a Plan,
+    store: &'a Store,
+    log: &'a (dyn Fn(&str) + Sync),
+    fates: Vec<Option<Fate>>,
+    manifests: Vec<Option<Manifest>>,
+    /// Whose cached copy was corrupt, and is recomputed.
+    replaced: Vec<bool>,
+}
+
+impl Run<'_> {
+    /// Each of a stage's tasks `ids` skipped (an input failed), found cached, or to build
+    /// (missing, or its cached copy corrupt): those to build.
+    fn look_up(&mut self, stage: StageId, ids: &[usize]) -> Vec<usize> {
         let mut todo = Vec::new();
-        let mut replaced = vec![false; n];
-        for &i in &ids {
-            let t = &plan.tasks[i];
-            if t.inputs.iter().any(|&j| manifests[j].is_none()) {
-                fates[i] = Some(Fate::Skipped);
-                log(&format!(
+        for &i in ids {
+            let t = &self.plan.tasks[i];
+            if t.inputs.iter().any(|&j| self.manifests[j].is_none()) {
+                self.fates[i] = Some(Fate::Skipped);
+                (self.log)(&format!(
                     "{} {}: skipped (an input failed)",
                     stage.name(),
                     t.label
                 ));
                 continue;
             }
-            match store.lookup(stage.name(), &t.key) {
+            match self.store.lookup(stage.name(), &t.key) {
                 Lookup::Cached(m) => {
                     // Indexed again (idempotent): a builder that died between its commit
                     // and the index leaves a run that a longer window could not find.
                     if let Work::Shear(spec) = &t.work {
                         let n = spec.params.schedule().len();
-                        let _ = store.record_lineage(stage.name(), &spec.lineage, n, &t.key);
+                        let _ = self
+                            .store
+                            .record_lineage(stage.name(), &spec.lineage, n, &t.key);
                     }
-                    fates[i] = Some(Fate::Cached);
-                    manifests[i] = Some(m);
+                    self.fates[i] = Some(Fate::Cached);
+                    self.manifests[i] = Some(m);
                 }
                 Lookup::Missing => todo.push(i),
                 Lookup::Corrupt(why) => {
-                    log(&format!(
+                    (self.log)(&format!(
                         "{} {}: cached copy is corrupt ({why}); recomputing",
                         stage.name(),
                         t.label
                     ));
-                    replaced[i] = true;
+                    self.replaced[i] = true;
                     todo.push(i);
                 }
             }
         }
-        // Longest first (the largest networks, the most steps), which shortens the stage on
-        // several jobs.
-        todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
-        let cached = ids.len() - todo.len();
-        if !ids.is_empty() {
-            log(&format!(
-                "{}: {} artifacts, {} cached, {} to compute",
-                stage.name(),
-                ids.len(),
-                cached,
-                todo.len()
-            ));
-        }
-        // Each artifact to build with its inputs' directories and manifests.
+        todo
+    }
+
+    /// Build the tasks `todo` of a stage (in that order) on `jobs` threads, each with its
+    /// inputs' directories and manifests, and record how each fared.
+    fn build(&mut self, stage: StageId, todo: &[usize], jobs: usize) {
+        let (plan, store, log) = (self.plan, self.store, self.log);
         let prepared: Vec<(usize, Vec<(PathBuf, Manifest)>)> = todo
             .iter()
             .map(|&i| {
@@ -82,7 +125,7 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
                     .inputs
                     .iter()
                     .map(|&j| {
-                        let m = manifests[j].clone().expect("inputs built");
+                        let m = self.manifests[j].clone().expect("inputs built");
                         (store.dir(plan.tasks[j].stage.name(), &m.key), m)
                     })
                     .collect();
@@ -108,27 +151,18 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
             let i = prepared[k].0;
             match r {
                 Ok((m, here)) => {
-                    fates[i] = Some(if here {
+                    self.fates[i] = Some(if here {
                         Fate::Computed {
                             seconds: secs,
-                            replaced: replaced[i],
+                            replaced: self.replaced[i],
                         }
                     } else {
                         Fate::BuiltByAnother
                     });
-                    manifests[i] = Some(m);
+                    self.manifests[i] = Some(m);
                 }
-                Err(e) => fates[i] = Some(Fate::Failed(std::sync::Arc::new(e))),
+                Err(e) => self.fates[i] = Some(Fate::Failed(std::sync::Arc::new(e))),
             }
         }
-    }
-    Outcome {
-        fates: fates
-            .into_iter()
-            .map(|f| f.expect("every task visited"))
-            .collect(),
-        manifests,
-        seconds: t0.elapsed().as_secs_f64(),
-        jobs,
     }
 }
