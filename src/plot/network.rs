@@ -36,57 +36,141 @@ fn strain_colour(e: f64, scale: f64) -> (u8, u8, u8) {
 /// so that coordinates keep sub-pixel precision (straight filaments stay straight at any
 /// size); a strained state gets a colour scale of segment strain below the picture.
 pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(), PlotError> {
-    let net = pic.net;
-    let w = net.width;
-    let shift_top = pic.gamma * w;
-    let pos = |i: u32| match pic.positions {
-        Some(p) => p[i as usize],
-        None => net.nodes[i as usize].pos,
-    };
-    let x_lo = shift_top.min(0.0) - 0.02 * w;
-    let x_hi = w + shift_top.max(0.0) + 0.02 * w;
-    let (y_lo, y_hi) = (-0.03 * w, 1.03 * w);
-    let (title_h, bar_h, margin) = (
-        30.0,
-        if pic.segment_strain.is_some() {
-            56.0
-        } else {
-            0.0
-        },
-        8.0,
-    );
-    let width = f64::from(size_px);
-    let scale = (width - 2.0 * margin) / (x_hi - x_lo);
-    let plot_h = (y_hi - y_lo) * scale;
-    let height = title_h + plot_h + bar_h + margin;
-    // Data to pixels: y up.
-    let px = |x: f64| margin + (x - x_lo) * scale;
-    let py = |y: f64| title_h + (y_hi - y) * scale;
-    let stroke = (width / 500.0).max(1.0);
+    let f = Frame::new(pic, size_px);
     let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{size_px}\" height=\"{:.0}\" viewBox=\"0 0 {size_px} {:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{:.1}\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\" text-anchor=\"middle\">{}</text>\n<g stroke-width=\"{stroke:.2}\" stroke-linecap=\"round\">\n",
-        height.ceil(),
-        height.ceil(),
-        width / 2.0,
-        xml_escape(&pic.title)
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{size_px}\" height=\"{:.0}\" viewBox=\"0 0 {size_px} {:.0}\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{:.1}\" y=\"20\" font-family=\"sans-serif\" font-size=\"16\" text-anchor=\"middle\">{}</text>\n<g stroke-width=\"{:.2}\" stroke-linecap=\"round\">\n",
+        f.height.ceil(),
+        f.height.ceil(),
+        f.width / 2.0,
+        xml_escape(&pic.title),
+        f.stroke
     );
+    segments(&mut svg, pic, &f);
+    svg.push_str("</g>\n");
+    // Plates.
+    let w = pic.net.width;
+    for y in [0.0, w] {
+        svg.push_str(&format!(
+            "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"black\" stroke-width=\"{:.2}\"/>\n",
+            f.px(f.x_lo),
+            f.py(y),
+            f.px(f.x_hi),
+            f.py(y),
+            3.0 * f.stroke
+        ));
+    }
+    // Crosslinks: free nodes on two or more filaments.
+    svg.push_str("<g fill=\"black\">\n");
+    let shared = shared_nodes(pic.net);
+    for (i, n) in pic.net.nodes.iter().enumerate() {
+        if shared[i] && n.role == Role::Free {
+            let p = f.pos(pic, i as u32);
+            svg.push_str(&format!(
+                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\"/>\n",
+                f.px(p.x),
+                f.py(p.y),
+                f.stroke
+            ));
+        }
+    }
+    svg.push_str("</g>\n");
+    if pic.segment_strain.is_some() {
+        svg.push_str(&colour_bar(
+            pic.strain_scale,
+            f.width,
+            f.title_h + f.plot_h + 10.0,
+        ));
+    }
+    svg.push_str("</svg>\n");
+    crate::hash::write_atomic(path, svg.as_bytes()).map_err(|e| PlotError {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    })
+}
+
+/// The picture's frame: the data range (the sheared cell and a margin), its scale to pixels
+/// (y up), and the heights of the title, the plot and the colour bar.
+struct Frame {
+    x_lo: f64,
+    x_hi: f64,
+    y_hi: f64,
+    title_h: f64,
+    plot_h: f64,
+    margin: f64,
+    scale: f64,
+    width: f64,
+    height: f64,
+    stroke: f64,
+}
+
+impl Frame {
+    fn new(pic: &NetworkPicture, size_px: u32) -> Frame {
+        let w = pic.net.width;
+        let shift_top = pic.gamma * w;
+        let x_lo = shift_top.min(0.0) - 0.02 * w;
+        let x_hi = w + shift_top.max(0.0) + 0.02 * w;
+        let (y_lo, y_hi) = (-0.03 * w, 1.03 * w);
+        let (title_h, bar_h, margin) = (
+            30.0,
+            if pic.segment_strain.is_some() {
+                56.0
+            } else {
+                0.0
+            },
+            8.0,
+        );
+        let width = f64::from(size_px);
+        let scale = (width - 2.0 * margin) / (x_hi - x_lo);
+        let plot_h = (y_hi - y_lo) * scale;
+        Frame {
+            x_lo,
+            x_hi,
+            y_hi,
+            title_h,
+            plot_h,
+            margin,
+            scale,
+            width,
+            height: title_h + plot_h + bar_h + margin,
+            stroke: (width / 500.0).max(1.0),
+        }
+    }
+    fn px(&self, x: f64) -> f64 {
+        self.margin + (x - self.x_lo) * self.scale
+    }
+    fn py(&self, y: f64) -> f64 {
+        self.title_h + (self.y_hi - y) * self.scale
+    }
+    /// Node `i`'s position in the picture: its relaxed one where given, else the reference.
+    fn pos(&self, pic: &NetworkPicture, i: u32) -> Vec2 {
+        match pic.positions {
+            Some(p) => p[i as usize],
+            None => pic.net.nodes[i as usize].pos,
+        }
+    }
+}
+
+/// Each segment in its own image, coloured by its strain where given; one whose far end
+/// lies outside the box in x is drawn a second time one period over, so the picture shows
+/// the periodic wrap.
+fn segments(svg: &mut String, pic: &NetworkPicture, f: &Frame) {
+    let w = pic.net.width;
+    let shift_top = pic.gamma * w;
     let mut line = |a: Vec2, bx: f64, by: f64, rgb: (u8, u8, u8)| {
         svg.push_str(&format!(
             "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"#{:02x}{:02x}{:02x}\"/>\n",
-            px(a.x),
-            py(a.y),
-            px(bx),
-            py(by),
+            f.px(a.x),
+            f.py(a.y),
+            f.px(bx),
+            f.py(by),
             rgb.0,
             rgb.1,
             rgb.2
         ));
     };
-    // Each segment in its own image; one whose far end lies outside the box in x is drawn a
-    // second time one period over, so the picture shows the periodic wrap.
-    for (k, s) in net.segments.iter().enumerate() {
-        let a = pos(s.a);
-        let b = pos(s.b);
+    for (k, s) in pic.net.segments.iter().enumerate() {
+        let a = f.pos(pic, s.a);
+        let b = f.pos(pic, s.b);
         let bx = b.x + f64::from(s.shift) * w;
         let rgb = pic
             .segment_strain
@@ -103,19 +187,10 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
             line(Vec2::new(a.x + off, a.y), bx + off, b.y, rgb);
         }
     }
-    svg.push_str("</g>\n");
-    // Plates.
-    for y in [0.0, w] {
-        svg.push_str(&format!(
-            "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"black\" stroke-width=\"{:.2}\"/>\n",
-            px(x_lo),
-            py(y),
-            px(x_hi),
-            py(y),
-            3.0 * stroke
-        ));
-    }
-    // Crosslinks: nodes on two or more filaments.
+}
+
+/// The nodes on segments of two or more filaments.
+fn shared_nodes(net: &crate::network::Network) -> Vec<bool> {
     let mut first_filament = vec![u32::MAX; net.nodes.len()];
     let mut shared = vec![false; net.nodes.len()];
     for s in &net.segments {
@@ -128,31 +203,7 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
             }
         }
     }
-    svg.push_str("<g fill=\"black\">\n");
-    for (i, n) in net.nodes.iter().enumerate() {
-        if shared[i] && n.role == Role::Free {
-            let p = pos(i as u32);
-            svg.push_str(&format!(
-                "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\"/>\n",
-                px(p.x),
-                py(p.y),
-                stroke
-            ));
-        }
-    }
-    svg.push_str("</g>\n");
-    if pic.segment_strain.is_some() {
-        svg.push_str(&colour_bar(
-            pic.strain_scale,
-            width,
-            title_h + plot_h + 10.0,
-        ));
-    }
-    svg.push_str("</svg>\n");
-    crate::hash::write_atomic(path, svg.as_bytes()).map_err(|e| PlotError {
-        path: path.to_path_buf(),
-        msg: e.to_string(),
-    })
+    shared
 }
 
 /// The colour scale of segment strain: 21 swatches from -scale to +scale, labelled.
