@@ -47,11 +47,45 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
     let mut kappas: Vec<f64> = points.iter().map(|p| p.meta.kappa).collect();
     kappas.sort_by(|a, b| b.total_cmp(a));
     kappas.dedup();
+    let (rows, found) = measure(points, &kappas, reference, profile_networks);
     let mut b = Builder::new();
+    let panels: Vec<Panel> = OBSERVABLES
+        .iter()
+        .enumerate()
+        .map(|(p, &(name, label))| panel(&mut b, p, name, label, &kappas, &found))
+        .collect();
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for r in &rows {
+        csv.serialize(r).map_err(|e| DrawError(e.to_string()))?;
+    }
+    let table = String::from_utf8(csv.into_inner().map_err(|e| DrawError(e.to_string()))?)
+        .map_err(|e| DrawError(e.to_string()))?;
+    let refs: Vec<&Point> = points.iter().collect();
+    let caption = format!(
+        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last where K and B are central differences, the one before the window's last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate; where no computed m is, the fitted law f_0 + C h^p says from which m on it would be. Only an order between 1 and 4 (about the h^2 of a smooth bent piece) is extrapolated from; outside it, or where the three do not approach monotonically, the three finest are not yet in the asymptotic range: the errors are then against the finest m and the convergence is `not measured`. Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
+        networks(&refs),
+        summary(&found, reference)
+    );
+    let mut drawn = b.finish(&panels, 2, caption)?;
+    drawn.extra.push(("fig9_convergence.csv".into(), table));
+    Ok(drawn)
+}
+
+/// One observable's convergence in one regime at one kappa.
+type Found = (Obs, f64, Regime, Convergence);
+
+/// Each observable's convergence at each kappa (stiffest first) and regime strain of the
+/// reference resolution's ensemble: the rows of fig9_convergence.csv, and each found.
+fn measure(
+    points: &[Point],
+    kappas: &[f64],
+    reference: u32,
+    profile_networks: usize,
+) -> (Vec<Row<'static>>, Vec<Found>) {
     let mut rows = Vec::new();
     // (observable, kappa, regime, convergence)
-    let mut found: Vec<(Obs, f64, Regime, Convergence)> = Vec::new();
-    for &kappa in &kappas {
+    let mut found: Vec<Found> = Vec::new();
+    for &kappa in kappas {
         let at: Vec<&Point> = points.iter().filter(|p| p.meta.kappa == kappa).collect();
         let Some(refp) = at
             .iter()
@@ -95,71 +129,66 @@ pub fn fig9(points: &[Point], reference: u32, profile_networks: usize) -> Result
             }
         }
     }
-    let mut panels = Vec::new();
-    for (p, (name, label)) in OBSERVABLES.iter().enumerate() {
-        let panel = ["a", "b", "c", "d"][p];
-        let mut curves = Vec::new();
-        for (ki, &kappa) in kappas.iter().enumerate() {
-            for (ri, regime) in Regime::ALL.iter().enumerate() {
-                let Some((_, _, _, c)) = found
-                    .iter()
-                    .find(|f| f.0 == *name && f.1 == kappa && f.2 == *regime)
-                else {
-                    continue;
-                };
-                let curve = format!("kappa = {kappa:.0e}, {}", regime.name());
-                let mut pts = Vec::new();
-                let mut bars = Vec::new();
-                for (i, &m) in c.midpoints.iter().enumerate() {
-                    let (e, se) = c.errors[i];
-                    let sd = se.map(|s| s * (c.networks as f64).sqrt());
-                    let stats = (sd, c.networks, false);
-                    b.point(
-                        panel,
-                        &curve,
-                        (f64::from(m), 1.0 + e),
-                        stats,
-                        &mut pts,
-                        &mut bars,
-                    );
-                }
-                curves.push(Curve {
-                    label: curve,
-                    points: pts,
-                    spread: bars,
-                    color: ki,
-                    marker: Some(Marker::ALL[ri % Marker::ALL.len()]),
-                    dashed: ri % 2 == 1,
-                    ..Curve::default()
-                });
+    (rows, found)
+}
+
+/// Panel `p` (of observable `name`): its relative error against m, one curve per kappa and
+/// regime.
+fn panel(
+    b: &mut Builder,
+    p: usize,
+    name: Obs,
+    label: &str,
+    kappas: &[f64],
+    found: &[Found],
+) -> Panel {
+    let panel = ["a", "b", "c", "d"][p];
+    let mut curves = Vec::new();
+    for (ki, &kappa) in kappas.iter().enumerate() {
+        for (ri, regime) in Regime::ALL.iter().enumerate() {
+            let Some((_, _, _, c)) = found
+                .iter()
+                .find(|f| f.0 == name && f.1 == kappa && f.2 == *regime)
+            else {
+                continue;
+            };
+            let curve = format!("kappa = {kappa:.0e}, {}", regime.name());
+            let mut pts = Vec::new();
+            let mut bars = Vec::new();
+            for (i, &m) in c.midpoints.iter().enumerate() {
+                let (e, se) = c.errors[i];
+                let sd = se.map(|s| s * (c.networks as f64).sqrt());
+                let stats = (sd, c.networks, false);
+                b.point(
+                    panel,
+                    &curve,
+                    (f64::from(m), 1.0 + e),
+                    stats,
+                    &mut pts,
+                    &mut bars,
+                );
             }
+            curves.push(Curve {
+                label: curve,
+                points: pts,
+                spread: bars,
+                color: ki,
+                marker: Some(Marker::ALL[ri % Marker::ALL.len()]),
+                dashed: ri % 2 == 1,
+                ..Curve::default()
+            });
         }
-        panels.push(Panel {
-            title: format!("({panel}) {label}"),
-            x_label: "midpoints per segment m".into(),
-            y_label: format!("{label} / continuum"),
-            x_log: false,
-            y_log: false,
-            curves,
-            inset: None,
-            legend: (p == 0).then_some(Corner::LowerRight),
-        });
     }
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for r in &rows {
-        csv.serialize(r).map_err(|e| DrawError(e.to_string()))?;
+    Panel {
+        title: format!("({panel}) {label}"),
+        x_label: "midpoints per segment m".into(),
+        y_label: format!("{label} / continuum"),
+        x_log: false,
+        y_log: false,
+        curves,
+        inset: None,
+        legend: (p == 0).then_some(Corner::LowerRight),
     }
-    let table = String::from_utf8(csv.into_inner().map_err(|e| DrawError(e.to_string()))?)
-        .map_err(|e| DrawError(e.to_string()))?;
-    let refs: Vec<&Point> = points.iter().collect();
-    let caption = format!(
-        "Fig. 9 (beyond the paper). Convergence in the discretization. The same networks with m midpoints between consecutive crosslinks (the paper's model is m = {reference}); each observable at four strains of the m = {reference} ensemble (linear: the first strain; onset: where the mean -sigma_N/sigma_S first reaches 0.1; peak: its largest value; large strain: the last where K and B are central differences, the one before the window's last), over its continuum estimate, against m. The continuum estimate is a Richardson extrapolation from the three finest m, f(h) = f_0 + C h^p with h = 1/(m + 1) the piece length of a segment, the order p measured. Bars: one standard error of the per-network differences (the networks are the same at every m). A resolution is converged where it is within {TOLERANCE_SE} standard errors (of a mean over the profile's {profile_networks} networks) of the continuum estimate; where no computed m is, the fitted law f_0 + C h^p says from which m on it would be. Only an order between 1 and 4 (about the h^2 of a smooth bent piece) is extrapolated from; outside it, or where the three do not approach monotonically, the three finest are not yet in the asymptotic range: the errors are then against the finest m and the convergence is `not measured`. Networks: {}.\n\n{}\n\nEvery number is in fig9_convergence.csv.",
-        networks(&refs),
-        summary(&found, reference)
-    );
-    let mut drawn = b.finish(&panels, 2, caption)?;
-    drawn.extra.push(("fig9_convergence.csv".into(), table));
-    Ok(drawn)
 }
 
 /// A Markdown table: for each observable and regime, the error of the reference resolution
