@@ -307,21 +307,19 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), DrawError> 
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(|x| e(&x))?;
     let (xl, yl) = (p.x_log, p.y_log);
-    let nx = if xl {
-        ((x1 - x0) as usize + 1).min(if small { 5 } else { 9 })
-    } else {
-        6
-    };
-    let ny = if yl {
-        ((y1 - y0) as usize + 1).min(if small { 5 } else { 9 })
-    } else {
-        6
+    // Labels: one a decade on a log axis, at most 5 (inset) or 9; 6 on a linear one.
+    let labels = |log: bool, lo: f64, hi: f64| {
+        if log {
+            ((hi - lo) as usize + 1).min(if small { 5 } else { 9 })
+        } else {
+            6
+        }
     };
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels(nx)
-        .y_labels(ny)
+        .x_labels(labels(xl, x0, x1))
+        .y_labels(labels(yl, y0, y1))
         .x_label_formatter(&|v| label(*v, xl))
         .y_label_formatter(&|v| label(*v, yl))
         .x_desc(p.x_label.as_str())
@@ -331,69 +329,7 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), DrawError> 
         .draw()
         .map_err(|x| e(&x))?;
     for c in &p.curves {
-        let col = color(c.color);
-        let pts: Vec<(f64, f64)> = c
-            .points
-            .iter()
-            .filter_map(|&(x, y)| Some((tx(x, xl)?, tx(y, yl)?)))
-            .collect();
-        for &(x, lo, hi) in &c.spread {
-            if let (Some(x), Some(lo), Some(hi)) = (tx(x, xl), tx(lo, yl), tx(hi, yl)) {
-                chart
-                    .draw_series(std::iter::once(PathElement::new(
-                        vec![(x, lo), (x, hi)],
-                        col.mix(0.6).stroke_width(1),
-                    )))
-                    .map_err(|x| e(&x))?;
-            }
-        }
-        let r = match (small, c.big) {
-            (true, false) => 2,
-            (false, false) => 3,
-            (true, true) => 4,
-            (false, true) => 6,
-        };
-        let anno = if c.markers_only {
-            draw_symbols(&mut chart, c.marker.unwrap_or(Marker::Circle), &pts, r, col)?
-        } else if c.dashed {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    pts.clone(),
-                    6,
-                    4,
-                    col.stroke_width(2),
-                ))
-                .map_err(|x| e(&x))?
-        } else {
-            chart
-                .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
-                .map_err(|x| e(&x))?
-        };
-        if !c.label.is_empty() {
-            let (dashed, only, marker) = (c.dashed, c.markers_only, c.marker);
-            anno.label(c.label.as_str()).legend(move |(x, y)| {
-                let len = if dashed { 6 } else { 16 };
-                let base = EmptyElement::at((x, y));
-                let line = PathElement::new(
-                    vec![(0, 0), (if only { 0 } else { len }, 0)],
-                    col.stroke_width(2),
-                );
-                // One element type for every symbol: a polygon (the filled body) and a
-                // polyline (the outline).
-                let (body, outline, filled) = legend_shape(marker, (8, 0));
-                let fill = if filled {
-                    col.filled()
-                } else {
-                    col.mix(0.0).filled()
-                };
-                base + line
-                    + Polygon::new(body, fill)
-                    + PathElement::new(outline, col.stroke_width(1))
-            });
-        }
-        if let (Some(m), false) = (c.marker, c.markers_only) {
-            draw_symbols(&mut chart, m, &pts, r, col)?;
-        }
+        draw_curve(&mut chart, c, (xl, yl), small)?;
     }
     if let Some(corner) = placed.legend {
         chart
@@ -410,6 +346,79 @@ fn draw_panel(area: &Area<'_>, p: &Panel, small: bool) -> Result<(), DrawError> 
         let sub = area.clone().shrink((left, top), (iw, ih));
         sub.fill(&WHITE).map_err(|x| e(&x))?;
         draw_panel(&sub, inset, true)?;
+    }
+    Ok(())
+}
+
+/// One curve on `chart` (axes log as `(xl, yl)`): its error bars, its line (solid or
+/// dashed) or symbols, its legend entry, and its symbols on the line.
+fn draw_curve<'c, 'b: 'c>(
+    chart: &mut Chart<'c, 'b>,
+    c: &Curve,
+    (xl, yl): (bool, bool),
+    small: bool,
+) -> Result<(), DrawError> {
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    let col = color(c.color);
+    let pts: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .filter_map(|&(x, y)| Some((tx(x, xl)?, tx(y, yl)?)))
+        .collect();
+    for &(x, lo, hi) in &c.spread {
+        if let (Some(x), Some(lo), Some(hi)) = (tx(x, xl), tx(lo, yl), tx(hi, yl)) {
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x, lo), (x, hi)],
+                    col.mix(0.6).stroke_width(1),
+                )))
+                .map_err(|x| e(&x))?;
+        }
+    }
+    let r = match (small, c.big) {
+        (true, false) => 2,
+        (false, false) => 3,
+        (true, true) => 4,
+        (false, true) => 6,
+    };
+    let anno = if c.markers_only {
+        draw_symbols(chart, c.marker.unwrap_or(Marker::Circle), &pts, r, col)?
+    } else if c.dashed {
+        chart
+            .draw_series(DashedLineSeries::new(
+                pts.clone(),
+                6,
+                4,
+                col.stroke_width(2),
+            ))
+            .map_err(|x| e(&x))?
+    } else {
+        chart
+            .draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+            .map_err(|x| e(&x))?
+    };
+    if !c.label.is_empty() {
+        let (dashed, only, marker) = (c.dashed, c.markers_only, c.marker);
+        anno.label(c.label.as_str()).legend(move |(x, y)| {
+            let len = if dashed { 6 } else { 16 };
+            let base = EmptyElement::at((x, y));
+            let line = PathElement::new(
+                vec![(0, 0), (if only { 0 } else { len }, 0)],
+                col.stroke_width(2),
+            );
+            // One element type for every symbol: a polygon (the filled body) and a
+            // polyline (the outline).
+            let (body, outline, filled) = legend_shape(marker, (8, 0));
+            let fill = if filled {
+                col.filled()
+            } else {
+                col.mix(0.0).filled()
+            };
+            base + line + Polygon::new(body, fill) + PathElement::new(outline, col.stroke_width(1))
+        });
+    }
+    if let (Some(m), false) = (c.marker, c.markers_only) {
+        draw_symbols(chart, m, &pts, r, col)?;
     }
     Ok(())
 }
