@@ -304,37 +304,7 @@ impl Scene for Claims {
             None => Vec::new(),
         };
         let claims = if let Some(c) = correction {
-            // The converged set: each corrected point, and the finite-size scale's pairs of
-            // the profile's model (a spread, not a mean the claims take); the points beyond
-            // the correction's densities are left out.
-            let mut set: Vec<verify::Series> = corrected
-                .iter()
-                .map(|(source, key, k)| k.series(*source, key))
-                .collect();
-            set.extend(at_model.iter().filter(|s| scale_source(s.source)).cloned());
-            let uncorrected = at_model
-                .iter()
-                .filter(|s| !scale_source(s.source))
-                .filter(|s| {
-                    !corrected
-                        .iter()
-                        .any(|(source, key, _)| *source == s.source && *key == s.key)
-                })
-                .count();
-            let left_out = if uncorrected == 0 {
-                String::new()
-            } else {
-                format!(
-                    "{uncorrected} judged series beyond L/l_c = {} past linear response left out",
-                    c.max_density
-                )
-            };
-            verify::at_two_levels(
-                verify::evaluate(&at_model, super::figure_of),
-                verify::evaluate(&set, super::figure_of),
-                c.networks,
-                &left_out,
-            )
+            at_two_levels(&at_model, &corrected, c)
         } else if finer.is_empty() {
             verify::evaluate(&at_model, super::figure_of)
         } else {
@@ -355,19 +325,63 @@ impl Scene for Claims {
                 networks_csv(loaded.iter().map(|(_, _, l)| l))?,
             ),
         ];
-        let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
         Ok(Rendered {
             files,
-            summary: format!(
-                "{} claims: {} pass, {} fail, {} not resolved, {} not tested",
-                claims.len(),
-                count(verify::Verdict::Pass),
-                count(verify::Verdict::Fail),
-                count(verify::Verdict::NotResolved),
-                count(verify::Verdict::NotTested)
-            ),
+            summary: summary(&claims),
         })
     }
+}
+
+/// "N claims: P pass, F fail, R not resolved, T not tested".
+fn summary(claims: &[verify::Claim]) -> String {
+    let count = |v: verify::Verdict| claims.iter().filter(|c| c.verdict == v).count();
+    format!(
+        "{} claims: {} pass, {} fail, {} not resolved, {} not tested",
+        claims.len(),
+        count(verify::Verdict::Pass),
+        count(verify::Verdict::Fail),
+        count(verify::Verdict::NotResolved),
+        count(verify::Verdict::NotTested)
+    )
+}
+
+/// The claims at the profile's model and, beside each, on the converged set of a two-level
+/// correction `c`: each corrected point, and the finite-size scale's pairs of the profile's
+/// model (a spread, not a mean the claims take); the points beyond the correction's
+/// densities are left out, and counted.
+fn at_two_levels(
+    at_model: &[verify::Series],
+    corrected: &[(Source, &str, verify::two_level::Corrected)],
+    c: &Correction,
+) -> Vec<verify::Claim> {
+    let mut set: Vec<verify::Series> = corrected
+        .iter()
+        .map(|(source, key, k)| k.series(*source, key))
+        .collect();
+    set.extend(at_model.iter().filter(|s| scale_source(s.source)).cloned());
+    let uncorrected = at_model
+        .iter()
+        .filter(|s| !scale_source(s.source))
+        .filter(|s| {
+            !corrected
+                .iter()
+                .any(|(source, key, _)| *source == s.source && *key == s.key)
+        })
+        .count();
+    let left_out = if uncorrected == 0 {
+        String::new()
+    } else {
+        format!(
+            "{uncorrected} judged series beyond L/l_c = {} past linear response left out",
+            c.max_density
+        )
+    };
+    verify::at_two_levels(
+        verify::evaluate(at_model, super::figure_of),
+        verify::evaluate(&set, super::figure_of),
+        c.networks,
+        &left_out,
+    )
 }
 
 /// The sources of the finite-size scale's small-strain pairs.
