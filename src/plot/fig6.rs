@@ -62,72 +62,7 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
     let mut panels = Vec::new();
     for (what, name) in [("sigma_s", "sigma_S"), ("sigma_n", "sigma_N")] {
         for &k in &kappas {
-            let mut curves = Vec::new();
-            let panel = format!("{what}_{k:e}");
-            for (i, &s) in solvers.iter().enumerate() {
-                let mine: Vec<&BenchRow> = rows
-                    .iter()
-                    .filter(|r| r.kappa == k && r.solver == s)
-                    .collect();
-                let Some(end) = mine.iter().find(|r| r.mark == RowMark::End) else {
-                    continue;
-                };
-                let marker = Marker::ALL[i % Marker::ALL.len()];
-                let pts: Vec<(f64, f64)> = path(&mine)
-                    .iter()
-                    .map(|r| (r.work, error(r, what)))
-                    .collect();
-                for &(x, y) in &pts {
-                    csv.row(&panel, s.as_str(), x, y, None, 1);
-                }
-                let end_label = format!("{} end: {}", s, end.termination.as_str());
-                csv.row(&panel, &end_label, end.work, error(end, what), None, 1);
-                curves.push(Curve {
-                    points: pts,
-                    color: i,
-                    marker: Some(marker),
-                    ..Curve::default()
-                });
-                curves.push(Curve {
-                    points: vec![(end.work, error(end, what))],
-                    markers_only: true,
-                    big: true,
-                    color: i,
-                    marker: Some(marker),
-                    ..Curve::default()
-                });
-                // The NR rule's stops, drawn (and listed) for CG, the paper's method.
-                let nr_rows = mine
-                    .iter()
-                    .filter(|r| r.mark == RowMark::NrRule && s == Solver::Cg);
-                for r in nr_rows {
-                    let tol = r.mark_value.unwrap_or(f64::NAN);
-                    csv.row(
-                        &panel,
-                        &format!("{s} NR rule ftol = {tol:.0e}"),
-                        r.work,
-                        error(r, what),
-                        None,
-                        1,
-                    );
-                }
-            }
-            // The paper's stopping rule, on the CG run: one black cross per tolerance.
-            let nr: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|r| r.kappa == k && r.solver == Solver::Cg && r.mark == RowMark::NrRule)
-                .map(|r| (r.work, error(r, what)))
-                .collect();
-            if !nr.is_empty() {
-                curves.push(Curve {
-                    points: nr,
-                    markers_only: true,
-                    big: true,
-                    color: 8,
-                    marker: Some(Marker::Cross),
-                    ..Curve::default()
-                });
-            }
+            let curves = error_curves(rows, &solvers, what, k, &mut csv);
             panels.push(Panel {
                 title: format!("{name} error, kappa = {k:.0e}"),
                 x_label: "work (gradient evaluations)".into(),
@@ -165,6 +100,85 @@ pub fn fig6(rows: &[BenchRow], network: &str, costs: &WorkCosts) -> Result<Drawn
         caption: caption(rows, &kappas, &solvers, network, costs),
         extra: vec![("fig6_seconds.csv".into(), seconds_table(rows)?)],
     })
+}
+
+/// One panel's curves, the error of `what` against work at kappa `k`: each solver's path
+/// and its end, and the CG run's stops by the paper's rule (one black cross per
+/// tolerance); each point also a row of `csv`.
+fn error_curves(
+    rows: &[BenchRow],
+    solvers: &[Solver],
+    what: &str,
+    k: f64,
+    csv: &mut FigureTable,
+) -> Vec<Curve> {
+    let mut curves = Vec::new();
+    let panel = format!("{what}_{k:e}");
+    for (i, &s) in solvers.iter().enumerate() {
+        let mine: Vec<&BenchRow> = rows
+            .iter()
+            .filter(|r| r.kappa == k && r.solver == s)
+            .collect();
+        let Some(end) = mine.iter().find(|r| r.mark == RowMark::End) else {
+            continue;
+        };
+        let marker = Marker::ALL[i % Marker::ALL.len()];
+        let pts: Vec<(f64, f64)> = path(&mine)
+            .iter()
+            .map(|r| (r.work, error(r, what)))
+            .collect();
+        for &(x, y) in &pts {
+            csv.row(&panel, s.as_str(), x, y, None, 1);
+        }
+        let end_label = format!("{} end: {}", s, end.termination.as_str());
+        csv.row(&panel, &end_label, end.work, error(end, what), None, 1);
+        curves.push(Curve {
+            points: pts,
+            color: i,
+            marker: Some(marker),
+            ..Curve::default()
+        });
+        curves.push(Curve {
+            points: vec![(end.work, error(end, what))],
+            markers_only: true,
+            big: true,
+            color: i,
+            marker: Some(marker),
+            ..Curve::default()
+        });
+        // The NR rule's stops, drawn (and listed) for CG, the paper's method.
+        let nr_rows = mine
+            .iter()
+            .filter(|r| r.mark == RowMark::NrRule && s == Solver::Cg);
+        for r in nr_rows {
+            let tol = r.mark_value.unwrap_or(f64::NAN);
+            csv.row(
+                &panel,
+                &format!("{s} NR rule ftol = {tol:.0e}"),
+                r.work,
+                error(r, what),
+                None,
+                1,
+            );
+        }
+    }
+    // The paper's stopping rule, on the CG run: one black cross per tolerance.
+    let nr: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.kappa == k && r.solver == Solver::Cg && r.mark == RowMark::NrRule)
+        .map(|r| (r.work, error(r, what)))
+        .collect();
+    if !nr.is_empty() {
+        curves.push(Curve {
+            points: nr,
+            markers_only: true,
+            big: true,
+            color: 8,
+            marker: Some(Marker::Cross),
+            ..Curve::default()
+        });
+    }
+    curves
 }
 
 /// How each run ended and what the NR rule returned, in words.
