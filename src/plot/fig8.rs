@@ -265,33 +265,9 @@ pub fn fig8(
         .unwrap_or(1) as f64;
     let mut newton_failed = Vec::new();
     if !newton.is_empty() {
-        let mut grid_cells = Vec::new();
-        for (j, (d, rows)) in newton.iter().enumerate() {
-            let bad = rows.iter().filter(|r| !r.converged).count();
-            newton_failed.push(format!("L/l_c = {d}: {bad}"));
-            for (i, r) in rows.iter().enumerate() {
-                grid_cells.push(Cell {
-                    col: i + 1,
-                    row: j,
-                    termination: if r.converged {
-                        Termination::Converged
-                    } else {
-                        r.termination
-                    },
-                    shade: log_share(r.iterations as f64, max_it),
-                    dot: false,
-                });
-            }
-        }
-        grids.push(Grid {
-            title: format!(
-                "shear runs (newton, halvings), kappa = {:.0e}",
-                newton_kappa
-            ),
-            rows: newton.iter().map(|(d, _)| format!("L/l_c {d}")).collect(),
-            gammas: newton[0].1.iter().map(|r| r.gamma).collect(),
-            cells: grid_cells,
-        });
+        let (grid, failed) = newton_grid(newton, newton_kappa, max_it);
+        grids.push(grid);
+        newton_failed = failed;
     }
     let svg = grid_svg(grids.len(), 3, (520, 300), 36, |areas, strip| {
         for (area, g) in areas.iter().zip(&grids) {
@@ -316,4 +292,39 @@ pub fn fig8(
         caption,
         extra: Vec::new(),
     })
+}
+
+/// The last panel: the profile's own shear runs at `newton_kappa`, one row per density,
+/// shaded by their Newton iterations (up to `max_it`); and each density's count of steps
+/// not converged.
+fn newton_grid(newton: &[(f64, Vec<Row>)], newton_kappa: f64, max_it: f64) -> (Grid, Vec<String>) {
+    let mut failed = Vec::new();
+    let mut cells = Vec::new();
+    for (j, (d, rows)) in newton.iter().enumerate() {
+        let bad = rows.iter().filter(|r| !r.converged).count();
+        failed.push(format!("L/l_c = {d}: {bad}"));
+        for (i, r) in rows.iter().enumerate() {
+            cells.push(Cell {
+                col: i + 1,
+                row: j,
+                termination: if r.converged {
+                    Termination::Converged
+                } else {
+                    r.termination
+                },
+                shade: log_share(r.iterations as f64, max_it),
+                dot: false,
+            });
+        }
+    }
+    let grid = Grid {
+        title: format!(
+            "shear runs (newton, halvings), kappa = {:.0e}",
+            newton_kappa
+        ),
+        rows: newton.iter().map(|(d, _)| format!("L/l_c {d}")).collect(),
+        gammas: newton[0].1.iter().map(|r| r.gamma).collect(),
+        cells,
+    };
+    (grid, failed)
 }
