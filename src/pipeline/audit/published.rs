@@ -129,19 +129,7 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
             }
             continue;
         };
-        let mut differ = Vec::new();
-        if a.stage != t.stage.name() {
-            differ.push("stage");
-        }
-        if a.label != t.label {
-            differ.push("label");
-        }
-        if a.params != t.params {
-            differ.push("params");
-        }
-        if a.figures.is_empty() || !a.figures.iter().all(|f| t.figures.contains(f)) {
-            differ.push("figures");
-        }
+        let differ = differing_fields(a, t);
         if !differ.is_empty() {
             edited.push(format!("{name} ({})", differ.join(", ")));
         }
@@ -153,30 +141,60 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
             missing.push(name);
         }
     }
-    let kinds = [
-        (
-            &edited,
-            "entries whose fields are not those their key is planned with (the entry was edited)",
-        ),
-        (
-            &unplanned,
-            "entries that the manifest's configuration does not plan (an entry, its key or the configuration was edited)",
-        ),
-        (
-            &missing,
-            "planned artifacts not in the manifest (a build failed when it was published, or an entry was removed)",
-        ),
-        (
-            &moved,
-            "entries this tool plans at another key (a stage version moved since they were published: republish with this tool, or audit with the one that wrote them; or the key was edited)",
-        ),
-    ];
-    if kinds.iter().all(|(v, _)| v.is_empty()) {
+    if [&edited, &unplanned, &missing, &moved]
+        .iter()
+        .all(|v| v.is_empty())
+    {
         return line(
             true,
             format!("{checked} entries, each the artifact its configuration plans at its key, none missing"),
         );
     }
+    line(
+        false,
+        faults(checked, [&edited, &unplanned, &missing, &moved]),
+    )
+}
+
+/// The fields of entry `a` that are not those its key is planned with (`t`).
+fn differing_fields(a: &AuditEntry, t: &crate::pipeline::plan::Task) -> Vec<&'static str> {
+    let mut differ = Vec::new();
+    if a.stage != t.stage.name() {
+        differ.push("stage");
+    }
+    if a.label != t.label {
+        differ.push("label");
+    }
+    if a.params != t.params {
+        differ.push("params");
+    }
+    if a.figures.is_empty() || !a.figures.iter().all(|f| t.figures.contains(f)) {
+        differ.push("figures");
+    }
+    differ
+}
+
+/// The entries line of `checked` entries with the labels found at each kind of fault
+/// (edited, unplanned, missing, moved), the first few of each named.
+fn faults(checked: usize, [edited, unplanned, missing, moved]: [&Vec<String>; 4]) -> String {
+    let kinds = [
+        (
+            edited,
+            "entries whose fields are not those their key is planned with (the entry was edited)",
+        ),
+        (
+            unplanned,
+            "entries that the manifest's configuration does not plan (an entry, its key or the configuration was edited)",
+        ),
+        (
+            missing,
+            "planned artifacts not in the manifest (a build failed when it was published, or an entry was removed)",
+        ),
+        (
+            moved,
+            "entries this tool plans at another key (a stage version moved since they were published: republish with this tool, or audit with the one that wrote them; or the key was edited)",
+        ),
+    ];
     const SHOWN: usize = 3;
     let parts: Vec<String> = kinds
         .iter()
@@ -190,7 +208,7 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
             format!("{} {what}: {shown}", v.len())
         })
         .collect();
-    line(false, format!("of {checked} entries: {}", parts.join("; ")))
+    format!("of {checked} entries: {}", parts.join("; "))
 }
 
 /// The tool that wrote the manifest against this one: an audit by another version is no
