@@ -40,24 +40,7 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         },
     };
     // Refused before anything is checked: an audit that checks nothing is no audit.
-    if let Some(f) = &figure {
-        anyhow::ensure!(
-            m.figures.iter().any(|g| g == f),
-            "--figure {f}: expected a figure of {} ({}), got one it does not list",
-            manifest.display(),
-            m.figures.join(", ")
-        );
-    }
-    anyhow::ensure!(
-        sample != Some(0),
-        "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
-    );
-    // The cache compared with (where it is): a folder, or nothing to compare with.
-    anyhow::ensure!(
-        !cache.exists() || cache.is_dir(),
-        "--cache {}: expected the cache folder the manifest was made from (or a path that does not exist), found a file",
-        cache.display()
-    );
+    refuse_empty_audit(&m, &manifest, figure.as_deref(), sample, &cache)?;
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     let original = Store::new(&cache);
     lines.extend(check_against_cache(&m, figure.as_deref(), &original));
@@ -79,18 +62,7 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
             }
         );
     }
-    // The scratch caches of audits that were killed (the battery's au3), whose process is
-    // gone.
-    if let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) {
-        for e in entries.flatten() {
-            let name = e.file_name().to_string_lossy().into_owned();
-            if let Some(pid) = name.strip_prefix("mikado-audit-") {
-                if pid.chars().all(|c| c.is_ascii_digit()) && mikado::hash::process_gone(pid) {
-                    let _ = std::fs::remove_dir_all(e.path());
-                }
-            }
-        }
-    }
+    sweep_killed_audits();
     let temp = scratch.is_none();
     let scratch = scratch.unwrap_or_else(|| {
         std::env::temp_dir().join(format!("mikado-audit-{}", std::process::id()))
@@ -115,4 +87,49 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
     }
     report_audit(&lines)?;
     Ok(())
+}
+
+/// A figure the manifest does not list, a sample of none, or a --cache that is a file.
+fn refuse_empty_audit(
+    m: &AuditManifest,
+    manifest: &std::path::Path,
+    figure: Option<&str>,
+    sample: Option<usize>,
+    cache: &std::path::Path,
+) -> Result<()> {
+    if let Some(f) = figure {
+        anyhow::ensure!(
+            m.figures.iter().any(|g| g == f),
+            "--figure {f}: expected a figure of {} ({}), got one it does not list",
+            manifest.display(),
+            m.figures.join(", ")
+        );
+    }
+    anyhow::ensure!(
+        sample != Some(0),
+        "--sample 0: expected a number of artifacts to recompute, at least 1 (--files-only checks the published files alone)"
+    );
+    // The cache compared with (where it is): a folder, or nothing to compare with.
+    anyhow::ensure!(
+        !cache.exists() || cache.is_dir(),
+        "--cache {}: expected the cache folder the manifest was made from (or a path that does not exist), found a file",
+        cache.display()
+    );
+    Ok(())
+}
+
+/// Remove the scratch caches of audits that were killed (the battery's au3), whose process
+/// is gone.
+fn sweep_killed_audits() {
+    let Ok(entries) = std::fs::read_dir(std::env::temp_dir()) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if let Some(pid) = name.strip_prefix("mikado-audit-") {
+            if pid.chars().all(|c| c.is_ascii_digit()) && mikado::hash::process_gone(pid) {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
+    }
 }
