@@ -9,10 +9,10 @@
 //! the errors of sigma_S and sigma_N at each are measured against a Newton run at 1e-4 of
 //! the default tolerance. A last row per run says where and why it stopped.
 
-use crate::energy::NetworkEnergy;
+use crate::energy::{NetworkEnergy, Stresses};
 use crate::minimize::newton::Newton;
 use crate::minimize::work::{geometric_marks, WorkBudget, WorkCosts};
-use crate::minimize::{run, Mark, Options, Solver, Termination, DEFAULT_FTOL};
+use crate::minimize::{run, Mark, Minimized, Options, Solver, Termination, DEFAULT_FTOL};
 use crate::network::Network;
 use serde::{Deserialize, Serialize};
 use std::time::Duration;
@@ -198,37 +198,54 @@ pub fn run_bench(
                 m.seconds,
                 m.residual
             ));
-            let ends = std::iter::once((RowMark::End, None, m.seconds, m.counts, m.residual, &m.x));
-            let marked = m.milestones.iter().map(|ms| {
-                let (kind, value) = match ms.mark {
-                    Mark::Work(w) => (RowMark::Work, w),
-                    Mark::Residual(t) => (RowMark::Residual, t),
-                    Mark::EnergyRule(t) => (RowMark::NrRule, t),
-                };
-                (kind, Some(value), ms.seconds, ms.counts, ms.residual, &ms.x)
-            });
-            for (mark, mark_value, seconds, counts, residual, x) in marked.chain(ends) {
-                let st = e.stresses(p.gamma_to, x);
-                rows.push(BenchRow {
-                    solver,
-                    kappa,
-                    mark,
-                    mark_value,
-                    work: p.costs.work(&counts),
-                    seconds,
-                    energy_evals: counts.energy_evals,
-                    gradient_evals: counts.gradient_evals,
-                    hessian_evals: counts.hessian_evals,
-                    factorizations: counts.factorizations,
-                    solves: counts.solves,
-                    products: counts.products,
-                    residual,
-                    sigma_s_error: ((st.sigma_s - sigma_ref) / sigma_ref).abs(),
-                    sigma_n_error: ((st.sigma_n - stress_ref.sigma_n) / sigma_ref).abs(),
-                    termination: m.termination,
-                });
-            }
+            rows.extend(solver_rows(&e, p, solver, kappa, &m, stress_ref));
         }
     }
     (rows, refs)
+}
+
+/// The rows of one solver's minimization `m` at `kappa`: one per milestone it passed, then
+/// its end, each with its work, counts and stress errors against the reference stresses.
+fn solver_rows(
+    e: &NetworkEnergy,
+    p: &BenchParams,
+    solver: Solver,
+    kappa: f64,
+    m: &Minimized,
+    stress_ref: Stresses,
+) -> Vec<BenchRow> {
+    let sigma_ref = stress_ref.sigma_s;
+    let ends = std::iter::once((RowMark::End, None, m.seconds, m.counts, m.residual, &m.x));
+    let marked = m.milestones.iter().map(|ms| {
+        let (kind, value) = match ms.mark {
+            Mark::Work(w) => (RowMark::Work, w),
+            Mark::Residual(t) => (RowMark::Residual, t),
+            Mark::EnergyRule(t) => (RowMark::NrRule, t),
+        };
+        (kind, Some(value), ms.seconds, ms.counts, ms.residual, &ms.x)
+    });
+    marked
+        .chain(ends)
+        .map(|(mark, mark_value, seconds, counts, residual, x)| {
+            let st = e.stresses(p.gamma_to, x);
+            BenchRow {
+                solver,
+                kappa,
+                mark,
+                mark_value,
+                work: p.costs.work(&counts),
+                seconds,
+                energy_evals: counts.energy_evals,
+                gradient_evals: counts.gradient_evals,
+                hessian_evals: counts.hessian_evals,
+                factorizations: counts.factorizations,
+                solves: counts.solves,
+                products: counts.products,
+                residual,
+                sigma_s_error: ((st.sigma_s - sigma_ref) / sigma_ref).abs(),
+                sigma_n_error: ((st.sigma_n - stress_ref.sigma_n) / sigma_ref).abs(),
+                termination: m.termination,
+            }
+        })
+        .collect()
 }
