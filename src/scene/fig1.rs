@@ -1,9 +1,7 @@
 //! Fig. 1: the strained network of the first seed, stretched segments red, compressed blue.
 
 use super::check::{density, kappa, length, positive, refuse};
-use super::{
-    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
-};
+use super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What};
 use crate::network::io::read_dir;
 use crate::plot::network::draw_state;
 use crate::shear::run_files::{check_saved_state, read_state, StateMeta};
@@ -49,12 +47,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
 }
 
 impl Scene for Fig1 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
         let (density, kappa) = (self.density, self.kappa);

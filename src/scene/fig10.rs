@@ -14,7 +14,7 @@
 use super::check::{declared, density, has_repeats, kappas, positive, refuse};
 use super::claims::networks_csv;
 use super::{
-    canonical, load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
+    load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
 };
 use crate::plot::builder::Point as Drawn;
@@ -115,12 +115,7 @@ impl Fig10 {
 }
 
 impl Scene for Fig10 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     /// Per kappa: the profile's length, then the other.
     fn needs(&self, _: &Context) -> Vec<Need> {
         self.kappas

@@ -4,8 +4,7 @@
 
 use super::check::{densities, density, kappa, kappas, length, window_end};
 use super::{
-    canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Window,
+    load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, Window,
 };
 use crate::plot::figures;
 use crate::verify::Source;
@@ -64,12 +63,7 @@ impl Fig3 {
 }
 
 impl Scene for Fig3 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
         let mut v: Vec<Need> = self

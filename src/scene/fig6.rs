@@ -2,9 +2,7 @@
 //! minimizer, on one strain step of the first seed's network.
 
 use super::check::{density, kappas, length, methods};
-use super::{
-    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
-};
+use super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What};
 use crate::bench::{BenchRow, BenchSpec};
 use crate::hash::read_rows;
 use crate::minimize::work::WorkCosts;
@@ -53,12 +51,7 @@ impl Fig6 {
 }
 
 impl Scene for Fig6 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         vec![Need {
             role: "bench",

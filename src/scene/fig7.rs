@@ -3,8 +3,7 @@
 
 use super::check::{densities, kappas, length};
 use super::{
-    canonical, load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-    Window,
+    load, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, Window,
 };
 use crate::plot::fig7;
 use crate::verify::Source;
@@ -35,12 +34,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
 }
 
 impl Scene for Fig7 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
         let mut v = Vec::new();

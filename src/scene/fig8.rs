@@ -3,9 +3,7 @@
 //! steps at `newton_kappa` against density (the profile's shear runs).
 
 use super::check::{densities, density, kappa, kappas, length, methods};
-use super::{
-    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
-};
+use super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What};
 use crate::bench::stability::StabilityCell;
 use crate::hash::read_rows;
 use crate::minimize::work::WorkCosts;
@@ -49,12 +47,7 @@ fn parse(v: &toml::Value, ctx: &Context, at: &str) -> Result<Box<dyn Scene>, Ref
 }
 
 impl Scene for Fig8 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
         let mut v = vec![Need {

@@ -3,7 +3,7 @@
 
 use super::check::{density, has_repeats, kappas, length, refuse, window_end};
 use super::{
-    canonical, load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
+    load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
 };
 use crate::plot::fig9;
@@ -91,12 +91,7 @@ fn midpoints_list(key: String, v: &[u32]) -> Result<(), Refusal> {
 }
 
 impl Scene for Fig9 {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
         let seeds = match &self.seeds {

@@ -4,8 +4,21 @@
 //! needs of the selected scenes into content-keyed artifacts, each built once.
 //!
 //! Adding a figure: one file here with its settings (a serde struct, the section
-//! `[profiles.P.figures.NAME]` of `pipeline.toml`), its needs and its drawing, and one line
-//! in [`REGISTRY`].
+//! `[profiles.P.figures.NAME]` of `pipeline.toml`), its `KIND`, its needs and its drawing
+//! (`named_by_kind!()` gives its `name` and `section`), and one line in [`REGISTRY`].
+
+/// In an `impl Scene` of a figure whose settings are its own struct, with its `KIND` in
+/// scope: `name` is the kind's, `section` the canonical TOML of the settings.
+macro_rules! named_by_kind {
+    () => {
+        fn name(&self) -> &'static str {
+            KIND.name
+        }
+        fn section(&self) -> String {
+            $crate::scene::canonical(self)
+        }
+    };
+}
 
 pub mod by_kappa;
 pub mod check;

@@ -7,9 +7,7 @@
 use super::super::check::{
     declared, densities, density, kappa, kappas, length, unjudged_seeds, window_end,
 };
-use super::super::{
-    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-};
+use super::super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError};
 use super::set::{judged_table, seed_range, set_needs, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
@@ -97,12 +95,7 @@ impl OutOfSampleCurves {
 }
 
 impl Scene for OutOfSampleCurves {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn own_seeds(&self) -> &[u64] {
         &self.seeds
     }

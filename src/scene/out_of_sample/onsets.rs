@@ -5,9 +5,7 @@
 //! steps (`out_of_sample_networks.csv`) for a referee.
 
 use super::super::check::{declared, densities, kappa, length, refuse, unjudged_seeds, window_end};
-use super::super::{
-    canonical, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError,
-};
+use super::super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError};
 use super::set::{judged_table, seed_range, set_needs, SetPoint, MIN_SEEDS};
 use crate::verify::{self, Source};
 use serde::{Deserialize, Serialize};
@@ -140,12 +138,7 @@ impl OutOfSample {
 }
 
 impl Scene for OutOfSample {
-    fn name(&self) -> &'static str {
-        KIND.name
-    }
-    fn section(&self) -> String {
-        canonical(self)
-    }
+    named_by_kind!();
     fn own_seeds(&self) -> &[u64] {
         &self.seeds
     }
