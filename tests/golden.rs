@@ -206,6 +206,11 @@ fn published_paper_claims_recompute_from_the_published_files() {
     // Claim 8's three readings at three kappa on 8 networks each, with their standard
     // errors and critical values.
     assert_eq!(referee::claim8(&dir), 47);
+    // Fig. 9's table from its per-network file (a folder published before Fig. 9 wrote
+    // fig9_networks.csv has none): every row, which `fig9` checks is every published one.
+    if dir.join("fig9_networks.csv").exists() {
+        assert!(referee::fig9(&dir) > 0);
+    }
     // Claim 4 at the G0 points the folder's manifest declares (4 densities, 7 kappa, 8
     // networks each), where its networks.csv has the affine moduli (a folder published
     // before it carried them has none).

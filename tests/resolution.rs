@@ -3,6 +3,7 @@
 
 #[macro_use]
 mod common;
+mod referee;
 
 use mikado::pipeline::config::PipelineFile;
 use mikado::pipeline::plan::{Plan, Work};
@@ -123,7 +124,13 @@ fn fig9_measures_each_resolution_against_the_continuum_on_the_same_networks() {
     assert_eq!(outcome.failed(), 0, "{:?}", outcome.fates);
     let out = dir.join("figures");
     publish("tiny", &profile, &plan, &outcome, &store, &out).unwrap();
-    for f in ["fig9.svg", "fig9.csv", "fig9.md", "fig9_convergence.csv"] {
+    for f in [
+        "fig9.svg",
+        "fig9.csv",
+        "fig9.md",
+        "fig9_convergence.csv",
+        "fig9_networks.csv",
+    ] {
         assert!(out.join(f).is_file(), "{f}");
     }
     let mut r = csv::Reader::from_path(out.join("fig9_convergence.csv")).unwrap();
@@ -152,6 +159,8 @@ fn fig9_measures_each_resolution_against_the_continuum_on_the_same_networks() {
         }
     }
     assert!(resolved > 0, "no observable has a continuum estimate");
+    // A referee recomputes every row from fig9_networks.csv alone.
+    assert_eq!(referee::fig9(&out), rows.len());
     // G at the first strain differs between m = 1 and m = 3 at kappa = 1e-5: the
     // resolution reached the networks the runs sheared.
     let g = |m: &str| -> f64 {

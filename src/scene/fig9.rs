@@ -2,6 +2,7 @@
 //! filament. One density, a few kappa, the same networks at several resolutions.
 
 use super::check::{density, has_repeats, kappas, length, refuse, window_end};
+use super::claims::networks_csv;
 use super::{
     load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -125,11 +126,12 @@ impl Scene for Fig9 {
         let loaded = load::all(KIND.name, inputs)?;
         let points = load::points(&loaded);
         let d = fig9::fig9(&points, self.midpoints[0], self.profile_networks).map_err(err)?;
-        Ok(Rendered::figure(
-            KIND.name,
-            d,
-            format!("{} series", loaded.len()),
-        ))
+        let mut r = Rendered::figure(KIND.name, d, format!("{} series", loaded.len()));
+        // Every network at every m, in networks.csv's columns: what fig9_convergence.csv is
+        // computed from, for a referee.
+        r.files
+            .push(("fig9_networks.csv".into(), networks_csv(&loaded)?));
+        Ok(r)
     }
 }
 

@@ -49,7 +49,7 @@ struct Step {
 
 /// d y / d x: three-point second-order stencil on a non-uniform grid, two-point one-sided
 /// at the ends; None where a point of the stencil is not `ok`.
-fn derivative(x: &[f64], y: &[f64], ok: &[bool]) -> Vec<Option<f64>> {
+pub(super) fn derivative(x: &[f64], y: &[f64], ok: &[bool]) -> Vec<Option<f64>> {
     let n = x.len();
     (0..n)
         .map(|i| {

@@ -2,15 +2,17 @@
 //! `claims.csv` of a profile's figure folder), with code that shares nothing with
 //! `mikado::verify`: the csv crate, the +/- gamma symmetrization written out here, means
 //! over networks and a linear interpolation in ln gamma.
-#![allow(dead_code)]
+#![allow(dead_code, unused_imports)]
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 mod claim4;
 mod claim8;
+mod fig9;
 pub use claim4::{claim4, G0Points};
 pub use claim8::{claim8, claim8_files};
+pub use fig9::fig9;
 
 /// One row of `networks.csv`.
 #[derive(serde::Deserialize)]
