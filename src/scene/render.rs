@@ -10,7 +10,7 @@ use std::sync::Arc;
 /// The version of what the `plot` stage writes (every figure's files).
 const PLOT_VERSION: u32 = 34;
 /// The version of what the `verify` stage writes (the claims table).
-const VERIFY_VERSION: u32 = 16;
+const VERIFY_VERSION: u32 = 17;
 
 /// One input of a scene: what it needs, and the plan's task that holds it.
 #[derive(Clone, Debug, PartialEq)]

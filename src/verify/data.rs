@@ -71,15 +71,18 @@ impl<'a> Data<'a> {
         (self.names)(source)
     }
 
-    /// The files beside the table that a claim reads, space separated.
+    /// The files beside the table that a claim reads, space separated: a figure's only where
+    /// it is drawn with the table (a series of its source is judged here), so that a table
+    /// published without it cites no file it lacks.
     pub(crate) fn files(&self, files: &[File]) -> String {
+        let drawn = |s: Source| self.all.iter().any(|x| x.source == s);
         files
             .iter()
-            .map(|f| match *f {
-                File::Drawn(s) => format!("{0}.svg {0}.csv", self.name(s)),
-                File::Data(s) => format!("{}.csv", self.name(s)),
-                File::Mirror => MIRROR_CSV.to_string(),
-                File::Networks => NETWORKS_CSV.to_string(),
+            .filter_map(|f| match *f {
+                File::Drawn(s) => drawn(s).then(|| format!("{0}.svg {0}.csv", self.name(s))),
+                File::Data(s) => drawn(s).then(|| format!("{}.csv", self.name(s))),
+                File::Mirror => Some(MIRROR_CSV.to_string()),
+                File::Networks => Some(NETWORKS_CSV.to_string()),
             })
             .collect::<Vec<_>>()
             .join(" ")

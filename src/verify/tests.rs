@@ -225,6 +225,32 @@ fn claims_without_their_data_are_not_tested_never_passed() {
         );
     }
     let claims = evaluate(&[], test_names);
+    // A table without the figures cites none of their files, only its own.
+    for c in &claims {
+        for f in c.sources.split_whitespace() {
+            assert!(
+                [MIRROR_CSV, NETWORKS_CSV].contains(&f),
+                "claim {} cites {f}, which no figure drew",
+                c.id
+            );
+        }
+    }
+    // ... and with Fig. 5's curves, Fig. 5's files.
+    let (metas, rows) = (
+        one_seed_metas(1),
+        vec![rows(&grid(5, 1e-3, 1.0), |g, n| match n {
+            "sigma_s" => Some(g),
+            "sigma_n" => Some(-g * g),
+            _ => None,
+        })],
+    );
+    let c = registered_on_ratio(6, &metas, &rows);
+    assert!(
+        c.sources
+            .contains(&format!("{}.csv", test_names(Source::Ratio))),
+        "{}",
+        c.sources
+    );
     let md = claims_md(&claims);
     assert!(
         md.contains("0 pass, 0 fail, 0 not resolved, 12 not tested"),
