@@ -40,7 +40,7 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
         },
     };
     // Refused before anything is checked: an audit that checks nothing is no audit.
-    refuse_empty_audit(&m, &manifest, figure.as_deref(), sample, &cache)?;
+    refuse_bad_audit_args(&m, &manifest, figure.as_deref(), sample, &cache)?;
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     let original = Store::new(&cache);
     lines.extend(check_against_cache(&m, figure.as_deref(), &original));
@@ -89,8 +89,9 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
     Ok(())
 }
 
-/// A figure the manifest does not list, a sample of none, or a --cache that is a file.
-fn refuse_empty_audit(
+/// The arguments of an audit that would check nothing (a figure the manifest does not
+/// list, a sample of none) or the wrong thing (a --cache that is a file).
+fn refuse_bad_audit_args(
     m: &AuditManifest,
     manifest: &std::path::Path,
     figure: Option<&str>,

@@ -329,10 +329,7 @@ fn stage_gallery_and_manifest(
     write_atomic(&tmp, text.as_bytes()).map_err(PathError::at(tmp.display()))?;
     staged.push((tmp, out.join("README.md")));
     let tmp = out.join(staged_name("audit.toml", std::process::id()));
-    if let Err(e) = write_toml(&tmp, &manifest) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e.into());
-    }
+    write_toml(&tmp, &manifest)?;
     staged.push((tmp, path));
     Ok(())
 }

@@ -193,7 +193,7 @@ fn panel(
 
 /// A Markdown table: for each observable and regime, the error of the reference resolution
 /// against the continuum (over the kappa), the measured order and the smallest converged m.
-fn summary(found: &[(Obs, f64, Regime, Convergence)], reference: u32) -> String {
+fn summary(found: &[Found], reference: u32) -> String {
     let mut s = format!(
         "| observable | regime | kappa | error of m = {reference} | order p | converged at m |\n|---|---|---|---|---|---|\n"
     );

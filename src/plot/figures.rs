@@ -65,7 +65,6 @@ pub fn fig2(main: &[Point]) -> Result<Drawn, DrawError> {
 pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawError> {
     let (main, g0, buck) = (refs(main), refs(g0), refs(buck));
     let mut b = Builder::new();
-    let by_kappa = |p: &Point| kappa_label(p.meta.kappa);
     let pa = fig3_a(&mut b, &main, &g0);
     let pb = twin(
         &mut b,
@@ -124,6 +123,11 @@ pub fn fig3(main: &[Point], g0: &[Point], buck: &[Point]) -> Result<Drawn, DrawE
     b.finish(&[pa, pb, pc, pd], 2, caption)
 }
 
+/// A curve's label on a figure of several kappa.
+fn by_kappa(p: &Point) -> String {
+    kappa_label(p.meta.kappa)
+}
+
 /// One curve of `y` against `x` per point, coloured in order, in panel `panel`.
 fn curves_of(
     b: &mut Builder,
@@ -164,6 +168,7 @@ struct Twin {
     inset_corner: Corner,
 }
 
+/// The panel `t` of `pts`' curves (each labelled by `label`), and its inset.
 fn twin(b: &mut Builder, pts: &[&Point], label: impl Fn(&Point) -> String, t: Twin) -> Panel {
     let logs = (true, t.y_log);
     let main = curves_of(
@@ -211,7 +216,7 @@ fn fig3_a(b: &mut Builder, main: &[&Point], g0: &[&Point]) -> Panel {
         b,
         "a",
         main,
-        |p: &Point| kappa_label(p.meta.kappa),
+        by_kappa,
         Plotted::of(Obs::KOverGaff).against(Obs::SigmaS),
         (true, true),
     );

@@ -64,7 +64,7 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
     let shared = shared_nodes(pic.net);
     for (i, n) in pic.net.nodes.iter().enumerate() {
         if shared[i] && n.role == Role::Free {
-            let p = f.pos(pic, i as u32);
+            let p = position(pic, i as u32);
             svg.push_str(&format!(
                 "<circle cx=\"{:.2}\" cy=\"{:.2}\" r=\"{:.2}\"/>\n",
                 f.px(p.x),
@@ -89,7 +89,7 @@ pub fn draw_network(pic: &NetworkPicture, path: &Path, size_px: u32) -> Result<(
 }
 
 /// The picture's frame: the data range (the sheared cell and a margin), its scale to pixels
-/// (y up), and the heights of the title, the plot and the colour bar.
+/// (y up), the heights of the title and the plot, the picture's size, and the stroke width.
 struct Frame {
     x_lo: f64,
     x_hi: f64,
@@ -104,6 +104,7 @@ struct Frame {
 }
 
 impl Frame {
+    /// The frame of `pic` drawn `size_px` wide (a colour bar below where it has strains).
     fn new(pic: &NetworkPicture, size_px: u32) -> Frame {
         let w = pic.net.width;
         let shift_top = pic.gamma * w;
@@ -135,18 +136,21 @@ impl Frame {
             stroke: (width / 500.0).max(1.0),
         }
     }
+    /// Data x to pixels.
     fn px(&self, x: f64) -> f64 {
         self.margin + (x - self.x_lo) * self.scale
     }
+    /// Data y to pixels (y up).
     fn py(&self, y: f64) -> f64 {
         self.title_h + (self.y_hi - y) * self.scale
     }
-    /// Node `i`'s position in the picture: its relaxed one where given, else the reference.
-    fn pos(&self, pic: &NetworkPicture, i: u32) -> Vec2 {
-        match pic.positions {
-            Some(p) => p[i as usize],
-            None => pic.net.nodes[i as usize].pos,
-        }
+}
+
+/// Node `i`'s position in the picture: its relaxed one where given, else the reference.
+fn position(pic: &NetworkPicture, i: u32) -> Vec2 {
+    match pic.positions {
+        Some(p) => p[i as usize],
+        None => pic.net.nodes[i as usize].pos,
     }
 }
 
@@ -169,8 +173,8 @@ fn segments(svg: &mut String, pic: &NetworkPicture, f: &Frame) {
         ));
     };
     for (k, s) in pic.net.segments.iter().enumerate() {
-        let a = f.pos(pic, s.a);
-        let b = f.pos(pic, s.b);
+        let a = position(pic, s.a);
+        let b = position(pic, s.b);
         let bx = b.x + f64::from(s.shift) * w;
         let rgb = pic
             .segment_strain

@@ -304,7 +304,7 @@ impl Scene for Claims {
             None => Vec::new(),
         };
         let claims = if let Some(c) = correction {
-            at_two_levels(&at_model, &corrected, c)
+            judge_two_levels(&at_model, &corrected, c)
         } else if finer.is_empty() {
             verify::evaluate(&at_model, super::figure_of)
         } else {
@@ -349,7 +349,7 @@ fn summary(claims: &[verify::Claim]) -> String {
 /// correction `c`: each corrected point, and the finite-size scale's pairs of the profile's
 /// model (a spread, not a mean the claims take); the points beyond the correction's
 /// densities are left out, and counted.
-fn at_two_levels(
+fn judge_two_levels(
     at_model: &[verify::Series],
     corrected: &[(Source, &str, verify::two_level::Corrected)],
     c: &Correction,

@@ -68,10 +68,10 @@ pub(super) fn not_spanning(
     for (f, c) in chains.iter().enumerate() {
         if alive[f] {
             for a in c {
-                let role = role(a.point);
+                let plate = role(a.point);
                 let r = comp.find(a.point) as usize;
-                touches[r].0 |= role == Role::Bottom;
-                touches[r].1 |= role == Role::Top;
+                touches[r].0 |= plate == Role::Bottom;
+                touches[r].1 |= plate == Role::Top;
             }
         }
     }

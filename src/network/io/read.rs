@@ -164,6 +164,7 @@ struct Files<'a> {
 }
 
 impl Files<'_> {
+    /// The text of file `name` of the directory, and its path.
     fn load(&self, name: &str) -> Result<(PathBuf, String), NetworkIoError> {
         let path = self.dir.join(name);
         let text = std::fs::read_to_string(&path).map_err(|err| NetworkIoError::Io {
@@ -173,6 +174,7 @@ impl Files<'_> {
         Ok((path, text))
     }
 
+    /// `text` (of `path`) has the sha256 network.toml records for `name`.
     fn check_hash(&self, path: &Path, name: &str, text: &str) -> Result<(), NetworkIoError> {
         let found = sha256_hex(text.as_bytes());
         let expected = self

@@ -112,9 +112,7 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
         .iter()
         .map(|a| (a.key.as_str(), a))
         .collect();
-    // Each kind of fault with the labels it was found at.
-    let (mut moved, mut edited, mut unplanned, mut missing) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut f = Faults::default();
     let mut checked = 0;
     for a in manifest.artifacts.iter().filter(|a| of_figure(&a.figures)) {
         checked += 1;
@@ -123,37 +121,40 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
             // The same artifact at another key: the tool's stage versions or canonical
             // parameters moved since the entry was written (a key edited alone reads so too).
             if names.contains(&(a.stage.as_str(), a.label.as_str())) {
-                moved.push(name);
+                f.moved.push(name);
             } else {
-                unplanned.push(name);
+                f.unplanned.push(name);
             }
             continue;
         };
         let differ = differing_fields(a, t);
         if !differ.is_empty() {
-            edited.push(format!("{name} ({})", differ.join(", ")));
+            f.edited.push(format!("{name} ({})", differ.join(", ")));
         }
     }
     // A planned artifact at a key no entry has, unless an entry holds it at its old key.
     for t in plan.tasks.iter().filter(|t| of_figure(&t.figures)) {
         let name = format!("{} {}", t.stage.name(), t.label);
-        if !listed.contains_key(t.key.as_str()) && !moved.contains(&name) {
-            missing.push(name);
+        if !listed.contains_key(t.key.as_str()) && !f.moved.contains(&name) {
+            f.missing.push(name);
         }
     }
-    if [&edited, &unplanned, &missing, &moved]
-        .iter()
-        .all(|v| v.is_empty())
-    {
+    if f.kinds().iter().all(|(v, _)| v.is_empty()) {
         return line(
             true,
             format!("{checked} entries, each the artifact its configuration plans at its key, none missing"),
         );
     }
-    line(
-        false,
-        faults(checked, [&edited, &unplanned, &missing, &moved]),
-    )
+    line(false, f.describe(checked))
+}
+
+/// Each kind of fault of the entries, with the labels it was found at.
+#[derive(Default)]
+struct Faults {
+    edited: Vec<String>,
+    unplanned: Vec<String>,
+    missing: Vec<String>,
+    moved: Vec<String>,
 }
 
 /// The fields of entry `a` that are not those its key is planned with (`t`).
@@ -174,41 +175,48 @@ fn differing_fields(a: &AuditEntry, t: &crate::pipeline::plan::Task) -> Vec<&'st
     differ
 }
 
-/// The entries line of `checked` entries with the labels found at each kind of fault
-/// (edited, unplanned, missing, moved), the first few of each named.
-fn faults(checked: usize, [edited, unplanned, missing, moved]: [&Vec<String>; 4]) -> String {
-    let kinds = [
-        (
-            edited,
-            "entries whose fields are not those their key is planned with (the entry was edited)",
-        ),
-        (
-            unplanned,
-            "entries that the manifest's configuration does not plan (an entry, its key or the configuration was edited)",
-        ),
-        (
-            missing,
-            "planned artifacts not in the manifest (a build failed when it was published, or an entry was removed)",
-        ),
-        (
-            moved,
-            "entries this tool plans at another key (a stage version moved since they were published: republish with this tool, or audit with the one that wrote them; or the key was edited)",
-        ),
-    ];
-    const SHOWN: usize = 3;
-    let parts: Vec<String> = kinds
-        .iter()
-        .filter(|(v, _)| !v.is_empty())
-        .map(|(v, what)| {
-            let more = v.len().saturating_sub(SHOWN);
-            let mut shown = v[..v.len().min(SHOWN)].join(", ");
-            if more > 0 {
-                shown.push_str(&format!(" and {more} more"));
-            }
-            format!("{} {what}: {shown}", v.len())
-        })
-        .collect();
-    format!("of {checked} entries: {}", parts.join("; "))
+impl Faults {
+    /// Each kind with what it means, in the order the line gives them.
+    fn kinds(&self) -> [(&Vec<String>, &'static str); 4] {
+        [
+            (
+                &self.edited,
+                "entries whose fields are not those their key is planned with (the entry was edited)",
+            ),
+            (
+                &self.unplanned,
+                "entries that the manifest's configuration does not plan (an entry, its key or the configuration was edited)",
+            ),
+            (
+                &self.missing,
+                "planned artifacts not in the manifest (a build failed when it was published, or an entry was removed)",
+            ),
+            (
+                &self.moved,
+                "entries this tool plans at another key (a stage version moved since they were published: republish with this tool, or audit with the one that wrote them; or the key was edited)",
+            ),
+        ]
+    }
+
+    /// The entries line of `checked` entries: each kind found, the first few of its labels
+    /// named.
+    fn describe(&self, checked: usize) -> String {
+        let kinds = self.kinds();
+        const SHOWN: usize = 3;
+        let parts: Vec<String> = kinds
+            .iter()
+            .filter(|(v, _)| !v.is_empty())
+            .map(|(v, what)| {
+                let more = v.len().saturating_sub(SHOWN);
+                let mut shown = v[..v.len().min(SHOWN)].join(", ");
+                if more > 0 {
+                    shown.push_str(&format!(" and {more} more"));
+                }
+                format!("{} {what}: {shown}", v.len())
+            })
+            .collect();
+        format!("of {checked} entries: {}", parts.join("; "))
+    }
 }
 
 /// The tool that wrote the manifest against this one: an audit by another version is no
