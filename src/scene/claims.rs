@@ -322,7 +322,7 @@ impl Scene for Claims {
             ("mirror.csv".to_string(), verify::mirror_csv(&at_model)),
             (
                 "networks.csv".to_string(),
-                networks_csv(loaded.iter().map(|(_, _, l)| l))?,
+                super::load::networks_csv(loaded.iter().map(|(_, _, l)| l)).map_err(err)?,
             ),
         ];
         Ok(Rendered {
@@ -427,21 +427,6 @@ pub(crate) fn two_level_series<'a>(
         out.push((c.source, c.key, k));
     }
     Ok(out)
-}
-
-/// Every network's own steps, each run once (`collapse::networks::tidy_csv`).
-pub(super) fn networks_csv<'a>(
-    loaded: impl IntoIterator<Item = &'a crate::scene::Loaded>,
-) -> Result<String, SceneError> {
-    let points: Vec<_> = loaded
-        .into_iter()
-        .map(|l| {
-            let m = &l.meta;
-            let at = (m.width, m.length, m.target_density, m.kappa, m.midpoints);
-            (at, l.runs.as_slice())
-        })
-        .collect();
-    crate::collapse::networks::tidy_csv(&points).map_err(err)
 }
 
 fn err(e: impl std::fmt::Display) -> SceneError {

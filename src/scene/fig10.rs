@@ -12,7 +12,7 @@
 //! fourfold.
 
 use super::check::{declared, density, has_repeats, kappas, positive, refuse};
-use super::claims::networks_csv;
+use super::load::networks_csv;
 use super::{
     load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -201,7 +201,7 @@ impl Scene for Fig10 {
                 verify::claims_csv(&claims).map_err(err)?,
             ),
             (format!("{}_moves.csv", KIND.name), sizes::moves_csv(&moves)),
-            (networks, networks_csv(&loaded)?),
+            (networks, networks_csv(&loaded).map_err(err)?),
         ]);
         Ok(Rendered::figure(
             KIND.name,

@@ -2,7 +2,7 @@
 //! filament. One density, a few kappa, the same networks at several resolutions.
 
 use super::check::{density, has_repeats, kappas, length, refuse, window_end};
-use super::claims::networks_csv;
+use super::load::networks_csv;
 use super::{
     load, typed, Context, Direction, Input, Kind, Need, Point, Refusal, Rendered, Scene,
     SceneError, Seeds, What, Window,
@@ -129,8 +129,10 @@ impl Scene for Fig9 {
         let mut r = Rendered::figure(KIND.name, d, format!("{} series", loaded.len()));
         // Every network at every m, in networks.csv's columns: what fig9_convergence.csv is
         // computed from, for a referee.
-        r.files
-            .push(("fig9_networks.csv".into(), networks_csv(&loaded)?));
+        r.files.push((
+            "fig9_networks.csv".into(),
+            networks_csv(&loaded).map_err(err)?,
+        ));
         Ok(r)
     }
 }

@@ -47,3 +47,18 @@ pub(crate) fn points(loaded: &[Loaded]) -> Vec<crate::plot::builder::Point<'_>> 
         })
         .collect()
 }
+
+/// Every network's own steps, each run once (`collapse::networks::tidy_csv`).
+pub(super) fn networks_csv<'a>(
+    loaded: impl IntoIterator<Item = &'a crate::scene::Loaded>,
+) -> Result<String, csv::Error> {
+    let points: Vec<_> = loaded
+        .into_iter()
+        .map(|l| {
+            let m = &l.meta;
+            let at = (m.width, m.length, m.target_density, m.kappa, m.midpoints);
+            (at, l.runs.as_slice())
+        })
+        .collect();
+    crate::collapse::networks::tidy_csv(&points)
+}

@@ -1,7 +1,8 @@
 //! What the out-of-sample sets share: a point of a set, the table writer and the seed range
 //! of the table's intro.
 
-use super::super::claims::{networks_csv, two_level_series};
+use super::super::claims::two_level_series;
+use super::super::load::networks_csv;
 use super::super::{
     load_series, Context, Direction, Input, Need, Point, Rendered, SceneError, Seeds, What, Window,
 };
@@ -153,7 +154,8 @@ pub(crate) fn judged_table(
     for c in &mut judged {
         c.sources = sources.clone();
     }
-    let networks = networks_csv(loaded.iter().chain(&finer).map(|(_, _, l)| l))?;
+    let networks = networks_csv(loaded.iter().chain(&finer).map(|(_, _, l)| l))
+        .map_err(|e| err(e.to_string()))?;
     let files = vec![
         (
             format!("{name}.md"),
