@@ -57,19 +57,29 @@ impl SlurmArgs {
     }
 }
 
+/// A value of a SLURM flag out of its range, in clap's error line.
+#[derive(Debug, thiserror::Error)]
+enum FlagValue {
+    #[error("expected a factor from 1 to 100, not {0:?}")]
+    Factor(String),
+    #[error("expected a positive number, not {0:?}")]
+    Positive(String),
+}
+
 /// A safety factor on the estimated time of a task: at least 1, at most 100 (beyond it the
 /// `--time` of a long task overflows what sbatch takes).
-fn time_factor(s: &str) -> std::result::Result<f64, String> {
+fn time_factor(s: &str) -> std::result::Result<f64, FlagValue> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && (1.0..=100.0).contains(&x) => Ok(x),
-        _ => Err(format!("expected a factor from 1 to 100, not {s:?}")),
+        _ => Err(FlagValue::Factor(s.to_string())),
     }
 }
 
-fn positive(s: &str) -> std::result::Result<f64, String> {
+/// A finite number above 0.
+fn positive(s: &str) -> std::result::Result<f64, FlagValue> {
     match s.parse::<f64>() {
         Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
-        _ => Err(format!("expected a positive number, not {s:?}")),
+        _ => Err(FlagValue::Positive(s.to_string())),
     }
 }
 
