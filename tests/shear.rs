@@ -448,9 +448,53 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("state-008.csv: cannot resume") && err.contains("missing"),
             "{err}"
         );
+        // The battery of 2026-12-24: a complete run's resume ('nothing to resume') stood for
+        // a saved state deleted, and for a schedule edited into its record; both refused.
         let _ = std::fs::remove_dir_all(&states);
-        for ext in ["csv", "toml", "state.csv", "state.csv.sha256"] {
-            let _ = std::fs::remove_file(dir.join(format!("d.{ext}")));
+        let e = dir.join("e.csv");
+        run_to_files(&s, &params, &[0.1], false, &e, None, quiet).unwrap();
+        let e_states = dir.join("e.states");
+        let first = std::fs::read_dir(&e_states)
+            .unwrap()
+            .map(|x| x.unwrap().path())
+            .find(|p| p.extension().is_some_and(|x| x == "csv"))
+            .unwrap();
+        let kept = std::fs::read(&first).unwrap();
+        std::fs::remove_file(&first).unwrap();
+        let err = run_to_files(&s, &params, &[0.1], true, &e, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("cannot resume") && err.contains("missing"),
+            "{err}"
+        );
+        std::fs::write(&first, kept).unwrap();
+        run_to_files(&s, &params, &[0.1], true, &e, None, quiet).unwrap();
+        let record = dir.join("e.toml");
+        let text = std::fs::read_to_string(&record).unwrap();
+        let at = text.find("schedule = [").unwrap() + "schedule = [".len();
+        let end = at + text[at..].find(',').unwrap();
+        let edited = format!("{}2e-5{}", &text[..at], &text[end..]);
+        assert_ne!(edited, text);
+        std::fs::write(&record, edited).unwrap();
+        let err = run_to_files(&s, &params, &[0.1], true, &e, None, quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("e.toml") && err.contains("its schedule of") && err.contains("edited"),
+            "{err}"
+        );
+        let _ = std::fs::remove_dir_all(&e_states);
+        for f in ["d", "e"] {
+            for ext in [
+                "csv",
+                "toml",
+                "state.csv",
+                "state.csv.sha256",
+                "state.sha256",
+            ] {
+                let _ = std::fs::remove_file(dir.join(format!("{f}.{ext}")));
+            }
         }
         for f in ["a", "b", "c"] {
             for ext in ["csv", "toml", "state.csv"] {

@@ -62,6 +62,7 @@ pub fn run_to_files(
         .collect();
     if resume && paths.meta.exists() {
         let r = read_progress(&paths, &meta, &shear.energy)?;
+        check_saved_states(&paths, &save_at, r.steps.len())?;
         if r.steps.len() == meta.schedule.len() {
             log(&format!(
                 "the run is complete ({} of {} steps): nothing to resume; G0 {}",
@@ -71,7 +72,6 @@ pub fn run_to_files(
             ));
             return Ok(r.meta);
         }
-        check_saved_states(&paths, &save_at, r.steps.len())?;
         log(&format!(
             "resuming after {} of {} steps",
             r.steps.len(),
@@ -165,7 +165,8 @@ fn refuse_orphans(paths: &RunPaths) -> Result<(), RunFileError> {
     }
 }
 
-/// The states saved at the `done` steps are there: a resume would not save them again.
+/// The states saved at the `done` steps are there: a resume would not save them again (nor
+/// can a complete run's record stand for states it no longer has).
 fn check_saved_states(
     paths: &RunPaths,
     save_at: &[usize],

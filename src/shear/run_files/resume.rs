@@ -42,6 +42,15 @@ pub fn read_progress(
             param_differences(&meta.params, &expect.params)
         )));
     }
+    // The strains are a function of the parameters: a schedule that is not theirs was
+    // edited into run.toml.
+    if meta.schedule != expect.schedule {
+        return Err(mismatch(format!(
+            "its schedule of {} strains is not the {} its parameters give: run.toml was edited after the run wrote it",
+            meta.schedule.len(),
+            expect.schedule.len()
+        )));
+    }
     check_rows(paths, &meta, &rows)?;
     let mut steps: Vec<Step> = rows.iter().map(Row::step).collect();
     check_derived(paths, &rows, &steps)?;
