@@ -75,12 +75,22 @@ pub const MEMORY_LIMIT_BYTES: f64 = 12.0 * 1024.0 * 1024.0 * 1024.0;
 /// The lengths W and L may take: a product of four stays a normal double.
 pub const LENGTH_RANGE: (f64, f64) = (1e-50, 1e50);
 
+/// A value as an error shows it: as written for ordinary magnitudes, in exponent notation
+/// far from 1 (1e-300, not three hundred digits).
+fn shown(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-6..1e15).contains(&x.abs()) {
+        x.to_string()
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// Check parameters and estimate the memory the network needs.
 pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
     let bad = |key, expected, got: f64| GenerateError::Invalid {
         key,
         expected,
-        got: got.to_string(),
+        got: shown(got),
     };
     if !(p.width.is_finite() && p.width > 0.0) {
         return Err(bad("width", "a finite number > 0", p.width));
@@ -104,7 +114,7 @@ pub fn check_params(p: &GenerateParams) -> Result<(), GenerateError> {
         return Err(GenerateError::Invalid {
             key: "length",
             expected: "a filament length L below the width W (widen the box or shorten L)",
-            got: format!("L = {} with W = {}", p.length, p.width),
+            got: format!("L = {} with W = {}", shown(p.length), shown(p.width)),
         });
     }
     if !(p.density.is_finite() && p.density > 0.0) {
