@@ -347,7 +347,11 @@ fn lengths_whose_products_leave_the_double_range_are_refused_and_the_range_ends_
             ..params(2.0, 8.0, 1)
         };
         match generate(&p) {
-            Err(GenerateError::Invalid { key: k, .. }) => assert_eq!(k, key, "W = {w}, L = {l}"),
+            Err(GenerateError::Invalid { key: k, got, .. }) => {
+                assert_eq!(k, key, "W = {w}, L = {l}");
+                // Shown as written, not as hundreds of digits.
+                assert!(got.len() < 12, "{got}");
+            }
             other => panic!("W = {w}, L = {l}: {:?}", other.map(|_| ())),
         }
     }
