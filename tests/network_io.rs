@@ -403,6 +403,27 @@ fn network_toml_is_covered_by_a_hash_beside_it_or_by_the_cache_manifest() {
     std::fs::write(d.join("manifest.toml"), manifest(&"0".repeat(64))).unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(err.contains("manifest.toml says"), "{err}");
+    // Its record of a CSV is network.toml's: the battery's edited nodes.csv entry (the CSV
+    // itself unchanged) is refused, and the true one is accepted.
+    let nodes = mikado::hash::sha256_hex(&std::fs::read(d.join("nodes.csv")).unwrap());
+    for (entry, ok) in [(nodes.clone(), true), ("1".repeat(64), false)] {
+        std::fs::write(
+            d.join("manifest.toml"),
+            format!("{}\"nodes.csv\" = \"{entry}\"\n", manifest(&sha)),
+        )
+        .unwrap();
+        match read_dir(&d) {
+            Ok(_) => assert!(ok, "an edited nodes.csv entry accepted"),
+            Err(e) => {
+                let e = e.to_string();
+                assert!(!ok, "{e}");
+                assert!(
+                    e.contains("manifest.toml") && e.contains("nodes.csv") && e.contains("edited"),
+                    "{e}"
+                );
+            }
+        }
+    }
     std::fs::write(d.join("manifest.toml"), "stage = \"generate\"\n").unwrap();
     let err = read_dir(&d).unwrap_err().to_string();
     assert!(

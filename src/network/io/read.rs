@@ -30,11 +30,13 @@ pub(super) fn sealed_hash(text: &str, path: &Path) -> Result<String, NetworkIoEr
 
 /// `network.toml` must be covered by a hash, as the CSVs are by it: `network.sha256` beside
 /// it (what `write_dir` writes), or, in a cache, the artifact's `manifest.toml`, whose
-/// `outputs` table holds the sha256 of every file of the artifact.
+/// `outputs` table holds the sha256 of every file of the artifact (and so must agree with
+/// network.toml's hashes of the CSVs: `csv_hashes`).
 pub(super) fn check_meta_hash(
     dir: &Path,
     meta_path: &Path,
     text: &str,
+    csv_hashes: &BTreeMap<String, String>,
 ) -> Result<(), NetworkIoError> {
     let found = sha256_hex(text.as_bytes());
     let io = |path: PathBuf| move |err| NetworkIoError::Io { path, err };
@@ -52,9 +54,20 @@ pub(super) fn check_meta_hash(
             outputs: BTreeMap<String, String>,
         }
         let t = std::fs::read_to_string(&manifest).map_err(io(manifest.clone()))?;
-        let recorded = toml::from_str::<Outputs>(&t)
-            .ok()
-            .and_then(|m| m.outputs.get("network.toml").cloned());
+        let outputs = toml::from_str::<Outputs>(&t).ok().map(|m| m.outputs);
+        // The manifest's record of each CSV is network.toml's: an entry edited alone is
+        // refused, as the store would refuse it.
+        for (name, sha) in outputs.iter().flatten() {
+            if let Some(own) = csv_hashes.get(name).filter(|own| *own != sha) {
+                return Err(NetworkIoError::Meta {
+                    path: manifest.clone(),
+                    msg: format!(
+                        "its outputs record {name} as sha256 {sha}, but network.toml as {own}: the manifest was edited"
+                    ),
+                });
+            }
+        }
+        let recorded = outputs.and_then(|o| o.get("network.toml").cloned());
         match recorded {
             Some(sha) => (sha, manifest),
             None => return Err(NetworkIoError::Meta {
@@ -117,7 +130,7 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
             });
         }
     }
-    check_meta_hash(dir, &meta_path, &meta_text)?;
+    check_meta_hash(dir, &meta_path, &meta_text, &meta.sha256)?;
     Ok(StoredNetwork { net, meta })
 }
 
