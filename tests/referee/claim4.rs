@@ -18,26 +18,8 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-#[derive(serde::Deserialize)]
-struct Row {
-    width: f64,
-    length: f64,
-    density: f64,
-    kappa: f64,
-    midpoints: u32,
-    seed: u64,
-    g_aff: f64,
-    #[serde(default)]
-    g_affine: Option<f64>,
-    #[serde(default)]
-    g_stretch: Option<f64>,
-    direction: String,
-    gamma: f64,
-    sigma_s: f64,
-    energy: f64,
-    e_bend: f64,
-    converged: bool,
-}
+// A row of networks.csv (fig9_networks.csv has the same columns).
+use super::Row;
 
 /// Where the G0 points are: the profile's network size and seeds, Fig. 3's densities and
 /// kappas.

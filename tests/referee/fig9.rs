@@ -19,19 +19,8 @@ use super::claim8::derivative;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-#[derive(serde::Deserialize)]
-struct Row {
-    kappa: f64,
-    midpoints: u32,
-    seed: u64,
-    direction: String,
-    gamma: f64,
-    sigma_s: f64,
-    sigma_n: f64,
-    energy: f64,
-    e_compress: f64,
-    converged: bool,
-}
+// A row of networks.csv (fig9_networks.csv has the same columns).
+use super::Row;
 
 /// One network's observables at each strain (None where not converged or not defined):
 /// G, -sigma_N/sigma_S, B, K, in the order of the CSV's names below.
