@@ -131,7 +131,78 @@ fn cached_artifacts_are_reused_and_a_change_recomputes_only_its_dependents() {
     );
     assert_eq!(fourth.count(computed), 1);
     assert_eq!(std::fs::read_to_string(&file).unwrap(), text);
+
+    // One kappa of Fig. 6 changed: its column's benchmark and the figure are recomputed;
+    // the other column's benchmark is the cached one.
+    let column = changed.replace("kappas = [1e-3, 1e-4]", "kappas = [1e-3, 2e-4]");
+    let (_, plan3) = plan_of(&column, &[]);
+    let fifth = execute(&plan3, &store, 2, &quiet);
+    let bench: Vec<(&str, &Fate)> = plan3
+        .tasks
+        .iter()
+        .zip(&fifth.fates)
+        .filter(|(t, _)| t.stage == StageId::Bench)
+        .map(|(t, f)| (t.label.as_str(), f))
+        .collect();
+    assert_eq!(bench.len(), 2, "{bench:?}");
+    assert!(
+        bench[0].0.ends_with("kappa=1e-3") && *bench[0].1 == Fate::Cached,
+        "{bench:?}"
+    );
+    assert!(
+        bench[1].0.ends_with("kappa=2e-4") && computed(bench[1].1),
+        "{bench:?}"
+    );
+    assert_eq!(fifth.count(computed), 2, "the column and Fig. 6");
     let _ = std::fs::remove_dir_all(&store.root);
+}
+
+/// Every task reads only artifacts of earlier waves (`StageId::WAVES`: the stages that
+/// share a work queue), the waves hold every stage once, and every
+/// benchmark and stability map (Figs. 6 and 8: one task per kappa) has a bound, which
+/// orders it among the shear runs; in every profile of the repository.
+#[test]
+fn each_wave_reads_only_earlier_waves_and_every_budgeted_task_is_priced() {
+    let flat: Vec<StageId> = StageId::WAVES
+        .iter()
+        .flat_map(|w| w.iter().copied())
+        .collect();
+    assert_eq!(flat.len(), StageId::ALL.len());
+    assert!(StageId::ALL.iter().all(|s| flat.contains(s)), "{flat:?}");
+    let wave = |s: StageId| StageId::WAVES.iter().position(|w| w.contains(&s)).unwrap();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("pipeline.toml");
+    let file = PipelineFile::load(&path).unwrap();
+    let model = mikado::pipeline::cost::CostModel::builtin();
+    for (name, p) in &file.profiles {
+        let plan = Plan::new(name, p, &[]).unwrap();
+        for t in &plan.tasks {
+            for &j in &t.inputs {
+                let (a, b) = (plan.tasks[j].stage, t.stage);
+                assert!(wave(a) < wave(b), "{name}: {} ({b:?}) reads {a:?}", t.label);
+            }
+        }
+        let budgeted = plan.budgeted();
+        for &i in &budgeted {
+            let bound = plan.budget_seconds(&model, i).unwrap();
+            assert!(
+                bound > 0.0 && bound.is_finite(),
+                "{name}: {}",
+                plan.tasks[i].label
+            );
+            assert_eq!(plan.tasks[i].cost, bound, "{name}: the queue's order");
+            assert!(
+                plan.tasks[i].label.contains(" kappa="),
+                "{}",
+                plan.tasks[i].label
+            );
+        }
+        let per_kappa: usize = ["fig6", "fig8"]
+            .iter()
+            .filter_map(|f| p.figures.get(*f))
+            .map(|v| v["kappas"].as_array().map_or(0, Vec::len))
+            .sum();
+        assert_eq!(budgeted.len(), per_kappa, "{name}");
+    }
 }
 
 #[test]

@@ -168,6 +168,21 @@ mod tests {
                 assert!(c.work >= 400.0, "{c:?}");
             }
         }
+        // A map of each kappa alone is that kappa's part of the map of both (the
+        // pipeline's tasks, one per kappa, drawn as one figure).
+        let two = |kappas: Vec<f64>| StabilityParams {
+            kappas,
+            ..params(vec![Solver::Newton, Solver::Cg])
+        };
+        let joint: Vec<StabilityCell> = run_stability(&net, &two(vec![1e-3, 1e-5]), |_| {})
+            .iter()
+            .map(strip)
+            .collect();
+        let mut split: Vec<StabilityCell> = Vec::new();
+        for k in [1e-3, 1e-5] {
+            split.extend(run_stability(&net, &two(vec![k]), |_| {}).iter().map(strip));
+        }
+        assert_eq!(joint, split);
         // From the relaxed state at small strain Newton converges within the budget
         // wherever its reference run did.
         for c in both.iter().filter(|c| c.solver == Solver::Newton) {

@@ -249,3 +249,43 @@ fn solver_rows(
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::network::generate::{generate, GenerateParams};
+
+    /// The benchmark of each kappa alone is that kappa's part of the benchmark of both (the
+    /// pipeline's tasks, one per kappa, drawn as one Fig. 6): nothing carries over from one
+    /// kappa to the next.
+    #[test]
+    fn a_benchmark_of_each_kappa_alone_is_its_part_of_the_joint_one() {
+        let (net, _) = generate(&GenerateParams {
+            width: 2.0,
+            length: 1.0,
+            density: 8.0,
+            seed: 1,
+            midpoints: 1,
+            merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+        })
+        .unwrap();
+        let of = |kappas: Vec<f64>| BenchParams {
+            kappas,
+            solvers: vec![Solver::Newton, Solver::Cg],
+            work_limit: 300.0,
+            ..BenchParams::default()
+        };
+        let timeless = |rows: Vec<BenchRow>| -> Vec<BenchRow> {
+            rows.into_iter()
+                .map(|r| BenchRow { seconds: 0.0, ..r })
+                .collect()
+        };
+        let joint = timeless(run_bench(&net, &of(vec![1e-3, 1e-5]), |_| {}).0);
+        let mut split = Vec::new();
+        for k in [1e-3, 1e-5] {
+            split.extend(timeless(run_bench(&net, &of(vec![k]), |_| {}).0));
+        }
+        assert!(joint.iter().any(|r| r.kappa == 1e-5) && joint.len() > 4);
+        assert_eq!(joint, split);
+    }
+}

@@ -1,6 +1,6 @@
 //! `mikado run --executor slurm`: the plan submitted to a SLURM cluster, one job array per
-//! stage, each array waiting for the one before it (`--dependency=afterok`), and a last job
-//! that publishes the figures. An array task builds a bundle of missing artifacts (about
+//! stage, each array waiting for the arrays of the stages it reads (`--dependency=afterok`),
+//! and a last job, after all of them, that publishes the figures. An array task builds a bundle of missing artifacts (about
 //! `--bundle-seconds` of estimated work, `pipeline::bundle`) into the shared cache under the
 //! per-artifact locks (`mikado build-artifact`); each array asks for the time and memory its
 //! longest bundle and largest network need. Submits and returns (`--dry-run`: prints the
@@ -172,9 +172,12 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
     let sub = Submission::prepare(args, out, slurm)?;
     let store = Store::new(&sub.cache);
     let model = CostModel::builtin();
-    let mut previous: Option<String> = None;
+    let mut arrays: Vec<(StageId, String)> = Vec::new();
     let mut submitted = 0;
-    for stage in StageId::ALL {
+    // In the order of the waves (`StageId::WAVES`), each array waiting for the arrays of
+    // the stages its artifacts read (`afterok:A:B`; those wait for theirs): the benchmarks
+    // beside the shear runs, the observations after the runs alone.
+    for &stage in StageId::WAVES.iter().flat_map(|w| w.iter()) {
         let missing: Vec<usize> = plan
             .stage_tasks(stage)
             .into_iter()
@@ -188,10 +191,23 @@ pub fn submit(args: &PipelineArgs, plan: &Plan, out: &Path, slurm: &SlurmArgs) -
         if missing.is_empty() {
             continue;
         }
-        let id = sub.submit_stage(plan, &model, stage, &missing, previous.as_deref())?;
+        let read: Vec<StageId> = missing
+            .iter()
+            .flat_map(|&i| plan.tasks[i].inputs.iter().map(|&j| plan.tasks[j].stage))
+            .collect();
+        let after: Vec<&str> = arrays
+            .iter()
+            .filter(|(s, _)| read.contains(s))
+            .map(|(_, id)| id.as_str())
+            .collect();
+        let after = (!after.is_empty()).then(|| after.join(":"));
+        let id = sub.submit_stage(plan, &model, stage, &missing, after.as_deref())?;
         submitted += missing.len();
-        previous = Some(id);
+        arrays.push((stage, id));
     }
+    // The figures are published once every array has finished.
+    let all: Vec<&str> = arrays.iter().map(|(_, id)| id.as_str()).collect();
+    let previous = (!all.is_empty()).then(|| all.join(":"));
     sub.submit_publish(previous.as_deref(), submitted)
 }
 

@@ -49,6 +49,12 @@ impl WorkCosts {
             + self.product * c.products as f64
     }
 
+    /// The work of one Newton iteration in these weights: a gradient, an energy, a Hessian
+    /// assembly, a factorization and a solve (what `bench --only costs` times one by one).
+    pub fn newton_iteration(&self) -> f64 {
+        1.0 + self.energy + self.hessian + self.factorization + self.solve
+    }
+
     /// Every weight finite and non-negative; otherwise the name of the first that is not.
     pub fn invalid(&self) -> Option<&'static str> {
         [

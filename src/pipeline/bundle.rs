@@ -71,11 +71,12 @@ pub struct Array {
     pub mem_mb: u64,
 }
 
-/// The estimated core-seconds of task `i` (None: a benchmark or the stability map).
+/// The estimated core-seconds of task `i` (a benchmark or a stability map: at most, by its
+/// work budgets).
 pub fn task_seconds(plan: &Plan, model: &CostModel, i: usize) -> Option<f64> {
     match &plan.tasks[i].work {
         Work::Shear(_) => plan.run_seconds(model, i, usize::MAX),
-        Work::Bench(_) | Work::Stability(_) => None,
+        Work::Bench(_) | Work::Stability(_) => plan.budget_seconds(model, i),
         _ => Some(SMALL_TASK_SECONDS),
     }
 }

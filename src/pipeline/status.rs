@@ -187,16 +187,34 @@ impl Status {
         let missing = todo.iter().fold(0.0, |a, b| a + b);
         let left = (missing / jobs.max(1) as f64).max(todo.iter().fold(0.0, |a: f64, &b| a.max(b)));
         out.push(format!(
-            "estimated cost of the shear runs: {:.1} core-hours cold, {:.1} core-hours still to compute; wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing{}",
+            "estimated cost of the shear runs: {:.1} core-hours cold, {:.1} core-hours still to compute; wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing",
             total / 3600.0,
             missing / 3600.0,
             hours(wall),
             hours(left),
-            match plan.unestimated() {
-                0 => String::new(),
-                n => format!(" ({n} benchmark and stability-map tasks of Figs. 6 and 8 are not in the model: their minimizations run under a work budget)"),
-            }
         ));
+        let budgeted = plan.budgeted();
+        if !budgeted.is_empty() {
+            let bound = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
+            let cold: Vec<f64> = budgeted.iter().map(bound).collect();
+            let todo: Vec<f64> = budgeted
+                .iter()
+                .filter(|&&i| !matches!(self.lookups[i], Lookup::Cached(_)))
+                .map(bound)
+                .collect();
+            let sum = |v: &[f64]| v.iter().fold(0.0, |a, b| a + b);
+            let max = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
+            let j = jobs.max(1) as f64;
+            out.push(format!(
+                "the benchmarks and stability maps of Figs. 6 and 8 ({} tasks, one per kappa, beside the shear runs; {} to compute), bounded by their work budgets: at most {:.1} core-hours cold, {:.1} still to compute; with them, wall time with -j {jobs}: at most {} cold, {} for what is missing",
+                budgeted.len(),
+                todo.len(),
+                sum(&cold) / 3600.0,
+                sum(&todo) / 3600.0,
+                hours(((total + sum(&cold)) / j).max(longest).max(max(&cold))),
+                hours(((missing + sum(&todo)) / j).max(left).max(max(&todo))),
+            ));
+        }
         out.push(format!("cost model: {}", model.fitted));
         out
     }

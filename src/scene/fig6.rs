@@ -2,7 +2,9 @@
 //! minimizer, on one strain step of the first seed's network.
 
 use super::check::{density, kappas, length, methods};
-use super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What};
+use super::{
+    of_all_kappas, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
+};
 use crate::bench::{BenchRow, BenchSpec};
 use crate::hash::read_rows;
 use crate::minimize::work::WorkCosts;
@@ -52,28 +54,37 @@ impl Fig6 {
 
 impl Scene for Fig6 {
     named_by_kind!();
+    /// One benchmark per kappa (a column of the figure), each its own task: a change of
+    /// one kappa recomputes its column alone, and the columns run side by side.
     fn needs(&self, ctx: &Context) -> Vec<Need> {
-        vec![Need {
-            role: "bench",
-            density: self.density,
-            kappa: 0.0,
-            source: None,
-            what: What::Bench {
-                width: self.width.unwrap_or(ctx.width),
-                length: self.length.unwrap_or(ctx.length),
+        self.kappas
+            .iter()
+            .map(|&kappa| Need {
+                role: "bench",
                 density: self.density,
-                spec: BenchSpec {
-                    kappas: self.kappas.clone(),
-                    solvers: self.solvers.clone(),
-                    work_limit: self.work_limit,
-                    costs: self.costs(),
+                kappa,
+                source: None,
+                what: What::Bench {
+                    width: self.width.unwrap_or(ctx.width),
+                    length: self.length.unwrap_or(ctx.length),
+                    density: self.density,
+                    spec: BenchSpec {
+                        kappas: vec![kappa],
+                        solvers: self.solvers.clone(),
+                        work_limit: self.work_limit,
+                        costs: self.costs(),
+                    },
                 },
-            },
-        }]
+            })
+            .collect()
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
-        let rows: Vec<BenchRow> = read_rows(&inputs[0].dir.join("bench.csv")).map_err(err)?;
-        let d = fig6::fig6(&rows, inputs[0].label, &self.costs()).map_err(err)?;
+        // The columns' rows in the order of the kappas, as one benchmark of them all.
+        let mut rows: Vec<BenchRow> = Vec::new();
+        for i in inputs {
+            rows.extend(read_rows::<BenchRow>(&i.dir.join("bench.csv")).map_err(err)?);
+        }
+        let d = fig6::fig6(&rows, of_all_kappas(inputs[0].label), &self.costs()).map_err(err)?;
         Ok(Rendered::figure(
             KIND.name,
             d,

@@ -3,7 +3,9 @@
 //! steps at `newton_kappa` against density (the profile's shear runs).
 
 use super::check::{densities, density, kappa, kappas, length, methods};
-use super::{typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What};
+use super::{
+    of_all_kappas, typed, Context, Input, Kind, Need, Refusal, Rendered, Scene, SceneError, What,
+};
 use crate::bench::stability::StabilityCell;
 use crate::hash::read_rows;
 use crate::minimize::work::WorkCosts;
@@ -50,21 +52,27 @@ impl Scene for Fig8 {
     named_by_kind!();
     fn needs(&self, ctx: &Context) -> Vec<Need> {
         let length = self.length.unwrap_or(ctx.length);
-        let mut v = vec![Need {
-            role: "stability",
-            density: self.density,
-            kappa: 0.0,
-            source: None,
-            what: What::Stability {
-                length,
+        // One map per kappa (a row of every panel), each its own task: a change of one
+        // kappa recomputes its row alone, and the rows run side by side.
+        let mut v: Vec<Need> = self
+            .kappas
+            .iter()
+            .map(|&kappa| Need {
+                role: "stability",
                 density: self.density,
-                shear_kappa: self.newton_kappa,
-                kappas: self.kappas.clone(),
-                solvers: self.solvers.clone(),
-                work_limit: self.work_limit,
-                costs: self.costs.unwrap_or(WorkCosts::BENCHMARK),
-            },
-        }];
+                kappa,
+                source: None,
+                what: What::Stability {
+                    length,
+                    density: self.density,
+                    shear_kappa: self.newton_kappa,
+                    kappas: vec![kappa],
+                    solvers: self.solvers.clone(),
+                    work_limit: self.work_limit,
+                    costs: self.costs.unwrap_or(WorkCosts::BENCHMARK),
+                },
+            })
+            .collect();
         // Newton's steps against density: the profile's own runs of the first seed.
         for &d in &self.newton_densities {
             let kappa = self.newton_kappa;
@@ -83,10 +91,14 @@ impl Scene for Fig8 {
         v
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
-        let cells: Vec<StabilityCell> =
-            read_rows(&inputs[0].dir.join("stability.csv")).map_err(err)?;
+        // The kappas' cells in their order, as one map of them all.
+        let (maps, runs) = inputs.split_at(self.kappas.len());
+        let mut cells: Vec<StabilityCell> = Vec::new();
+        for i in maps {
+            cells.extend(read_rows::<StabilityCell>(&i.dir.join("stability.csv")).map_err(err)?);
+        }
         let mut newton = Vec::new();
-        for i in &inputs[1..] {
+        for i in runs {
             let (_, rows) = read_run(&i.dir.join("run.csv")).map_err(err)?;
             newton.push((i.need.density, rows));
         }
@@ -95,7 +107,7 @@ impl Scene for Fig8 {
             &newton,
             self.work_limit,
             self.newton_kappa,
-            inputs[0].label,
+            of_all_kappas(inputs[0].label),
         )
         .map_err(err)?;
         Ok(Rendered::figure(

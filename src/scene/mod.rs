@@ -363,3 +363,14 @@ pub fn canonical<T: Serialize>(v: &T) -> String {
     }
     toml::to_string(&Wrap { p: v }).expect("typed settings serialize to TOML")
 }
+
+/// The label of a benchmark or stability artifact of one column (`kappa`) of Fig. 6 or 8:
+/// the label of the whole figure's (`all`: the network and the solvers) and the kappa.
+pub fn column_label(all: &str, kappa: f64) -> String {
+    format!("{all} kappa={kappa:e}")
+}
+
+/// The label of the whole figure's artifact from one of its columns' (`column_label`).
+pub fn of_all_kappas(column: &str) -> &str {
+    column.rsplit_once(" kappa=").map_or(column, |(all, _)| all)
+}

@@ -29,13 +29,61 @@ impl Plan {
             .fold(0.0, |a, b| a + b)
     }
 
-    /// The tasks the cost model does not estimate: the benchmarks and the stability map
-    /// (Figs. 6 and 8), whose minimizations run under a work budget, not to convergence.
-    pub fn unestimated(&self) -> usize {
-        self.tasks
-            .iter()
-            .filter(|t| matches!(t.work, Work::Bench(_) | Work::Stability(_)))
-            .count()
+    /// At most the core-seconds of a benchmark (Fig. 6) or stability-map (Fig. 8) task `i`
+    /// by its work budgets: its Newton reference minimizations priced by the cost model,
+    /// and each minimization under a budget at the whole budget, a gradient evaluation
+    /// priced at the model's Newton iteration over the iteration's work in the task's own
+    /// weights (`WorkCosts::newton_iteration`). None for any other task.
+    pub fn budget_seconds(&self, model: &CostModel, i: usize) -> Option<f64> {
+        let t = &self.tasks[i];
+        let net = t.inputs.iter().find_map(|&j| match &self.tasks[j].work {
+            Work::Generate(g) => Some(g),
+            _ => None,
+        })?;
+        let dof = cost::dof(net);
+        let (kappas, solvers, limit, costs, reference) = match &t.work {
+            Work::Bench(b) => {
+                // Per kappa: the relaxation at the first strain and the tight reference at
+                // the second, two Newton runs of a step each.
+                let p = b.params();
+                let steps = [p.gamma_from, p.gamma_to];
+                let per_kappa = |k: f64| 2.0 * model.run_seconds(dof, net.midpoints, k, &steps);
+                (
+                    &b.kappas,
+                    b.solvers.len() as f64,
+                    b.work_limit,
+                    b.costs,
+                    per_kappa_sum(&b.kappas, per_kappa),
+                )
+            }
+            Work::Stability(m) => {
+                // Per kappa: the reference shear run over the whole schedule; each cell one
+                // step of it under the budget.
+                let schedule = m.shear.schedule();
+                let cells = schedule.len() as f64;
+                let per_kappa =
+                    |k: f64| model.run_seconds(dof, net.midpoints, k / m.shear.mu, &schedule);
+                let reference = per_kappa_sum(&m.kappas, per_kappa);
+                (
+                    &m.kappas,
+                    m.solvers.len() as f64 * cells,
+                    m.work_limit,
+                    m.costs,
+                    reference,
+                )
+            }
+            _ => return None,
+        };
+        let gradient = model.iteration_seconds(dof) / costs.newton_iteration();
+        Some(reference + kappas.len() as f64 * solvers * limit * gradient)
+    }
+
+    /// The benchmark and stability-map tasks (Figs. 6 and 8), which `budget_seconds`
+    /// bounds rather than estimates.
+    pub fn budgeted(&self) -> Vec<usize> {
+        (0..self.tasks.len())
+            .filter(|&i| matches!(self.tasks[i].work, Work::Bench(_) | Work::Stability(_)))
+            .collect()
     }
 
     /// Each shear run's `cost` in the cost model's core-seconds (the longest first, the
@@ -43,7 +91,10 @@ impl Plan {
     /// an order where inputs come first.
     pub(super) fn price(&mut self, model: &CostModel) {
         for i in 0..self.tasks.len() {
-            if let Some(s) = self.run_seconds(model, i, usize::MAX) {
+            let own = self
+                .run_seconds(model, i, usize::MAX)
+                .or_else(|| self.budget_seconds(model, i));
+            if let Some(s) = own {
                 self.tasks[i].cost = s;
             } else if !matches!(self.tasks[i].work, Work::Generate(_)) {
                 let t = &self.tasks[i];
@@ -94,4 +145,9 @@ impl Plan {
             })
             .collect()
     }
+}
+
+/// The sum over `kappas` of `f`, in their order.
+fn per_kappa_sum(kappas: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    kappas.iter().map(|&k| f(k)).fold(0.0, |a, b| a + b)
 }

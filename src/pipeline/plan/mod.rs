@@ -57,6 +57,17 @@ impl StageId {
         StageId::Plot,
         StageId::Verify,
     ];
+    /// The stages in waves: a wave's artifacts read only those of earlier waves, so its
+    /// stages share one work queue (the benchmarks and stability maps of Figs. 6 and 8 read
+    /// only networks, and run beside the shear runs, longest first).
+    pub const WAVES: [&'static [StageId]; 6] = [
+        &[StageId::Generate],
+        &[StageId::Shear, StageId::Bench],
+        &[StageId::Observe],
+        &[StageId::Collapse],
+        &[StageId::Plot],
+        &[StageId::Verify],
+    ];
     /// Its name and version, as its own code declares them (`crate::stage::Stage`).
     pub fn name(self) -> &'static str {
         match self {

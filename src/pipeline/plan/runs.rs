@@ -119,7 +119,8 @@ impl Plan {
                 let at = At::profile(p, *length, *density, 0.0);
                 let net = self.network(p, at, p.seeds[0], *width, fig);
                 let names: Vec<&str> = spec.solvers.iter().map(|s| s.as_str()).collect();
-                let label = format!("{} solvers={}", self.tasks[net].label, names.join(","));
+                let all = format!("{} solvers={}", self.tasks[net].label, names.join(","));
+                let label = columns_label(&all, &spec.kappas);
                 let work = Work::Bench(spec.clone());
                 self.add(StageId::Bench, label, canonical(spec), vec![net], work, fig)
             }
@@ -142,11 +143,12 @@ impl Plan {
                     costs: *costs,
                 };
                 let names: Vec<&str> = solvers.iter().map(|s| s.as_str()).collect();
-                let label = format!(
+                let all = format!(
                     "{} stability solvers={}",
                     self.tasks[net].label,
                     names.join(",")
                 );
+                let label = columns_label(&all, kappas);
                 let params = canonical(&spec);
                 self.add(
                     StageId::Bench,
@@ -415,5 +417,14 @@ impl Plan {
             Work::Collapse(spec),
             fig,
         )
+    }
+}
+
+/// A benchmark's or stability map's label: the figure's whole (`all`), and its kappa where
+/// it is one column of the figure (`scene::column_label`).
+fn columns_label(all: &str, kappas: &[f64]) -> String {
+    match kappas {
+        [kappa] => crate::scene::column_label(all, *kappa),
+        _ => all.to_string(),
     }
 }

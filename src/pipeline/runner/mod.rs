@@ -29,22 +29,26 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         manifests: vec![None; n],
         replaced: vec![false; n],
     };
-    for stage in StageId::ALL {
-        let ids = plan.stage_tasks(stage);
-        let mut todo = run.look_up(stage, &ids);
-        // Longest first (the largest networks, the most steps), which shortens the stage on
+    for wave in StageId::WAVES {
+        let mut todo = Vec::new();
+        for &stage in wave {
+            let ids = plan.stage_tasks(stage);
+            let missing = run.look_up(stage, &ids);
+            if !ids.is_empty() {
+                log(&format!(
+                    "{}: {} artifacts, {} cached, {} to compute",
+                    stage.name(),
+                    ids.len(),
+                    ids.len() - missing.len(),
+                    missing.len()
+                ));
+            }
+            todo.extend(missing);
+        }
+        // Longest first (the largest networks, the most steps), which shortens the wave on
         // several jobs.
         todo.sort_by(|&a, &b| plan.tasks[b].cost.total_cmp(&plan.tasks[a].cost));
-        if !ids.is_empty() {
-            log(&format!(
-                "{}: {} artifacts, {} cached, {} to compute",
-                stage.name(),
-                ids.len(),
-                ids.len() - todo.len(),
-                todo.len()
-            ));
-        }
-        run.build(stage, &todo, jobs);
+        run.build(&wave_name(plan, &todo), &todo, jobs);
     }
     Outcome {
         fates: run
@@ -56,6 +60,19 @@ pub fn execute(plan: &Plan, store: &Store, jobs: usize, log: &(dyn Fn(&str) + Sy
         seconds: t0.elapsed().as_secs_f64(),
         jobs,
     }
+}
+
+/// The name of a wave's work in the progress lines: the stages of its tasks `todo`, joined
+/// by `+` where it has more than one (`shear+bench`).
+fn wave_name(plan: &Plan, todo: &[usize]) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for &i in todo {
+        let n = plan.tasks[i].stage.name();
+        if !names.contains(&n) {
+            names.push(n);
+        }
+    }
+    names.join("+")
 }
 
 /// A plan being executed: how each task fared so far, and the manifest of each built or
@@ -116,7 +133,7 @@ impl Run<'_> {
 
     /// Build the tasks `todo` of a stage (in that order) on `jobs` threads, each with its
     /// inputs' directories and manifests, and record how each fared.
-    fn build(&mut self, stage: StageId, todo: &[usize], jobs: usize) {
+    fn build(&mut self, wave: &str, todo: &[usize], jobs: usize) {
         let (plan, store, log) = (self.plan, self.store, self.log);
         let prepared: Vec<(usize, Vec<(PathBuf, Manifest)>)> = todo
             .iter()
@@ -134,11 +151,11 @@ impl Run<'_> {
             .collect();
         let costs: Vec<f64> = todo.iter().map(|&i| plan.tasks[i].cost).collect();
         let workers = jobs.max(1).min(todo.len().max(1));
-        let progress = progress::Progress::new(stage.name(), &costs, workers);
+        let progress = progress::Progress::new(wave, &costs, workers);
         let results = queue::run_all(
             &prepared,
             jobs,
-            stage.name(),
+            wave,
             |(i, _)| plan.tasks[*i].label.clone(),
             |(i, inputs)| build::build_task(&plan.tasks[*i], inputs, store, log),
             |(i, _), r, secs| {
