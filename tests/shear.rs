@@ -833,3 +833,133 @@ fn a_saved_state_is_checked_against_its_run_before_it_is_drawn() {
     check(&state).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The battery's e01, e11, e12, e23, e24 and ss6: a partial run's files edited where no
+/// other check can see it (a row's iterations or termination, run.toml's ftol loosened with
+/// the resume asked at it, a saved state's positions or its strain) were resumed. Each is
+/// refused now, naming the file, by the run's record (run.toml's `record`: the sha256 of each
+/// file as the run wrote it); the untouched run resumes to the uninterrupted one, and a
+/// complete run keeps no record (its bytes are those of a run written before records).
+#[test]
+fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
+    let s = stored(3.0, 10.0, 2);
+    let dir = std::env::temp_dir().join(format!("mikado-record-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let params = ShearParams {
+        kappa: 1e-5,
+        steps: 10,
+        gamma_max: 0.5,
+        ..ShearParams::default()
+    };
+    let quiet = |_: &str| {};
+    let read = |p: &std::path::Path| std::fs::read_to_string(p).unwrap();
+    let whole = dir.join("whole.csv");
+    run_to_files(&s, &params, &[0.1], false, &whole, None, quiet).unwrap();
+    assert!(!read(&dir.join("whole.toml")).contains("record"));
+    let run = dir.join("r.csv");
+    let meta = dir.join("r.toml");
+    let partial = || {
+        run_to_files(&s, &params, &[0.1], false, &run, Some(9), quiet).unwrap();
+    };
+    let refused = |params: &ShearParams| {
+        run_to_files(&s, params, &[0.1], true, &run, None, quiet)
+            .unwrap_err()
+            .to_string()
+    };
+    // One cell of an earlier row, in a column no derived one reads.
+    let edit_cell = |column: &str, value: &str| {
+        let text = read(&run);
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let col = lines[0].split(',').position(|h| h == column).unwrap();
+        let mut cells: Vec<String> = lines[3].split(',').map(String::from).collect();
+        assert_ne!(cells[col], value);
+        cells[col] = value.into();
+        lines[3] = cells.join(",");
+        std::fs::write(&run, lines.join("\n") + "\n").unwrap();
+    };
+    for (column, value) in [
+        ("iterations", "1"),
+        ("termination", "max_iter"),
+        ("retries", "3"),
+    ] {
+        partial();
+        edit_cell(column, value);
+        let err = refused(&params);
+        assert!(
+            err.contains("r.csv: cannot resume: is not the file the run wrote"),
+            "{column}: {err}"
+        );
+    }
+    // run.toml's ftol loosened, the resume asked at the looser one.
+    partial();
+    let text = read(&meta);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("ftol = "))
+        .unwrap()
+        .to_string();
+    std::fs::write(&meta, text.replace(&line, "ftol = 0.000001")).unwrap();
+    let looser = ShearParams {
+        ftol: 1e-6,
+        ..params.clone()
+    };
+    let err = refused(&looser);
+    assert!(
+        err.contains("r.toml: cannot resume: is not the file"),
+        "{err}"
+    );
+    // A saved state's position, or the strain in its .toml, edited.
+    partial();
+    let state = dir.join("r.states").join("state-008.csv");
+    let text = read(&state);
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let f: Vec<&str> = lines[5].split(',').collect();
+    lines[5] = format!(
+        "{},{:?},{}",
+        f[0],
+        f[1].parse::<f64>().unwrap() + 1e-3,
+        f[2]
+    );
+    std::fs::write(&state, lines.join("\n") + "\n").unwrap();
+    let err = refused(&params);
+    assert!(
+        err.contains("state-008.csv: cannot resume: is not the file"),
+        "{err}"
+    );
+    partial();
+    let state_toml = state.with_extension("toml");
+    let text = read(&state_toml);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("gamma = "))
+        .unwrap()
+        .to_string();
+    std::fs::write(&state_toml, text.replace(&line, "gamma = 0.2")).unwrap();
+    let err = refused(&params);
+    assert!(err.contains("state-008.toml: cannot resume"), "{err}");
+    // A state saved by hand at a step done, which the run did not save.
+    partial();
+    std::fs::copy(&state, dir.join("r.states").join("state-003.csv")).unwrap();
+    let err = refused(&params);
+    assert!(
+        err.contains("state-003.csv: cannot resume: is not one the run wrote"),
+        "{err}"
+    );
+    // A partial run without its record: refused, not trusted.
+    partial();
+    let text = read(&meta);
+    let at = text.find("[record]").unwrap();
+    std::fs::write(&meta, &text[..at]).unwrap();
+    let err = refused(&params);
+    assert!(
+        err.contains("r.toml: cannot resume: it has no record"),
+        "{err}"
+    );
+    // Untouched, it resumes to the run computed in one go, and keeps no record.
+    partial();
+    run_to_files(&s, &params, &[0.1], true, &run, None, quiet).unwrap();
+    assert_eq!(without_seconds(&read(&whole)), without_seconds(&read(&run)));
+    assert!(!read(&meta).contains("record"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -301,7 +301,7 @@ fn build_run(
 pub fn continue_from(from: &Path, out: &Path, params: &ShearParams) -> Result<(), RunFileError> {
     let src = RunPaths::new(from);
     let dst = RunPaths::new(out);
-    let (mut meta, _) = read_run(&src.csv)?;
+    let (mut meta, rows) = read_run(&src.csv)?;
     let mismatch = |msg: String| RunFileError::Mismatch {
         path: src.meta.clone(),
         msg,
@@ -345,13 +345,15 @@ pub fn continue_from(from: &Path, out: &Path, params: &ShearParams) -> Result<()
             write_atomic(&to, &bytes).map_err(io_err(&to))?;
         }
     }
-    // The metadata last: it is the commit point of the resume.
+    // The metadata last: it is the commit point of the resume, with the record of the
+    // files copied (the rows as their steps write them).
     meta.params = params.clone();
     meta.schedule = grid;
     meta.complete = false;
-    let text = toml::to_string(&meta).map_err(|e| RunFileError::Format {
-        path: dst.meta.clone(),
-        msg: e.to_string(),
-    })?;
+    let steps: Vec<Step> = rows.iter().map(crate::shear::observe::Row::step).collect();
+    let state = std::fs::read(&dst.state).map_err(io_err(&dst.state))?;
+    let done = &steps[..meta.steps_done.min(steps.len())];
+    meta.record = Some(record::record_of(&dst, &meta, done, &state)?);
+    let text = record::meta_text(&dst, &meta)?;
     write_atomic(&dst.meta, text.as_bytes()).map_err(io_err(&dst.meta))
 }

@@ -40,7 +40,18 @@ pub struct RunMeta {
     pub state_sigma_s: Option<f64>,
     pub state_prev_gamma: Option<f64>,
     pub params: ShearParams,
+    /// While the run is partial: the sha256 of each of its files as it wrote them
+    /// (`record_of`), checked on `--resume`, so that an edit of a row, of this file or of a
+    /// saved state is refused rather than carried on. None once complete (a complete run
+    /// is the same bytes as before runs had it; the cache's manifest vouches for those).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record: Option<Record>,
 }
+
+/// The sha256 of each file of a partial run, by its part: `csv` (the rows of the steps
+/// done), `toml` (this metadata without its record), `state` (the state it resumes from)
+/// and `states/state-NNN.csv` and `.toml` (each state saved at a step done).
+pub type Record = std::collections::BTreeMap<String, String>;
 
 /// Paths of a run's files, derived from the CSV path.
 #[derive(Clone, Debug)]
@@ -258,6 +269,7 @@ impl RunMeta {
             state_sigma_s: None,
             state_prev_gamma: None,
             params: params.clone(),
+            record: None,
         }
     }
 }
@@ -272,17 +284,7 @@ pub fn write_progress(
     u: &[f64],
     previous: Option<(f64, &[f64])>,
 ) -> Result<(), RunFileError> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows(steps) {
-        w.serialize(&r).map_err(|e| RunFileError::Format {
-            path: paths.csv.clone(),
-            msg: e.to_string(),
-        })?;
-    }
-    let bytes = w.into_inner().map_err(|e| RunFileError::Format {
-        path: paths.csv.clone(),
-        msg: e.to_string(),
-    })?;
+    let bytes = csv_bytes(paths, steps)?;
     write_atomic(&paths.csv, &bytes).map_err(io_err(&paths.csv))?;
     let mut state = String::from("dof,u,u_prev\n");
     for (i, v) in u.iter().enumerate() {
@@ -308,12 +310,94 @@ pub fn write_progress(
     // The state is the last relaxed one, which after a failed step is not the last row's.
     meta.state_gamma = relaxed.0;
     meta.state_sigma_s = relaxed.1;
-    let text = toml::to_string(meta).map_err(|e| RunFileError::Format {
-        path: paths.meta.clone(),
-        msg: e.to_string(),
-    })?;
+    meta.record = None;
+    if !meta.complete {
+        meta.record = Some(record_of(paths, meta, steps, state.as_bytes())?);
+    }
+    let text = meta_text(paths, meta)?;
     write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))?;
     promote_next_state(paths)
+}
+
+/// run.csv's bytes for `steps`: each row with its derived columns.
+pub(super) fn csv_bytes(paths: &RunPaths, steps: &[Step]) -> Result<Vec<u8>, RunFileError> {
+    let format = |e: &dyn std::fmt::Display| RunFileError::Format {
+        path: paths.csv.clone(),
+        msg: e.to_string(),
+    };
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows(steps) {
+        w.serialize(&r).map_err(|e| format(&e))?;
+    }
+    w.into_inner().map_err(|e| format(&e))
+}
+
+/// run.toml's text for `meta`.
+pub(super) fn meta_text(paths: &RunPaths, meta: &RunMeta) -> Result<String, RunFileError> {
+    toml::to_string(meta).map_err(|e| RunFileError::Format {
+        path: paths.meta.clone(),
+        msg: e.to_string(),
+    })
+}
+
+/// The record of a partial run (`RunMeta::record`) whose metadata is `meta` (its own record
+/// aside), whose steps done are `steps` and whose state is `state`, with the states saved in
+/// its states folder at those steps. The rows are recorded as the steps write them, their
+/// wall times aside (which carry no physics; the audit's content hashes leave them out too).
+pub(super) fn record_of(
+    paths: &RunPaths,
+    meta: &RunMeta,
+    steps: &[Step],
+    state: &[u8],
+) -> Result<Record, RunFileError> {
+    let sha = crate::hash::sha256_hex;
+    let bare = RunMeta {
+        record: None,
+        ..meta.clone()
+    };
+    let timeless: Vec<Step> = steps
+        .iter()
+        .map(|s| Step {
+            seconds: 0.0,
+            ..s.clone()
+        })
+        .collect();
+    let mut r = Record::new();
+    r.insert("csv".into(), sha(&csv_bytes(paths, &timeless)?));
+    r.insert("toml".into(), sha(meta_text(paths, &bare)?.as_bytes()));
+    r.insert("state".into(), sha(state));
+    for (name, path) in saved_states_done(paths, meta.steps_done)? {
+        let bytes = std::fs::read(&path).map_err(io_err(&path))?;
+        r.insert(format!("states/{name}"), sha(&bytes));
+    }
+    Ok(r)
+}
+
+/// The files of the states folder saved at steps up to `done` (`state-NNN.csv` and its
+/// `.toml`), by name, in order; those of later steps are a step whose record a kill
+/// interrupted.
+fn saved_states_done(
+    paths: &RunPaths,
+    done: usize,
+) -> Result<Vec<(String, PathBuf)>, RunFileError> {
+    let dir = &paths.states_dir;
+    if !dir.is_dir() {
+        return Ok(Vec::new());
+    }
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).map_err(io_err(dir))? {
+        let e = e.map_err(io_err(dir))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        let step = name
+            .strip_prefix("state-")
+            .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
+            .and_then(|n| n.parse::<usize>().ok());
+        if step.is_some_and(|k| k <= done) {
+            out.push((name, e.path()));
+        }
+    }
+    out.sort();
+    Ok(out)
 }
 
 /// The committed next state over the current one: its sha256 first, so that a kill between

@@ -3,7 +3,8 @@
 //! half-written run is refused, never carried on.
 
 use super::record::{
-    io_err, param_differences, promote_next_state, read_rows, RunFileError, RunMeta, RunPaths,
+    io_err, param_differences, promote_next_state, read_rows, record_of, RunFileError, RunMeta,
+    RunPaths,
 };
 use crate::energy::NetworkEnergy;
 use crate::shear::observe::Row;
@@ -58,7 +59,54 @@ pub fn read_progress(
     // written first): dropped, and the step is computed again.
     steps.truncate(meta.steps_done);
     check_state_strain(paths, &meta, &steps)?;
-    load_state(paths, &meta, &steps, energy)
+    let r = load_state(paths, &meta, &steps, energy)?;
+    check_record(paths, &meta, &steps)?;
+    Ok(r)
+}
+
+/// A partial run's files are the ones its record (`RunMeta::record`) says it wrote: the rows
+/// of the steps done (as those steps write them), run.toml without its record, the state it
+/// resumes from, and every state saved at a step done. What the other checks cannot see (a
+/// row's iterations or termination, a looser ftol, a saved state's positions) is caught
+/// here. A complete run has no record: nothing is resumed from it.
+fn check_record(paths: &RunPaths, meta: &RunMeta, steps: &[Step]) -> Result<(), RunFileError> {
+    if meta.complete {
+        return Ok(());
+    }
+    let Some(recorded) = &meta.record else {
+        return Err(RunFileError::Mismatch {
+            path: paths.meta.clone(),
+            msg: "it has no record of its files (`record`), which every partial run writes: it was written by an older mikado, or edited; start it again (--force)".into(),
+        });
+    };
+    let state = std::fs::read(&paths.state).map_err(io_err(&paths.state))?;
+    let found = record_of(paths, meta, steps, &state)?;
+    let file = |part: &str| match part {
+        "csv" => paths.csv.clone(),
+        "toml" => paths.meta.clone(),
+        "state" => paths.state.clone(),
+        saved => paths
+            .states_dir
+            .join(saved.strip_prefix("states/").unwrap_or(saved)),
+    };
+    let parts: std::collections::BTreeSet<&String> = recorded.keys().chain(found.keys()).collect();
+    for part in parts {
+        let why = match (recorded.get(part), found.get(part)) {
+            (Some(a), Some(b)) if a == b => continue,
+            (Some(_), Some(_)) => {
+                "is not the file the run wrote (its sha256 differs from the one run.toml records)"
+            }
+            (Some(_), None) => "is missing, but run.toml records it",
+            (None, _) => {
+                "is not one the run wrote at the steps it has done (run.toml does not record it)"
+            }
+        };
+        return Err(RunFileError::Mismatch {
+            path: file(part),
+            msg: format!("{why}: the run was edited after it was written"),
+        });
+    }
+    Ok(())
 }
 
 /// The rows against run.toml: every converged one within its ftol, and at least its
