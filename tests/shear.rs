@@ -859,7 +859,9 @@ fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
     assert!(!read(&dir.join("whole.toml")).contains("record"));
     let run = dir.join("r.csv");
     let meta = dir.join("r.toml");
+    // A fresh partial run each time (its states folder too, as `shear --force` removes it).
     let partial = || {
+        let _ = std::fs::remove_dir_all(dir.join("r.states"));
         run_to_files(&s, &params, &[0.1], false, &run, Some(9), quiet).unwrap();
     };
     let refused = |params: &ShearParams| {
@@ -956,10 +958,33 @@ fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
         err.contains("r.toml: cannot resume: it has no record"),
         "{err}"
     );
-    // Untouched, it resumes to the run computed in one go, and keeps no record.
+    // `complete = true` typed into a partial run, so that nothing would check its record.
     partial();
+    let text = read(&meta);
+    std::fs::write(&meta, text.replace("complete = false", "complete = true")).unwrap();
+    let err = refused(&params);
+    assert!(err.contains("r.toml: cannot resume: complete = true, but 9 of its 10"), "{err}");
+    // Untouched, it resumes to the run computed in one go, and keeps no record; a state
+    // file of a step not yet done (a kill after the state, before its step's record, or a
+    // file put there) is removed, and the state of a step the run saves is its own.
+    partial();
+    let states = dir.join("r.states");
+    std::fs::copy(&state, states.join("state-010.csv")).unwrap();
+    std::fs::copy(&state, states.join("state-012.csv")).unwrap();
     run_to_files(&s, &params, &[0.1], true, &run, None, quiet).unwrap();
     assert_eq!(without_seconds(&read(&whole)), without_seconds(&read(&run)));
     assert!(!read(&meta).contains("record"));
+    let names = |d: &std::path::Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&states), names(&dir.join("whole.states")));
+    for n in names(&states) {
+        assert_eq!(read(&states.join(&n)), read(&dir.join("whole.states").join(&n)), "{n}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

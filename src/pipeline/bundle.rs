@@ -71,12 +71,13 @@ pub struct Array {
     pub mem_mb: u64,
 }
 
-/// The estimated core-seconds of task `i` (a benchmark or a stability map: at most, by its
-/// work budgets).
+/// The estimated core-seconds of task `i` (None: a benchmark or a stability map, whose
+/// price by its work budgets, `Plan::budget_seconds`, leans on the cost model's estimate
+/// of its Newton references: not a time limit for a task that cannot resume).
 pub fn task_seconds(plan: &Plan, model: &CostModel, i: usize) -> Option<f64> {
     match &plan.tasks[i].work {
         Work::Shear(_) => plan.run_seconds(model, i, usize::MAX),
-        Work::Bench(_) | Work::Stability(_) => plan.budget_seconds(model, i),
+        Work::Bench(_) | Work::Stability(_) => None,
         _ => Some(SMALL_TASK_SECONDS),
     }
 }

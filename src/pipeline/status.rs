@@ -206,7 +206,7 @@ impl Status {
             let max = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
             let j = jobs.max(1) as f64;
             out.push(format!(
-                "the benchmarks and stability maps of Figs. 6 and 8 ({} tasks, one per kappa, beside the shear runs; {} to compute), bounded by their work budgets: at most {:.1} core-hours cold, {:.1} still to compute; with them, wall time with -j {jobs}: at most {} cold, {} for what is missing",
+                "the benchmarks and stability maps of Figs. 6 and 8 ({} tasks, one per kappa, beside the shear runs; {} to compute), priced by their work budgets (every budgeted minimization at its whole budget, the Newton references by the cost model): {:.1} core-hours cold, {:.1} still to compute; with them, wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing",
                 budgeted.len(),
                 todo.len(),
                 sum(&cold) / 3600.0,

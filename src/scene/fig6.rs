@@ -84,7 +84,10 @@ impl Scene for Fig6 {
         for i in inputs {
             rows.extend(read_rows::<BenchRow>(&i.dir.join("bench.csv")).map_err(err)?);
         }
-        let d = fig6::fig6(&rows, of_all_kappas(inputs[0].label), &self.costs()).map_err(err)?;
+        let first = inputs
+            .first()
+            .ok_or_else(|| err("no benchmark among the inputs"))?;
+        let d = fig6::fig6(&rows, of_all_kappas(first.label), &self.costs()).map_err(err)?;
         Ok(Rendered::figure(
             KIND.name,
             d,

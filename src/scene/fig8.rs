@@ -92,6 +92,9 @@ impl Scene for Fig8 {
     }
     fn render(&self, inputs: &[Input], _: &Path) -> Result<Rendered, SceneError> {
         // The kappas' cells in their order, as one map of them all.
+        if inputs.len() < self.kappas.len() || self.kappas.is_empty() {
+            return Err(err("fewer stability maps among the inputs than kappas"));
+        }
         let (maps, runs) = inputs.split_at(self.kappas.len());
         let mut cells: Vec<StabilityCell> = Vec::new();
         for i in maps {

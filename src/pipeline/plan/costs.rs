@@ -29,11 +29,14 @@ impl Plan {
             .fold(0.0, |a, b| a + b)
     }
 
-    /// At most the core-seconds of a benchmark (Fig. 6) or stability-map (Fig. 8) task `i`
-    /// by its work budgets: its Newton reference minimizations priced by the cost model,
-    /// and each minimization under a budget at the whole budget, a gradient evaluation
-    /// priced at the model's Newton iteration over the iteration's work in the task's own
-    /// weights (`WorkCosts::newton_iteration`). None for any other task.
+    /// The core-seconds of a benchmark (Fig. 6) or stability-map (Fig. 8) task `i` by its
+    /// work budgets: each minimization under a budget at its whole budget (it stops there
+    /// or earlier), a gradient evaluation priced at the model's Newton iteration over the
+    /// iteration's work in the task's own weights (`WorkCosts::newton_iteration`, measured
+    /// on the benchmark network: on a smaller one a factorization weighs less, and this
+    /// part comes out low), and its Newton references at the cost model's estimate (not a
+    /// bound: the model's runs err by up to 2.4x). An order for the queue and a line of
+    /// `status`, not a time limit. None for any other task.
     pub fn budget_seconds(&self, model: &CostModel, i: usize) -> Option<f64> {
         let t = &self.tasks[i];
         let net = t.inputs.iter().find_map(|&j| match &self.tasks[j].work {
@@ -43,8 +46,9 @@ impl Plan {
         let dof = cost::dof(net);
         let (kappas, solvers, limit, costs, reference) = match &t.work {
             Work::Bench(b) => {
-                // Per kappa: the relaxation at the first strain and the tight reference at
-                // the second, two Newton runs of a step each.
+                // Per kappa: the relaxation at the first strain (from the reference state, in
+                // one step) and the reference at the second (at 1e-4 of the tolerance), each
+                // priced as the model's two steps of that schedule.
                 let p = b.params();
                 let steps = [p.gamma_from, p.gamma_to];
                 let per_kappa = |k: f64| 2.0 * model.run_seconds(dof, net.midpoints, k, &steps);

@@ -126,7 +126,8 @@ pub struct Task {
     pub figures: Vec<String>,
     /// Relative cost, for the order of the work and the progress lines' ETA only: a shear
     /// run's estimated core-seconds (the cost model), inherited by the artifacts built from
-    /// it (a benchmark keeps its network's); a network's (W/L)^2 (L/l_c)^2.
+    /// it; a benchmark's or stability map's by its work budgets (`Plan::budget_seconds`);
+    /// a network's (W/L)^2 (L/l_c)^2.
     pub cost: f64,
 }
 

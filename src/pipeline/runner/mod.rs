@@ -1,6 +1,7 @@
-//! The runner: a plan executed against the cache, stage by stage in the fixed order. Each
-//! stage's artifacts are looked up (`store`); those not cached are built longest first by
-//! the work queue (`queue.rs`, with its heartbeat), each by its stage's own build under its
+//! The runner: a plan executed against the cache, wave by wave (`StageId::WAVES`: the stages
+//! whose artifacts read only earlier waves', the benchmarks beside the shear runs). Each
+//! wave's artifacts are looked up (`store`); those not cached are built longest first by
+//! one work queue (`queue.rs`, with its heartbeat), each by its stage's own build under its
 //! lock (`build.rs`), and reported as they finish (`progress.rs`); how each fared is its
 //! `Fate` (`fate.rs`).
 

@@ -1,4 +1,4 @@
-//! A stage's progress lines: each artifact as it finishes, with the stage's ETA (its
+//! A wave's progress lines: each artifact as it finishes, with the wave's ETA (its
 //! remaining cost at the seconds per cost measured so far, over the jobs).
 
 use super::super::store::Manifest;

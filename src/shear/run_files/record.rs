@@ -374,12 +374,34 @@ pub(super) fn record_of(
 }
 
 /// The files of the states folder saved at steps up to `done` (`state-NNN.csv` and its
-/// `.toml`), by name, in order; those of later steps are a step whose record a kill
-/// interrupted.
+/// `.toml`), by name, in order.
 fn saved_states_done(
     paths: &RunPaths,
     done: usize,
 ) -> Result<Vec<(String, PathBuf)>, RunFileError> {
+    Ok(saved_state_files(paths)?
+        .into_iter()
+        .filter(|(step, _, _)| *step <= done)
+        .map(|(_, name, path)| (name, path))
+        .collect())
+}
+
+/// Remove the saved states of steps beyond `done`: a step whose record a kill interrupted
+/// (it is computed again, and saves its state again), or a file no step of the run wrote;
+/// none may reach the finished run unchecked.
+pub(super) fn remove_states_after(paths: &RunPaths, done: usize) -> Result<(), RunFileError> {
+    for (_, _, path) in saved_state_files(paths)?
+        .into_iter()
+        .filter(|(step, _, _)| *step > done)
+    {
+        std::fs::remove_file(&path).map_err(io_err(&path))?;
+    }
+    Ok(())
+}
+
+/// Every saved state's file in the states folder (`state-NNN.csv` and its `.toml`): its
+/// step, name and path, by name.
+fn saved_state_files(paths: &RunPaths) -> Result<Vec<(usize, String, PathBuf)>, RunFileError> {
     let dir = &paths.states_dir;
     if !dir.is_dir() {
         return Ok(Vec::new());
@@ -392,11 +414,11 @@ fn saved_states_done(
             .strip_prefix("state-")
             .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
             .and_then(|n| n.parse::<usize>().ok());
-        if step.is_some_and(|k| k <= done) {
-            out.push((name, e.path()));
+        if let Some(step) = step {
+            out.push((step, name, e.path()));
         }
     }
-    out.sort();
+    out.sort_by(|a, b| a.1.cmp(&b.1));
     Ok(out)
 }
 

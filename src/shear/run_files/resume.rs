@@ -3,8 +3,8 @@
 //! half-written run is refused, never carried on.
 
 use super::record::{
-    io_err, param_differences, promote_next_state, read_rows, record_of, RunFileError, RunMeta,
-    RunPaths,
+    io_err, param_differences, promote_next_state, read_rows, record_of, remove_states_after,
+    RunFileError, RunMeta, RunPaths,
 };
 use crate::energy::NetworkEnergy;
 use crate::shear::observe::Row;
@@ -61,6 +61,9 @@ pub fn read_progress(
     check_state_strain(paths, &meta, &steps)?;
     let r = load_state(paths, &meta, &steps, energy)?;
     check_record(paths, &meta, &steps)?;
+    if !meta.complete {
+        remove_states_after(paths, meta.steps_done)?;
+    }
     Ok(r)
 }
 
@@ -68,8 +71,22 @@ pub fn read_progress(
 /// of the steps done (as those steps write them), run.toml without its record, the state it
 /// resumes from, and every state saved at a step done. What the other checks cannot see (a
 /// row's iterations or termination, a looser ftol, a saved state's positions) is caught
-/// here. A complete run has no record: nothing is resumed from it.
+/// here. A complete run (every step of its schedule done, as `complete` says) has no record:
+/// nothing is resumed from it. The record is a plain hash, against edits, not a signature
+/// against a forger who rewrites it too.
 fn check_record(paths: &RunPaths, meta: &RunMeta, steps: &[Step]) -> Result<(), RunFileError> {
+    let done = meta.steps_done == meta.schedule.len();
+    if meta.complete != done {
+        return Err(RunFileError::Mismatch {
+            path: paths.meta.clone(),
+            msg: format!(
+                "complete = {}, but {} of its {} steps are done: run.toml was edited after the run wrote it",
+                meta.complete,
+                meta.steps_done,
+                meta.schedule.len()
+            ),
+        });
+    }
     if meta.complete {
         return Ok(());
     }
