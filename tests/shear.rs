@@ -963,7 +963,10 @@ fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
     let text = read(&meta);
     std::fs::write(&meta, text.replace("complete = false", "complete = true")).unwrap();
     let err = refused(&params);
-    assert!(err.contains("r.toml: cannot resume: complete = true, but 9 of its 10"), "{err}");
+    assert!(
+        err.contains("r.toml: cannot resume: complete = true, but 9 of its 10"),
+        "{err}"
+    );
     // Untouched, it resumes to the run computed in one go, and keeps no record; a state
     // file of a step not yet done (a kill after the state, before its step's record, or a
     // file put there) is removed, and the state of a step the run saves is its own.
@@ -984,7 +987,11 @@ fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
     };
     assert_eq!(names(&states), names(&dir.join("whole.states")));
     for n in names(&states) {
-        assert_eq!(read(&states.join(&n)), read(&dir.join("whole.states").join(&n)), "{n}");
+        assert_eq!(
+            read(&states.join(&n)),
+            read(&dir.join("whole.states").join(&n)),
+            "{n}"
+        );
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -120,7 +120,6 @@ pub fn run_stability(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::network::generate::{generate, GenerateParams};
 
     fn params(solvers: Vec<Solver>) -> StabilityParams {
         StabilityParams {
@@ -139,15 +138,7 @@ mod tests {
 
     #[test]
     fn cells_are_independent_of_the_other_methods_and_respect_the_budget() {
-        let (net, _) = generate(&GenerateParams {
-            width: 2.0,
-            length: 1.0,
-            density: 8.0,
-            seed: 1,
-            midpoints: 1,
-            merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
-        })
-        .unwrap();
+        let net = crate::network::generate::test_network();
         let both = run_stability(&net, &params(vec![Solver::Newton, Solver::Cg]), |_| {});
         let alone = run_stability(&net, &params(vec![Solver::Cg]), |_| {});
         let strip = |c: &StabilityCell| StabilityCell {

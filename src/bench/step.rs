@@ -253,22 +253,13 @@ fn solver_rows(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::network::generate::{generate, GenerateParams};
 
     /// The benchmark of each kappa alone is that kappa's part of the benchmark of both (the
     /// pipeline's tasks, one per kappa, drawn as one Fig. 6): nothing carries over from one
     /// kappa to the next.
     #[test]
     fn a_benchmark_of_each_kappa_alone_is_its_part_of_the_joint_one() {
-        let (net, _) = generate(&GenerateParams {
-            width: 2.0,
-            length: 1.0,
-            density: 8.0,
-            seed: 1,
-            midpoints: 1,
-            merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
-        })
-        .unwrap();
+        let net = crate::network::generate::test_network();
         let of = |kappas: Vec<f64>| BenchParams {
             kappas,
             solvers: vec![Solver::Newton, Solver::Cg],

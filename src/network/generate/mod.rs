@@ -401,3 +401,18 @@ fn chains_of(
 
 #[cfg(test)]
 mod tests;
+
+/// A small network for the tests of the stages above (W = 2, L = 1, L/l_c = 8, seed 1).
+#[cfg(test)]
+pub(crate) fn test_network() -> Network {
+    generate(&GenerateParams {
+        width: 2.0,
+        length: 1.0,
+        density: 8.0,
+        seed: 1,
+        midpoints: 1,
+        merge_tolerance: GenerateParams::default_merge_tolerance(1.0),
+    })
+    .expect("a network of 8 crossings per filament")
+    .0
+}
