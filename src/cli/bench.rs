@@ -19,7 +19,8 @@ pub enum BenchPart {
     Generate,
     /// Speed against accuracy of the minimizers on one strain step (gamma 0.0100 -> 0.0125).
     Minimize,
-    /// Whole shear runs (the paper profile's 40 steps to gamma = 2), solver against solver.
+    /// Whole shear runs (`mikado shear`'s default schedule: 40 strains from 1e-3 to gamma = 2),
+    /// solver against solver.
     Shear,
     /// The cost of each counted operation (energy, Hessian, factorization, solve, product)
     /// in gradient evaluations: the weights of the work unit of the minimize part and Fig. 6.

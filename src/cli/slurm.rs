@@ -352,10 +352,11 @@ impl<'a> Submission<'a> {
                 .to_string(),
         };
         let what = format!(
-            "{}: {} artifacts in {} tasks, {sized}, --mem={}M",
+            "{}: {} artifacts in {} task{}, {sized}, --mem={}M",
             stage.name(),
             missing.len(),
             array.bundles.len(),
+            if array.bundles.len() == 1 { "" } else { "s" },
             array.mem_mb
         );
         if self.dry {
