@@ -1782,3 +1782,48 @@ fn progress_lines_reach_a_log_that_is_not_a_terminal_unless_quiet() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A folder published before Figs. 6 and 8 were one artifact per kappa holds one benchmark
+/// entry for all kappas: its audit says the tool now plans it as several artifacts (not that
+/// the entry was edited, nor that the columns are missing).
+#[test]
+fn an_entry_this_tool_plans_as_one_artifact_per_kappa_is_told_as_such() {
+    let dir = scratch("split");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("pipeline.toml");
+    std::fs::write(&config, TINY).unwrap();
+    let (cache, out) = (dir.join("cache"), dir.join("figures"));
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig6"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let m = AuditManifest::load(&out.join("audit.toml")).unwrap();
+    assert!(check_published(&m, &out, None).iter().all(|l| l.matched));
+    // The two columns' entries as the one entry an earlier build wrote.
+    let mut old = m.clone();
+    let columns: Vec<_> = old
+        .artifacts
+        .iter()
+        .filter(|a| a.stage == "bench")
+        .cloned()
+        .collect();
+    assert_eq!(columns.len(), 2);
+    old.artifacts.retain(|a| a.stage != "bench");
+    let mut whole = columns[0].clone();
+    whole.label = mikado::scene::of_all_kappas(&whole.label).to_string();
+    whole.key = "1".repeat(64);
+    old.artifacts.push(whole);
+    let lines = check_published(&old, &out, None);
+    let entries = lines.iter().find(|l| l.label == "entries").unwrap();
+    assert!(!entries.matched, "{lines:?}");
+    let said = format!("{lines:?}");
+    assert!(
+        said.contains("plans as several artifacts, one per kappa"),
+        "{said}"
+    );
+    assert!(
+        !said.contains("not in the manifest") && !said.contains("does not plan"),
+        "{said}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -114,7 +114,9 @@ impl ShearSection {
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     // The OS error is part of the message, not a chained source: printed once.
-    #[error("{path}: {err} (the pipeline declaration: run where pipeline.toml is, or give --config)")]
+    #[error(
+        "{path}: {err} (the pipeline declaration: run where pipeline.toml is, or give --config)"
+    )]
     Read { path: PathBuf, err: std::io::Error },
     #[error("{path}: {message}")]
     Parse { path: PathBuf, message: String },

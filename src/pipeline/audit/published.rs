@@ -113,6 +113,7 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
         .map(|a| (a.key.as_str(), a))
         .collect();
     let mut f = Faults::default();
+    let mut split_into: std::collections::BTreeSet<String> = Default::default();
     let mut checked = 0;
     for a in manifest.artifacts.iter().filter(|a| of_figure(&a.figures)) {
         checked += 1;
@@ -120,8 +121,23 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
         let Some(t) = planned.get(a.key.as_str()) else {
             // The same artifact at another key: the tool's stage versions or canonical
             // parameters moved since the entry was written (a key edited alone reads so too).
+            // Or as several artifacts, each its label and more (Figs. 6 and 8, one per kappa
+            // since 2026-12-24): the tool plans the same work otherwise.
+            let parts: Vec<String> = names
+                .iter()
+                .filter(|(stage, label)| {
+                    *stage == a.stage
+                        && label
+                            .strip_prefix(a.label.as_str())
+                            .is_some_and(|r| r.starts_with(' '))
+                })
+                .map(|(stage, label)| format!("{stage} {label}"))
+                .collect();
             if names.contains(&(a.stage.as_str(), a.label.as_str())) {
                 f.moved.push(name);
+            } else if !parts.is_empty() {
+                f.split.push(name);
+                split_into.extend(parts);
             } else {
                 f.unplanned.push(name);
             }
@@ -135,7 +151,10 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
     // A planned artifact at a key no entry has, unless an entry holds it at its old key.
     for t in plan.tasks.iter().filter(|t| of_figure(&t.figures)) {
         let name = format!("{} {}", t.stage.name(), t.label);
-        if !listed.contains_key(t.key.as_str()) && !f.moved.contains(&name) {
+        if !listed.contains_key(t.key.as_str())
+            && !f.moved.contains(&name)
+            && !split_into.contains(&name)
+        {
             f.missing.push(name);
         }
     }
@@ -155,6 +174,7 @@ struct Faults {
     unplanned: Vec<String>,
     missing: Vec<String>,
     moved: Vec<String>,
+    split: Vec<String>,
 }
 
 /// The fields of entry `a` that are not those its key is planned with (`t`).
@@ -177,7 +197,7 @@ fn differing_fields(a: &AuditEntry, t: &crate::pipeline::plan::Task) -> Vec<&'st
 
 impl Faults {
     /// Each kind with what it means, in the order the line gives them.
-    fn kinds(&self) -> [(&Vec<String>, &'static str); 4] {
+    fn kinds(&self) -> [(&Vec<String>, &'static str); 5] {
         [
             (
                 &self.edited,
@@ -194,6 +214,10 @@ impl Faults {
             (
                 &self.moved,
                 "entries this tool plans at another key (a stage version moved since they were published: republish with this tool, or audit with the one that wrote them; or the key was edited)",
+            ),
+            (
+                &self.split,
+                "entries this tool plans as several artifacts, one per kappa (published before Figs. 6 and 8 were split by kappa: republish with this tool, or audit with the one that wrote them)",
             ),
         ]
     }
