@@ -203,9 +203,10 @@ fn published_paper_claims_recompute_from_the_published_files() {
     let agreed = referee::recompute(&dir, 2.0, 15.0, 1e-5);
     // Five kappa (peak and strain each) and eight densities.
     assert_eq!(agreed, 2 * 5 + 8);
-    // Claim 8's three readings at three kappa on 8 networks each, with their standard
-    // errors and critical values.
-    assert_eq!(referee::claim8(&dir), 47);
+    // Claim 8's three readings at five kappa on 8 networks each, with their standard
+    // errors and critical values (47 numbers while the folder, published before the
+    // reading of 2026-12-21 was judged, had only the first two).
+    assert_eq!(referee::claim8(&dir), 92);
     // Fig. 9's table from its per-network file (a folder published before Fig. 9 wrote
     // fig9_networks.csv has none): every row, which `fig9` checks is every published one.
     if dir.join("fig9_networks.csv").exists() {
