@@ -195,12 +195,12 @@ impl Status {
         ));
         let budgeted = plan.budgeted();
         if !budgeted.is_empty() {
-            let bound = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
-            let cold: Vec<f64> = budgeted.iter().map(bound).collect();
+            let price = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
+            let cold: Vec<f64> = budgeted.iter().map(price).collect();
             let todo: Vec<f64> = budgeted
                 .iter()
                 .filter(|&&i| !matches!(self.lookups[i], Lookup::Cached(_)))
-                .map(bound)
+                .map(price)
                 .collect();
             let sum = |v: &[f64]| v.iter().fold(0.0, |a, b| a + b);
             let max = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));

@@ -82,8 +82,8 @@ impl Plan {
         Some(reference + kappas.len() as f64 * solvers * limit * gradient)
     }
 
-    /// The benchmark and stability-map tasks (Figs. 6 and 8), which `budget_seconds`
-    /// bounds rather than estimates.
+    /// The benchmark and stability-map tasks (Figs. 6 and 8), which `budget_seconds` prices
+    /// by their work budgets rather than estimates.
     pub fn budgeted(&self) -> Vec<usize> {
         (0..self.tasks.len())
             .filter(|&i| matches!(self.tasks[i].work, Work::Bench(_) | Work::Stability(_)))
