@@ -209,10 +209,7 @@ impl RunPaths {
                 .strip_prefix('.')
                 .and_then(|n| n.split_once(".tmp.").map(|(f, _)| f))
                 .unwrap_or(&name);
-            let saved = file
-                .strip_prefix("state-")
-                .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
-                .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+            let saved = saved_state_step(file).is_some();
             if !saved || !e.file_type().map_err(io_err(dir))?.is_file() {
                 return Err(RunFileError::Format {
                     path: e.path(),
@@ -410,11 +407,7 @@ fn saved_state_files(paths: &RunPaths) -> Result<Vec<(usize, String, PathBuf)>, 
     for e in std::fs::read_dir(dir).map_err(io_err(dir))? {
         let e = e.map_err(io_err(dir))?;
         let name = e.file_name().to_string_lossy().into_owned();
-        let step = name
-            .strip_prefix("state-")
-            .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
-            .and_then(|n| n.parse::<usize>().ok());
-        if let Some(step) = step {
+        if let Some(step) = saved_state_step(&name) {
             out.push((step, name, e.path()));
         }
     }
@@ -511,4 +504,13 @@ pub(super) fn read_rows(paths: &RunPaths) -> Result<(RunMeta, Vec<Row>), RunFile
         rows.push(row);
     }
     Ok((meta, rows))
+}
+
+/// The step of a saved state's file name (`state-NNN.csv` or `state-NNN.toml`, NNN digits);
+/// None for any other name.
+fn saved_state_step(name: &str) -> Option<usize> {
+    name.strip_prefix("state-")
+        .and_then(|n| n.strip_suffix(".csv").or_else(|| n.strip_suffix(".toml")))
+        .filter(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        .and_then(|n| n.parse().ok())
 }
