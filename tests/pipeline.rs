@@ -1184,6 +1184,53 @@ fn status_measures_each_scene_to_its_own_strains_and_each_artifact_once() {
     let _ = std::fs::remove_dir_all(&store.root);
 }
 
+/// Fig. 6 has no shear runs of its own: its cost in `status` is its benchmarks' price by
+/// their work budgets, and once built its measured seconds are those of its benchmark
+/// tasks, read here from their manifests; the "all" row counts the price too.
+#[test]
+fn status_prices_a_scene_of_benchmarks_by_their_budgets_and_measures_their_builds() {
+    let (profile, plan) = plan_of(TINY, &["fig6"]);
+    let store = Store::new(scratch("status-bench"));
+    let model = mikado::pipeline::cost::CostModel::builtin();
+    let fig6 = |s: &mikado::pipeline::status::Status| {
+        let scenes = s.scenes(&plan, &profile, &model);
+        let f = scenes.into_iter().find(|s| s.cost.scene == "fig6").unwrap();
+        (f.budgeted, f.estimated, f.cached_estimated, f.cached_measured)
+    };
+    let benches: Vec<usize> = (0..plan.tasks.len())
+        .filter(|&i| plan.tasks[i].stage == StageId::Bench)
+        .collect();
+    assert!(!benches.is_empty());
+    let price: f64 = benches
+        .iter()
+        .map(|&i| plan.budget_seconds(&model, i).unwrap())
+        .sum();
+    let before = mikado::pipeline::status::Status::of(&plan, &store);
+    let (n, estimated, ce, cm) = fig6(&before);
+    assert_eq!(n, benches.len());
+    assert!(price > 0.0 && (estimated - price).abs() <= 1e-9 * price, "{estimated} {price}");
+    assert_eq!((ce, cm), (0.0, 0.0));
+    let all = |s: &mikado::pipeline::status::Status| {
+        let table = s.cost_table(&plan, &profile, &model, 2);
+        let row = table.iter().find(|l| l.starts_with("all ")).unwrap().clone();
+        row.split_whitespace().nth(3).unwrap().parse::<f64>().unwrap()
+    };
+    let hours = (plan.estimated_seconds(&model) + price) / 3600.0;
+    assert!((all(&before) - hours).abs() <= 0.005 + 1e-9, "{} {hours}", all(&before));
+    let outcome = execute(&plan, &store, 2, &quiet);
+    assert_eq!(outcome.failed(), 0);
+    let built: f64 = benches
+        .iter()
+        .map(|&i| outcome.manifests[i].as_ref().unwrap().seconds)
+        .sum();
+    let after = mikado::pipeline::status::Status::of(&plan, &store);
+    let (_, estimated_after, ce, cm) = fig6(&after);
+    assert_eq!(estimated_after, estimated);
+    assert!((ce - price).abs() <= 1e-9 * price, "{ce} {price}");
+    assert!(built > 0.0 && (cm - built).abs() <= 1e-9 * built, "{cm} {built}");
+    let _ = std::fs::remove_dir_all(&store.root);
+}
+
 #[test]
 fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_refused() {
     let dir = scratch("merge");

@@ -21,10 +21,13 @@ pub struct Status {
 /// One scene's cost: the estimate, and the measured core-seconds of what is cached for it.
 pub struct SceneSeconds {
     pub cost: SceneCost,
-    /// The cost model's core-seconds of its runs, cold, each as far as this scene needs it.
+    /// Its benchmark and stability-map tasks (Figs. 6 and 8), priced by their work budgets.
+    pub budgeted: usize,
+    /// The cost model's core-seconds of its runs, cold, each as far as this scene needs it,
+    /// plus the price of its budgeted tasks (`Plan::budget_seconds`).
     pub estimated: f64,
-    /// Of its cached runs: the estimated and the measured core-seconds (their ratio is the
-    /// model's error on them).
+    /// Of its cached runs and budgeted tasks: the estimated (or priced) and the measured
+    /// core-seconds (their ratio is the model's error on them).
     pub cached_estimated: f64,
     pub cached_measured: f64,
     /// Its runs' minimization seconds up to its own strains (a run may go further for
@@ -115,9 +118,26 @@ impl Status {
                     .filter(|(_, t)| t.stage != StageId::Shear && t.figures.contains(&cost.scene))
                     .filter_map(|(i, _)| self.seconds(i))
                     .fold(0.0, |a, b| a + b);
+                // Figs. 6 and 8: their benchmarks' price beside their runs' estimate, and,
+                // once built, their measured seconds beside it.
+                let budgeted: Vec<usize> = plan
+                    .budgeted()
+                    .into_iter()
+                    .filter(|&i| plan.tasks[i].figures.contains(&cost.scene))
+                    .collect();
+                let mut priced = 0.0;
+                for &i in &budgeted {
+                    let price = plan.budget_seconds(model, i).unwrap_or(0.0);
+                    priced += price;
+                    if let Some(m) = self.seconds(i) {
+                        cached_estimated += price;
+                        cached_measured += m;
+                    }
+                }
                 SceneSeconds {
                     seconds: runs + others,
-                    estimated,
+                    budgeted: budgeted.len(),
+                    estimated: estimated + priced,
                     cached_estimated,
                     cached_measured,
                     cost,
@@ -126,10 +146,10 @@ impl Status {
             .collect()
     }
 
-    /// The cost table of `mikado status`: per scene its runs, the cost model's estimate cold
-    /// (core-hours), and for what is cached the measured core-seconds with the estimate's
-    /// ratio to them; then the total, and the wall time at `jobs` if every job is busy to
-    /// the end.
+    /// The cost table of `mikado status`: per scene its runs and its benchmark tasks, the
+    /// cost model's estimate cold (core-hours; the benchmarks at their price), and for what
+    /// is cached the measured core-seconds with the estimate's ratio to them; then the
+    /// total, and the wall time at `jobs` if every job is busy to the end.
     pub fn cost_table(
         &self,
         plan: &Plan,
@@ -138,8 +158,8 @@ impl Status {
         jobs: usize,
     ) -> Vec<String> {
         let mut out = vec![format!(
-            "{:<22} {:>6} {:>14} {:>16} {:>10}",
-            "scene", "runs", "cold (core-h)", "cached (core-s)", "est/meas"
+            "{:<22} {:>6} {:>6} {:>14} {:>16} {:>10}",
+            "scene", "runs", "bench", "cold (core-h)", "cached (core-s)", "est/meas"
         )];
         let ratio = |e: f64, m: f64| {
             if m > 0.0 {
@@ -150,9 +170,10 @@ impl Status {
         };
         for s in self.scenes(plan, p, model) {
             out.push(format!(
-                "{:<22} {:>6} {:>14.2} {:>16.0} {:>10}",
+                "{:<22} {:>6} {:>6} {:>14.2} {:>16.0} {:>10}",
                 s.cost.scene,
                 s.cost.runs.len(),
+                s.budgeted,
                 s.estimated / 3600.0,
                 s.seconds,
                 ratio(s.cached_estimated, s.cached_measured)
@@ -170,11 +191,22 @@ impl Status {
                 cm += steps.iter().fold(0.0, |a, b| a + b);
             }
         }
+        let budgeted = plan.budgeted();
+        let price = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
+        let mut priced = 0.0;
+        for i in &budgeted {
+            priced += price(i);
+            if let Some(m) = self.seconds(*i) {
+                ce += price(i);
+                cm += m;
+            }
+        }
         out.push(format!(
-            "{:<22} {:>6} {:>14.2} {:>16.0} {:>10}",
+            "{:<22} {:>6} {:>6} {:>14.2} {:>16.0} {:>10}",
             "all",
             shear.len(),
-            total / 3600.0,
+            budgeted.len(),
+            (total + priced) / 3600.0,
             self.total_seconds(),
             ratio(ce, cm)
         ));
@@ -193,9 +225,7 @@ impl Status {
             hours(wall),
             hours(left),
         ));
-        let budgeted = plan.budgeted();
         if !budgeted.is_empty() {
-            let price = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
             let cold: Vec<f64> = budgeted.iter().map(price).collect();
             let todo: Vec<f64> = budgeted
                 .iter()
