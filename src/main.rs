@@ -102,9 +102,19 @@ enum Cmd {
         #[arg(long)]
         strict: bool,
     },
-    /// List the artifacts of a profile's figures: cached, stale, corrupt or missing, and a
-    /// summary line (only the summary with --quiet; --out is where the last run's audit
-    /// manifest is looked for, to tell stale from missing).
+    /// List the artifacts of a profile's figures: cached, stale, corrupt or missing, what
+    /// each scene costs (estimated cold, and measured on what is cached), and a summary line.
+    #[command(
+        mut_arg("out", |a| a.help(
+            "Where the last run's audit manifest is looked for, to tell stale artifacts \
+             (published at another key) from missing ones (default: figures/<profile>)"
+        )),
+        mut_arg("quiet", |a| a.help(
+            "Only the summary line (the artifacts' counts and the cost in total), without the \
+             line per artifact and the table per scene"
+        )),
+        mut_arg("yes", |a| a.hide(true))
+    )]
     Status {
         #[command(flatten)]
         args: PipelineArgs,
@@ -339,5 +349,21 @@ mod tests {
             }
         }
         assert!(missing.is_empty(), "undescribed: {missing:?}");
+    }
+
+    /// `status` builds nothing: its help offers no `--yes`, and its `--out` and `--quiet`
+    /// speak of what status does with them, not of `run`'s figures and progress lines.
+    #[test]
+    fn status_help_describes_status_not_run() {
+        let mut cli = Cli::command();
+        let status = cli.find_subcommand_mut("status").unwrap();
+        let help = status.render_help().to_string();
+        assert!(!help.contains("--yes"), "{help}");
+        for arg in status.get_arguments().filter(|a| !a.is_hide_set()) {
+            let text = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            for word in ["run ", "run:", "verify", "progress"] {
+                assert!(!text.contains(word), "status --{}: {text}", arg.get_id());
+            }
+        }
     }
 }
