@@ -30,7 +30,10 @@ pub struct ShearFlags {
     /// Stretching stiffness mu (paper Eq. 1).
     #[arg(allow_hyphen_values = true, long, default_value_t = defaults().mu)]
     mu: f64,
-    /// The first (smallest) strain of the schedule.
+    /// The first (smallest) strain of the schedule. With the defaults of --gamma-max and
+    /// --steps: the paper's 40 strains from 1e-3, to gamma = 2. The profiles of pipeline.toml
+    /// run their own grid (the paper profile 64 strains from 1e-5 to 2, in linear response
+    /// for every kappa at its first strain; at 1e-3 soft networks are already beyond it).
     #[arg(allow_hyphen_values = true, long, default_value_t = defaults().gamma_min)]
     gamma_min: f64,
     /// The last (largest) strain of the schedule.
