@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// The version of what the `plot` stage writes (every figure's files).
-const PLOT_VERSION: u32 = 34;
+const PLOT_VERSION: u32 = 35;
 /// The version of what the `verify` stage writes (the claims table).
 const VERIFY_VERSION: u32 = 17;
 
