@@ -1262,6 +1262,19 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
         lines.iter().any(|l| l.label == "gallery" && !l.matched),
         "{lines:?}"
     );
+    // The battery's case: a note added to the gallery is the user's; a run into the
+    // folder refuses, naming it, and keeps it.
+    let o = mikado_run(&config, &cache, &out, &["--figure", "fig2"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("README.md") && err.contains("gallery changed"),
+        "{err}"
+    );
+    assert!(std::fs::read_to_string(out.join("README.md"))
+        .unwrap()
+        .ends_with("edited\n"));
     std::fs::write(out.join("README.md"), &gallery).unwrap();
     // The battery's missed tampers: the manifest's profile name or tool version edited
     // (its files untouched) is reported, by the gallery it no longer matches and by the
@@ -1275,7 +1288,7 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     ) -> &'a mut mikado::pipeline::audit::AuditEntry {
         m.artifacts.iter_mut().find(|a| a.stage == stage).unwrap()
     }
-    let edits: [(&[&str], fn(&mut AuditManifest)); 8] = [
+    let edits: [(&[&str], fn(&mut AuditManifest)); 9] = [
         (&["gallery"], |m| m.profile = "paper".into()),
         (&["tool_version"], |m| m.tool_version = "9.9.9".into()),
         (&["gallery", "entries"], |m| {
@@ -1295,6 +1308,11 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
         (&["entries"], |m| {
             m.artifacts.retain(|a| a.stage != "observe")
         }),
+        // The battery's duplicated entry: an artifact listed twice.
+        (&["entries"], |m| {
+            let copy = entry(m, "shear").clone();
+            m.artifacts.push(copy);
+        }),
     ];
     for (i, (labels, edit)) in edits.into_iter().enumerate() {
         let mut t = m.clone();
@@ -1312,7 +1330,12 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
     let store = mikado::pipeline::store::Store::new(&cache);
     let line = |m: &AuditManifest| check_against_cache(m, None, &store).unwrap();
     assert!(line(&m).matched, "{:?}", line(&m));
-    let edits: [fn(&mut AuditManifest); 5] = [
+    let edits: [fn(&mut AuditManifest); 6] = [
+        // The battery's missed tamper: a run's hash (of its file with wall times) edited.
+        |m| {
+            let e = entry(m, "shear");
+            *e.outputs.get_mut("run.csv").unwrap() = "0".repeat(64);
+        },
         |m| {
             let e = entry(m, "collapse");
             let sha = e.outputs.values_mut().next().unwrap();

@@ -421,6 +421,16 @@ fn check_owned(
     let Ok(entries) = std::fs::read_dir(out) else {
         return Ok(());
     };
+    // The gallery, where the manifest records it: the user's note added to it is kept.
+    let readme = out.join("README.md");
+    if let (Some(want), Ok(bytes)) = (old.and_then(|m| m.gallery.as_ref()), std::fs::read(&readme)) {
+        if &crate::hash::sha256_hex(&bytes) != want {
+            return Err(PublishError::NotOurs {
+                path: readme.display().to_string(),
+                why: "the gallery changed since it was published (its sha256 is not the one audit.toml records)".into(),
+            });
+        }
+    }
     let mut names: Vec<String> = entries
         .filter_map(|e| e.ok())
         .map(|e| e.file_name().to_string_lossy().into_owned())

@@ -46,16 +46,20 @@ pub fn check_against_cache(
                         differ.push(format!("{file} (its timing-free hash)"));
                     }
                 }
-                // Another build of the same artifact (its copy was recomputed): only its
-                // wall-clock fields may differ, which the entry's timing-free hash tells.
+                // Another build of the same artifact: its wall-clock fields differ, and
+                // only they, if the entry's timing-free hash is the copy's. Either the cache
+                // entry was rebuilt since it was published or the manifest's hash was
+                // edited; the cache is then not the record of this manifest, and says so.
                 Some(_) => {
                     let same = a
                         .content
                         .get(file)
                         .is_some_and(|want| timing_free(file).as_ref() == Some(want));
-                    if !same {
-                        differ.push(file.clone());
-                    }
+                    differ.push(if same {
+                        format!("{file} (another build: the same content, other wall-clock fields; the cache entry was rebuilt since, or the manifest's hash edited)")
+                    } else {
+                        file.clone()
+                    });
                 }
             }
         }

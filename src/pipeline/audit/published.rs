@@ -115,9 +115,14 @@ fn entries_line(manifest: &AuditManifest, figure: Option<&str>) -> AuditLine {
     let mut f = Faults::default();
     let mut split_into: std::collections::BTreeSet<String> = Default::default();
     let mut checked = 0;
+    let mut seen: std::collections::BTreeSet<(&str, &str)> = Default::default();
     for a in manifest.artifacts.iter().filter(|a| of_figure(&a.figures)) {
         checked += 1;
         let name = format!("{} {}", a.stage, a.label);
+        if !seen.insert((a.stage.as_str(), a.key.as_str())) {
+            f.repeated.push(name);
+            continue;
+        }
         let Some(t) = planned.get(a.key.as_str()) else {
             // The same artifact at another key: the tool's stage versions or canonical
             // parameters moved since the entry was written (a key edited alone reads so too).
@@ -175,6 +180,7 @@ struct Faults {
     missing: Vec<String>,
     moved: Vec<String>,
     split: Vec<String>,
+    repeated: Vec<String>,
 }
 
 /// The fields of entry `a` that are not those its key is planned with (`t`).
@@ -197,8 +203,12 @@ fn differing_fields(a: &AuditEntry, t: &crate::pipeline::plan::Task) -> Vec<&'st
 
 impl Faults {
     /// Each kind with what it means, in the order the line gives them.
-    fn kinds(&self) -> [(&Vec<String>, &'static str); 5] {
+    fn kinds(&self) -> [(&Vec<String>, &'static str); 6] {
         [
+            (
+                &self.repeated,
+                "entries that repeat an earlier entry's stage and key (a manifest lists each artifact once: an entry was copied)",
+            ),
             (
                 &self.edited,
                 "entries whose fields are not those their key is planned with (the entry was edited)",
