@@ -133,10 +133,11 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     );
     call(&["--kappa", "1e300"], &["--kappa", "kappa/mu"]);
     call(&["--kappa", "1e-300"], &["--kappa", "kappa/mu"]);
-    // The battery's: --mu 1e300 was refused showing "got 1e-5", the kappa alone.
+    // The battery's: --mu 1e300 was refused showing "got 1e-5", the kappa alone, and then
+    // naming --kappa alone: the ratio of the two names both.
     call(
         &["--mu", "1e300"],
-        &["kappa/mu", "mu = 1e300", "kappa/mu = 1e-303"],
+        &["--kappa with --mu", "kappa/mu", "mu = 1e300", "kappa/mu = 1e-303"],
     );
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
     call(&["--steps", "100000000"], &["--steps", "at most 100000"]);
@@ -359,6 +360,37 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &["cost", "--fit", "--date", "notadate", "--out", m],
         &["--date notadate", "YYYY-MM-DD"],
     );
+    // bench --out replaces only a table of its own part (the battery's: a user's file was
+    // overwritten), and its generate part refuses the network flags it would ignore.
+    let bench = [
+        "bench", "--only", "minimize", "--width", "2", "--density", "8", "--kappa", "1e-3",
+        "--solvers", "newton", "--work-limit", "50", "--out", m,
+    ];
+    refused(&bench, &["--out", "a table of `bench --only minimize`", "--force"]);
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "[profiles.x]\n");
+    let table = dir.join("bench.csv");
+    let t = table.to_str().unwrap();
+    let again = [&bench[..bench.len() - 1], &[t]].concat();
+    for _ in 0..2 {
+        let (ok, err) = mikado(&again);
+        assert!(ok, "{err}");
+    }
+    refused(
+        &["bench", "--only", "generate", "--width", "1e6"],
+        &["--width", "the generate part times its own networks"],
+    );
+    // The battery's: a day the calendar does not have, and a size that is no box (it was
+    // blamed on --cache).
+    refused(
+        &["cost", "--fit", "--date", "2026-02-30", "--out", m],
+        &["--date 2026-02-30", "a date of the calendar"],
+    );
+    for size in ["nan,1", "0,0"] {
+        refused(
+            &["cost", "--cache", "no-cache", "--size", size],
+            &["--size", "two finite numbers > 0"],
+        );
+    }
     // The battery's: a run's resume state given to draw asked for a .toml it never had.
     let resume_state = dir.join("run.state.csv");
     assert!(resume_state.exists());

@@ -77,6 +77,27 @@ pub struct BenchArgs {
     /// Write the table (of the minimize or shear part) as CSV.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Replace a file at --out that is not a table of this benchmark part.
+    #[arg(long)]
+    force: bool,
+}
+
+/// Nothing of the user's is replaced: a file at `--out` is one of this part's tables (it
+/// reads as rows `T`), unless `--force`. Checked before the benchmark runs.
+fn check_out<T: serde::de::DeserializeOwned>(a: &BenchArgs, part: &str) -> Result<()> {
+    let Some(out) = a.out.as_deref().filter(|o| !a.force && o.exists()) else {
+        return Ok(());
+    };
+    let ours = csv::Reader::from_path(out).is_ok_and(|mut r| {
+        let rows: Vec<Result<T, _>> = r.deserialize().collect();
+        !rows.is_empty() && rows.iter().all(|r| r.is_ok())
+    });
+    anyhow::ensure!(
+        ours,
+        "--out {}: expected a path without a file, or a table of `bench --only {part}` to replace, got another file (--force replaces it)",
+        out.display()
+    );
+    Ok(())
 }
 
 pub fn run(a: BenchArgs) -> Result<()> {
@@ -100,6 +121,34 @@ pub fn run(a: BenchArgs) -> Result<()> {
         a.out.is_none() || !matches!(a.only, Some(BenchPart::Costs | BenchPart::Ordering)),
         "--out: the costs and ordering parts print their table only (--out is for the minimize and shear parts)"
     );
+    // The generate part times its fixed sizes (GENERATE_SIZES): a network flag would be
+    // ignored (the battery's `--only generate --width 1e6`).
+    if a.only == Some(BenchPart::Generate) {
+        let given = [
+            ("--width", a.width.is_some()),
+            ("--length", a.length.is_some()),
+            ("--density", a.density.is_some()),
+            ("--kappa", !a.kappa.is_empty()),
+            ("--solvers", !a.solvers.is_empty()),
+            ("--steps", a.steps.is_some()),
+            ("--out", a.out.is_some()),
+        ];
+        if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+            let sizes: Vec<String> = mikado::bench::GENERATE_SIZES
+                .iter()
+                .map(|(w, d)| format!("W = {w}, L/l_c = {d}"))
+                .collect();
+            anyhow::bail!(
+                "{flag}: the generate part times its own networks ({}; L = 1) and writes no table; {flag} is for the minimize, shear and ordering parts",
+                sizes.join("; ")
+            );
+        }
+    }
+    match a.only {
+        Some(BenchPart::Shear) => check_out::<mikado::bench::ShearBenchRow>(&a, "shear")?,
+        Some(BenchPart::Minimize) | None => check_out::<mikado::bench::BenchRow>(&a, "minimize")?,
+        _ => {}
+    }
     match a.only {
         Some(BenchPart::Shear) => return shear(&a),
         Some(BenchPart::Costs) => return costs(&a),

@@ -34,16 +34,9 @@ pub struct CostArgs {
 
 pub fn run(a: CostArgs) -> Result<()> {
     if let Some(d) = &a.date {
-        let b = d.as_bytes();
-        let digits = |r: std::ops::Range<usize>| b[r].iter().all(u8::is_ascii_digit);
         anyhow::ensure!(
-            b.len() == 10
-                && digits(0..4)
-                && b[4] == b'-'
-                && digits(5..7)
-                && b[7] == b'-'
-                && digits(8..10),
-            "--date {d}: expected a date YYYY-MM-DD"
+            mikado::scene::check::is_calendar_date(d),
+            "--date {d}: expected a date of the calendar, YYYY-MM-DD"
         );
     }
     // The calibration replaces only a calibration (the shipped one, an earlier fit), never
@@ -61,6 +54,12 @@ pub fn run(a: CostArgs) -> Result<()> {
             size.len() == 2,
             "--size: expected W,L (two numbers), got {} values",
             size.len()
+        );
+        anyhow::ensure!(
+            size.iter().all(|v| v.is_finite() && *v > 0.0),
+            "--size {},{}: expected W,L, the box width and filament length, two finite numbers > 0",
+            size[0],
+            size[1]
         );
     }
     let kept = match &a.seconds_from {

@@ -104,12 +104,12 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
             "gamma_max" => format!(" (--gamma-min is {})", params.gamma_min),
             _ => String::new(),
         };
-        anyhow::anyhow!(
-            "--{}: expected {}, got {}{bound}",
-            e.key.replace('_', "-"),
-            e.expected,
-            e.got
-        )
+        // The ratio of two flags names both (the battery's `--mu 1e300` blamed --kappa).
+        let flag = match e.key {
+            "kappa_over_mu" => "--kappa with --mu".to_string(),
+            key => format!("--{}", key.replace('_', "-")),
+        };
+        anyhow::anyhow!("{flag}: expected {}, got {}{bound}", e.expected, e.got)
     })?;
     // The last strain the run reaches: --gamma-max, or the window's end (the battery's s85:
     // a strain beyond the window saved nothing and said nothing).

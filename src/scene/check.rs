@@ -188,15 +188,7 @@ pub fn methods(
 /// A `declared` key: the date a set of networks (and the readings it is judged by) was
 /// declared, before it was computed.
 pub fn declared(at: &str, date: &str) -> Result<(), Refusal> {
-    let digits = date.len() == 10
-        && date.char_indices().all(|(i, c)| {
-            if i == 4 || i == 7 {
-                c == '-'
-            } else {
-                c.is_ascii_digit()
-            }
-        });
-    if !digits {
+    if !is_calendar_date(date) {
         return Err(refuse(
             format!("{at}.declared"),
             "the date the set was declared, before it was computed (YYYY-MM-DD)",
@@ -216,6 +208,30 @@ pub fn declared(at: &str, date: &str) -> Result<(), Refusal> {
         ));
     }
     Ok(())
+}
+
+/// Whether `date` is a day of the calendar written YYYY-MM-DD: "2026-02-30" is not (the
+/// battery's case), "2024-02-29" is.
+pub fn is_calendar_date(date: &str) -> bool {
+    let b = date.as_bytes();
+    let shape = b.len() == 10
+        && b.iter()
+            .enumerate()
+            .all(|(i, c)| if i == 4 || i == 7 { *c == b'-' } else { c.is_ascii_digit() });
+    if !shape {
+        return false;
+    }
+    let num = |r: std::ops::Range<usize>| date[r].parse::<u32>().unwrap_or(0);
+    let (year, month, day) = (num(0..4), num(5..7), num(8..10));
+    let leap = year % 4 == 0 && (year % 100 != 0 || year % 400 == 0);
+    let days = match month {
+        1 | 3 | 5 | 7 | 8 | 10 | 12 => 31,
+        4 | 6 | 9 | 11 => 30,
+        2 if leap => 29,
+        2 => 28,
+        _ => return false,
+    };
+    (1..=days).contains(&day)
 }
 
 /// Today's date in UTC as YYYY-MM-DD, from the system clock.
@@ -254,5 +270,12 @@ mod tests {
         assert!(declared("x", "2026-12-21").is_ok());
         assert!(declared("x", "2999-01-01").is_err());
         assert!(declared("x", &today_utc()).is_ok());
+        for bad in ["2026-02-30", "2025-02-29", "2026-13-01", "2026-00-10", "2026-04-31", "2026-1-01"] {
+            assert!(declared("x", bad).is_err(), "{bad}");
+        }
+        for good in ["2024-02-29", "2000-02-29", "2026-12-31"] {
+            assert!(is_calendar_date(good), "{good}");
+        }
+        assert!(!is_calendar_date("1900-02-29"));
     }
 }

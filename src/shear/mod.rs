@@ -150,7 +150,7 @@ impl ShearParams {
         // overflow; at 1e-300 bending is below the round-off of stretching.
         if !(KAPPA_OVER_MU.0..=KAPPA_OVER_MU.1).contains(&(kappa / mu)) {
             return bad(
-                "kappa",
+                "kappa_over_mu",
                 "kappa/mu from 1e-12 to 1e2 (beyond, one of the two energies is below the round-off of the other and the minimization cannot converge)",
                 format!("kappa = {kappa:e} with mu = {mu:e} (kappa/mu = {:e})", kappa / mu),
             );
