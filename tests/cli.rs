@@ -137,7 +137,12 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     // naming --kappa alone: the ratio of the two names both.
     call(
         &["--mu", "1e300"],
-        &["--kappa with --mu", "kappa/mu", "mu = 1e300", "kappa/mu = 1e-303"],
+        &[
+            "--kappa with --mu",
+            "kappa/mu",
+            "mu = 1e300",
+            "kappa/mu = 1e-303",
+        ],
     );
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
     call(&["--steps", "100000000"], &["--steps", "at most 100000"]);
@@ -363,10 +368,26 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     // bench --out replaces only a table of its own part (the battery's: a user's file was
     // overwritten), and its generate part refuses the network flags it would ignore.
     let bench = [
-        "bench", "--only", "minimize", "--width", "2", "--density", "8", "--kappa", "1e-3",
-        "--solvers", "newton", "--work-limit", "50", "--out", m,
+        "bench",
+        "--only",
+        "minimize",
+        "--width",
+        "2",
+        "--density",
+        "8",
+        "--kappa",
+        "1e-3",
+        "--solvers",
+        "newton",
+        "--work-limit",
+        "50",
+        "--out",
+        m,
     ];
-    refused(&bench, &["--out", "a table of `bench --only minimize`", "--force"]);
+    refused(
+        &bench,
+        &["--out", "a table of `bench --only minimize`", "--force"],
+    );
     assert_eq!(std::fs::read_to_string(&mine).unwrap(), "[profiles.x]\n");
     let table = dir.join("bench.csv");
     let t = table.to_str().unwrap();

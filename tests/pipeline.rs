@@ -1195,7 +1195,12 @@ fn status_prices_a_scene_of_benchmarks_by_their_budgets_and_measures_their_build
     let fig6 = |s: &mikado::pipeline::status::Status| {
         let scenes = s.scenes(&plan, &profile, &model);
         let f = scenes.into_iter().find(|s| s.cost.scene == "fig6").unwrap();
-        (f.budgeted, f.estimated, f.cached_estimated, f.cached_measured)
+        (
+            f.budgeted,
+            f.estimated,
+            f.cached_estimated,
+            f.cached_measured,
+        )
     };
     let benches: Vec<usize> = (0..plan.tasks.len())
         .filter(|&i| plan.tasks[i].stage == StageId::Bench)
@@ -1208,15 +1213,30 @@ fn status_prices_a_scene_of_benchmarks_by_their_budgets_and_measures_their_build
     let before = mikado::pipeline::status::Status::of(&plan, &store);
     let (n, estimated, ce, cm) = fig6(&before);
     assert_eq!(n, benches.len());
-    assert!(price > 0.0 && (estimated - price).abs() <= 1e-9 * price, "{estimated} {price}");
+    assert!(
+        price > 0.0 && (estimated - price).abs() <= 1e-9 * price,
+        "{estimated} {price}"
+    );
     assert_eq!((ce, cm), (0.0, 0.0));
     let all = |s: &mikado::pipeline::status::Status| {
         let table = s.cost_table(&plan, &profile, &model, 2);
-        let row = table.iter().find(|l| l.starts_with("all ")).unwrap().clone();
-        row.split_whitespace().nth(3).unwrap().parse::<f64>().unwrap()
+        let row = table
+            .iter()
+            .find(|l| l.starts_with("all "))
+            .unwrap()
+            .clone();
+        row.split_whitespace()
+            .nth(3)
+            .unwrap()
+            .parse::<f64>()
+            .unwrap()
     };
     let hours = (plan.estimated_seconds(&model) + price) / 3600.0;
-    assert!((all(&before) - hours).abs() <= 0.005 + 1e-9, "{} {hours}", all(&before));
+    assert!(
+        (all(&before) - hours).abs() <= 0.005 + 1e-9,
+        "{} {hours}",
+        all(&before)
+    );
     let outcome = execute(&plan, &store, 2, &quiet);
     assert_eq!(outcome.failed(), 0);
     let built: f64 = benches
@@ -1227,7 +1247,10 @@ fn status_prices_a_scene_of_benchmarks_by_their_budgets_and_measures_their_build
     let (_, estimated_after, ce, cm) = fig6(&after);
     assert_eq!(estimated_after, estimated);
     assert!((ce - price).abs() <= 1e-9 * price, "{ce} {price}");
-    assert!(built > 0.0 && (cm - built).abs() <= 1e-9 * built, "{cm} {built}");
+    assert!(
+        built > 0.0 && (cm - built).abs() <= 1e-9 * built,
+        "{cm} {built}"
+    );
     let _ = std::fs::remove_dir_all(&store.root);
 }
 

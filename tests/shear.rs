@@ -484,6 +484,92 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             err.contains("e.toml") && err.contains("its schedule of") && err.contains("edited"),
             "{err}"
         );
+        std::fs::write(&record, &text).unwrap();
+        // The battery of 2026-12-24 (second): a complete run keeps no record, so its resume
+        // checks what its rows and states tell. Each edit is refused, naming its file; the
+        // run as written still resumes to "nothing to resume".
+        let csv = dir.join("e.csv");
+        let rows = std::fs::read_to_string(&csv).unwrap();
+        let header: Vec<&str> = rows.lines().next().unwrap().split(',').collect();
+        let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+        let with_cell = |line: usize, c: usize, value: &str| -> String {
+            let mut lines: Vec<String> = rows.lines().map(String::from).collect();
+            let mut cells: Vec<String> = lines[line].split(',').map(String::from).collect();
+            cells[c] = value.to_string();
+            lines[line] = cells.join(",");
+            lines.join("\n") + "\n"
+        };
+        let state_toml = first.with_extension("toml");
+        let state_meta = std::fs::read_to_string(&state_toml).unwrap();
+        let positions = std::fs::read_to_string(&first).unwrap();
+        let g0_line = text.lines().find(|l| l.starts_with("g0 = ")).unwrap();
+        let moved = {
+            let mut lines: Vec<String> = positions.lines().map(String::from).collect();
+            let node = lines.len() / 2;
+            let cells: Vec<&str> = lines[node].split(',').collect();
+            let x: f64 = cells[1].parse().unwrap();
+            lines[node] = format!("{},{:?},{}", cells[0], x + 1e-3, cells[2]);
+            lines.join("\n") + "\n"
+        };
+        let extra = e_states.join("state-002.csv");
+        let edits: Vec<(&std::path::Path, String, &str)> = vec![
+            (
+                &record,
+                text.replace(g0_line, "g0 = 0.07"),
+                "g0 = 7.0000e-2",
+            ),
+            (
+                &record,
+                format!("{text}\n[record]\ncsv = \"00\"\n"),
+                "a record of its files",
+            ),
+            (&csv, with_cell(1, col("seconds"), "99"), "add up to"),
+            (
+                &csv,
+                with_cell(1, col("termination"), "max_iter"),
+                "termination max_iter",
+            ),
+            (
+                &state_toml,
+                state_meta.replacen("gamma = ", "gamma = 1", 1),
+                "gamma",
+            ),
+            (&first, moved, "its energy is"),
+            (
+                &extra,
+                positions.clone(),
+                "not a step its --save-states saves",
+            ),
+        ];
+        for (path, edited, said) in edits {
+            let before = std::fs::read(path).ok();
+            std::fs::write(path, &edited).unwrap();
+            if path == extra.as_path() {
+                std::fs::write(extra.with_extension("toml"), &state_meta).unwrap();
+            }
+            let err = run_to_files(&s, &params, &[0.1], true, &e, None, quiet)
+                .unwrap_err()
+                .to_string();
+            // A saved state is named by its positions' file (the .toml is "its .toml").
+            let named = if path == state_toml.as_path() {
+                first.as_path()
+            } else {
+                path
+            };
+            let name = named.file_name().unwrap().to_str().unwrap();
+            assert!(
+                err.contains(name) && err.contains(said) && err.contains("edited"),
+                "{name} ({said}): {err}"
+            );
+            match before {
+                Some(b) => std::fs::write(path, b).unwrap(),
+                None => {
+                    std::fs::remove_file(path).unwrap();
+                    std::fs::remove_file(extra.with_extension("toml")).unwrap();
+                }
+            }
+        }
+        run_to_files(&s, &params, &[0.1], true, &e, None, quiet).unwrap();
         let _ = std::fs::remove_dir_all(&e_states);
         for f in ["d", "e"] {
             for ext in [

@@ -423,7 +423,8 @@ fn check_owned(
     };
     // The gallery, where the manifest records it: the user's note added to it is kept.
     let readme = out.join("README.md");
-    if let (Some(want), Ok(bytes)) = (old.and_then(|m| m.gallery.as_ref()), std::fs::read(&readme)) {
+    if let (Some(want), Ok(bytes)) = (old.and_then(|m| m.gallery.as_ref()), std::fs::read(&readme))
+    {
         if &crate::hash::sha256_hex(&bytes) != want {
             return Err(PublishError::NotOurs {
                 path: readme.display().to_string(),

@@ -518,7 +518,10 @@ mod tests {
             super::networks(&all[6..7]),
             "W = 3, L = 1, L/l_c = 13 (measured 13.03), seed 7, 2 midpoints per inter-crosslink segment"
         );
-        assert_eq!(super::seed_list(&[1, 2, 3, 7, 8, 10]), "seeds 1-3, 7, 8, 10");
+        assert_eq!(
+            super::seed_list(&[1, 2, 3, 7, 8, 10]),
+            "seeds 1-3, 7, 8, 10"
+        );
     }
 
     #[test]

@@ -215,9 +215,13 @@ pub fn declared(at: &str, date: &str) -> Result<(), Refusal> {
 pub fn is_calendar_date(date: &str) -> bool {
     let b = date.as_bytes();
     let shape = b.len() == 10
-        && b.iter()
-            .enumerate()
-            .all(|(i, c)| if i == 4 || i == 7 { *c == b'-' } else { c.is_ascii_digit() });
+        && b.iter().enumerate().all(|(i, c)| {
+            if i == 4 || i == 7 {
+                *c == b'-'
+            } else {
+                c.is_ascii_digit()
+            }
+        });
     if !shape {
         return false;
     }
@@ -270,7 +274,14 @@ mod tests {
         assert!(declared("x", "2026-12-21").is_ok());
         assert!(declared("x", "2999-01-01").is_err());
         assert!(declared("x", &today_utc()).is_ok());
-        for bad in ["2026-02-30", "2025-02-29", "2026-13-01", "2026-00-10", "2026-04-31", "2026-1-01"] {
+        for bad in [
+            "2026-02-30",
+            "2025-02-29",
+            "2026-13-01",
+            "2026-00-10",
+            "2026-04-31",
+            "2026-1-01",
+        ] {
             assert!(declared("x", bad).is_err(), "{bad}");
         }
         for good in ["2024-02-29", "2000-02-29", "2026-12-31"] {

@@ -398,7 +398,9 @@ pub(super) fn remove_states_after(paths: &RunPaths, done: usize) -> Result<(), R
 
 /// Every saved state's file in the states folder (`state-NNN.csv` and its `.toml`): its
 /// step, name and path, by name.
-fn saved_state_files(paths: &RunPaths) -> Result<Vec<(usize, String, PathBuf)>, RunFileError> {
+pub(super) fn saved_state_files(
+    paths: &RunPaths,
+) -> Result<Vec<(usize, String, PathBuf)>, RunFileError> {
     let dir = &paths.states_dir;
     if !dir.is_dir() {
         return Ok(Vec::new());
