@@ -598,4 +598,27 @@ fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
             "{key}: {err}"
         );
     }
+    // The battery of 2026-12-24: `shortest_segment` edited (hash updated) is the segments'
+    // shortest rest length, exactly.
+    let d = scratch("counts-shortest");
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["nodes.csv", "segments.csv", "bends.csv"] {
+        std::fs::copy(good.join(f), d.join(f)).unwrap();
+    }
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("shortest_segment = "))
+        .unwrap();
+    let meta = text.replace(line, "shortest_segment = 0.1");
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::write(
+        d.join("network.sha256"),
+        mikado::hash::sha256_hex(meta.as_bytes()),
+    )
+    .unwrap();
+    let err = read_dir(&d).unwrap_err().to_string();
+    assert!(
+        err.contains("network.toml") && err.contains("`shortest_segment` = 1e-1"),
+        "{err}"
+    );
 }

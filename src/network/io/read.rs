@@ -118,6 +118,20 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
         segments,
         bends,
     };
+    // The shortest rest length, written from the same segments: exact. (The generation's
+    // other records, `seed`, `crossings`, `merges` and `merge_tolerance`, enter no
+    // computation and are told only by generating again: the same parameters give the same
+    // bytes.)
+    let shortest = net.shortest_segment();
+    if shortest.to_bits() != meta.shortest_segment.to_bits() {
+        return Err(NetworkIoError::Meta {
+            path: meta_path.clone(),
+            msg: format!(
+                "`shortest_segment` = {:e}, but the shortest rest length in segments.csv is {shortest:e}",
+                meta.shortest_segment
+            ),
+        });
+    }
     for (what, got, want) in [
         ("nodes", net.nodes.len() as u64, meta.nodes),
         ("segments", net.segments.len() as u64, meta.segments),
