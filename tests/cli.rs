@@ -15,6 +15,20 @@ fn mikado(args: &[&str]) -> (bool, String) {
     )
 }
 
+/// What a command printed to stdout, where `tell` writes (it must succeed).
+fn told(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_mikado"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).to_string()
+}
+
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("mikado-cli-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -182,8 +196,39 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     ];
     let v = shear(&small);
     let args: Vec<&str> = v.iter().map(|s| s.as_str()).collect();
-    let (ok, err) = mikado(&args);
-    assert!(ok, "{err}");
+    // What the run costs is said before its first strain (the battery's `--solver cg` ran
+    // for minutes without a word); for the other minimizers, their iteration cap.
+    let said = told(&args);
+    assert!(
+        said.lines()
+            .next()
+            .is_some_and(|l| l.starts_with("3 strains, newton: about")),
+        "{said}"
+    );
+    let cg = dir.join("cg.csv");
+    let said = told(&[
+        "shear",
+        "--network",
+        out_s,
+        "--kappa",
+        "1e-3",
+        "--steps",
+        "3",
+        "--gamma-max",
+        "0.01",
+        "--solver",
+        "cg",
+        "--max-iter",
+        "5",
+        "--out",
+        cg.to_str().unwrap(),
+    ]);
+    assert!(
+        said.lines()
+            .next()
+            .is_some_and(|l| l.starts_with("3 strains, cg: at most 5 iterations a strain")),
+        "{said}"
+    );
     // The battery's litter: a kill between a write and its rename left `.NAME.tmp.PID`.
     // The next command on the run (here a resume with nothing left) removes the run's own,
     // under its lock, and no other file of the folder.

@@ -146,6 +146,24 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         "--steps {}: an estimated {hours:.1} core-hours on this network (the cost model), above the bound of {WORK_BOUND_CORE_HOURS} that `run` also has; add --yes to go ahead",
         params.steps,
     );
+    // What the run costs, said before its first strain (the battery's `--solver cg` ran
+    // for minutes without a word): the cost model prices Newton's iterations.
+    let strains = params.schedule().len();
+    if params.solver.is_newton() {
+        tell!(
+            "{strains} strains, {}: about {} by the cost model",
+            mikado::choice::Choice::name(params.solver),
+            duration(seconds)
+        );
+    } else {
+        tell!(
+            "{strains} strains, {}: at most {} iterations a strain (--max-iter); the cost model prices Newton at about {}, and {} is slower by an order of magnitude or more on soft networks (docs/benchmarks.md); a line a minute tells a strain still minimizing",
+            mikado::choice::Choice::name(params.solver),
+            if params.max_iter == 0 { mikado::shear::OTHER_MAX_ITER } else { params.max_iter },
+            duration(seconds),
+            mikado::choice::Choice::name(params.solver),
+        );
+    }
     // Only now, with every input checked: a refused run removes nothing.
     if force {
         paths.remove_saved_states()?;
@@ -154,4 +172,14 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         tell!("{m}")
     })?;
     Ok(())
+}
+
+/// "under a second", "12 s", "4.2 min", "1.5 h".
+fn duration(seconds: f64) -> String {
+    match seconds {
+        s if s < 1.0 => "under a second".to_string(),
+        s if s < 60.0 => format!("{s:.0} s"),
+        s if s < 3600.0 => format!("{:.1} min", s / 60.0),
+        s => format!("{:.1} h", s / 3600.0),
+    }
 }

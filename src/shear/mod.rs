@@ -122,6 +122,9 @@ impl Default for ShearParams {
 /// at gamma = 2 ran for over 5 minutes without one.
 pub const NEWTON_MAX_ITER: u64 = 500;
 
+/// Default iteration cap of the other minimizers (CG, L-BFGS, FIRE) in a shear step.
+pub const OTHER_MAX_ITER: u64 = 1_000_000;
+
 /// A parameter refused before any work: names the key and what was expected.
 #[derive(Debug, thiserror::Error, PartialEq)]
 #[error("{key}: expected {expected}, got {got}")]
@@ -372,7 +375,7 @@ impl<'a> Shear<'a> {
                 .then(|| Duration::from_secs_f64(self.params.step_time_limit)),
             max_iter: match (self.params.max_iter, self.params.solver) {
                 (0, s) if s.is_newton() => NEWTON_MAX_ITER,
-                (0, _) => 1_000_000,
+                (0, _) => OTHER_MAX_ITER,
                 (n, _) => n,
             },
             ..Options::default()
