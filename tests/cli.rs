@@ -159,6 +159,13 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         ],
     );
     call(&["--gamma-max", "1e6"], &["--gamma-max", "at most 10"]);
+    // The battery's: 1e300 was blamed on --gamma-max, and shown as 301 digits.
+    call(
+        &["--gamma-min", "1e300"],
+        &["--gamma-min", "at most 10", "got 1e300"],
+    );
+    call(&["--ftol", "1e300"], &["--ftol", "got 1e300"]);
+    call(&["--save-states", "1e300"], &["--save-states 1e300"]);
     call(&["--steps", "100000000"], &["--steps", "at most 100000"]);
     call(
         &["--max-halvings", "4000000000"],

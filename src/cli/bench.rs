@@ -109,8 +109,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
     anyhow::ensure!(
         a.time_limit
             .is_none_or(|t| t.is_finite() && t > 0.0 && t <= mikado::shear::MAX_STEP_SECONDS),
-        "--time-limit: expected a positive number of seconds, at most 3.2e7 (a year), got {:?}",
-        a.time_limit
+        "--time-limit: expected a positive number of seconds, at most 3.2e7 (a year), got {:e}",
+        a.time_limit.unwrap_or(f64::NAN)
     );
     anyhow::ensure!(
         a.work_limit.is_finite() && a.work_limit >= 1.0,

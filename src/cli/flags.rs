@@ -156,3 +156,13 @@ mod tests {
         assert!(Cli::try_parse_from(["x", "--kappa", "1", "--solver", "magic"]).is_err());
     }
 }
+
+/// A number as a message shows it: as typed where that is short (5, 0.01), in exponent form
+/// where plain digits would run long (1e300 is not 301 digits).
+pub(crate) fn shown(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}

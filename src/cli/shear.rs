@@ -101,7 +101,10 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
     // Named as the flag the user typed, with the bound a relative check compares against.
     params.validate().map_err(|e| {
         let bound = match e.key {
-            "gamma_max" => format!(" (--gamma-min is {})", params.gamma_min),
+            "gamma_max" => format!(
+                " (--gamma-min is {})",
+                super::flags::shown(params.gamma_min)
+            ),
             _ => String::new(),
         };
         // The ratio of two flags names both (the battery's `--mu 1e300` blamed --kappa).
@@ -121,15 +124,17 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
     for &g in &save_states {
         anyhow::ensure!(
             g.is_finite() && g >= params.gamma_min && g <= params.gamma_max,
-            "--save-states {g}: expected strains of the schedule, from --gamma-min {} to --gamma-max {} (a state is saved at the step nearest each)",
-            params.gamma_min,
-            params.gamma_max
+            "--save-states {}: expected strains of the schedule, from --gamma-min {} to --gamma-max {} (a state is saved at the step nearest each)",
+            super::flags::shown(g),
+            super::flags::shown(params.gamma_min),
+            super::flags::shown(params.gamma_max)
         );
         // Placed on the whole grid, as the run places it.
         let nearest = mikado::shear::run_files::nearest_steps(&grid, &[g]);
         anyhow::ensure!(
             nearest.iter().all(|&i| i < window),
-            "--save-states {g}: expected a strain the run reaches, up to {last:.4e} (its last, --window {window}), not beyond"
+            "--save-states {}: expected a strain the run reaches, up to {last:.4e} (its last, --window {window}), not beyond",
+            super::flags::shown(g)
         );
     }
     let stored =

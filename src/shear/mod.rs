@@ -178,6 +178,13 @@ impl ShearParams {
                 format!("{:e}", self.gamma_min),
             );
         }
+        if self.gamma_min > GAMMA_LIMIT {
+            return bad(
+                "gamma_min",
+                "a strain of at most 10, as gamma_max (beyond, every filament is stretched far past the harmonic regime of paper Eq. 1)",
+                format!("{:e}", self.gamma_min),
+            );
+        }
         if self.gamma_max > GAMMA_LIMIT {
             return bad(
                 "gamma_max",
@@ -217,7 +224,7 @@ impl ShearParams {
             return bad(
                 "gamma_max",
                 "a number > gamma_min when steps > 1 (the strains must differ)",
-                self.gamma_max.to_string(),
+                format!("{:e}", self.gamma_max),
             );
         }
         if let Some(w) = self.window {
@@ -230,7 +237,7 @@ impl ShearParams {
             }
         }
         if !(pos(self.ftol) && self.ftol < 1.0) {
-            return bad("ftol", "a number in (0, 1)", self.ftol.to_string());
+            return bad("ftol", "a number in (0, 1)", format!("{:e}", self.ftol));
         }
         // A year bounds any step (and stays a Duration: 1e300 s overflowed it, a panic).
         if !(self.step_time_limit.is_finite()
@@ -239,7 +246,7 @@ impl ShearParams {
             return bad(
                 "step_time_limit",
                 "seconds from 0 (no limit) to 3.2e7 (a year)",
-                self.step_time_limit.to_string(),
+                format!("{:e}", self.step_time_limit),
             );
         }
         Ok(())

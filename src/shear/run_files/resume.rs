@@ -188,10 +188,18 @@ fn check_derived(paths: &RunPaths, rows: &[Row], steps: &[Step]) -> Result<(), R
         ];
         if let Some((name, a, b)) = columns.into_iter().find(|(_, a, b)| !same(*a, *b)) {
             let show = |v: Option<f64>| v.map_or("empty".to_string(), |v| format!("{v:e}"));
+            // K and B are differences over neighbouring strains: at the last row, a row
+            // removed after it (the battery's case) shows as its value.
+            let last = i + 1 == rows.len() && matches!(name, "k" | "b");
+            let why = if last {
+                "run.csv lost its rows after this one (its difference reads the next strain), or was edited, after the run wrote it"
+            } else {
+                "the run was edited after it was written"
+            };
             return Err(RunFileError::Mismatch {
                 path: paths.csv.clone(),
                 msg: format!(
-                    "line {}: {name} is {}, but the steps give {}: the run was edited after it was written",
+                    "line {}: {name} is {}, but the steps give {}: {why}",
                     i + 2,
                     show(a),
                     show(b)
