@@ -1,7 +1,8 @@
 //! Fig. 10 (beyond the paper): the paper's two sizes, W/L = 3.5 and 7, at equal bending
 //! stiffness kappa/(mu L^2). Drawing only: the comparison's numbers are the scene's.
 
-use super::builder::{networks, Builder, Drawn, Plotted, Point, Style};
+use super::builder::{Builder, Drawn, Plotted, Point, Style};
+use super::caption::networks;
 use super::chart::{Corner, Panel};
 use super::DrawError;
 use crate::collapse::Obs;

@@ -4,7 +4,8 @@
 //! the curves of all densities fall on one, the crossover from bending-dominated (G0 ~ kappa)
 //! to affine (G0 -> G_AFF) response is set by lambda/L alone (claim 12).
 
-use super::builder::{networks, refs, Builder, Drawn, Point};
+use super::builder::{refs, Builder, Drawn, Point};
+use super::caption::networks;
 use super::chart::{Corner, Curve, Marker, Panel};
 use super::DrawError;
 use crate::collapse::hlm_lambda_over_length;

@@ -4,7 +4,8 @@
 //! the onset of negative normal stress, the peak of -sigma_N/sigma_S, large strain) over its
 //! continuum estimate (`collapse::resolution`), against m. The paper's model is m = 1.
 
-use super::builder::{networks, Builder, Drawn, Point};
+use super::builder::{Builder, Drawn, Point};
+use super::caption::networks;
 use super::chart::{Corner, Curve, Marker, Panel};
 use super::DrawError;
 use crate::collapse::resolution::{convergence, regime_strains, Convergence, Regime, TOLERANCE_SE};

@@ -6,9 +6,8 @@
 //! caption counts the points that lost one. Values a log axis cannot show are left out
 //! (counted in the caption).
 
-use super::builder::{
-    density_label, kappa_label, networks, refs, Builder, Drawn, Plotted, Point, Style,
-};
+use super::builder::{refs, Builder, Drawn, Plotted, Point, Style};
+use super::caption::{density_label, kappa_label, networks};
 use super::chart::{Corner, Curve, Panel};
 use super::DrawError;
 use crate::collapse::Obs;

@@ -1,6 +1,7 @@
 //! SVG figures. No physics here: every number drawn is computed elsewhere.
 
 pub mod builder;
+pub mod caption;
 pub mod chart;
 pub mod fig10;
 pub mod fig6;
