@@ -574,25 +574,29 @@ fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
         line.split(" = ").nth(1).unwrap().parse().unwrap()
     };
     assert!(read_dir(&good).is_ok());
-    for key in ["crosslinks", "filaments_kept", "filaments_deposited"] {
-        let d = scratch(&format!("counts-{key}"));
+    // The network's CSVs with `meta` for its network.toml (its hash updated): the error.
+    let read_with = |name: &str, meta: &str| -> String {
+        assert_ne!(meta, text, "{name}");
+        let d = scratch(&format!("counts-{name}"));
         std::fs::create_dir_all(&d).unwrap();
         for f in ["nodes.csv", "segments.csv", "bends.csv"] {
             std::fs::copy(good.join(f), d.join(f)).unwrap();
         }
-        let was = value(key);
-        let meta = text.replace(
-            &format!("\n{key} = {was}\n"),
-            &format!("\n{key} = {}\n", was + 1),
-        );
-        assert_ne!(meta, text, "{key}");
-        std::fs::write(d.join("network.toml"), &meta).unwrap();
+        std::fs::write(d.join("network.toml"), meta).unwrap();
         std::fs::write(
             d.join("network.sha256"),
             mikado::hash::sha256_hex(meta.as_bytes()),
         )
         .unwrap();
-        let err = read_dir(&d).unwrap_err().to_string();
+        read_dir(&d).unwrap_err().to_string()
+    };
+    for key in ["crosslinks", "filaments_kept", "filaments_deposited"] {
+        let was = value(key);
+        let meta = text.replace(
+            &format!("\n{key} = {was}\n"),
+            &format!("\n{key} = {}\n", was + 1),
+        );
+        let err = read_with(key, &meta);
         assert!(
             err.contains("network.toml") && err.contains(&format!("`{key}` = {}", was + 1)),
             "{key}: {err}"
@@ -600,23 +604,11 @@ fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
     }
     // The battery of 2026-12-24: `shortest_segment` edited (hash updated) is the segments'
     // shortest rest length, exactly.
-    let d = scratch("counts-shortest");
-    std::fs::create_dir_all(&d).unwrap();
-    for f in ["nodes.csv", "segments.csv", "bends.csv"] {
-        std::fs::copy(good.join(f), d.join(f)).unwrap();
-    }
     let line = text
         .lines()
         .find(|l| l.starts_with("shortest_segment = "))
         .unwrap();
-    let meta = text.replace(line, "shortest_segment = 0.1");
-    std::fs::write(d.join("network.toml"), &meta).unwrap();
-    std::fs::write(
-        d.join("network.sha256"),
-        mikado::hash::sha256_hex(meta.as_bytes()),
-    )
-    .unwrap();
-    let err = read_dir(&d).unwrap_err().to_string();
+    let err = read_with("shortest", &text.replace(line, "shortest_segment = 0.1"));
     assert!(
         err.contains("network.toml") && err.contains("`shortest_segment` = 1e-1"),
         "{err}"
