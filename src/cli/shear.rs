@@ -151,24 +151,7 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         "--steps {}: an estimated {hours:.1} core-hours on this network (the cost model), above the bound of {WORK_BOUND_CORE_HOURS} that `run` also has; add --yes to go ahead",
         params.steps,
     );
-    // What the run costs, said before its first strain (the battery's `--solver cg` ran
-    // for minutes without a word): the cost model prices Newton's iterations.
-    let strains = params.schedule().len();
-    if params.solver.is_newton() {
-        tell!(
-            "{strains} strains, {}: about {} by the cost model",
-            mikado::choice::Choice::name(params.solver),
-            duration(seconds)
-        );
-    } else {
-        tell!(
-            "{strains} strains, {}: at most {} iterations a strain (--max-iter); the cost model prices Newton at about {}, and {} is slower by an order of magnitude or more on soft networks (docs/benchmarks.md); a line a minute tells a strain still minimizing",
-            mikado::choice::Choice::name(params.solver),
-            if params.max_iter == 0 { mikado::shear::OTHER_MAX_ITER } else { params.max_iter },
-            duration(seconds),
-            mikado::choice::Choice::name(params.solver),
-        );
-    }
+    tell!("{}", cost_line(&params, seconds));
     // Only now, with every input checked: a refused run removes nothing.
     if force {
         paths.remove_saved_states()?;
@@ -177,6 +160,28 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         tell!("{m}")
     })?;
     Ok(())
+}
+
+/// What the run costs, said before its first strain (a slow `--solver cg` run is no silent
+/// minutes): the cost model's time for Newton; for the other minimizers their iteration
+/// cap, the model pricing Newton only.
+fn cost_line(params: &mikado::shear::ShearParams, seconds: f64) -> String {
+    let strains = params.schedule().len();
+    let solver = mikado::choice::Choice::name(params.solver);
+    if params.solver.is_newton() {
+        return format!(
+            "{strains} strains, {solver}: about {} by the cost model",
+            duration(seconds)
+        );
+    }
+    let cap = match params.max_iter {
+        0 => mikado::shear::OTHER_MAX_ITER,
+        n => n,
+    };
+    format!(
+        "{strains} strains, {solver}: at most {cap} iterations a strain (--max-iter); the cost model prices Newton at about {}, and {solver} is slower by an order of magnitude or more on soft networks (docs/benchmarks.md); a line a minute tells a strain still minimizing",
+        duration(seconds)
+    )
 }
 
 /// "under a second", "12 s", "4.2 min", "1.5 h".

@@ -157,26 +157,22 @@ impl Status {
         model: &CostModel,
         jobs: usize,
     ) -> Vec<String> {
-        let mut out = vec![format!(
-            "{:<22} {:>6} {:>6} {:>14} {:>16} {:>10}",
-            "scene", "runs", "bench", "cold (core-h)", "cached (core-s)", "est/meas"
+        let mut out = vec![row(
+            "scene",
+            "runs",
+            "bench",
+            "cold (core-h)",
+            "cached (core-s)",
+            "est/meas",
         )];
-        let ratio = |e: f64, m: f64| {
-            if m > 0.0 {
-                format!("{:.2}", e / m)
-            } else {
-                "-".to_string()
-            }
-        };
         for s in self.scenes(plan, p, model) {
-            out.push(format!(
-                "{:<22} {:>6} {:>6} {:>14.2} {:>16.0} {:>10}",
-                s.cost.scene,
-                s.cost.runs.len(),
-                s.budgeted,
-                s.estimated / 3600.0,
-                s.seconds,
-                ratio(s.cached_estimated, s.cached_measured)
+            out.push(row(
+                &s.cost.scene,
+                &s.cost.runs.len().to_string(),
+                &s.budgeted.to_string(),
+                &format!("{:.2}", s.estimated / 3600.0),
+                &format!("{:.0}", s.seconds),
+                &ratio(s.cached_estimated, s.cached_measured),
             ));
         }
         let shear: Vec<usize> = plan.stage_tasks(StageId::Shear);
@@ -201,14 +197,13 @@ impl Status {
                 cm += m;
             }
         }
-        out.push(format!(
-            "{:<22} {:>6} {:>6} {:>14.2} {:>16.0} {:>10}",
+        out.push(row(
             "all",
-            shear.len(),
-            budgeted.len(),
-            (total + priced) / 3600.0,
-            self.total_seconds(),
-            ratio(ce, cm)
+            &shear.len().to_string(),
+            &budgeted.len().to_string(),
+            &format!("{:.2}", (total + priced) / 3600.0),
+            &format!("{:.0}", self.total_seconds()),
+            &ratio(ce, cm),
         ));
         let wall = (total / jobs.max(1) as f64).max(longest);
         let todo: Vec<f64> = shear
@@ -284,6 +279,20 @@ impl Status {
             state
         );
         (line, word)
+    }
+}
+
+/// One line of the cost table, its columns aligned.
+fn row(scene: &str, runs: &str, bench: &str, cold: &str, cached: &str, ratio: &str) -> String {
+    format!("{scene:<22} {runs:>6} {bench:>6} {cold:>14} {cached:>16} {ratio:>10}")
+}
+
+/// The estimate over the measured, "-" where nothing is measured.
+fn ratio(estimated: f64, measured: f64) -> String {
+    if measured > 0.0 {
+        format!("{:.2}", estimated / measured)
+    } else {
+        "-".to_string()
     }
 }
 
