@@ -15,7 +15,7 @@ use mikado::pipeline::store::Store;
 use mikado::pipeline::{execute, publish, Fate};
 use mikado::plot::network::draw_state;
 use mikado::scene::CLAIMS;
-use mikado::shear::run_files::{read_state, run_to_files};
+use mikado::shear::run_files::{read_state, run_to_files_recorded};
 use mikado::verify::{read_claims, Verdict};
 use std::path::PathBuf;
 

@@ -5,7 +5,7 @@ mod common;
 use common::{generated, stored};
 use mikado::minimize::Solver;
 use mikado::shear::observe::{g_aff, g_affine_measured, g_affine_stretch};
-use mikado::shear::run_files::run_to_files;
+use mikado::shear::run_files::{run_to_files, run_to_files_recorded};
 use mikado::shear::{Predictor, Shear, ShearParams};
 
 #[test]
@@ -518,10 +518,12 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
                 text.replace(g0_line, "g0 = 0.07"),
                 "g0 = 7.0000e-2",
             ),
+            // A record forged onto a pipeline's complete run is checked, and fails: its
+            // first part, the rows, is not theirs.
             (
                 &record,
                 format!("{text}\n[record]\ncsv = \"00\"\n"),
-                "a record of its files",
+                "e.csv: cannot resume: is not the file the run wrote",
             ),
             (&csv, with_cell(1, col("seconds"), "99"), "add up to"),
             (
@@ -553,6 +555,8 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             // A saved state is named by its positions' file (the .toml is "its .toml").
             let named = if path == state_toml.as_path() {
                 first.as_path()
+            } else if said.starts_with("e.csv") {
+                csv.as_path()
             } else {
                 path
             };
@@ -570,8 +574,49 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             }
         }
         run_to_files(&s, &params, &[0.1], true, &e, None, quiet).unwrap();
+        // A run of `mikado shear` keeps its record once complete: what no row can tell (a
+        // row's iterations or halvings, the tolerance loosened in run.toml and asked for
+        // alike) is refused too, naming the file.
+        let f = dir.join("f.csv");
+        run_to_files_recorded(&s, &params, &[0.1], false, &f, quiet).unwrap();
+        let f_rows = std::fs::read_to_string(&f).unwrap();
+        let f_toml = dir.join("f.toml");
+        let f_meta = std::fs::read_to_string(&f_toml).unwrap();
+        assert!(f_meta.contains("[record]"), "{f_meta}");
+        let cell = |c: usize, value: &str| -> String {
+            let mut lines: Vec<String> = f_rows.lines().map(String::from).collect();
+            let mut cells: Vec<String> = lines[1].split(',').map(String::from).collect();
+            cells[c] = value.to_string();
+            lines[1] = cells.join(",");
+            lines.join("\n") + "\n"
+        };
+        let looser = ShearParams {
+            ftol: params.ftol * 100.0,
+            ..params.clone()
+        };
+        let ftol_line = f_meta.lines().find(|l| l.starts_with("ftol = ")).unwrap();
+        let cases: [(&std::path::Path, String, &ShearParams); 3] = [
+            (&f, cell(col("iterations"), "999"), &params),
+            (&f, cell(col("retries"), "3"), &params),
+            (
+                &f_toml,
+                f_meta.replace(ftol_line, &format!("ftol = {:e}", looser.ftol)),
+                &looser,
+            ),
+        ];
+        for (path, edited, asked) in cases {
+            let before = std::fs::read(path).unwrap();
+            std::fs::write(path, &edited).unwrap();
+            let err = run_to_files_recorded(&s, asked, &[0.1], true, &f, quiet)
+                .unwrap_err()
+                .to_string();
+            assert!(err.contains("edited"), "{}: {err}", path.display());
+            std::fs::write(path, before).unwrap();
+        }
+        run_to_files_recorded(&s, &params, &[0.1], true, &f, quiet).unwrap();
+        let _ = std::fs::remove_dir_all(dir.join("f.states"));
         let _ = std::fs::remove_dir_all(&e_states);
-        for f in ["d", "e"] {
+        for f in ["d", "e", "f"] {
             for ext in [
                 "csv",
                 "toml",

@@ -156,7 +156,7 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
     if force {
         paths.remove_saved_states()?;
     }
-    run_to_files(&stored, &params, &save_states, resume, &out, None, |m| {
+    run_to_files_recorded(&stored, &params, &save_states, resume, &out, |m| {
         tell!("{m}")
     })?;
     Ok(())

@@ -39,9 +39,39 @@ pub fn run_to_files(
     resume: bool,
     out: &Path,
     stop_after: Option<usize>,
-    mut log: impl FnMut(&str),
+    log: impl FnMut(&str),
 ) -> Result<RunMeta, RunFileError> {
     let paths = RunPaths::new(out);
+    run_into(stored, params, save_states, resume, paths, stop_after, log)
+}
+
+/// `run_to_files` for a run of `mikado shear`: once complete it keeps its record of its
+/// files (`RunMeta::record`), so that a resume of it checks every row and state as it does
+/// a partial run's.
+pub fn run_to_files_recorded(
+    stored: &StoredNetwork,
+    params: &ShearParams,
+    save_states: &[f64],
+    resume: bool,
+    out: &Path,
+    log: impl FnMut(&str),
+) -> Result<RunMeta, RunFileError> {
+    let paths = RunPaths {
+        record_complete: true,
+        ..RunPaths::new(out)
+    };
+    run_into(stored, params, save_states, resume, paths, None, log)
+}
+
+fn run_into(
+    stored: &StoredNetwork,
+    params: &ShearParams,
+    save_states: &[f64],
+    resume: bool,
+    paths: RunPaths,
+    stop_after: Option<usize>,
+    mut log: impl FnMut(&str),
+) -> Result<RunMeta, RunFileError> {
     if let Some(bad) = save_states.iter().find(|g| !(g.is_finite() && **g != 0.0)) {
         return Err(RunFileError::Format {
             path: paths.csv.clone(),
@@ -206,12 +236,6 @@ fn check_complete(
         msg: format!("{msg}: the run was edited after it was written"),
     };
     let meta = &r.meta;
-    if meta.record.is_some() {
-        return Err(edited(
-            &paths.meta,
-            "a record of its files, which only a partial run writes, on a complete run".into(),
-        ));
-    }
     let g0 = r
         .steps
         .first()

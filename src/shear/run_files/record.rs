@@ -40,10 +40,11 @@ pub struct RunMeta {
     pub state_sigma_s: Option<f64>,
     pub state_prev_gamma: Option<f64>,
     pub params: ShearParams,
-    /// While the run is partial: the sha256 of each of its files as it wrote them
-    /// (`record_of`), checked on `--resume`, so that an edit of a row, of this file or of a
-    /// saved state is refused rather than carried on. None once complete (a complete run
-    /// is the same bytes as before runs had it; the cache's manifest vouches for those).
+    /// While the run is partial, and once complete for a run of `mikado shear`: the sha256
+    /// of each of its files as it wrote them (`record_of`), checked on `--resume`, so that
+    /// an edit of a row, of this file or of a saved state is refused rather than carried on.
+    /// None for a complete run of the pipeline (its bytes are those of a run written before
+    /// records; the cache's manifest vouches for them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<Record>,
 }
@@ -66,6 +67,9 @@ pub struct RunPaths {
     pub state_next: PathBuf,
     pub state_next_sha256: PathBuf,
     pub states_dir: PathBuf,
+    /// Keep the record (`RunMeta::record`) once the run is complete: `mikado shear`'s runs,
+    /// whose files nothing else vouches for.
+    pub record_complete: bool,
 }
 
 impl RunPaths {
@@ -88,6 +92,7 @@ impl RunPaths {
             state_next: with(".state.next.csv"),
             state_next_sha256: with(".state.next.sha256"),
             states_dir: with(".states"),
+            record_complete: false,
         }
     }
 
@@ -308,7 +313,7 @@ pub fn write_progress(
     meta.state_gamma = relaxed.0;
     meta.state_sigma_s = relaxed.1;
     meta.record = None;
-    if !meta.complete {
+    if !meta.complete || paths.record_complete {
         meta.record = Some(record_of(paths, meta, steps, state.as_bytes())?);
     }
     let text = meta_text(paths, meta)?;

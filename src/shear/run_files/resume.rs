@@ -87,7 +87,9 @@ fn check_record(paths: &RunPaths, meta: &RunMeta, steps: &[Step]) -> Result<(), 
             ),
         });
     }
-    if meta.complete {
+    // A complete run of the pipeline keeps no record: what its rows and states tell is
+    // checked (`check_complete`), the cache's hashes vouch for the rest.
+    if meta.complete && meta.record.is_none() {
         return Ok(());
     }
     let Some(recorded) = &meta.record else {
