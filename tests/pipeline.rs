@@ -1348,17 +1348,35 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             .collect();
         assert_eq!(bad, labels, "edit {i}: {lines:?}");
     }
+    let mut twice = m.clone();
+    let copy = entry(&mut twice, "shear").clone();
+    twice.artifacts.push(copy);
+    let lines = check_published(&twice, &out, None);
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.label == "entries" && l.detail.contains("repeat an earlier entry")),
+        "{lines:?}"
+    );
     // Where the cache the manifest was made from is at hand, each entry is its artifact
     // there: an output hash or a summary edited in the manifest alone shows.
     let store = mikado::pipeline::store::Store::new(&cache);
     let line = |m: &AuditManifest| check_against_cache(m, None, &store).unwrap();
     assert!(line(&m).matched, "{:?}", line(&m));
-    let edits: [fn(&mut AuditManifest); 6] = [
-        // The battery's missed tamper: a run's hash (of its file with wall times) edited.
-        |m| {
-            let e = entry(m, "shear");
-            *e.outputs.get_mut("run.csv").unwrap() = "0".repeat(64);
-        },
+    // A run's hash of its file with wall times, not the cached copy's, beside the same
+    // timing-free hash: another build (rebuilt since, or recomputed into this cache), told
+    // and not a fault.
+    let mut other = m.clone();
+    *entry(&mut other, "shear")
+        .outputs
+        .get_mut("run.csv")
+        .unwrap() = "0".repeat(64);
+    let told = line(&other);
+    assert!(
+        told.matched && told.detail.contains("another build"),
+        "{told:?}"
+    );
+    let edits: [fn(&mut AuditManifest); 5] = [
         |m| {
             let e = entry(m, "collapse");
             let sha = e.outputs.values_mut().next().unwrap();

@@ -537,11 +537,7 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
                 "gamma",
             ),
             (&first, moved, "its energy is"),
-            (
-                &extra,
-                positions.clone(),
-                "not a step its --save-states saves",
-            ),
+            (&extra, positions.clone(), "but step 2 of"),
         ];
         for (path, edited, said) in edits {
             let before = std::fs::read(path).ok();
@@ -574,6 +570,9 @@ fn same_inputs_give_the_same_csv_and_a_resumed_run_matches_an_uninterrupted_one(
             }
         }
         run_to_files(&s, &params, &[0.1], true, &e, None, quiet).unwrap();
+        // Resumed with other --save-states, or none: run.toml does not record which it
+        // saved, so the states there are checked, not counted against this resume's.
+        run_to_files(&s, &params, &[], true, &e, None, quiet).unwrap();
         // A run of `mikado shear` keeps its record once complete: what no row can tell (a
         // row's iterations or halvings, the tolerance loosened in run.toml and asked for
         // alike) is refused too, naming the file.

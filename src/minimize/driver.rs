@@ -232,11 +232,14 @@ pub struct Minimized {
 }
 
 /// A sign of life during a long minimization: `beat` hears the iterations so far and the
-/// current residual at most once every `period` of wall time. It reads the state and never
-/// changes what is computed.
+/// current residual at most once every `period` of wall time, counted from `last` (the
+/// last beat, shared by the minimizations of one strain step and its halvings, so that a
+/// step that halves more often than once a period still beats). It reads the state and
+/// never changes what is computed.
 pub struct Heartbeat<'a> {
     pub period: Duration,
     pub beat: &'a dyn Fn(u64, f64),
+    pub last: &'a std::cell::Cell<Instant>,
 }
 
 /// Minimize `obj` from `x0` with `method`.
@@ -294,7 +297,6 @@ pub fn minimize_with<O: Objective + ?Sized, M: Method<O>>(
     let mut previous_energy: Option<f64> = None;
     let (mut best_e, mut best_r, mut since_best) = (st.energy, st.residual(), 0u64);
     let mut iterations = 0u64;
-    let mut last_beat = start;
     let termination = loop {
         // The floor matters only once the residual is small; refresh it from there on (one
         // Hessian evaluation each time). Not tied to ftol: the floor can sit far above it.
@@ -361,8 +363,8 @@ pub fn minimize_with<O: Objective + ?Sized, M: Method<O>>(
             break Termination::TimeLimit;
         }
         if let Some(h) = heartbeat {
-            if last_beat.elapsed() >= h.period {
-                last_beat = Instant::now();
+            if h.last.get().elapsed() >= h.period {
+                h.last.set(Instant::now());
                 (h.beat)(iterations, r);
             }
         }
@@ -520,9 +522,11 @@ mod tests {
         let heard = std::cell::RefCell::new(Vec::new());
         let beat = |it: u64, r: f64| heard.borrow_mut().push((it, r));
         // Due at every iteration: it hears each one, in order, with its residual.
+        let since = std::cell::Cell::new(Instant::now());
         let every = Heartbeat {
             period: Duration::ZERO,
             beat: &beat,
+            last: &since,
         };
         let with =
             minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&every)).unwrap();
@@ -546,8 +550,23 @@ mod tests {
         let hour = Heartbeat {
             period: Duration::from_secs(3600),
             beat: &count,
+            last: &since,
         };
         minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&hour)).unwrap();
         assert_eq!(quiet.get(), 0);
+        // The clock is the shared last beat, not the minimization's start: a step whose
+        // halvings each restart the minimizer still beats once a period. Two periods since
+        // the last beat: it beats at once, and once only.
+        let long_ago = Instant::now().checked_sub(Duration::from_secs(7200));
+        if let Some(t) = long_ago {
+            let stale = std::cell::Cell::new(t);
+            let due = Heartbeat {
+                period: Duration::from_secs(3600),
+                beat: &count,
+                last: &stale,
+            };
+            minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&due)).unwrap();
+            assert_eq!(quiet.get(), 1);
+        }
     }
 }

@@ -458,6 +458,8 @@ impl<'a> Shear<'a> {
         let mut all_converged = true;
         let mut residual = 0.0;
         let mut failed: Option<Vec<f64>> = None;
+        // One heartbeat clock for the step and its halvings.
+        let last_beat = std::cell::Cell::new(std::time::Instant::now());
         while let Some(&t) = pending.last() {
             let guess = self.predict(t);
             let said = |it: u64, r: f64| {
@@ -471,6 +473,7 @@ impl<'a> Shear<'a> {
             let heartbeat = Heartbeat {
                 period: HEARTBEAT,
                 beat: &said,
+                last: &last_beat,
             };
             let mut m = run_with(
                 solver,

@@ -18,6 +18,7 @@ pub fn check_against_cache(
 ) -> Option<AuditLine> {
     let mut held = 0;
     let mut faults: Vec<String> = Vec::new();
+    let mut rebuilt: std::collections::BTreeSet<String> = Default::default();
     for a in manifest
         .artifacts
         .iter()
@@ -47,19 +48,21 @@ pub fn check_against_cache(
                     }
                 }
                 // Another build of the same artifact: its wall-clock fields differ, and
-                // only they, if the entry's timing-free hash is the copy's. Either the cache
-                // entry was rebuilt since it was published or the manifest's hash was
-                // edited; the cache is then not the record of this manifest, and says so.
+                // only they, if the entry's timing-free hash is the copy's (the cache entry
+                // was rebuilt since it was published, or the profile recomputed into this
+                // cache; or the manifest's hash of the file with wall times was edited,
+                // which vouches for nothing the timing-free hash does not). Told, not a
+                // fault.
                 Some(_) => {
                     let same = a
                         .content
                         .get(file)
                         .is_some_and(|want| timing_free(file).as_ref() == Some(want));
-                    differ.push(if same {
-                        format!("{file} (another build: the same content, other wall-clock fields; the cache entry was rebuilt since, or the manifest's hash edited)")
+                    if same {
+                        rebuilt.insert(format!("{} {}", a.stage, a.label));
                     } else {
-                        file.clone()
-                    });
+                        differ.push(file.clone());
+                    }
                 }
             }
         }
@@ -85,7 +88,11 @@ pub fn check_against_cache(
         label: "entries".into(),
         matched: faults.is_empty(),
         detail: if faults.is_empty() {
-            format!("{held} entries are the artifacts the cache at {root} holds at their keys (hashes and summaries)")
+            let other = match rebuilt.len() {
+                0 => String::new(),
+                n => format!("; {n} of them another build (the same content, other wall-clock fields: rebuilt since they were published), e.g. {}", rebuilt.iter().next().expect("one")),
+            };
+            format!("{held} entries are the artifacts the cache at {root} holds at their keys (hashes and summaries){other}")
         } else {
             const SHOWN: usize = 3;
             let more = faults.len().saturating_sub(SHOWN);

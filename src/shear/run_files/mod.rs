@@ -94,7 +94,7 @@ fn run_into(
         let r = read_progress(&paths, &meta, &shear.energy)?;
         check_saved_states(&paths, &save_at, r.steps.len())?;
         if r.steps.len() == meta.schedule.len() {
-            check_complete(&paths, stored, &r, &save_at)?;
+            resume::check_complete(&paths, stored, &r)?;
             log(&format!(
                 "the run is complete ({} of {} steps): nothing to resume; G0 {}",
                 r.steps.len(),
@@ -214,85 +214,6 @@ fn check_saved_states(
                 ),
             });
         }
-    }
-    Ok(())
-}
-
-/// A complete run, which keeps no record of its files (`RunMeta::record`, a partial run's):
-/// what its own rows and states can tell is checked before "nothing to resume". Its
-/// metadata is what its rows give (G0, the seconds), each row's `converged` is its
-/// termination's, and each saved state is at a step the run saves, at that step's strain
-/// and energy (`check_saved_state`). What no row or state can tell (a row's iterations or
-/// halvings, a tolerance loosened in run.toml and on the command line alike) is not checked:
-/// the cache's hashes cover a pipeline's runs, and a partial run's record covers its files.
-fn check_complete(
-    paths: &RunPaths,
-    stored: &StoredNetwork,
-    r: &Resumed,
-    save_at: &[usize],
-) -> Result<(), RunFileError> {
-    let edited = |path: &Path, msg: String| RunFileError::Mismatch {
-        path: path.to_path_buf(),
-        msg: format!("{msg}: the run was edited after it was written"),
-    };
-    let meta = &r.meta;
-    let g0 = r
-        .steps
-        .first()
-        .filter(|s| s.converged)
-        .map(|s| s.sigma_s / s.gamma);
-    let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
-    if !same(meta.g0, g0) {
-        return Err(edited(
-            &paths.meta,
-            format!(
-                "g0 = {}, but its first step gives {}",
-                g0_text(meta.g0),
-                g0_text(g0)
-            ),
-        ));
-    }
-    let seconds: f64 = r.steps.iter().map(|s| s.seconds).sum();
-    if meta.seconds.to_bits() != seconds.to_bits() {
-        return Err(edited(
-            &paths.meta,
-            format!(
-                "seconds = {}, but the seconds of its steps in {} add up to {seconds}",
-                meta.seconds,
-                paths.csv.display()
-            ),
-        ));
-    }
-    if let Some((i, s)) = r
-        .steps
-        .iter()
-        .enumerate()
-        .find(|(_, s)| s.converged != s.termination.converged())
-    {
-        return Err(edited(
-            &paths.csv,
-            format!(
-                "line {}: converged = {} with termination {}",
-                i + 2,
-                s.converged,
-                s.termination.as_str()
-            ),
-        ));
-    }
-    for (step, _, path) in record::saved_state_files(paths)? {
-        if !path.extension().is_some_and(|e| e == "csv") {
-            continue;
-        }
-        if step == 0 || !save_at.contains(&(step - 1)) {
-            return Err(edited(
-                &path,
-                format!(
-                    "a state saved at step {step}, which is not a step its --save-states saves"
-                ),
-            ));
-        }
-        let (state_meta, pos) = read_state(&path, stored.net.nodes.len())?;
-        check_saved_state(&path, stored, &state_meta, &pos)?;
     }
     Ok(())
 }

@@ -304,11 +304,8 @@ pub fn write_progress(
     write_atomic(next_sha, sha.as_bytes()).map_err(io_err(next_sha))?;
     meta.steps_done = steps.len();
     meta.complete = steps.len() == meta.schedule.len();
-    meta.seconds = steps.iter().map(|s| s.seconds).sum();
-    meta.g0 = steps
-        .first()
-        .filter(|s| s.converged)
-        .map(|s| s.sigma_s / s.gamma);
+    meta.seconds = seconds_of(steps);
+    meta.g0 = g0_of(steps);
     // The state is the last relaxed one, which after a failed step is not the last row's.
     meta.state_gamma = relaxed.0;
     meta.state_sigma_s = relaxed.1;
@@ -319,6 +316,19 @@ pub fn write_progress(
     let text = meta_text(paths, meta)?;
     write_atomic(&paths.meta, text.as_bytes()).map_err(io_err(&paths.meta))?;
     promote_next_state(paths)
+}
+
+/// G0 of a run: sigma_S / gamma at its first strain, where that step converged.
+pub(super) fn g0_of(steps: &[Step]) -> Option<f64> {
+    steps
+        .first()
+        .filter(|s| s.converged)
+        .map(|s| s.sigma_s / s.gamma)
+}
+
+/// The minimization seconds of a run, its steps' in order.
+pub(super) fn seconds_of(steps: &[Step]) -> f64 {
+    steps.iter().map(|s| s.seconds).sum()
 }
 
 /// run.csv's bytes for `steps`: each row with its derived columns.

@@ -3,10 +3,12 @@
 //! half-written run is refused, never carried on.
 
 use super::record::{
-    io_err, param_differences, promote_next_state, read_rows, record_of, remove_states_after,
-    RunFileError, RunMeta, RunPaths,
+    g0_of, io_err, param_differences, promote_next_state, read_rows, record_of,
+    remove_states_after, saved_state_files, seconds_of, RunFileError, RunMeta, RunPaths,
 };
+use super::states::{check_saved_state, read_state};
 use crate::energy::NetworkEnergy;
+use crate::network::io::StoredNetwork;
 use crate::shear::observe::Row;
 use crate::shear::Step;
 use std::path::Path;
@@ -65,6 +67,78 @@ pub fn read_progress(
         remove_states_after(paths, meta.steps_done)?;
     }
     Ok(r)
+}
+
+/// A complete run without a record (`RunMeta::record`: a pipeline's run; a run of
+/// `mikado shear` keeps its record): what its own rows and states can tell is checked
+/// before "nothing to resume". Its metadata is what its rows give (G0, the seconds), each
+/// row's `converged` is its termination's, and each saved state is at its step's strain and
+/// energy (`check_saved_state`). What no row or state can tell (a row's iterations or
+/// halvings, a tolerance loosened in run.toml and on the command line alike) the cache's
+/// hashes cover.
+pub(super) fn check_complete(
+    paths: &RunPaths,
+    stored: &StoredNetwork,
+    r: &Resumed,
+) -> Result<(), RunFileError> {
+    let edited = |path: &Path, msg: String| RunFileError::Mismatch {
+        path: path.to_path_buf(),
+        msg: format!("{msg}: the run was edited after it was written"),
+    };
+    let meta = &r.meta;
+    let g0 = g0_of(&r.steps);
+    let same = |a: Option<f64>, b: Option<f64>| a.map(f64::to_bits) == b.map(f64::to_bits);
+    if !same(meta.g0, g0) {
+        let show = |g: Option<f64>| {
+            g.map_or("none (the first step did not converge)".to_string(), |g| {
+                format!("{g:.4e}")
+            })
+        };
+        return Err(edited(
+            &paths.meta,
+            format!(
+                "g0 = {}, but its first step gives {}",
+                show(meta.g0),
+                show(g0)
+            ),
+        ));
+    }
+    let seconds = seconds_of(&r.steps);
+    if meta.seconds.to_bits() != seconds.to_bits() {
+        return Err(edited(
+            &paths.meta,
+            format!(
+                "seconds = {}, but the seconds of its steps in {} add up to {seconds}",
+                meta.seconds,
+                paths.csv.display()
+            ),
+        ));
+    }
+    if let Some((i, s)) = r
+        .steps
+        .iter()
+        .enumerate()
+        .find(|(_, s)| s.converged != s.termination.converged())
+    {
+        return Err(edited(
+            &paths.csv,
+            format!(
+                "line {}: converged = {} with termination {}",
+                i + 2,
+                s.converged,
+                s.termination.as_str()
+            ),
+        ));
+    }
+    // Every state saved, whatever the --save-states of this resume (a resume may ask for
+    // others, or none: run.toml does not record which it saved).
+    for (_, _, path) in saved_state_files(paths)? {
+        if path.extension().is_some_and(|e| e == "csv") {
+            let (state_meta, pos) = read_state(&path, stored.net.nodes.len())?;
+            check_saved_state(&path, stored, &state_meta, &pos)?;
+        }
+    }
+    Ok(())
 }
 
 /// A partial run's files are the ones its record (`RunMeta::record`) says it wrote: the rows
