@@ -110,10 +110,13 @@ enum Cmd {
              (published at another key) from missing ones (default: figures/<profile>)"
         )),
         mut_arg("quiet", |a| a.help(
-            "Only the summary line (the artifacts' counts and the cost in total), without the \
-             line per artifact and the table per scene"
+            "Only the summary line (the artifacts' counts and the wall time of the work, cold and \
+             still to compute), without the line per artifact and the table per scene"
         )),
-        mut_arg("yes", |a| a.hide(true))
+        mut_arg("yes", |a| a.hide(true)),
+        mut_arg("cache", |a| a.help(
+            "The content-addressed cache of artifacts, read only (status creates nothing)"
+        ))
     )]
     Status {
         #[command(flatten)]

@@ -207,9 +207,9 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     // for minutes without a word); for the other minimizers, their iteration cap.
     let said = told(&args);
     assert!(
-        said.lines()
-            .next()
-            .is_some_and(|l| l.starts_with("3 strains, newton: about")),
+        said.lines().next().is_some_and(
+            |l| l.starts_with("3 strains, newton: ") && l.ends_with("by the cost model")
+        ),
         "{said}"
     );
     let cg = dir.join("cg.csv");
@@ -233,7 +233,7 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     assert!(
         said.lines()
             .next()
-            .is_some_and(|l| l.starts_with("3 strains, cg: at most 5 iterations a strain")),
+            .is_some_and(|l| l.starts_with("3 strains, cg: at most 5 iterations per minimization")),
         "{said}"
     );
     // The battery's litter: a kill between a write and its rename left `.NAME.tmp.PID`.

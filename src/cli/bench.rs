@@ -85,6 +85,17 @@ pub struct BenchArgs {
 /// Nothing of the user's is replaced: a file at `--out` is one of this part's tables (it
 /// reads as rows `T`), unless `--force`. Checked before the benchmark runs.
 fn check_out<T: serde::de::DeserializeOwned>(a: &BenchArgs, part: &str) -> Result<()> {
+    // Never into the cache or a published folder, whose tables are the tool's artifacts.
+    if let Some(out) = &a.out {
+        let folder = out.parent().unwrap_or(Path::new("."));
+        if let Some(o) = mikado::pipeline::store::owned_by_tool(folder) {
+            anyhow::bail!(
+                "--out {}: {}; a benchmark table is written outside the tool's own folders",
+                out.display(),
+                o.what
+            );
+        }
+    }
     let Some(out) = a.out.as_deref().filter(|o| !a.force && o.exists()) else {
         return Ok(());
     };
@@ -109,8 +120,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
     anyhow::ensure!(
         a.time_limit
             .is_none_or(|t| t.is_finite() && t > 0.0 && t <= mikado::shear::MAX_STEP_SECONDS),
-        "--time-limit: expected a positive number of seconds, at most 3.2e7 (a year), got {:e}",
-        a.time_limit.unwrap_or(f64::NAN)
+        "--time-limit: expected a positive number of seconds, at most 3.2e7 (a year), got {}",
+        super::flags::shown(a.time_limit.unwrap_or(f64::NAN))
     );
     anyhow::ensure!(
         a.work_limit.is_finite() && a.work_limit >= 1.0,
@@ -125,22 +136,31 @@ pub fn run(a: BenchArgs) -> Result<()> {
     // ignored (the battery's `--only generate --width 1e6`).
     if a.only == Some(BenchPart::Generate) {
         let given = [
-            ("--width", a.width.is_some()),
-            ("--length", a.length.is_some()),
-            ("--density", a.density.is_some()),
-            ("--kappa", !a.kappa.is_empty()),
-            ("--solvers", !a.solvers.is_empty()),
-            ("--steps", a.steps.is_some()),
-            ("--out", a.out.is_some()),
+            ("--width", a.width.is_some(), "minimize, shear and ordering"),
+            (
+                "--length",
+                a.length.is_some(),
+                "minimize, shear and ordering",
+            ),
+            (
+                "--density",
+                a.density.is_some(),
+                "minimize, shear and ordering",
+            ),
+            ("--kappa", !a.kappa.is_empty(), "minimize, shear and costs"),
+            ("--solvers", !a.solvers.is_empty(), "minimize and shear"),
+            ("--steps", a.steps.is_some(), "shear"),
+            ("--out", a.out.is_some(), "minimize and shear"),
         ];
-        if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+        if let Some((flag, _, parts)) = given.iter().find(|(_, g, _)| *g) {
             let sizes: Vec<String> = mikado::bench::GENERATE_SIZES
                 .iter()
                 .map(|(w, d)| format!("W = {w}, L/l_c = {d}"))
                 .collect();
             anyhow::bail!(
-                "{flag}: the generate part times its own networks ({}; L = 1) and writes no table; {flag} is for the minimize, shear and ordering parts",
-                sizes.join("; ")
+                "{flag}: the generate part times its own networks ({}; L = 1) and writes no table; {flag} is for the {parts} part{}",
+                sizes.join("; "),
+                if parts.contains(" and ") { "s" } else { "" }
             );
         }
     }

@@ -58,8 +58,8 @@ pub fn run(a: CostArgs) -> Result<()> {
         anyhow::ensure!(
             size.iter().all(|v| v.is_finite() && *v > 0.0),
             "--size {},{}: expected W,L, the box width and filament length, two finite numbers > 0",
-            size[0],
-            size[1]
+            super::flags::shown(size[0]),
+            super::flags::shown(size[1])
         );
     }
     let kept = match &a.seconds_from {

@@ -151,7 +151,10 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         "--steps {}: an estimated {hours:.1} core-hours on this network (the cost model), above the bound of {WORK_BOUND_CORE_HOURS} that `run` also has; add --yes to go ahead",
         params.steps,
     );
-    tell!("{}", cost_line(&params, seconds));
+    // A resume prices nothing: its cost is what is left, known only once its rows are read.
+    if !resume {
+        tell!("{}", cost_line(&params, seconds));
+    }
     // Only now, with every input checked: a refused run removes nothing.
     if force {
         paths.remove_saved_states()?;
@@ -170,7 +173,7 @@ fn cost_line(params: &mikado::shear::ShearParams, seconds: f64) -> String {
     let solver = mikado::choice::Choice::name(params.solver);
     if params.solver.is_newton() {
         return format!(
-            "{strains} strains, {solver}: about {} by the cost model",
+            "{strains} strains, {solver}: {} by the cost model",
             duration(seconds)
         );
     }
@@ -179,17 +182,17 @@ fn cost_line(params: &mikado::shear::ShearParams, seconds: f64) -> String {
         n => n,
     };
     format!(
-        "{strains} strains, {solver}: at most {cap} iterations a strain (--max-iter); the cost model prices Newton at about {}, and {solver} is slower by an order of magnitude or more on soft networks (docs/benchmarks.md); a line a minute tells a strain still minimizing",
+        "{strains} strains, {solver}: at most {cap} iterations per minimization (--max-iter; each halving of a step is another); the cost model prices Newton at {}, and {solver} is slower by orders of magnitude on soft networks (docs/benchmarks.md); a line a minute tells a strain still minimizing",
         duration(seconds)
     )
 }
 
-/// "under a second", "12 s", "4.2 min", "1.5 h".
+/// "under a second", "about 12 s", "about 4.2 min", "about 1.5 h".
 fn duration(seconds: f64) -> String {
     match seconds {
         s if s < 1.0 => "under a second".to_string(),
-        s if s < 60.0 => format!("{s:.0} s"),
-        s if s < 3600.0 => format!("{:.1} min", s / 60.0),
-        s => format!("{:.1} h", s / 3600.0),
+        s if s < 60.0 => format!("about {s:.0} s"),
+        s if s < 3600.0 => format!("about {:.1} min", s / 60.0),
+        s => format!("about {:.1} h", s / 3600.0),
     }
 }

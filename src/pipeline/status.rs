@@ -125,15 +125,9 @@ impl Status {
                     .into_iter()
                     .filter(|&i| plan.tasks[i].figures.contains(&cost.scene))
                     .collect();
-                let mut priced = 0.0;
-                for &i in &budgeted {
-                    let price = plan.budget_seconds(model, i).unwrap_or(0.0);
-                    priced += price;
-                    if let Some(m) = self.seconds(i) {
-                        cached_estimated += price;
-                        cached_measured += m;
-                    }
-                }
+                let (priced, e, m) = self.priced(plan, model, &budgeted);
+                cached_estimated += e;
+                cached_measured += m;
                 SceneSeconds {
                     seconds: runs + others,
                     budgeted: budgeted.len(),
@@ -144,6 +138,21 @@ impl Status {
                 }
             })
             .collect()
+    }
+
+    /// The benchmark tasks `budgeted` (Figs. 6 and 8) at their price by their work budgets,
+    /// and of those cached, the price and the measured build seconds.
+    fn priced(&self, plan: &Plan, model: &CostModel, budgeted: &[usize]) -> (f64, f64, f64) {
+        let (mut priced, mut cached_price, mut measured) = (0.0, 0.0, 0.0);
+        for &i in budgeted {
+            let price = plan.budget_seconds(model, i).unwrap_or(0.0);
+            priced += price;
+            if let Some(m) = self.seconds(i) {
+                cached_price += price;
+                measured += m;
+            }
+        }
+        (priced, cached_price, measured)
     }
 
     /// The cost table of `mikado status`: per scene its runs and its benchmark tasks, the
@@ -189,14 +198,8 @@ impl Status {
         }
         let budgeted = plan.budgeted();
         let price = |i: &usize| plan.budget_seconds(model, *i).unwrap_or(0.0);
-        let mut priced = 0.0;
-        for i in &budgeted {
-            priced += price(i);
-            if let Some(m) = self.seconds(*i) {
-                ce += price(i);
-                cm += m;
-            }
-        }
+        let (priced, e, m) = self.priced(plan, model, &budgeted);
+        (ce, cm) = (ce + e, cm + m);
         out.push(row(
             "all",
             &shear.len().to_string(),
@@ -221,27 +224,41 @@ impl Status {
             hours(left),
         ));
         if !budgeted.is_empty() {
-            let cold: Vec<f64> = budgeted.iter().map(price).collect();
-            let todo: Vec<f64> = budgeted
-                .iter()
-                .filter(|&&i| !matches!(self.lookups[i], Lookup::Cached(_)))
-                .map(price)
-                .collect();
-            let sum = |v: &[f64]| v.iter().fold(0.0, |a, b| a + b);
-            let max = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
-            let j = jobs.max(1) as f64;
-            out.push(format!(
-                "the benchmarks and stability maps of Figs. 6 and 8 ({} tasks, one per kappa, beside the shear runs; {} to compute), priced by their work budgets (every budgeted minimization at its whole budget, the Newton references by the cost model): {:.1} core-hours cold, {:.1} still to compute; with them, wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing",
-                budgeted.len(),
-                todo.len(),
-                sum(&cold) / 3600.0,
-                sum(&todo) / 3600.0,
-                hours(((total + sum(&cold)) / j).max(longest).max(max(&cold))),
-                hours(((missing + sum(&todo)) / j).max(left).max(max(&todo))),
-            ));
+            let shear = [total, missing, longest, left];
+            out.push(self.budget_line(&budgeted, &price, shear, jobs));
         }
         out.push(format!("cost model: {}", model.fitted));
         out
+    }
+
+    /// The line of the benchmark tasks `budgeted` at their `price`: what they cost cold
+    /// and still to compute, and the wall time at `jobs` with the shear runs'
+    /// `[total, missing, longest, longest missing]` seconds.
+    fn budget_line(
+        &self,
+        budgeted: &[usize],
+        price: &dyn Fn(&usize) -> f64,
+        [total, missing, longest, left]: [f64; 4],
+        jobs: usize,
+    ) -> String {
+        let cold: Vec<f64> = budgeted.iter().map(price).collect();
+        let todo: Vec<f64> = budgeted
+            .iter()
+            .filter(|&&i| !matches!(self.lookups[i], Lookup::Cached(_)))
+            .map(price)
+            .collect();
+        let sum = |v: &[f64]| v.iter().fold(0.0, |a, b| a + b);
+        let max = |v: &[f64]| v.iter().fold(0.0, |a: f64, &b| a.max(b));
+        let j = jobs.max(1) as f64;
+        format!(
+            "the benchmarks and stability maps of Figs. 6 and 8 ({} tasks, one per kappa, beside the shear runs; {} to compute), priced by their work budgets (every budgeted minimization at its whole budget, the Newton references by the cost model): {:.1} core-hours cold, {:.1} still to compute; with them, wall time with -j {jobs} if every job is busy to the end: {} cold, {} for what is missing",
+            budgeted.len(),
+            todo.len(),
+            sum(&cold) / 3600.0,
+            sum(&todo) / 3600.0,
+            hours(((total + sum(&cold)) / j).max(longest).max(max(&cold))),
+            hours(((missing + sum(&todo)) / j).max(left).max(max(&todo))),
+        )
     }
 
     /// Artifact `i`'s line and its state in one word (`cached`, `corrupt`, `stale` or

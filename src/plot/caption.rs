@@ -36,7 +36,14 @@ pub(crate) fn networks(points: &[&Point]) -> String {
     // The same networks at several discretizations: one clause.
     let mut clauses: Vec<(Box, Vec<(f64, f64)>, Vec<u32>)> = Vec::new();
     for (key, mid, d) in by_midpoints {
-        match clauses.iter_mut().find(|(k, dd, _)| *k == key && *dd == d) {
+        // The same densities in any order (as sets: each list holds a density once).
+        let same = |a: &[(f64, f64)], b: &[(f64, f64)]| {
+            a.len() == b.len() && a.iter().all(|x| b.contains(x))
+        };
+        match clauses
+            .iter_mut()
+            .find(|(k, dd, _)| *k == key && same(dd, &d))
+        {
             Some((_, _, mids)) => mids.push(mid),
             None => clauses.push((key, d, vec![mid])),
         }

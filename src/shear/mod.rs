@@ -181,7 +181,7 @@ impl ShearParams {
         if self.gamma_min > GAMMA_LIMIT {
             return bad(
                 "gamma_min",
-                "a strain of at most 10, as gamma_max (beyond, every filament is stretched far past the harmonic regime of paper Eq. 1)",
+                "a strain of at most 10, the same bound as gamma_max (beyond, every filament is stretched far past the harmonic regime of paper Eq. 1)",
                 format!("{:e}", self.gamma_min),
             );
         }
