@@ -43,7 +43,15 @@ pub(crate) fn audit_cmd(a: AuditArgs) -> Result<()> {
     refuse_bad_audit_args(&m, &manifest, figure.as_deref(), sample, &cache)?;
     let mut lines = check_published(&m, published_dir, figure.as_deref());
     let original = Store::new(&cache);
-    lines.extend(check_against_cache(&m, figure.as_deref(), &original));
+    let at_hand = check_against_cache(&m, figure.as_deref(), &original);
+    if files_only && at_hand.is_none() {
+        // Said, so that a clean result is not read for more than it checked.
+        tell!(
+            "(the cache at {} holds none of the manifest's artifacts: the published files are checked against their hashes and the entries against their plan; the artifacts themselves only by recomputing them, without --files-only)",
+            cache.display()
+        );
+    }
+    lines.extend(at_hand);
     if files_only {
         return report_audit(&lines);
     }
