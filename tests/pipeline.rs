@@ -1495,6 +1495,24 @@ fn runs_of_single_figures_merge_into_one_manifest_and_another_configuration_is_r
             ]),
             "is a cache artifact",
         ),
+        // A benchmark table neither (the day's review: bench --out could).
+        (
+            mikado(&[
+                "bench".as_ref(),
+                "--only".as_ref(),
+                "minimize".as_ref(),
+                "--width".as_ref(),
+                "2".as_ref(),
+                "--density".as_ref(),
+                "8".as_ref(),
+                "--work-limit".as_ref(),
+                "50".as_ref(),
+                "--force".as_ref(),
+                "--out".as_ref(),
+                run_key.join("run.csv").as_os_str(),
+            ]),
+            "is a cache artifact",
+        ),
         (
             mikado_run(&config, &out, &dir.join("o2"), &["--figure", "fig2"])
                 .output()
