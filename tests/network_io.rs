@@ -613,4 +613,40 @@ fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
         err.contains("network.toml") && err.contains("`shortest_segment` = 1e-1"),
         "{err}"
     );
+    // What no CSV can tell (the battery's last acceptances): the seed, the crossings and
+    // merges counted, the merge tolerance. Generating again from the record tells them:
+    // the untouched network regenerates, each edit (its hash updated) does not.
+    read_dir(&good).unwrap().check_regenerates(&good).unwrap();
+    let line_of = |key: &str| {
+        text.lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap()
+            .to_string()
+    };
+    for (key, value) in [
+        ("seed", "2"),
+        ("crossings", "999"),
+        ("merges", "3"),
+        ("merge_tolerance", "0.001"),
+    ] {
+        let meta = text.replace(&line_of(key), &format!("{key} = {value}"));
+        assert_ne!(meta, text, "{key}");
+        let d = scratch(&format!("regen-{key}"));
+        std::fs::create_dir_all(&d).unwrap();
+        for f in ["nodes.csv", "segments.csv", "bends.csv"] {
+            std::fs::copy(good.join(f), d.join(f)).unwrap();
+        }
+        std::fs::write(d.join("network.toml"), &meta).unwrap();
+        std::fs::write(
+            d.join("network.sha256"),
+            mikado::hash::sha256_hex(meta.as_bytes()),
+        )
+        .unwrap();
+        let stored = read_dir(&d).unwrap();
+        let err = stored.check_regenerates(&d).unwrap_err().to_string();
+        assert!(
+            err.contains("network.toml") && err.contains("generating again with its own record"),
+            "{key}: {err}"
+        );
+    }
 }

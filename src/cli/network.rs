@@ -129,6 +129,9 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
     }
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    stored
+        .check_regenerates(&network)
+        .with_context(|| format!("reading network {}", network.display()))?;
     let loaded = match &state {
         Some(path) => {
             let (sm, pos) = read_state(path, stored.net.nodes.len())?;

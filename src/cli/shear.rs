@@ -139,6 +139,9 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
     }
     let stored =
         read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
+    stored
+        .check_regenerates(&network)
+        .with_context(|| format!("reading network {}", network.display()))?;
     let seconds = CostModel::builtin().run_seconds(
         2.0 * stored.net.nodes.len() as f64,
         stored.meta.midpoints,

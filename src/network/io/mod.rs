@@ -130,6 +130,56 @@ impl StoredNetwork {
     }
 }
 
+impl StoredNetwork {
+    /// The network generated again from its own record (`generate` with network.toml's
+    /// width, length, target density, seed, midpoints and merge tolerance) is this one, and
+    /// so is the record: the check of what no CSV can tell (the seed, the crossings and
+    /// merges counted, the merge tolerance). At most a few tenths of a second (W = 7, L = 2,
+    /// L/l_c = 60: 0.3 s), so `shear` and `draw` make it on every network they are given.
+    pub fn check_regenerates(&self, dir: &Path) -> Result<(), NetworkIoError> {
+        let m = &self.meta;
+        let p = GenerateParams {
+            width: m.width,
+            length: m.length,
+            density: m.target_density,
+            seed: m.seed,
+            midpoints: m.midpoints,
+            merge_tolerance: m.merge_tolerance,
+        };
+        let path = dir.join("network.toml");
+        let refuse = |msg: String| NetworkIoError::Meta {
+            path: path.clone(),
+            msg,
+        };
+        let (net, report) = generate(&p)
+            .map_err(|e| refuse(format!("its record does not generate a network: {e}")))?;
+        let mut again = NetworkMeta::new(&p, &report, &net);
+        again.sha256 = m.sha256.clone();
+        if net == self.net && again == *m {
+            return Ok(());
+        }
+        let table = |meta: &NetworkMeta| toml::Table::try_from(meta).unwrap_or_default();
+        let (was, now) = (table(m), table(&again));
+        let keys: Vec<String> = was
+            .iter()
+            .filter(|(k, v)| now.get(*k) != Some(*v))
+            .map(|(k, v)| match now.get(k) {
+                Some(n) => format!("`{k}` = {v}, generating gives {n}"),
+                None => format!("`{k}` = {v}"),
+            })
+            .collect();
+        let what = if keys.is_empty() {
+            "the same record but other CSVs".to_string()
+        } else {
+            keys.join("; ")
+        };
+        Err(refuse(format!(
+            "generating again with its own record (seed {}, W = {}, L = {}, L/l_c = {}, {} midpoints, merge tolerance {:e}) gives another network: {what}; network.toml or the CSVs were edited, or the network was made by another version of the generator",
+            m.seed, m.width, m.length, m.target_density, m.midpoints, m.merge_tolerance
+        )))
+    }
+}
+
 fn csv_texts(net: &Network) -> [(&'static str, String); 3] {
     let mut nodes = String::with_capacity(48 * net.nodes.len() + 16);
     nodes.push_str(NODES_HEADER);

@@ -120,8 +120,8 @@ pub fn read_dir(dir: &Path) -> Result<StoredNetwork, NetworkIoError> {
     };
     // The shortest rest length, written from the same segments: exact. (The generation's
     // other records, `seed`, `crossings`, `merges` and `merge_tolerance`, enter no
-    // computation and are told only by generating again: the same parameters give the same
-    // bytes.)
+    // computation and are told only by generating again: `check_regenerates`, which
+    // `shear` and `draw` make.)
     let shortest = net.shortest_segment();
     if shortest.to_bits() != meta.shortest_segment.to_bits() {
         return Err(NetworkIoError::Meta {
