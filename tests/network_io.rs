@@ -649,4 +649,33 @@ fn counts_of_network_toml_that_the_segments_contradict_are_refused() {
             "{key}: {err}"
         );
     }
+    // Two segment rows swapped (hashes updated): the same network to every check that reads
+    // it, but not the bytes generating writes; the row is named.
+    let d = scratch("regen-swapped");
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["nodes.csv", "bends.csv"] {
+        std::fs::copy(good.join(f), d.join(f)).unwrap();
+    }
+    let segs = std::fs::read_to_string(good.join("segments.csv")).unwrap();
+    let mut lines: Vec<&str> = segs.lines().collect();
+    lines.swap(3, 4);
+    let swapped = lines.join("\n") + "\n";
+    std::fs::write(d.join("segments.csv"), &swapped).unwrap();
+    let meta = text.replace(
+        &mikado::hash::sha256_hex(segs.as_bytes()),
+        &mikado::hash::sha256_hex(swapped.as_bytes()),
+    );
+    assert_ne!(meta, text);
+    std::fs::write(d.join("network.toml"), &meta).unwrap();
+    std::fs::write(
+        d.join("network.sha256"),
+        mikado::hash::sha256_hex(meta.as_bytes()),
+    )
+    .unwrap();
+    let err = read_dir(&d)
+        .unwrap()
+        .check_regenerates(&d)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("segments.csv line 4"), "{err}");
 }

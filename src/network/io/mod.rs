@@ -168,8 +168,24 @@ impl StoredNetwork {
                 None => format!("`{k}` = {v}"),
             })
             .collect();
+        // The same record: the first CSV row that is not the one generating writes.
+        let first_other = |file: &str, a: Vec<String>, b: Vec<String>| {
+            let row = a
+                .iter()
+                .zip(&b)
+                .position(|(x, y)| x != y)
+                .unwrap_or(a.len().min(b.len()));
+            (a != b).then(|| format!("{file} line {} is not the one generating writes", row + 2))
+        };
+        let rows = |v: &dyn Fn(&Network) -> Vec<String>| (v(&self.net), v(&net));
+        let (a, b) = rows(&|n| n.nodes.iter().map(|x| format!("{x:?}")).collect());
+        let (c, d) = rows(&|n| n.segments.iter().map(|x| format!("{x:?}")).collect());
+        let (e, f) = rows(&|n| n.bends.iter().map(|x| format!("{x:?}")).collect());
         let what = if keys.is_empty() {
-            "the same record but other CSVs".to_string()
+            first_other("nodes.csv", a, b)
+                .or_else(|| first_other("segments.csv", c, d))
+                .or_else(|| first_other("bends.csv", e, f))
+                .unwrap_or_else(|| "the same record but another network".to_string())
         } else {
             keys.join("; ")
         };
