@@ -85,6 +85,15 @@ pub(crate) fn generate_cmd(a: GenerateArgs) -> Result<()> {
 }
 
 /// `mikado draw`.
+/// A network given to `shear` or `draw`: read with every check, then generated again from
+/// its record and compared (`StoredNetwork::check_regenerates`).
+pub(crate) fn read_network(dir: &std::path::Path) -> Result<mikado::network::io::StoredNetwork> {
+    let reading = || format!("reading network {}", dir.display());
+    let stored = read_dir(dir).with_context(reading)?;
+    stored.check_regenerates(dir).with_context(reading)?;
+    Ok(stored)
+}
+
 pub(crate) fn draw(a: DrawArgs) -> Result<()> {
     let DrawArgs {
         network,
@@ -127,11 +136,7 @@ pub(crate) fn draw(a: DrawArgs) -> Result<()> {
             out.display()
         );
     }
-    let stored =
-        read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
-    stored
-        .check_regenerates(&network)
-        .with_context(|| format!("reading network {}", network.display()))?;
+    let stored = super::network::read_network(&network)?;
     let loaded = match &state {
         Some(path) => {
             let (sm, pos) = read_state(path, stored.net.nodes.len())?;

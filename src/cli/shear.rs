@@ -137,11 +137,7 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
             super::flags::shown(g)
         );
     }
-    let stored =
-        read_dir(&network).with_context(|| format!("reading network {}", network.display()))?;
-    stored
-        .check_regenerates(&network)
-        .with_context(|| format!("reading network {}", network.display()))?;
+    let stored = super::network::read_network(&network)?;
     let seconds = CostModel::builtin().run_seconds(
         2.0 * stored.net.nodes.len() as f64,
         stored.meta.midpoints,
@@ -190,12 +186,11 @@ fn cost_line(params: &mikado::shear::ShearParams, seconds: f64) -> String {
     )
 }
 
-/// "under a second", "about 12 s", "about 4.2 min", "about 1.5 h".
+/// "under a second", or about as long as `status` says ("about 12 s", "about 1 h 05 min").
 fn duration(seconds: f64) -> String {
-    match seconds {
-        s if s < 1.0 => "under a second".to_string(),
-        s if s < 60.0 => format!("about {s:.0} s"),
-        s if s < 3600.0 => format!("about {:.1} min", s / 60.0),
-        s => format!("about {:.1} h", s / 3600.0),
+    if seconds < 1.0 {
+        "under a second".to_string()
+    } else {
+        format!("about {}", mikado::pipeline::status::hours(seconds))
     }
 }

@@ -314,7 +314,7 @@ fn ratio(estimated: f64, measured: f64) -> String {
 }
 
 /// "3 h 12 min", "4 min", "12 s".
-fn hours(seconds: f64) -> String {
+pub fn hours(seconds: f64) -> String {
     if seconds >= 3600.0 {
         let m = (seconds / 60.0).round() as u64;
         format!("{} h {:02} min", m / 60, m % 60)

@@ -169,22 +169,17 @@ impl StoredNetwork {
             })
             .collect();
         // The same record: the first CSV row that is not the one generating writes.
-        let first_other = |file: &str, a: Vec<String>, b: Vec<String>| {
-            let row = a
-                .iter()
-                .zip(&b)
-                .position(|(x, y)| x != y)
-                .unwrap_or(a.len().min(b.len()));
-            (a != b).then(|| format!("{file} line {} is not the one generating writes", row + 2))
-        };
-        let rows = |v: &dyn Fn(&Network) -> Vec<String>| (v(&self.net), v(&net));
-        let (a, b) = rows(&|n| n.nodes.iter().map(|x| format!("{x:?}")).collect());
-        let (c, d) = rows(&|n| n.segments.iter().map(|x| format!("{x:?}")).collect());
-        let (e, f) = rows(&|n| n.bends.iter().map(|x| format!("{x:?}")).collect());
+        fn first_other<T: PartialEq>(file: &str, read: &[T], made: &[T]) -> Option<String> {
+            let row = (0..read.len().max(made.len())).find(|&i| read.get(i) != made.get(i))?;
+            Some(format!(
+                "{file} line {} is not the one generating writes",
+                row + 2
+            ))
+        }
         let what = if keys.is_empty() {
-            first_other("nodes.csv", a, b)
-                .or_else(|| first_other("segments.csv", c, d))
-                .or_else(|| first_other("bends.csv", e, f))
+            first_other("nodes.csv", &self.net.nodes, &net.nodes)
+                .or_else(|| first_other("segments.csv", &self.net.segments, &net.segments))
+                .or_else(|| first_other("bends.csv", &self.net.bends, &net.bends))
                 .unwrap_or_else(|| "the same record but another network".to_string())
         } else {
             keys.join("; ")
