@@ -556,17 +556,17 @@ mod tests {
         assert_eq!(quiet.get(), 0);
         // The clock is the shared last beat, not the minimization's start: a step whose
         // halvings each restart the minimizer still beats once a period. Two periods since
-        // the last beat: it beats at once, and once only.
-        let long_ago = Instant::now().checked_sub(Duration::from_secs(7200));
-        if let Some(t) = long_ago {
-            let stale = std::cell::Cell::new(t);
-            let due = Heartbeat {
-                period: Duration::from_secs(3600),
-                beat: &count,
-                last: &stale,
-            };
-            minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&due)).unwrap();
-            assert_eq!(quiet.get(), 1);
-        }
+        // the last beat (of 1 s; the run takes microseconds): it beats at once, and once only.
+        let two_periods_ago = Instant::now()
+            .checked_sub(Duration::from_secs(2))
+            .expect("a clock two seconds old");
+        let stale = std::cell::Cell::new(two_periods_ago);
+        let due = Heartbeat {
+            period: Duration::from_secs(1),
+            beat: &count,
+            last: &stale,
+        };
+        minimize_with(&mut Shrink, &Bowl, vec![2f64.sqrt()], &opts, Some(&due)).unwrap();
+        assert_eq!(quiet.get(), 1);
     }
 }
