@@ -79,13 +79,20 @@ impl HessianPattern {
     pub fn mul(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..self.n {
-            for k in self.col_ptr[j]..self.col_ptr[j + 1] {
-                let i = self.row_idx[k];
-                y[i] += values[k] * x[j];
-                if i != j {
-                    y[j] += values[k] * x[i];
+            let range = self.col_ptr[j]..self.col_ptr[j + 1];
+            let xj = x[j];
+            // y[j] gathers its column's terms in a register, in the order of the column's
+            // entries (the diagonal's among them), as it would in memory: the same sums.
+            let mut yj = y[j];
+            for (&i, &v) in self.row_idx[range.clone()].iter().zip(&values[range]) {
+                if i == j {
+                    yj += v * xj;
+                } else {
+                    y[i] += v * xj;
+                    yj += v * x[i];
                 }
             }
+            y[j] = yj;
         }
     }
 

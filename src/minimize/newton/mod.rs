@@ -11,19 +11,20 @@
 //! iterations and strain steps), and both check at convergence that the Hessian is positive
 //! definite, escaping a saddle along its negative-curvature direction (`Factor::check_minimum`).
 
+mod factor;
 pub mod line_search;
 pub mod ordering;
 pub mod trust_region;
 
 use super::{dot, Counted, HessianPattern, Objective, SparseHessian, State, Termination, Verdict};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use factor::{inverse_permutation, Symbolic};
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
-    SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
-use faer::{Conj, MatMut, Par, Side};
+use faer::{Par, Side};
 use serde::{Deserialize, Serialize};
 
 /// Newton's workspace, reusable across minimizations of objectives with one pattern (what
@@ -87,7 +88,6 @@ pub(crate) struct Factor {
     symbolic: Option<Symbolic>,
     /// Lower-triangle values in the objective's pattern (exact or projected Hessian).
     pub h: Vec<f64>,
-    shifted: Vec<f64>,
     /// The last numerical factorization succeeded: `solve` applies the inverse of an SPD
     /// matrix (a preconditioner even after the iterate has moved on).
     pub valid: bool,
@@ -95,90 +95,11 @@ pub(crate) struct Factor {
     pub numeric: u64,
 }
 
-struct Symbolic {
-    col_ptr: Vec<usize>,
-    row_idx: Vec<usize>,
-    chol: SymbolicCholesky<usize>,
-    /// Positions of the diagonal entries among the values.
-    diag: Vec<usize>,
-    l_values: Vec<f64>,
-    mem: MemBuffer,
-}
-
 /// Inverse iterations of `Factor::lowest_mode`.
 const LOWEST_MODE_SOLVES: u64 = 50;
 
 /// Escapes from saddles allowed per minimization before `Saddle` is reported.
 pub(crate) const MAX_ESCAPES: u32 = 20;
-
-impl Symbolic {
-    /// The symbolic factorization of `pat`, ordered by AMD, or by `order` (`order[k]`: the
-    /// unknown eliminated k-th).
-    fn new(pat: &HessianPattern, order: Option<&[usize]>) -> Self {
-        let sym =
-            SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
-        let inverse = order.map(inverse_permutation).unwrap_or_default();
-        let ordering = match order {
-            None => SymmetricOrdering::Amd,
-            Some(o) => {
-                SymmetricOrdering::Custom(faer::perm::PermRef::new_checked(o, &inverse, pat.n))
-            }
-        };
-        let chol = factorize_symbolic_cholesky(
-            sym,
-            Side::Lower,
-            ordering,
-            CholeskySymbolicParams::default(),
-        )
-        .expect("symbolic Cholesky factorization (out of memory?)");
-        let req = StackReq::any_of(&[
-            chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            chol.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let l_values = vec![0.0; chol.len_val()];
-        Symbolic {
-            col_ptr: pat.col_ptr.clone(),
-            row_idx: pat.row_idx.clone(),
-            chol,
-            diag: pat.diagonal_slots(),
-            l_values,
-            mem: MemBuffer::new(req),
-        }
-    }
-
-    /// Numerical LL^T of the matrix with lower-triangle `values`; false if not positive
-    /// definite.
-    fn factorize(&mut self, values: &[f64]) -> bool {
-        let n = self.col_ptr.len() - 1;
-        let sym = SymbolicSparseColMatRef::new_checked(n, n, &self.col_ptr, None, &self.row_idx);
-        let a = SparseColMatRef::new(sym, values);
-        let stack = MemStack::new(&mut self.mem);
-        self.chol
-            .factorize_numeric_llt(
-                &mut self.l_values,
-                a,
-                Side::Lower,
-                LltRegularization::default(),
-                Par::Seq,
-                stack,
-                Default::default(),
-            )
-            .is_ok()
-    }
-
-    /// Solve with the last successful factorization, in place.
-    fn solve(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        let llt = LltRef::new(&self.chol, &self.l_values);
-        let stack = MemStack::new(&mut self.mem);
-        llt.solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            stack,
-        );
-    }
-}
 
 impl Newton {
     /// Nonzeros of the Cholesky factor of the pattern prepared last (None before any).
@@ -240,15 +161,6 @@ impl Newton {
         obj.hessian(x, &mut self.factor.h);
         finite(&self.factor.h)
     }
-}
-
-/// The inverse of the permutation `order` (`inv[order[k]] = k`).
-fn inverse_permutation(order: &[usize]) -> Vec<usize> {
-    let mut inv = vec![0; order.len()];
-    for (k, &i) in order.iter().enumerate() {
-        inv[i] = k;
-    }
-    inv
 }
 
 /// What an ordering gives on one matrix: the nonzeros of the Cholesky factor, and the
@@ -376,15 +288,7 @@ impl Factor {
         for _ in 0..tries {
             obj.add_factorization();
             self.numeric += 1;
-            let ok = if tau == 0.0 {
-                sym.factorize(&self.h)
-            } else {
-                self.shifted.clone_from(&self.h);
-                for &k in &sym.diag {
-                    self.shifted[k] += tau;
-                }
-                sym.factorize(&self.shifted)
-            };
+            let ok = sym.factorize(&self.h, tau);
             self.valid = ok;
             if ok {
                 return Ok(tau);
