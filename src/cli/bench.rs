@@ -481,7 +481,7 @@ fn shear(a: &BenchArgs) -> Result<()> {
             r.seconds,
             r.seconds / r.steps as f64,
             // The whole run's seconds over its iterations and over its factorizations: what
-            // one costs, to compare two builds on one machine state (`farm-bench --vs`).
+            // one costs, to compare two builds on one machine state, timed in turn, A B A B.
             per_ms(r.seconds, r.iterations),
             per_ms(r.seconds, r.factorizations),
             r.peak_rss_mib.map_or("-".into(), |m| format!("{m:.0}"))

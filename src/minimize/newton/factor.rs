@@ -2,7 +2,7 @@
 //! sparsity pattern (faer, supernodal, AMD or a given ordering) and, per iteration, the
 //! numerical factorization of the matrix gathered into the factor's order.
 
-use super::HessianPattern;
+use crate::minimize::HessianPattern;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::sparse::linalg::cholesky::supernodal::factorize_supernodal_numeric_llt;
