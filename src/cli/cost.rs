@@ -2,7 +2,7 @@
 //! runs of a cache, and how well it predicts each of them.
 
 use anyhow::{Context, Result};
-use mikado::pipeline::cost::{measured_runs, CostModel, MeasuredRun};
+use mikado::pipeline::cost::{measured_runs, read_runs, write_runs, CostModel, MeasuredRun};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -10,6 +10,14 @@ pub struct CostArgs {
     /// The cache whose complete shear runs are read (one per network, kappa and direction).
     #[arg(long, default_value = "cache")]
     pub cache: PathBuf,
+    /// Read the runs from a file that --save-runs wrote, instead of a cache.
+    #[arg(long, value_name = "CSV", conflicts_with = "cache")]
+    pub runs: Option<PathBuf>,
+    /// Also write the runs read (one row per strain step: the network's size, kappa/mu, the
+    /// strain, its iterations and seconds) to this CSV, which --runs reads back: the
+    /// measurements outlive the cache.
+    #[arg(long, value_name = "CSV")]
+    pub save_runs: Option<PathBuf>,
     /// Fit the model to the cache's runs and write it to --out (otherwise the shipped
     /// calibration is compared with them).
     #[arg(long)]
@@ -30,6 +38,23 @@ pub struct CostArgs {
     /// seconds were slowed by other work.
     #[arg(long, requires = "fit", value_name = "CALIBRATION")]
     pub seconds_from: Option<PathBuf>,
+    /// With --fit: keep the iterations (the table by kappa and strain, and the step's and
+    /// the midpoints' exponents) of this earlier calibration, refitting only the seconds of
+    /// an iteration: for runs timed on an idle machine that are too few to fit the table.
+    #[arg(long, requires = "fit", conflicts_with = "seconds_from", value_name = "CALIBRATION")]
+    pub iterations_from: Option<PathBuf>,
+}
+
+/// The calibration at `path` (`flag` names it in an error).
+fn read_calibration(flag: &str, path: &std::path::Path) -> Result<CostModel> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("{flag} {}", path.display()))?;
+    toml::from_str::<CostModel>(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{flag} {}: expected a cost calibration (as --fit writes): {e}",
+            path.display()
+        )
+    })
 }
 
 pub fn run(a: CostArgs) -> Result<()> {
@@ -64,25 +89,22 @@ pub fn run(a: CostArgs) -> Result<()> {
     }
     let kept = match &a.seconds_from {
         None => None,
-        Some(p) => {
-            let text = std::fs::read_to_string(p)
-                .with_context(|| format!("--seconds-from {}", p.display()))?;
-            Some(toml::from_str::<CostModel>(&text).map_err(|e| {
-                anyhow::anyhow!(
-                    "--seconds-from {}: expected a cost calibration (as --fit writes): {e}",
-                    p.display()
-                )
-            })?)
-        }
+        Some(p) => Some(read_calibration("--seconds-from", p)?),
     };
-    let mut runs = measured_runs(&a.cache);
+    let kept_iterations = match &a.iterations_from {
+        None => None,
+        Some(p) => Some(read_calibration("--iterations-from", p)?),
+    };
+    let (mut runs, source) = match &a.runs {
+        Some(p) => (read_runs(p)?, format!("--runs {}", p.display())),
+        None => (measured_runs(&a.cache), format!("--cache {}", a.cache.display())),
+    };
     if let Some(size) = &a.size {
         runs.retain(|r| r.size == (size[0], size[1]));
     }
     anyhow::ensure!(
         !runs.is_empty(),
-        "--cache {}: expected a cache with complete shear runs{}, found none",
-        a.cache.display(),
+        "{source}: expected complete shear runs{}, found none",
         a.size
             .as_ref()
             .map_or(String::new(), |s| format!(" of W = {}, L = {}", s[0], s[1]))
@@ -93,23 +115,29 @@ pub fn run(a: CostArgs) -> Result<()> {
         let m = CostModel::fit(
             &runs,
             &format!(
-                "{date}: {} runs{}, {iterations} Newton iterations, of cache {}",
+                "{date}: {} runs{}, {iterations} Newton iterations, of {}",
                 runs.len(),
                 a.size
                     .as_ref()
                     .map_or(String::new(), |s| format!(" of W = {}, L = {}", s[0], s[1])),
-                a.cache.display()
+                match &a.runs {
+                    Some(p) => format!("the saved runs {}", p.display()),
+                    None => format!("cache {}", a.cache.display()),
+                }
             ),
         )
-        .map_err(|e| anyhow::anyhow!("--cache {}: {e}", a.cache.display()))?;
-        let m = match &kept {
-            Some(k) => m.with_iteration_time_of(k),
-            None => m,
+        .map_err(|e| anyhow::anyhow!("{source}: {e}"))?;
+        let m = match (&kept, &kept_iterations) {
+            (Some(k), _) => m.with_iteration_time_of(k),
+            (None, Some(k)) => k.clone().with_iteration_time_of(&m),
+            (None, None) => m,
         };
         let text = toml::to_string(&m).context("writing the calibration")?;
         let header = "# The cost model's calibration (src/pipeline/cost.rs), written by `mikado cost --fit`;\n# refit from a cache with `mikado cost --fit --cache CACHE --size 7,2 --date YYYY-MM-DD`.\n";
         let kept_note = if kept.is_some() {
             "# The seconds of an iteration are an earlier calibration's (--seconds-from): see `fitted`.\n"
+        } else if kept_iterations.is_some() {
+            "# The iterations are an earlier calibration's (--iterations-from), the seconds of an iteration refitted: see `fitted`.\n"
         } else {
             ""
         };
@@ -120,6 +148,10 @@ pub fn run(a: CostArgs) -> Result<()> {
     } else {
         CostModel::builtin()
     };
+    if let Some(p) = &a.save_runs {
+        write_runs(p, &runs)?;
+        println!("wrote {} runs to {}", runs.len(), p.display());
+    }
     report(&model, &runs);
     Ok(())
 }
@@ -138,7 +170,7 @@ fn report(m: &CostModel, runs: &[MeasuredRun]) {
     let mut ratios = Vec::new();
     for r in runs {
         let it_est = m.run_iterations(r.kappa_over_mu, r.midpoints, &r.gammas);
-        let s_est = m.run_seconds(r.dof, r.midpoints, r.kappa_over_mu, &r.gammas);
+        let s_est = m.run_seconds(r.dof_paper, r.midpoints, r.kappa_over_mu, &r.gammas);
         let it: u64 = r.iterations.iter().sum();
         let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
         est += s_est;

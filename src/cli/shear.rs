@@ -138,8 +138,21 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         );
     }
     let stored = super::network::read_network(&network)?;
+    // The model prices an iteration by the network's dof at m = 1: this network's own,
+    // scaled by the planner's estimate of the two.
+    let meta = &stored.meta;
+    let g = mikado::network::generate::GenerateParams {
+        width: meta.width,
+        length: meta.length,
+        density: meta.target_density,
+        seed: meta.seed,
+        midpoints: meta.midpoints,
+        merge_tolerance: meta.merge_tolerance,
+    };
+    use mikado::pipeline::cost::{dof, paper_dof};
+    let dof_paper = 2.0 * stored.net.nodes.len() as f64 * paper_dof(&g) / dof(&g).max(1.0);
     let seconds = CostModel::builtin().run_seconds(
-        2.0 * stored.net.nodes.len() as f64,
+        dof_paper,
         stored.meta.midpoints,
         params.kappa / params.mu,
         &params.schedule(),

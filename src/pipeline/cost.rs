@@ -3,8 +3,14 @@
 //! iteration; both are measured, not assumed:
 //!
 //! - the seconds of one iteration (a Hessian assembly, its sparse Cholesky factorization and
-//!   solve, the line search) grow as a power of the degrees of freedom, `s0 (dof/1e4)^p`, fitted
-//!   over runs by least squares in logs;
+//!   solve, the line search) grow as a power of the degrees of freedom of the network at the
+//!   paper's m = 1, `s0 (dof_1/1e4)^p`, fitted over m = 1 runs by least squares in logs, each
+//!   run weighted by its iterations (the fit is of where the seconds go): the
+//!   crosslinks' graph sets the factor's fill; the midpoints of a finer network are chains
+//!   between crosslinks, eliminated without fill, whose work grows with their number, not as
+//!   the fill does: an iteration at m midpoints takes `((m + 1) / 2)^u` times that at m = 1
+//!   (u fitted where the calibration has runs at m > 1; 1 where it has none, the chains'
+//!   work in proportion to the sub-segments of a stretch between crosslinks);
 //! - the iterations of one strain step depend on kappa/mu and on the strain (3-4 a step in
 //!   linear response, tens to a hundred where filaments buckle and realign): a table of the
 //!   mean iterations per step by decade of kappa/mu and half-decade of |gamma|, interpolated
@@ -23,8 +29,14 @@ use crate::shear::run_files::read_run;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+mod saved;
+pub use saved::{read_runs, write_runs, SavedRunsError};
+
 /// The calibration the tool ships with.
 const BUILTIN: &str = include_str!("../../assets/cost.toml");
+
+/// How `fitted` names the calibration whose seconds of an iteration a model took.
+const SECONDS_FROM: &str = "; the seconds of an iteration from ";
 
 /// Degrees of freedom the iteration time is quoted at.
 const DOF_UNIT: f64 = 1e4;
@@ -67,6 +79,11 @@ pub struct CostModel {
     /// a calibration fitted on m = 1 runs alone, or written before it was modelled).
     #[serde(default)]
     pub midpoints_exponent: f64,
+    /// The exponent u of the midpoints factor `((m + 1) / 2)^u` of an iteration's seconds,
+    /// beside the seconds at the m = 1 network's degrees of freedom (1 where nothing measured
+    /// it: a chain's work in proportion to its sub-segments).
+    #[serde(default = "one")]
+    pub midpoints_seconds_exponent: f64,
     /// Mean iterations per step at m = 1, by decade of kappa/mu.
     pub kappa: Vec<KappaRow>,
 }
@@ -87,6 +104,9 @@ pub struct MeasuredRun {
     /// The network's box width W and filament length L.
     pub size: (f64, f64),
     pub dof: f64,
+    /// The degrees of freedom of the same network at m = 1, the paper's model (`paper_dof`):
+    /// what an iteration's seconds are fitted against.
+    pub dof_paper: f64,
     /// Midpoints per inter-crosslink segment (the discretization; 1 is the paper's model).
     pub midpoints: u32,
     pub kappa_over_mu: f64,
@@ -99,6 +119,20 @@ pub struct MeasuredRun {
 /// size (the planner's, before the network exists).
 pub fn dof(g: &GenerateParams) -> f64 {
     2.0 * estimated_size(g).1
+}
+
+/// The degrees of freedom the model prices an iteration by: those of the network `g` at
+/// m = 1 (the crosslinks and one midpoint per segment), whose factorization's fill grows with
+/// the crosslinks' graph; the midpoints of a finer network enter by their own factor.
+pub fn paper_dof(g: &GenerateParams) -> f64 {
+    dof(&GenerateParams {
+        midpoints: 1,
+        ..g.clone()
+    })
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// How many times the iterations at `midpoints` are those at m = 1, for exponent `r`.
@@ -127,7 +161,7 @@ fn steps_of(gammas: &[f64]) -> Vec<f64> {
 
 /// Too few network sizes to fit the cost of an iteration against the degrees of freedom.
 #[derive(Debug, thiserror::Error)]
-#[error("{runs} runs with iterations, on {sizes} network size(s): the fit needs runs on at least two sizes")]
+#[error("{runs} runs at m = 1 with iterations, on {sizes} network size(s): the fit needs m = 1 runs on at least two sizes")]
 pub struct FitError {
     pub runs: usize,
     pub sizes: &'static str,
@@ -139,9 +173,12 @@ impl CostModel {
         toml::from_str(BUILTIN).expect("assets/cost.toml is a cost model")
     }
 
-    /// Seconds of one Newton iteration on `dof` degrees of freedom.
-    pub fn iteration_seconds(&self, dof: f64) -> f64 {
-        self.seconds_per_iteration * (dof / DOF_UNIT).powf(self.dof_exponent)
+    /// Seconds of one Newton iteration on a network of `midpoints` whose m = 1 network has
+    /// `dof_paper` degrees of freedom.
+    pub fn iteration_seconds(&self, dof_paper: f64, midpoints: u32) -> f64 {
+        self.seconds_per_iteration
+            * (dof_paper / DOF_UNIT).powf(self.dof_exponent)
+            * midpoints_factor(midpoints, self.midpoints_seconds_exponent)
     }
 
     /// Mean iterations of a step at strain `gamma` and kappa/mu `k`, at the calibration's step:
@@ -200,50 +237,79 @@ impl CostModel {
             .fold(0.0, |a, b| a + b)
     }
 
-    /// The estimated core-seconds of a run on `dof` degrees of freedom (a network of
-    /// `midpoints`) at kappa/mu `k` over the strains `gammas`.
-    pub fn run_seconds(&self, dof: f64, midpoints: u32, k: f64, gammas: &[f64]) -> f64 {
-        self.run_iterations(k, midpoints, gammas) * self.iteration_seconds(dof)
+    /// The estimated core-seconds of a run on a network of `midpoints` whose m = 1 network
+    /// has `dof_paper` degrees of freedom (`paper_dof`), at kappa/mu `k` over the strains
+    /// `gammas`.
+    pub fn run_seconds(&self, dof_paper: f64, midpoints: u32, k: f64, gammas: &[f64]) -> f64 {
+        self.run_iterations(k, midpoints, gammas) * self.iteration_seconds(dof_paper, midpoints)
     }
 
     /// This model with the iteration time (seconds at 1e4 degrees of freedom and their
     /// exponent) of `other`, whose provenance is added to `fitted`: the iterations of these
     /// runs, priced at another calibration's seconds.
     pub fn with_iteration_time_of(self, other: &CostModel) -> CostModel {
+        // An earlier replacement of the seconds is replaced with them.
+        let own = self.fitted.split(SECONDS_FROM).next().unwrap_or_default();
         CostModel {
-            fitted: format!(
-                "{}; the seconds of an iteration from {}",
-                self.fitted, other.fitted
-            ),
+            fitted: format!("{own}{SECONDS_FROM}{}", other.fitted),
             seconds_per_iteration: other.seconds_per_iteration,
             dof_exponent: other.dof_exponent,
+            midpoints_seconds_exponent: other.midpoints_seconds_exponent,
             ..self
         }
     }
 
-    /// Fit the model to `runs` (at least two network sizes).
+    /// Fit the model to `runs` (at m = 1, at least two network sizes).
     pub fn fit(runs: &[MeasuredRun], fitted: &str) -> Result<CostModel, FitError> {
-        // The iteration time: ln(seconds / iterations) on ln(dof / 1e4), over runs.
-        let pts: Vec<(f64, f64)> = runs
+        // ln of the seconds of a run's iteration, and its iterations, for the runs that took
+        // any.
+        let per_iteration = |r: &MeasuredRun| {
+            let it: u64 = r.iterations.iter().sum();
+            let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
+            (it > 0 && s > 0.0).then(|| ((s / it as f64).ln(), it as f64))
+        };
+        // The iteration time: ln(seconds / iterations) on ln(dof / 1e4) over the m = 1 runs,
+        // each weighted by its iterations: the fit is of where the seconds go, not of the
+        // many short runs (3 strains, a few iterations) whose setup (the ordering, the
+        // symbolic factorization) weighs on each of their few iterations.
+        let pts: Vec<(f64, f64, f64)> = runs
             .iter()
+            .filter(|r| r.midpoints == 1)
             .filter_map(|r| {
-                let it: u64 = r.iterations.iter().sum();
-                let s: f64 = r.seconds.iter().fold(0.0, |a, b| a + b);
-                (it > 0 && s > 0.0).then(|| ((r.dof / DOF_UNIT).ln(), (s / it as f64).ln()))
+                let (y, w) = per_iteration(r)?;
+                Some(((r.dof_paper / DOF_UNIT).ln(), y, w))
             })
             .collect();
-        let n = pts.len() as f64;
-        let mx = pts.iter().map(|p| p.0).sum::<f64>() / n;
-        let my = pts.iter().map(|p| p.1).sum::<f64>() / n;
-        let sxx = pts.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+        let w: f64 = pts.iter().map(|p| p.2).sum();
+        let mx = pts.iter().map(|p| p.2 * p.0).sum::<f64>() / w;
+        let my = pts.iter().map(|p| p.2 * p.1).sum::<f64>() / w;
+        let sxx = pts.iter().map(|p| p.2 * (p.0 - mx).powi(2)).sum::<f64>() / w;
         if pts.len() < 2 || !(sxx > 1e-6) {
             return Err(FitError {
                 runs: pts.len(),
                 sizes: if sxx > 1e-6 { "several" } else { "one" },
             });
         }
-        let p = pts.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum::<f64>() / sxx;
+        let p = pts.iter().map(|q| q.2 * (q.0 - mx) * (q.1 - my)).sum::<f64>() / w / sxx;
         let s0 = (my - p * mx).exp();
+        // The midpoints' factor of an iteration: ln of a finer run's iteration over the m = 1
+        // law at its network's dof, on ln((m + 1) / 2), a line through the origin weighted
+        // by the iterations too (1 where no run is finer).
+        let finer_pts: Vec<(f64, f64, f64)> = runs
+            .iter()
+            .filter(|r| r.midpoints > 1)
+            .filter_map(|r| {
+                let law = s0.ln() + p * (r.dof_paper / DOF_UNIT).ln();
+                let (y, w) = per_iteration(r)?;
+                Some((midpoints_factor(r.midpoints, 1.0).ln(), y - law, w))
+            })
+            .collect();
+        let u = if finer_pts.is_empty() {
+            1.0
+        } else {
+            finer_pts.iter().map(|q| q.2 * q.0 * q.1).sum::<f64>()
+                / finer_pts.iter().map(|q| q.2 * q.0 * q.0).sum::<f64>()
+        };
         let mut steps: Vec<f64> = runs
             .iter()
             .flat_map(|r| steps_of(&r.gammas).into_iter().skip(1))
@@ -269,6 +335,7 @@ impl CostModel {
                 iterations: runs.iter().flat_map(|r| &r.iterations).sum(),
                 seconds_per_iteration: s0,
                 dof_exponent: p,
+                midpoints_seconds_exponent: u,
                 step,
                 step_exponent: q,
                 midpoints_exponent: r,
@@ -359,14 +426,8 @@ pub fn measured_runs(root: &Path) -> Vec<MeasuredRun> {
             label: m.label.clone(),
             size: (g.width, g.length),
             midpoints: g.midpoints,
-            dof: dof(&GenerateParams {
-                width: g.width,
-                length: g.length,
-                density: g.target_density,
-                seed: 0,
-                midpoints: g.midpoints,
-                merge_tolerance: 0.0,
-            }),
+            dof: dof(&params_of(&g)),
+            dof_paper: paper_dof(&params_of(&g)),
             kappa_over_mu: params.kappa / params.mu,
             gammas: rows.iter().map(|r| r.gamma).collect(),
             iterations: rows.iter().map(|r| r.iterations).collect(),
@@ -392,6 +453,19 @@ struct NetworkSize {
     midpoints: u32,
 }
 
+/// The generation parameters the model reads a network's size from (its seed and merge
+/// tolerance do not enter).
+fn params_of(g: &NetworkSize) -> GenerateParams {
+    GenerateParams {
+        width: g.width,
+        length: g.length,
+        density: g.target_density,
+        seed: 0,
+        midpoints: g.midpoints,
+        merge_tolerance: 0.0,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -413,6 +487,7 @@ mod tests {
             label: format!("dof {dof} kappa {k:e}"),
             size: (7.0, 2.0),
             dof,
+            dof_paper: dof,
             midpoints: 1,
             kappa_over_mu: k,
             seconds: iterations.iter().map(|&i| i as f64 * per).collect(),
@@ -529,6 +604,48 @@ mod tests {
         // On m = 1 runs alone nothing measures it.
         let coarse = CostModel::fit(&runs[..2], "test").unwrap();
         assert_eq!(coarse.midpoints_exponent, 0.0);
+    }
+
+    #[test]
+    fn the_seconds_of_a_finer_iteration_are_fitted_beside_the_m1_law() {
+        // m = 1 runs on two sizes fix s0 and p; runs at m = 3 on the same networks (twice the
+        // sub-segments of m = 1) whose iterations take 2^0.8 times the law at the m = 1
+        // dof: the fit finds u = 0.8, and prices them as measured.
+        let s0 = 0.02;
+        let p = 1.5;
+        let at = |dof: f64, m: u32| {
+            let mut r = run(dof, 1e-5, buckling, s0, p);
+            if m > 1 {
+                r.midpoints = m;
+                r.dof = dof * 2.2;
+                let per = s0 * (dof / DOF_UNIT).powf(p) * 2f64.powf(0.8);
+                r.seconds = r.iterations.iter().map(|&i| i as f64 * per).collect();
+            }
+            r
+        };
+        let runs = [at(1e4, 1), at(4e4, 1), at(1e4, 3), at(4e4, 3)];
+        let m = CostModel::fit(&runs, "test").unwrap();
+        assert!((m.dof_exponent - p).abs() < 1e-9, "{m:?}");
+        assert!((m.midpoints_seconds_exponent - 0.8).abs() < 1e-9, "{m:?}");
+        let fine = &runs[3];
+        let per = m.iteration_seconds(fine.dof_paper, fine.midpoints);
+        let measured = fine.seconds[0] / fine.iterations[0] as f64;
+        assert!((per / measured - 1.0).abs() < 1e-9, "{per} {measured}");
+        // Fitted on m = 1 alone, u is the chains' work in proportion to their sub-segments.
+        let coarse = CostModel::fit(&runs[..2], "test").unwrap();
+        assert_eq!(coarse.midpoints_seconds_exponent, 1.0);
+        // A finer network's iterations are priced by its m = 1 network's dof, not its own.
+        let g = GenerateParams {
+            width: 7.0,
+            length: 2.0,
+            density: 13.0,
+            seed: 1,
+            midpoints: 4,
+            merge_tolerance: 5e-5,
+        };
+        assert!(paper_dof(&g) < dof(&g));
+        let m1 = GenerateParams { midpoints: 1, ..g };
+        assert_eq!(paper_dof(&g), dof(&m1));
     }
 
     #[test]

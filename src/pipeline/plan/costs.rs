@@ -18,7 +18,7 @@ impl Plan {
         let mut gammas = spec.params.schedule();
         gammas.truncate(points);
         let k = spec.params.kappa / spec.params.mu;
-        Some(model.run_seconds(cost::dof(net), net.midpoints, k, &gammas))
+        Some(model.run_seconds(cost::paper_dof(net), net.midpoints, k, &gammas))
     }
 
     /// The estimated core-seconds of the plan's shear runs, each to its last strain (cached
@@ -43,7 +43,7 @@ impl Plan {
             Work::Generate(g) => Some(g),
             _ => None,
         })?;
-        let dof = cost::dof(net);
+        let dof = cost::paper_dof(net);
         let (kappas, solvers, limit, costs, reference) = match &t.work {
             Work::Bench(b) => {
                 // Per kappa: the relaxation at the first strain (from the reference state, in
@@ -78,7 +78,7 @@ impl Plan {
             }
             _ => return None,
         };
-        let gradient = model.iteration_seconds(dof) / costs.newton_iteration();
+        let gradient = model.iteration_seconds(dof, net.midpoints) / costs.newton_iteration();
         Some(reference + kappas.len() as f64 * solvers * limit * gradient)
     }
 
