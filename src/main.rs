@@ -264,7 +264,7 @@ struct PipelineArgs {
     #[arg(long)]
     out: Option<PathBuf>,
     /// run and verify: go ahead even when the estimated cost of a cold run's shear runs is
-    /// above 24 core-hours (the cost model; a little above the paper profile).
+    /// above 24 core-hours (the cost model; half a day on 2 cores).
     #[arg(long)]
     yes: bool,
     /// Only the summary: run writes one line at the end (and every failure). Without it, run and verify write a progress line per artifact

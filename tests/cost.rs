@@ -3,7 +3,8 @@
 //! `mikado cost --cache CACHE --save-runs` (assets/cost-runs/).
 
 use mikado::pipeline::config::PipelineFile;
-use mikado::pipeline::cost::{read_runs, CostModel};
+use mikado::pipeline::cost::saved::read_runs;
+use mikado::pipeline::cost::CostModel;
 use mikado::pipeline::plan::{Plan, StageId};
 use std::collections::BTreeSet;
 use std::path::Path;

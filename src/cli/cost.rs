@@ -2,7 +2,8 @@
 //! runs of a cache, and how well it predicts each of them.
 
 use anyhow::{Context, Result};
-use mikado::pipeline::cost::{measured_runs, read_runs, write_runs, CostModel, MeasuredRun};
+use mikado::pipeline::cost::saved::{read_runs, write_runs};
+use mikado::pipeline::cost::{measured_runs, CostModel, MeasuredRun};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]

@@ -25,7 +25,7 @@ pub(crate) fn check_work(args: &PipelineArgs, plan: &Plan) -> Result<f64> {
     anyhow::ensure!(
         hours <= WORK_BOUND_CORE_HOURS || args.yes,
         "profile {}: the estimated work, {hours:.1} core-hours of shear runs, is above the \
-         bound of {WORK_BOUND_CORE_HOURS} core-hours (a little above the paper profile); check \
+         bound of {WORK_BOUND_CORE_HOURS} core-hours (half a day on 2 cores); check \
          the profile, or pass --yes to run it",
         args.profile
     );

@@ -29,8 +29,7 @@ use crate::shear::run_files::read_run;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-mod saved;
-pub use saved::{read_runs, write_runs, SavedRunsError};
+pub mod saved;
 
 /// The calibration the tool ships with.
 const BUILTIN: &str = include_str!("../../assets/cost.toml");

@@ -30,8 +30,8 @@ mod runs;
 use runs::{corrections, judged_at, RunId};
 
 /// Estimated core-hours of shear runs (`Plan::estimated_seconds`, the cost model) above
-/// which `mikado run`, `verify` and `shear` ask for `--yes`: a little above the paper
-/// profile's 22, so about half a day on a 2-core machine; the cluster profiles need `--yes`.
+/// which `mikado run`, `verify` and `shear` ask for `--yes`: about half a day of wall time
+/// on a 2-core machine (the paper profile is 9.7 by the calibration of 2026-12-24).
 pub const WORK_BOUND_CORE_HOURS: f64 = 24.0;
 
 /// The pipeline's stages, in the order they run (each one's code: `crate::stage::Stage`).
