@@ -417,6 +417,13 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
         &["cost", "--fit", "--date", "notadate", "--out", m],
         &["--date notadate", "YYYY-MM-DD"],
     );
+    // cost --save-runs writes over saved runs only; --runs names the file it cannot read.
+    refused(
+        &["cost", "--runs", "assets/cost-runs/quick-2026-12-24.csv", "--save-runs", m],
+        &["--save-runs", "not a table of saved runs"],
+    );
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "[profiles.x]\n");
+    refused(&["cost", "--runs", m], &[m, "expected at least one run"]);
     // bench --out replaces only a table of its own part (the battery's: a user's file was
     // overwritten), and its generate part refuses the network flags it would ignore.
     let bench = [

@@ -65,6 +65,14 @@ pub fn run(a: CostArgs) -> Result<()> {
             "--date {d}: expected a date of the calendar, YYYY-MM-DD"
         );
     }
+    // The saved runs replace only saved runs, never another file of the user's.
+    if let Some(p) = a.save_runs.as_ref().filter(|p| p.exists()) {
+        anyhow::ensure!(
+            p.is_file() && read_runs(p).is_ok(),
+            "--save-runs {}: a file that is not a table of saved runs is there; --save-runs writes only a new path or over saved runs",
+            p.display()
+        );
+    }
     // The calibration replaces only a calibration (the shipped one, an earlier fit), never
     // another file of the user's.
     if a.fit && a.out.exists() {

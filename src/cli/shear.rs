@@ -1,6 +1,7 @@
 //! `shear`: one network sheared along a strain grid, into a run directory.
 
 use crate::*;
+use mikado::pipeline::cost::{dof, paper_dof};
 
 /// `shear --out`: the run's paths, and its lock, held while the run is written. Refused: a
 /// path that is not a CSV or not in a folder, a run another process writes, a run already
@@ -149,7 +150,6 @@ pub(crate) fn shear(a: ShearArgs) -> Result<()> {
         midpoints: meta.midpoints,
         merge_tolerance: meta.merge_tolerance,
     };
-    use mikado::pipeline::cost::{dof, paper_dof};
     let dof_paper = 2.0 * stored.net.nodes.len() as f64 * paper_dof(&g) / dof(&g).max(1.0);
     let seconds = CostModel::builtin().run_seconds(
         dof_paper,
