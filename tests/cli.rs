@@ -419,7 +419,13 @@ fn generate_refuses_no_midpoints_and_an_existing_network_unless_forced() {
     );
     // cost --save-runs writes over saved runs only; --runs names the file it cannot read.
     refused(
-        &["cost", "--runs", "assets/cost-runs/quick-2026-12-24.csv", "--save-runs", m],
+        &[
+            "cost",
+            "--runs",
+            "assets/cost-runs/quick-2026-12-24.csv",
+            "--save-runs",
+            m,
+        ],
         &["--save-runs", "not a table of saved runs"],
     );
     assert_eq!(std::fs::read_to_string(&mine).unwrap(), "[profiles.x]\n");

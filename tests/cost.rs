@@ -21,7 +21,10 @@ fn the_shipped_model_prices_the_quick_profile_within_30_percent_of_its_measured_
     let shear = plan.stage_tasks(StageId::Shear);
     // The measured runs are the profile's runs as it is planned today, each once: a profile
     // that changed its runs needs them timed again.
-    let planned: BTreeSet<&str> = shear.iter().map(|&i| plan.tasks[i].label.as_str()).collect();
+    let planned: BTreeSet<&str> = shear
+        .iter()
+        .map(|&i| plan.tasks[i].label.as_str())
+        .collect();
     let measured: BTreeSet<&str> = runs.iter().map(|r| r.label.as_str()).collect();
     assert_eq!(planned, measured, "{QUICK_RUNS} against the quick profile");
     assert_eq!(runs.len(), shear.len());

@@ -42,7 +42,12 @@ pub struct CostArgs {
     /// With --fit: keep the iterations (the table by kappa and strain, and the step's and
     /// the midpoints' exponents) of this earlier calibration, refitting only the seconds of
     /// an iteration: for runs timed on an idle machine that are too few to fit the table.
-    #[arg(long, requires = "fit", conflicts_with = "seconds_from", value_name = "CALIBRATION")]
+    #[arg(
+        long,
+        requires = "fit",
+        conflicts_with = "seconds_from",
+        value_name = "CALIBRATION"
+    )]
     pub iterations_from: Option<PathBuf>,
 }
 
@@ -106,7 +111,10 @@ pub fn run(a: CostArgs) -> Result<()> {
     };
     let (mut runs, source) = match &a.runs {
         Some(p) => (read_runs(p)?, format!("--runs {}", p.display())),
-        None => (measured_runs(&a.cache), format!("--cache {}", a.cache.display())),
+        None => (
+            measured_runs(&a.cache),
+            format!("--cache {}", a.cache.display()),
+        ),
     };
     if let Some(size) = &a.size {
         runs.retain(|r| r.size == (size[0], size[1]));

@@ -289,7 +289,12 @@ impl CostModel {
                 sizes: if sxx > 1e-6 { "several" } else { "one" },
             });
         }
-        let p = pts.iter().map(|q| q.2 * (q.0 - mx) * (q.1 - my)).sum::<f64>() / w / sxx;
+        let p = pts
+            .iter()
+            .map(|q| q.2 * (q.0 - mx) * (q.1 - my))
+            .sum::<f64>()
+            / w
+            / sxx;
         let s0 = (my - p * mx).exp();
         // The midpoints' factor of an iteration: ln of a finer run's iteration over the m = 1
         // law at its network's dof, on ln((m + 1) / 2), a line through the origin weighted

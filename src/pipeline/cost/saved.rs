@@ -84,13 +84,15 @@ pub fn read_runs(path: &Path) -> Result<Vec<MeasuredRun>, SavedRunsError> {
         source: e.into(),
     })?;
     let mut runs: Vec<MeasuredRun> = Vec::new();
+    // The header is line 1.
+    let mut line = 1;
     for row in rd.deserialize::<Row>() {
+        line += 1;
         let row = row.map_err(|e| SavedRunsError::Row {
             path: name.clone(),
             line: e.position().map_or(0, |p| p.line()),
             message: e.to_string(),
         })?;
-        let line = runs.iter().map(|r| r.gammas.len() as u64).sum::<u64>() + 2;
         let same = runs.last().is_some_and(|r| r.label == row.run);
         if !same {
             runs.push(MeasuredRun {
@@ -155,7 +157,8 @@ mod tests {
 
     /// A file in a scratch directory of this test process.
     fn scratch(name: &str) -> std::path::PathBuf {
-        let d = std::env::temp_dir().join(format!("mikado-saved-runs-{name}-{}", std::process::id()));
+        let d =
+            std::env::temp_dir().join(format!("mikado-saved-runs-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&d).unwrap();
         d.join("runs.csv")
     }
