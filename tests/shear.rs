@@ -1125,3 +1125,63 @@ fn a_partial_run_whose_files_are_not_the_ones_it_recorded_is_refused() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The small-strain steps where the trust region once shrank to nothing (issue 32): W = 7,
+/// L = 2, L/l_c = 7, -gamma, seed 4 at kappa = 0.1 and seed 7 at kappa = 0.01, at the second
+/// strain of Fig. 7's G0 runs. There the energy (about 7e-10) moves by its round-off (about
+/// 4e-21) on a step predicted to lower it by 2e-22, and the trust region, judging by the
+/// energy alone, rejected its 40 trial steps. Judged by the gradients, every step converges,
+/// and in linear response: sigma_S / gamma the same at the three strains, as newton-ls
+/// finds it (an independent route: a line search on the same Hessian).
+#[test]
+fn the_trust_region_converges_where_the_energy_change_is_below_its_round_off() {
+    use mikado::minimize::Termination;
+    use mikado::network::generate::{generate, GenerateParams};
+    for (seed, kappa) in [(4, 0.1), (7, 0.01)] {
+        let p = GenerateParams {
+            width: 7.0,
+            length: 2.0,
+            density: 7.0,
+            seed,
+            midpoints: 1,
+            merge_tolerance: GenerateParams::default_merge_tolerance(2.0),
+        };
+        let net = generate(&p).expect("valid parameters").0;
+        let moduli = |solver: Solver| -> Vec<f64> {
+            let params = ShearParams {
+                kappa,
+                negative: true,
+                gamma_min: 1e-5,
+                gamma_max: 2.0,
+                steps: 64,
+                window: Some(3),
+                solver,
+                ..ShearParams::default()
+            };
+            let mut shear = Shear::new(&net, params.clone());
+            params
+                .schedule()
+                .into_iter()
+                .map(|g| {
+                    let s = shear.step_to(g);
+                    assert_eq!(
+                        s.termination,
+                        Termination::Converged,
+                        "seed {seed} kappa {kappa} {solver} gamma {g:e}"
+                    );
+                    assert_eq!(s.retries, 0, "seed {seed} kappa {kappa} {solver}");
+                    s.sigma_s / s.gamma
+                })
+                .collect()
+        };
+        let tr = moduli(Solver::Newton);
+        let ls = moduli(Solver::NewtonLs);
+        for (a, b) in tr.iter().zip(&ls) {
+            assert!(
+                (a / b - 1.0).abs() < 1e-6,
+                "seed {seed} kappa {kappa}: {tr:?} against newton-ls {ls:?}"
+            );
+            assert!((a / tr[0] - 1.0).abs() < 1e-4, "seed {seed}: {tr:?}");
+        }
+    }
+}

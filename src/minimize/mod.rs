@@ -151,6 +151,8 @@ pub enum Termination {
     Stalled,
     /// The line search found no acceptable step.
     LineSearchFailed,
+    /// The trust region rejected every trial step of one iteration, shrinking to nothing.
+    TrustRegionCollapsed,
     /// The search direction was not a descent direction even after a restart.
     NotDescent,
     /// The residual is small but the state is a saddle (negative curvature found).
@@ -176,6 +178,7 @@ impl Termination {
             Termination::WorkLimit => "work_limit",
             Termination::Stalled => "stalled",
             Termination::LineSearchFailed => "line_search_failed",
+            Termination::TrustRegionCollapsed => "trust_region_collapsed",
             Termination::NotDescent => "not_descent",
             Termination::Saddle => "saddle",
             Termination::NonFinite => "non_finite",

@@ -23,6 +23,7 @@ fn failure_colour(t: Termination) -> RGBColor {
         }
         Termination::Stalled => RGBColor(117, 107, 177),
         Termination::LineSearchFailed => RGBColor(215, 48, 39),
+        Termination::TrustRegionCollapsed => RGBColor(254, 196, 79),
         Termination::NotDescent => RGBColor(231, 41, 138),
         Termination::Saddle => RGBColor(49, 130, 189),
         Termination::NonFinite => RGBColor(0, 0, 0),
@@ -39,10 +40,11 @@ fn converged_colour(t: f64) -> RGBColor {
 }
 
 /// The reasons shown in the key, in order.
-const KEY: [(Termination, &str); 8] = [
+const KEY: [(Termination, &str); 9] = [
     (Termination::WorkLimit, "work or iteration limit"),
     (Termination::Stalled, "stalled"),
     (Termination::LineSearchFailed, "line search failed"),
+    (Termination::TrustRegionCollapsed, "trust region collapsed"),
     (Termination::NotDescent, "not descent"),
     (Termination::Saddle, "saddle"),
     (Termination::Collapsed, "collapsed"),

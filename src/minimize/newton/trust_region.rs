@@ -14,7 +14,11 @@
 //!   the line search steps with P alone and crawls;
 //! - a rejected trial step shrinks Delta and is solved again with the same H and factor, at
 //!   no new factorization; the factor of an earlier iterate of the minimization also serves
-//!   as M while it keeps the iteration short (`LAGGED_CG`).
+//!   as M while it keeps the iteration short (`LAGGED_CG`);
+//! - a step is judged by the energy it achieves against the model's prediction, and, where
+//!   the energy rejects a predicted decrease below its own round-off (`ENERGY_ROUND_OFF`),
+//!   by the decrease its gradients give (`gradient_decrease`); a region that rejects every
+//!   trial ends the minimization `TrustRegionCollapsed`.
 //! The M-norm makes the region scale-free: it measures a step by the energy the positive
 //! part of the model assigns to it, so the stiff short segments and the soft bending modes
 //! are treated alike.
@@ -67,6 +71,13 @@ const MAX_TRIALS: usize = 40;
 const LAGGED_CG: u64 = 8;
 /// Accept a trial step when it achieves this fraction of the predicted decrease.
 const ETA_ACCEPT: f64 = 1e-4;
+/// A predicted decrease below this fraction of the energy is under the energy's round-off,
+/// and a step the energy rejects there is judged by its gradients (`gradient_decrease`).
+/// At small strain the energy's relative round-off is about eps / gamma, the round-off of a
+/// segment's stretch |r| - l0 against its size: 5e-12 measured at gamma = 1e-5 (W = 7,
+/// L = 2, L/l_c = 7, the energy 6.7e-10 moving by up to 4e-21 on steps predicted to lower
+/// it by 2e-22). 1e-8 holds it down to gamma ~ 1e-8.
+const ENERGY_ROUND_OFF: f64 = 1e-8;
 
 /// The truncated conjugate-gradient solution of the model (the step itself is `CgWork::p`).
 struct ModelStep {
@@ -199,6 +210,19 @@ impl<'w> TrustRegion<'w> {
     }
 }
 
+/// The energy decrease of the step p from x (gradient g0) to x + p (gradient g1) by the
+/// trapezoid rule on the gradients, -(g0 + g1).p / 2: exact on a quadratic, its error third
+/// order in p, and free of the energy's round-off (a gradient's is relative to the forces,
+/// not to the energy).
+fn gradient_decrease(g0: &[f64], g1: &[f64], p: &[f64]) -> f64 {
+    -0.5 * g0
+        .iter()
+        .zip(g1)
+        .zip(p)
+        .map(|((a, b), p)| (a + b) * p)
+        .sum::<f64>()
+}
+
 impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
     /// As for the line search: Newton converges in a few steps or sits at its round-off
     /// floor.
@@ -255,6 +279,17 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
             // Near the solution the energy change is at round-off: accept a step that
             // lowers the residual without raising the energy beyond round-off.
             let round_off_ok = finite && f <= f0 + eps_f && max_abs(&self.trial_g) < g0;
+            // Where the energy rejects a step whose predicted decrease is below its
+            // round-off, the gradients judge it: an energy change read off the round-off
+            // says nothing about the model.
+            let rho = if finite
+                && !(rho > ETA_ACCEPT || round_off_ok)
+                && m.decrease <= ENERGY_ROUND_OFF * f0.abs()
+            {
+                gradient_decrease(&st.g, &self.trial_g, &self.cg.p) / m.decrease
+            } else {
+                rho
+            };
             if rho < 0.25 {
                 radius = 0.25 * m.norm.min(radius);
             } else if rho > 0.75 && m.on_edge {
@@ -272,7 +307,7 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
             }
         }
         self.radius = Some(radius);
-        Err(Termination::LineSearchFailed)
+        Err(Termination::TrustRegionCollapsed)
     }
 
     fn at_convergence(
@@ -286,5 +321,37 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
             self.lag_ok = false;
         }
         Ok(verdict)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::gradient_decrease;
+
+    /// On a quadratic f(x) = x^T A x / 2 + b^T x the trapezoid rule is exact: the decrease
+    /// it reads off the gradients at x and x + p is f(x) - f(x + p), computed directly.
+    #[test]
+    fn the_gradient_decrease_is_exact_on_a_quadratic() {
+        let a = [[4.0, 1.0, 0.5], [1.0, 3.0, -0.25], [0.5, -0.25, 2.0]];
+        let b = [0.3, -1.1, 0.7];
+        let f = |x: &[f64; 3]| -> f64 {
+            (0..3)
+                .map(|i| x[i] * (0.5 * (0..3).map(|j| a[i][j] * x[j]).sum::<f64>() + b[i]))
+                .sum()
+        };
+        let grad = |x: &[f64; 3]| -> [f64; 3] {
+            std::array::from_fn(|i| (0..3).map(|j| a[i][j] * x[j]).sum::<f64>() + b[i])
+        };
+        let x = [0.2, -0.4, 1.3];
+        for p in [[0.1, 0.2, -0.3], [-1.0, 0.5, 0.25], [1e-3, 0.0, 2e-3]] {
+            let y: [f64; 3] = std::array::from_fn(|i| x[i] + p[i]);
+            let direct = f(&x) - f(&y);
+            let by_gradients = gradient_decrease(&grad(&x), &grad(&y), &p);
+            assert!(
+                // the direct difference carries the energies' round-off
+                (by_gradients - direct).abs() <= 1e-14 * (f(&x).abs() + f(&y).abs()),
+                "{by_gradients} against {direct}"
+            );
+        }
     }
 }

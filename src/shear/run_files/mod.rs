@@ -260,7 +260,9 @@ pub struct ShearStage;
 
 impl Stage for ShearStage {
     const NAME: &'static str = "shear";
-    const VERSION: u32 = 5;
+    /// 6: the trust region judges a step by its gradients where the energy's round-off
+    /// hides the predicted decrease (`newton::trust_region`).
+    const VERSION: u32 = 6;
     type Params = ShearSpec;
     type Error = RunFileError;
     /// The run of `spec` on the network of the one input.
