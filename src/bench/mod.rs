@@ -94,9 +94,9 @@ pub enum BuildError {
 }
 
 /// The version of the `bench` stage, both kinds of its artifacts (Fig. 6's benchmarks and
-/// Fig. 8's stability maps). 4: the trust region's gradient judgement at the energy's
-/// round-off (as the shear stage's 6).
-const BENCH_VERSION: u32 = 4;
+/// Fig. 8's stability maps). 4 and 5: the trust region's gradient judgement at the energy's
+/// round-off (as the shear stage's 6 and 7).
+const BENCH_VERSION: u32 = 5;
 
 /// The `bench` stage's artifact of Fig. 6: `bench.csv`, the minimizers against one another
 /// on the network of the one input.

@@ -17,8 +17,8 @@
 //!   as M while it keeps the iteration short (`LAGGED_CG`);
 //! - a step is judged by the energy it achieves against the model's prediction, and, where
 //!   the energy rejects a predicted decrease below its own round-off (`ENERGY_ROUND_OFF`),
-//!   by the decrease its gradients give (`gradient_decrease`); a region that rejects every
-//!   trial ends the minimization `TrustRegionCollapsed`.
+//!   by the decrease its gradients give if the residual falls (`gradient_decrease`); a
+//!   region that rejects every trial ends the minimization `TrustRegionCollapsed`.
 //! The M-norm makes the region scale-free: it measures a step by the energy the positive
 //! part of the model assigns to it, so the stiff short segments and the soft bending modes
 //! are treated alike.
@@ -281,10 +281,13 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
             let round_off_ok = finite && f <= f0 + eps_f && max_abs(&self.trial_g) < g0;
             // Where the energy rejects a step whose predicted decrease is below its
             // round-off, the gradients judge it: an energy change read off the round-off
-            // says nothing about the model.
+            // says nothing about the model. Only a step that lowers the residual: at the
+            // gradients' own round-off floor, (g0 + g1).p is noise too, and a step it
+            // accepted there would wander without converging.
             let rho = if finite
                 && !(rho > ETA_ACCEPT || round_off_ok)
                 && m.decrease <= ENERGY_ROUND_OFF * f0.abs()
+                && max_abs(&self.trial_g) < g0
             {
                 gradient_decrease(&st.g, &self.trial_g, &self.cg.p) / m.decrease
             } else {

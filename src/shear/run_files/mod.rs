@@ -261,8 +261,9 @@ pub struct ShearStage;
 impl Stage for ShearStage {
     const NAME: &'static str = "shear";
     /// 6: the trust region judges a step by its gradients where the energy's round-off
-    /// hides the predicted decrease (`newton::trust_region`).
-    const VERSION: u32 = 6;
+    /// hides the predicted decrease (`newton::trust_region`); 7: only a step that lowers
+    /// the residual (6 wandered at the gradients' round-off floor).
+    const VERSION: u32 = 7;
     type Params = ShearSpec;
     type Error = RunFileError;
     /// The run of `spec` on the network of the one input.
