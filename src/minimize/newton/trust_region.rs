@@ -276,18 +276,18 @@ impl<O: SparseHessian + ?Sized> Method<O> for TrustRegion<'_> {
             } else {
                 f64::NEG_INFINITY
             };
+            let lowers_residual = finite && max_abs(&self.trial_g) < g0;
             // Near the solution the energy change is at round-off: accept a step that
             // lowers the residual without raising the energy beyond round-off.
-            let round_off_ok = finite && f <= f0 + eps_f && max_abs(&self.trial_g) < g0;
+            let round_off_ok = lowers_residual && f <= f0 + eps_f;
             // Where the energy rejects a step whose predicted decrease is below its
             // round-off, the gradients judge it: an energy change read off the round-off
             // says nothing about the model. Only a step that lowers the residual: at the
             // gradients' own round-off floor, (g0 + g1).p is noise too, and a step it
             // accepted there would wander without converging.
-            let rho = if finite
+            let rho = if lowers_residual
                 && !(rho > ETA_ACCEPT || round_off_ok)
                 && m.decrease <= ENERGY_ROUND_OFF * f0.abs()
-                && max_abs(&self.trial_g) < g0
             {
                 gradient_decrease(&st.g, &self.trial_g, &self.cg.p) / m.decrease
             } else {
